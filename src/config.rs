@@ -1,0 +1,315 @@
+//! The JSON configuration shared by the CLI (`--config FILE`), the wasm
+//! bindings and the page (URL hash, import/export).
+//!
+//! ```json
+//! {"parameters": {"ms": {"mean": 1794.4, "cov": 0.1}},
+//!  "road": {"a_b": 1.4e-5, "speed": 50.0},
+//!  "band_rad_s": [3.14159, 502.65], "method": "modal", "samples": 10000, "seed": 1}
+//! ```
+//! Every field is optional: means default to Table 1, CoVs to 0, the road to
+//! the paper's, the band to 0.5–80 Hz, the method to `modal`, 10 000 samples,
+//! seed 1. Unknown fields are errors, so that a typo is never ignored.
+
+use crate::error::{Error, Result};
+use crate::montecarlo::{Distribution, ParamSpec, RunSpec, Uncertainty, MAX_SAMPLES, MAX_SEED};
+use crate::params::{Param, N_PARAMS};
+use crate::road::{Band, Road};
+use crate::spectral::Method;
+use serde::{Deserialize, Serialize};
+
+/// One parameter's entry.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ParamEntry {
+    /// Mean (default: Table 1).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mean: Option<f64>,
+    /// Coefficient of variation σ/μ (default 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cov: Option<f64>,
+    /// Distribution (default normal).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub distribution: Option<Distribution>,
+}
+
+/// The twelve parameter entries, by their paper names.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[allow(non_snake_case, missing_docs)]
+pub struct ParamEntries {
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ms: Option<ParamEntry>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub Is: Option<ParamEntry>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mu1: Option<ParamEntry>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mu2: Option<ParamEntry>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cs1: Option<ParamEntry>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cs2: Option<ParamEntry>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ks1: Option<ParamEntry>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ks2: Option<ParamEntry>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub kt1: Option<ParamEntry>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub kt2: Option<ParamEntry>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub l1: Option<ParamEntry>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub l2: Option<ParamEntry>,
+}
+
+impl ParamEntries {
+    fn as_array(&self) -> [Option<ParamEntry>; N_PARAMS] {
+        [self.ms, self.Is, self.mu1, self.mu2, self.cs1, self.cs2, self.ks1, self.ks2, self.kt1, self.kt2, self.l1, self.l2]
+    }
+
+    #[allow(non_snake_case)]
+    fn from_array(a: [Option<ParamEntry>; N_PARAMS]) -> Self {
+        let [ms, Is, mu1, mu2, cs1, cs2, ks1, ks2, kt1, kt2, l1, l2] = a;
+        ParamEntries { ms, Is, mu1, mu2, cs1, cs2, ks1, ks2, kt1, kt2, l1, l2 }
+    }
+}
+
+/// Road entry.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RoadEntry {
+    /// A_b, m.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub a_b: Option<f64>,
+    /// Speed v, m/s.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub speed: Option<f64>,
+}
+
+/// The configuration document as written by users.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Config {
+    /// Parameter means and CoVs.
+    #[serde(default)]
+    pub parameters: ParamEntries,
+    /// Road.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub road: Option<RoadEntry>,
+    /// Integration band [lo, hi], rad/s.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub band_rad_s: Option<[f64; 2]>,
+    /// `modal` or `exact`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub method: Option<Method>,
+    /// Number of samples.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub samples: Option<u64>,
+    /// Seed.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seed: Option<u64>,
+}
+
+/// Deepest nesting accepted in a configuration document.
+const MAX_JSON_DEPTH: usize = 32;
+/// Largest configuration document accepted, bytes.
+pub const MAX_JSON_BYTES: usize = 1 << 20;
+
+impl Config {
+    /// Parse JSON text; errors name the field (`parameters.ms.cov: invalid type …`).
+    pub fn from_json(text: &str) -> Result<Self> {
+        if text.len() > MAX_JSON_BYTES {
+            return Err(Error::Parse { field: ".".into(), message: format!("document larger than {MAX_JSON_BYTES} bytes") });
+        }
+        if json_depth(text) > MAX_JSON_DEPTH {
+            return Err(Error::Parse { field: ".".into(), message: format!("nested deeper than {MAX_JSON_DEPTH} levels") });
+        }
+        let value: serde_json::Value = serde_json::from_str(text)
+            .map_err(|e| Error::Parse { field: ".".into(), message: strip_position(&e.to_string()) })?;
+        Self::from_value(value)
+    }
+
+    /// Build from a JSON value (the wasm bindings convert the JS object to
+    /// one). Objects are required where the schema has objects: serde would
+    /// otherwise accept an array as a positional struct.
+    pub fn from_value(value: serde_json::Value) -> Result<Self> {
+        require_objects(&value)?;
+        serde_path_to_error::deserialize(value).map_err(|e| {
+            let field = e.path().to_string();
+            Error::Parse { field, message: strip_position(&e.into_inner().to_string()) }
+        })
+    }
+
+    /// Validate and complete with defaults.
+    pub fn to_spec(&self) -> Result<RunSpec> {
+        let entries = self.parameters.as_array();
+        let mut specs = [ParamSpec { mean: 0.0, cov: 0.0, distribution: Distribution::Normal }; N_PARAMS];
+        for p in Param::ALL {
+            let e = entries[p.index()].unwrap_or_default();
+            specs[p.index()] = ParamSpec {
+                mean: e.mean.unwrap_or(p.info().table1),
+                cov: e.cov.unwrap_or(0.0),
+                distribution: e.distribution.unwrap_or_default(),
+            };
+        }
+        let uncertainty = Uncertainty::new(specs)?;
+        let r = self.road.unwrap_or_default();
+        let d = Road::default();
+        let road = Road { a_b: r.a_b.unwrap_or(d.a_b), speed: r.speed.unwrap_or(d.speed) }.validated()?;
+        let band = match self.band_rad_s {
+            Some([lo, hi]) => Band::new(lo, hi)?,
+            None => Band::iso2631(),
+        };
+        let samples = self.samples.unwrap_or(10_000);
+        if samples == 0 || samples > MAX_SAMPLES {
+            return Err(Error::invalid("samples", samples, format!("must be an integer from 1 to {MAX_SAMPLES}")));
+        }
+        let seed = self.seed.unwrap_or(1);
+        if seed > MAX_SEED {
+            return Err(Error::invalid("seed", seed, format!("must be an integer from 0 to {MAX_SEED} (2^53 − 1)")));
+        }
+        Ok(RunSpec { uncertainty, road, band, method: self.method.unwrap_or_default(), samples, seed })
+    }
+
+    /// The complete configuration of a validated run (every field explicit).
+    pub fn from_spec(spec: &RunSpec) -> Self {
+        let entries = Param::ALL.map(|p| {
+            let s = spec.uncertainty.spec(p);
+            Some(ParamEntry { mean: Some(s.mean), cov: Some(s.cov), distribution: Some(s.distribution) })
+        });
+        Config {
+            parameters: ParamEntries::from_array(entries),
+            road: Some(RoadEntry { a_b: Some(spec.road.a_b), speed: Some(spec.road.speed) }),
+            band_rad_s: Some([spec.band.lo_rad_s(), spec.band.hi_rad_s()]),
+            method: Some(spec.method),
+            samples: Some(spec.samples),
+            seed: Some(spec.seed),
+        }
+    }
+}
+
+fn require_objects(v: &serde_json::Value) -> Result<()> {
+    let need = |field: &str, v: &serde_json::Value| {
+        if v.is_object() {
+            Ok(())
+        } else {
+            Err(Error::Parse { field: field.into(), message: format!("expected an object, found {}", kind(v)) })
+        }
+    };
+    need(".", v)?;
+    if let Some(p) = v.get("parameters") {
+        need("parameters", p)?;
+        for (k, e) in p.as_object().into_iter().flatten() {
+            need(&format!("parameters.{k}"), e)?;
+        }
+    }
+    if let Some(r) = v.get("road") {
+        need("road", r)?;
+    }
+    Ok(())
+}
+
+fn kind(v: &serde_json::Value) -> &'static str {
+    match v {
+        serde_json::Value::Null => "null",
+        serde_json::Value::Bool(_) => "a boolean",
+        serde_json::Value::Number(_) => "a number",
+        serde_json::Value::String(_) => "a string",
+        serde_json::Value::Array(_) => "an array",
+        serde_json::Value::Object(_) => "an object",
+    }
+}
+
+/// Nesting depth of a JSON text (brackets outside strings), checked before
+/// parsing so that hostile input cannot exhaust the stack.
+fn json_depth(text: &str) -> usize {
+    let (mut depth, mut max, mut in_str, mut esc) = (0usize, 0usize, false, false);
+    for c in text.chars() {
+        if in_str {
+            match (esc, c) {
+                (true, _) => esc = false,
+                (false, '\\') => esc = true,
+                (false, '"') => in_str = false,
+                _ => {}
+            }
+            continue;
+        }
+        match c {
+            '"' => in_str = true,
+            '{' | '[' => {
+                depth += 1;
+                max = max.max(depth);
+            }
+            '}' | ']' => depth = depth.saturating_sub(1),
+            _ => {}
+        }
+    }
+    max
+}
+
+/// serde_json appends " at line L column C"; keep it (it helps) but make sure
+/// the message is one line.
+fn strip_position(msg: &str) -> String {
+    msg.replace('\n', " ")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn empty_config_is_the_paper() {
+        let s = Config::from_json("{}").unwrap().to_spec().unwrap();
+        assert_eq!(s.samples, 10_000);
+        assert_eq!(s.seed, 1);
+        assert_eq!(s.method, Method::Modal);
+        assert_eq!(s.uncertainty.mean_vehicle(), crate::params::ParamValues::table1());
+        assert_eq!(s.road, Road::default());
+    }
+
+    #[test]
+    fn round_trips_through_from_spec() {
+        let text = r#"{"parameters":{"ms":{"mean":1500,"cov":0.2},"l2":{"cov":0.05}},"band_rad_s":[1,500],"method":"exact","samples":123,"seed":9}"#;
+        let s = Config::from_json(text).unwrap().to_spec().unwrap();
+        let back = Config::from_spec(&s);
+        let json = serde_json::to_string(&back).unwrap();
+        assert_eq!(Config::from_json(&json).unwrap().to_spec().unwrap(), s);
+    }
+
+    #[test]
+    fn errors_name_the_field() {
+        let cases = [
+            (r#"{"samplez": 3}"#, "samplez"),
+            (r#"{"parameters":{"mss":{}}}"#, "parameters"),
+            (r#"{"parameters":{"ms":{"cov":"x"}}}"#, "parameters.ms.cov"),
+            (r#"{"parameters":{"ms":{"mean":-1}}}"#, "parameters.ms.mean"),
+            (r#"{"parameters":{"kt1":{"cov":1.0}}}"#, "parameters.kt1.cov"),
+            (r#"{"method":"fast"}"#, "method"),
+            (r#"{"samples":0}"#, "samples"),
+            (r#"{"samples":2.5}"#, "samples"),
+            (r#"{"samples":-4}"#, "samples"),
+            (r#"{"seed":9007199254740992}"#, "seed"),
+            (r#"{"band_rad_s":[5,1]}"#, "band_rad_s"),
+            (r#"{"band_rad_s":[1]}"#, "band_rad_s"),
+            (r#"{"road":{"speed":0}}"#, "road.speed"),
+        ];
+        for (text, field) in cases {
+            let e = Config::from_json(text).and_then(|c| c.to_spec()).unwrap_err();
+            assert!(e.field().starts_with(field), "{text}: {e} (field {:?})", e.field());
+        }
+    }
+
+    #[test]
+    fn hostile_documents_are_rejected_cleanly() {
+        let deep = "[".repeat(100_000);
+        assert!(Config::from_json(&deep).is_err());
+        assert!(Config::from_json("").is_err());
+        assert!(Config::from_json("not json").is_err());
+        assert_eq!(Config::from_json(r#"{"parameters": []}"#).unwrap_err().field(), "parameters");
+        assert_eq!(Config::from_json(r#"{"parameters": {"ms": [1, 0.1]}}"#).unwrap_err().field(), "parameters.ms");
+        assert!(Config::from_json("[]").is_err());
+        assert!(Config::from_json(r#"{"seed": 1} trailing"#).is_err());
+        assert!(Config::from_json(&"x".repeat(MAX_JSON_BYTES + 1)).is_err());
+    }
+}

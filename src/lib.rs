@@ -1,0 +1,34 @@
+//! # halfcar — the stochastic half-car model
+//!
+//! A four-degree-of-freedom half car (body bounce and pitch, front and rear
+//! wheel hop) with twelve random parameters, driven by a random road with
+//! displacement PSD `S(ω) = A_b·v/ω²`, after the paper *A half-car model for
+//! dynamic analysis of vehicles with random parameters*. Monte Carlo gives
+//! the distributions of the natural frequencies, damping ratios and
+//! mean-square responses.
+//!
+//! Modules follow the paper:
+//! [`params`] (Table 1), [`model`] (eqs. 1–8), [`modal`] (eqs. 12–14),
+//! [`road`] (eq. 9, band), [`spectral`] (eqs. 16–21), [`montecarlo`]
+//! (section 3), [`stats`], [`study`] (section 4, Tables 2–3), [`config`]
+//! (the JSON input shared by the CLI and the page).
+
+pub mod config;
+pub mod error;
+pub mod modal;
+pub mod model;
+pub mod montecarlo;
+pub mod numerics;
+pub mod params;
+pub mod road;
+pub mod spectral;
+pub mod stats;
+pub mod study;
+
+#[cfg(target_arch = "wasm32")]
+pub mod wasm;
+
+pub use error::{Error, Result};
+
+/// Tool version, shown in every result and report.
+pub const VERSION: &str = env!("CARGO_PKG_VERSION");

@@ -1,0 +1,247 @@
+//! Modal analysis (paper eqs. 12–14) and the exact damped modes.
+//!
+//! Undamped modes come from the symmetric eigenproblem
+//! `M^{-1/2} K M^{-1/2} ψ = ω² ψ` (M diagonal, so this is exact and stable);
+//! `φ = M^{-1/2} ψ` are mass-normalised (`φᵀ M φ = 1`). Modal damping ratios
+//! follow eq. (14) with the off-diagonal modal damping dropped, which is the
+//! paper's decoupling assumption. The exact damped modes are the eigenvalues
+//! of the first-order (state-space) form, without that assumption.
+
+use crate::error::{Error, Result};
+use crate::model::SystemMatrices;
+use crate::numerics::Complex;
+use nalgebra::{Matrix4, SMatrix, SymmetricEigen, Vector4};
+
+/// Undamped modes with the paper's modal damping ratios.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ModalAnalysis {
+    /// Undamped natural frequencies ω_j, rad/s, ascending (eq. 13).
+    pub omega_rad_s: [f64; 4],
+    /// Mass-normalised mode shapes φ_j in `z = [x_s, θ, x_u1, x_u2]`,
+    /// one per column, `Φᵀ M Φ = I`; sign chosen so the largest-magnitude
+    /// entry of each column is positive.
+    pub shapes: Matrix4<f64>,
+    /// Modal damping ratios ζ_j = φ_jᵀ C φ_j / (2 ω_j) (eq. 14, φᵀMφ = 1).
+    pub zeta: [f64; 4],
+}
+
+impl ModalAnalysis {
+    /// Solve the undamped eigenproblem of `sys`.
+    pub fn new(sys: &SystemMatrices) -> Result<Self> {
+        let inv_sqrt_m = sys.mass_diag.map(|m| 1.0 / m.sqrt());
+        let scaled = Matrix4::from_fn(|i, j| sys.stiffness[(i, j)] * inv_sqrt_m[i] * inv_sqrt_m[j]);
+        let eig = SymmetricEigen::try_new(scaled, f64::EPSILON, 1000)
+            .ok_or_else(|| Error::numerical("modal analysis", "symmetric eigen-solver did not converge"))?;
+        let mut order = [0usize, 1, 2, 3];
+        order.sort_by(|&a, &b| eig.eigenvalues[a].total_cmp(&eig.eigenvalues[b]));
+        let mut omega = [0.0; 4];
+        let mut zeta = [0.0; 4];
+        let mut shapes = Matrix4::zeros();
+        for (j, &k) in order.iter().enumerate() {
+            let lambda = eig.eigenvalues[k];
+            if !(lambda.is_finite() && lambda > 0.0) {
+                return Err(Error::numerical(
+                    "modal analysis",
+                    format!("eigenvalue ω² = {lambda:e} is not positive: the stiffness matrix is singular to working precision"),
+                ));
+            }
+            let mut phi: Vector4<f64> = eig.eigenvectors.column(k).component_mul(&inv_sqrt_m);
+            let imax = phi.iamax();
+            if phi[imax] < 0.0 {
+                phi = -phi;
+            }
+            omega[j] = lambda.sqrt();
+            zeta[j] = phi.dot(&(sys.damping * phi)) / (2.0 * omega[j]);
+            shapes.set_column(j, &phi);
+        }
+        Ok(ModalAnalysis { omega_rad_s: omega, shapes, zeta })
+    }
+
+    /// Recompose the stiffness from the modes: `K = M Φ Ω² Φᵀ M`
+    /// (since `Φᵀ M Φ = I` gives `Φ⁻¹ = Φᵀ M`). Tests compare it with [K].
+    pub fn recompose_stiffness(&self, sys: &SystemMatrices) -> Matrix4<f64> {
+        let m = sys.mass();
+        let omega2 = Matrix4::from_diagonal(&Vector4::from(self.omega_rad_s.map(|w| w * w)));
+        m * self.shapes * omega2 * self.shapes.transpose() * m
+    }
+
+    /// Largest relative eigen residual `‖Kφ_j − ω_j² M φ_j‖ / (‖K‖ ‖φ_j‖)`.
+    pub fn residual(&self, sys: &SystemMatrices) -> f64 {
+        let knorm = sys.stiffness.norm();
+        (0..4)
+            .map(|j| {
+                let phi = self.shapes.column(j);
+                let w2 = self.omega_rad_s[j] * self.omega_rad_s[j];
+                (sys.stiffness * phi - (sys.mass_diag.component_mul(&phi)) * w2).norm() / (knorm * phi.norm())
+            })
+            .fold(0.0, f64::max)
+    }
+
+    /// Largest entry of `|Φᵀ M Φ − I|` (mass-orthonormality defect).
+    pub fn orthonormality_error(&self, sys: &SystemMatrices) -> f64 {
+        let g = self.shapes.transpose() * sys.mass() * self.shapes;
+        (g - Matrix4::identity()).abs().max()
+    }
+}
+
+/// One exact damped mode of the coupled system.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DampedMode {
+    /// Undamped-equivalent frequency |λ|, rad/s (for an overdamped pair √(λ₁λ₂)).
+    pub omega_n_rad_s: f64,
+    /// Damped natural frequency Im λ, rad/s (0 for an overdamped pair).
+    pub omega_d_rad_s: f64,
+    /// True damping ratio −Re λ / |λ| (for an overdamped pair −(λ₁+λ₂)/(2√(λ₁λ₂)) ≥ 1).
+    pub zeta: f64,
+}
+
+/// Exact damped modes: the eight eigenvalues λ_k of the state-space form
+/// `[0 I; −M⁻¹K −M⁻¹C]` (roots of det(K + λC + λ²M) = 0).
+#[derive(Debug, Clone, PartialEq)]
+pub struct DampedModes {
+    /// The eight eigenvalues λ_k, 1/s (Re λ < 0 for this passive system).
+    pub eigenvalues: [Complex; 8],
+    /// Four modes sorted by `omega_n_rad_s`.
+    pub modes: [DampedMode; 4],
+}
+
+impl DampedModes {
+    /// Eigenvalues of the state matrix (real Schur form), each refined by
+    /// Newton steps on det(Q(λ)) with Q(λ) = K + λC + λ²M.
+    pub fn new(sys: &SystemMatrices) -> Result<Self> {
+        let s = mass_scaled(sys);
+        let a = SMatrix::<f64, 8, 8>::from_fn(|i, j| match (i < 4, j < 4) {
+            (true, true) => 0.0,
+            (true, false) => f64::from(u8::from(j - 4 == i)),
+            (false, true) => -s.0[(i - 4, j)],
+            (false, false) => -s.1[(i - 4, j - 4)],
+        });
+        let schur = nalgebra::linalg::Schur::try_new(a, f64::EPSILON, 10_000)
+            .ok_or_else(|| Error::numerical("damped modes", "Schur decomposition did not converge"))?;
+        let ev = schur.complex_eigenvalues();
+        let mut eigenvalues = [Complex::new(0.0, 0.0); 8];
+        for (k, e) in ev.iter().enumerate() {
+            eigenvalues[k] = crate::numerics::refine_quadratic_eigenvalue(sys, *e);
+        }
+        if eigenvalues.iter().any(|l| !(l.re.is_finite() && l.im.is_finite()) || l.re >= 0.0) {
+            return Err(Error::numerical("damped modes", "an eigenvalue is not stable and finite"));
+        }
+        // Canonical order (also makes the pole set independent of the solver's order).
+        eigenvalues.sort_by(|a, b| a.norm_sqr().total_cmp(&b.norm_sqr()).then(a.im.total_cmp(&b.im)));
+        let modes = pair_modes(&eigenvalues)?;
+        Ok(DampedModes { eigenvalues, modes })
+    }
+}
+
+/// `(M^{-1/2} K M^{-1/2}, M^{-1/2} C M^{-1/2})`.
+fn mass_scaled(sys: &SystemMatrices) -> (Matrix4<f64>, Matrix4<f64>) {
+    let d = sys.mass_diag.map(|m| 1.0 / m.sqrt());
+    (
+        Matrix4::from_fn(|i, j| sys.stiffness[(i, j)] * d[i] * d[j]),
+        Matrix4::from_fn(|i, j| sys.damping[(i, j)] * d[i] * d[j]),
+    )
+}
+
+/// Group eight eigenvalues into four modes: complex-conjugate pairs, then the
+/// real eigenvalues two by two in order of magnitude (overdamped modes).
+fn pair_modes(ev: &[Complex; 8]) -> Result<[DampedMode; 4]> {
+    let mut modes = Vec::with_capacity(4);
+    let mut reals = Vec::new();
+    for l in ev {
+        let tol = 1e-9 * l.norm();
+        if l.im > tol {
+            let n = l.norm();
+            modes.push(DampedMode { omega_n_rad_s: n, omega_d_rad_s: l.im, zeta: -l.re / n });
+        } else if l.im.abs() <= tol {
+            reals.push(l.re);
+        }
+    }
+    reals.sort_by(|a, b| b.total_cmp(a));
+    for pair in reals.chunks(2) {
+        if let [a, b] = pair {
+            let n = (a * b).sqrt();
+            modes.push(DampedMode { omega_n_rad_s: n, omega_d_rad_s: 0.0, zeta: -(a + b) / (2.0 * n) });
+        }
+    }
+    modes.sort_by(|a, b| a.omega_n_rad_s.total_cmp(&b.omega_n_rad_s));
+    modes
+        .try_into()
+        .map_err(|_| Error::numerical("damped modes", "eigenvalues do not form four modes"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::PaperMatrices;
+    use crate::params::ParamValues;
+
+    #[test]
+    fn invariants_hold_for_the_mean_vehicle() {
+        let sys = SystemMatrices::new(&ParamValues::table1());
+        let m = ModalAnalysis::new(&sys).unwrap();
+        assert!(m.residual(&sys) < 1e-13, "{}", m.residual(&sys));
+        assert!(m.orthonormality_error(&sys) < 1e-13);
+        let k = m.recompose_stiffness(&sys);
+        assert!((k - sys.stiffness).abs().max() < 1e-10 * sys.stiffness.abs().max());
+        assert!(m.omega_rad_s.windows(2).all(|w| w[0] < w[1]));
+    }
+
+    /// Table 2, row n = 0, to the four printed decimals.
+    #[test]
+    fn table2_deterministic_frequencies() {
+        let m = ModalAnalysis::new(&SystemMatrices::new(&ParamValues::table1())).unwrap();
+        let paper = [4.6806, 6.3951, 29.2741, 44.2143];
+        for (w, p) in m.omega_rad_s.iter().zip(paper) {
+            assert!((w - p).abs() < 0.5e-4, "{w} vs {p}");
+        }
+    }
+
+    /// The non-symmetric eq. (8) has the same eigenvalues: ω² are the
+    /// eigenvalues of M_paper⁻¹ K_paper.
+    #[test]
+    fn paper_form_gives_the_same_frequencies() {
+        let p = ParamValues::table1();
+        let m = ModalAnalysis::new(&SystemMatrices::new(&p)).unwrap();
+        let pm = PaperMatrices::new(&p);
+        let a = pm.mass.try_inverse().unwrap() * pm.stiffness;
+        let mut w: Vec<f64> = a.complex_eigenvalues().iter().map(|c| {
+            assert!(c.im.abs() < 1e-9 * c.re.abs());
+            c.re.sqrt()
+        }).collect();
+        w.sort_by(f64::total_cmp);
+        for (a, b) in w.iter().zip(m.omega_rad_s) {
+            assert!((a - b).abs() < 1e-9 * b, "{a} vs {b}");
+        }
+    }
+
+    /// With damping scaled to zero the exact damped modes tend to the
+    /// undamped ones, and with light proportional-like damping the true ζ
+    /// approach the modal ζ of eq. (14).
+    #[test]
+    fn damped_modes_reduce_to_modal_for_light_damping() {
+        let p = ParamValues::table1();
+        let mut light = *p.as_array();
+        light[crate::params::Param::Cs1.index()] *= 1e-3;
+        light[crate::params::Param::Cs2.index()] *= 1e-3;
+        let sys = SystemMatrices::new(&ParamValues::new(light).unwrap());
+        let modal = ModalAnalysis::new(&sys).unwrap();
+        let exact = DampedModes::new(&sys).unwrap();
+        for j in 0..4 {
+            let e = exact.modes[j];
+            assert!((e.omega_n_rad_s - modal.omega_rad_s[j]).abs() < 1e-5 * modal.omega_rad_s[j]);
+            assert!((e.zeta - modal.zeta[j]).abs() < 1e-3 * modal.zeta[j] + 1e-9, "{} vs {}", e.zeta, modal.zeta[j]);
+        }
+    }
+
+    #[test]
+    fn eigenvalues_are_roots_of_the_quadratic_problem() {
+        let sys = SystemMatrices::new(&ParamValues::table1());
+        let exact = DampedModes::new(&sys).unwrap();
+        for l in exact.eigenvalues {
+            let q = crate::numerics::quadratic_matrix(&sys, l);
+            // Smallest singular value relative to the largest: ~ machine precision.
+            let sv = q.singular_values();
+            assert!(sv.min() < 1e-12 * sv.max(), "{l}: {}", sv.min() / sv.max());
+        }
+    }
+}

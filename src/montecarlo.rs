@@ -1,0 +1,553 @@
+//! Monte-Carlo simulation (paper section 3): random vehicles, batches, and
+//! the accumulation of their outputs.
+//!
+//! Reproducibility: sample `i` draws its parameters from its own ChaCha8
+//! stream (key from the seed, stream number `i`), always twelve draws in
+//! [`Param::ALL`] order, so a sample's values depend only on `(seed, i)`.
+//! Samples are grouped in batches of [`BATCH_SIZE`]; batch statistics are
+//! merged in batch order. Results are therefore bit-identical for any number
+//! of threads or web workers, and between native and wasm builds (all
+//! transcendental functions come from the `libm` crate).
+
+use crate::error::{Error, Result};
+use crate::params::{Param, ParamValues, N_PARAMS};
+use crate::road::{Band, Road};
+use crate::spectral::{Method, Response, ResponseAnalysis, N_RESPONSES};
+use crate::stats::{histogram, Histogram, Moments, Summary};
+use rand::RngExt;
+use rand_chacha::rand_core::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+
+/// Samples per batch (fixed: part of the reproducibility contract).
+pub const BATCH_SIZE: usize = 250;
+/// Largest accepted number of samples.
+pub const MAX_SAMPLES: u64 = 10_000_000;
+/// Largest seed: 2⁵³ − 1, so that JavaScript numbers carry it exactly.
+pub const MAX_SEED: u64 = (1 << 53) - 1;
+/// Samples kept per output for quantiles, histograms and export; beyond
+/// this, quantiles use the first `KEEP_CAP` samples (moments use all).
+pub const KEEP_CAP: usize = 200_000;
+/// Redraws allowed for one parameter of one sample before giving up.
+const MAX_REDRAWS: u32 = 10_000;
+
+/// Distribution of a random parameter.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum Distribution {
+    /// Normal with the given mean and σ = CoV·mean, truncated to > 0 by
+    /// redrawing (the paper's reading; it states only mean and σ).
+    #[default]
+    Normal,
+}
+
+/// Mean, coefficient of variation and distribution of one parameter.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ParamSpec {
+    /// Mean μ (units of the parameter).
+    pub mean: f64,
+    /// Coefficient of variation ν = σ/μ, in [0, 1).
+    pub cov: f64,
+    /// Distribution.
+    pub distribution: Distribution,
+}
+
+/// The uncertain vehicle: a validated [`ParamSpec`] for each parameter.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Uncertainty {
+    specs: [ParamSpec; N_PARAMS],
+    mean: ParamValues,
+}
+
+impl Uncertainty {
+    /// Validate: each mean finite, > 0 and within the parameter's accepted
+    /// range; each CoV finite and in [0, 1).
+    pub fn new(specs: [ParamSpec; N_PARAMS]) -> Result<Self> {
+        for p in Param::ALL {
+            let s = specs[p.index()];
+            let info = p.info();
+            let field = format!("parameters.{}.mean", info.key);
+            if !(s.mean.is_finite() && s.mean > 0.0) {
+                return Err(Error::invalid(field, s.mean, "must be finite and > 0"));
+            }
+            if s.mean < info.min || s.mean > info.max {
+                return Err(Error::invalid(
+                    field,
+                    s.mean,
+                    format!("must lie within [{:e}, {:e}] {} (supported range)", info.min, info.max, info.unit),
+                ));
+            }
+            if !(s.cov.is_finite() && (0.0..1.0).contains(&s.cov)) {
+                return Err(Error::invalid(format!("parameters.{}.cov", info.key), s.cov, "must be in [0, 1)"));
+            }
+        }
+        let mean = ParamValues::new(specs.map(|s| s.mean))?;
+        Ok(Uncertainty { specs, mean })
+    }
+
+    /// Table 1 means with the same CoV `n` for every parameter.
+    pub fn table1_with_cov(n: f64) -> Result<Self> {
+        Self::new(Param::ALL.map(|p| ParamSpec { mean: p.info().table1, cov: n, distribution: Distribution::Normal }))
+    }
+
+    /// The spec of one parameter.
+    pub fn spec(&self, p: Param) -> ParamSpec {
+        self.specs[p.index()]
+    }
+
+    /// All specs in [`Param::ALL`] order.
+    pub fn specs(&self) -> &[ParamSpec; N_PARAMS] {
+        &self.specs
+    }
+
+    /// The mean vehicle.
+    pub fn mean_vehicle(&self) -> ParamValues {
+        self.mean
+    }
+
+    /// Draw sample `index` of the run seeded `seed`: its parameters and the
+    /// number of redraws per parameter caused by truncation at zero.
+    pub fn draw(&self, seed: u64, index: u64) -> Result<(ParamValues, [u32; N_PARAMS])> {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        rng.set_stream(index);
+        let mut values = [0.0; N_PARAMS];
+        let mut redraws = [0u32; N_PARAMS];
+        for p in Param::ALL {
+            let s = self.specs[p.index()];
+            let sigma = s.cov * s.mean;
+            let mut x = s.mean + sigma * standard_normal(&mut rng);
+            while x <= 0.0 {
+                redraws[p.index()] += 1;
+                if redraws[p.index()] > MAX_REDRAWS {
+                    return Err(Error::invalid(format!("parameters.{}.cov", p.key()), s.cov, "too large: positive values cannot be drawn"));
+                }
+                x = s.mean + sigma * standard_normal(&mut rng);
+            }
+            values[p.index()] = x;
+        }
+        Ok((ParamValues::new(values)?, redraws))
+    }
+}
+
+/// Standard normal deviate by Marsaglia's polar method (libm logarithm).
+fn standard_normal(rng: &mut ChaCha8Rng) -> f64 {
+    loop {
+        let u = 2.0 * rng.random::<f64>() - 1.0;
+        let v = 2.0 * rng.random::<f64>() - 1.0;
+        let s = u * u + v * v;
+        if s > 0.0 && s < 1.0 {
+            return u * libm::sqrt(-2.0 * libm::log(s) / s);
+        }
+    }
+}
+
+/// A complete, validated Monte-Carlo run description.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunSpec {
+    /// Parameter means, CoVs and distributions.
+    pub uncertainty: Uncertainty,
+    /// Road roughness and speed.
+    pub road: Road,
+    /// Integration band.
+    pub band: Band,
+    /// Response method.
+    pub method: Method,
+    /// Number of samples N, 1 ≤ N ≤ [`MAX_SAMPLES`].
+    pub samples: u64,
+    /// Seed, 0 ≤ seed ≤ [`MAX_SEED`].
+    pub seed: u64,
+}
+
+/// Description of one Monte-Carlo output column.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct OutputInfo {
+    /// Output name (`omega_1`, `body`, …).
+    pub key: String,
+    /// Meaning.
+    pub label: String,
+    /// Unit.
+    pub unit: String,
+    /// `frequency`, `damping`, `mean_square` or `damped_mode`.
+    pub group: &'static str,
+}
+
+/// Output columns of a run with `method`, in column order: ω₁…ω₄ (rad/s),
+/// ζ₁…ζ₄ (eq. 14), the twelve mean squares, and for the exact method the
+/// damped natural frequencies and true damping ratios.
+pub fn outputs(method: Method) -> Vec<OutputInfo> {
+    let mut v = Vec::new();
+    for j in 1..=4 {
+        v.push(OutputInfo { key: format!("omega_{j}"), label: format!("natural frequency ω{j} (undamped)"), unit: "rad/s".into(), group: "frequency" });
+    }
+    for j in 1..=4 {
+        v.push(OutputInfo { key: format!("zeta_{j}"), label: format!("modal damping ratio ζ{j} (eq. 14)"), unit: "–".into(), group: "damping" });
+    }
+    for r in Response::ALL {
+        let i = r.info();
+        v.push(OutputInfo { key: i.key.into(), label: format!("mean square of {}", i.label), unit: i.unit.into(), group: "mean_square" });
+    }
+    if method == Method::Exact {
+        for j in 1..=4 {
+            v.push(OutputInfo { key: format!("omega_damped_{j}"), label: format!("damped natural frequency ω{j},d (exact)"), unit: "rad/s".into(), group: "damped_mode" });
+        }
+        for j in 1..=4 {
+            v.push(OutputInfo { key: format!("zeta_exact_{j}"), label: format!("true damping ratio ζ{j} (exact)"), unit: "–".into(), group: "damped_mode" });
+        }
+    }
+    v
+}
+
+/// Evaluate one vehicle: write its outputs (in [`outputs`] order) into `out`.
+/// Returns whether the band integrals fell back to quadrature.
+pub fn evaluate(p: &ParamValues, road: &Road, band: &Band, method: Method, out: &mut [f64]) -> Result<bool> {
+    let a = ResponseAnalysis::new(p, road, band, method)?;
+    out[0..4].copy_from_slice(&a.modal.omega_rad_s);
+    out[4..8].copy_from_slice(&a.modal.zeta);
+    out[8..8 + N_RESPONSES].copy_from_slice(&a.mean_square);
+    if let Some(d) = &a.damped {
+        for j in 0..4 {
+            out[8 + N_RESPONSES + j] = d.modes[j].omega_d_rad_s;
+            out[12 + N_RESPONSES + j] = d.modes[j].zeta;
+        }
+    }
+    if let Some(bad) = out.iter().position(|x| !x.is_finite()) {
+        return Err(Error::numerical(format!("output {}", outputs(method)[bad].key), "result is not finite"));
+    }
+    Ok(a.used_quadrature)
+}
+
+/// Outputs of one batch of samples.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct BatchResult {
+    /// Batch number.
+    pub index: usize,
+    /// Samples in this batch.
+    pub count: usize,
+    /// `count × n_outputs` values, row-major (sample by sample).
+    pub values: Vec<f64>,
+    /// Redraws per parameter, in [`Param::ALL`] order.
+    pub redraws: [u64; N_PARAMS],
+    /// Samples whose band integrals used the quadrature fallback.
+    pub quadrature_fallbacks: u64,
+}
+
+impl RunSpec {
+    /// Number of output columns.
+    pub fn n_outputs(&self) -> usize {
+        outputs(self.method).len()
+    }
+
+    /// Number of batches.
+    pub fn n_batches(&self) -> usize {
+        (self.samples as usize).div_ceil(BATCH_SIZE)
+    }
+
+    /// Compute batch `index` (samples `index·BATCH_SIZE …`).
+    pub fn run_batch(&self, index: usize) -> Result<BatchResult> {
+        if index >= self.n_batches() {
+            return Err(Error::invalid("batch", index, format!("must be below {}", self.n_batches())));
+        }
+        let start = index * BATCH_SIZE;
+        let count = BATCH_SIZE.min(self.samples as usize - start);
+        let n_out = self.n_outputs();
+        let mut values = vec![0.0; count * n_out];
+        let mut redraws = [0u64; N_PARAMS];
+        let mut fallbacks = 0;
+        for (k, row) in values.chunks_mut(n_out).enumerate() {
+            let i = (start + k) as u64;
+            let (p, r) = self.uncertainty.draw(self.seed, i)?;
+            for (t, x) in redraws.iter_mut().zip(r) {
+                *t += u64::from(x);
+            }
+            let fell_back = evaluate(&p, &self.road, &self.band, self.method, row)
+                .map_err(|e| annotate_sample(e, i, &p))?;
+            fallbacks += u64::from(fell_back);
+        }
+        Ok(BatchResult { index, count, values, redraws, quadrature_fallbacks: fallbacks })
+    }
+
+    /// Run every batch on `threads` native threads and accumulate in batch
+    /// order. The result does not depend on `threads`.
+    #[cfg(not(target_arch = "wasm32"))]
+    pub fn run(&self, threads: usize) -> Result<Accumulator> {
+        use std::sync::atomic::{AtomicUsize, Ordering};
+        use std::sync::Mutex;
+        let n = self.n_batches();
+        let next = AtomicUsize::new(0);
+        let acc = Mutex::new(Accumulator::new(self));
+        let failed: Mutex<Option<(usize, Error)>> = Mutex::new(None);
+        std::thread::scope(|s| {
+            for _ in 0..threads.clamp(1, 256) {
+                s.spawn(|| loop {
+                    let b = next.fetch_add(1, Ordering::Relaxed);
+                    if b >= n || failed.lock().map(|f| f.is_some()).unwrap_or(true) {
+                        break;
+                    }
+                    match self.run_batch(b) {
+                        Ok(r) => {
+                            let added = acc.lock().map_err(|_| Error::numerical("Monte Carlo", "accumulator poisoned"));
+                            if let Err(e) = added.and_then(|mut a| a.add(r)) {
+                                if let Ok(mut f) = failed.lock() {
+                                    *f = Some((b, e));
+                                }
+                            }
+                        }
+                        Err(e) => {
+                            if let Ok(mut f) = failed.lock() {
+                                // Keep the first failure in sample order, whatever the thread timing.
+                                if f.as_ref().is_none_or(|(i, _)| b < *i) {
+                                    *f = Some((b, e));
+                                }
+                            }
+                        }
+                    }
+                });
+            }
+        });
+        if let Some((_, e)) = failed.into_inner().ok().flatten() {
+            return Err(e);
+        }
+        acc.into_inner().map_err(|_| Error::numerical("Monte Carlo", "a worker thread panicked"))
+    }
+}
+
+fn annotate_sample(e: Error, i: u64, p: &ParamValues) -> Error {
+    match e {
+        Error::Numerical { context, message } => Error::Numerical {
+            context: format!("sample {i} ({context})"),
+            message: format!(
+                "{message}; drawn parameters: {}",
+                Param::ALL.iter().map(|q| format!("{}={:.6e}", q.key(), p.get(*q))).collect::<Vec<_>>().join(", ")
+            ),
+        },
+        other => other,
+    }
+}
+
+/// Merges batch results in batch order, whatever order they arrive in.
+#[derive(Debug, Clone)]
+pub struct Accumulator {
+    keys: Vec<String>,
+    samples: u64,
+    n_batches: usize,
+    next: usize,
+    pending: BTreeMap<usize, BatchResult>,
+    moments: Vec<Moments>,
+    kept: Vec<Vec<f64>>,
+    redraws: [u64; N_PARAMS],
+    fallbacks: u64,
+    merged_samples: u64,
+}
+
+/// Results of a run, in the shape printed by `halfcar run`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RunSummary {
+    /// Samples merged so far (N when the run is complete).
+    pub samples: u64,
+    /// Seed of the run.
+    pub seed: u64,
+    /// Per-output statistics.
+    pub outputs: BTreeMap<String, Summary>,
+    /// Redraws per parameter caused by truncating normal draws at zero.
+    pub redraws: BTreeMap<String, u64>,
+    /// Samples whose band integrals used the adaptive-quadrature fallback.
+    pub quadrature_fallbacks: u64,
+    /// Samples used for quantiles (at most [`KEEP_CAP`]).
+    pub quantile_samples: u64,
+}
+
+impl Accumulator {
+    /// An empty accumulator for `spec`.
+    pub fn new(spec: &RunSpec) -> Self {
+        let keys: Vec<String> = outputs(spec.method).into_iter().map(|o| o.key).collect();
+        let n = keys.len();
+        Accumulator {
+            keys,
+            samples: spec.samples,
+            n_batches: spec.n_batches(),
+            next: 0,
+            pending: BTreeMap::new(),
+            moments: vec![Moments::default(); n],
+            kept: vec![Vec::new(); n],
+            redraws: [0; N_PARAMS],
+            fallbacks: 0,
+            merged_samples: 0,
+        }
+    }
+
+    /// Add a batch; it is merged once all earlier batches are in.
+    /// A batch of the wrong shape, a duplicate or an out-of-range index is rejected.
+    pub fn add(&mut self, batch: BatchResult) -> Result<()> {
+        let n_out = self.keys.len();
+        let expected = BATCH_SIZE.min(self.samples as usize - (batch.index * BATCH_SIZE).min(self.samples as usize));
+        if batch.index >= self.n_batches || batch.count != expected || batch.values.len() != batch.count * n_out {
+            return Err(Error::invalid("batch", batch.index, "does not belong to this run"));
+        }
+        if batch.index < self.next || self.pending.contains_key(&batch.index) {
+            return Err(Error::invalid("batch", batch.index, "was already added"));
+        }
+        self.pending.insert(batch.index, batch);
+        while let Some(b) = self.pending.remove(&self.next) {
+            self.merge(b);
+            self.next += 1;
+        }
+        Ok(())
+    }
+
+    fn merge(&mut self, b: BatchResult) {
+        let n_out = self.keys.len();
+        for c in 0..n_out {
+            let mut m = Moments::default();
+            for row in b.values.chunks(n_out) {
+                m.push(row[c]);
+            }
+            self.moments[c].merge(&m);
+            let room = KEEP_CAP.saturating_sub(self.kept[c].len());
+            self.kept[c].extend(b.values.chunks(n_out).take(room).map(|row| row[c]));
+        }
+        for (t, r) in self.redraws.iter_mut().zip(b.redraws) {
+            *t += r;
+        }
+        self.fallbacks += b.quadrature_fallbacks;
+        self.merged_samples += b.count as u64;
+    }
+
+    /// Samples merged so far.
+    pub fn merged_samples(&self) -> u64 {
+        self.merged_samples
+    }
+
+    /// True when every batch has been merged.
+    pub fn is_complete(&self) -> bool {
+        self.next == self.n_batches
+    }
+
+    /// Output keys in column order.
+    pub fn keys(&self) -> &[String] {
+        &self.keys
+    }
+
+    /// Kept samples of one output (sample order).
+    pub fn kept(&self, key: &str) -> Option<&[f64]> {
+        self.keys.iter().position(|k| k == key).map(|c| self.kept[c].as_slice())
+    }
+
+    /// Moments of one output.
+    pub fn moments(&self, key: &str) -> Option<&Moments> {
+        self.keys.iter().position(|k| k == key).map(|c| &self.moments[c])
+    }
+
+    /// Histogram of one output's kept samples.
+    pub fn histogram(&self, key: &str, bins: usize) -> Option<Histogram> {
+        self.kept(key).map(|v| histogram(v, bins))
+    }
+
+    /// Summary of everything merged so far.
+    pub fn summary(&self, seed: u64) -> RunSummary {
+        let outputs = self
+            .keys
+            .iter()
+            .enumerate()
+            .map(|(c, k)| (k.clone(), Summary::new(&self.moments[c], &mut self.kept[c].clone())))
+            .collect();
+        RunSummary {
+            samples: self.merged_samples,
+            seed,
+            outputs,
+            redraws: Param::ALL.iter().map(|p| (p.key().to_string(), self.redraws[p.index()])).collect(),
+            quadrature_fallbacks: self.fallbacks,
+            quantile_samples: self.kept.first().map_or(0, |k| k.len() as u64),
+        }
+    }
+
+    /// Kept samples as CSV: a header of output keys, one row per sample.
+    pub fn samples_csv(&self) -> String {
+        let mut s = String::from("sample,");
+        s.push_str(&self.keys.join(","));
+        s.push('\n');
+        let rows = self.kept.first().map_or(0, Vec::len);
+        for i in 0..rows {
+            s.push_str(&i.to_string());
+            for c in &self.kept {
+                s.push(',');
+                s.push_str(&format!("{:e}", c[i]));
+            }
+            s.push('\n');
+        }
+        s
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn spec(n: f64, samples: u64) -> RunSpec {
+        RunSpec {
+            uncertainty: Uncertainty::table1_with_cov(n).unwrap(),
+            road: Road::default(),
+            band: Band::iso2631(),
+            method: Method::Modal,
+            samples,
+            seed: 7,
+        }
+    }
+
+    #[test]
+    fn a_sample_depends_only_on_seed_and_index() {
+        let u = Uncertainty::table1_with_cov(0.1).unwrap();
+        assert_eq!(u.draw(1, 5).unwrap(), u.draw(1, 5).unwrap());
+        assert_ne!(u.draw(1, 5).unwrap().0, u.draw(1, 6).unwrap().0);
+        assert_ne!(u.draw(1, 5).unwrap().0, u.draw(2, 5).unwrap().0);
+    }
+
+    #[test]
+    fn zero_cov_gives_the_mean_vehicle() {
+        let u = Uncertainty::table1_with_cov(0.0).unwrap();
+        assert_eq!(u.draw(3, 9).unwrap().0, ParamValues::table1());
+    }
+
+    #[test]
+    fn draws_have_the_requested_mean_and_cov() {
+        let u = Uncertainty::table1_with_cov(0.1).unwrap();
+        let mut m = Moments::default();
+        for i in 0..20000 {
+            m.push(u.draw(11, i).unwrap().0.get(Param::Ks1));
+        }
+        let mu = Param::Ks1.info().table1;
+        // 4 standard errors.
+        assert!((m.mean() - mu).abs() < 4.0 * 0.1 * mu / 20000f64.sqrt());
+        assert!((m.std() / mu - 0.1).abs() < 4.0 * 0.1 / (2.0 * 20000f64).sqrt());
+    }
+
+    #[test]
+    fn results_do_not_depend_on_thread_count() {
+        let s = spec(0.1, 1100);
+        let a = s.run(1).unwrap().summary(s.seed);
+        let b = s.run(3).unwrap().summary(s.seed);
+        assert_eq!(a, b);
+        assert_eq!(a.samples, 1100);
+    }
+
+    #[test]
+    fn out_of_order_batches_merge_identically() {
+        let s = spec(0.1, 3 * BATCH_SIZE as u64 + 10);
+        let batches: Vec<_> = (0..s.n_batches()).map(|b| s.run_batch(b).unwrap()).collect();
+        let mut fwd = Accumulator::new(&s);
+        batches.iter().for_each(|b| fwd.add(b.clone()).unwrap());
+        let mut rev = Accumulator::new(&s);
+        batches.iter().rev().for_each(|b| rev.add(b.clone()).unwrap());
+        assert_eq!(fwd.summary(7), rev.summary(7));
+        assert!(rev.add(batches[0].clone()).is_err(), "duplicate batch must be rejected");
+    }
+
+    #[test]
+    fn cov_rules() {
+        for bad in [-0.1, 1.0, 1.5, f64::NAN] {
+            let mut specs = *Uncertainty::table1_with_cov(0.1).unwrap().specs();
+            specs[Param::L1.index()].cov = bad;
+            assert_eq!(Uncertainty::new(specs).unwrap_err().field(), "parameters.l1.cov");
+        }
+    }
+}

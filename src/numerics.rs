@@ -1,0 +1,194 @@
+//! Small numerical building blocks shared by the physics modules.
+//!
+//! Transcendental functions go through the pure-Rust `libm` crate, never the
+//! platform's maths library, so native and wasm builds round identically.
+
+use crate::model::SystemMatrices;
+use nalgebra::Matrix4;
+
+/// Complex number type used throughout (nalgebra's re-export of num-complex).
+pub type Complex = nalgebra::Complex<f64>;
+
+/// Principal complex logarithm `ln|z| + i·arg z`, via `libm`.
+#[inline]
+pub fn clog(z: Complex) -> Complex {
+    Complex::new(libm::log(libm::hypot(z.re, z.im)), libm::atan2(z.im, z.re))
+}
+
+/// The quadratic matrix `Q(λ) = K + λC + λ²M` (complex symmetric).
+pub fn quadratic_matrix(sys: &SystemMatrices, lambda: Complex) -> Matrix4<Complex> {
+    let l2 = lambda * lambda;
+    Matrix4::from_fn(|i, j| {
+        let m = if i == j { sys.mass_diag[i] } else { 0.0 };
+        Complex::new(sys.stiffness[(i, j)], 0.0) + lambda * sys.damping[(i, j)] + l2 * m
+    })
+}
+
+/// Newton refinement of an eigenvalue of the quadratic problem:
+/// `λ ← λ − 1 / tr(Q(λ)⁻¹ Q'(λ))`, since `d ln det Q / dλ = tr(Q⁻¹ Q')` with
+/// `Q' = C + 2λM`. Two steps; a step that does not reduce |det Q| is undone.
+pub fn refine_quadratic_eigenvalue(sys: &SystemMatrices, lambda0: Complex) -> Complex {
+    let mut lambda = lambda0;
+    let mut det = quadratic_matrix(sys, lambda).determinant().norm();
+    for _ in 0..2 {
+        let q = quadratic_matrix(sys, lambda);
+        let Some(qinv) = q.try_inverse() else { break };
+        let dq = Matrix4::from_fn(|i, j| {
+            let m = if i == j { sys.mass_diag[i] } else { 0.0 };
+            Complex::new(sys.damping[(i, j)], 0.0) + lambda * (2.0 * m)
+        });
+        let tr = (qinv * dq).trace();
+        if !(tr.norm() > 0.0 && tr.norm().is_finite()) {
+            break;
+        }
+        let next = lambda - Complex::new(1.0, 0.0) / tr;
+        let next_det = quadratic_matrix(sys, next).determinant().norm();
+        if next_det.is_finite() && next_det < det {
+            lambda = next;
+            det = next_det;
+        } else {
+            break;
+        }
+    }
+    lambda
+}
+
+/// Gauss–Kronrod 7–15 nodes on [−1, 1] (QUADPACK `qk15`): abscissae of the
+/// 15-point Kronrod rule, its weights, and the 7-point Gauss weights at the
+/// odd-indexed abscissae.
+const XGK: [f64; 8] = [
+    0.991_455_371_120_812_639_206_854_697_526_329,
+    0.949_107_912_342_758_524_526_189_684_047_851,
+    0.864_864_423_359_769_072_789_712_788_640_926,
+    0.741_531_185_599_394_439_863_864_773_280_788,
+    0.586_087_235_467_691_130_294_144_845_693_013,
+    0.405_845_151_377_397_166_906_606_412_076_961,
+    0.207_784_955_007_898_467_600_689_403_773_245,
+    0.0,
+];
+const WGK: [f64; 8] = [
+    0.022_935_322_010_529_224_963_732_008_058_970,
+    0.063_092_092_629_978_553_290_700_663_189_204,
+    0.104_790_010_322_250_183_839_876_322_541_518,
+    0.140_653_259_715_525_918_745_189_590_510_238,
+    0.169_004_726_639_267_902_826_583_426_598_550,
+    0.190_350_578_064_785_409_913_256_402_421_014,
+    0.204_432_940_075_298_892_414_161_999_234_649,
+    0.209_482_141_084_727_828_012_999_174_891_714,
+];
+const WG: [f64; 4] = [
+    0.129_484_966_168_869_693_270_611_432_679_082,
+    0.279_705_391_489_276_667_901_467_771_423_780,
+    0.381_830_050_505_118_944_950_369_775_488_975,
+    0.417_959_183_673_469_387_755_102_040_816_327,
+];
+
+/// Adaptive Gauss–Kronrod (7–15) integration of a vector-valued, non-negative
+/// integrand over `[a, b]`, starting from the given break points (which
+/// should bracket every sharp peak). A panel is accepted when every
+/// component's Kronrod–Gauss difference is below `rel_tol` times that
+/// component's running total; panels narrower than 1e-13 of the interval are
+/// accepted as they are. Returns the integrals.
+pub fn adaptive_gk15<const N: usize>(
+    f: &mut impl FnMut(f64) -> [f64; N],
+    breaks: &[f64],
+    rel_tol: f64,
+) -> [f64; N] {
+    let mut panels: Vec<(f64, f64)> = breaks.windows(2).filter(|w| w[1] > w[0]).map(|w| (w[0], w[1])).collect();
+    let width = breaks.last().copied().unwrap_or(0.0) - breaks.first().copied().unwrap_or(0.0);
+    // First pass: integrate every panel to know the scale of each component.
+    let mut results: Vec<([f64; N], [f64; N])> = panels.iter().map(|&(a, b)| gk15(f, a, b)).collect();
+    let mut total = [0.0; N];
+    for (k, _) in &results {
+        for c in 0..N {
+            total[c] += k[c];
+        }
+    }
+    let mut accepted = [0.0; N];
+    let mut guard = 0usize;
+    while let Some((a, b)) = panels.pop() {
+        let (k, e) = results.pop().expect("one result per panel");
+        guard += 1;
+        let ok = (0..N).all(|c| e[c] <= rel_tol * total[c].abs().max(f64::MIN_POSITIVE))
+            || (b - a) <= 1e-13 * width
+            || guard > 200_000;
+        if ok {
+            for c in 0..N {
+                accepted[c] += k[c];
+            }
+        } else {
+            let m = 0.5 * (a + b);
+            let left = gk15(f, a, m);
+            let right = gk15(f, m, b);
+            for c in 0..N {
+                total[c] += left.0[c] + right.0[c] - k[c];
+            }
+            panels.push((a, m));
+            results.push(left);
+            panels.push((m, b));
+            results.push(right);
+        }
+    }
+    accepted
+}
+
+/// One Gauss–Kronrod 7–15 panel: (Kronrod estimate, |Kronrod − Gauss|).
+fn gk15<const N: usize>(f: &mut impl FnMut(f64) -> [f64; N], a: f64, b: f64) -> ([f64; N], [f64; N]) {
+    let c = 0.5 * (a + b);
+    let h = 0.5 * (b - a);
+    let mut k = [0.0; N];
+    let mut g = [0.0; N];
+    let fc = f(c);
+    for i in 0..N {
+        k[i] = WGK[7] * fc[i];
+        g[i] = WG[3] * fc[i];
+    }
+    for (j, &x) in XGK.iter().enumerate().take(7) {
+        let f1 = f(c - h * x);
+        let f2 = f(c + h * x);
+        for i in 0..N {
+            let s = f1[i] + f2[i];
+            k[i] += WGK[j] * s;
+            if j % 2 == 1 {
+                g[i] += WG[j / 2] * s;
+            }
+        }
+    }
+    let mut err = [0.0; N];
+    for i in 0..N {
+        k[i] *= h;
+        err[i] = (k[i] - g[i] * h).abs();
+    }
+    (k, err)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn clog_matches_std_closely() {
+        for z in [Complex::new(3.0, -4.0), Complex::new(-1e-3, 2.0), Complex::new(-5.0, -1e-12)] {
+            let a = clog(z);
+            let b = z.ln();
+            assert!((a - b).norm() < 1e-14 * b.norm().max(1.0));
+        }
+    }
+
+    /// A Lorentzian peak of half-width 1e-4: ∫_0^1 ε/((x−½)²+ε²) dx = 2·atan(½/ε).
+    #[test]
+    fn adaptive_gk15_resolves_a_sharp_peak() {
+        let eps = 1e-4;
+        let exact = 2.0 * (0.5f64 / eps).atan();
+        let got = adaptive_gk15(&mut |x: f64| [eps / ((x - 0.5) * (x - 0.5) + eps * eps)], &[0.0, 0.5, 1.0], 1e-12);
+        assert!((got[0] - exact).abs() < 1e-10 * exact, "{} vs {exact}", got[0]);
+    }
+
+    #[test]
+    fn adaptive_gk15_integrates_polynomials_exactly() {
+        let got = adaptive_gk15(&mut |x: f64| [x.powi(20), 1.0], &[0.0, 2.0], 1e-14);
+        let exact = 2f64.powi(21) / 21.0;
+        assert!((got[0] - exact).abs() < 1e-12 * exact);
+        assert!((got[1] - 2.0).abs() < 1e-14);
+    }
+}

@@ -1,0 +1,553 @@
+//! Random response to the road: response PSDs (eqs. 16–17) and mean squares
+//! over a band (eqs. 18–21), by two methods.
+//!
+//! - [`Method::Modal`]: the paper's modal superposition, receptance
+//!   `Σ_j φ_j φ_jᵀ H_j(ω)` with `H_j = 1/(ω_j² − ω² + 2iζ_jω_jω)` (eq. 17)
+//!   and the decoupled modal damping of eq. (14).
+//! - [`Method::Exact`]: the direct receptance `(K − ω²M + iωC)⁻¹`, no
+//!   damping approximation.
+//!
+//! Both transfer functions are rational in ω. Written in pole–residue form
+//! `T(ω) = d + Σ_k r_k/(ω − q_k)` (eight poles q_k in the upper half plane),
+//! the band integral of `|T(ω)|² S(ω)` has a closed form in complex
+//! logarithms (partial fractions), exact up to rounding. Where two poles
+//! nearly coincide (critical damping, repeated modes) the partial fractions
+//! lose accuracy and an adaptive Gauss–Kronrod quadrature of the directly
+//! evaluated PSD is used instead.
+
+use crate::error::{Error, Result};
+use crate::modal::{DampedModes, ModalAnalysis};
+use crate::model::SystemMatrices;
+use crate::numerics::{adaptive_gk15, clog, Complex};
+use crate::params::{Param, ParamValues};
+use crate::road::{Band, Road};
+use nalgebra::{Matrix3, Vector4};
+use serde::{Deserialize, Serialize};
+
+/// How the response is computed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum Method {
+    /// Modal superposition with decoupled modal damping (the paper).
+    #[default]
+    Modal,
+    /// Direct frequency response, exact damping.
+    Exact,
+}
+
+impl Method {
+    /// Config name (`"modal"`, `"exact"`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Modal => "modal",
+            Method::Exact => "exact",
+        }
+    }
+
+    /// Parse a config name.
+    pub fn from_name(s: &str) -> Option<Method> {
+        match s {
+            "modal" => Some(Method::Modal),
+            "exact" => Some(Method::Exact),
+            _ => None,
+        }
+    }
+}
+
+/// Number of mean-square responses.
+pub const N_RESPONSES: usize = 12;
+
+/// A mean-square response quantity.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Response {
+    /// Body bounce at the centre of gravity x_s (eq. 20), m².
+    Body,
+    /// Body pitch θ (eq. 21), rad².
+    Pitch,
+    /// Front wheel x_u1, m².
+    FrontWheel,
+    /// Rear wheel x_u2, m².
+    RearWheel,
+    /// Front suspension deflection x_s1 − x_u1 (rattle space), m².
+    FrontSuspension,
+    /// Rear suspension deflection x_s2 − x_u2, m².
+    RearSuspension,
+    /// Front tyre deflection x_u1 − x_r1, m².
+    FrontTyre,
+    /// Rear tyre deflection x_u2 − x_r2, m².
+    RearTyre,
+    /// Front dynamic tyre load k_t1 (x_u1 − x_r1), N².
+    FrontTyreLoad,
+    /// Rear dynamic tyre load k_t2 (x_u2 − x_r2), N².
+    RearTyreLoad,
+    /// Body vertical acceleration ẍ_s at the centre of gravity, (m/s²)².
+    BodyAccel,
+    /// Body pitch acceleration θ̈, (rad/s²)².
+    PitchAccel,
+}
+
+/// Static description of a response, for tables and plots.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct ResponseInfo {
+    /// Output name (`body`, `front_tyre_load`, …).
+    pub key: &'static str,
+    /// Plain-language meaning.
+    pub label: &'static str,
+    /// Unit of the mean square.
+    pub unit: &'static str,
+}
+
+/// How a response is formed from `z`, the road and frequency:
+/// `y = c·z + d·x_r` (displacement type) or `ÿ` of `c·z` (acceleration type).
+struct OutputMap {
+    c: Vector4<f64>,
+    d: [f64; 2],
+    acceleration: bool,
+}
+
+impl Response {
+    /// All responses, in output order.
+    pub const ALL: [Response; N_RESPONSES] = [
+        Response::Body,
+        Response::Pitch,
+        Response::FrontWheel,
+        Response::RearWheel,
+        Response::FrontSuspension,
+        Response::RearSuspension,
+        Response::FrontTyre,
+        Response::RearTyre,
+        Response::FrontTyreLoad,
+        Response::RearTyreLoad,
+        Response::BodyAccel,
+        Response::PitchAccel,
+    ];
+
+    /// Key, meaning and unit.
+    pub fn info(self) -> ResponseInfo {
+        let (key, label, unit) = match self {
+            Response::Body => ("body", "body bounce x_s at the CG", "m²"),
+            Response::Pitch => ("pitch", "body pitch angle θ", "rad²"),
+            Response::FrontWheel => ("front_wheel", "front wheel x_u1", "m²"),
+            Response::RearWheel => ("rear_wheel", "rear wheel x_u2", "m²"),
+            Response::FrontSuspension => ("front_suspension", "front suspension deflection x_s1 − x_u1", "m²"),
+            Response::RearSuspension => ("rear_suspension", "rear suspension deflection x_s2 − x_u2", "m²"),
+            Response::FrontTyre => ("front_tyre", "front tyre deflection x_u1 − x_r1", "m²"),
+            Response::RearTyre => ("rear_tyre", "rear tyre deflection x_u2 − x_r2", "m²"),
+            Response::FrontTyreLoad => ("front_tyre_load", "front dynamic tyre load k_t1(x_u1 − x_r1)", "N²"),
+            Response::RearTyreLoad => ("rear_tyre_load", "rear dynamic tyre load k_t2(x_u2 − x_r2)", "N²"),
+            Response::BodyAccel => ("body_accel", "body vertical acceleration at the CG", "(m/s²)²"),
+            Response::PitchAccel => ("pitch_accel", "body pitch acceleration", "(rad/s²)²"),
+        };
+        ResponseInfo { key, label, unit }
+    }
+
+    fn map(self, p: &ParamValues) -> OutputMap {
+        let (l1, l2) = (p.get(Param::L1), p.get(Param::L2));
+        let (kt1, kt2) = (p.get(Param::Kt1), p.get(Param::Kt2));
+        let v = Vector4::new;
+        let (c, d, acceleration) = match self {
+            Response::Body => (v(1.0, 0.0, 0.0, 0.0), [0.0, 0.0], false),
+            Response::Pitch => (v(0.0, 1.0, 0.0, 0.0), [0.0, 0.0], false),
+            Response::FrontWheel => (v(0.0, 0.0, 1.0, 0.0), [0.0, 0.0], false),
+            Response::RearWheel => (v(0.0, 0.0, 0.0, 1.0), [0.0, 0.0], false),
+            Response::FrontSuspension => (v(1.0, l1, -1.0, 0.0), [0.0, 0.0], false),
+            Response::RearSuspension => (v(1.0, -l2, 0.0, -1.0), [0.0, 0.0], false),
+            Response::FrontTyre => (v(0.0, 0.0, 1.0, 0.0), [-1.0, 0.0], false),
+            Response::RearTyre => (v(0.0, 0.0, 0.0, 1.0), [0.0, -1.0], false),
+            Response::FrontTyreLoad => (v(0.0, 0.0, kt1, 0.0), [-kt1, 0.0], false),
+            Response::RearTyreLoad => (v(0.0, 0.0, 0.0, kt2), [0.0, -kt2], false),
+            Response::BodyAccel => (v(1.0, 0.0, 0.0, 0.0), [0.0, 0.0], true),
+            Response::PitchAccel => (v(0.0, 1.0, 0.0, 0.0), [0.0, 0.0], true),
+        };
+        OutputMap { c, d, acceleration }
+    }
+}
+
+type CVec4 = Vector4<Complex>;
+
+const I: Complex = Complex::new(0.0, 1.0);
+
+/// Pole–residue form of the response `z(ω)` to a unit road displacement under
+/// wheel i: `z(ω) = Σ_k R_ik/(ω − q_k)`, plus its static value `z(0) = K⁻¹ f_i`.
+#[derive(Debug, Clone)]
+pub struct PoleResidue {
+    /// Poles q_k in the ω-plane (Im q_k > 0), rad/s.
+    pub poles: [Complex; 8],
+    residues: [[CVec4; 8]; 2],
+    static_z: [Vector4<f64>; 2],
+}
+
+impl PoleResidue {
+    /// Modal form: each mode's `H_j = −1/((ω − q_j⁺)(ω − q_j⁻))` has poles
+    /// `q_j^± = iζ_jω_j ± ω_j√(1−ζ_j²)` (both on the imaginary axis when ζ_j > 1),
+    /// residues `∓1/(q_j⁺ − q_j⁻)`.
+    pub fn modal(sys: &SystemMatrices, modal: &ModalAnalysis) -> Result<Self> {
+        let mut poles = [Complex::new(0.0, 0.0); 8];
+        let mut residues = [[CVec4::zeros(); 8]; 2];
+        for j in 0..4 {
+            let (w, z) = (modal.omega_rad_s[j], modal.zeta[j]);
+            let (qp, qm) = if z < 1.0 {
+                let wd = w * (1.0 - z * z).sqrt();
+                (Complex::new(wd, z * w), Complex::new(-wd, z * w))
+            } else {
+                let r = (z * z - 1.0).sqrt();
+                (Complex::new(0.0, w * (z + r)), Complex::new(0.0, w * (z - r)))
+            };
+            poles[2 * j] = qp;
+            poles[2 * j + 1] = qm;
+            let inv = Complex::new(1.0, 0.0) / (qp - qm);
+            let phi = modal.shapes.column(j).into_owned();
+            for (i, f) in sys.road_force.iter().enumerate() {
+                let a = phi * phi.dot(f);
+                let ac = a.map(|x| Complex::new(x, 0.0));
+                residues[i][2 * j] = ac * (-inv);
+                residues[i][2 * j + 1] = ac * inv;
+            }
+        }
+        Ok(PoleResidue { poles, residues, static_z: static_response(sys)? })
+    }
+
+    /// Exact form: with λ_k the eigenvalues of `Q(λ) = K + λC + λ²M`,
+    /// `Q(s)⁻¹ = Σ_k adj Q(λ_k) / (det M · Π_{l≠k}(λ_k − λ_l)) / (s − λ_k)`;
+    /// at `s = iω`, `1/(iω − λ_k) = −i/(ω − q_k)` with `q_k = −iλ_k`.
+    pub fn exact(sys: &SystemMatrices, damped: &DampedModes) -> Result<Self> {
+        let lam = damped.eigenvalues;
+        let det_m: f64 = sys.mass_diag.iter().product();
+        let mut poles = [Complex::new(0.0, 0.0); 8];
+        let mut residues = [[CVec4::zeros(); 8]; 2];
+        for k in 0..8 {
+            poles[k] = -I * lam[k];
+            let mut den = Complex::new(det_m, 0.0);
+            for (l, ll) in lam.iter().enumerate() {
+                if l != k {
+                    den *= lam[k] - ll;
+                }
+            }
+            let q = crate::numerics::quadratic_matrix(sys, lam[k]);
+            for (i, f) in sys.road_force.iter().enumerate() {
+                let w = 2 + i; // the only non-zero entry of f_i
+                let col = adjugate_column(&q, w) * Complex::new(f[w], 0.0);
+                residues[i][k] = col * (-I / den);
+            }
+        }
+        Ok(PoleResidue { poles, residues, static_z: static_response(sys)? })
+    }
+
+    /// Smallest pole separation relative to the largest pole magnitude.
+    pub fn min_relative_separation(&self) -> f64 {
+        let scale = self.poles.iter().map(|q| q.norm()).fold(0.0, f64::max);
+        let mut sep = f64::INFINITY;
+        for k in 0..8 {
+            for l in k + 1..8 {
+                sep = sep.min((self.poles[k] - self.poles[l]).norm());
+            }
+        }
+        sep / scale
+    }
+
+    /// `z(ω)` for a unit road displacement under wheel `i` (0 front, 1 rear).
+    pub fn transfer(&self, i: usize, omega_rad_s: f64) -> CVec4 {
+        let mut z = CVec4::zeros();
+        for k in 0..8 {
+            z += self.residues[i][k] / (Complex::new(omega_rad_s, 0.0) - self.poles[k]);
+        }
+        z
+    }
+}
+
+/// `K⁻¹ f_i`: static response to unit road displacement under each wheel.
+fn static_response(sys: &SystemMatrices) -> Result<[Vector4<f64>; 2]> {
+    let chol = sys
+        .stiffness
+        .cholesky()
+        .ok_or_else(|| Error::numerical("static response", "stiffness matrix is not positive definite"))?;
+    Ok([chol.solve(&sys.road_force[0]), chol.solve(&sys.road_force[1])])
+}
+
+/// Column `w` of the adjugate of a complex symmetric 4×4 matrix:
+/// `adj(Q)[r][w] = (−1)^{r+w} det(Q without row w and column r)`.
+fn adjugate_column(q: &nalgebra::Matrix4<Complex>, w: usize) -> CVec4 {
+    let mut out = CVec4::zeros();
+    for r in 0..4 {
+        let rows: Vec<usize> = (0..4).filter(|&x| x != w).collect();
+        let cols: Vec<usize> = (0..4).filter(|&x| x != r).collect();
+        let minor = Matrix3::from_fn(|a, b| q[(rows[a], cols[b])]);
+        let sign = if (r + w) % 2 == 0 { 1.0 } else { -1.0 };
+        out[r] = minor.determinant() * sign;
+    }
+    out
+}
+
+/// Closed-form band integrals over `[a, b]` for one pole set:
+/// `∫_a^b |g₀/ω + Σ_k s_k/(ω − q_k)|² dω` by partial fractions, with
+/// `L_k = ∫_a^b dω/(ω − q_k) = Log(b − q_k) − Log(a − q_k)` (no branch cut is
+/// crossed since Im q_k > 0 on the whole path).
+struct BandKernel {
+    /// `1/a − 1/b` = ∫ dω/ω².
+    inv_diff: f64,
+    /// `(conj L_k − ln(b/a)) / conj q_k` = ∫ dω / (ω (ω − q̄_k)).
+    v: [Complex; 8],
+    /// `(L_k − conj L_l)/(q_k − q̄_l)` = ∫ dω / ((ω − q_k)(ω − q̄_l)), Hermitian.
+    w: [[Complex; 8]; 8],
+}
+
+impl BandKernel {
+    fn new(poles: &[Complex; 8], band: &Band) -> Self {
+        let (a, b) = (band.lo_rad_s(), band.hi_rad_s());
+        let ln_ba = libm::log(b / a);
+        let l: [Complex; 8] = poles.map(|q| clog(Complex::new(b, 0.0) - q) - clog(Complex::new(a, 0.0) - q));
+        let mut v = [Complex::new(0.0, 0.0); 8];
+        let mut w = [[Complex::new(0.0, 0.0); 8]; 8];
+        for k in 0..8 {
+            v[k] = (l[k].conj() - ln_ba) / poles[k].conj();
+            for m in k..8 {
+                w[k][m] = (l[k] - l[m].conj()) / (poles[k] - poles[m].conj());
+                w[m][k] = w[k][m].conj();
+            }
+        }
+        BandKernel { inv_diff: 1.0 / a - 1.0 / b, v, w }
+    }
+
+    fn integrate(&self, g0: Complex, s: &[Complex; 8]) -> f64 {
+        let mut cross = Complex::new(0.0, 0.0);
+        let mut quad = 0.0;
+        for k in 0..8 {
+            cross += s[k].conj() * self.v[k];
+            // Hermitian form: diagonal plus twice the real part above it.
+            quad += (s[k] * s[k].conj() * self.w[k][k]).re;
+            let mut row = Complex::new(0.0, 0.0);
+            for m in k + 1..8 {
+                row += s[m].conj() * self.w[k][m];
+            }
+            quad += 2.0 * (s[k] * row).re;
+        }
+        g0.norm_sqr() * self.inv_diff + 2.0 * (g0 * cross).re + quad
+    }
+}
+
+/// Pole separation below which the partial fractions are not trusted.
+const MIN_POLE_SEPARATION: f64 = 1e-4;
+/// Relative tolerance of the fallback quadrature.
+const QUADRATURE_TOL: f64 = 1e-10;
+
+/// Everything computed for one vehicle.
+#[derive(Debug, Clone)]
+pub struct ResponseAnalysis {
+    /// Undamped modes and modal damping (eqs. 12–14).
+    pub modal: ModalAnalysis,
+    /// Exact damped modes (computed for [`Method::Exact`], or on request).
+    pub damped: Option<DampedModes>,
+    /// Mean squares in [`Response::ALL`] order (eqs. 18–21 and beyond).
+    pub mean_square: [f64; N_RESPONSES],
+    /// True when the band integrals fell back to adaptive quadrature.
+    pub used_quadrature: bool,
+}
+
+impl ResponseAnalysis {
+    /// Modal analysis and mean-square responses of one vehicle.
+    pub fn new(p: &ParamValues, road: &Road, band: &Band, method: Method) -> Result<Self> {
+        Self::with_options(p, road, band, method, method == Method::Exact)
+    }
+
+    /// As [`ResponseAnalysis::new`], optionally computing the exact damped
+    /// modes for the modal method too.
+    pub fn with_options(p: &ParamValues, road: &Road, band: &Band, method: Method, damped_modes: bool) -> Result<Self> {
+        let sys = SystemMatrices::new(p);
+        let modal = ModalAnalysis::new(&sys)?;
+        let damped = if damped_modes || method == Method::Exact { Some(DampedModes::new(&sys)?) } else { None };
+        let pr = match method {
+            Method::Modal => PoleResidue::modal(&sys, &modal)?,
+            Method::Exact => PoleResidue::exact(&sys, damped.as_ref().expect("computed above"))?,
+        };
+        let maps = Response::ALL.map(|r| r.map(p));
+        let scale = 2.0 * road.velocity_psd();
+        let mut mean_square = [0.0; N_RESPONSES];
+        let mut ok = pr.min_relative_separation() >= MIN_POLE_SEPARATION;
+        if ok {
+            let kernel = BandKernel::new(&pr.poles, band);
+            for (out, map) in mean_square.iter_mut().zip(&maps) {
+                let mut sum = 0.0;
+                for i in 0..2 {
+                    let (g0, s) = weights(&pr, map, i);
+                    sum += kernel.integrate(g0, &s);
+                }
+                *out = scale * sum;
+            }
+            ok = mean_square.iter().all(|x| x.is_finite() && *x > 0.0);
+        }
+        let used_quadrature = !ok;
+        if !ok {
+            mean_square = quadrature_mean_squares(&sys, &modal, &pr, &maps, band, method);
+            for (x, r) in mean_square.iter_mut().zip(Response::ALL) {
+                *x *= scale;
+                if !(x.is_finite() && *x >= 0.0) {
+                    return Err(Error::numerical(
+                        format!("mean square of {}", r.info().key),
+                        "the band integral is not finite",
+                    ));
+                }
+            }
+        }
+        Ok(ResponseAnalysis { modal, damped, mean_square, used_quadrature })
+    }
+}
+
+/// Partial-fraction weights of `G(ω)` for one output and input:
+/// displacement type `G = T/(iω) = g₀/ω + Σ s_k/(ω − q_k)` with `g₀ = T(0)/i`,
+/// `s_k = r_k/(i q_k)`; acceleration type `G = iωT = Σ (i q_k r_k)/(ω − q_k)`
+/// (the constant `iΣr_k` vanishes because `T = O(ω⁻²)`).
+fn weights(pr: &PoleResidue, map: &OutputMap, i: usize) -> (Complex, [Complex; 8]) {
+    let mut s = [Complex::new(0.0, 0.0); 8];
+    let c = map.c.map(|x| Complex::new(x, 0.0));
+    for k in 0..8 {
+        let r = c.dot(&pr.residues[i][k]);
+        s[k] = if map.acceleration { I * pr.poles[k] * r } else { -I * r / pr.poles[k] };
+    }
+    let g0 = if map.acceleration { Complex::new(0.0, 0.0) } else { -I * (map.c.dot(&pr.static_z[i]) + map.d[i]) };
+    (g0, s)
+}
+
+/// Response transfer `z(ω)` per unit road displacement under wheel `i`,
+/// evaluated directly (no pole–residue form): exact `(K − ω²M + iωC)⁻¹ f_i`, or
+/// modal `Σ_j φ_j (φ_j·f_i) H_j(ω)` (eq. 17).
+pub fn direct_transfer(sys: &SystemMatrices, modal: &ModalAnalysis, method: Method, i: usize, omega_rad_s: f64) -> CVec4 {
+    let f = sys.road_force[i];
+    match method {
+        Method::Exact => {
+            let q = crate::numerics::quadratic_matrix(sys, Complex::new(0.0, omega_rad_s));
+            let rhs = f.map(|x| Complex::new(x, 0.0));
+            q.lu().solve(&rhs).unwrap_or_else(|| CVec4::repeat(Complex::new(f64::NAN, f64::NAN)))
+        }
+        Method::Modal => {
+            let mut z = CVec4::zeros();
+            for j in 0..4 {
+                let (w, zeta) = (modal.omega_rad_s[j], modal.zeta[j]);
+                let h = Complex::new(1.0, 0.0) / Complex::new(w * w - omega_rad_s * omega_rad_s, 2.0 * zeta * w * omega_rad_s);
+                let phi = modal.shapes.column(j);
+                let a = phi.dot(&f);
+                z += phi.map(|x| Complex::new(x * a, 0.0)) * h;
+            }
+            z
+        }
+    }
+}
+
+/// `Σ_i |G_i(ω)|²` for every response at one frequency, from [`direct_transfer`];
+/// times `A_b·v` this is the two-sided response PSD `S_y(ω)` (eq. 16).
+fn psd_unit(sys: &SystemMatrices, modal: &ModalAnalysis, method: Method, maps: &[OutputMap; N_RESPONSES], omega: f64) -> [f64; N_RESPONSES] {
+    let z = [direct_transfer(sys, modal, method, 0, omega), direct_transfer(sys, modal, method, 1, omega)];
+    let mut out = [0.0; N_RESPONSES];
+    for (o, map) in out.iter_mut().zip(maps) {
+        let c = map.c.map(|x| Complex::new(x, 0.0));
+        for i in 0..2 {
+            let t = c.dot(&z[i]) + map.d[i];
+            let g = if map.acceleration { I * omega * t } else { t / (I * omega) };
+            *o += g.norm_sqr();
+        }
+    }
+    out
+}
+
+fn quadrature_mean_squares(
+    sys: &SystemMatrices,
+    modal: &ModalAnalysis,
+    pr: &PoleResidue,
+    maps: &[OutputMap; N_RESPONSES],
+    band: &Band,
+    method: Method,
+) -> [f64; N_RESPONSES] {
+    let (a, b) = (band.lo_rad_s(), band.hi_rad_s());
+    let mut breaks = vec![a, b];
+    let mut x = a;
+    while x < b {
+        breaks.push(x);
+        x *= 2.0;
+    }
+    for q in &pr.poles {
+        for m in [0.0, 0.5, 1.0, 2.0, 4.0, 8.0] {
+            breaks.push(q.re + m * q.im);
+            breaks.push(q.re - m * q.im);
+        }
+    }
+    breaks.retain(|&x| x >= a && x <= b);
+    breaks.sort_by(f64::total_cmp);
+    breaks.dedup();
+    adaptive_gk15(&mut |w| psd_unit(sys, modal, method, maps, w), &breaks, QUADRATURE_TOL)
+}
+
+/// Two-sided response PSDs `S_y(ω)` (eq. 16; units of the mean square per
+/// rad/s) of every response at each frequency in `omegas_rad_s`.
+pub fn response_psd(p: &ParamValues, road: &Road, method: Method, omegas_rad_s: &[f64]) -> Result<Vec<[f64; N_RESPONSES]>> {
+    let sys = SystemMatrices::new(p);
+    let modal = ModalAnalysis::new(&sys)?;
+    let maps = Response::ALL.map(|r| r.map(p));
+    Ok(omegas_rad_s
+        .iter()
+        .map(|&w| psd_unit(&sys, &modal, method, &maps, w).map(|x| x * road.velocity_psd()))
+        .collect())
+}
+
+/// Mean squares by adaptive quadrature of the directly evaluated PSD only
+/// (no partial fractions): an independent check used by the tests.
+pub fn mean_squares_by_quadrature(p: &ParamValues, road: &Road, band: &Band, method: Method) -> Result<[f64; N_RESPONSES]> {
+    let sys = SystemMatrices::new(p);
+    let modal = ModalAnalysis::new(&sys)?;
+    let pr = match method {
+        Method::Modal => PoleResidue::modal(&sys, &modal)?,
+        Method::Exact => PoleResidue::exact(&sys, &DampedModes::new(&sys)?)?,
+    };
+    let maps = Response::ALL.map(|r| r.map(p));
+    Ok(quadrature_mean_squares(&sys, &modal, &pr, &maps, band, method).map(|x| x * 2.0 * road.velocity_psd()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn mean() -> ParamValues {
+        ParamValues::table1()
+    }
+
+    /// The pole–residue forms reproduce the directly evaluated transfer functions.
+    #[test]
+    fn pole_residue_matches_direct_evaluation() {
+        let sys = SystemMatrices::new(&mean());
+        let modal = ModalAnalysis::new(&sys).unwrap();
+        let exact = PoleResidue::exact(&sys, &DampedModes::new(&sys).unwrap()).unwrap();
+        let modal_pr = PoleResidue::modal(&sys, &modal).unwrap();
+        for &w in &[0.3, 4.7, 6.4, 20.0, 29.3, 44.2, 300.0] {
+            for i in 0..2 {
+                for (pr, m) in [(&exact, Method::Exact), (&modal_pr, Method::Modal)] {
+                    let a = pr.transfer(i, w);
+                    let b = direct_transfer(&sys, &modal, m, i, w);
+                    assert!((a - b).norm() < 1e-10 * b.norm(), "{m:?} ω={w} i={i}: {a} vs {b}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn closed_form_matches_quadrature_for_the_mean_vehicle() {
+        for method in [Method::Modal, Method::Exact] {
+            for band in [Band::iso2631(), Band::new(0.1, 1000.0).unwrap(), Band::new(5.0, 7.0).unwrap()] {
+                let a = ResponseAnalysis::new(&mean(), &Road::default(), &band, method).unwrap();
+                assert!(!a.used_quadrature);
+                let q = mean_squares_by_quadrature(&mean(), &Road::default(), &band, method).unwrap();
+                for (r, (x, y)) in Response::ALL.iter().zip(a.mean_square.iter().zip(q)) {
+                    assert!((x - y).abs() < 1e-9 * y, "{method:?} {band:?} {}: {x} vs {y}", r.info().key);
+                }
+            }
+        }
+    }
+
+    /// Static gains: the body follows the road at ω → 0 and tyre and
+    /// suspension deflections vanish, so their mean squares converge.
+    #[test]
+    fn static_limits() {
+        let sys = SystemMatrices::new(&mean());
+        let z = static_response(&sys).unwrap();
+        let l = 1.271 + 1.716;
+        assert!((z[0][0] - 1.716 / l).abs() < 1e-12 && (z[1][0] - 1.271 / l).abs() < 1e-12);
+        assert!((z[0][2] - 1.0).abs() < 1e-12 && z[0][3].abs() < 1e-12);
+    }
+}

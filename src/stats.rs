@@ -1,0 +1,295 @@
+//! Statistics of Monte-Carlo outputs: streaming moments that merge exactly
+//! in a fixed order, quantiles, histograms and standard errors.
+
+use serde::Serialize;
+
+/// Running central moments of one output (count, mean, M2, M3, M4, min, max).
+///
+/// Updated one value at a time (Welford) and merged pairwise with the
+/// formulas of Chan et al. (1979) and Pébay (2008), so that batches computed
+/// anywhere and merged in batch order give bit-identical totals.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Moments {
+    n: u64,
+    mean: f64,
+    m2: f64,
+    m3: f64,
+    m4: f64,
+    min: f64,
+    max: f64,
+}
+
+impl Default for Moments {
+    fn default() -> Self {
+        Moments { n: 0, mean: 0.0, m2: 0.0, m3: 0.0, m4: 0.0, min: f64::INFINITY, max: f64::NEG_INFINITY }
+    }
+}
+
+impl Moments {
+    /// Add one value.
+    pub fn push(&mut self, x: f64) {
+        let n1 = self.n as f64;
+        self.n += 1;
+        let n = self.n as f64;
+        let delta = x - self.mean;
+        let delta_n = delta / n;
+        let delta_n2 = delta_n * delta_n;
+        let term1 = delta * delta_n * n1;
+        self.mean += delta_n;
+        self.m4 += term1 * delta_n2 * (n * n - 3.0 * n + 3.0) + 6.0 * delta_n2 * self.m2 - 4.0 * delta_n * self.m3;
+        self.m3 += term1 * delta_n * (n - 2.0) - 3.0 * delta_n * self.m2;
+        self.m2 += term1;
+        self.min = self.min.min(x);
+        self.max = self.max.max(x);
+    }
+
+    /// Merge another set of moments into this one (Pébay 2008, eqs. 3.1–3.3).
+    pub fn merge(&mut self, o: &Moments) {
+        if o.n == 0 {
+            return;
+        }
+        if self.n == 0 {
+            *self = *o;
+            return;
+        }
+        let (na, nb) = (self.n as f64, o.n as f64);
+        let n = na + nb;
+        let delta = o.mean - self.mean;
+        let d2 = delta * delta;
+        let d3 = d2 * delta;
+        let d4 = d2 * d2;
+        let mean = self.mean + delta * nb / n;
+        let m2 = self.m2 + o.m2 + d2 * na * nb / n;
+        let m3 = self.m3 + o.m3 + d3 * na * nb * (na - nb) / (n * n) + 3.0 * delta * (na * o.m2 - nb * self.m2) / n;
+        let m4 = self.m4
+            + o.m4
+            + d4 * na * nb * (na * na - na * nb + nb * nb) / (n * n * n)
+            + 6.0 * d2 * (na * na * o.m2 + nb * nb * self.m2) / (n * n)
+            + 4.0 * delta * (na * o.m3 - nb * self.m3) / n;
+        *self = Moments { n: self.n + o.n, mean, m2, m3, m4, min: self.min.min(o.min), max: self.max.max(o.max) };
+    }
+
+    /// Number of values.
+    pub fn count(&self) -> u64 {
+        self.n
+    }
+
+    /// Sample mean.
+    pub fn mean(&self) -> f64 {
+        self.mean
+    }
+
+    /// Sample standard deviation with the N − 1 (Bessel) divisor; 0 for N < 2.
+    pub fn std(&self) -> f64 {
+        if self.n < 2 {
+            0.0
+        } else {
+            (self.m2 / (self.n as f64 - 1.0)).max(0.0).sqrt()
+        }
+    }
+
+    /// Smallest value.
+    pub fn min(&self) -> f64 {
+        self.min
+    }
+
+    /// Largest value.
+    pub fn max(&self) -> f64 {
+        self.max
+    }
+
+    /// Standard error of the mean, s/√N (None for N < 2).
+    pub fn se_mean(&self) -> Option<f64> {
+        (self.n >= 2).then(|| self.std() / (self.n as f64).sqrt())
+    }
+
+    /// Standard error of the standard deviation from the fourth moment,
+    /// `se(s) ≈ √((m₄ − s⁴(N−3)/(N−1))/N) / (2s)` (delta method; no normality
+    /// assumed). None for N < 4 or s = 0.
+    pub fn se_std(&self) -> Option<f64> {
+        let n = self.n as f64;
+        let s = self.std();
+        if self.n < 4 || s == 0.0 {
+            return None;
+        }
+        let mu4 = self.m4 / n;
+        let var_s2 = (mu4 - s.powi(4) * (n - 3.0) / (n - 1.0)) / n;
+        Some(var_s2.max(0.0).sqrt() / (2.0 * s))
+    }
+
+    /// Sample skewness g₁ = √N·M3/M2^{3/2} (None when undefined).
+    pub fn skewness(&self) -> Option<f64> {
+        (self.n >= 3 && self.m2 > 0.0).then(|| (self.n as f64).sqrt() * self.m3 / self.m2.powf(1.5))
+    }
+}
+
+/// Quantile of sorted data by linear interpolation between order statistics
+/// (Hyndman–Fan type 7, the default of R and NumPy): `h = (N−1)p`.
+pub fn quantile_sorted(sorted: &[f64], p: f64) -> f64 {
+    match sorted.len() {
+        0 => f64::NAN,
+        1 => sorted[0],
+        n => {
+            let h = (n as f64 - 1.0) * p.clamp(0.0, 1.0);
+            let lo = h.floor() as usize;
+            let hi = (lo + 1).min(n - 1);
+            sorted[lo] + (h - lo as f64) * (sorted[hi] - sorted[lo])
+        }
+    }
+}
+
+/// Equal-width histogram.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Histogram {
+    /// `bins + 1` bin edges, ascending.
+    pub edges: Vec<f64>,
+    /// Count per bin (the last bin includes its right edge).
+    pub counts: Vec<u64>,
+}
+
+/// Histogram of `values` over [min, max] with `bins` equal bins (a single
+/// bin of zero width around the value when all values are equal).
+pub fn histogram(values: &[f64], bins: usize) -> Histogram {
+    let bins = bins.max(1);
+    let (lo, hi) = values.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
+    if values.is_empty() {
+        return Histogram { edges: vec![0.0, 0.0], counts: vec![0] };
+    }
+    if hi <= lo {
+        return Histogram { edges: vec![lo, hi], counts: vec![values.len() as u64] };
+    }
+    let width = (hi - lo) / bins as f64;
+    let edges = (0..=bins).map(|i| if i == bins { hi } else { lo + width * i as f64 }).collect();
+    let mut counts = vec![0u64; bins];
+    for &x in values {
+        let k = (((x - lo) / width) as usize).min(bins - 1);
+        counts[k] += 1;
+    }
+    Histogram { edges, counts }
+}
+
+/// Summary of one output, as printed by `halfcar run` and returned to the page.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Summary {
+    /// Sample mean.
+    pub mean: f64,
+    /// Sample standard deviation (N − 1 divisor).
+    pub std: f64,
+    /// Smallest value.
+    pub min: f64,
+    /// Largest value.
+    pub max: f64,
+    /// 5 % quantile (type 7).
+    pub p05: f64,
+    /// Median.
+    pub p50: f64,
+    /// 95 % quantile.
+    pub p95: f64,
+    /// Coefficient of variation std/|mean| (None when the mean is 0).
+    pub cov: Option<f64>,
+    /// Standard error of the mean.
+    pub se_mean: Option<f64>,
+    /// Standard error of the standard deviation.
+    pub se_std: Option<f64>,
+}
+
+impl Summary {
+    /// Summarise moments plus the kept samples used for the quantiles
+    /// (`kept` is sorted in place).
+    pub fn new(m: &Moments, kept: &mut [f64]) -> Self {
+        kept.sort_by(f64::total_cmp);
+        let mean = m.mean();
+        Summary {
+            mean,
+            std: m.std(),
+            min: m.min(),
+            max: m.max(),
+            p05: quantile_sorted(kept, 0.05),
+            p50: quantile_sorted(kept, 0.50),
+            p95: quantile_sorted(kept, 0.95),
+            cov: (mean != 0.0).then(|| m.std() / mean.abs()),
+            se_mean: m.se_mean(),
+            se_std: m.se_std(),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn naive(xs: &[f64]) -> (f64, f64, f64, f64) {
+        let n = xs.len() as f64;
+        let mean = xs.iter().sum::<f64>() / n;
+        let c = |p: i32| xs.iter().map(|x| (x - mean).powi(p)).sum::<f64>();
+        (mean, c(2), c(3), c(4))
+    }
+
+    #[test]
+    fn welford_and_merge_agree_with_two_pass_formulas() {
+        let xs: Vec<f64> = (0..1000).map(|i| ((i * 7919) % 1013) as f64 * 0.01 + 1e3).collect();
+        let (mean, m2, m3, m4) = naive(&xs);
+        let mut all = Moments::default();
+        xs.iter().for_each(|&x| all.push(x));
+        let mut merged = Moments::default();
+        for chunk in xs.chunks(77) {
+            let mut b = Moments::default();
+            chunk.iter().for_each(|&x| b.push(x));
+            merged.merge(&b);
+        }
+        for m in [all, merged] {
+            assert!((m.mean - mean).abs() < 1e-12 * mean);
+            assert!((m.m2 - m2).abs() < 1e-9 * m2);
+            assert!((m.m3 - m3).abs() < 1e-7 * m2.powf(1.5));
+            assert!((m.m4 - m4).abs() < 1e-9 * m4);
+        }
+        assert_eq!(merged.count(), 1000);
+    }
+
+    #[test]
+    fn constant_data_has_exactly_zero_spread() {
+        let mut m = Moments::default();
+        (0..100).for_each(|_| m.push(4.6806));
+        assert_eq!(m.std(), 0.0);
+        assert_eq!(m.mean(), 4.6806);
+        assert_eq!(m.se_std(), None);
+    }
+
+    /// Normal data: se(s) tends to σ/√(2(N−1)).
+    #[test]
+    fn se_std_matches_normal_theory() {
+        // Deterministic normal-ish sample: Φ⁻¹ at plotting positions is not
+        // available, so use the sum of 12 uniforms (kurtosis 2.9).
+        let mut state = 12345u64;
+        let mut u = || {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut m = Moments::default();
+        for _ in 0..20000 {
+            m.push((0..12).map(|_| u()).sum::<f64>() - 6.0);
+        }
+        let theory = m.std() / (2.0 * (m.count() as f64 - 1.0)).sqrt();
+        let se = m.se_std().unwrap();
+        assert!((se / theory - 1.0).abs() < 0.05, "{se} vs {theory}");
+    }
+
+    #[test]
+    fn quantiles_are_type_7() {
+        let s = [1.0, 2.0, 3.0, 4.0];
+        assert_eq!(quantile_sorted(&s, 0.5), 2.5);
+        assert_eq!(quantile_sorted(&s, 0.0), 1.0);
+        assert_eq!(quantile_sorted(&s, 1.0), 4.0);
+        assert!((quantile_sorted(&s, 0.05) - 1.15).abs() < 1e-15);
+    }
+
+    #[test]
+    fn histogram_counts_everything() {
+        let xs: Vec<f64> = (0..101).map(f64::from).collect();
+        let h = histogram(&xs, 10);
+        assert_eq!(h.counts.iter().sum::<u64>(), 101);
+        assert_eq!(h.edges.len(), 11);
+        assert_eq!(*h.edges.last().unwrap(), 100.0);
+        assert_eq!(histogram(&[2.0, 2.0], 5).counts, vec![2]);
+    }
+}
