@@ -551,3 +551,23 @@ mod tests {
         }
     }
 }
+
+/// Everything `halfcar run` prints: tool version, the complete configuration
+/// and the statistics. The page's `window.halfcar.run` resolves to the same shape.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RunOutput {
+    /// Tool version.
+    pub version: &'static str,
+    /// The complete configuration (defaults filled in).
+    pub config: crate::config::Config,
+    /// Statistics.
+    #[serde(flatten)]
+    pub summary: RunSummary,
+}
+
+impl RunOutput {
+    /// Bundle a summary with its run's configuration.
+    pub fn new(spec: &RunSpec, summary: RunSummary) -> Self {
+        RunOutput { version: crate::VERSION, config: crate::config::Config::from_spec(spec), summary }
+    }
+}

@@ -1,1 +1,192 @@
-fn main(){}
+//! `halfcar` command-line tool over the library: runs a configuration, the
+//! paper's study, or the deterministic analysis of the mean vehicle.
+//! Exit status 2 and one message on stderr for bad input.
+
+use halfcar::config::Config;
+use halfcar::montecarlo::RunOutput;
+use halfcar::road::Band;
+use halfcar::spectral::Method;
+use halfcar::{study, Error};
+use std::process::ExitCode;
+
+const USAGE: &str = "\
+halfcar — Monte-Carlo stochastic half-car model
+
+USAGE:
+  halfcar run --config FILE [--threads N]
+      Run a configuration (JSON, see README) and print one JSON object:
+      {\"samples\", \"seed\", \"outputs\": {NAME: {\"mean\", \"std\", \"min\", \"max\", \"p05\", \"p50\", \"p95\", ...}}, ...}
+  halfcar paper [--samples N] [--seed S] [--threads N] [--method modal|exact]
+                [--band LO HI] [--json]
+      Run the paper's study (Tables 2 and 3: n = 0, each parameter alone with
+      n = 0.1, all with n = 0.1) and print it beside the paper's values.
+  halfcar mean [--config FILE]
+      Deterministic analysis of the mean vehicle (matrices of eq. 8, modes,
+      damped modes, mean squares by both methods) as JSON.
+  halfcar --help | --version
+
+--threads defaults to all cores; results never depend on it.
+Band edges are in rad/s (default 0.5–80 Hz = [3.1416, 502.65] rad/s).";
+
+fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    match dispatch(&args) {
+        Ok(text) => {
+            println!("{text}");
+            ExitCode::SUCCESS
+        }
+        Err(CliError::Usage(msg)) => {
+            eprintln!("halfcar: {msg}\n\n{USAGE}");
+            ExitCode::from(2)
+        }
+        Err(CliError::Input(e)) => {
+            eprintln!("halfcar: error: {e}");
+            ExitCode::from(2)
+        }
+        Err(CliError::Numerical(e)) => {
+            eprintln!("halfcar: error: {e}");
+            ExitCode::from(3)
+        }
+    }
+}
+
+enum CliError {
+    Usage(String),
+    Input(String),
+    Numerical(String),
+}
+
+impl From<Error> for CliError {
+    fn from(e: Error) -> Self {
+        match e {
+            Error::Numerical { .. } => CliError::Numerical(e.to_string()),
+            _ => CliError::Input(e.to_string()),
+        }
+    }
+}
+
+/// Parsed `--flag value` options; positional arguments are not accepted.
+struct Options<'a> {
+    args: &'a [String],
+    used: Vec<bool>,
+}
+
+impl<'a> Options<'a> {
+    fn new(args: &'a [String]) -> Self {
+        Options { args, used: vec![false; args.len()] }
+    }
+
+    fn flag(&mut self, name: &str) -> bool {
+        let mut found = false;
+        for (i, a) in self.args.iter().enumerate() {
+            if a == name {
+                self.used[i] = true;
+                found = true;
+            }
+        }
+        found
+    }
+
+    fn values(&mut self, name: &str, count: usize) -> Result<Option<Vec<&'a str>>, CliError> {
+        let Some(i) = self.args.iter().position(|a| a == name) else { return Ok(None) };
+        if i + count >= self.args.len() || self.args[i + 1..=i + count].iter().any(|a| a.starts_with("--")) {
+            return Err(CliError::Usage(format!("{name} needs {count} value(s)")));
+        }
+        for u in &mut self.used[i..=i + count] {
+            *u = true;
+        }
+        Ok(Some(self.args[i + 1..=i + count].iter().map(String::as_str).collect()))
+    }
+
+    fn value(&mut self, name: &str) -> Result<Option<&'a str>, CliError> {
+        Ok(self.values(name, 1)?.map(|v| v[0]))
+    }
+
+    fn number<T: std::str::FromStr>(&mut self, name: &str, what: &str) -> Result<Option<T>, CliError> {
+        match self.value(name)? {
+            None => Ok(None),
+            Some(v) => v.parse().map(Some).map_err(|_| CliError::Input(format!("{name} = {v}: must be {what}"))),
+        }
+    }
+
+    fn finish(&self) -> Result<(), CliError> {
+        match self.args.iter().zip(&self.used).find(|(_, u)| !**u) {
+            Some((a, _)) => Err(CliError::Usage(format!("unexpected argument '{a}'"))),
+            None => Ok(()),
+        }
+    }
+}
+
+fn threads(o: &mut Options) -> Result<usize, CliError> {
+    let default = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let t: usize = o.number("--threads", "a whole number from 1 to 256")?.unwrap_or(default);
+    if !(1..=256).contains(&t) {
+        return Err(CliError::Input(format!("--threads = {t}: must be a whole number from 1 to 256")));
+    }
+    Ok(t)
+}
+
+fn read_config(path: Option<&str>) -> Result<Config, CliError> {
+    let Some(path) = path else { return Ok(Config::default()) };
+    let text = std::fs::read_to_string(path).map_err(|e| CliError::Input(format!("cannot read config file '{path}': {e}")))?;
+    Config::from_json(&text).map_err(|e| CliError::Input(format!("config file '{path}': {e}")))
+}
+
+fn to_json<T: serde::Serialize>(v: &T) -> Result<String, CliError> {
+    serde_json::to_string_pretty(v).map_err(|e| CliError::Numerical(format!("cannot write JSON: {e}")))
+}
+
+fn dispatch(args: &[String]) -> Result<String, CliError> {
+    let Some((cmd, rest)) = args.split_first() else { return Err(CliError::Usage("missing command".into())) };
+    let mut o = Options::new(rest);
+    match cmd.as_str() {
+        "--help" | "-h" | "help" => Ok(USAGE.to_string()),
+        "--version" | "-V" => Ok(format!("halfcar {}", halfcar::VERSION)),
+        "run" => {
+            let path = o.value("--config")?.ok_or_else(|| CliError::Usage("run needs --config FILE".into()))?;
+            let t = threads(&mut o)?;
+            o.finish()?;
+            let spec = read_config(Some(path))?.to_spec()?;
+            let acc = spec.run(t)?;
+            to_json(&RunOutput::new(&spec, acc.summary(spec.seed)))
+        }
+        "paper" => {
+            let samples: u64 = o.number("--samples", "a whole number")?.unwrap_or(10_000);
+            let seed: u64 = o.number("--seed", "a whole number")?.unwrap_or(1);
+            let method = match o.value("--method")? {
+                None => Method::Modal,
+                Some(m) => Method::from_name(m).ok_or_else(|| CliError::Input(format!("--method = {m}: must be modal or exact")))?,
+            };
+            let band = match o.values("--band", 2)? {
+                None => Band::iso2631(),
+                Some(v) => {
+                    let p = |s: &str| s.parse::<f64>().map_err(|_| CliError::Input(format!("--band = {s}: must be a number (rad/s)")));
+                    Band::new(p(v[0])?, p(v[1])?)?
+                }
+            };
+            let json = o.flag("--json");
+            let t = threads(&mut o)?;
+            o.finish()?;
+            // Validate N and seed through the same rules as a config file.
+            Config { samples: Some(samples), seed: Some(seed), ..Config::default() }.to_spec()?;
+            let rows = study::run(band, method, samples, seed, t)?;
+            if json {
+                to_json(&serde_json::json!({
+                    "version": halfcar::VERSION,
+                    "samples": samples, "seed": seed, "method": method.name(),
+                    "band_rad_s": [band.lo_rad_s(), band.hi_rad_s()],
+                    "rows": rows,
+                }))
+            } else {
+                Ok(halfcar::study::render_text(&rows, band, method, samples, seed))
+            }
+        }
+        "mean" => {
+            let path = o.value("--config")?;
+            o.finish()?;
+            let spec = read_config(path)?.to_spec()?;
+            to_json(&halfcar::study::MeanVehicle::new(&spec)?)
+        }
+        other => Err(CliError::Usage(format!("unknown command '{other}'"))),
+    }
+}
