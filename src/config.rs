@@ -141,6 +141,18 @@ impl Config {
         })
     }
 
+    /// Deserialize from any serde deserializer (the wasm bindings pass a JS
+    /// object), with the failing field named.
+    pub fn deserialize_named<'de, D: serde::Deserializer<'de>>(de: D) -> Result<Self>
+    where
+        D::Error: std::fmt::Display,
+    {
+        serde_path_to_error::deserialize(de).map_err(|e| {
+            let field = e.path().to_string();
+            Error::Parse { field, message: strip_position(&e.into_inner().to_string()) }
+        })
+    }
+
     /// Validate and complete with defaults.
     pub fn to_spec(&self) -> Result<RunSpec> {
         let entries = self.parameters.as_array();

@@ -571,3 +571,72 @@ impl RunOutput {
         RunOutput { version: crate::VERSION, config: crate::config::Config::from_spec(spec), summary }
     }
 }
+
+/// Response PSDs of the mean vehicle with the Monte-Carlo spread.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PsdBand {
+    /// Log-spaced circular frequencies across the band, rad/s.
+    pub omega_rad_s: Vec<f64>,
+    /// Samples used for the quantiles.
+    pub samples: usize,
+    /// Per response key: the curves.
+    pub responses: BTreeMap<&'static str, PsdCurves>,
+}
+
+/// Two-sided PSD curves of one response (units of the mean square per rad/s).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PsdCurves {
+    /// Unit of the PSD.
+    pub unit: String,
+    /// The mean vehicle's PSD.
+    pub mean_vehicle: Vec<f64>,
+    /// 5 % quantile over the samples at each frequency.
+    pub p05: Vec<f64>,
+    /// Median.
+    pub p50: Vec<f64>,
+    /// 95 % quantile.
+    pub p95: Vec<f64>,
+}
+
+/// `points` log-spaced frequencies across `band`, rad/s.
+pub fn log_grid(band: &Band, points: usize) -> Vec<f64> {
+    let (lo, hi) = (band.lo_rad_s(), band.hi_rad_s());
+    let n = points.max(2);
+    (0..n).map(|i| if i + 1 == n { hi } else { lo * libm::pow(hi / lo, i as f64 / (n - 1) as f64) }).collect()
+}
+
+/// PSDs of the mean vehicle and their 5/50/95 % quantiles over the first
+/// `samples` Monte-Carlo samples of `spec` (same draws as the run).
+pub fn psd_band(spec: &RunSpec, points: usize, samples: usize) -> Result<PsdBand> {
+    use crate::spectral::response_psd;
+    let omegas = log_grid(&spec.band, points);
+    let mean = response_psd(&spec.uncertainty.mean_vehicle(), &spec.road, spec.method, &omegas)?;
+    let n = samples.min(spec.samples as usize);
+    let mut per_sample = Vec::with_capacity(n);
+    for i in 0..n as u64 {
+        let (p, _) = spec.uncertainty.draw(spec.seed, i)?;
+        per_sample.push(response_psd(&p, &spec.road, spec.method, &omegas)?);
+    }
+    let mut responses = BTreeMap::new();
+    for (r_idx, r) in Response::ALL.iter().enumerate() {
+        let info = r.info();
+        let mut curves = PsdCurves {
+            unit: format!("{}/(rad/s)", info.unit),
+            mean_vehicle: mean.iter().map(|row| row[r_idx]).collect(),
+            p05: Vec::with_capacity(omegas.len()),
+            p50: Vec::with_capacity(omegas.len()),
+            p95: Vec::with_capacity(omegas.len()),
+        };
+        for f in 0..omegas.len() {
+            let mut col: Vec<f64> = per_sample.iter().map(|s| s[f][r_idx]).collect();
+            col.sort_by(f64::total_cmp);
+            let q = |p| if col.is_empty() { curves.mean_vehicle[f] } else { crate::stats::quantile_sorted(&col, p) };
+            let (a, b, c) = (q(0.05), q(0.5), q(0.95));
+            curves.p05.push(a);
+            curves.p50.push(b);
+            curves.p95.push(c);
+        }
+        responses.insert(info.key, curves);
+    }
+    Ok(PsdBand { omega_rad_s: omegas, samples: n, responses })
+}

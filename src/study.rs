@@ -147,13 +147,14 @@ pub fn printed_half_unit(printed: f64) -> f64 {
 }
 
 /// Deviation of a computed statistic from a printed one in combined
-/// standard uncertainties: `(computed − printed)/√(se² + u²)`, with `se` the
-/// Monte-Carlo standard error and `u = h/√3` the standard uncertainty of the
-/// paper's rounding to half-unit `h` (uniform rounding error).
+/// standard uncertainties: `(computed − printed)/√(2·se² + u²)`. `se` is our
+/// Monte-Carlo standard error; the paper's estimate has its own, taken equal
+/// to ours since it used the same N = 10 000 (hence 2·se²); `u = h/√3` is
+/// the standard uncertainty of the paper's rounding to half-unit `h`.
 pub fn deviation(computed: f64, se: Option<f64>, printed: f64) -> f64 {
     let u = printed_half_unit(printed) / 3f64.sqrt();
     let se = se.unwrap_or(0.0);
-    (computed - printed) / (se * se + u * u).sqrt()
+    (computed - printed) / (2.0 * se * se + u * u).sqrt()
 }
 
 /// Run every row of the study with `threads` native threads.
@@ -366,7 +367,7 @@ pub fn render_text(rows: &[StudyRow], band: Band, method: Method, samples: u64, 
         band.lo_rad_s(),
         band.hi_rad_s()
     );
-    let _ = writeln!(s, "Each cell: computed ± Monte-Carlo standard error | paper's printed value | Δ = (computed − paper)/√(se² + u²), u = the printed rounding (half a last digit)/√3.\n");
+    let _ = writeln!(s, "Each cell: computed ± Monte-Carlo standard error | paper's printed value | Δ = (computed − paper)/√(2se² + u²): our and the paper's Monte-Carlo errors (same N) and the printed rounding u = (half a last digit)/√3.\n");
     let comparisons: Vec<RowComparison> = rows.iter().map(|r| compare(find_varied(r.varied), &r.summary)).collect();
     let _ = writeln!(s, "Table 2 — natural frequencies ω_j, rad/s");
     for c in comparisons.iter().filter(|c| !c.table2.is_empty()) {

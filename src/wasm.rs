@@ -1,0 +1,284 @@
+//! WebAssembly bindings: a thin layer over the core for the page and its
+//! workers. Config objects come in through serde (the same shape as the
+//! CLI's `--config`), numbers go out as typed arrays or plain objects, and
+//! every error becomes a JS `Error` whose message names the field.
+//! No maths here.
+
+use crate::config::Config;
+use crate::montecarlo::{self, Accumulator as CoreAccumulator, BatchResult, RunOutput, RunSpec};
+use crate::params::{Param, N_PARAMS};
+use crate::spectral::{Method, Response};
+use crate::study::{self, MeanVehicle};
+use crate::Error;
+use js_sys::{Array, Float64Array, Reflect};
+use serde::Serialize;
+use wasm_bindgen::prelude::*;
+
+fn js_err(e: Error) -> JsError {
+    JsError::new(&e.to_string())
+}
+
+fn to_js<T: Serialize + ?Sized>(v: &T) -> Result<JsValue, JsError> {
+    v.serialize(&serde_wasm_bindgen::Serializer::json_compatible())
+        .map_err(|e| JsError::new(&format!("cannot convert result: {e}")))
+}
+
+/// Objects are required where the schema has objects (serde would accept
+/// an array as a positional struct).
+fn require_object(v: &JsValue, field: &str) -> Result<(), JsError> {
+    if v.is_undefined() || v.is_null() && field != "." {
+        return Ok(());
+    }
+    if !v.is_object() || Array::is_array(v) {
+        return Err(JsError::new(&format!("{field}: expected an object")));
+    }
+    Ok(())
+}
+
+fn get(v: &JsValue, key: &str) -> JsValue {
+    Reflect::get(v, &JsValue::from_str(key)).unwrap_or(JsValue::UNDEFINED)
+}
+
+fn parse_config(v: JsValue) -> Result<Config, JsError> {
+    require_object(&v, ".")?;
+    let params = get(&v, "parameters");
+    require_object(&params, "parameters")?;
+    if params.is_object() {
+        for p in Param::ALL {
+            require_object(&get(&params, p.key()), &format!("parameters.{}", p.key()))?;
+        }
+    }
+    require_object(&get(&v, "road"), "road")?;
+    Config::deserialize_named(serde_wasm_bindgen::Deserializer::from(v)).map_err(js_err)
+}
+
+fn parse_spec(v: JsValue) -> Result<RunSpec, JsError> {
+    parse_config(v)?.to_spec().map_err(js_err)
+}
+
+/// Tool version.
+#[wasm_bindgen]
+pub fn version() -> String {
+    crate::VERSION.to_string()
+}
+
+/// The complete default configuration (Table 1, CoV 0, the paper's road,
+/// 0.5–80 Hz band, modal, N = 10 000, seed 1).
+#[wasm_bindgen(js_name = defaultConfig)]
+pub fn default_config() -> Result<JsValue, JsError> {
+    let spec = Config::default().to_spec().map_err(js_err)?;
+    to_js(&Config::from_spec(&spec))
+}
+
+/// Validate a config and return it complete (every field explicit).
+#[wasm_bindgen(js_name = normalizeConfig)]
+pub fn normalize_config(config: JsValue) -> Result<JsValue, JsError> {
+    to_js(&Config::from_spec(&parse_spec(config)?))
+}
+
+/// Parse and validate a config given as JSON text (import, URL hash).
+#[wasm_bindgen(js_name = parseConfigJson)]
+pub fn parse_config_json(text: &str) -> Result<JsValue, JsError> {
+    let spec = Config::from_json(text).and_then(|c| c.to_spec()).map_err(js_err)?;
+    to_js(&Config::from_spec(&spec))
+}
+
+/// Key, symbol, meaning, unit, Table 1 value and accepted range of each parameter.
+#[wasm_bindgen(js_name = parameterInfo)]
+pub fn parameter_info() -> Result<JsValue, JsError> {
+    to_js(&Param::ALL.map(|p| p.info()))
+}
+
+/// Output columns (key, label, unit, group) for a method name.
+#[wasm_bindgen(js_name = outputInfo)]
+pub fn output_info(method: &str) -> Result<JsValue, JsError> {
+    let m = Method::from_name(method).ok_or_else(|| JsError::new(&format!("method = {method}: must be modal or exact")))?;
+    to_js(&montecarlo::outputs(m))
+}
+
+/// Samples per batch.
+#[wasm_bindgen(js_name = batchSize)]
+pub fn batch_size() -> usize {
+    montecarlo::BATCH_SIZE
+}
+
+/// Largest number of samples accepted.
+#[wasm_bindgen(js_name = maxSamples)]
+pub fn max_samples() -> f64 {
+    montecarlo::MAX_SAMPLES as f64
+}
+
+/// Samples kept per output for quantiles, histograms and CSV export.
+#[wasm_bindgen(js_name = keepCap)]
+pub fn keep_cap() -> usize {
+    montecarlo::KEEP_CAP
+}
+
+/// A fresh random seed in [0, 2⁵³ − 1], from the platform's entropy.
+#[wasm_bindgen(js_name = newSeed)]
+pub fn new_seed() -> Result<f64, JsError> {
+    let mut b = [0u8; 8];
+    getrandom::fill(&mut b).map_err(|e| JsError::new(&format!("no entropy: {e}")))?;
+    Ok((u64::from_le_bytes(b) & montecarlo::MAX_SEED) as f64)
+}
+
+/// Computes batches of one run (used inside a worker).
+#[wasm_bindgen]
+pub struct Runner {
+    spec: RunSpec,
+}
+
+/// One computed batch, handed to the main thread.
+#[wasm_bindgen(getter_with_clone)]
+pub struct Batch {
+    /// Batch number.
+    pub index: usize,
+    /// Samples in the batch.
+    pub count: usize,
+    /// `count × nOutputs` values, row-major.
+    pub values: Float64Array,
+    /// Redraws per parameter.
+    pub redraws: Float64Array,
+    /// Samples that used the quadrature fallback.
+    #[wasm_bindgen(js_name = quadratureFallbacks)]
+    pub quadrature_fallbacks: f64,
+}
+
+#[wasm_bindgen]
+impl Runner {
+    /// Validate the config; throws with the field named.
+    #[wasm_bindgen(constructor)]
+    pub fn new(config: JsValue) -> Result<Runner, JsError> {
+        Ok(Runner { spec: parse_spec(config)? })
+    }
+
+    /// Number of batches of the run.
+    #[wasm_bindgen(getter, js_name = nBatches)]
+    pub fn n_batches(&self) -> usize {
+        self.spec.n_batches()
+    }
+
+    /// Number of output columns.
+    #[wasm_bindgen(getter, js_name = nOutputs)]
+    pub fn n_outputs(&self) -> usize {
+        self.spec.n_outputs()
+    }
+
+    /// Compute batch `index`.
+    #[wasm_bindgen(js_name = runBatch)]
+    pub fn run_batch(&self, index: usize) -> Result<Batch, JsError> {
+        let b = self.spec.run_batch(index).map_err(js_err)?;
+        Ok(Batch {
+            index: b.index,
+            count: b.count,
+            values: Float64Array::from(b.values.as_slice()),
+            redraws: Float64Array::from(b.redraws.map(|r| r as f64).as_slice()),
+            quadrature_fallbacks: b.quadrature_fallbacks as f64,
+        })
+    }
+}
+
+/// Merges batches on the main thread, in batch order whatever the arrival order.
+#[wasm_bindgen]
+pub struct Accumulator {
+    spec: RunSpec,
+    acc: CoreAccumulator,
+}
+
+#[wasm_bindgen]
+impl Accumulator {
+    /// An empty accumulator for a config.
+    #[wasm_bindgen(constructor)]
+    pub fn new(config: JsValue) -> Result<Accumulator, JsError> {
+        let spec = parse_spec(config)?;
+        Ok(Accumulator { acc: CoreAccumulator::new(&spec), spec })
+    }
+
+    /// Add one batch (as produced by [`Runner::run_batch`]).
+    #[wasm_bindgen(js_name = addBatch)]
+    pub fn add_batch(&mut self, index: usize, count: usize, values: Vec<f64>, redraws: Vec<f64>, quadrature_fallbacks: f64) -> Result<(), JsError> {
+        let mut r = [0u64; N_PARAMS];
+        if redraws.len() != N_PARAMS {
+            return Err(JsError::new("batch: redraws must have 12 entries"));
+        }
+        for (t, x) in r.iter_mut().zip(&redraws) {
+            *t = *x as u64;
+        }
+        self.acc
+            .add(BatchResult { index, count, values, redraws: r, quadrature_fallbacks: quadrature_fallbacks as u64 })
+            .map_err(js_err)
+    }
+
+    /// Samples merged so far.
+    #[wasm_bindgen(getter, js_name = mergedSamples)]
+    pub fn merged_samples(&self) -> f64 {
+        self.acc.merged_samples() as f64
+    }
+
+    /// True once every batch is merged.
+    #[wasm_bindgen(getter, js_name = isComplete)]
+    pub fn is_complete(&self) -> bool {
+        self.acc.is_complete()
+    }
+
+    /// Everything `halfcar run` prints, for the samples merged so far.
+    pub fn summary(&self) -> Result<JsValue, JsError> {
+        to_js(&RunOutput::new(&self.spec, self.acc.summary(self.spec.seed)))
+    }
+
+    /// Histogram `{edges, counts}` of one output over the kept samples.
+    pub fn histogram(&self, key: &str, bins: usize) -> Result<JsValue, JsError> {
+        let h = self.acc.histogram(key, bins.clamp(1, 1000)).ok_or_else(|| JsError::new(&format!("unknown output '{key}'")))?;
+        to_js(&h)
+    }
+
+    /// Kept samples as CSV text.
+    #[wasm_bindgen(js_name = samplesCsv)]
+    pub fn samples_csv(&self) -> String {
+        self.acc.samples_csv()
+    }
+
+    /// Comparison with the paper's Tables 2 and 3 for a study row
+    /// (`none`, a parameter key or `all`).
+    #[wasm_bindgen(js_name = compareWithPaper)]
+    pub fn compare_with_paper(&self, varied: &str) -> Result<JsValue, JsError> {
+        to_js(&study::compare(study::find_varied(varied), &self.acc.summary(self.spec.seed)))
+    }
+}
+
+/// Deterministic analysis of the config's mean vehicle: eq. (8) matrices,
+/// modes, damped modes, mean squares by both methods.
+#[wasm_bindgen(js_name = meanVehicle)]
+pub fn mean_vehicle(config: JsValue) -> Result<JsValue, JsError> {
+    to_js(&MeanVehicle::new(&parse_spec(config)?).map_err(js_err)?)
+}
+
+/// Response PSDs of the mean vehicle and the Monte-Carlo 5–50–95 % band
+/// over the first `samples` samples, on `points` log-spaced frequencies
+/// across the config's band.
+#[wasm_bindgen(js_name = psdBand)]
+pub fn psd_band(config: JsValue, points: usize, samples: usize) -> Result<JsValue, JsError> {
+    let spec = parse_spec(config)?;
+    to_js(&montecarlo::psd_band(&spec, points.clamp(2, 2000), samples.min(2000)).map_err(js_err)?)
+}
+
+/// The study's 14 rows as complete configs: `[{varied, title, config}]`.
+#[wasm_bindgen(js_name = paperStudyRows)]
+pub fn paper_study_rows(config: JsValue) -> Result<JsValue, JsError> {
+    let base = parse_spec(config)?;
+    let out = Array::new();
+    for v in study::rows() {
+        let spec = study::row_spec(v, base.band, base.method, base.samples, base.seed).map_err(js_err)?;
+        let o = js_sys::Object::new();
+        Reflect::set(&o, &"varied".into(), &v.name().into()).map_err(|_| JsError::new("cannot build row"))?;
+        Reflect::set(&o, &"config".into(), &to_js(&Config::from_spec(&spec))?).map_err(|_| JsError::new("cannot build row"))?;
+        out.push(&o);
+    }
+    Ok(out.into())
+}
+
+/// Keys, labels and units of the mean-square responses.
+#[wasm_bindgen(js_name = responseInfo)]
+pub fn response_info() -> Result<JsValue, JsError> {
+    to_js(&Response::ALL.map(|r| r.info()))
+}

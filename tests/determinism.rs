@@ -1,0 +1,58 @@
+//! Reproducibility: the same config and seed give bit-identical results for
+//! any thread count, and the same as the fixture that the wasm test (tests/wasm.rs)
+//! also checks, so native and wasm builds agree bit for bit.
+//!
+//! The fixture is not a correctness reference (that is tests/accuracy.rs and
+//! tests/table2.rs); it pins cross-platform identity. Regenerate it, when a
+//! change to the numerics is intended, with:
+//! `cargo run --release -- run --config tests/fixtures/small_config.json > tests/fixtures/small_run.json`
+#![cfg(not(target_arch = "wasm32"))]
+
+use halfcar::config::Config;
+use halfcar::montecarlo::RunOutput;
+
+fn spec() -> halfcar::montecarlo::RunSpec {
+    Config::from_json(include_str!("fixtures/small_config.json")).unwrap().to_spec().unwrap()
+}
+
+#[test]
+fn thread_count_does_not_change_any_bit() {
+    let s = spec();
+    let reference = s.run(1).unwrap().summary(s.seed);
+    for t in [2, 3, 8] {
+        assert_eq!(s.run(t).unwrap().summary(s.seed), reference, "threads = {t}");
+    }
+}
+
+#[test]
+fn native_matches_the_cross_platform_fixture() {
+    let s = spec();
+    let out = RunOutput::new(&s, s.run(2).unwrap().summary(s.seed));
+    let got: serde_json::Value = serde_json::to_value(&out).unwrap();
+    let mut want: serde_json::Value = serde_json::from_str(include_str!("fixtures/small_run.json")).unwrap();
+    want["version"] = got["version"].clone();
+    assert_same(&got, &want, "");
+}
+
+#[test]
+fn repeated_runs_are_identical() {
+    let s = spec();
+    assert_eq!(s.run(2).unwrap().summary(s.seed), s.run(2).unwrap().summary(s.seed));
+}
+
+/// Bit-for-bit comparison that names the first differing field.
+fn assert_same(got: &serde_json::Value, want: &serde_json::Value, path: &str) {
+    match (got, want) {
+        (serde_json::Value::Object(a), serde_json::Value::Object(b)) => {
+            assert_eq!(a.keys().collect::<Vec<_>>(), b.keys().collect::<Vec<_>>(), "keys of {path}");
+            for (k, v) in a {
+                assert_same(v, &b[k], &format!("{path}.{k}"));
+            }
+        }
+        (serde_json::Value::Number(a), serde_json::Value::Number(b)) => {
+            let (x, y) = (a.as_f64().unwrap(), b.as_f64().unwrap());
+            assert!(x.to_bits() == y.to_bits(), "{path}: {x:e} != {y:e}");
+        }
+        _ => assert_eq!(got, want, "{path}"),
+    }
+}
