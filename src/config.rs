@@ -266,7 +266,7 @@ fn strip_position(msg: &str) -> String {
     msg.replace('\n', " ")
 }
 
-#[cfg(test)]
+#[cfg(all(test, not(target_arch = "wasm32")))]
 mod tests {
     use super::*;
 

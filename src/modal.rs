@@ -9,7 +9,7 @@
 
 use crate::error::{Error, Result};
 use crate::model::SystemMatrices;
-use crate::numerics::Complex;
+use crate::numerics::{cabs, Complex};
 use nalgebra::{Matrix4, SMatrix, SymmetricEigen, Vector4};
 
 /// Undamped modes with the paper's modal damping ratios.
@@ -148,9 +148,9 @@ fn pair_modes(ev: &[Complex; 8]) -> Result<[DampedMode; 4]> {
     let mut modes = Vec::with_capacity(4);
     let mut reals = Vec::new();
     for l in ev {
-        let tol = 1e-9 * l.norm();
+        let tol = 1e-9 * cabs(*l);
         if l.im > tol {
-            let n = l.norm();
+            let n = cabs(*l);
             modes.push(DampedMode { omega_n_rad_s: n, omega_d_rad_s: l.im, zeta: -l.re / n });
         } else if l.im.abs() <= tol {
             reals.push(l.re);
@@ -169,7 +169,7 @@ fn pair_modes(ev: &[Complex; 8]) -> Result<[DampedMode; 4]> {
         .map_err(|_| Error::numerical("damped modes", "eigenvalues do not form four modes"))
 }
 
-#[cfg(test)]
+#[cfg(all(test, not(target_arch = "wasm32")))]
 mod tests {
     use super::*;
     use crate::model::PaperMatrices;

@@ -157,7 +157,7 @@ pub fn paper_to_z(x: &Vector4<f64>, l1: f64, l2: f64) -> Vector4<f64> {
     Vector4::new((l2 * x[0] + l1 * x[2]) / l, (x[0] - x[2]) / l, x[1], x[3])
 }
 
-#[cfg(test)]
+#[cfg(all(test, not(target_arch = "wasm32")))]
 mod tests {
     use super::*;
 

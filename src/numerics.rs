@@ -15,6 +15,12 @@ pub fn clog(z: Complex) -> Complex {
     Complex::new(libm::log(libm::hypot(z.re, z.im)), libm::atan2(z.im, z.re))
 }
 
+/// Modulus |z| via `libm::hypot` (num-complex's `norm` calls the platform's hypot).
+#[inline]
+pub fn cabs(z: Complex) -> f64 {
+    libm::hypot(z.re, z.im)
+}
+
 /// The quadratic matrix `Q(λ) = K + λC + λ²M` (complex symmetric).
 pub fn quadratic_matrix(sys: &SystemMatrices, lambda: Complex) -> Matrix4<Complex> {
     let l2 = lambda * lambda;
@@ -29,7 +35,7 @@ pub fn quadratic_matrix(sys: &SystemMatrices, lambda: Complex) -> Matrix4<Comple
 /// `Q' = C + 2λM`. Two steps; a step that does not reduce |det Q| is undone.
 pub fn refine_quadratic_eigenvalue(sys: &SystemMatrices, lambda0: Complex) -> Complex {
     let mut lambda = lambda0;
-    let mut det = quadratic_matrix(sys, lambda).determinant().norm();
+    let mut det = cabs(quadratic_matrix(sys, lambda).determinant());
     for _ in 0..2 {
         let q = quadratic_matrix(sys, lambda);
         let Some(qinv) = q.try_inverse() else { break };
@@ -38,11 +44,11 @@ pub fn refine_quadratic_eigenvalue(sys: &SystemMatrices, lambda0: Complex) -> Co
             Complex::new(sys.damping[(i, j)], 0.0) + lambda * (2.0 * m)
         });
         let tr = (qinv * dq).trace();
-        if !(tr.norm() > 0.0 && tr.norm().is_finite()) {
+        if !(cabs(tr) > 0.0 && cabs(tr).is_finite()) {
             break;
         }
         let next = lambda - Complex::new(1.0, 0.0) / tr;
-        let next_det = quadratic_matrix(sys, next).determinant().norm();
+        let next_det = cabs(quadratic_matrix(sys, next).determinant());
         if next_det.is_finite() && next_det < det {
             lambda = next;
             det = next_det;
@@ -162,7 +168,7 @@ fn gk15<const N: usize>(f: &mut impl FnMut(f64) -> [f64; N], a: f64, b: f64) -> 
     (k, err)
 }
 
-#[cfg(test)]
+#[cfg(all(test, not(target_arch = "wasm32")))]
 mod tests {
     use super::*;
 

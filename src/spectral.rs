@@ -18,7 +18,7 @@
 use crate::error::{Error, Result};
 use crate::modal::{DampedModes, ModalAnalysis};
 use crate::model::SystemMatrices;
-use crate::numerics::{adaptive_gk15, clog, Complex};
+use crate::numerics::{adaptive_gk15, cabs, clog, Complex};
 use crate::params::{Param, ParamValues};
 use crate::road::{Band, Road};
 use nalgebra::{Matrix3, Vector4};
@@ -235,11 +235,11 @@ impl PoleResidue {
 
     /// Smallest pole separation relative to the largest pole magnitude.
     pub fn min_relative_separation(&self) -> f64 {
-        let scale = self.poles.iter().map(|q| q.norm()).fold(0.0, f64::max);
+        let scale = self.poles.iter().map(|q| cabs(*q)).fold(0.0, f64::max);
         let mut sep = f64::INFINITY;
         for k in 0..8 {
             for l in k + 1..8 {
-                sep = sep.min((self.poles[k] - self.poles[l]).norm());
+                sep = sep.min(cabs(self.poles[k] - self.poles[l]));
             }
         }
         sep / scale
@@ -500,7 +500,7 @@ pub fn mean_squares_by_quadrature(p: &ParamValues, road: &Road, band: &Band, met
     Ok(quadrature_mean_squares(&sys, &modal, &pr, &maps, band, method).map(|x| x * 2.0 * road.velocity_psd()))
 }
 
-#[cfg(test)]
+#[cfg(all(test, not(target_arch = "wasm32")))]
 mod tests {
     use super::*;
 

@@ -113,13 +113,14 @@ impl Moments {
             return None;
         }
         let mu4 = self.m4 / n;
-        let var_s2 = (mu4 - s.powi(4) * (n - 3.0) / (n - 1.0)) / n;
+        let s2 = s * s;
+        let var_s2 = (mu4 - s2 * s2 * (n - 3.0) / (n - 1.0)) / n;
         Some(var_s2.max(0.0).sqrt() / (2.0 * s))
     }
 
     /// Sample skewness g₁ = √N·M3/M2^{3/2} (None when undefined).
     pub fn skewness(&self) -> Option<f64> {
-        (self.n >= 3 && self.m2 > 0.0).then(|| (self.n as f64).sqrt() * self.m3 / self.m2.powf(1.5))
+        (self.n >= 3 && self.m2 > 0.0).then(|| (self.n as f64).sqrt() * self.m3 / (self.m2 * self.m2.sqrt()))
     }
 }
 
@@ -214,7 +215,7 @@ impl Summary {
     }
 }
 
-#[cfg(test)]
+#[cfg(all(test, not(target_arch = "wasm32")))]
 mod tests {
     use super::*;
 

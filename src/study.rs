@@ -169,7 +169,7 @@ pub fn run(band: Band, method: Method, samples: u64, seed: u64, threads: usize) 
         .collect()
 }
 
-#[cfg(test)]
+#[cfg(all(test, not(target_arch = "wasm32")))]
 mod tests {
     use super::*;
 

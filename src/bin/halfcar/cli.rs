@@ -1,6 +1,4 @@
-//! `halfcar` command-line tool over the library: runs a configuration, the
-//! paper's study, or the deterministic analysis of the mean vehicle.
-//! Exit status 2 and one message on stderr for bad input.
+//! The command-line interface (native only).
 
 use halfcar::config::Config;
 use halfcar::montecarlo::RunOutput;
@@ -28,7 +26,7 @@ USAGE:
 --threads defaults to all cores; results never depend on it.
 Band edges are in rad/s (default 0.5–80 Hz = [3.1416, 502.65] rad/s).";
 
-fn main() -> ExitCode {
+pub fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     match dispatch(&args) {
         Ok(text) => {
