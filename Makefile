@@ -1,0 +1,79 @@
+# halfcar: the project's single entry point.
+#
+#   make serve    build the calculator and serve it on http://127.0.0.1:8080/
+#   make test     install what is missing, then run every test suite
+#
+# Other targets: setup, build, bench, clean, distclean, and the single test
+# stages test-native, test-wasm, test-e2e (these assume setup/build ran).
+
+SHELL := /bin/bash
+.SHELLFLAGS := -eu -o pipefail -c
+.DEFAULT_GOAL := help
+
+# cargo-installed tools (wasm-pack, wasm-bindgen) live here.
+export PATH := $(HOME)/.cargo/bin:$(PATH)
+# For the e2e tests: Debian's Chromium, driven by playwright-core.
+export CHROMIUM_PATH ?= /usr/bin/chromium
+
+PYTHON ?= python3
+CARGO  ?= cargo
+E2E_DIR := tests/e2e
+# The e2e test files, if any (node_modules excluded).
+E2E_TESTS = $(shell find $(E2E_DIR) -name node_modules -prune -o -name '*.test.mjs' -print 2>/dev/null | sort)
+
+.PHONY: help setup setup-wasm build serve test test-native test-wasm test-e2e bench clean distclean
+
+help:
+	@sed -n '3,7p' Makefile | sed 's/^# \{0,1\}//'
+
+## set-up ---------------------------------------------------------------------
+
+setup:            # everything: wasm tool chain, Chromium, npm packages
+	bash scripts/setup.sh
+
+setup-wasm:       # only what the wasm build needs
+	bash scripts/setup.sh wasm
+
+## build and serve -------------------------------------------------------------
+
+build: setup-wasm # wasm-pack builds from wasm-pack.toml -> www/ is the whole site
+	$(PYTHON) scripts/build.py
+
+serve: build
+	$(PYTHON) scripts/serve.py
+
+## tests (in order, stopping at the first failure) --------------------------------
+
+test: setup
+	@$(MAKE) --no-print-directory test-native
+	@$(MAKE) --no-print-directory test-wasm
+	@$(MAKE) --no-print-directory build
+	@$(MAKE) --no-print-directory test-e2e
+
+test-native:      # unit + integration tests, native
+	$(CARGO) test --release
+
+test-wasm:        # wasm-pack test --node --release, as set in wasm-pack.toml [test]
+	$(PYTHON) scripts/build.py --wasm-test
+
+test-e2e:         # node --test on tests/e2e/*.test.mjs against the built www/
+	@if [ -z "$(E2E_TESTS)" ]; then \
+	  echo "test-e2e: no $(E2E_DIR)/*.test.mjs files yet, skipping"; \
+	else \
+	  echo "+ node --test $(E2E_TESTS)"; \
+	  node --test $(E2E_TESTS); \
+	fi
+
+## benchmarks --------------------------------------------------------------------
+
+bench:
+	$(CARGO) bench
+
+## cleaning ----------------------------------------------------------------------
+
+clean:
+	$(CARGO) clean
+	rm -rf www/pkg dist $(E2E_DIR)/artifacts
+
+distclean: clean  # also the npm packages
+	rm -rf $(E2E_DIR)/node_modules

@@ -1,0 +1,272 @@
+#!/usr/bin/env python3
+"""Build halfcar's WebAssembly packages as configured in wasm-pack.toml.
+
+For every [[build]] entry this runs
+
+    wasm-pack build --target T --out-dir D --out-name N --release \
+        --no-opt --mode no-install <repo root>
+
+(--out-dir is relative to the crate, which is the repository root), then,
+if [wasm_opt] is enabled and a recent enough wasm-opt is on PATH, runs
+wasm-opt over the produced <out_name>_bg.wasm with the configured flags.
+
+wasm-pack's own tool downloads are off (--mode no-install, --no-opt): the
+matching wasm-bindgen CLI must already be on PATH, which scripts/setup.sh
+(`make setup`) takes care of.
+
+With --wasm-test it instead runs the wasm test suite as configured in
+[test]: wasm-pack test --node [--release] --mode no-install [args...].
+
+Standard library only (Python >= 3.11 for tomllib).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import re
+import shlex
+import shutil
+import subprocess
+import sys
+import tomllib
+from pathlib import Path
+from typing import NoReturn
+
+ROOT = Path(__file__).resolve().parent.parent
+DEFAULT_CONFIG = ROOT / "wasm-pack.toml"
+
+TARGETS = {"web", "no-modules", "nodejs", "bundler", "deno"}
+PROFILE_FLAGS = {"release": ["--release"], "dev": ["--dev"], "profiling": ["--profiling"]}
+
+
+def say(msg: str) -> None:
+    print(f"build: {msg}", flush=True)
+
+
+def fail(msg: str) -> NoReturn:
+    print(f"build: error: {msg}", file=sys.stderr, flush=True)
+    sys.exit(1)
+
+
+# --------------------------------------------------------------------------
+# configuration
+
+
+def load_config(path: Path) -> dict:
+    try:
+        with path.open("rb") as f:
+            cfg = tomllib.load(f)
+    except FileNotFoundError:
+        fail(f"{path} not found")
+    except tomllib.TOMLDecodeError as e:
+        fail(f"{path}: {e}")
+
+    builds = cfg.get("build")
+    if not isinstance(builds, list) or not builds:
+        fail(f"{path}: needs at least one [[build]] table")
+    seen = set()
+    for i, b in enumerate(builds):
+        where = f"{path.name}: [[build]] #{i + 1}"
+        for key in ("name", "target", "out_dir"):
+            if not isinstance(b.get(key), str) or not b[key]:
+                fail(f"{where}: '{key}' must be a non-empty string")
+        if b["name"] in seen:
+            fail(f"{where}: duplicate name '{b['name']}'")
+        seen.add(b["name"])
+        if b["target"] not in TARGETS:
+            fail(f"{where}: target '{b['target']}' is not one of {sorted(TARGETS)}")
+        if Path(b["out_dir"]).is_absolute() or ".." in Path(b["out_dir"]).parts:
+            fail(f"{where}: out_dir must be a path inside the repository")
+        b.setdefault("out_name", "halfcar")
+        b.setdefault("profile", "release")
+        b.setdefault("args", [])
+        if not isinstance(b["args"], list) or not all(isinstance(a, str) for a in b["args"]):
+            fail(f"{where}: 'args' must be a list of strings")
+
+    opt = cfg.setdefault("wasm_opt", {})
+    opt.setdefault("enabled", False)
+    opt.setdefault("min_version", 0)
+    opt.setdefault("flags", ["-O"])
+
+    test = cfg.setdefault("test", {})
+    test.setdefault("node", True)
+    test.setdefault("release", True)
+    test.setdefault("args", [])
+    return cfg
+
+
+# --------------------------------------------------------------------------
+# tool checks
+
+
+def locked_wasm_bindgen_version() -> str | None:
+    """The wasm-bindgen version pinned in Cargo.lock, if there is one."""
+    lock = ROOT / "Cargo.lock"
+    if not lock.exists():
+        return None
+    with lock.open("rb") as f:
+        data = tomllib.load(f)
+    versions = [p["version"] for p in data.get("package", []) if p.get("name") == "wasm-bindgen"]
+    return versions[0] if versions else None
+
+
+def installed_version(tool: str) -> str | None:
+    """Second word of `tool --version` (e.g. 'wasm-bindgen 0.2.130')."""
+    if not shutil.which(tool):
+        return None
+    try:
+        out = subprocess.run([tool, "--version"], capture_output=True, text=True, timeout=30).stdout
+    except (OSError, subprocess.SubprocessError):
+        return None
+    words = out.split()
+    return words[1] if len(words) > 1 else None
+
+
+def check_tools(dry_run: bool) -> None:
+    problems = []
+    if not shutil.which("wasm-pack"):
+        problems.append("wasm-pack is not on PATH")
+    want = locked_wasm_bindgen_version()
+    have = installed_version("wasm-bindgen")
+    if want is not None and have != want:
+        problems.append(
+            f"Cargo.lock wants wasm-bindgen {want} but PATH has {have or 'no wasm-bindgen'}"
+        )
+    for p in problems:
+        if dry_run:
+            say(f"warning: {p}")
+        else:
+            fail(f"{p}; run `make setup` (scripts/setup.sh) first")
+
+
+def wasm_opt_binary(opt: dict) -> str | None:
+    """Path of a usable wasm-opt, or None (with a notice saying why)."""
+    path = shutil.which("wasm-opt")
+    if path is None:
+        say("wasm_opt.enabled but no wasm-opt on PATH: skipping wasm-opt")
+        return None
+    try:
+        out = subprocess.run([path, "--version"], capture_output=True, text=True, timeout=30).stdout
+    except (OSError, subprocess.SubprocessError) as e:
+        say(f"cannot run {path} ({e}): skipping wasm-opt")
+        return None
+    m = re.search(r"version\s+(\d+)", out)
+    version = int(m.group(1)) if m else 0
+    if version < int(opt["min_version"]):
+        say(f"{path} is version {version or '?'} < {opt['min_version']}: skipping wasm-opt")
+        return None
+    return path
+
+
+# --------------------------------------------------------------------------
+# commands
+
+
+def run(cmd: list[str], dry_run: bool) -> None:
+    print("+ " + shlex.join(cmd), flush=True)
+    if dry_run:
+        return
+    rc = subprocess.run(cmd, cwd=ROOT).returncode
+    if rc != 0:
+        fail(f"command failed with exit code {rc}: {shlex.join(cmd)}")
+
+
+def build_command(b: dict) -> list[str]:
+    profile = b["profile"]
+    cmd = [
+        "wasm-pack", "build",
+        "--target", b["target"],
+        "--out-dir", b["out_dir"],
+        "--out-name", b["out_name"],
+        *PROFILE_FLAGS.get(profile, ["--profile", profile]),
+        "--no-opt",
+        "--mode", "no-install",
+        *b["args"],
+        str(ROOT),
+    ]
+    return cmd
+
+
+def optimize(b: dict, opt: dict, wasm_opt: str, dry_run: bool) -> None:
+    wasm = ROOT / b["out_dir"] / f"{b['out_name']}_bg.wasm"
+    tmp = wasm.with_name(wasm.stem + ".opt.wasm")
+    if not dry_run and not wasm.exists():
+        fail(f"{wasm} was not produced")
+    before = wasm.stat().st_size if wasm.exists() else 0
+    run([wasm_opt, *opt["flags"], str(wasm), "-o", str(tmp)], dry_run)
+    if not dry_run:
+        os.replace(tmp, wasm)
+        say(f"wasm-opt: {wasm.relative_to(ROOT)} {before} -> {wasm.stat().st_size} bytes")
+
+
+def report(b: dict) -> None:
+    out = ROOT / b["out_dir"]
+    files = sorted(p for p in out.iterdir() if p.is_file() and p.suffix in (".js", ".wasm", ".ts"))
+    sizes = ", ".join(f"{p.name} {p.stat().st_size} B" for p in files)
+    say(f"{b['name']}: {out.relative_to(ROOT)}/ ({sizes})")
+
+
+def wasm_test(cfg: dict, dry_run: bool) -> None:
+    test = cfg["test"]
+    if not test["node"]:
+        fail("[test] node = false: only Node.js wasm tests are supported")
+    cmd = ["wasm-pack", "test", "--node"]
+    if test["release"]:
+        cmd.append("--release")
+    cmd += ["--mode", "no-install", str(ROOT), *test["args"]]
+    run(cmd, dry_run)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(
+        description="Build halfcar's wasm packages as configured in wasm-pack.toml."
+    )
+    ap.add_argument("--config", type=Path, default=DEFAULT_CONFIG,
+                    help="configuration file (default: %(default)s)")
+    ap.add_argument("--only", action="append", metavar="NAME",
+                    help="build only the [[build]] entry NAME (repeatable)")
+    ap.add_argument("--list", action="store_true", help="list the configured builds and exit")
+    ap.add_argument("--dry-run", action="store_true", help="print the commands, run nothing")
+    ap.add_argument("--wasm-test", action="store_true",
+                    help="run the wasm tests as configured in [test] instead of building")
+    args = ap.parse_args()
+
+    cfg = load_config(args.config)
+    builds = cfg["build"]
+
+    if args.list:
+        for b in builds:
+            print(f"{b['name']}: target={b['target']} out_dir={b['out_dir']} "
+                  f"out_name={b['out_name']} profile={b['profile']}")
+        return
+
+    check_tools(args.dry_run)
+
+    if args.wasm_test:
+        wasm_test(cfg, args.dry_run)
+        return
+
+    if args.only:
+        unknown = set(args.only) - {b["name"] for b in builds}
+        if unknown:
+            fail(f"no [[build]] named {', '.join(sorted(unknown))}")
+        builds = [b for b in builds if b["name"] in args.only]
+
+    opt = cfg["wasm_opt"]
+    wasm_opt = wasm_opt_binary(opt) if opt["enabled"] else None
+
+    for b in builds:
+        say(f"{b['name']}: target {b['target']} -> {b['out_dir']}/{b['out_name']}.js")
+        run(build_command(b), args.dry_run)
+        if wasm_opt:
+            optimize(b, opt, wasm_opt, args.dry_run)
+        if not args.dry_run:
+            report(b)
+
+    if not args.dry_run and not (ROOT / "www" / "index.html").exists():
+        say("warning: www/index.html does not exist yet")
+
+
+if __name__ == "__main__":
+    main()
