@@ -438,9 +438,13 @@ impl Accumulator {
         self.keys.iter().position(|k| k == key).map(|c| &self.moments[c])
     }
 
-    /// Histogram of one output's kept samples.
+    /// Histogram of one output's kept samples with a fitted normal curve.
+    /// The fitted normal uses the mean and standard deviation of all samples.
     pub fn histogram(&self, key: &str, bins: usize) -> Option<Histogram> {
-        self.kept(key).map(|v| histogram(v, bins))
+        let c = self.keys.iter().position(|k| k == key)?;
+        let m = &self.moments[c];
+        let kept = &self.kept[c];
+        Some(histogram(kept, bins).with_normal_fit(kept.len() as u64, m.mean(), m.std()))
     }
 
     /// Summary of everything merged so far.

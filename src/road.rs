@@ -58,8 +58,9 @@ pub struct Band {
     hi_rad_s: f64,
 }
 
-/// Largest accepted upper band edge, rad/s (≈ 16 kHz: far above any mode).
-pub const BAND_MAX_RAD_S: f64 = 1.0e5;
+/// Largest accepted upper band edge, rad/s (far above any mode; wide bands
+/// let the convergent outputs approach their full-band values).
+pub const BAND_MAX_RAD_S: f64 = 1.0e7;
 /// Smallest accepted lower band edge, rad/s.
 pub const BAND_MIN_RAD_S: f64 = 1.0e-6;
 

@@ -146,6 +146,10 @@ pub struct Histogram {
     pub edges: Vec<f64>,
     /// Count per bin (the last bin includes its right edge).
     pub counts: Vec<u64>,
+    /// Expected count per bin of a normal distribution with the data's
+    /// mean and standard deviation: `n·(Φ((b−μ)/σ) − Φ((a−μ)/σ))`
+    /// (empty when σ = 0).
+    pub normal_counts: Vec<f64>,
 }
 
 /// Histogram of `values` over [min, max] with `bins` equal bins (a single
@@ -154,10 +158,10 @@ pub fn histogram(values: &[f64], bins: usize) -> Histogram {
     let bins = bins.max(1);
     let (lo, hi) = values.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
     if values.is_empty() {
-        return Histogram { edges: vec![0.0, 0.0], counts: vec![0] };
+        return Histogram { edges: vec![0.0, 0.0], counts: vec![0], normal_counts: vec![] };
     }
     if hi <= lo {
-        return Histogram { edges: vec![lo, hi], counts: vec![values.len() as u64] };
+        return Histogram { edges: vec![lo, hi], counts: vec![values.len() as u64], normal_counts: vec![] };
     }
     let width = (hi - lo) / bins as f64;
     let edges = (0..=bins).map(|i| if i == bins { hi } else { lo + width * i as f64 }).collect();
@@ -166,7 +170,23 @@ pub fn histogram(values: &[f64], bins: usize) -> Histogram {
         let k = (((x - lo) / width) as usize).min(bins - 1);
         counts[k] += 1;
     }
-    Histogram { edges, counts }
+    Histogram { edges, counts, normal_counts: vec![] }
+}
+
+/// Standard normal CDF Φ(x) = ½ erfc(−x/√2) (libm).
+pub fn normal_cdf(x: f64) -> f64 {
+    0.5 * libm::erfc(-x / std::f64::consts::SQRT_2)
+}
+
+impl Histogram {
+    /// Fill [`Histogram::normal_counts`] for `n` values with mean `mu` and std `sigma`.
+    pub fn with_normal_fit(mut self, n: u64, mu: f64, sigma: f64) -> Self {
+        if sigma > 0.0 && self.counts.len() + 1 == self.edges.len() {
+            let cdf: Vec<f64> = self.edges.iter().map(|e| normal_cdf((e - mu) / sigma)).collect();
+            self.normal_counts = cdf.windows(2).map(|w| n as f64 * (w[1] - w[0])).collect();
+        }
+        self
+    }
 }
 
 /// Summary of one output, as printed by `halfcar run` and returned to the page.
@@ -292,5 +312,14 @@ mod tests {
         assert_eq!(h.edges.len(), 11);
         assert_eq!(*h.edges.last().unwrap(), 100.0);
         assert_eq!(histogram(&[2.0, 2.0], 5).counts, vec![2]);
+    }
+
+    #[test]
+    fn normal_fit_integrates_to_the_mass_inside_the_range() {
+        let h = Histogram { edges: vec![-1.0, 0.0, 1.0], counts: vec![0, 0], normal_counts: vec![] }.with_normal_fit(1000, 0.0, 1.0);
+        // Φ(1) − Φ(0) = 0.341344746068543 (tables).
+        assert!((h.normal_counts[1] - 341.344746068543).abs() < 1e-9);
+        assert!((h.normal_counts[0] - h.normal_counts[1]).abs() < 1e-9);
+        assert!((normal_cdf(1.96) - 0.975002104851780).abs() < 1e-14);
     }
 }
