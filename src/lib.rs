@@ -20,6 +20,7 @@ pub mod model;
 pub mod montecarlo;
 pub mod numerics;
 pub mod params;
+pub mod report;
 pub mod road;
 pub mod spectral;
 pub mod stats;

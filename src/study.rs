@@ -296,12 +296,12 @@ pub const TABLE3_SCALE: [Option<(f64, f64)>; 4] = [None, None, None, None];
 
 /// One compared statistic: computed value, its standard error, the paper's
 /// printed value (in SI where the scale is known) and the deviation.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 pub struct Cell {
     /// Output key (`omega_1`, `body`, …).
-    pub output: &'static str,
+    pub output: String,
     /// `mean` or `std`.
-    pub statistic: &'static str,
+    pub statistic: String,
     /// Computed value.
     pub computed: f64,
     /// Its Monte-Carlo standard error.
@@ -315,10 +315,10 @@ pub struct Cell {
 }
 
 /// Table 2 and Table 3 cells of one study row.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 pub struct RowComparison {
     /// `none`, a parameter key, or `all`.
-    pub varied: &'static str,
+    pub varied: String,
     /// Row title as in the paper (`n_m_s = 0.1`).
     pub title: String,
     /// Table 2 cells (absent for the c_s rows, which Table 2 lacks).
@@ -336,7 +336,7 @@ pub fn compare(varied: Varied, summary: &RunSummary) -> RowComparison {
         for (j, key) in TABLE2_KEYS.iter().enumerate() {
             if let Some(o) = stats(key) {
                 for (stat, x, se, p) in [("mean", o.mean, o.se_mean, paper[j].0), ("std", o.std, o.se_std, paper[j].1)] {
-                    t2.push(Cell { output: key, statistic: stat, computed: x, se, printed: p, paper_si: Some(p), deviation: Some(deviation(x, se, p)) });
+                    t2.push(Cell { output: key.to_string(), statistic: stat.to_string(), computed: x, se, printed: p, paper_si: Some(p), deviation: Some(deviation(x, se, p)) });
                 }
             }
         }
@@ -347,11 +347,11 @@ pub fn compare(varied: Varied, summary: &RunSummary) -> RowComparison {
             let scale = TABLE3_SCALE[j];
             for (k, (stat, x, se, p)) in [("mean", o.mean, o.se_mean, paper[j].0), ("std", o.std, o.se_std, paper[j].1)].into_iter().enumerate() {
                 let si = scale.map(|(a, b)| p * if k == 0 { a } else { b });
-                t3.push(Cell { output: key, statistic: stat, computed: x, se, printed: p, paper_si: si, deviation: si.map(|q| deviation(x, se, q)) });
+                t3.push(Cell { output: key.to_string(), statistic: stat.to_string(), computed: x, se, printed: p, paper_si: si, deviation: si.map(|q| deviation(x, se, q)) });
             }
         }
     }
-    RowComparison { varied: varied.name(), title: row_title(varied), table2: t2, table3: t3 }
+    RowComparison { varied: varied.name().to_string(), title: row_title(varied), table2: t2, table3: t3 }
 }
 
 /// Plain-text rendering of the study beside the paper's Tables 2 and 3.

@@ -238,6 +238,20 @@ impl Accumulator {
         self.acc.samples_csv()
     }
 
+    /// The single-file HTML report of this run (same renderer as
+    /// `halfcar report`). `generated` is the date text to print; `study` is
+    /// optionally the array of [`Accumulator::compare_with_paper`] results
+    /// of a paper-study run, to include Tables 2 and 3.
+    #[wasm_bindgen(js_name = renderReport)]
+    pub fn render_report(&self, generated: &str, study: JsValue) -> Result<String, JsError> {
+        let rows: Option<Vec<study::RowComparison>> = if study.is_undefined() || study.is_null() {
+            None
+        } else {
+            Some(serde_wasm_bindgen::from_value(study).map_err(|e| JsError::new(&format!("study rows: {e}")))?)
+        };
+        crate::report::render(&crate::report::ReportInput { spec: &self.spec, acc: &self.acc, generated, study: rows.as_deref() }).map_err(js_err)
+    }
+
     /// Comparison with the paper's Tables 2 and 3 for a study row
     /// (`none`, a parameter key or `all`).
     #[wasm_bindgen(js_name = compareWithPaper)]
@@ -275,6 +289,14 @@ pub fn paper_study_rows(config: JsValue) -> Result<JsValue, JsError> {
         out.push(&o);
     }
     Ok(out.into())
+}
+
+/// The config embedded in a halfcar report (HTML text), completed and
+/// validated, so that importing a report reproduces its run.
+#[wasm_bindgen(js_name = importReport)]
+pub fn import_report(html: &str) -> Result<JsValue, JsError> {
+    let spec = crate::report::extract_config(html).and_then(|c| c.to_spec()).map_err(js_err)?;
+    to_js(&Config::from_spec(&spec))
 }
 
 /// Keys, labels and units of the mean-square responses.

@@ -35,7 +35,7 @@ fn single_parameter_rows_within_three_combined_standard_errors() {
         let cmp = study::compare(study::find_varied(row.varied), &row.summary);
         for c in &cmp.table2 {
             let d = c.deviation.unwrap();
-            let excluded = NOT_REPRODUCED.contains(&(row.varied, c.output));
+            let excluded = NOT_REPRODUCED.contains(&(row.varied, c.output.as_str()));
             if excluded {
                 assert!(d.abs() > 20.0, "{} {} {} now agrees (Δ = {d:.1}): update NOT_REPRODUCED and docs/validation.md", row.varied, c.output, c.statistic);
             } else {

@@ -18,6 +18,11 @@ USAGE:
                 [--band LO HI] [--json]
       Run the paper's study (Tables 2 and 3: n = 0, each parameter alone with
       n = 0.1, all with n = 0.1) and print it beside the paper's values.
+  halfcar report --config FILE --out FILE.html [--threads N] [--study] [--date TEXT]
+      Run a configuration and write a self-contained HTML report (inline SVG,
+      no scripts; the same renderer as the page's \"Download report\").
+      --study adds the paper's Tables 2 and 3 (run with the config's band,
+      method, N and seed).
   halfcar mean [--config FILE]
       Deterministic analysis of the mean vehicle (matrices of eq. 8, modes,
       damped modes, mean squares by both methods) as JSON.
@@ -179,6 +184,25 @@ fn dispatch(args: &[String]) -> Result<String, CliError> {
                 Ok(halfcar::study::render_text(&rows, band, method, samples, seed))
             }
         }
+        "report" => {
+            let path = o.value("--config")?.ok_or_else(|| CliError::Usage("report needs --config FILE".into()))?;
+            let out = o.value("--out")?.ok_or_else(|| CliError::Usage("report needs --out FILE.html".into()))?;
+            let with_study = o.flag("--study");
+            let date = o.value("--date")?.map(str::to_string).unwrap_or_else(now_utc);
+            let t = threads(&mut o)?;
+            o.finish()?;
+            let spec = read_config(Some(path))?.to_spec()?;
+            let acc = spec.run(t)?;
+            let study_rows = if with_study {
+                let rows = study::run(spec.band, spec.method, spec.samples, spec.seed, t)?;
+                Some(rows.iter().map(|r| study::compare(study::find_varied(r.varied), &r.summary)).collect::<Vec<_>>())
+            } else {
+                None
+            };
+            let html = halfcar::report::render(&halfcar::report::ReportInput { spec: &spec, acc: &acc, generated: &date, study: study_rows.as_deref() })?;
+            std::fs::write(out, html.as_bytes()).map_err(|e| CliError::Input(format!("cannot write '{out}': {e}")))?;
+            Ok(format!("halfcar: wrote {out} ({} bytes)", html.len()))
+        }
         "mean" => {
             let path = o.value("--config")?;
             o.finish()?;
@@ -187,4 +211,9 @@ fn dispatch(args: &[String]) -> Result<String, CliError> {
         }
         other => Err(CliError::Usage(format!("unknown command '{other}'"))),
     }
+}
+
+/// Current UTC time as RFC 3339 (seconds).
+fn now_utc() -> String {
+    humantime::format_rfc3339_seconds(std::time::SystemTime::now()).to_string()
 }

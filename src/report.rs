@@ -1,0 +1,378 @@
+//! Single-file HTML reports: one renderer for the CLI (`halfcar report`) and
+//! the page ("Download report"), so the two cannot drift apart.
+//!
+//! The report needs no script and no network: tables and inline SVG charts
+//! (vector, so they print sharply), print styles for A4/Letter, a strict
+//! Content-Security-Policy, and the config and summary embedded as JSON so
+//! that the calculator can import the report and reproduce the run.
+
+use crate::config::Config;
+use crate::error::{Error, Result};
+use crate::montecarlo::{outputs, Accumulator, OutputInfo, RunOutput, RunSpec};
+use crate::params::Param;
+use crate::stats::Histogram;
+use crate::study::{MeanVehicle, RowComparison};
+use serde::Serialize;
+use std::fmt::Write;
+
+/// Bins of the report's histograms.
+pub const REPORT_BINS: usize = 40;
+
+/// Id of the embedded JSON block.
+const DATA_ID: &str = "halfcar-data";
+
+/// Everything a report shows.
+pub struct ReportInput<'a> {
+    /// The run.
+    pub spec: &'a RunSpec,
+    /// Its merged results.
+    pub acc: &'a Accumulator,
+    /// When it was made (ISO 8601 text supplied by the caller; the core has no clock).
+    pub generated: &'a str,
+    /// The paper study's comparison rows, when the study was run.
+    pub study: Option<&'a [RowComparison]>,
+}
+
+/// The JSON embedded in a report.
+#[derive(Serialize)]
+struct Embedded<'a> {
+    format: &'static str,
+    generated: &'a str,
+    #[serde(flatten)]
+    run: RunOutput,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    study: Option<&'a [RowComparison]>,
+}
+
+/// Escape text for HTML element content and attribute values.
+pub fn esc(s: &str) -> String {
+    let mut o = String::with_capacity(s.len());
+    for c in s.chars() {
+        match c {
+            '&' => o.push_str("&amp;"),
+            '<' => o.push_str("&lt;"),
+            '>' => o.push_str("&gt;"),
+            '"' => o.push_str("&quot;"),
+            '\'' => o.push_str("&#39;"),
+            _ => o.push(c),
+        }
+    }
+    o
+}
+
+/// A number for tables: 5 significant digits, scientific outside [1e-3, 1e5).
+pub fn num(x: f64) -> String {
+    let a = x.abs();
+    if !x.is_finite() {
+        "–".into()
+    } else if a == 0.0 {
+        "0".into()
+    } else if (1e-3..1e5).contains(&a) {
+        let d = (4 - libm::floor(libm::log10(a)) as i32).max(0) as usize;
+        format!("{x:.d$}")
+    } else {
+        format!("{x:.4e}")
+    }
+}
+
+fn opt(x: Option<f64>) -> String {
+    x.map_or("–".into(), num)
+}
+
+/// Render the report as one self-contained HTML document.
+pub fn render(input: &ReportInput) -> Result<String> {
+    let spec = input.spec;
+    let summary = input.acc.summary(spec.seed);
+    let run = RunOutput::new(spec, summary.clone());
+    let mean = MeanVehicle::new(spec)?;
+    let infos = outputs(spec.method);
+    let mut h = String::with_capacity(256 * 1024);
+    let title = format!("halfcar report — N = {}, seed {}, {} method", spec.samples, spec.seed, spec.method.name());
+    let _ = write!(
+        h,
+        "<!doctype html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\
+<meta http-equiv=\"Content-Security-Policy\" content=\"default-src 'none'; style-src 'unsafe-inline'; img-src data:\">\
+<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\"><title>{}</title><style>{}</style></head><body>",
+        esc(&title),
+        STYLE
+    );
+    let _ = write!(
+        h,
+        "<header><h1>Stochastic half-car model — Monte-Carlo report</h1><p class=\"meta\">Generated {} by halfcar {} · {} samples · seed {} · method <b>{}</b> · band {}–{} rad/s ({}–{} Hz)</p></header>",
+        esc(input.generated),
+        esc(crate::VERSION),
+        summary.samples,
+        spec.seed,
+        spec.method.name(),
+        num(spec.band.lo_rad_s()),
+        num(spec.band.hi_rad_s()),
+        num(spec.band.hz()[0]),
+        num(spec.band.hz()[1]),
+    );
+    if summary.samples != spec.samples {
+        let _ = write!(h, "<p class=\"warn\">Partial run: {} of {} samples merged.</p>", summary.samples, spec.samples);
+    }
+
+    // Inputs.
+    h.push_str("<section><h2>Inputs</h2><table><thead><tr><th>parameter</th><th>meaning</th><th>mean</th><th>CoV σ/μ</th><th>unit</th><th>distribution</th></tr></thead><tbody>");
+    for p in Param::ALL {
+        let i = p.info();
+        let s = spec.uncertainty.spec(p);
+        let _ = write!(h, "<tr><td>{}</td><td>{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td><td>{}</td><td>normal, truncated &gt; 0</td></tr>", esc(i.symbol), esc(i.label), num(s.mean), num(s.cov), esc(i.unit));
+    }
+    let _ = write!(
+        h,
+        "</tbody></table><p>Road: two-sided displacement PSD S(ω) = A<sub>b</sub>·v/ω² with A<sub>b</sub> = {} m, v = {} m/s; front and rear tracks independent. \
+Band of integration {}–{} rad/s. Method: {}. N = {}, seed {}. Redraws from truncation at zero: {}. Samples whose band integrals used the quadrature fallback: {}.</p></section>",
+        num(spec.road.a_b),
+        num(spec.road.speed),
+        num(spec.band.lo_rad_s()),
+        num(spec.band.hi_rad_s()),
+        if spec.method == crate::spectral::Method::Modal { "modal superposition with decoupled modal damping (the paper, eqs. 14–18)" } else { "exact direct frequency response (K − ω²M + iωC)⁻¹" },
+        spec.samples,
+        spec.seed,
+        summary.redraws.values().sum::<u64>(),
+        summary.quadrature_fallbacks
+    );
+
+    // Mean vehicle.
+    h.push_str("<section><h2>Mean vehicle</h2><table><thead><tr><th>mode</th><th>ω (rad/s)</th><th>f (Hz)</th><th>ζ modal (eq. 14)</th><th>ω<sub>d</sub> exact (rad/s)</th><th>ζ exact</th></tr></thead><tbody>");
+    for j in 0..4 {
+        let d = mean.damped_modes.get(j);
+        let _ = write!(
+            h,
+            "<tr><td>{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td></tr>",
+            j + 1,
+            num(mean.omega_rad_s[j]),
+            num(mean.frequency_hz[j]),
+            num(mean.zeta[j]),
+            opt(d.map(|x| x.omega_d_rad_s)),
+            opt(d.map(|x| x.zeta))
+        );
+    }
+    h.push_str("</tbody></table></section>");
+
+    // Results.
+    h.push_str("<section><h2>Results</h2><table><thead><tr><th>output</th><th>unit</th><th>mean</th><th>std (N−1)</th><th>CoV</th><th>5 %</th><th>50 %</th><th>95 %</th><th>s.e. of mean</th></tr></thead><tbody>");
+    for o in &infos {
+        if let Some(s) = summary.outputs.get(&o.key) {
+            let _ = write!(
+                h,
+                "<tr><td title=\"{}\">{}</td><td>{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td></tr>",
+                esc(&o.label),
+                esc(&o.key),
+                esc(&o.unit),
+                num(s.mean),
+                num(s.std),
+                opt(s.cov),
+                num(s.p05),
+                num(s.p50),
+                num(s.p95),
+                opt(s.se_mean)
+            );
+        }
+    }
+    let _ = write!(h, "</tbody></table><p class=\"note\">Quantiles and histograms use the first {} samples.</p></section>", summary.quantile_samples);
+
+    // Histograms.
+    h.push_str("<section><h2>Distributions</h2><div class=\"grid\">");
+    for o in &infos {
+        if let Some(hist) = input.acc.histogram(&o.key, REPORT_BINS) {
+            let _ = write!(h, "<figure>{}<figcaption>{} — {}</figcaption></figure>", histogram_svg(&hist, o), esc(&o.key), esc(&o.label));
+        }
+    }
+    h.push_str("</div></section>");
+
+    if let Some(rows) = input.study {
+        h.push_str(&study_tables(rows));
+    }
+
+    h.push_str(NOTES);
+    let data = Embedded { format: "halfcar-report-1", generated: input.generated, run, study: input.study };
+    let json = serde_json::to_string(&data).map_err(|e| Error::numerical("report", e.to_string()))?;
+    // `<` is escaped so the JSON cannot close the element it sits in.
+    let _ = write!(h, "<script type=\"application/json\" id=\"{DATA_ID}\">{}</script></body></html>\n", json.replace('<', "\\u003c"));
+    Ok(h)
+}
+
+/// Read the embedded config back out of a report (for "import report").
+pub fn extract_config(html: &str) -> Result<Config> {
+    let marker = format!("<script type=\"application/json\" id=\"{DATA_ID}\">");
+    let bad = |m: &str| Error::Parse { field: "report".into(), message: m.into() };
+    let start = html.find(&marker).ok_or_else(|| bad("no embedded halfcar data: not a halfcar report"))? + marker.len();
+    let end = html[start..].find("</script>").ok_or_else(|| bad("the embedded data is not terminated"))? + start;
+    let v: serde_json::Value = serde_json::from_str(&html[start..end]).map_err(|e| bad(&format!("embedded data is not JSON: {e}")))?;
+    if v.get("format").and_then(|f| f.as_str()) != Some("halfcar-report-1") {
+        return Err(bad("unknown report format"));
+    }
+    let cfg = v.get("config").cloned().ok_or_else(|| bad("the embedded data has no config"))?;
+    Config::from_value(cfg)
+}
+
+fn study_tables(rows: &[RowComparison]) -> String {
+    let mut h = String::from("<section class=\"study\"><h2>The paper's study</h2><p>Computed ± standard error, the paper's printed value, and Δ = (computed − printed)/√(2se² + u²) (u: the printed rounding). |Δ| ≤ 2: agrees; &gt; 3: does not (see the validation notes).</p>");
+    for (t, title, keys) in [(2, "Table 2 — natural frequencies (rad/s)", &crate::study::TABLE2_KEYS), (3, "Table 3 — mean squares (SI)", &crate::study::TABLE3_KEYS)] {
+        let _ = write!(h, "<h3>{}</h3><table class=\"cmp\"><thead><tr><th>row</th>", esc(title));
+        for k in keys.iter() {
+            let _ = write!(h, "<th>{} mean</th><th>{} std</th>", esc(k), esc(k));
+        }
+        h.push_str("</tr></thead><tbody>");
+        for r in rows {
+            let cells = if t == 2 { &r.table2 } else { &r.table3 };
+            if cells.is_empty() {
+                continue;
+            }
+            let _ = write!(h, "<tr><th>{}</th>", esc(&r.title));
+            for c in cells {
+                let (cls, d) = match c.deviation {
+                    Some(d) if d.abs() <= 2.0 => ("ok", format!("Δ {d:+.1}")),
+                    Some(d) if d.abs() <= 3.0 => ("warn", format!("Δ {d:+.1}")),
+                    Some(d) => ("bad", format!("Δ {d:+.1}")),
+                    None => ("na", "units unknown".into()),
+                };
+                let _ = write!(h, "<td class=\"{cls}\">{}<br><small>paper {} · {}</small></td>", num(c.computed), esc(&c.printed.to_string()), esc(&d));
+            }
+            h.push_str("</tr>");
+        }
+        h.push_str("</tbody></table>");
+    }
+    h.push_str("</section>");
+    h
+}
+
+/// "Nice" tick values covering [lo, hi] (1, 2, 5 × 10ᵏ steps).
+pub fn nice_ticks(lo: f64, hi: f64, target: usize) -> Vec<f64> {
+    if !(hi > lo) || !lo.is_finite() || !hi.is_finite() {
+        return vec![lo];
+    }
+    let raw = (hi - lo) / target.max(1) as f64;
+    let mag = libm::pow(10.0, libm::floor(libm::log10(raw)));
+    let step = [1.0, 2.0, 5.0, 10.0].iter().map(|m| m * mag).find(|s| *s >= raw).unwrap_or(10.0 * mag);
+    let first = libm::ceil(lo / step) * step;
+    (0..)
+        .map(|i| first + step * i as f64)
+        .take_while(|x| *x <= hi + step * 1e-9)
+        .take(50)
+        .collect()
+}
+
+fn tick_label(x: f64, step: f64) -> String {
+    let a = x.abs().max(step);
+    if x == 0.0 {
+        "0".into()
+    } else if (1e-2..1e4).contains(&a) {
+        let d = (-libm::floor(libm::log10(step)) as i32).max(0) as usize;
+        format!("{x:.d$}")
+    } else {
+        format!("{x:.1e}")
+    }
+}
+
+/// A histogram with its fitted normal curve as inline SVG (Okabe–Ito colours).
+pub fn histogram_svg(hist: &Histogram, info: &OutputInfo) -> String {
+    let (w, hgt) = (360.0, 220.0);
+    let (ml, mr, mt, mb) = (46.0, 10.0, 10.0, 42.0);
+    let (pw, ph) = (w - ml - mr, hgt - mt - mb);
+    let mut s = String::new();
+    let _ = write!(s, "<svg viewBox=\"0 0 {w} {hgt}\" role=\"img\" aria-label=\"histogram of {}\">", esc(&info.key));
+    let lo = hist.edges.first().copied().unwrap_or(0.0);
+    let hi = hist.edges.last().copied().unwrap_or(0.0);
+    let ymax = hist.counts.iter().map(|&c| c as f64).chain(hist.normal_counts.iter().copied()).fold(0.0, f64::max).max(1.0);
+    if !(hi > lo) {
+        let _ = write!(s, "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\" font-size=\"13\">all samples equal {} {}</text></svg>", w / 2.0, hgt / 2.0, esc(&num(lo)), esc(&info.unit));
+        return s;
+    }
+    let xs = |x: f64| ml + (x - lo) / (hi - lo) * pw;
+    let ys = |y: f64| mt + ph - y / ymax * ph;
+    for (k, &c) in hist.counts.iter().enumerate() {
+        let (x0, x1) = (xs(hist.edges[k]), xs(hist.edges[k + 1]));
+        let _ = write!(s, "<rect x=\"{:.2}\" y=\"{:.2}\" width=\"{:.2}\" height=\"{:.2}\" fill=\"#56B4E9\" stroke=\"#0072B2\" stroke-width=\"0.5\"/>", x0, ys(c as f64), (x1 - x0).max(0.0), ph - (ys(c as f64) - mt));
+    }
+    if !hist.normal_counts.is_empty() {
+        let pts: Vec<String> = hist
+            .normal_counts
+            .iter()
+            .enumerate()
+            .map(|(k, &y)| format!("{:.2},{:.2}", xs(0.5 * (hist.edges[k] + hist.edges[k + 1])), ys(y)))
+            .collect();
+        let _ = write!(s, "<polyline points=\"{}\" fill=\"none\" stroke=\"#D55E00\" stroke-width=\"1.8\"/>", pts.join(" "));
+    }
+    // Axes.
+    let _ = write!(s, "<g stroke=\"#333\" stroke-width=\"1\"><line x1=\"{ml}\" y1=\"{}\" x2=\"{}\" y2=\"{}\"/><line x1=\"{ml}\" y1=\"{mt}\" x2=\"{ml}\" y2=\"{}\"/></g>", mt + ph, ml + pw, mt + ph, mt + ph);
+    let xt = nice_ticks(lo, hi, 5);
+    let step = if xt.len() > 1 { xt[1] - xt[0] } else { hi - lo };
+    for t in &xt {
+        let _ = write!(s, "<line x1=\"{0:.2}\" y1=\"{1}\" x2=\"{0:.2}\" y2=\"{2}\" stroke=\"#333\"/><text x=\"{0:.2}\" y=\"{3}\" text-anchor=\"middle\" font-size=\"11\">{4}</text>", xs(*t), mt + ph, mt + ph + 4.0, mt + ph + 16.0, esc(&tick_label(*t, step)));
+    }
+    let yt = nice_ticks(0.0, ymax, 4);
+    let ystep = if yt.len() > 1 { yt[1] - yt[0] } else { ymax };
+    for t in &yt {
+        let _ = write!(s, "<line x1=\"{}\" y1=\"{1:.2}\" x2=\"{ml}\" y2=\"{1:.2}\" stroke=\"#333\"/><text x=\"{2}\" y=\"{3:.2}\" text-anchor=\"end\" font-size=\"11\">{4}</text>", ml - 4.0, ys(*t), ml - 6.0, ys(*t) + 4.0, esc(&tick_label(*t, ystep)));
+    }
+    let _ = write!(s, "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\" font-size=\"12\">{} ({})</text>", ml + pw / 2.0, hgt - 6.0, esc(&info.key), esc(&info.unit));
+    let _ = write!(s, "<text transform=\"translate(12 {}) rotate(-90)\" text-anchor=\"middle\" font-size=\"12\">samples</text>", mt + ph / 2.0);
+    s.push_str("</svg>");
+    s
+}
+
+const STYLE: &str = "body{font:15px/1.45 system-ui,-apple-system,'Segoe UI',sans-serif;color:#111;max-width:1100px;margin:1.5rem auto;padding:0 1rem}\
+h1{font-size:1.5rem;margin:.2rem 0}h2{font-size:1.2rem;border-bottom:2px solid #0072B2;margin-top:1.6rem}h3{font-size:1.05rem}\
+.meta{color:#444}table{border-collapse:collapse;margin:.5rem 0;font-size:.9rem}th,td{border:1px solid #bbb;padding:.2rem .45rem;text-align:left}\
+td.n{text-align:right;font-variant-numeric:tabular-nums}thead th{background:#eef4fa}.grid{display:grid;grid-template-columns:repeat(auto-fill,minmax(330px,1fr));gap:.6rem}\
+figure{margin:0;break-inside:avoid;page-break-inside:avoid}figure svg{width:100%;height:auto}figcaption{font-size:.85rem;color:#333}\
+.cmp td{font-size:.8rem}.ok{background:#e6f4ea}.warn{background:#fff4d6}.bad{background:#fde2e1}.na{background:#f1f1f1}.warn,.note{color:#333}\
+p.warn{background:#fff4d6;padding:.4rem}\
+@media print{body{margin:0;max-width:none;font-size:11pt}@page{size:A4;margin:14mm}section{break-inside:auto}h2{break-after:avoid}\
+.grid{grid-template-columns:repeat(2,1fr)}table{break-inside:auto}tr{break-inside:avoid}}";
+
+const NOTES: &str = "<section><h2>Notes</h2><ul>\
+<li><b>Natural frequencies</b> ω<sub>j</sub> are the undamped modes of the 4-DOF half car (body bounce, pitch, front and rear wheel hop), from the symmetric eigenproblem in (x<sub>s</sub>, θ, x<sub>u1</sub>, x<sub>u2</sub>) — the same eigenvalues as the paper's eq. (8). ζ<sub>j</sub> are the modal damping ratios of eq. (14), which drop the coupling of the modes through damping; the exact method's ζ and ω<sub>d</sub> come from the coupled system.</li>\
+<li><b>Mean squares</b> are integrals of the response PSD over the band, E[y²] = 2∫<sub>lo</sub><sup>hi</sup> S<sub>y</sub>(ω) dω, for the road PSD S(ω) = A<sub>b</sub>·v/ω² under each wheel, the two tracks independent.</li>\
+<li><b>Band dependence.</b> Because S ∝ 1/ω² and the body and wheels follow the road statically, the displacement mean squares (body, pitch, wheels) grow without bound as the lower band edge goes to 0: they are only meaningful with the band stated. Suspension and tyre deflections, tyre loads and accelerations converge without a band.</li>\
+<li><b>Statistics.</b> std uses the N − 1 divisor; quantiles are type 7 (linear interpolation); the standard error of the mean is s/√N. Parameters are normal with the given mean and CoV, truncated to positive values by redrawing. The orange curve is the normal distribution with the sample mean and standard deviation.</li>\
+<li><b>Reproducing this run.</b> The config is embedded in this file; the calculator's Import accepts this report and reproduces the numbers exactly (same seed).</li>\
+</ul></section>";
+
+#[cfg(all(test, not(target_arch = "wasm32")))]
+mod tests {
+    use super::*;
+
+    fn small() -> (RunSpec, Accumulator) {
+        let spec = Config::from_json(r#"{"parameters":{"ms":{"cov":0.1},"l1":{"cov":0.1}},"samples":300,"seed":3}"#).unwrap().to_spec().unwrap();
+        let acc = spec.run(1).unwrap();
+        (spec, acc)
+    }
+
+    #[test]
+    fn report_round_trips_its_config_and_has_no_external_references() {
+        let (spec, acc) = small();
+        let html = render(&ReportInput { spec: &spec, acc: &acc, generated: "2026-01-01T00:00:00Z", study: None }).unwrap();
+        assert_eq!(extract_config(&html).unwrap().to_spec().unwrap(), spec);
+        for bad in ["http://", "https://", "src=", "<script src", "@import", "url("] {
+            assert!(!html.contains(bad), "report references {bad}");
+        }
+        assert_eq!(html.matches("<svg").count(), outputs(spec.method).len());
+    }
+
+    #[test]
+    fn text_is_escaped() {
+        assert_eq!(esc("<img src=x onerror=alert(1)>&\""), "&lt;img src=x onerror=alert(1)&gt;&amp;&quot;");
+        let (spec, acc) = small();
+        let html = render(&ReportInput { spec: &spec, acc: &acc, generated: "<script>alert(1)</script>", study: None }).unwrap();
+        assert!(!html.contains("<script>alert"));
+        assert!(html.contains("\\u003cscript>alert(1)\\u003c/script>"), "embedded JSON must not close its element");
+    }
+
+    #[test]
+    fn extract_rejects_other_documents() {
+        assert!(extract_config("<html></html>").is_err());
+        assert!(extract_config("<script type=\"application/json\" id=\"halfcar-data\">{\"format\":\"x\"}</script>").is_err());
+    }
+
+    #[test]
+    fn nice_ticks_are_round_and_cover_the_range() {
+        assert_eq!(nice_ticks(0.0, 10.0, 5), vec![0.0, 2.0, 4.0, 6.0, 8.0, 10.0]);
+        let t = nice_ticks(4.31, 5.07, 5);
+        assert!(t.first().unwrap() >= &4.31 && t.last().unwrap() <= &5.07 && t.len() >= 3);
+    }
+}
