@@ -22,6 +22,7 @@ pub mod numerics;
 pub mod params;
 pub mod report;
 pub mod road;
+pub mod sensitivity;
 pub mod spectral;
 pub mod stats;
 pub mod study;

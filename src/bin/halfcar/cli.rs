@@ -4,7 +4,7 @@ use halfcar::config::Config;
 use halfcar::montecarlo::RunOutput;
 use halfcar::road::Band;
 use halfcar::spectral::Method;
-use halfcar::{study, Error};
+use halfcar::{sensitivity, study, Error};
 use std::process::ExitCode;
 
 const USAGE: &str = "\
@@ -23,6 +23,13 @@ USAGE:
       no scripts; the same renderer as the page's \"Download report\").
       --study adds the paper's Tables 2 and 3 (run with the config's band,
       method, N and seed).
+  halfcar sensitivity --config FILE [--threads N] [--json]
+      Sobol first-order and total indices of every output (Saltelli sampling,
+      base size N = the config's samples, N·14 model runs) with bootstrap
+      95 % intervals, and the FOSM (perturbation) mean and std.
+  halfcar interval --config FILE [--k K] [--threads N] [--json]
+      Bounds of every output over the box mean ± K·σ (default K = 1) by the
+      vertex method (all 4096 corners), checked by interior sampling.
   halfcar mean [--config FILE]
       Deterministic analysis of the mean vehicle (matrices of eq. 8, modes,
       damped modes, mean squares by both methods) as JSON.
@@ -203,6 +210,51 @@ fn dispatch(args: &[String]) -> Result<String, CliError> {
             std::fs::write(out, html.as_bytes()).map_err(|e| CliError::Input(format!("cannot write '{out}': {e}")))?;
             Ok(format!("halfcar: wrote {out} ({} bytes)", html.len()))
         }
+        "sensitivity" => {
+            let path = o.value("--config")?.ok_or_else(|| CliError::Usage("sensitivity needs --config FILE".into()))?;
+            let json = o.flag("--json");
+            let t = threads(&mut o)?;
+            o.finish()?;
+            let spec = read_config(Some(path))?.to_spec()?;
+            let sobol = sensitivity::SobolPlan::new(&spec, spec.samples)?.run(t)?;
+            let fosm = sensitivity::fosm(&spec)?;
+            if json {
+                to_json(&serde_json::json!({
+                    "version": halfcar::VERSION,
+                    "config": Config::from_spec(&spec),
+                    "base_samples": sobol.base_samples,
+                    "evaluations": sobol.evaluations,
+                    "outputs": sobol.outputs,
+                    "fosm": fosm,
+                }))
+            } else {
+                Ok(render_sensitivity(&sobol, &fosm))
+            }
+        }
+        "interval" => {
+            let path = o.value("--config")?.ok_or_else(|| CliError::Usage("interval needs --config FILE".into()))?;
+            let k: f64 = o.number("--k", "a number")?.unwrap_or(1.0);
+            let json = o.flag("--json");
+            let t = threads(&mut o)?;
+            o.finish()?;
+            let spec = read_config(Some(path))?.to_spec()?;
+            let bx = sensitivity::IntervalBox::from_sigma(&spec, k)?;
+            let r = sensitivity::interval(&spec, &bx, t)?;
+            if json {
+                to_json(&serde_json::json!({"version": halfcar::VERSION, "config": Config::from_spec(&spec), "k": k, "result": r}))
+            } else {
+                let mut s = format!("Interval bounds over mean ± {k}·σ (vertex method, {} corners; {} interior samples check it)\n", r.corners, r.interior_samples);
+                for (key, b) in &r.outputs {
+                    s.push_str(&format!(
+                        "  {key:<18} [{:.6e}, {:.6e}]{}\n",
+                        b.lower,
+                        b.upper,
+                        if b.vertex_exact { String::new() } else { format!("  NOT exact: interior samples reach [{:.6e}, {:.6e}]", b.sampled_min, b.sampled_max) }
+                    ));
+                }
+                Ok(s)
+            }
+        }
         "mean" => {
             let path = o.value("--config")?;
             o.finish()?;
@@ -216,4 +268,30 @@ fn dispatch(args: &[String]) -> Result<String, CliError> {
 /// Current UTC time as RFC 3339 (seconds).
 fn now_utc() -> String {
     humantime::format_rfc3339_seconds(std::time::SystemTime::now()).to_string()
+}
+
+fn render_sensitivity(sobol: &sensitivity::SobolResult, fosm: &std::collections::BTreeMap<String, sensitivity::FosmOutput>) -> String {
+    use std::fmt::Write;
+    let mut s = format!(
+        "Sobol indices (Saltelli/Jansen estimators, N = {}, {} model runs; bootstrap 95 % intervals) and FOSM\n",
+        sobol.base_samples, sobol.evaluations
+    );
+    for (key, o) in &sobol.outputs {
+        let mut ranked: Vec<(&str, f64)> = o.total.iter().map(|(k, v)| (*k, *v)).collect();
+        ranked.sort_by(|a, b| b.1.total_cmp(&a.1));
+        let _ = write!(s, "{key}:");
+        if o.variance == 0.0 {
+            let _ = writeln!(s, " does not vary");
+            continue;
+        }
+        for (p, st) in ranked.iter().take(4) {
+            let ci = o.total_ci[p];
+            let _ = write!(s, "  {p} S_T={st:.3} [{:.3},{:.3}] S={:.3}", ci[0], ci[1], o.first_order[p]);
+        }
+        if let Some(f) = fosm.get(key) {
+            let _ = write!(s, "   | FOSM mean {:.5e} std {:.5e}", f.mean, f.std);
+        }
+        s.push('\n');
+    }
+    s
 }

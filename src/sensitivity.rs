@@ -1,0 +1,554 @@
+//! Which parameter matters? Variance-based (Sobol) indices, first-order
+//! second-moment (FOSM) perturbation estimates, and interval bounds by the
+//! vertex method — the modern answer and the paper's closing suggestion,
+//! on the same model.
+
+use crate::error::{Error, Result};
+use crate::montecarlo::{evaluate, outputs, RunSpec};
+use crate::params::{Param, ParamValues, N_PARAMS};
+use crate::stats::Moments;
+use rand::RngExt;
+use rand_chacha::rand_core::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use serde::Serialize;
+use std::collections::BTreeMap;
+
+/// Base samples per Sobol batch.
+pub const SOBOL_BATCH: usize = 50;
+/// Largest base sample size N (the model is evaluated N·(k + 2) times).
+pub const SOBOL_MAX_BASE: u64 = 100_000;
+/// Bootstrap resamples for the confidence intervals.
+pub const BOOTSTRAP: usize = 200;
+
+/// Saltelli sampling plan: matrices A and B of N rows each (independent
+/// draws of the twelve parameters), and A_B⁽ⁱ⁾ = A with column i from B.
+/// Row j of A is Monte-Carlo sample j of seed `seed ⊕ A_TAG`, of B of seed
+/// `seed ⊕ B_TAG`, so the plan is deterministic from the seed.
+#[derive(Debug, Clone)]
+pub struct SobolPlan {
+    spec: RunSpec,
+    base: u64,
+}
+
+const A_TAG: u64 = 0x5A17_E111_0000_0001;
+const B_TAG: u64 = 0x5A17_E111_0000_0002;
+
+/// Model outputs of one Sobol batch: for each base row j, `2 + k` output
+/// vectors (f(A_j), f(B_j), f(A_B⁽¹⁾_j) … f(A_B⁽ᵏ⁾_j)).
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
+pub struct SobolBatch {
+    /// Batch number.
+    pub index: usize,
+    /// Base rows in the batch.
+    pub count: usize,
+    /// `count × (2 + k) × n_outputs` values.
+    pub values: Vec<f64>,
+}
+
+impl SobolPlan {
+    /// Plan for the config's means and CoVs with `base` rows (N).
+    pub fn new(spec: &RunSpec, base: u64) -> Result<Self> {
+        if base < 2 || base > SOBOL_MAX_BASE {
+            return Err(Error::invalid("samples", base, format!("Sobol base sample size must be from 2 to {SOBOL_MAX_BASE}")));
+        }
+        Ok(SobolPlan { spec: spec.clone(), base })
+    }
+
+    /// Model evaluations in total: N·(k + 2).
+    pub fn evaluations(&self) -> u64 {
+        self.base * (N_PARAMS as u64 + 2)
+    }
+
+    /// Number of batches.
+    pub fn n_batches(&self) -> usize {
+        (self.base as usize).div_ceil(SOBOL_BATCH)
+    }
+
+    /// Evaluate batch `index`.
+    pub fn run_batch(&self, index: usize) -> Result<SobolBatch> {
+        if index >= self.n_batches() {
+            return Err(Error::invalid("batch", index, format!("must be below {}", self.n_batches())));
+        }
+        let n_out = outputs(self.spec.method).len();
+        let start = index * SOBOL_BATCH;
+        let count = SOBOL_BATCH.min(self.base as usize - start);
+        let mut values = vec![0.0; count * (N_PARAMS + 2) * n_out];
+        let u = &self.spec.uncertainty;
+        let s = &self.spec;
+        for (r, chunk) in values.chunks_mut((N_PARAMS + 2) * n_out).enumerate() {
+            let j = (start + r) as u64;
+            let a = u.draw(s.seed ^ A_TAG, j)?.0;
+            let b = u.draw(s.seed ^ B_TAG, j)?.0;
+            let mut rows = chunk.chunks_mut(n_out);
+            evaluate(&a, &s.road, &s.band, s.method, rows.next().expect("row"))?;
+            evaluate(&b, &s.road, &s.band, s.method, rows.next().expect("row"))?;
+            for (p, row) in Param::ALL.iter().zip(rows) {
+                let ab = a.with(*p, b.get(*p))?;
+                evaluate(&ab, &s.road, &s.band, s.method, row)?;
+            }
+        }
+        Ok(SobolBatch { index, count, values })
+    }
+
+    /// Compute every batch on `threads` threads and estimate the indices.
+    #[cfg(not(target_arch = "wasm32"))]
+    pub fn run(&self, threads: usize) -> Result<SobolResult> {
+        let n = self.n_batches();
+        let next = std::sync::atomic::AtomicUsize::new(0);
+        let results = std::sync::Mutex::new(vec![None; n]);
+        std::thread::scope(|sc| {
+            for _ in 0..threads.clamp(1, 256) {
+                sc.spawn(|| loop {
+                    let b = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                    if b >= n {
+                        break;
+                    }
+                    let r = self.run_batch(b);
+                    if let Ok(mut v) = results.lock() {
+                        v[b] = Some(r);
+                    }
+                });
+            }
+        });
+        let mut acc = SobolAccumulator::new(self);
+        for r in results.into_inner().map_err(|_| Error::numerical("Sobol", "a worker thread panicked"))? {
+            acc.add(r.ok_or_else(|| Error::numerical("Sobol", "a batch is missing"))??)?;
+        }
+        acc.finish()
+    }
+}
+
+/// Collects Sobol batches (any order) and estimates the indices.
+#[derive(Debug, Clone)]
+pub struct SobolAccumulator {
+    plan: SobolPlan,
+    batches: Vec<Option<SobolBatch>>,
+}
+
+impl SobolAccumulator {
+    /// Empty accumulator for `plan`.
+    pub fn new(plan: &SobolPlan) -> Self {
+        SobolAccumulator { plan: plan.clone(), batches: vec![None; plan.n_batches()] }
+    }
+
+    /// Add a batch.
+    pub fn add(&mut self, b: SobolBatch) -> Result<()> {
+        let n_out = outputs(self.plan.spec.method).len();
+        let expected = SOBOL_BATCH.min(self.plan.base as usize - (b.index * SOBOL_BATCH).min(self.plan.base as usize));
+        match self.batches.get_mut(b.index) {
+            Some(slot @ None) if b.count == expected && b.values.len() == b.count * (N_PARAMS + 2) * n_out => {
+                *slot = Some(b);
+                Ok(())
+            }
+            Some(Some(_)) => Err(Error::invalid("batch", b.index, "was already added")),
+            _ => Err(Error::invalid("batch", b.index, "does not belong to this Sobol run")),
+        }
+    }
+
+    /// Batches added so far.
+    pub fn done(&self) -> usize {
+        self.batches.iter().filter(|b| b.is_some()).count()
+    }
+
+    /// Estimate first-order (Saltelli 2010) and total (Jansen 1999) indices
+    /// with bootstrap 95 % intervals, for every output.
+    pub fn finish(&self) -> Result<SobolResult> {
+        let keys: Vec<String> = outputs(self.plan.spec.method).into_iter().map(|o| o.key).collect();
+        let n_out = keys.len();
+        let stride = (N_PARAMS + 2) * n_out;
+        let mut rows: Vec<&[f64]> = Vec::with_capacity(self.plan.base as usize);
+        for b in &self.batches {
+            let b = b.as_ref().ok_or_else(|| Error::numerical("Sobol", "not every batch has been computed"))?;
+            rows.extend(b.values.chunks(stride));
+        }
+        let mut out = BTreeMap::new();
+        for (c, key) in keys.iter().enumerate() {
+            let fa: Vec<f64> = rows.iter().map(|r| r[c]).collect();
+            let fb: Vec<f64> = rows.iter().map(|r| r[n_out + c]).collect();
+            let fab: Vec<Vec<f64>> = (0..N_PARAMS).map(|i| rows.iter().map(|r| r[(2 + i) * n_out + c]).collect()).collect();
+            out.insert(key.clone(), OutputIndices::estimate(&fa, &fb, &fab, self.plan.spec.seed ^ c as u64));
+        }
+        Ok(SobolResult { base_samples: self.plan.base, evaluations: self.plan.evaluations(), outputs: out })
+    }
+}
+
+/// Sobol indices of every output.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SobolResult {
+    /// Base sample size N.
+    pub base_samples: u64,
+    /// Model evaluations, N·(k + 2).
+    pub evaluations: u64,
+    /// Per output.
+    pub outputs: BTreeMap<String, OutputIndices>,
+}
+
+/// Indices of one output with respect to each parameter.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct OutputIndices {
+    /// First-order indices S_i.
+    pub first_order: BTreeMap<&'static str, f64>,
+    /// Total indices S_Ti.
+    pub total: BTreeMap<&'static str, f64>,
+    /// Bootstrap 95 % percentile intervals of S_i.
+    pub first_order_ci: BTreeMap<&'static str, [f64; 2]>,
+    /// Bootstrap 95 % percentile intervals of S_Ti.
+    pub total_ci: BTreeMap<&'static str, [f64; 2]>,
+    /// Total variance of the output (0: the output does not vary, indices are 0).
+    pub variance: f64,
+}
+
+/// First-order and total indices from model outputs on A, B and A_B⁽ⁱ⁾
+/// rows `idx`: `V = Var(f(A) ∪ f(B))`,
+/// `S_i = (1/N) Σ (f(B) − f̄)(f(A_B⁽ⁱ⁾) − f(A)) / V` (Saltelli et al. 2010, eq. b, centred),
+/// `S_Ti = (1/2N) Σ (f(A) − f(A_B⁽ⁱ⁾))² / V` (Jansen 1999).
+pub fn sobol_estimates(fa: &[f64], fb: &[f64], fab: &[Vec<f64>], idx: &[usize]) -> (f64, Vec<f64>, Vec<f64>) {
+    let mut m = Moments::default();
+    for &j in idx {
+        m.push(fa[j]);
+        m.push(fb[j]);
+    }
+    let v = m.std() * m.std();
+    // Centring f(B) leaves the estimator's expectation unchanged (E[f(A_B) − f(A)] = 0)
+    // and removes the variance that a large mean adds (ω₃ ≈ 29 ± 2 rad/s).
+    let f0 = m.mean();
+    let n = idx.len() as f64;
+    let k = fab.len();
+    if !(v > 0.0) {
+        return (0.0, vec![0.0; k], vec![0.0; k]);
+    }
+    let mut s = vec![0.0; k];
+    let mut st = vec![0.0; k];
+    for i in 0..k {
+        let (mut a, mut b) = (0.0, 0.0);
+        for &j in idx {
+            a += (fb[j] - f0) * (fab[i][j] - fa[j]);
+            let d = fa[j] - fab[i][j];
+            b += d * d;
+        }
+        s[i] = a / n / v;
+        st[i] = b / (2.0 * n) / v;
+    }
+    (v, s, st)
+}
+
+impl OutputIndices {
+    fn estimate(fa: &[f64], fb: &[f64], fab: &[Vec<f64>], seed: u64) -> Self {
+        let n = fa.len();
+        let all: Vec<usize> = (0..n).collect();
+        let (v, s, st) = sobol_estimates(fa, fb, fab, &all);
+        let k = fab.len();
+        let mut boot_s = vec![Vec::with_capacity(BOOTSTRAP); k];
+        let mut boot_st = vec![Vec::with_capacity(BOOTSTRAP); k];
+        let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0xB007_57A9);
+        let mut idx = vec![0usize; n];
+        for _ in 0..BOOTSTRAP {
+            for x in idx.iter_mut() {
+                *x = (rng.random::<u64>() % n as u64) as usize;
+            }
+            let (_, bs, bst) = sobol_estimates(fa, fb, fab, &idx);
+            for i in 0..k {
+                boot_s[i].push(bs[i]);
+                boot_st[i].push(bst[i]);
+            }
+        }
+        let ci = |mut xs: Vec<f64>| {
+            xs.sort_by(f64::total_cmp);
+            [crate::stats::quantile_sorted(&xs, 0.025), crate::stats::quantile_sorted(&xs, 0.975)]
+        };
+        let keys = Param::ALL.map(|p| p.key());
+        OutputIndices {
+            first_order: keys.iter().zip(&s).map(|(k, x)| (*k, *x)).collect(),
+            total: keys.iter().zip(&st).map(|(k, x)| (*k, *x)).collect(),
+            first_order_ci: keys.iter().zip(boot_s).map(|(k, x)| (*k, ci(x))).collect(),
+            total_ci: keys.iter().zip(boot_st).map(|(k, x)| (*k, ci(x))).collect(),
+            variance: v,
+        }
+    }
+}
+
+/// First-order second-moment estimate of one output.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FosmOutput {
+    /// f(μ): the first-order mean.
+    pub mean: f64,
+    /// f(μ) + ½ Σ ∂²f/∂x_i² σ_i²: the mean with the diagonal second-order correction.
+    pub mean_second_order: f64,
+    /// √(Σ (∂f/∂x_i)² σ_i²): the first-order standard deviation (independent inputs).
+    pub std: f64,
+    /// ∂f/∂x_i at the mean, per parameter (units of the output per unit of the parameter).
+    pub gradient: BTreeMap<&'static str, f64>,
+    /// Share of the first-order variance from each parameter, (∂f/∂x_i σ_i)² / Σ.
+    pub variance_share: BTreeMap<&'static str, f64>,
+}
+
+/// FOSM estimates of every output: derivatives by central differences with
+/// relative step h = 10⁻³ and Richardson extrapolation (h, h/2), error O(h⁴).
+pub fn fosm(spec: &RunSpec) -> Result<BTreeMap<String, FosmOutput>> {
+    let keys: Vec<String> = outputs(spec.method).into_iter().map(|o| o.key).collect();
+    let n_out = keys.len();
+    let mu = spec.uncertainty.mean_vehicle();
+    let eval = |p: &ParamValues| -> Result<Vec<f64>> {
+        let mut o = vec![0.0; n_out];
+        evaluate(p, &spec.road, &spec.band, spec.method, &mut o)?;
+        Ok(o)
+    };
+    let f0 = eval(&mu)?;
+    let mut grad = vec![[0.0; N_PARAMS]; n_out];
+    let mut curv = vec![[0.0; N_PARAMS]; n_out];
+    for p in Param::ALL {
+        let x = mu.get(p);
+        let h = 1e-3 * x;
+        let at = |d: f64| eval(&mu.with(p, x + d)?);
+        let (fp, fm, fp2, fm2) = (at(h)?, at(-h)?, at(h / 2.0)?, at(-h / 2.0)?);
+        for c in 0..n_out {
+            let d1 = (fp[c] - fm[c]) / (2.0 * h);
+            let d2 = (fp2[c] - fm2[c]) / h;
+            grad[c][p.index()] = (4.0 * d2 - d1) / 3.0;
+            let c1 = (fp[c] - 2.0 * f0[c] + fm[c]) / (h * h);
+            let c2 = (fp2[c] - 2.0 * f0[c] + fm2[c]) / (h * h / 4.0);
+            curv[c][p.index()] = (4.0 * c2 - c1) / 3.0;
+        }
+    }
+    let sigma = Param::ALL.map(|p| {
+        let s = spec.uncertainty.spec(p);
+        s.cov * s.mean
+    });
+    let mut out = BTreeMap::new();
+    for (c, key) in keys.iter().enumerate() {
+        let contrib: Vec<f64> = (0..N_PARAMS).map(|i| (grad[c][i] * sigma[i]).powi(2)).collect();
+        let var: f64 = contrib.iter().sum();
+        let second: f64 = (0..N_PARAMS).map(|i| 0.5 * curv[c][i] * sigma[i] * sigma[i]).sum();
+        let names = Param::ALL.map(|p| p.key());
+        out.insert(
+            key.clone(),
+            FosmOutput {
+                mean: f0[c],
+                mean_second_order: f0[c] + second,
+                std: var.sqrt(),
+                gradient: names.iter().zip(&grad[c]).map(|(k, g)| (*k, *g)).collect(),
+                variance_share: names.iter().zip(&contrib).map(|(k, x)| (*k, if var > 0.0 { x / var } else { 0.0 })).collect(),
+            },
+        );
+    }
+    Ok(out)
+}
+
+/// Interval box of the parameters: `[lo_i, hi_i]`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct IntervalBox {
+    lo: [f64; N_PARAMS],
+    hi: [f64; N_PARAMS],
+}
+
+impl IntervalBox {
+    /// `mean ± k·σ` for each parameter (σ = CoV·mean); every lower edge must stay > 0.
+    pub fn from_sigma(spec: &RunSpec, k: f64) -> Result<Self> {
+        if !(k.is_finite() && k >= 0.0 && k <= 10.0) {
+            return Err(Error::invalid("k", k, "must be a number from 0 to 10"));
+        }
+        let mut lo = [0.0; N_PARAMS];
+        let mut hi = [0.0; N_PARAMS];
+        for p in Param::ALL {
+            let s = spec.uncertainty.spec(p);
+            let half = k * s.cov * s.mean;
+            lo[p.index()] = s.mean - half;
+            hi[p.index()] = s.mean + half;
+        }
+        Self::new(lo, hi)
+    }
+
+    /// Explicit bounds, validated: finite, 0 < lo ≤ hi.
+    pub fn new(lo: [f64; N_PARAMS], hi: [f64; N_PARAMS]) -> Result<Self> {
+        for p in Param::ALL {
+            let (a, b) = (lo[p.index()], hi[p.index()]);
+            if !(a.is_finite() && b.is_finite() && a > 0.0 && a <= b) {
+                return Err(Error::invalid(format!("interval.{}", p.key()), format!("[{a}, {b}]"), "needs 0 < lower ≤ upper (reduce k or the CoV)"));
+            }
+        }
+        Ok(IntervalBox { lo, hi })
+    }
+
+    /// Corner `m` (bit i set: parameter i at its upper bound).
+    pub fn corner(&self, m: u32) -> Result<ParamValues> {
+        ParamValues::new(std::array::from_fn(|i| if m >> i & 1 == 1 { self.hi[i] } else { self.lo[i] }))
+    }
+
+    /// Uniform point of the box from a uniform vector in [0, 1)¹².
+    pub fn point(&self, u: &[f64; N_PARAMS]) -> Result<ParamValues> {
+        ParamValues::new(std::array::from_fn(|i| self.lo[i] + u[i] * (self.hi[i] - self.lo[i])))
+    }
+}
+
+/// Bounds of one output.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct OutputBounds {
+    /// Lower bound by the vertex method.
+    pub lower: f64,
+    /// Upper bound by the vertex method.
+    pub upper: f64,
+    /// Corner giving the lower bound: `"lo"`/`"hi"` per parameter.
+    pub lower_corner: BTreeMap<&'static str, &'static str>,
+    /// Corner giving the upper bound.
+    pub upper_corner: BTreeMap<&'static str, &'static str>,
+    /// Smallest value over dense interior sampling.
+    pub sampled_min: f64,
+    /// Largest value over dense interior sampling.
+    pub sampled_max: f64,
+    /// False where an interior sample falls outside the vertex bounds: the
+    /// output is not monotone in the box and the vertex bounds are not exact.
+    pub vertex_exact: bool,
+    /// Reported lower bound: the vertex bound, widened to the sampled
+    /// minimum where the vertex method is not exact.
+    pub bound_lower: f64,
+    /// Reported upper bound (likewise).
+    pub bound_upper: f64,
+}
+
+/// Interval analysis result.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct IntervalResult {
+    /// Corners evaluated (2¹²).
+    pub corners: u32,
+    /// Interior samples evaluated.
+    pub interior_samples: u32,
+    /// Per output.
+    pub outputs: BTreeMap<String, OutputBounds>,
+}
+
+/// Interior samples used to check the vertex method.
+pub const INTERVAL_INTERIOR: u32 = 4096;
+
+/// Vertex method over all 2¹² corners, checked by uniform interior sampling.
+#[cfg(not(target_arch = "wasm32"))]
+pub fn interval(spec: &RunSpec, bx: &IntervalBox, threads: usize) -> Result<IntervalResult> {
+    let n_out = outputs(spec.method).len();
+    let total = (1u32 << N_PARAMS) + INTERVAL_INTERIOR;
+    let next = std::sync::atomic::AtomicU32::new(0);
+    let values = std::sync::Mutex::new(vec![0.0; total as usize * n_out]);
+    let failed = std::sync::Mutex::new(None);
+    std::thread::scope(|sc| {
+        for _ in 0..threads.clamp(1, 256) {
+            sc.spawn(|| {
+                let mut row = vec![0.0; n_out];
+                loop {
+                    let m = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                    if m >= total {
+                        break;
+                    }
+                    let r = interval_point(spec, bx, m).and_then(|p| evaluate(&p, &spec.road, &spec.band, spec.method, &mut row));
+                    match r {
+                        Ok(_) => {
+                            if let Ok(mut v) = values.lock() {
+                                v[m as usize * n_out..(m as usize + 1) * n_out].copy_from_slice(&row);
+                            }
+                        }
+                        Err(e) => {
+                            if let Ok(mut f) = failed.lock() {
+                                f.get_or_insert(e);
+                            }
+                        }
+                    }
+                }
+            });
+        }
+    });
+    if let Some(e) = failed.into_inner().ok().flatten() {
+        return Err(e);
+    }
+    let v = values.into_inner().map_err(|_| Error::numerical("interval", "a worker thread panicked"))?;
+    Ok(interval_result(spec, &v))
+}
+
+/// Point `m` of the interval plan: corners first (m < 2¹²), then interior
+/// samples drawn from the seed.
+pub fn interval_point(spec: &RunSpec, bx: &IntervalBox, m: u32) -> Result<ParamValues> {
+    let corners = 1u32 << N_PARAMS;
+    if m < corners {
+        bx.corner(m)
+    } else {
+        let mut rng = ChaCha8Rng::seed_from_u64(spec.seed ^ 0x1A7E_7A15);
+        rng.set_stream(u64::from(m - corners));
+        let u: [f64; N_PARAMS] = std::array::from_fn(|_| rng.random::<f64>());
+        bx.point(&u)
+    }
+}
+
+/// Reduce the evaluated plan (`(2¹² + interior) × n_outputs` values) to bounds.
+pub fn interval_result(spec: &RunSpec, values: &[f64]) -> IntervalResult {
+    let keys: Vec<String> = outputs(spec.method).into_iter().map(|o| o.key).collect();
+    let n_out = keys.len();
+    let corners = 1usize << N_PARAMS;
+    let rows: Vec<&[f64]> = values.chunks(n_out).collect();
+    let corner_map = |m: usize| -> BTreeMap<&'static str, &'static str> {
+        Param::ALL.iter().map(|p| (p.key(), if m >> p.index() & 1 == 1 { "hi" } else { "lo" })).collect()
+    };
+    let mut out = BTreeMap::new();
+    for (c, key) in keys.iter().enumerate() {
+        let (mut lo, mut hi, mut lo_m, mut hi_m) = (f64::INFINITY, f64::NEG_INFINITY, 0, 0);
+        for (m, r) in rows.iter().take(corners).enumerate() {
+            if r[c] < lo {
+                lo = r[c];
+                lo_m = m;
+            }
+            if r[c] > hi {
+                hi = r[c];
+                hi_m = m;
+            }
+        }
+        let (smin, smax) = rows[corners..].iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), r| (a.min(r[c]), b.max(r[c])));
+        let tol = 1e-12 * lo.abs().max(hi.abs());
+        out.insert(
+            key.clone(),
+            OutputBounds {
+                lower: lo,
+                upper: hi,
+                lower_corner: corner_map(lo_m),
+                upper_corner: corner_map(hi_m),
+                sampled_min: smin,
+                sampled_max: smax,
+                vertex_exact: smin >= lo - tol && smax <= hi + tol,
+                bound_lower: lo.min(smin),
+                bound_upper: hi.max(smax),
+            },
+        );
+    }
+    IntervalResult { corners: corners as u32, interior_samples: (rows.len() - corners) as u32, outputs: out }
+}
+
+#[cfg(all(test, not(target_arch = "wasm32")))]
+mod tests {
+    use super::*;
+
+    /// Ishigami function (a = 7, b = 0.1) on [−π, π]³, known indices:
+    /// S = (0.3139, 0.4424, 0), S_T = (0.5576, 0.4424, 0.2437).
+    #[test]
+    fn estimators_recover_the_ishigami_indices() {
+        let f = |x: &[f64; 3]| libm::sin(x[0]) + 7.0 * libm::sin(x[1]).powi(2) + 0.1 * x[2].powi(4) * libm::sin(x[0]);
+        let n = 20_000;
+        let mut rng = ChaCha8Rng::seed_from_u64(42);
+        let pi = std::f64::consts::PI;
+        let mut draw = || -> [f64; 3] { std::array::from_fn(|_| -pi + 2.0 * pi * rng.random::<f64>()) };
+        let a: Vec<[f64; 3]> = (0..n).map(|_| draw()).collect();
+        let b: Vec<[f64; 3]> = (0..n).map(|_| draw()).collect();
+        let fa: Vec<f64> = a.iter().map(f).collect();
+        let fb: Vec<f64> = b.iter().map(f).collect();
+        let fab: Vec<Vec<f64>> = (0..3)
+            .map(|i| a.iter().zip(&b).map(|(x, y)| {
+                let mut z = *x;
+                z[i] = y[i];
+                f(&z)
+            }).collect())
+            .collect();
+        let idx: Vec<usize> = (0..n).collect();
+        let (v, s, st) = sobol_estimates(&fa, &fb, &fab, &idx);
+        // V = a²/8 + b π⁴/5 + b² π⁸/18 + 1/2.
+        let v_exact = 49.0 / 8.0 + 0.1 * pi.powi(4) / 5.0 + 0.01 * pi.powi(8) / 18.0 + 0.5;
+        assert!((v / v_exact - 1.0).abs() < 0.03, "V {v} vs {v_exact}");
+        let (s_exact, st_exact) = ([0.3139, 0.4424, 0.0], [0.5576, 0.4424, 0.2437]);
+        for i in 0..3 {
+            assert!((s[i] - s_exact[i]).abs() < 0.03, "S{} {} vs {}", i + 1, s[i], s_exact[i]);
+            assert!((st[i] - st_exact[i]).abs() < 0.03, "ST{} {} vs {}", i + 1, st[i], st_exact[i]);
+        }
+    }
+}
