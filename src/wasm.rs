@@ -304,3 +304,106 @@ pub fn import_report(html: &str) -> Result<JsValue, JsError> {
 pub fn response_info() -> Result<JsValue, JsError> {
     to_js(&Response::ALL.map(|r| r.info()))
 }
+
+/// Computes Sobol batches of one run (used inside a worker). The base
+/// sample size N is the config's `samples`; N·14 model evaluations.
+#[wasm_bindgen]
+pub struct SobolRunner {
+    plan: crate::sensitivity::SobolPlan,
+}
+
+/// One Sobol batch: `count × 14 × nOutputs` values.
+#[wasm_bindgen(getter_with_clone)]
+pub struct SobolBatchOut {
+    /// Batch number.
+    pub index: usize,
+    /// Base rows in the batch.
+    pub count: usize,
+    /// Values.
+    pub values: Float64Array,
+}
+
+#[wasm_bindgen]
+impl SobolRunner {
+    /// Validate the config; throws with the field named.
+    #[wasm_bindgen(constructor)]
+    pub fn new(config: JsValue) -> Result<SobolRunner, JsError> {
+        let spec = parse_spec(config)?;
+        Ok(SobolRunner { plan: crate::sensitivity::SobolPlan::new(&spec, spec.samples).map_err(js_err)? })
+    }
+
+    /// Number of batches.
+    #[wasm_bindgen(getter, js_name = nBatches)]
+    pub fn n_batches(&self) -> usize {
+        self.plan.n_batches()
+    }
+
+    /// Model evaluations in total.
+    #[wasm_bindgen(getter)]
+    pub fn evaluations(&self) -> f64 {
+        self.plan.evaluations() as f64
+    }
+
+    /// Compute batch `index`.
+    #[wasm_bindgen(js_name = runBatch)]
+    pub fn run_batch(&self, index: usize) -> Result<SobolBatchOut, JsError> {
+        let b = self.plan.run_batch(index).map_err(js_err)?;
+        Ok(SobolBatchOut { index: b.index, count: b.count, values: Float64Array::from(b.values.as_slice()) })
+    }
+}
+
+/// Collects Sobol batches on the main thread and estimates the indices.
+#[wasm_bindgen]
+pub struct SobolCollector {
+    acc: crate::sensitivity::SobolAccumulator,
+}
+
+#[wasm_bindgen]
+impl SobolCollector {
+    /// An empty collector for a config.
+    #[wasm_bindgen(constructor)]
+    pub fn new(config: JsValue) -> Result<SobolCollector, JsError> {
+        let spec = parse_spec(config)?;
+        let plan = crate::sensitivity::SobolPlan::new(&spec, spec.samples).map_err(js_err)?;
+        Ok(SobolCollector { acc: crate::sensitivity::SobolAccumulator::new(&plan) })
+    }
+
+    /// Add one batch.
+    pub fn add(&mut self, index: usize, count: usize, values: Vec<f64>) -> Result<(), JsError> {
+        self.acc.add(crate::sensitivity::SobolBatch { index, count, values }).map_err(js_err)
+    }
+
+    /// Batches added.
+    #[wasm_bindgen(getter)]
+    pub fn done(&self) -> usize {
+        self.acc.done()
+    }
+
+    /// `{base_samples, evaluations, outputs: {NAME: {first_order, total, first_order_ci, total_ci, variance}}}`.
+    pub fn finish(&self) -> Result<JsValue, JsError> {
+        to_js(&self.acc.finish().map_err(js_err)?)
+    }
+}
+
+/// First-order second-moment estimates of every output (instant).
+#[wasm_bindgen]
+pub fn fosm(config: JsValue) -> Result<JsValue, JsError> {
+    to_js(&crate::sensitivity::fosm(&parse_spec(config)?).map_err(js_err)?)
+}
+
+/// Interval bounds over mean ± k·σ by the vertex method (4096 corners and
+/// 4096 interior checks; run it in a worker).
+#[wasm_bindgen(js_name = intervalBounds)]
+pub fn interval_bounds(config: JsValue, k: f64) -> Result<JsValue, JsError> {
+    use crate::sensitivity::{interval_point, interval_result, IntervalBox, INTERVAL_INTERIOR};
+    let spec = parse_spec(config)?;
+    let bx = IntervalBox::from_sigma(&spec, k).map_err(js_err)?;
+    let n_out = montecarlo::outputs(spec.method).len();
+    let total = (1u32 << N_PARAMS) + INTERVAL_INTERIOR;
+    let mut values = vec![0.0; total as usize * n_out];
+    for (m, row) in values.chunks_mut(n_out).enumerate() {
+        let p = interval_point(&spec, &bx, m as u32).map_err(js_err)?;
+        montecarlo::evaluate(&p, &spec.road, &spec.band, spec.method, row).map_err(js_err)?;
+    }
+    to_js(&interval_result(&spec, &values))
+}
