@@ -106,8 +106,9 @@ pub struct DampedModes {
 }
 
 impl DampedModes {
-    /// Eigenvalues of the state matrix (real Schur form), each refined by
-    /// Newton steps on det(Q(λ)) with Q(λ) = K + λC + λ²M.
+    /// Eigenvalues of the state matrix (real Schur form). They are
+    /// backward stable (tests check that Q(λ) = K + λC + λ²M is singular to
+    /// ~1e-12 at each), so no Newton refinement is needed.
     pub fn new(sys: &SystemMatrices) -> Result<Self> {
         let s = mass_scaled(sys);
         let a = SMatrix::<f64, 8, 8>::from_fn(|i, j| match (i < 4, j < 4) {
@@ -120,9 +121,7 @@ impl DampedModes {
             .ok_or_else(|| Error::numerical("damped modes", "Schur decomposition did not converge"))?;
         let ev = schur.complex_eigenvalues();
         let mut eigenvalues = [Complex::new(0.0, 0.0); 8];
-        for (k, e) in ev.iter().enumerate() {
-            eigenvalues[k] = crate::numerics::refine_quadratic_eigenvalue(sys, *e);
-        }
+        eigenvalues.copy_from_slice(ev.as_slice());
         if eigenvalues.iter().any(|l| !(l.re.is_finite() && l.im.is_finite()) || l.re >= 0.0) {
             return Err(Error::numerical("damped modes", "an eigenvalue is not stable and finite"));
         }
