@@ -12,6 +12,9 @@ use crate::model::SystemMatrices;
 use crate::numerics::{cabs, Complex};
 use nalgebra::{Matrix4, SMatrix, SymmetricEigen, Vector4};
 
+/// Largest accepted ratio ω_max²/ω_min² (relative accuracy of ω_min² ≈ 1e-16 × ratio).
+pub const MAX_EIGEN_RATIO: f64 = 1e10;
+
 /// Undamped modes with the paper's modal damping ratios.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ModalAnalysis {
@@ -32,6 +35,15 @@ impl ModalAnalysis {
         let scaled = Matrix4::from_fn(|i, j| sys.stiffness[(i, j)] * inv_sqrt_m[i] * inv_sqrt_m[j]);
         let eig = SymmetricEigen::try_new(scaled, f64::EPSILON, 1000)
             .ok_or_else(|| Error::numerical("modal analysis", "symmetric eigen-solver did not converge"))?;
+        // Eigenvalues are accurate to ~ε·λ_max absolutely, so ω₁² loses
+        // relative accuracy as λ_max/λ_min grows; refuse beyond ~1e-6 relative.
+        let (lmin, lmax) = eig.eigenvalues.iter().fold((f64::INFINITY, 0.0f64), |(a, b), &l| (a.min(l), b.max(l)));
+        if lmin > 0.0 && lmax / lmin > MAX_EIGEN_RATIO {
+            return Err(Error::numerical(
+                "modal analysis",
+                format!("the highest and lowest natural frequencies differ by a factor {:.1e} (more than {:.0e}): the lowest cannot be computed accurately", (lmax / lmin).sqrt(), MAX_EIGEN_RATIO.sqrt()),
+            ));
+        }
         let mut order = [0usize, 1, 2, 3];
         order.sort_by(|&a, &b| eig.eigenvalues[a].total_cmp(&eig.eigenvalues[b]));
         let mut omega = [0.0; 4];
@@ -84,6 +96,9 @@ impl ModalAnalysis {
     }
 }
 
+/// Eigenvalues smaller than this fraction of the largest are refined.
+const REFINE_BELOW: f64 = 1e-2;
+
 /// One exact damped mode of the coupled system.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DampedMode {
@@ -106,9 +121,11 @@ pub struct DampedModes {
 }
 
 impl DampedModes {
-    /// Eigenvalues of the state matrix (real Schur form). They are
-    /// backward stable (tests check that Q(λ) = K + λC + λ²M is singular to
-    /// ~1e-12 at each), so no Newton refinement is needed.
+    /// Eigenvalues of the state matrix (real Schur form). These are accurate
+    /// to ~ε·max|λ| absolutely, so eigenvalues much smaller than the largest
+    /// (heavily overdamped modes, widely spread frequencies) are refined by
+    /// Newton steps on det Q(λ), Q(λ) = K + λC + λ²M, which is evaluated
+    /// accurately near them; for ordinary vehicles no refinement is needed.
     pub fn new(sys: &SystemMatrices) -> Result<Self> {
         let s = mass_scaled(sys);
         let a = SMatrix::<f64, 8, 8>::from_fn(|i, j| match (i < 4, j < 4) {
@@ -122,6 +139,12 @@ impl DampedModes {
         let ev = schur.complex_eigenvalues();
         let mut eigenvalues = [Complex::new(0.0, 0.0); 8];
         eigenvalues.copy_from_slice(ev.as_slice());
+        let largest = eigenvalues.iter().map(|l| cabs(*l)).fold(0.0, f64::max);
+        for l in eigenvalues.iter_mut() {
+            if cabs(*l) < REFINE_BELOW * largest {
+                *l = crate::numerics::refine_quadratic_eigenvalue(sys, *l);
+            }
+        }
         if eigenvalues.iter().any(|l| !(l.re.is_finite() && l.im.is_finite()) || l.re >= 0.0) {
             return Err(Error::numerical("damped modes", "an eigenvalue is not stable and finite"));
         }

@@ -61,8 +61,9 @@ pub struct ParamInfo {
     pub unit: &'static str,
     /// Table 1 mean value.
     pub table1: f64,
-    /// Smallest mean value accepted (a physical bound that keeps the
-    /// eigenproblem well conditioned).
+    /// Smallest mean value accepted: a bound on physically plausible road
+    /// vehicles (from a small trailer to a heavy truck), which also keeps the
+    /// eigenproblem well conditioned.
     pub min: f64,
     /// Largest mean value accepted.
     pub max: f64,
@@ -93,18 +94,18 @@ impl Param {
     /// Metadata: key, symbol, meaning, unit, Table 1 value and accepted range.
     pub fn info(self) -> ParamInfo {
         let (key, symbol, label, unit, table1, min, max) = match self {
-            Param::Ms => ("ms", "m_s", "body mass", "kg", 1794.4, 1.0, 1.0e6),
-            Param::Is => ("Is", "I_s", "body pitch inertia", "kg m²", 3443.05, 1.0, 1.0e7),
-            Param::Mu1 => ("mu1", "m_u1", "front wheel mass", "kg", 87.15, 0.1, 1.0e5),
-            Param::Mu2 => ("mu2", "m_u2", "rear wheel mass", "kg", 140.4, 0.1, 1.0e5),
-            Param::Cs1 => ("cs1", "c_s1", "front suspension damping", "N s/m", 1190.0, 1.0, 1.0e7),
-            Param::Cs2 => ("cs2", "c_s2", "rear suspension damping", "N s/m", 1000.0, 1.0, 1.0e7),
-            Param::Ks1 => ("ks1", "k_s1", "front suspension stiffness", "N/m", 66824.4, 10.0, 1.0e9),
-            Param::Ks2 => ("ks2", "k_s2", "rear suspension stiffness", "N/m", 18615.0, 10.0, 1.0e9),
-            Param::Kt1 => ("kt1", "k_t1", "front tyre stiffness", "N/m", 101115.0, 10.0, 1.0e9),
-            Param::Kt2 => ("kt2", "k_t2", "rear tyre stiffness", "N/m", 101115.0, 10.0, 1.0e9),
-            Param::L1 => ("l1", "l_1", "CG to front axle", "m", 1.271, 0.01, 100.0),
-            Param::L2 => ("l2", "l_2", "CG to rear axle", "m", 1.716, 0.01, 100.0),
+            Param::Ms => ("ms", "m_s", "body mass", "kg", 1794.4, 10.0, 1.0e5),
+            Param::Is => ("Is", "I_s", "body pitch inertia", "kg m²", 3443.05, 1.0, 1.0e6),
+            Param::Mu1 => ("mu1", "m_u1", "front wheel mass", "kg", 87.15, 1.0, 1.0e4),
+            Param::Mu2 => ("mu2", "m_u2", "rear wheel mass", "kg", 140.4, 1.0, 1.0e4),
+            Param::Cs1 => ("cs1", "c_s1", "front suspension damping", "N s/m", 1190.0, 10.0, 1.0e6),
+            Param::Cs2 => ("cs2", "c_s2", "rear suspension damping", "N s/m", 1000.0, 10.0, 1.0e6),
+            Param::Ks1 => ("ks1", "k_s1", "front suspension stiffness", "N/m", 66824.4, 100.0, 1.0e8),
+            Param::Ks2 => ("ks2", "k_s2", "rear suspension stiffness", "N/m", 18615.0, 100.0, 1.0e8),
+            Param::Kt1 => ("kt1", "k_t1", "front tyre stiffness", "N/m", 101115.0, 100.0, 1.0e8),
+            Param::Kt2 => ("kt2", "k_t2", "rear tyre stiffness", "N/m", 101115.0, 100.0, 1.0e8),
+            Param::L1 => ("l1", "l_1", "CG to front axle", "m", 1.271, 0.05, 20.0),
+            Param::L2 => ("l2", "l_2", "CG to rear axle", "m", 1.716, 0.05, 20.0),
         };
         ParamInfo { key, symbol, label, unit, table1, min, max }
     }

@@ -22,15 +22,16 @@ impl Default for Road {
 }
 
 impl Road {
-    /// Validate: both values finite and > 0.
+    /// Validate: A_b within [1e-12, 1] m and v within [1e-3, 1000] m/s
+    /// (finite, positive, and far beyond any real road or speed at both ends).
     pub fn validated(self) -> Result<Self> {
-        for (name, v) in [("road.a_b", self.a_b), ("road.speed", self.speed)] {
+        for (name, v, lo, hi, unit) in [("road.a_b", self.a_b, 1e-12, 1.0, "m"), ("road.speed", self.speed, 1e-3, 1e3, "m/s")] {
             if !(v.is_finite() && v > 0.0) {
                 return Err(Error::invalid(name, v, "must be finite and > 0"));
             }
-        }
-        if !(self.a_b * self.speed).is_normal() {
-            return Err(Error::invalid("road", format!("a_b·speed = {:e}", self.a_b * self.speed), "must be a normal positive number"));
+            if v < lo || v > hi {
+                return Err(Error::invalid(name, v, format!("must lie within [{lo:e}, {hi:e}] {unit}")));
+            }
         }
         Ok(self)
     }

@@ -190,8 +190,9 @@ impl PoleResidue {
                 let wd = w * (1.0 - z * z).sqrt();
                 (Complex::new(wd, z * w), Complex::new(-wd, z * w))
             } else {
+                // ω(ζ − √(ζ²−1)) written as ω/(ζ + √(ζ²−1)) to avoid cancellation.
                 let r = (z * z - 1.0).sqrt();
-                (Complex::new(0.0, w * (z + r)), Complex::new(0.0, w * (z - r)))
+                (Complex::new(0.0, w * (z + r)), Complex::new(0.0, w / (z + r)))
             };
             poles[2 * j] = qp;
             poles[2 * j + 1] = qm;
@@ -287,8 +288,11 @@ struct BandKernel {
     inv_diff: f64,
     /// `(conj L_k − ln(b/a)) / conj q_k` = ∫ dω / (ω (ω − q̄_k)).
     v: [Complex; 8],
-    /// `(L_k − conj L_l)/(q_k − q̄_l)` = ∫ dω / ((ω − q_k)(ω − q̄_l)), Hermitian.
+    /// `(L_k − conj L_l)/(q_k − q̄_l)` = ∫ dω / ((ω − q_k)(ω − q̄_l)), Hermitian:
+    /// the Gram matrix of the functions 1/(ω − q_k) on [a, b].
     w: [[Complex; 8]; 8],
+    /// `√W_kk`, the L² norms of 1/(ω − q_k) on [a, b].
+    norms: [f64; 8],
 }
 
 impl BandKernel {
@@ -305,7 +309,19 @@ impl BandKernel {
                 w[m][k] = w[k][m].conj();
             }
         }
-        BandKernel { inv_diff: 1.0 / a - 1.0 / b, v, w }
+        let norms = std::array::from_fn(|k| w[k][k].re.max(0.0).sqrt());
+        BandKernel { inv_diff: 1.0 / a - 1.0 / b, v, w, norms }
+    }
+
+    /// The integral `‖g₀/ω + Σ s_k/(ω − q_k)‖²` and, by the triangle
+    /// inequality, the square of the sum of its terms' norms: their ratio
+    /// bounds how much rounding the partial fractions' cancellation amplifies.
+    fn integrate_with_bound(&self, g0: Complex, s: &[Complex; 8]) -> (f64, f64) {
+        let mut bound = cabs(g0) * self.inv_diff.sqrt();
+        for k in 0..8 {
+            bound += cabs(s[k]) * self.norms[k];
+        }
+        (self.integrate(g0, s), bound * bound)
     }
 
     fn integrate(&self, g0: Complex, s: &[Complex; 8]) -> f64 {
@@ -327,6 +343,17 @@ impl BandKernel {
 
 /// Pole separation below which the partial fractions are not trusted.
 const MIN_POLE_SEPARATION: f64 = 1e-4;
+/// Largest accepted ratio of the terms' norm bound to the closed-form result
+/// (rounding amplification); beyond it the quadrature is used. With ε ≈ 1e-16
+/// this keeps the closed form's rounding error near 1e-10 relative.
+const MAX_CANCELLATION: f64 = 1e5;
+/// Smallest modal damping ratio accepted for response analysis: an undamped
+/// mode's resonance makes the mean squares diverge (∝ 1/ζ).
+pub const MIN_MODAL_ZETA: f64 = 1e-4;
+/// Largest modal damping ratio accepted: beyond it (a damper locking the
+/// suspension) the two poles of a mode differ by 4ζ² and the partial
+/// fractions lose accuracy; no road vehicle comes near.
+pub const MAX_MODAL_ZETA: f64 = 50.0;
 /// Relative tolerance of the fallback quadrature.
 const QUADRATURE_TOL: f64 = 1e-10;
 
@@ -354,6 +381,18 @@ impl ResponseAnalysis {
     pub fn with_options(p: &ParamValues, road: &Road, band: &Band, method: Method, damped_modes: bool) -> Result<Self> {
         let sys = SystemMatrices::new(p);
         let modal = ModalAnalysis::new(&sys)?;
+        if let Some(j) = modal.zeta.iter().position(|z| !(*z >= MIN_MODAL_ZETA)) {
+            return Err(Error::numerical(
+                "mean squares",
+                format!("mode {} is practically undamped (ζ = {:.1e} < {MIN_MODAL_ZETA:e}): its resonance makes the mean squares arbitrarily large", j + 1, modal.zeta[j]),
+            ));
+        }
+        if let Some(j) = modal.zeta.iter().position(|z| *z > MAX_MODAL_ZETA) {
+            return Err(Error::numerical(
+                "mean squares",
+                format!("mode {} is overdamped {:.1e}-fold (ζ > {MAX_MODAL_ZETA}): its poles spread too far apart to be resolved accurately", j + 1, modal.zeta[j]),
+            ));
+        }
         let damped = if damped_modes || method == Method::Exact { Some(DampedModes::new(&sys)?) } else { None };
         let pr = match method {
             Method::Modal => PoleResidue::modal(&sys, &modal)?,
@@ -365,15 +404,19 @@ impl ResponseAnalysis {
         let mut ok = pr.min_relative_separation() >= MIN_POLE_SEPARATION;
         if ok {
             let kernel = BandKernel::new(&pr.poles, band);
+            let mut worst = 0.0f64;
             for (out, map) in mean_square.iter_mut().zip(&maps) {
-                let mut sum = 0.0;
+                let (mut sum, mut bound) = (0.0, 0.0);
                 for i in 0..2 {
                     let (g0, s) = weights(&pr, map, i);
-                    sum += kernel.integrate(g0, &s);
+                    let (v, b) = kernel.integrate_with_bound(g0, &s);
+                    sum += v;
+                    bound += b;
                 }
+                worst = worst.max(bound / sum);
                 *out = scale * sum;
             }
-            ok = mean_square.iter().all(|x| x.is_finite() && *x > 0.0);
+            ok = mean_square.iter().all(|x| x.is_finite() && *x > 0.0) && worst <= MAX_CANCELLATION;
         }
         let used_quadrature = !ok;
         if !ok {

@@ -1,0 +1,163 @@
+// The page against the command line: loading, window.halfcar.run, the form,
+// worker counts, the paper study, and a screenshot of the results.
+//
+//   node --test tests/e2e/        (after `make build`; `make test-e2e`)
+
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { readFile } from 'node:fs/promises';
+import { startServer, launchBrowser, openPage, cliRun, cliPaper, artifact, matchesDisplay, smallConfig } from './helpers.mjs';
+
+let server;
+let browser;
+
+before(async () => {
+  server = await startServer();
+  browser = await launchBrowser();
+});
+
+after(async () => {
+  if (browser) await browser.close();
+  if (server) await server.stop();
+});
+
+test('the page loads with no console errors', async () => {
+  const { page, errors } = await openPage(browser.context, server.url);
+  assert.equal(await page.locator('#param-rows tr[data-key]').count(), 12);
+  await page.waitForSelector('#mode-shapes svg');
+  assert.equal(await page.locator('#mode-shapes svg').count(), 4);
+  assert.equal(await page.locator('#run').isDisabled(), false);
+  // The page default: Table 1 means, CoV 0.1 for all, N = 10 000, seed 1, modal, 0.5–80 Hz.
+  assert.equal(await page.inputValue('#p-ms-mean'), '1794.4');
+  assert.equal(await page.inputValue('#p-l2-cov'), '0.1');
+  assert.equal(await page.inputValue('#samples'), '10000');
+  assert.equal(await page.inputValue('#seed'), '1');
+  assert.equal(await page.inputValue('#band-lo'), '0.5');
+  assert.equal(await page.inputValue('#band-hi'), '80');
+  assert.equal(await page.isChecked('input[name="method"][value="modal"]'), true);
+  assert.match(await page.textContent('#band-lo-rad'), /3\.14159 rad\/s/);
+  assert.equal(await page.locator('#notices .notice').count(), 0, 'no notice on a plain load');
+  await page.waitForTimeout(300);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test('window.halfcar.run gives exactly the CLI output, for 1 and 4 workers and both methods', async () => {
+  const { page, errors } = await openPage(browser.context, server.url);
+  const modal = smallConfig({ samples: 1700, seed: 7 });
+  const cliModal = cliRun(modal);
+  const one = await page.evaluate((c) => window.halfcar.run(c, { workers: 1 }), modal);
+  const four = await page.evaluate((c) => window.halfcar.run(c, { workers: 4 }), modal);
+  assert.deepStrictEqual(one.outputs, cliModal.outputs);
+  assert.deepStrictEqual(one, cliModal, 'the whole `halfcar run` JSON');
+  assert.deepStrictEqual(four, one, '1 and 4 workers');
+
+  const exact = { ...smallConfig({ samples: 700, seed: 11, method: 'exact' }), band_rad_s: [2, 400], road: { a_b: 2e-5, speed: 30 } };
+  const cliExact = cliRun(exact);
+  const two = await page.evaluate((c) => window.halfcar.run(c, { workers: 2 }), exact);
+  assert.deepStrictEqual(two, cliExact);
+
+  // A rejected config rejects the promise with the core's message.
+  const msg = await page.evaluate(() => window.halfcar.run({ parameters: { ms: { cov: 1.5 } } }).then(() => 'resolved', (e) => e.message));
+  assert.match(msg, /parameters\.ms\.cov/);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test('a run through the form shows the CLI numbers (within display rounding)', async () => {
+  const { page, errors } = await openPage(browser.context, server.url);
+  await page.fill('#n-all', '0.05');
+  await page.click('#n-all-apply');
+  await page.fill('#p-ms-mean', '1700');
+  await page.fill('#p-kt2-cov', '0.15');
+  await page.fill('#road-speed', '40');
+  await page.fill('#band-lo', '1');
+  await page.fill('#band-hi', '50');
+  await page.check('input[name="method"][value="exact"]');
+  await page.fill('#samples', '2000');
+  await page.fill('#seed', '42');
+  await page.selectOption('#workers', '2');
+
+  // The config the form describes, as the link carries it.
+  const hash = await page.evaluate(() => location.hash);
+  const shown = JSON.parse(decodeURIComponent(hash.slice('#config='.length)));
+  assert.equal(shown.parameters.ms.mean, 1700);
+  assert.equal(shown.parameters.kt2.cov, 0.15);
+  assert.equal(shown.parameters.l1.cov, 0.05);
+  assert.equal(shown.road.speed, 40);
+  assert.deepEqual(shown.band_rad_s, [1 * 2 * Math.PI, 50 * 2 * Math.PI]);
+  assert.equal(shown.method, 'exact');
+  assert.equal(shown.samples, 2000);
+  assert.equal(shown.seed, 42);
+
+  await page.click('#run');
+  await page.waitForFunction(() => /^Done/.test(document.querySelector('#progress-text').textContent), null, { timeout: 60000 });
+  const cli = cliRun(shown);
+  const cells = await page.$$eval('#summary-table td[data-key]', (tds) => tds.map((td) => [td.dataset.key, td.dataset.stat, td.textContent]));
+  assert.equal(cells.length, Object.keys(cli.outputs).length * 7, 'every output of the exact method is in the table');
+  for (const [key, stat, text] of cells) {
+    const want = cli.outputs[key][stat];
+    assert.ok(matchesDisplay(text, want), `${key}.${stat}: shown ${text}, CLI ${want}`);
+  }
+  assert.equal(await page.locator('#summary-table tbody[data-group="damped_mode"]').count(), 1);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test('the paper study: 14 rows equal `halfcar paper`, Tables 2 and 3 rendered', async () => {
+  const { page, errors } = await openPage(browser.context, server.url);
+  await page.click('#tab-study');
+  const rows = await page.evaluate(() => window.halfcar.study({ samples: 400, seed: 3 }, { workers: 2 }));
+  const cli = cliPaper(['--samples', '400', '--seed', '3']);
+  assert.equal(rows.length, 14);
+  assert.deepEqual(rows.map((r) => r.varied), cli.rows.map((r) => r.varied));
+  for (let i = 0; i < rows.length; i += 1) {
+    assert.deepStrictEqual(rows[i].summary.outputs, cli.rows[i].outputs, `row ${rows[i].varied}`);
+  }
+  assert.equal(await page.locator('#table2-table tbody tr').count(), 12, 'Table 2 has no c_s rows');
+  assert.equal(await page.locator('#table3-table tbody tr').count(), 14);
+  assert.equal(await page.locator('#table3-table .badge.unknown').count(), 14 * 8, 'Table 3 cells: units unknown');
+  const t2cells = await page.locator('#table2-table td.cell').count();
+  const coloured = await page.locator('#table2-table td.cell.ok, #table2-table td.cell.warn, #table2-table td.cell.bad').count();
+  assert.equal(t2cells, 12 * 8);
+  assert.equal(coloured, t2cells, 'every Table 2 cell has a Δ class');
+  assert.equal(await page.getAttribute('a:has-text("validation notes")', 'href'), 'validation.html');
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test('a screenshot of the results', async () => {
+  const { page, errors } = await openPage(browser.context, server.url);
+  await page.click('#run'); // the page default: N = 10 000
+  await page.waitForFunction(() => /^Done/.test(document.querySelector('#progress-text').textContent), null, { timeout: 90000 });
+  await page.waitForSelector('#psd-section:not([hidden]) canvas', { timeout: 30000 });
+  assert.equal(await page.locator('#histograms canvas').count(), 20, 'a histogram per output');
+  await page.evaluate(() => { document.querySelector('.inputs').scrollTop = 0; window.scrollTo(0, 0); });
+  await page.screenshot({ path: artifact('results.png'), fullPage: true });
+
+  // Exports: the results JSON is what window.halfcar.run gives; the CSV has every output.
+  const cfg = await page.evaluate(() => JSON.parse(decodeURIComponent(location.hash.slice('#config='.length))));
+  const [json] = await Promise.all([page.waitForEvent('download'), page.click('#export-json')]);
+  const exported = JSON.parse(await readFile(await json.path(), 'utf8'));
+  assert.deepStrictEqual(exported, cliRun(cfg));
+  const [csv] = await Promise.all([page.waitForEvent('download'), page.click('#export-csv')]);
+  const lines = (await readFile(await csv.path(), 'utf8')).trim().split('\n');
+  assert.equal(lines.length, 10001);
+  assert.equal(lines[0].split(',')[0], 'sample');
+  assert.deepEqual(lines[0].split(',').slice(1).sort(), Object.keys(exported.outputs).sort());
+  const [conf] = await Promise.all([page.waitForEvent('download'), page.click('#export-config')]);
+  assert.deepStrictEqual(JSON.parse(await readFile(await conf.path(), 'utf8')), exported.config);
+
+  // The HTML report (when the wasm build has renderReport) and its import.
+  if (await page.isVisible('#export-report')) {
+    const [rep] = await Promise.all([page.waitForEvent('download'), page.click('#export-report')]);
+    const html = await readFile(await rep.path(), 'utf8');
+    assert.match(html, /^\s*<!doctype html/i);
+    await page.fill('#samples', '77');
+    await page.setInputFiles('#import-file', { name: 'report.html', mimeType: 'text/html', buffer: Buffer.from(html) });
+    await page.waitForFunction(() => document.querySelector('#samples').value === '10000');
+    assert.match(await page.textContent('#notices'), /the config of a report/);
+  }
+  assert.deepEqual(errors, []);
+  await page.close();
+});

@@ -1,0 +1,236 @@
+// Cancelling, bad input, hostile links, worker crashes and the main-thread
+// fallback.
+
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { startServer, launchBrowser, openPage, cliRun, smallConfig } from './helpers.mjs';
+
+let server;
+let browser;
+
+before(async () => {
+  server = await startServer();
+  browser = await launchBrowser();
+});
+
+after(async () => {
+  if (browser) await browser.close();
+  if (server) await server.stop();
+});
+
+const done = (page, timeout = 60000) =>
+  page.waitForFunction(() => /^Done/.test(document.querySelector('#progress-text').textContent), null, { timeout });
+
+test('Cancel stops a long run, no stale batch is merged, the next runs complete', async () => {
+  const { page, errors } = await openPage(browser.context, server.url);
+  await page.fill('#samples', '1000000');
+  await page.click('#run');
+  await page.waitForFunction(() => Number(document.querySelector('#progress').value) >= 2000, null, { timeout: 30000 });
+  assert.equal(await page.locator('#cancel').isDisabled(), false);
+  await page.click('#cancel');
+  await page.waitForFunction(() => /^Cancelled/.test(document.querySelector('#progress-text').textContent));
+  const at = await page.evaluate(() => Number(document.querySelector('#progress').value));
+  assert.ok(at < 1000000, `cancelled at ${at}`);
+  assert.equal(await page.locator('#cancel').isDisabled(), true);
+  assert.equal(await page.locator('#run').isDisabled(), false);
+  // The page stays responsive and nothing more is merged.
+  await page.waitForTimeout(400);
+  assert.equal(await page.evaluate(() => Number(document.querySelector('#progress').value)), at);
+
+  // A second run right away is exact (stale batches of the long run are ignored).
+  const cfg = smallConfig({ samples: 1250, seed: 5 });
+  const first = await page.evaluate((c) => window.halfcar.run(c, { workers: 2 }), cfg);
+  assert.deepStrictEqual(first.outputs, cliRun(cfg).outputs);
+
+  // A new run during a run cancels the old one.
+  await page.fill('#samples', '1000000');
+  await page.click('#run');
+  await page.waitForFunction(() => Number(document.querySelector('#progress').value) >= 500, null, { timeout: 30000 });
+  const cfg2 = smallConfig({ samples: 900, seed: 8 });
+  const second = await page.evaluate((c) => window.halfcar.run(c, { workers: 2 }), cfg2);
+  assert.deepStrictEqual(second.outputs, cliRun(cfg2).outputs);
+
+  // And the form runs again to completion.
+  await page.fill('#samples', '3000');
+  await page.click('#run');
+  await done(page);
+  assert.equal(await page.evaluate(() => window.halfcar._test.poolInfo().mainThread), false);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test('bad input: the message is at the field, Run is disabled, the text stays', async () => {
+  const { page, errors } = await openPage(browser.context, server.url);
+  await page.fill('#p-ms-cov', '1.5');
+  await page.fill('#p-Is-mean', '');
+  await page.fill('#samples', '12abc');
+
+  assert.equal(await page.getAttribute('#p-ms-cov', 'aria-invalid'), 'true');
+  assert.match(await page.textContent('#p-ms-cov-err'), /parameters\.ms\.cov = 1\.5: must be in \[0, 1\)/);
+  assert.equal(await page.isVisible('#p-ms-cov-err'), true);
+  assert.equal(await page.getAttribute('#p-Is-mean', 'aria-invalid'), 'true');
+  assert.match(await page.textContent('#p-Is-mean-err'), /parameters\.Is\.mean: .*empty/);
+  assert.match(await page.textContent('#samples-err'), /samples: .*12abc.* not a whole number/);
+  assert.equal(await page.locator('#run').isDisabled(), true);
+  // The error is tied to its input for assistive technology.
+  assert.match(await page.getAttribute('#p-ms-cov', 'aria-describedby'), /p-ms-cov-err/);
+  // What was typed is still there.
+  assert.equal(await page.inputValue('#p-ms-cov'), '1.5');
+  assert.equal(await page.inputValue('#p-Is-mean'), '');
+  assert.equal(await page.inputValue('#samples'), '12abc');
+
+  // Errors the core finds beyond the first (range checks) are shown too.
+  await page.fill('#road-speed', '0');
+  assert.match(await page.textContent('#road-speed-err'), /road\.speed = 0: must be finite and > 0/);
+  await page.fill('#band-lo', '90');
+  assert.match(await page.textContent('#band-err'), /band_rad_s .*lower edge must be below the upper edge/);
+  assert.equal(await page.isVisible('#p-ms-cov-err'), true, 'earlier errors stay');
+
+  // Fixing every field enables Run again.
+  await page.fill('#p-ms-cov', '0.1');
+  await page.fill('#p-Is-mean', '3443.05');
+  await page.fill('#samples', '500');
+  await page.fill('#road-speed', '50');
+  await page.fill('#band-lo', '0.5');
+  assert.equal(await page.locator('#run').isDisabled(), false);
+  assert.equal(await page.isVisible('#p-ms-cov-err'), false);
+  assert.equal(await page.getAttribute('#p-ms-cov', 'aria-invalid'), null);
+  await page.click('#run');
+  await done(page);
+
+  // "n for all" with a bad value: message at that control, CoVs untouched.
+  await page.fill('#n-all', 'x');
+  await page.click('#n-all-apply');
+  assert.match(await page.textContent('#n-all-err'), /not a number/);
+  assert.equal(await page.inputValue('#p-l1-cov'), '0.1');
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test('every control is reachable with the keyboard, with a visible focus', async () => {
+  const { page, errors } = await openPage(browser.context, server.url);
+  await page.focus('body');
+  const seen = new Set();
+  let outline = null;
+  for (let i = 0; i < 90; i += 1) {
+    await page.keyboard.press('Tab');
+    const info = await page.evaluate(() => {
+      const el = document.activeElement;
+      const cs = getComputedStyle(el);
+      return { id: el.id || el.name || el.tagName, outline: cs.outlineStyle !== 'none' && cs.outlineWidth !== '0px' };
+    });
+    seen.add(info.id);
+    if (info.id === 'run') outline = info.outline;
+  }
+  for (const id of ['tab-calc', 'p-ms-mean', 'p-ms-cov', 'p-l2-cov', 'n-all', 'n-all-apply', 'reset-params', 'road-a_b', 'road-speed',
+    'band-lo', 'band-hi', 'method', 'samples', 'seed', 'new-seed', 'workers', 'run', 'export-config', 'copy-link', 'import-file']) {
+    assert.ok(seen.has(id), `${id} is reachable with Tab`);
+  }
+  assert.equal(outline, true, 'the focused Run button shows an outline');
+  // The tabs switch with the arrow keys.
+  await page.focus('#tab-calc');
+  await page.keyboard.press('ArrowRight');
+  assert.equal(await page.getAttribute('#tab-study', 'aria-selected'), 'true');
+  assert.equal(await page.isVisible('#study-run'), true);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test('links: a valid #config loads, hostile or malformed ones are rejected as text', async () => {
+  const cfg = { samples: 1234, seed: 99, method: 'exact', parameters: { ms: { mean: 1500, cov: 0.2 } } };
+  let { page, errors } = await openPage(browser.context, `${server.url}#config=${encodeURIComponent(JSON.stringify(cfg))}`);
+  assert.equal(await page.inputValue('#samples'), '1234');
+  assert.equal(await page.inputValue('#seed'), '99');
+  assert.equal(await page.inputValue('#p-ms-mean'), '1500');
+  assert.equal(await page.inputValue('#p-ms-cov'), '0.2');
+  assert.equal(await page.inputValue('#p-Is-cov'), '0', 'a link gives the complete config (CoV 0 where absent)');
+  assert.equal(await page.isChecked('input[name="method"][value="exact"]'), true);
+  assert.deepEqual(errors, []);
+  await page.close();
+
+  const hostile = [
+    `#config=${encodeURIComponent('<img src=x onerror="window.__pwned=1">')}`,
+    `#config=${encodeURIComponent('{"parameters":{"ms":{"mean":"<b>x</b>"}}}')}`,
+    `#config=${encodeURIComponent('{"samples": 5, "evil": "<script>window.__pwned=1</script>"}')}`,
+    '#config=%E0%A4%A',
+    '#<svg onload=alert(1)>',
+  ];
+  for (const hash of hostile) {
+    ({ page, errors } = await openPage(browser.context, `${server.url}${hash}`));
+    const note = page.locator('#notices .notice-error');
+    await note.waitFor();
+    assert.match(await note.textContent(), /The link was not loaded/);
+    assert.equal(await page.evaluate(() => window.__pwned), undefined);
+    assert.equal(await page.locator('#notices img, #notices script, #notices b, #notices svg').count(), 0);
+    assert.equal(await page.inputValue('#samples'), '10000', 'the form keeps the default');
+    assert.equal(await page.locator('#run').isDisabled(), false);
+    assert.deepEqual(errors, []);
+    await page.close();
+  }
+});
+
+test('importing a config file: errors are shown, a good file fills the form', async () => {
+  const { page, errors } = await openPage(browser.context, server.url);
+  await page.setInputFiles('#import-file', { name: 'bad.json', mimeType: 'application/json', buffer: Buffer.from('{"parameters":{"ms":{"cov":2}}}') });
+  await page.waitForSelector('#import-err:not([hidden])');
+  assert.match(await page.textContent('#import-err'), /bad\.json: parameters\.ms\.cov = 2: must be in \[0, 1\)/);
+  await page.setInputFiles('#import-file', { name: 'good.json', mimeType: 'application/json', buffer: Buffer.from('{"samples": 321, "seed": 4}') });
+  await page.waitForFunction(() => document.querySelector('#samples').value === '321');
+  assert.equal(await page.isVisible('#import-err'), false);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test('a crashing worker is reported, replaced, its batch retried; the result is still exact', async () => {
+  const { page, errors } = await openPage(browser.context, server.url);
+  const cfg = smallConfig({ samples: 2000, seed: 21 });
+  const got = await page.evaluate(async (c) => {
+    window.halfcar._test.crashNextBatch();
+    return window.halfcar.run(c, { workers: 2 });
+  }, cfg);
+  assert.deepStrictEqual(got.outputs, cliRun(cfg).outputs);
+  assert.match(await page.textContent('#notices'), /failed \(.*simulated worker crash.*\); it was restarted and batch/);
+  // The pool is usable for the next run.
+  const again = await page.evaluate((c) => window.halfcar.run(c, { workers: 2 }), cfg);
+  assert.deepStrictEqual(again, got);
+  // The crash is reported by the page, not an unhandled error.
+  assert.deepEqual(errors.filter((e) => !/simulated worker crash/.test(e)), []);
+  await page.close();
+});
+
+test('without workers the page computes on the main thread, with a notice', async () => {
+  const { page, errors } = await openPage(browser.context, server.url, {
+    init: () => {
+      window.Worker = class { constructor() { throw new Error('workers are blocked by the test'); } };
+    },
+  });
+  const cfg = smallConfig({ samples: 1000, seed: 2 });
+  const got = await page.evaluate((c) => window.halfcar.run(c, { workers: 4 }), cfg);
+  assert.deepStrictEqual(got.outputs, cliRun(cfg).outputs);
+  assert.match(await page.textContent('#notices'), /Web workers are not available .*workers are blocked by the test.*main thread/);
+  assert.equal(await page.evaluate(() => window.halfcar._test.poolInfo().mainThread), true);
+  // The UI run and Cancel work there too.
+  await page.fill('#samples', '200000');
+  await page.click('#run');
+  await page.waitForFunction(() => Number(document.querySelector('#progress').value) >= 500, null, { timeout: 30000 });
+  await page.click('#cancel');
+  await page.waitForFunction(() => /^Cancelled/.test(document.querySelector('#progress-text').textContent));
+  await page.fill('#samples', '750');
+  await page.click('#run');
+  await done(page);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test('workers that fail to start (script not loadable) lead to the main-thread fallback', async () => {
+  const page = await browser.context.newPage();
+  await page.route('**/js/worker.js', (route) => route.fulfill({ status: 404, body: 'not here' }));
+  await page.goto(server.url);
+  await page.evaluate(() => window.halfcar.ready);
+  const cfg = smallConfig({ samples: 600, seed: 13 });
+  const got = await page.evaluate((c) => window.halfcar.run(c, { workers: 2 }), cfg);
+  assert.deepStrictEqual(got.outputs, cliRun(cfg).outputs);
+  assert.match(await page.textContent('#notices'), /Web workers are not available \(workers fail to start/);
+  assert.equal(await page.evaluate(() => window.halfcar._test.poolInfo().mainThread), true);
+  await page.close();
+});
