@@ -149,7 +149,9 @@ impl Config {
     {
         serde_path_to_error::deserialize(de).map_err(|e| {
             let field = e.path().to_string();
-            Error::Parse { field, message: strip_position(&e.into_inner().to_string()) }
+            // serde-wasm-bindgen's errors print as JS errors ("Error: …").
+            let inner = e.into_inner().to_string();
+            Error::Parse { field, message: strip_position(inner.strip_prefix("Error: ").unwrap_or(&inner)) }
         })
     }
 

@@ -150,7 +150,23 @@ pub struct Histogram {
     /// mean and standard deviation: `n·(Φ((b−μ)/σ) − Φ((a−μ)/σ))`
     /// (empty when σ = 0).
     pub normal_counts: Vec<f64>,
+    /// The same fitted normal as a smooth curve in counts per bin,
+    /// `y = n·w·φ((x − μ)/σ)/σ` (w the bin width) at points across the range.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub normal: Option<NormalCurve>,
 }
+
+/// A fitted normal density scaled to histogram counts.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct NormalCurve {
+    /// Abscissae, ascending.
+    pub x: Vec<f64>,
+    /// Counts per bin of width w at each abscissa.
+    pub y: Vec<f64>,
+}
+
+/// Points of the smooth fitted-normal curve.
+const CURVE_POINTS: usize = 121;
 
 /// Histogram of `values` over [min, max] with `bins` equal bins (a single
 /// bin of zero width around the value when all values are equal).
@@ -158,10 +174,10 @@ pub fn histogram(values: &[f64], bins: usize) -> Histogram {
     let bins = bins.max(1);
     let (lo, hi) = values.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
     if values.is_empty() {
-        return Histogram { edges: vec![0.0, 0.0], counts: vec![0], normal_counts: vec![] };
+        return Histogram { edges: vec![0.0, 0.0], counts: vec![0], normal_counts: vec![], normal: None };
     }
     if hi <= lo {
-        return Histogram { edges: vec![lo, hi], counts: vec![values.len() as u64], normal_counts: vec![] };
+        return Histogram { edges: vec![lo, hi], counts: vec![values.len() as u64], normal_counts: vec![], normal: None };
     }
     let width = (hi - lo) / bins as f64;
     let edges = (0..=bins).map(|i| if i == bins { hi } else { lo + width * i as f64 }).collect();
@@ -170,7 +186,7 @@ pub fn histogram(values: &[f64], bins: usize) -> Histogram {
         let k = (((x - lo) / width) as usize).min(bins - 1);
         counts[k] += 1;
     }
-    Histogram { edges, counts, normal_counts: vec![] }
+    Histogram { edges, counts, normal_counts: vec![], normal: None }
 }
 
 /// Standard normal CDF Φ(x) = ½ erfc(−x/√2) (libm).
@@ -184,6 +200,15 @@ impl Histogram {
         if sigma > 0.0 && self.counts.len() + 1 == self.edges.len() {
             let cdf: Vec<f64> = self.edges.iter().map(|e| normal_cdf((e - mu) / sigma)).collect();
             self.normal_counts = cdf.windows(2).map(|w| n as f64 * (w[1] - w[0])).collect();
+            let (lo, hi) = (self.edges[0], self.edges[self.edges.len() - 1]);
+            let width = (hi - lo) / self.counts.len() as f64;
+            let x: Vec<f64> = (0..CURVE_POINTS).map(|i| lo + (hi - lo) * i as f64 / (CURVE_POINTS - 1) as f64).collect();
+            let k = n as f64 * width / (sigma * (2.0 * std::f64::consts::PI).sqrt());
+            let y = x.iter().map(|&v| {
+                let t = (v - mu) / sigma;
+                k * libm::exp(-0.5 * t * t)
+            }).collect();
+            self.normal = Some(NormalCurve { x, y });
         }
         self
     }
@@ -316,10 +341,13 @@ mod tests {
 
     #[test]
     fn normal_fit_integrates_to_the_mass_inside_the_range() {
-        let h = Histogram { edges: vec![-1.0, 0.0, 1.0], counts: vec![0, 0], normal_counts: vec![] }.with_normal_fit(1000, 0.0, 1.0);
+        let h = Histogram { edges: vec![-1.0, 0.0, 1.0], counts: vec![0, 0], normal_counts: vec![], normal: None }.with_normal_fit(1000, 0.0, 1.0);
         // Φ(1) − Φ(0) = 0.341344746068543 (tables).
         assert!((h.normal_counts[1] - 341.344746068543).abs() < 1e-9);
         assert!((h.normal_counts[0] - h.normal_counts[1]).abs() < 1e-9);
         assert!((normal_cdf(1.96) - 0.975002104851780).abs() < 1e-14);
+        // Peak of the curve: n·w/(σ√(2π)) = 1000/√(2π) at x = 0 (the middle point).
+        let c = h.normal.unwrap();
+        assert!((c.y[60] - 1000.0 / (2.0 * std::f64::consts::PI).sqrt()).abs() < 1e-9 && c.x[60] == 0.0);
     }
 }

@@ -276,7 +276,7 @@ pub fn psd_band(config: JsValue, points: usize, samples: usize) -> Result<JsValu
     to_js(&montecarlo::psd_band(&spec, points.clamp(2, 2000), samples.min(2000)).map_err(js_err)?)
 }
 
-/// The study's 14 rows as complete configs: `[{varied, title, config}]`.
+/// The study's 14 rows as complete configs: `[{varied, config}]` (titles come with `compareWithPaper`).
 #[wasm_bindgen(js_name = paperStudyRows)]
 pub fn paper_study_rows(config: JsValue) -> Result<JsValue, JsError> {
     let base = parse_spec(config)?;

@@ -1,0 +1,90 @@
+// DOM helpers. Every piece of data reaches the page as text (createTextNode /
+// textContent), never as HTML, so nothing from a config, a URL or a file can
+// inject markup.
+
+/** Create an element: h('td', {class: 'num', 'data-key': k}, 'text', childNode). */
+export function h(tag, attrs = {}, ...children) {
+  const ns = attrs && attrs.ns;
+  const el = ns ? document.createElementNS(ns, tag) : document.createElement(tag);
+  for (const [k, v] of Object.entries(attrs || {})) {
+    if (k === 'ns' || v === undefined || v === null || v === false) continue;
+    if (k === 'text') el.textContent = String(v);
+    else if (k.startsWith('on') && typeof v === 'function') el.addEventListener(k.slice(2), v);
+    else el.setAttribute(k, v === true ? '' : String(v));
+  }
+  append(el, children);
+  return el;
+}
+
+function append(el, children) {
+  for (const c of children) {
+    if (c === undefined || c === null || c === false) continue;
+    if (Array.isArray(c)) append(el, c);
+    else el.append(c instanceof Node ? c : document.createTextNode(String(c)));
+  }
+}
+
+export const SVG_NS = 'http://www.w3.org/2000/svg';
+
+/** An SVG element. */
+export function s(tag, attrs = {}, ...children) {
+  return h(tag, { ...attrs, ns: SVG_NS }, ...children);
+}
+
+/** Replace all children of `el`. */
+export function replace(el, ...children) {
+  el.replaceChildren();
+  append(el, children);
+}
+
+/**
+ * A symbol such as "m_s", "k_t1" or "x_s1" as a fragment with a subscript
+ * (m<sub>s</sub>). Text only.
+ */
+export function symbol(text) {
+  const str = String(text);
+  const i = str.indexOf('_');
+  const frag = document.createDocumentFragment();
+  if (i < 0) {
+    frag.append(str);
+    return frag;
+  }
+  frag.append(str.slice(0, i));
+  frag.append(h('sub', {}, str.slice(i + 1).replace(/[{}]/g, '')));
+  return frag;
+}
+
+/**
+ * Text in which identifiers such as x_s1, k_t1 or ω_d get their subscript
+ * (x<sub>s1</sub>). Text only.
+ */
+export function rich(text) {
+  const frag = document.createDocumentFragment();
+  const re = /([A-Za-zωζθλ])_([A-Za-z0-9]+)/g;
+  const str = String(text);
+  let last = 0;
+  for (let m = re.exec(str); m; m = re.exec(str)) {
+    frag.append(str.slice(last, m.index) + m[1]);
+    frag.append(h('sub', {}, m[2]));
+    last = m.index + m[0].length;
+  }
+  frag.append(str.slice(last));
+  return frag;
+}
+
+/** Element by id (throws if the page lacks it: a wiring bug, not user input). */
+export function byId(id) {
+  const el = document.getElementById(id);
+  if (!el) throw new Error(`page element #${id} is missing`);
+  return el;
+}
+
+/** Offer `text` as a file download. */
+export function download(filename, text, type = 'application/json') {
+  const url = URL.createObjectURL(new Blob([text], { type }));
+  const a = h('a', { href: url, download: filename, hidden: true });
+  document.body.append(a);
+  a.click();
+  a.remove();
+  setTimeout(() => URL.revokeObjectURL(url), 10_000);
+}

@@ -1,0 +1,57 @@
+// Number formatting for display (text only; no computation of results).
+
+/** `x` with `digits` significant digits; exponent form outside [0.01, 1e6). */
+export function sig(x, digits = 5) {
+  if (x === null || x === undefined) return '—';
+  if (typeof x !== 'number' || Number.isNaN(x)) return String(x);
+  if (!Number.isFinite(x)) return x > 0 ? '∞' : '−∞';
+  if (x === 0) return '0';
+  const a = Math.abs(x);
+  if (a >= 1e-2 && a < 1e6) return a >= 10 ** digits ? x.toFixed(0) : x.toPrecision(digits);
+  return expo(x, digits);
+}
+
+/** A number for an input field: exact (shortest round trip), exponent form below 1e-3. */
+export function exact(x) {
+  return x !== 0 && Math.abs(x) < 1e-3 ? x.toExponential() : String(x);
+}
+
+/** Exponent form with `digits` significant digits: 2.7531e-4. */
+export function expo(x, digits = 5) {
+  const [m, e] = x.toExponential(digits - 1).split('e');
+  return `${m}e${Number(e)}`;
+}
+
+/** The paper's printing: four decimals, or five significant digits below 1e-3. */
+export function paperStyle(x) {
+  if (x === null || x === undefined) return '—';
+  if (x === 0) return '0';
+  return Math.abs(x) >= 1e-3 ? x.toFixed(4) : expo(x, 5);
+}
+
+/** An integer with thin-space digit groups: 10 000. */
+export function int(n) {
+  return new Intl.NumberFormat('en-US', { maximumFractionDigits: 0 }).format(n).replace(/,/g, '\u202f');
+}
+
+/** A duration in seconds as "12 s", "3 min 05 s". */
+export function duration(seconds) {
+  if (!Number.isFinite(seconds) || seconds < 0) return '—';
+  if (seconds < 10) return `${seconds.toFixed(1)} s`;
+  if (seconds < 60) return `${Math.round(seconds)} s`;
+  const m = Math.floor(seconds / 60);
+  const r = Math.round(seconds - 60 * m);
+  return `${m} min ${String(r).padStart(2, '0')} s`;
+}
+
+/** A deviation Δ: "+1.3". */
+export function signed(x, decimals = 1) {
+  if (x === null || x === undefined) return '—';
+  return (x >= 0 ? '+' : '−') + Math.abs(x).toFixed(decimals);
+}
+
+/** Error message of anything thrown, on one line. */
+export function message(e) {
+  const text = e instanceof Error ? e.message : typeof e === 'string' ? e : (e && e.message) || String(e);
+  return text.replace(/\s+/g, ' ').trim();
+}

@@ -1,0 +1,321 @@
+// Drawing: histograms and PSDs with uPlot (canvas), the mode shapes as SVG.
+// Numbers come from the wasm API (histogram edges and counts, PSD curves,
+// mode shapes); this file only maps them to pixels.
+
+import uPlot from '../vendor/uplot/uPlot.esm.js';
+import { h, s, replace, rich } from './dom.js';
+import { sig, int } from './format.js';
+
+/** Okabe–Ito colour-blind-safe palette. */
+export const OKABE_ITO = {
+  black: '#000000',
+  orange: '#E69F00',
+  sky: '#56B4E9',
+  green: '#009E73',
+  yellow: '#F0E442',
+  blue: '#0072B2',
+  vermillion: '#D55E00',
+  purple: '#CC79A7',
+};
+
+const TWO_PI = 2 * Math.PI; // rad/s -> Hz, a unit conversion for display
+const FONT = '15px system-ui, -apple-system, "Segoe UI", Roboto, sans-serif';
+const LABEL_FONT = 'bold 15px system-ui, -apple-system, "Segoe UI", Roboto, sans-serif';
+
+function axis(label, extra = {}) {
+  return {
+    label,
+    font: FONT,
+    labelFont: LABEL_FONT,
+    labelSize: 24,
+    stroke: '#222',
+    grid: { stroke: '#e3e3e3', width: 1 },
+    ticks: { stroke: '#999', width: 1 },
+    ...extra,
+  };
+}
+
+/** "0.50" -> "0.5", "2.50e-3" -> "2.5e-3", "100" stays. */
+const trim = (t) => t.replace(/(\.\d*?)0+(?=e|$)/, '$1').replace(/\.(?=e|$)/, '');
+
+/** Tick labels with the fewest significant digits that keep neighbours distinct. */
+const tickValues = (u, splits) => {
+  for (let digits = 2; digits <= 9; digits += 1) {
+    const labels = splits.map((v) => (v === null || v === undefined ? '' : trim(sig(v, digits))));
+    if (new Set(labels).size === labels.length) return labels;
+  }
+  return splits.map((v) => sig(v, 10));
+};
+
+/** Tick labels of a log axis: 1e-3, 0.01, 10, 1e4. */
+const logTickValues = (u, splits) => splits.map((v) => {
+  if (v === null || v === undefined) return '';
+  if (v >= 0.01 && v < 1e4) return String(Number(v.toPrecision(2)));
+  const [m, e] = v.toExponential(1).split('e');
+  return `${m.replace(/\.0$/, '')}e${Number(e)}`;
+});
+
+/**
+ * Ticks, grid lines and labels of a log axis at powers of ten only, and at
+ * every k-th of them when there are more than `most` (a drawing choice).
+ */
+const decadesOnly = (most, mantissas = ['1']) => (u, splits) => {
+  const decades = splits.filter((v) => v !== null && mantissas.includes(v.toExponential().split('e')[0]));
+  const k = Math.ceil(decades.length / most);
+  return splits.map((v) => {
+    const i = decades.indexOf(v);
+    return i >= 0 && i % k === 0 ? v : null;
+  });
+};
+
+/** Resize every chart of `charts` (Map el -> uPlot) to its container's width. */
+function observeWidth(container, getCharts, height) {
+  if (typeof ResizeObserver === 'undefined') return null;
+  const ro = new ResizeObserver(() => {
+    for (const [el, u] of getCharts()) {
+      const w = Math.floor(el.clientWidth);
+      if (w > 0 && Math.abs(w - u.width) > 2) u.setSize({ width: w, height: typeof height === 'function' ? height(el) : height });
+    }
+  });
+  ro.observe(container);
+  return ro;
+}
+
+// ---- histograms -------------------------------------------------------------------
+
+/**
+ * A grid of histograms, one per output.
+ * @param container   element to fill
+ * @param outputs     outputInfo(method) entries to show
+ * @param bindings    wasm bindings
+ */
+export function createHistogramGrid(container, outputs, bindings) {
+  const cards = new Map(); // key -> {el, plotEl, note, u, info}
+  const isFrequency = (info) => info.unit === 'rad/s';
+  let freqUnit = 'rad';
+  let lastData = null;
+  replace(container);
+  for (const o of outputs) {
+    const title = h('figcaption', {});
+    const plotEl = h('div', { class: 'plot', role: 'img', 'aria-label': `histogram of ${o.label}` });
+    const note = h('p', { class: 'plot-note' });
+    const el = h('figure', { class: 'plot-card', 'data-key': o.key }, title, plotEl, note);
+    container.append(el);
+    cards.set(o.key, { el, plotEl, note, u: null, info: o, title });
+  }
+  const captions = () => {
+    for (const c of cards.values()) {
+      const unit = isFrequency(c.info) && freqUnit === 'hz' ? 'Hz' : c.info.unit;
+      replace(c.title, rich(c.info.label), unit && unit !== '–' ? `, ${unit}` : '');
+    }
+  };
+  captions();
+  const ro = observeWidth(container, () => [...cards.values()].filter((c) => c.u).map((c) => [c.plotEl, c.u]), 220);
+
+  function xLabel(info) {
+    if (isFrequency(info)) return `${info.key} (${freqUnit === 'hz' ? 'Hz' : 'rad/s'})`;
+    return info.unit && info.unit !== '–' ? `${info.key} (${info.unit})` : info.key;
+  }
+
+  function draw(card, hist, curve) {
+    const { info } = card;
+    const scale = isFrequency(info) && freqUnit === 'hz' ? 1 / TWO_PI : 1;
+    const edges = Array.from(hist.edges, (e) => e * scale);
+    const counts = Array.from(hist.counts);
+    if (edges.length === 2 && edges[0] === edges[1]) {
+      // No spread (CoV 0 for everything this output depends on).
+      if (card.u) { card.u.destroy(); card.u = null; }
+      replace(card.plotEl, h('p', { class: 'degenerate' }, `all ${int(counts[0])} samples equal ${sig(edges[0], 6)}`));
+      card.plotEl.dataset.degenerate = '1';
+      return;
+    }
+    const stepY = [...counts, counts[counts.length - 1]];
+    let data = [edges, stepY];
+    if (curve) data = uPlot.join([[edges, stepY], [Array.from(curve.x, (x) => x * scale), Array.from(curve.y)]]);
+    const wantSeries = curve ? 3 : 2;
+    if (card.u && (card.u.series.length !== wantSeries || card.u.axes[0].label !== xLabel(info))) {
+      card.u.destroy();
+      card.u = null;
+    }
+    if (!card.u) {
+      if (card.plotEl.dataset.degenerate) { replace(card.plotEl); delete card.plotEl.dataset.degenerate; }
+      const series = [
+        { label: xLabel(info) },
+        { label: 'count', stroke: OKABE_ITO.blue, fill: 'rgba(0,114,178,0.28)', width: 1.5, paths: uPlot.paths.stepped({ align: 1 }), points: { show: false } },
+      ];
+      if (curve) series.push({ label: 'normal fit', stroke: OKABE_ITO.vermillion, width: 2.5, spanGaps: true, points: { show: false } });
+      card.u = new uPlot({
+        width: Math.max(200, Math.floor(card.plotEl.clientWidth) || 320),
+        height: 220,
+        legend: { show: false },
+        cursor: { drag: { x: false, y: false }, points: { show: false } },
+        scales: { x: { time: false, range: (u, min, max) => [min, max] }, y: { range: (u, min, max) => uPlot.rangeNum(0, max, 0.1, true) } },
+        series,
+        axes: [axis(xLabel(info), { values: tickValues, space: 70 }), axis('count', { size: 56, values: tickValues })],
+      }, data, card.plotEl);
+    } else {
+      card.u.setData(data);
+    }
+  }
+
+  return {
+    /** Redraw from the accumulator (histogram per output) and the summary. */
+    update(acc, summary, bins = 40) {
+      lastData = { acc, summary, bins };
+      for (const [key, card] of cards) {
+        let hist;
+        try {
+          hist = acc.histogram(key, bins);
+        } catch (_) {
+          continue;
+        }
+        const stats = summary.outputs[key];
+        // The core fits the normal (mean and std of all samples) in counts per bin.
+        const curve = stats && stats.std > 0 ? hist.normal || null : null;
+        draw(card, hist, curve);
+      }
+    },
+    setFreqUnit(unit) {
+      freqUnit = unit;
+      captions();
+      if (lastData) this.update(lastData.acc, lastData.summary, lastData.bins);
+    },
+    destroy() {
+      if (ro) ro.disconnect();
+      for (const c of cards.values()) if (c.u) c.u.destroy();
+      cards.clear();
+      replace(container);
+    },
+  };
+}
+
+// ---- PSD ----------------------------------------------------------------------------
+
+/** Log–log plot of one response's PSD: mean vehicle, median, 5–95 % band. */
+export function createPsdPlot(container) {
+  let u = null;
+  let key = null;
+  const ro = observeWidth(container, () => (u ? [[container, u]] : []), 380);
+  return {
+    show(psd, responseKey, info) {
+      const r = psd.responses[responseKey];
+      if (!r) return;
+      const data = [Array.from(psd.omega_rad_s), Array.from(r.p05), Array.from(r.p95), Array.from(r.p50), Array.from(r.mean_vehicle)];
+      if (u && key === responseKey) {
+        u.setData(data);
+        return;
+      }
+      if (u) u.destroy();
+      key = responseKey;
+      const label = info ? info.label : responseKey;
+      container.setAttribute('aria-label', `power spectral density of ${label}`);
+      u = new uPlot({
+        width: Math.max(300, Math.floor(container.clientWidth) || 640),
+        height: 380,
+        legend: { show: true, live: true },
+        cursor: { drag: { x: true, y: false } },
+        scales: { x: { time: false, distr: 3, log: 10, range: (u2, min, max) => [min, max] }, y: { distr: 3, log: 10 } },
+        series: [
+          { label: 'ω (rad/s)', value: (u2, v) => (v === null ? '—' : sig(v, 4)) },
+          { label: '5 %', stroke: OKABE_ITO.sky, width: 1, points: { show: false }, value: (u2, v) => (v === null ? '—' : sig(v, 4)) },
+          { label: '95 %', stroke: OKABE_ITO.sky, width: 1, points: { show: false }, value: (u2, v) => (v === null ? '—' : sig(v, 4)) },
+          { label: 'median', stroke: OKABE_ITO.orange, width: 2, dash: [8, 5], points: { show: false }, value: (u2, v) => (v === null ? '—' : sig(v, 4)) },
+          { label: 'mean vehicle', stroke: OKABE_ITO.black, width: 2.5, points: { show: false }, value: (u2, v) => (v === null ? '—' : sig(v, 4)) },
+        ],
+        bands: [{ series: [2, 1], fill: 'rgba(86,180,233,0.30)' }],
+        axes: [
+          axis('ω (rad/s)', {
+            values: logTickValues, space: 40, filter: decadesOnly(16, ['1', '2', '5']),
+            grid: { stroke: '#e3e3e3', width: 1, filter: decadesOnly(100, ['1', '2', '5']) },
+            ticks: { stroke: '#999', width: 1, filter: decadesOnly(100, ['1', '2', '5']) },
+          }),
+          axis(`PSD (${r.unit})`, {
+            size: 70, values: logTickValues, space: 30, filter: decadesOnly(7),
+            grid: { stroke: '#e3e3e3', width: 1, filter: decadesOnly(100) },
+            ticks: { stroke: '#999', width: 1, filter: decadesOnly(100) },
+          }),
+        ],
+      }, data, container);
+    },
+    destroy() {
+      if (ro) ro.disconnect();
+      if (u) u.destroy();
+      u = null;
+      replace(container);
+    },
+  };
+}
+
+// ---- mode shapes --------------------------------------------------------------------
+
+const W = 340;
+const H = 200;
+const GROUND = 186;
+const WHEEL_Y = 150;
+const WHEEL_R = 15;
+const BODY_Y = 70;
+const AMP = 30; // pixels for the largest component of a mode
+
+function zigzag(x, y0, y1, turns = 5, half = 7) {
+  // A spring drawn between (x, y0) and (x, y1).
+  const pts = [[x, y0]];
+  const lead = (y1 - y0) * 0.15;
+  pts.push([x, y0 + lead]);
+  const step = (y1 - y0 - 2 * lead) / (2 * turns);
+  for (let i = 0; i < 2 * turns; i += 1) pts.push([x + (i % 2 === 0 ? half : -half), y0 + lead + step * (i + 0.5)]);
+  pts.push([x, y1 - lead], [x, y1]);
+  return pts.map(([a, b]) => `${a.toFixed(1)},${b.toFixed(1)}`).join(' ');
+}
+
+function car(xr, xf, d, style) {
+  // d: pixel offsets (down positive) of [body front, front wheel, body rear, rear wheel]
+  const [bf, wf, br, wr] = d;
+  const g = s('g', { class: style });
+  g.append(
+    s('line', { x1: xr, y1: BODY_Y + br, x2: xf, y2: BODY_Y + bf, class: 'body' }),
+    s('polyline', { points: zigzag(xf, BODY_Y + bf + 5, WHEEL_Y + wf - WHEEL_R), class: 'spring' }),
+    s('polyline', { points: zigzag(xr, BODY_Y + br + 5, WHEEL_Y + wr - WHEEL_R), class: 'spring' }),
+    s('polyline', { points: zigzag(xf, WHEEL_Y + wf + WHEEL_R, GROUND, 3, 5), class: 'tyre' }),
+    s('polyline', { points: zigzag(xr, WHEEL_Y + wr + WHEEL_R, GROUND, 3, 5), class: 'tyre' }),
+    s('circle', { cx: xf, cy: WHEEL_Y + wf, r: WHEEL_R, class: 'wheel' }),
+    s('circle', { cx: xr, cy: WHEEL_Y + wr, r: WHEEL_R, class: 'wheel' }),
+  );
+  return g;
+}
+
+/**
+ * Draw the four mode shapes of the mean vehicle as half cars.
+ * @param mv  meanVehicle(cfg): uses shapes_paper ([x_s1, x_u1, x_s2, x_u2] per
+ *            mode), frequency_hz, omega_rad_s, zeta and parameters l1, l2.
+ */
+export function drawModeShapes(container, mv) {
+  replace(container);
+  const l1 = mv.parameters.l1;
+  const l2 = mv.parameters.l2;
+  const span = W - 90;
+  const ppm = span / (l1 + l2);
+  const xr = 45;
+  const xf = xr + span;
+  const xcg = xr + l2 * ppm;
+  mv.shapes_paper.forEach((shape, j) => {
+    const big = Math.max(...shape.map(Math.abs)) || 1;
+    const k = AMP / big;
+    const d = shape.map((v) => -v * k); // up is positive in the model, down in SVG
+    const caption = h('figcaption', {},
+      h('strong', {}, `Mode ${j + 1}`), ` · f = ${sig(mv.frequency_hz[j], 4)} Hz · ω = ${sig(mv.omega_rad_s[j], 5)} rad/s · ζ = ${sig(mv.zeta[j], 3)}`);
+    const desc = `Mode ${j + 1} shape (x_s1, x_u1, x_s2, x_u2) = (${shape.map((v) => sig(v, 3)).join(', ')})`;
+    const svg = s('svg', { viewBox: `0 0 ${W} ${H}`, role: 'img', 'aria-label': desc, class: 'mode-svg' },
+      s('title', {}, desc),
+      s('line', { x1: 10, y1: GROUND, x2: W - 10, y2: GROUND, class: 'ground' }),
+      car(xr, xf, [0, 0, 0, 0], 'rest'),
+      car(xr, xf, d, 'moved'),
+      s('path', { d: `M${xcg - 6},${BODY_Y - 14} L${xcg + 6},${BODY_Y - 14} L${xcg},${BODY_Y - 6} Z`, class: 'cg' }),
+      s('text', { x: xcg, y: BODY_Y - 18, 'text-anchor': 'middle', class: 'label' }, 'CG'),
+      s('text', { x: xr, y: 24, 'text-anchor': 'middle', class: 'label' }, 'rear'),
+      s('text', { x: xf, y: 24, 'text-anchor': 'middle', class: 'label' }, 'front'),
+    );
+    container.append(h('figure', { class: 'mode-card' }, caption, svg));
+  });
+}
+
+

@@ -1,0 +1,360 @@
+// UI state: the input form <-> the config object, validation through the
+// core (normalizeConfig), the errors shown at their fields, and the config in
+// the URL hash. What the user typed is never rewritten here: inputs change
+// only on an explicit load (default, reset, "n for all", import, link).
+
+import { h, byId, symbol } from './dom.js';
+import { int, exact, message as messageOf } from './format.js';
+
+const TWO_PI = 2 * Math.PI; // Hz <-> rad/s, a unit conversion for display and input only
+const NUMBER_RE = /^[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$/;
+export const HASH_PREFIX = '#config=';
+/** Largest config document accepted from a link or a file (the core's own limit is 1 MiB). */
+export const MAX_CONFIG_CHARS = 1 << 20;
+
+/** The page's default: the core's default config (Table 1, 0.5–80 Hz, modal, N = 10 000, seed 1) with CoV 0.1 for all. */
+export function pageDefaultConfig(bindings) {
+  const cfg = bindings.defaultConfig();
+  for (const key of Object.keys(cfg.parameters)) cfg.parameters[key].cov = 0.1;
+  return bindings.normalizeConfig(cfg);
+}
+
+/**
+ * The form controller.
+ * @param bindings the wasm bindings
+ * @param onChange ({config, errors}) => void after every validation
+ */
+export function createForm(bindings, { onChange = () => {} } = {}) {
+  const params = bindings.parameterInfo();
+  const defaults = pageDefaultConfig(bindings);
+  const maxSamples = bindings.maxSamples();
+  // The band as last written to the form: its exact rad/s values are kept
+  // while the Hz text is untouched, so no Hz -> rad/s round trip alters them.
+  const bandWritten = { lo: { text: '', rad: NaN }, hi: { text: '', rad: NaN } };
+  let last = { config: null, errors: [] };
+  let marked = [];
+
+  // ---- build the parameter table -----------------------------------------------
+  const tbody = byId('param-rows');
+  for (const p of params) {
+    const meanId = `p-${p.key}-mean`;
+    const covId = `p-${p.key}-cov`;
+    const name = `${p.symbol} (${p.label})`;
+    tbody.append(
+      h('tr', { 'data-key': p.key },
+        h('th', { scope: 'row', class: 'sym' }, symbol(p.symbol)),
+        h('td', { class: 'meaning' }, p.label),
+        h('td', {}, h('input', { id: meanId, type: 'text', inputmode: 'decimal', size: 9, 'aria-label': `mean of ${name}, ${p.unit}`,
+          'aria-describedby': `${meanId}-err`, 'data-field': `parameters.${p.key}.mean` })),
+        h('td', {}, h('input', { id: covId, type: 'text', inputmode: 'decimal', size: 5, 'aria-label': `coefficient of variation of ${name}`,
+          'aria-describedby': `${covId}-err`, 'data-field': `parameters.${p.key}.cov` })),
+        h('td', { class: 'unit' }, p.unit)),
+      h('tr', { class: 'err-row', id: `p-${p.key}-err-row`, hidden: true },
+        h('td', { colspan: 5 },
+          h('span', { id: `${meanId}-err`, class: 'field-error', hidden: true }),
+          h('span', { id: `${covId}-err`, class: 'field-error', hidden: true }))),
+    );
+  }
+  byId('samples-help').textContent =
+    `1 to ${int(maxSamples)}. Means and standard deviations use all samples; quantiles, histograms and the CSV use the first ${int(bindings.keepCap())}.`;
+
+  // ---- workers --------------------------------------------------------------------
+  const hc = Math.min(8, Math.max(1, navigator.hardwareConcurrency || 1));
+  const sel = byId('workers');
+  sel.append(h('option', { value: 'auto' }, `auto (${hc})`));
+  for (const n of [1, 2, 4, 8]) sel.append(h('option', { value: String(n) }, String(n)));
+  byId('workers-help').textContent = 'results do not depend on it';
+
+  // ---- form <-> config ------------------------------------------------------------
+
+  function input(id) {
+    return byId(id);
+  }
+
+  function setBand(which, rad) {
+    const text = String(Number((rad / TWO_PI).toPrecision(12)));
+    bandWritten[which] = { text, rad };
+    input(`band-${which}`).value = text;
+  }
+
+  /** Fill every input from a (normalised) config. */
+  function write(config) {
+    for (const p of params) {
+      const e = config.parameters[p.key];
+      input(`p-${p.key}-mean`).value = exact(e.mean);
+      input(`p-${p.key}-cov`).value = exact(e.cov);
+    }
+    input('road-a_b').value = exact(config.road.a_b);
+    input('road-speed').value = exact(config.road.speed);
+    setBand('lo', config.band_rad_s[0]);
+    setBand('hi', config.band_rad_s[1]);
+    for (const r of document.querySelectorAll('input[name="method"]')) r.checked = r.value === config.method;
+    input('samples').value = String(config.samples);
+    input('seed').value = String(config.seed);
+    return validate();
+  }
+
+  /** Number from text, or a local error naming the field. */
+  function num(text, field, label, errors, integer = false, shown = field) {
+    const t = String(text).trim();
+    if (t === '') {
+      errors.push({ field, message: `${shown}: ${label} is empty — enter a number` });
+      return undefined;
+    }
+    // Any number syntax; whether it must be a whole number is the core's rule.
+    if (!NUMBER_RE.test(t)) {
+      errors.push({ field, message: `${shown}: “${t.length > 40 ? `${t.slice(0, 40)}…` : t}” is not ${integer ? 'a whole number' : 'a number'}` });
+      return undefined;
+    }
+    return Number(t);
+  }
+
+  function bandEdge(which, label, errors) {
+    const text = input(`band-${which}`).value;
+    if (text === bandWritten[which].text) return bandWritten[which].rad;
+    const hz = num(text, 'band_rad_s', `the ${label} edge`, errors, false, 'band (Hz)');
+    return hz === undefined ? undefined : hz * TWO_PI;
+  }
+
+  /** The config the inputs describe, plus the errors found without the core (empty, not a number). */
+  function read() {
+    const errors = [];
+    const parameters = {};
+    for (const p of params) {
+      parameters[p.key] = {
+        mean: num(input(`p-${p.key}-mean`).value, `parameters.${p.key}.mean`, `the mean of ${p.symbol}`, errors),
+        cov: num(input(`p-${p.key}-cov`).value, `parameters.${p.key}.cov`, `the CoV of ${p.symbol}`, errors),
+        distribution: 'normal',
+      };
+    }
+    const road = {
+      a_b: num(input('road-a_b').value, 'road.a_b', 'A_b', errors),
+      speed: num(input('road-speed').value, 'road.speed', 'the speed', errors),
+    };
+    const band = [bandEdge('lo', 'lower', errors), bandEdge('hi', 'upper', errors)];
+    const checked = document.querySelector('input[name="method"]:checked');
+    const config = {
+      parameters,
+      road,
+      band_rad_s: band,
+      method: checked ? checked.value : undefined,
+      samples: num(input('samples').value, 'samples', 'N', errors, true),
+      seed: num(input('seed').value, 'seed', 'the seed', errors, true),
+    };
+    return { config, errors };
+  }
+
+  /**
+   * Validate the inputs with the core. The core names the first bad field;
+   * to show every bad field at once that field is replaced by its default and
+   * the core asked again (a bounded number of times).
+   */
+  function validate() {
+    const { config, errors } = read();
+    const candidate = structuredClone(config);
+    const seen = new Set();
+    for (const e of errors) {
+      seen.add(e.field);
+      substitute(candidate, e.field);
+    }
+    let normalized = null;
+    for (let round = 0; round < 40; round += 1) {
+      try {
+        normalized = bindings.normalizeConfig(candidate);
+        break;
+      } catch (err) {
+        const text = messageOf(err);
+        const field = fieldOf(text);
+        errors.push({ field, message: text });
+        if (seen.has(field) || !substitute(candidate, field)) break;
+        seen.add(field);
+      }
+    }
+    last = { config: errors.length ? null : normalized, errors };
+    show(errors);
+    onChange(last);
+    return last;
+  }
+
+  /** Put the default value at `field` of `cfg` (false if the field is not known). */
+  function substitute(cfg, field) {
+    const m = /^parameters\.(\w+)(?:\.(mean|cov|distribution))?$/.exec(field);
+    if (m && defaults.parameters[m[1]]) {
+      if (m[2]) cfg.parameters[m[1]][m[2]] = defaults.parameters[m[1]][m[2]];
+      else cfg.parameters[m[1]] = { ...defaults.parameters[m[1]] };
+      return true;
+    }
+    if (field === 'road') { cfg.road = { ...defaults.road }; return true; }
+    if (field === 'road.a_b' || field === 'road.speed') { cfg.road[field.slice(5)] = defaults.road[field.slice(5)]; return true; }
+    if (field.startsWith('band_rad_s')) { cfg.band_rad_s = [...defaults.band_rad_s]; return true; }
+    if (field === 'samples' || field === 'seed' || field === 'method') { cfg[field] = defaults[field]; return true; }
+    return false;
+  }
+
+  // ---- errors at their fields -------------------------------------------------------
+
+  /** Inputs and the error element of a field path from a core message. */
+  function targets(field) {
+    let m = /^parameters\.(\w+)(?:\.(mean|cov|distribution))?$/.exec(field);
+    if (m && params.some((p) => p.key === m[1])) {
+      const id = `p-${m[1]}-${m[2] === 'cov' ? 'cov' : 'mean'}`;
+      return { inputs: [id], err: `${id}-err`, row: `p-${m[1]}-err-row` };
+    }
+    if (field === 'road.a_b' || field === 'road.speed') return { inputs: [`road-${field.slice(5)}`], err: `road-${field.slice(5)}-err` };
+    if (field === 'road') return { inputs: ['road-a_b', 'road-speed'], err: 'road-err' };
+    if (field.startsWith('band_rad_s')) return { inputs: ['band-lo', 'band-hi'], err: 'band-err' };
+    if (field === 'samples' || field === 'seed') return { inputs: [field], err: `${field}-err` };
+    if (field === 'method') return { inputs: [], err: 'method-err' };
+    return { inputs: [], err: 'form-error' };
+  }
+
+  function show(errors) {
+    for (const id of marked) {
+      const el = document.getElementById(id);
+      if (!el) continue;
+      if (el.tagName === 'INPUT') el.removeAttribute('aria-invalid');
+      else if (el.tagName === 'TR') el.hidden = true;
+      else { el.textContent = ''; el.hidden = true; }
+    }
+    marked = [];
+    const texts = new Map();
+    for (const e of errors) {
+      const t = targets(e.field);
+      for (const id of t.inputs) {
+        input(id).setAttribute('aria-invalid', 'true');
+        marked.push(id);
+      }
+      const list = texts.get(t.err) || [];
+      if (!list.includes(e.message)) list.push(e.message);
+      texts.set(t.err, list);
+      if (t.row) {
+        byId(t.row).hidden = false;
+        marked.push(t.row);
+      }
+    }
+    for (const [id, list] of texts) {
+      const el = byId(id);
+      el.textContent = list.join(' · ');
+      el.hidden = false;
+      marked.push(id);
+    }
+    // The rad/s equivalents of the band, for display.
+    for (const which of ['lo', 'hi']) {
+      const text = input(`band-${which}`).value.trim();
+      const rad = text === bandWritten[which].text ? bandWritten[which].rad : NUMBER_RE.test(text) ? Number(text) * TWO_PI : NaN;
+      byId(`band-${which}-rad`).textContent = Number.isFinite(rad) ? `= ${Number(rad.toPrecision(6))} rad/s` : '';
+    }
+  }
+
+  // ---- explicit loads ---------------------------------------------------------------
+
+  /** Table 1 means, each with CoV 0.1 (the page default). */
+  function resetParameters() {
+    for (const p of params) {
+      input(`p-${p.key}-mean`).value = exact(defaults.parameters[p.key].mean);
+      input(`p-${p.key}-cov`).value = exact(defaults.parameters[p.key].cov);
+    }
+    return validate();
+  }
+
+  /** Set every CoV to the text of the "n for all" input. */
+  function applyCovToAll() {
+    const text = input('n-all').value;
+    const errors = [];
+    num(text, 'n for all', 'n', errors);
+    const err = byId('n-all-err');
+    if (errors.length) {
+      input('n-all').setAttribute('aria-invalid', 'true');
+      err.textContent = errors[0].message;
+      err.hidden = false;
+      return { error: errors[0].message };
+    }
+    input('n-all').removeAttribute('aria-invalid');
+    err.textContent = '';
+    err.hidden = true;
+    for (const p of params) input(`p-${p.key}-cov`).value = text.trim();
+    return validate();
+  }
+
+  return {
+    params,
+    defaults,
+    write,
+    validate,
+    resetParameters,
+    applyCovToAll,
+    /** The last validation: {config (normalised) | null, errors}. */
+    get current() { return last; },
+    /** Workers chosen: a number. */
+    workers() {
+      return sel.value === 'auto' ? hc : Number(sel.value);
+    },
+    autoWorkers: hc,
+  };
+}
+
+/** The field path a core message starts with ("parameters.ms.cov = 1.5: …" -> "parameters.ms.cov"). */
+export function fieldOf(text) {
+  const m = /^([A-Za-z_][\w]*(?:\.[A-Za-z_]\w*)*(?:\[\d+\])?)(?: = |: )/.exec(text);
+  return m ? m[1] : '.';
+}
+
+// ---- URL hash -------------------------------------------------------------------------
+
+/** The hash that reproduces `config`. */
+export function hashOf(config) {
+  return HASH_PREFIX + encodeURIComponent(JSON.stringify(config));
+}
+
+/**
+ * Read a config from a URL hash. Returns null when there is none, else
+ * {config} (validated and complete) or {error} (a message; nothing of the
+ * hash is ever inserted as markup).
+ */
+export function configFromHash(hash, bindings) {
+  if (!hash || hash === '#') return null;
+  if (!hash.startsWith(HASH_PREFIX)) {
+    return { error: `the link's fragment is not a halfcar configuration (expected “${HASH_PREFIX}…”)` };
+  }
+  const encoded = hash.slice(HASH_PREFIX.length);
+  if (encoded.length > 3 * MAX_CONFIG_CHARS) return { error: 'the configuration in the link is too long' };
+  let text;
+  try {
+    text = decodeURIComponent(encoded);
+  } catch (_) {
+    return { error: 'the configuration in the link is not valid URL encoding' };
+  }
+  return configFromText(text, bindings, { allowReport: false });
+}
+
+/**
+ * Parse a config document (a file or a link). A results file of `halfcar run`
+ * or of this page ({version, config, …}) is accepted too: its `config` is
+ * used; so is a halfcar HTML report (through the core's importReport).
+ */
+export function configFromText(text, bindings, { allowReport = true } = {}) {
+  if (allowReport && /^\s*</.test(text) && typeof bindings.importReport === 'function') {
+    // A halfcar HTML report: the core reads the config embedded in it.
+    try {
+      return { config: bindings.importReport(text), fromReport: true };
+    } catch (err) {
+      return { error: messageOf(err) };
+    }
+  }
+  if (text.length > MAX_CONFIG_CHARS) return { error: `the document is larger than ${int(MAX_CONFIG_CHARS)} characters` };
+  try {
+    return { config: bindings.parseConfigJson(text) };
+  } catch (err) {
+    let doc = null;
+    try { doc = JSON.parse(text); } catch (_) { /* not JSON: report the core's message */ }
+    if (doc && typeof doc === 'object' && !Array.isArray(doc) && 'version' in doc && doc.config && typeof doc.config === 'object') {
+      try {
+        return { config: bindings.parseConfigJson(JSON.stringify(doc.config)), fromResults: true };
+      } catch (err2) {
+        return { error: `config: ${messageOf(err2)}` };
+      }
+    }
+    return { error: messageOf(err) };
+  }
+}
+
