@@ -38,6 +38,7 @@ setup-wasm:       # only what the wasm build needs
 
 build: setup-wasm # wasm-pack builds from wasm-pack.toml -> www/ is the whole site
 	$(PYTHON) scripts/build.py
+	$(PYTHON) scripts/build_docs.py
 
 serve: build
 	$(PYTHON) scripts/serve.py

@@ -96,6 +96,13 @@ else
   fi
 fi
 
+# --- Python-Markdown, which renders docs/validation*.md into www/ -------------
+if python3 -c "import markdown" 2>/dev/null; then
+  log "python markdown: present"
+else
+  run python3 -m pip install --quiet --disable-pip-version-check "markdown==3.11.4"
+fi
+
 if [ "$what" = wasm ]; then
   log "done (wasm tool chain)"
   exit 0
