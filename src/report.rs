@@ -322,7 +322,7 @@ td.n{text-align:right;font-variant-numeric:tabular-nums}thead th{background:#eef
 figure{margin:0;break-inside:avoid;page-break-inside:avoid}figure svg{width:100%;height:auto}figcaption{font-size:.85rem;color:#333}\
 .cmp td{font-size:.8rem}.ok{background:#e6f4ea}.warn{background:#fff4d6}.bad{background:#fde2e1}.na{background:#f1f1f1}.warn,.note{color:#333}\
 p.warn{background:#fff4d6;padding:.4rem}\
-@media print{body{margin:0;max-width:none;font-size:11pt}@page{size:A4;margin:14mm}section{break-inside:auto}h2{break-after:avoid}\
+@media print{body{margin:0;max-width:none;font-size:11pt}@page{margin:14mm}section{break-inside:auto}h2{break-after:avoid}\
 .grid{grid-template-columns:repeat(2,1fr)}table{break-inside:auto}tr{break-inside:avoid}}";
 
 const NOTES: &str = "<section><h2>Notes</h2><ul>\

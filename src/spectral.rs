@@ -18,7 +18,7 @@
 use crate::error::{Error, Result};
 use crate::modal::{DampedModes, ModalAnalysis};
 use crate::model::SystemMatrices;
-use crate::numerics::{adaptive_gk15, cabs, clog, Complex};
+use crate::numerics::{adaptive_gk15, clog, Complex};
 use crate::params::{Param, ParamValues};
 use crate::road::{Band, Road};
 use nalgebra::{Matrix3, Vector4};
@@ -103,10 +103,23 @@ struct OutputMap {
     c: Vector4<f64>,
     d: [f64; 2],
     acceleration: bool,
+    /// `Some((base, factor))` when this mean square is exactly `factor` times
+    /// another's (tyre load = k_t² · tyre deflection), computed that way.
+    derived_from: Option<(usize, f64)>,
+}
+
+/// Fill the derived mean squares from their base responses.
+fn fill_derived(ms: &mut [f64; N_RESPONSES], maps: &[OutputMap; N_RESPONSES]) {
+    for (k, m) in maps.iter().enumerate() {
+        if let Some((base, factor)) = m.derived_from {
+            ms[k] = factor * ms[base];
+        }
+    }
 }
 
 impl Response {
-    /// All responses, in output order.
+    /// All responses, in output order (the declaration order, so `r as usize`
+    /// is the index in this array).
     pub const ALL: [Response; N_RESPONSES] = [
         Response::Body,
         Response::Pitch,
@@ -159,7 +172,12 @@ impl Response {
             Response::BodyAccel => (v(1.0, 0.0, 0.0, 0.0), [0.0, 0.0], true),
             Response::PitchAccel => (v(0.0, 1.0, 0.0, 0.0), [0.0, 0.0], true),
         };
-        OutputMap { c, d, acceleration }
+        let derived_from = match self {
+            Response::FrontTyreLoad => Some((Response::FrontTyre as usize, kt1 * kt1)),
+            Response::RearTyreLoad => Some((Response::RearTyre as usize, kt2 * kt2)),
+            _ => None,
+        };
+        OutputMap { c, d, acceleration, derived_from }
     }
 }
 
@@ -236,14 +254,15 @@ impl PoleResidue {
 
     /// Smallest pole separation relative to the largest pole magnitude.
     pub fn min_relative_separation(&self) -> f64 {
-        let scale = self.poles.iter().map(|q| cabs(*q)).fold(0.0, f64::max);
-        let mut sep = f64::INFINITY;
+        // Squared moduli (no hypot in this per-sample check).
+        let scale2 = self.poles.iter().map(|q| q.norm_sqr()).fold(0.0, f64::max);
+        let mut sep2 = f64::INFINITY;
         for k in 0..8 {
             for l in k + 1..8 {
-                sep = sep.min(cabs(self.poles[k] - self.poles[l]));
+                sep2 = sep2.min((self.poles[k] - self.poles[l]).norm_sqr());
             }
         }
-        sep / scale
+        (sep2 / scale2).sqrt()
     }
 
     /// `z(ω)` for a unit road displacement under wheel `i` (0 front, 1 rear).
@@ -317,9 +336,10 @@ impl BandKernel {
     /// inequality, the square of the sum of its terms' norms: their ratio
     /// bounds how much rounding the partial fractions' cancellation amplifies.
     fn integrate_with_bound(&self, g0: Complex, s: &[Complex; 8]) -> (f64, f64) {
-        let mut bound = cabs(g0) * self.inv_diff.sqrt();
+        // √(norm_sqr) rather than hypot: sqrt is exact everywhere and far cheaper.
+        let mut bound = g0.norm_sqr().sqrt() * self.inv_diff.sqrt();
         for k in 0..8 {
-            bound += cabs(s[k]) * self.norms[k];
+            bound += s[k].norm_sqr().sqrt() * self.norms[k];
         }
         (self.integrate(g0, s), bound * bound)
     }
@@ -404,11 +424,15 @@ impl ResponseAnalysis {
         let mut ok = pr.min_relative_separation() >= MIN_POLE_SEPARATION;
         if ok {
             let kernel = BandKernel::new(&pr.poles, band);
+            let scaled = ScaledResidues::new(&pr);
             let mut worst = 0.0f64;
             for (out, map) in mean_square.iter_mut().zip(&maps) {
+                if map.derived_from.is_some() {
+                    continue; // filled below from its base response
+                }
                 let (mut sum, mut bound) = (0.0, 0.0);
                 for i in 0..2 {
-                    let (g0, s) = weights(&pr, map, i);
+                    let (g0, s) = weights(&pr, &scaled, map, i);
                     let (v, b) = kernel.integrate_with_bound(g0, &s);
                     sum += v;
                     bound += b;
@@ -416,6 +440,7 @@ impl ResponseAnalysis {
                 worst = worst.max(bound / sum);
                 *out = scale * sum;
             }
+            fill_derived(&mut mean_square, &maps);
             ok = mean_square.iter().all(|x| x.is_finite() && *x > 0.0) && worst <= MAX_CANCELLATION;
         }
         let used_quadrature = !ok;
@@ -439,15 +464,35 @@ impl ResponseAnalysis {
 /// displacement type `G = T/(iω) = g₀/ω + Σ s_k/(ω − q_k)` with `g₀ = T(0)/i`,
 /// `s_k = r_k/(i q_k)`; acceleration type `G = iωT = Σ (i q_k r_k)/(ω − q_k)`
 /// (the constant `iΣr_k` vanishes because `T = O(ω⁻²)`).
-fn weights(pr: &PoleResidue, map: &OutputMap, i: usize) -> (Complex, [Complex; 8]) {
-    let mut s = [Complex::new(0.0, 0.0); 8];
-    let c = map.c.map(|x| Complex::new(x, 0.0));
-    for k in 0..8 {
-        let r = c.dot(&pr.residues[i][k]);
-        s[k] = if map.acceleration { I * pr.poles[k] * r } else { -I * r / pr.poles[k] };
-    }
+fn weights(pr: &PoleResidue, scaled: &ScaledResidues, map: &OutputMap, i: usize) -> (Complex, [Complex; 8]) {
+    let vectors = if map.acceleration { &scaled.acceleration[i] } else { &scaled.displacement[i] };
+    let s = std::array::from_fn(|k| rdot(&map.c, &vectors[k]));
     let g0 = if map.acceleration { Complex::new(0.0, 0.0) } else { -I * (map.c.dot(&pr.static_z[i]) + map.d[i]) };
     (g0, s)
+}
+
+/// `c·z` for real `c` and complex `z`.
+#[inline]
+fn rdot(c: &Vector4<f64>, z: &CVec4) -> Complex {
+    Complex::new(c[0] * z[0].re + c[1] * z[1].re + c[2] * z[2].re + c[3] * z[3].re, c[0] * z[0].im + c[1] * z[1].im + c[2] * z[2].im + c[3] * z[3].im)
+}
+
+/// The z-residues premultiplied by each output kind's pole factor, once per
+/// vehicle: `−iR_ik/q_k` (displacement, `T/(iω)`) and `i q_k R_ik` (acceleration, `iωT`).
+struct ScaledResidues {
+    displacement: [[CVec4; 8]; 2],
+    acceleration: [[CVec4; 8]; 2],
+}
+
+impl ScaledResidues {
+    fn new(pr: &PoleResidue) -> Self {
+        let inv: [Complex; 8] = pr.poles.map(|q| -I / q);
+        let mul: [Complex; 8] = pr.poles.map(|q| I * q);
+        ScaledResidues {
+            displacement: std::array::from_fn(|i| std::array::from_fn(|k| pr.residues[i][k] * inv[k])),
+            acceleration: std::array::from_fn(|i| std::array::from_fn(|k| pr.residues[i][k] * mul[k])),
+        }
+    }
 }
 
 /// Response transfer `z(ω)` per unit road displacement under wheel `i`,
