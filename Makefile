@@ -21,7 +21,7 @@ E2E_DIR := tests/e2e
 # The e2e test files, if any (node_modules excluded).
 E2E_TESTS = $(shell find $(E2E_DIR) -name node_modules -prune -o -name '*.test.mjs' -print 2>/dev/null | sort)
 
-.PHONY: help setup setup-wasm build serve test test-native test-wasm test-e2e bench clean distclean
+.PHONY: audit help setup setup-wasm build serve test test-native test-wasm test-e2e bench clean distclean
 
 help:
 	@sed -n '3,7p' Makefile | sed 's/^# \{0,1\}//'
@@ -78,3 +78,9 @@ clean:
 
 distclean: clean  # also the npm packages
 	rm -rf $(E2E_DIR)/node_modules
+
+## dependency audit (not part of `make test`) -----------------------------------
+
+audit:            # licences, bans and sources of every crate (cargo-deny, installed if missing)
+	@command -v cargo-deny >/dev/null || $(CARGO) install cargo-deny --locked
+	cargo deny --offline check licenses bans sources
