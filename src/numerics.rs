@@ -9,12 +9,6 @@ use nalgebra::Matrix4;
 /// Complex number type used throughout (nalgebra's re-export of num-complex).
 pub type Complex = nalgebra::Complex<f64>;
 
-/// Principal complex logarithm `ln|z| + i·arg z`, via `libm`.
-#[inline]
-pub fn clog(z: Complex) -> Complex {
-    Complex::new(libm::log(libm::hypot(z.re, z.im)), libm::atan2(z.im, z.re))
-}
-
 /// Modulus |z| via `libm::hypot` (num-complex's `norm` calls the platform's hypot).
 #[inline]
 pub fn cabs(z: Complex) -> f64 {
@@ -171,15 +165,6 @@ fn gk15<const N: usize>(f: &mut impl FnMut(f64) -> [f64; N], a: f64, b: f64) -> 
 #[cfg(all(test, not(target_arch = "wasm32")))]
 mod tests {
     use super::*;
-
-    #[test]
-    fn clog_matches_std_closely() {
-        for z in [Complex::new(3.0, -4.0), Complex::new(-1e-3, 2.0), Complex::new(-5.0, -1e-12)] {
-            let a = clog(z);
-            let b = z.ln();
-            assert!((a - b).norm() < 1e-14 * b.norm().max(1.0));
-        }
-    }
 
     /// A Lorentzian peak of half-width 1e-4: ∫_0^1 ε/((x−½)²+ε²) dx = 2·atan(½/ε).
     #[test]

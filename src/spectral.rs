@@ -18,7 +18,7 @@
 use crate::error::{Error, Result};
 use crate::modal::{DampedModes, ModalAnalysis};
 use crate::model::SystemMatrices;
-use crate::numerics::{adaptive_gk15, clog, Complex};
+use crate::numerics::{adaptive_gk15, Complex};
 use crate::params::{Param, ParamValues};
 use crate::road::{Band, Road};
 use nalgebra::{Matrix3, Vector4};
@@ -298,6 +298,16 @@ fn adjugate_column(q: &nalgebra::Matrix4<Complex>, w: usize) -> CVec4 {
     out
 }
 
+/// `Log z₁ − Log z₂` for z₁, z₂ in the open lower half plane (as `ω − q` is for
+/// real ω and Im q > 0): `½ ln(|z₁|²/|z₂|²) + i·arg(z₁ z̄₂)`. The argument
+/// difference lies in (−π, π), so `arg(z₁ z̄₂)` is it exactly (no wrap); one
+/// logarithm and one atan2 instead of two of each.
+#[inline]
+fn log_ratio(z1: Complex, z2: Complex) -> Complex {
+    let p = z1 * z2.conj();
+    Complex::new(0.5 * libm::log(z1.norm_sqr() / z2.norm_sqr()), libm::atan2(p.im, p.re))
+}
+
 /// Closed-form band integrals over `[a, b]` for one pole set:
 /// `∫_a^b |g₀/ω + Σ_k s_k/(ω − q_k)|² dω` by partial fractions, with
 /// `L_k = ∫_a^b dω/(ω − q_k) = Log(b − q_k) − Log(a − q_k)` (no branch cut is
@@ -318,7 +328,7 @@ impl BandKernel {
     fn new(poles: &[Complex; 8], band: &Band) -> Self {
         let (a, b) = (band.lo_rad_s(), band.hi_rad_s());
         let ln_ba = libm::log(b / a);
-        let l: [Complex; 8] = poles.map(|q| clog(Complex::new(b, 0.0) - q) - clog(Complex::new(a, 0.0) - q));
+        let l: [Complex; 8] = poles.map(|q| log_ratio(Complex::new(b, 0.0) - q, Complex::new(a, 0.0) - q));
         let mut v = [Complex::new(0.0, 0.0); 8];
         let mut w = [[Complex::new(0.0, 0.0); 8]; 8];
         for k in 0..8 {
