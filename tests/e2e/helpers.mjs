@@ -43,8 +43,9 @@ export function startServer() {
  * Launch Chromium with a fresh user-data directory. Playwright does not
  * accept --user-data-dir among the arguments, so the fresh temp directory is
  * given to launchPersistentContext instead. Resolves to {context, close()}.
+ * `options` are more context options (e.g. {javaScriptEnabled: false}).
  */
-export async function launchBrowser() {
+export async function launchBrowser(options = {}) {
   const userDataDir = mkdtempSync(join(tmpdir(), 'halfcar-e2e-'));
   const context = await chromium.launchPersistentContext(userDataDir, {
     executablePath: process.env.CHROMIUM_PATH || '/usr/bin/chromium',
@@ -52,6 +53,7 @@ export async function launchBrowser() {
     viewport: { width: 1600, height: 1000 },
     args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update',
       '--no-first-run', '--disable-quic', '--disable-sync'],
+    ...options,
   });
   return {
     context,

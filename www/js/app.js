@@ -10,6 +10,8 @@ import { createHistogramGrid, createPsdPlot, drawModeShapes } from './plots.js';
 import { createSummaryTable, runNotes, renderMatrices, renderMeanTables } from './results.js';
 import { exportSamplesCsv, exportResultsJson, exportConfigJson, reportAvailable, exportReport } from './report.js';
 import { createStudyView } from './study.js';
+import { createSensitivityView, sameModel } from './sensitivity.js';
+import { createFosmTable, fosmContainer } from './fosm.js';
 import { h, byId } from './dom.js';
 import { int, duration, message as messageOf } from './format.js';
 
@@ -27,6 +29,10 @@ const api = {
   run: (config, opts) => ready.then(() => app.runAndShow(config, opts || {})),
   /** The paper study; resolves to [{varied, comparison, summary}]. */
   study: (config, opts) => ready.then(() => app.study(config, opts || {})),
+  /** Sobol indices of a config on the pool; resolves to SobolCollector.finish() (= `halfcar sensitivity --json` outputs). */
+  sensitivity: (config, opts) => ready.then(() => app.sensitivity(config, opts || {})),
+  /** Interval bounds over mean ± k·σ; resolves to intervalBounds(config, k) (= `halfcar interval --json` result). */
+  interval: (config, k) => ready.then(() => app.interval(config, k)),
   /** Cancel whatever runs. */
   cancel: () => app && app.cancel(),
   _test: {
@@ -52,7 +58,13 @@ function notice(level, text, { sticky = false } = {}) {
 
 // ---- loading the wasm ---------------------------------------------------------------------
 
+// The single-file build (scripts/build_dist.py -> dist/halfcar.html) defines
+// HALFCAR_EMBED before this code runs: {wasmBytes(), createWorker()} with the
+// wasm inlined and classic workers from a Blob URL. The served page has none.
+const EMBED = globalThis.HALFCAR_EMBED || null;
+
 async function compileWasm() {
+  if (EMBED) return WebAssembly.compile(EMBED.wasmBytes());
   const url = new URL('../pkg/halfcar_bg.wasm', import.meta.url);
   if (typeof WebAssembly.compileStreaming === 'function') {
     try {
@@ -78,7 +90,7 @@ async function boot() {
 
   const pool = createPool({
     module,
-    createWorker: () => new Worker(new URL('./worker.js', import.meta.url), { type: 'module' }),
+    createWorker: EMBED ? () => EMBED.createWorker() : () => new Worker(new URL('./worker.js', import.meta.url), { type: 'module' }),
     createFallback: () => createMainThreadExecutor(wasm, createBatchServer),
     onNotice: ({ level, text }) => notice(level, text, { sticky: /main thread/.test(text) }),
   });
@@ -107,12 +119,15 @@ async function boot() {
         clearTimeout(meanTimer);
         meanTimer = setTimeout(() => showMeanVehicle(config), 120);
         if (study) study.showSettings(config);
+        if (sens) sens.showSettings(config);
       } else {
         byId('mean-status').textContent = 'The inputs have errors: fix them to see the mean vehicle.';
       }
     },
   });
   let study = null;
+  let sens = null;
+  let lastBounds = null; // {cfg, k, result} of the last interval bounds, for the histogram whiskers
   let lastStudy = null; // compareWithPaper() rows of the last complete study, for the report
 
   function showMeanVehicle(config) {
@@ -170,10 +185,17 @@ async function boot() {
     shown = job;
     const outputs = wasm.outputInfo(job.cfg.method);
     job.table = createSummaryTable(byId('summary-wrap'), outputs);
+    job.fosm = createFosmTable(fosmContainer(byId('run-notes')), outputs);
+    try {
+      job.fosm.setFosm(wasm.fosm(job.cfg)); // instant: there while the Monte Carlo runs
+    } catch (e) {
+      job.fosm.setFosm(null, messageOf(e));
+    }
     byId('hist-section').hidden = false;
     job.grid = createHistogramGrid(byId('histograms'), outputs, wasm);
     job.grid.setFreqUnit(freqUnit());
     byId('hist-note').textContent = 'Bars: counts per bin over the kept samples; curve: the fitted normal distribution (mean and std of all samples).';
+    applyBounds(job);
     byId('psd-section').hidden = true;
     psdData = null;
     byId('run-notes').textContent = '';
@@ -184,6 +206,7 @@ async function boot() {
     if (job !== shown || job.acc.mergedSamples === 0) return;
     const summary = job.acc.summary();
     job.table.update(summary);
+    if (job.fosm) job.fosm.update(summary);
     job.grid.update(job.acc, summary);
     byId('run-notes').textContent = runNotes(summary, keepCap);
     return summary;
@@ -320,6 +343,28 @@ async function boot() {
     },
   });
 
+  // ---- the sensitivity view ----
+  /** Whiskers on the histograms of `job` when the last bounds are for its inputs. */
+  function applyBounds(job) {
+    if (!job || !job.grid) return;
+    const b = lastBounds && sameModel(job.cfg, lastBounds.cfg) ? lastBounds : null;
+    job.grid.setBounds(b ? b.result.outputs : null);
+    let note = document.getElementById('hist-bounds-note');
+    if (!note) {
+      note = h('p', { id: 'hist-bounds-note', class: 'help' });
+      byId('hist-note').after(note);
+    }
+    note.textContent = b ? `Whisker at the top: interval bounds over mean ± ${b.k}·σ (vertex method, Sensitivity view; dashed where the vertex method is not exact).` : '';
+  }
+  sens = createSensitivityView({
+    bindings: wasm,
+    pool,
+    baseConfig: () => form.current.config,
+    workers: () => form.workers(),
+    onBounds: (b) => { lastBounds = b; applyBounds(shown); },
+    showStudy: () => { selectTab(byId('tab-study')); byId('tab-study').focus(); },
+  });
+
   async function runStudy(base) {
     const rows = await study.run(base);
     lastStudy = rows.map((r) => r.comparison);
@@ -413,7 +458,7 @@ async function boot() {
   });
 
   // ---- tabs ----
-  const tabs = [byId('tab-calc'), byId('tab-study')];
+  const tabs = [byId('tab-calc'), byId('tab-study'), byId('tab-sens')];
   function selectTab(tab) {
     for (const t of tabs) {
       const on = t === tab;
@@ -454,6 +499,8 @@ async function boot() {
         byId('workers').value = prev;
       }
     },
+    sensitivity: (config, { workers } = {}) => sens.runSobol(config || form.current.config || form.defaults, { workers }),
+    interval: (config, k = 1) => sens.interval(config || form.current.config || form.defaults, k),
     cancel: () => pool.cancel('cancelled'),
   };
 }

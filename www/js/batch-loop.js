@@ -11,7 +11,8 @@
 // Protocol (every message carries `type`; run-scoped ones carry `runId`):
 //   in  {type:'init', module?}            instantiate the compiled module (if given)
 //   out {type:'ready', version} | {type:'error', kind:'crash', message}
-//   in  {type:'run', runId, config}       make the Runner of a run (replaces the old one)
+//   in  {type:'run', runId, config, kind?} make the Runner of a run (replaces the old one);
+//                                         kind 'sobol': a SobolRunner (values only, no redraws)
 //   in  {type:'batch', runId, index}      compute one batch of that run
 //   out {type:'batch', runId, index, count, values, redraws, quadratureFallbacks}
 //       (values and redraws are Float64Arrays whose buffers are transferred)
@@ -20,11 +21,11 @@
 //       kind 'compute': the core rejected the work (deterministic, e.g. a sample
 //       outside the supported range); kind 'crash': the instance is unusable
 //       (wasm trap, out of memory), the host should replace the worker.
-//   in  {type:'call', callId, fn, args}   one whitelisted binding call (psdBand, meanVehicle)
+//   in  {type:'call', callId, fn, args}   one whitelisted binding call (CALLABLE below)
 //   out {type:'result', callId, value} | {type:'call-error', callId, message, kind}
 //   in  {type:'end'}                      free the Runner
 
-const CALLABLE = ['psdBand', 'meanVehicle'];
+const CALLABLE = ['psdBand', 'meanVehicle', 'fosm', 'intervalBounds'];
 
 /**
  * @param bindings  the wasm bindings (Runner, initSync, psdBand, …)
@@ -65,7 +66,7 @@ export function createBatchServer(bindings, post, hooks = {}) {
       case 'run':
         dropRunner();
         try {
-          runner = new bindings.Runner(msg.config);
+          runner = msg.kind === 'sobol' ? new bindings.SobolRunner(msg.config) : new bindings.Runner(msg.config);
           runId = msg.runId;
         } catch (e) {
           post({ type: 'error', kind: kindOf(e), runId: msg.runId, index: -1, message: text(e) });
@@ -87,7 +88,7 @@ export function createBatchServer(bindings, post, hooks = {}) {
           const values = b.values;
           const redraws = b.redraws;
           const out = { type: 'batch', runId, index: b.index, count: b.count, values, redraws, quadratureFallbacks: b.quadratureFallbacks };
-          post(out, [values.buffer, redraws.buffer]);
+          post(out, redraws ? [values.buffer, redraws.buffer] : [values.buffer]);
         } catch (e) {
           post({ type: 'error', kind: kindOf(e), runId: msg.runId, index: msg.index, message: text(e) });
         } finally {

@@ -94,6 +94,7 @@ export function createHistogramGrid(container, outputs, bindings) {
   const isFrequency = (info) => info.unit === 'rad/s';
   let freqUnit = 'rad';
   let lastData = null;
+  let bounds = null; // {KEY: {bound_lower, bound_upper, vertex_exact}} from intervalBounds, or null
   replace(container);
   for (const o of outputs) {
     const title = h('figcaption', {});
@@ -149,7 +150,8 @@ export function createHistogramGrid(container, outputs, bindings) {
         height: 220,
         legend: { show: false },
         cursor: { drag: { x: false, y: false }, points: { show: false } },
-        scales: { x: { time: false, range: (u, min, max) => [min, max] }, y: { range: (u, min, max) => uPlot.rangeNum(0, max, 0.1, true) } },
+        scales: { x: { time: false, range: (u, min, max) => boundsRange(bounds && bounds[info.key], isFrequency(info) && freqUnit === 'hz' ? 1 / TWO_PI : 1, min, max) }, y: { range: (u, min, max) => uPlot.rangeNum(0, max * (bounds && bounds[info.key] ? 1.2 : 1), 0.1, true) } },
+        hooks: { draw: [(u) => drawBounds(u, bounds && bounds[info.key], isFrequency(info) && freqUnit === 'hz' ? 1 / TWO_PI : 1)] },
         series,
         axes: [axis(xLabel(info), { values: tickValues, space: 70 }), axis('count', { size: 56, values: tickValues })],
       }, data, card.plotEl);
@@ -175,6 +177,11 @@ export function createHistogramGrid(container, outputs, bindings) {
         draw(card, hist, curve);
       }
     },
+    /** Interval bounds to draw as a whisker on each histogram (null: none). */
+    setBounds(b) {
+      bounds = b || null;
+      if (lastData) this.update(lastData.acc, lastData.summary, lastData.bins);
+    },
     setFreqUnit(unit) {
       freqUnit = unit;
       captions();
@@ -187,6 +194,42 @@ export function createHistogramGrid(container, outputs, bindings) {
       replace(container);
     },
   };
+}
+
+/** The x range of a histogram, widened to show the interval bounds `b` (if any). */
+function boundsRange(b, scale, min, max) {
+  if (!b || !Number.isFinite(b.bound_lower) || !Number.isFinite(b.bound_upper)) return [min, max];
+  const lo = Math.min(min, b.bound_lower * scale);
+  const hi = Math.max(max, b.bound_upper * scale);
+  const pad = (hi - lo) * 0.02;
+  return [lo < min ? lo - pad : lo, hi > max ? hi + pad : hi];
+}
+
+/** Interval bounds as a whisker near the top of the plot: |—————| from bound_lower to bound_upper. */
+function drawBounds(u, b, scale) {
+  if (!b) return;
+  const { ctx } = u;
+  const x0 = u.valToPos(b.bound_lower * scale, 'x', true);
+  const x1 = u.valToPos(b.bound_upper * scale, 'x', true);
+  const top = u.bbox.top;
+  const y = top + 10 * devicePixelRatio;
+  const cap = 7 * devicePixelRatio;
+  ctx.save();
+  ctx.strokeStyle = OKABE_ITO.black;
+  ctx.lineWidth = 2 * devicePixelRatio;
+  if (!b.vertex_exact) ctx.setLineDash([6 * devicePixelRatio, 4 * devicePixelRatio]);
+  ctx.beginPath();
+  ctx.moveTo(x0, y);
+  ctx.lineTo(x1, y);
+  ctx.stroke();
+  ctx.setLineDash([]);
+  ctx.beginPath();
+  ctx.moveTo(x0, y - cap);
+  ctx.lineTo(x0, y + cap);
+  ctx.moveTo(x1, y - cap);
+  ctx.lineTo(x1, y + cap);
+  ctx.stroke();
+  ctx.restore();
 }
 
 // ---- PSD ----------------------------------------------------------------------------

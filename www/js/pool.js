@@ -312,7 +312,7 @@ export function createPool({ createWorker, createFallback, module, onNotice = ()
         const index = nextIndex(run);
         if (index === undefined) break;
         if (slot.configured !== current.runId) {
-          slot.exec.postMessage({ type: 'run', runId: current.runId, config: current.config });
+          slot.exec.postMessage({ type: 'run', runId: current.runId, config: current.config, kind: current.kind });
           slot.configured = current.runId;
         }
         const msg = { type: 'batch', runId: current.runId, index };
@@ -368,9 +368,10 @@ export function createPool({ createWorker, createFallback, module, onNotice = ()
    * @param o.onBatch  (batch) => void, called once per index, in arrival order;
    *                   if it throws the run fails with that error
    * @param o.size     workers to use
+   * @param o.kind     'mc' (default: Runner batches) or 'sobol' (SobolRunner batches)
    * @returns {Promise<{batches}>}  rejects with CancelledError when cancelled
    */
-  function run(config, { nBatches, onBatch, size }) {
+  function run(config, { nBatches, onBatch, size, kind = 'mc' }) {
     cancel('superseded by a new run');
     resize(size);
     return new Promise((resolve, reject) => {
@@ -381,6 +382,7 @@ export function createPool({ createWorker, createFallback, module, onNotice = ()
       current = {
         runId: ++runSeq,
         config,
+        kind,
         nBatches,
         next: 0,
         retry: [],
@@ -404,7 +406,7 @@ export function createPool({ createWorker, createFallback, module, onNotice = ()
     return true;
   }
 
-  /** Call a whitelisted binding (psdBand, meanVehicle) on a worker. */
+  /** Call a whitelisted binding (psdBand, meanVehicle, fosm, intervalBounds) on a worker. */
   function call(fn, ...args) {
     if (slots.length === 0) resize(1);
     return new Promise((resolve, reject) => {
