@@ -1,0 +1,222 @@
+// The Sensitivity view (issue 7) against the command line: Sobol indices
+// through the worker pool (1 and 2 workers) equal `halfcar sensitivity
+// --json`, the FOSM table of the Calculator equals its `fosm`, the interval
+// table equals `halfcar interval --json`, Cancel stops a Sobol run, and a
+// screenshot of the view. Also the pool's 'sobol' job kind without a browser.
+//
+//   node --test tests/e2e/        (after `make build` and `cargo build --release`)
+
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { execFileSync } from 'node:child_process';
+import { mkdtempSync, rmSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { startServer, launchBrowser, openPage, ensureCli, artifact, matchesDisplay, smallConfig } from './helpers.mjs';
+import { createPool } from '../../www/js/pool.js';
+import { createBatchServer } from '../../www/js/batch-loop.js';
+
+/** `halfcar CMD --config FILE ARGS --json` for `config`. */
+function cli(cmd, config, args = []) {
+  const bin = ensureCli();
+  const dir = mkdtempSync(join(tmpdir(), 'halfcar-cfg-'));
+  const file = join(dir, 'config.json');
+  writeFileSync(file, JSON.stringify(config));
+  try {
+    return JSON.parse(execFileSync(bin, [cmd, '--config', file, ...args, '--json'], { encoding: 'utf8', maxBuffer: 64 << 20 }));
+  } finally {
+    rmSync(dir, { recursive: true, force: true });
+  }
+}
+
+let server;
+let browser;
+
+before(async () => {
+  server = await startServer();
+  browser = await launchBrowser();
+});
+
+after(async () => {
+  if (browser) await browser.close();
+  if (server) await server.stop();
+});
+
+test('Sobol through the pool equals `halfcar sensitivity --json`, for 1 and 2 workers', async () => {
+  const { page, errors } = await openPage(browser.context, server.url);
+  await page.click('#tab-sens');
+  const config = smallConfig({ samples: 200, seed: 7 });
+  const want = cli('sensitivity', config);
+  const one = await page.evaluate((c) => window.halfcar.sensitivity(c, { workers: 1 }), config);
+  const two = await page.evaluate((c) => window.halfcar.sensitivity(c, { workers: 2 }), config);
+  assert.deepStrictEqual(one.outputs, want.outputs, 'the indices and their intervals, bit for bit');
+  assert.equal(one.base_samples, want.base_samples);
+  assert.equal(one.evaluations, want.evaluations);
+  assert.equal(one.evaluations, 200 * 14);
+  assert.deepStrictEqual(two, one, '1 and 2 workers');
+
+  // The heat-map: 20 outputs × 12 parameters, the numbers in the cells.
+  assert.equal(await page.locator('#sobol-heatmap-table tbody tr').count(), 20);
+  assert.equal(await page.locator('#sobol-heatmap-table thead th').count(), 13);
+  const cells = await page.$$eval('#sobol-heatmap-table td.heat', (tds) => tds.map((td) => [td.closest('tr').dataset.key, td.dataset.param, td.textContent]));
+  assert.equal(cells.length, 20 * 12);
+  for (const [key, p, text] of cells) {
+    assert.equal(text, want.outputs[key].total[p].toFixed(2).replace('-0.00', '0.00').replace('-', '−'), `${key}/${p}`);
+  }
+  // A bar chart and a sentence per output; the sentence names the parameter with the largest total index.
+  assert.equal(await page.locator('#sobol-bars svg.sobol-bars').count(), 20);
+  const sentences = await page.$$eval('.sobol-sentence', (ps) => ps.map((p) => [p.dataset.key, p.textContent]));
+  assert.equal(sentences.length, 20);
+  const info = await page.evaluate(() => import('./pkg/halfcar.js').then((m) => m.parameterInfo()));
+  const sym = Object.fromEntries(info.map((p) => [p.key, p.symbol.replace('_', '')]));
+  for (const [key, textContent] of sentences) {
+    const t = want.outputs[key].total;
+    const best = Object.keys(t).reduce((a, b) => (t[b] > t[a] ? b : a));
+    assert.ok(textContent.includes(sym[best]), `${key}: "${textContent}" names ${best}`);
+  }
+  assert.match(await page.textContent('#sobol-progress-text'), /^Done: 2\u202f800 model runs/);
+  // Above the cap the core's message names the field.
+  const msg = await page.evaluate((c) => window.halfcar.sensitivity({ ...c, samples: 100001 }).then(() => 'resolved', (e) => e.message), config);
+  assert.match(msg, /samples/);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test('the FOSM table of the Calculator equals the core\'s fosm, beside the Monte Carlo', async () => {
+  const { page, errors } = await openPage(browser.context, server.url);
+  const config = smallConfig({ samples: 1000, seed: 5 });
+  const want = cli('sensitivity', { ...config, samples: 50 }).fosm; // fosm does not depend on N
+  const summary = await page.evaluate((c) => window.halfcar.run(c, { workers: 2 }), config);
+  const cells = await page.$$eval('#fosm-table td[data-fosm-key]', (tds) => tds.map((td) => [td.dataset.fosmKey, td.dataset.fosmStat,
+    td.querySelector('.fosm-value').textContent, td.querySelector('.fosm-diff').textContent]));
+  assert.equal(cells.length, 20 * 3, 'FOSM mean, second-order mean and std of every output');
+  for (const [key, stat, value, diff] of cells) {
+    assert.ok(matchesDisplay(value, want[key][stat]), `${key}.${stat}: shown ${value}, CLI ${want[key][stat]}`);
+    assert.match(diff, /^Δ [+−]\d/, `${key}.${stat} has a difference`);
+    const mc = summary.outputs[key][stat === 'std' ? 'std' : 'mean'];
+    const r = (want[key][stat] - mc) / Math.abs(mc);
+    assert.equal(diff.endsWith('⚠'), Math.abs(r) > 0.1, `${key}.${stat}: flag for Δ = ${r}`);
+  }
+  const mcCells = await page.$$eval('#fosm-table td[data-mc-key]', (tds) => tds.map((td) => [td.dataset.mcKey, td.dataset.mcStat, td.textContent]));
+  assert.equal(mcCells.length, 20 * 2);
+  for (const [key, stat, text] of mcCells) assert.ok(matchesDisplay(text, summary.outputs[key][stat]), `MC ${key}.${stat}`);
+  // The summary table is unchanged (7 cells per output).
+  assert.equal(await page.locator('#summary-table td[data-key]').count(), 20 * 7);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test('the interval table equals `halfcar interval --json`; whiskers on the histograms', async () => {
+  const { page, errors } = await openPage(browser.context, server.url);
+  const config = smallConfig({ samples: 500, seed: 9 });
+  const want = cli('interval', config, ['--k', '1.5']).result;
+  await page.click('#tab-sens');
+  const got = await page.evaluate((c) => window.halfcar.interval(c, 1.5), config);
+  assert.deepStrictEqual(got, want);
+  const rows = await page.$$eval('#interval-bounds-table tbody tr', (trs) => trs.map((tr) => ({
+    key: tr.dataset.key,
+    lower: tr.querySelector('[data-field="bound_lower"]').textContent,
+    upper: tr.querySelector('[data-field="bound_upper"]').textContent,
+    exact: tr.querySelector('[data-field="vertex_exact"]').dataset.exact,
+    lowerCorner: tr.querySelector('[data-field="lower_corner"]').textContent,
+  })));
+  assert.equal(rows.length, 20);
+  for (const r of rows) {
+    const b = want.outputs[r.key];
+    assert.ok(matchesDisplay(r.lower, b.bound_lower), `${r.key} lower ${r.lower} vs ${b.bound_lower}`);
+    assert.ok(matchesDisplay(r.upper, b.bound_upper), `${r.key} upper ${r.upper} vs ${b.bound_upper}`);
+    assert.equal(r.exact, String(b.vertex_exact));
+    const his = Object.values(b.lower_corner).filter((v) => v === 'hi').length;
+    assert.match(r.lowerCorner, his === 0 ? /all low/ : his === 12 ? /all high/ : his <= 6 ? /high: / : /low: /);
+  }
+  // The form: k out of range gives the core's message.
+  await page.fill('#interval-k', '11');
+  await page.click('#interval-run');
+  await page.waitForSelector('#interval-k-err:not([hidden])');
+  assert.match(await page.textContent('#interval-k-err'), /k = 11/);
+
+  // The same inputs in the Calculator: the histograms get the bounds (and N does not matter).
+  await page.evaluate((c) => window.halfcar.run({ ...c, samples: 800 }), config);
+  assert.match(await page.textContent('#hist-bounds-note'), /mean ± 1\.5·σ/);
+  // Other inputs: no whiskers.
+  await page.evaluate((c) => window.halfcar.run({ ...c, seed: 10, road: { speed: 20 } }), config);
+  assert.equal(await page.textContent('#hist-bounds-note'), '');
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test('Cancel stops a Sobol run', async () => {
+  const { page, errors } = await openPage(browser.context, server.url);
+  await page.fill('#samples', '60000'); // the Calculator's N is the Sobol N: 840 000 model runs, long enough to cancel
+  await page.click('#tab-sens');
+  await page.click('#sobol-run');
+  await page.waitForFunction(() => /model runs ·/.test(document.querySelector('#sobol-progress-text').textContent), null, { timeout: 30000 });
+  assert.equal(await page.locator('#sobol-cancel').isDisabled(), false);
+  await page.click('#sobol-cancel');
+  await page.waitForFunction(() => /^Cancelled/.test(document.querySelector('#sobol-progress-text').textContent), null, { timeout: 10000 });
+  assert.match(await page.textContent('#sobol-progress-text'), /cancelled by the user/);
+  assert.equal(await page.locator('#sobol-cancel').isDisabled(), true);
+  assert.equal(await page.locator('#sobol-run').isDisabled(), false);
+  assert.equal(await page.evaluate(() => window.halfcar._test.poolInfo().inflight >= 0), true);
+  // The pool is usable right after: a Monte-Carlo run completes.
+  const r = await page.evaluate(() => window.halfcar.run({ samples: 300, seed: 2 }, { workers: 2 }));
+  assert.equal(r.samples, 300);
+  // The page's API rejects with a cancelled error when cancelled.
+  const msg = await page.evaluate(() => {
+    const p = window.halfcar.sensitivity({ samples: 50000, seed: 1 }, { workers: 2 });
+    setTimeout(() => window.halfcar.cancel(), 300);
+    return p.then(() => 'resolved', (e) => `${e.cancelled ? 'cancelled' : 'error'}: ${e.message}`);
+  });
+  assert.match(msg, /^cancelled/);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test('a screenshot of the Sensitivity view', async () => {
+  const { page, errors } = await openPage(browser.context, server.url);
+  await page.fill('#samples', '2000'); // the Calculator's N is the Sobol N
+  await page.click('#tab-sens');
+  await page.click('#sobol-run');
+  await page.waitForFunction(() => /^Done/.test(document.querySelector('#sobol-progress-text').textContent), null, { timeout: 120000 });
+  await page.click('#interval-run');
+  await page.waitForSelector('#interval-bounds-table');
+  // The one-at-a-time table is one click away.
+  await page.click('#sens-study-link');
+  assert.equal(await page.isVisible('#view-study'), true);
+  await page.click('#tab-sens');
+  await page.evaluate(() => window.scrollTo(0, 0));
+  await page.screenshot({ path: artifact('sensitivity.png'), fullPage: true });
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+// ---- the pool's 'sobol' job kind, without a browser ------------------------------------
+
+test('the pool runs SobolRunner batches for kind "sobol" and Runner batches otherwise', async () => {
+  const made = [];
+  const bindings = {
+    initSync() {},
+    version: () => 'fake',
+    Runner: class { constructor() { made.push('mc'); } runBatch(i) { return { index: i, count: 1, values: new Float64Array([0, i]), redraws: new Float64Array(12), quadratureFallbacks: 0, free() {} }; } free() {} },
+    SobolRunner: class { constructor() { made.push('sobol'); } runBatch(i) { return { index: i, count: 2, values: new Float64Array([1, i]), free() {} }; } free() {} },
+  };
+  const worker = () => {
+    const w = { onmessage: null, onerror: null, terminate() {} };
+    const server = createBatchServer(bindings, (data) => setTimeout(() => w.onmessage && w.onmessage({ data }), Math.random() * 2));
+    w.postMessage = (msg) => setTimeout(() => server.handle(msg), Math.random() * 2);
+    return w;
+  };
+  const pool = createPool({ createWorker: worker, createFallback: worker, module: null });
+  for (const kind of ['sobol', undefined]) {
+    const seen = new Map();
+    await pool.run({}, { kind, nBatches: 37, size: 3, onBatch: (b) => seen.set(b.index, b) });
+    assert.equal(seen.size, 37);
+    for (const [i, b] of seen) {
+      assert.equal(b.values[0], kind === 'sobol' ? 1 : 0);
+      assert.equal(b.values[1], i);
+      assert.equal(b.redraws === undefined, kind === 'sobol');
+    }
+  }
+  assert.ok(made.includes('sobol') && made.includes('mc'));
+  pool.terminate();
+});
