@@ -3,7 +3,7 @@
 #   make serve    build the calculator and serve it on http://127.0.0.1:8080/
 #   make test     install what is missing, then run every test suite
 #
-# Other targets: setup, build, bench, clean, distclean, and the single test
+# Other targets: setup, build, dist, bench, clean, distclean, and the single test
 # stages test-native, test-wasm, test-e2e (these assume setup/build ran).
 
 SHELL := /bin/bash
@@ -21,7 +21,7 @@ E2E_DIR := tests/e2e
 # The e2e test files, if any (node_modules excluded).
 E2E_TESTS = $(shell find $(E2E_DIR) -name node_modules -prune -o -name '*.test.mjs' -print 2>/dev/null | sort)
 
-.PHONY: audit help setup setup-wasm build serve test test-native test-wasm test-e2e bench clean distclean
+.PHONY: audit help setup setup-wasm build dist serve test test-native test-wasm test-e2e bench clean distclean
 
 help:
 	@sed -n '3,7p' Makefile | sed 's/^# \{0,1\}//'
@@ -40,6 +40,9 @@ build: setup-wasm # wasm-pack builds from wasm-pack.toml -> www/ is the whole si
 	$(PYTHON) scripts/build.py
 	$(PYTHON) scripts/build_docs.py
 
+dist: build       # dist/halfcar.html: the whole calculator in one file (opens from file://, offline)
+	$(PYTHON) scripts/build_dist.py
+
 serve: build
 	$(PYTHON) scripts/serve.py
 
@@ -48,7 +51,7 @@ serve: build
 test: setup
 	@$(MAKE) --no-print-directory test-native
 	@$(MAKE) --no-print-directory test-wasm
-	@$(MAKE) --no-print-directory build
+	@$(MAKE) --no-print-directory dist
 	@$(MAKE) --no-print-directory test-e2e
 
 test-native:      # unit + integration tests, native

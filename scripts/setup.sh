@@ -109,18 +109,20 @@ if [ "$what" = wasm ]; then
 fi
 
 # --- Chromium + ChromeDriver (Debian), for the browser tests ------------------
+# and poppler-utils (pdftoppm, pdfinfo, pdftotext): the report test checks
+# the printed PDF's pages.
 command -v node >/dev/null || die "'node' is not on PATH (Node.js 20+ is needed for the tests)"
 command -v npm >/dev/null || die "'npm' is not on PATH"
 
-if [ -x /usr/bin/chromium ] && [ -x /usr/bin/chromedriver ]; then
-  log "chromium + chromedriver: present"
+if [ -x /usr/bin/chromium ] && [ -x /usr/bin/chromedriver ] && command -v pdftoppm >/dev/null; then
+  log "chromium + chromedriver + poppler-utils: present"
 elif [ "$(id -u)" = 0 ]; then
   export DEBIAN_FRONTEND=noninteractive
   run apt-get update -qq
-  run apt-get install -y -qq chromium chromium-driver
+  run apt-get install -y -qq chromium chromium-driver poppler-utils
 else
-  log "chromium is missing and this is not root: run"
-  log "    sudo apt-get update && sudo apt-get install -y chromium chromium-driver"
+  log "chromium or poppler-utils is missing and this is not root: run"
+  log "    sudo apt-get update && sudo apt-get install -y chromium chromium-driver poppler-utils"
   log "  (the browser tests are skipped or fail without it)"
 fi
 
