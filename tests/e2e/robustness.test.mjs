@@ -234,3 +234,13 @@ test('workers that fail to start (script not loadable) lead to the main-thread f
   assert.equal(await page.evaluate(() => window.halfcar._test.poolInfo().mainThread), true);
   await page.close();
 });
+
+test('the skip link moves focus to the calculator without being taken for a config link', async () => {
+  const { page, errors } = await openPage(browser.context, server.url);
+  await page.keyboard.press('Tab');
+  await page.keyboard.press('Enter');
+  await page.waitForFunction(() => location.hash === '#main');
+  assert.equal(await page.locator('#notices .notice-error').count(), 0);
+  assert.deepEqual(errors, []);
+  await page.close();
+});

@@ -442,6 +442,9 @@ async function boot() {
 
   // ---- the URL hash ----
   function loadHash() {
+    // A fragment naming an element of the page (the skip link's #main) is
+    // in-page navigation, not a configuration.
+    if (location.hash.length > 1 && document.getElementById(location.hash.slice(1))) return false;
     const r = configFromHash(location.hash, wasm);
     if (!r) return false;
     if (r.error) {
