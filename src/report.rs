@@ -10,6 +10,7 @@ use crate::config::Config;
 use crate::error::{Error, Result};
 use crate::montecarlo::{outputs, Accumulator, OutputInfo, RunOutput, RunSpec};
 use crate::params::Param;
+use crate::sensitivity::IntervalResult;
 use crate::stats::Histogram;
 use crate::study::{MeanVehicle, RowComparison};
 use serde::Serialize;
@@ -31,6 +32,17 @@ pub struct ReportInput<'a> {
     pub generated: &'a str,
     /// The paper study's comparison rows, when the study was run.
     pub study: Option<&'a [RowComparison]>,
+    /// Interval bounds, when computed.
+    pub interval: Option<IntervalReport<'a>>,
+}
+
+/// Interval bounds over mean ± k·σ for the report.
+#[derive(Clone, Copy, Serialize)]
+pub struct IntervalReport<'a> {
+    /// The k of the box.
+    pub k: f64,
+    /// The vertex-method result.
+    pub result: &'a IntervalResult,
 }
 
 /// The JSON embedded in a report.
@@ -42,6 +54,8 @@ struct Embedded<'a> {
     run: RunOutput,
     #[serde(skip_serializing_if = "Option::is_none")]
     study: Option<&'a [RowComparison]>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    interval: Option<IntervalReport<'a>>,
 }
 
 /// Escape text for HTML element content and attribute values.
@@ -178,17 +192,21 @@ Band of integration {}–{} rad/s. Method: {}. N = {}, seed {}. Redraws from tru
     h.push_str("<section><h2>Distributions</h2><div class=\"grid\">");
     for o in &infos {
         if let Some(hist) = input.acc.histogram(&o.key, REPORT_BINS) {
-            let _ = write!(h, "<figure>{}<figcaption>{} — {}</figcaption></figure>", histogram_svg(&hist, o), esc(&o.key), esc(&o.label));
+            let bounds = input.interval.and_then(|iv| iv.result.outputs.get(&o.key)).map(|b| (b.bound_lower, b.bound_upper, b.vertex_exact));
+            let _ = write!(h, "<figure>{}<figcaption>{} — {}</figcaption></figure>", histogram_svg(&hist, o, bounds), esc(&o.key), esc(&o.label));
         }
     }
     h.push_str("</div></section>");
 
+    if let Some(iv) = input.interval {
+        h.push_str(&interval_table(iv, &infos));
+    }
     if let Some(rows) = input.study {
         h.push_str(&study_tables(rows));
     }
 
     h.push_str(NOTES);
-    let data = Embedded { format: "halfcar-report-1", generated: input.generated, run, study: input.study };
+    let data = Embedded { format: "halfcar-report-1", generated: input.generated, run, study: input.study, interval: input.interval };
     let json = serde_json::to_string(&data).map_err(|e| Error::numerical("report", e.to_string()))?;
     // `<` is escaped so the JSON cannot close the element it sits in.
     let _ = write!(h, "<script type=\"application/json\" id=\"{DATA_ID}\">{}</script></body></html>\n", json.replace('<', "\\u003c"));
@@ -207,6 +225,30 @@ pub fn extract_config(html: &str) -> Result<Config> {
     }
     let cfg = v.get("config").cloned().ok_or_else(|| bad("the embedded data has no config"))?;
     Config::from_value(cfg)
+}
+
+fn interval_table(iv: IntervalReport, infos: &[OutputInfo]) -> String {
+    let mut h = format!(
+        "<section><h2>Interval bounds (mean ± {}·σ)</h2><p>Vertex method over all {} corners of the box, checked by {} interior samples; where an interior sample falls outside the corners' range the bounds are widened to it and marked. In the histograms the bounds are the red whiskers.</p><table><thead><tr><th>output</th><th>unit</th><th>lower</th><th>upper</th><th>vertex method exact</th></tr></thead><tbody>",
+        num(iv.k),
+        iv.result.corners,
+        iv.result.interior_samples
+    );
+    for o in infos {
+        if let Some(b) = iv.result.outputs.get(&o.key) {
+            let _ = write!(
+                h,
+                "<tr><td>{}</td><td>{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td><td>{}</td></tr>",
+                esc(&o.key),
+                esc(&o.unit),
+                num(b.bound_lower),
+                num(b.bound_upper),
+                if b.vertex_exact { "yes" } else { "no: widened to interior samples" }
+            );
+        }
+    }
+    h.push_str("</tbody></table></section>");
+    h
 }
 
 fn study_tables(rows: &[RowComparison]) -> String {
@@ -268,15 +310,22 @@ fn tick_label(x: f64, step: f64) -> String {
     }
 }
 
-/// A histogram with its fitted normal curve as inline SVG (Okabe–Ito colours).
-pub fn histogram_svg(hist: &Histogram, info: &OutputInfo) -> String {
+/// A histogram with its fitted normal curve as inline SVG (Okabe–Ito colours),
+/// and optional interval bounds `(lower, upper, vertex_exact)` as whiskers
+/// (the axis widens to show them).
+pub fn histogram_svg(hist: &Histogram, info: &OutputInfo, bounds: Option<(f64, f64, bool)>) -> String {
     let (w, hgt) = (360.0, 220.0);
     let (ml, mr, mt, mb) = (46.0, 10.0, 10.0, 42.0);
     let (pw, ph) = (w - ml - mr, hgt - mt - mb);
     let mut s = String::new();
     let _ = write!(s, "<svg viewBox=\"0 0 {w} {hgt}\" role=\"img\" aria-label=\"histogram of {}\">", esc(&info.key));
-    let lo = hist.edges.first().copied().unwrap_or(0.0);
-    let hi = hist.edges.last().copied().unwrap_or(0.0);
+    let (mut lo, mut hi) = (hist.edges.first().copied().unwrap_or(0.0), hist.edges.last().copied().unwrap_or(0.0));
+    if let Some((bl, bu, _)) = bounds {
+        if hi > lo && bl.is_finite() && bu.is_finite() {
+            lo = lo.min(bl);
+            hi = hi.max(bu);
+        }
+    }
     let ymax = hist.counts.iter().map(|&c| c as f64).chain(hist.normal_counts.iter().copied()).fold(0.0, f64::max).max(1.0);
     if !(hi > lo) {
         let _ = write!(s, "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\" font-size=\"13\">all samples equal {} {}</text></svg>", w / 2.0, hgt / 2.0, esc(&num(lo)), esc(&info.unit));
@@ -296,6 +345,18 @@ pub fn histogram_svg(hist: &Histogram, info: &OutputInfo) -> String {
             .map(|(k, &y)| format!("{:.2},{:.2}", xs(0.5 * (hist.edges[k] + hist.edges[k + 1])), ys(y)))
             .collect();
         let _ = write!(s, "<polyline points=\"{}\" fill=\"none\" stroke=\"#D55E00\" stroke-width=\"1.8\"/>", pts.join(" "));
+    }
+    if let Some((bl, bu, exact)) = bounds {
+        let y = mt + 6.0;
+        let dash = if exact { "" } else { " stroke-dasharray=\"4 3\"" };
+        let _ = write!(
+            s,
+            "<g stroke=\"#CC0000\" stroke-width=\"1.6\"{dash}><line x1=\"{0:.2}\" y1=\"{y}\" x2=\"{1:.2}\" y2=\"{y}\"/><line x1=\"{0:.2}\" y1=\"{2}\" x2=\"{0:.2}\" y2=\"{3}\"/><line x1=\"{1:.2}\" y1=\"{2}\" x2=\"{1:.2}\" y2=\"{3}\"/></g>",
+            xs(bl),
+            xs(bu),
+            y - 5.0,
+            y + 5.0
+        );
     }
     // Axes.
     let _ = write!(s, "<g stroke=\"#333\" stroke-width=\"1\"><line x1=\"{ml}\" y1=\"{}\" x2=\"{}\" y2=\"{}\"/><line x1=\"{ml}\" y1=\"{mt}\" x2=\"{ml}\" y2=\"{}\"/></g>", mt + ph, ml + pw, mt + ph, mt + ph);
@@ -346,7 +407,7 @@ mod tests {
     #[test]
     fn report_round_trips_its_config_and_has_no_external_references() {
         let (spec, acc) = small();
-        let html = render(&ReportInput { spec: &spec, acc: &acc, generated: "2026-01-01T00:00:00Z", study: None }).unwrap();
+        let html = render(&ReportInput { spec: &spec, acc: &acc, generated: "2026-01-01T00:00:00Z", study: None, interval: None }).unwrap();
         assert_eq!(extract_config(&html).unwrap().to_spec().unwrap(), spec);
         for bad in ["http://", "https://", "src=", "<script src", "@import", "url("] {
             assert!(!html.contains(bad), "report references {bad}");
@@ -355,10 +416,27 @@ mod tests {
     }
 
     #[test]
+    fn interval_bounds_appear_as_a_table_whiskers_and_embedded_data() {
+        use crate::sensitivity::{interval, interval_sequential, IntervalBox};
+        let (spec, acc) = small();
+        let bx = IntervalBox::from_sigma(&spec, 1.0).unwrap();
+        let threaded = interval(&spec, &bx, 2).unwrap();
+        // The page (one thread, wasm) and the CLI (threads) compute the same bounds.
+        assert_eq!(interval_sequential(&spec, &bx).unwrap(), threaded);
+        let html = render(&ReportInput { spec: &spec, acc: &acc, generated: "g", study: None, interval: Some(IntervalReport { k: 1.0, result: &threaded }) }).unwrap();
+        assert!(html.contains("Interval bounds (mean ± 1.0000·σ)"));
+        assert!(html.matches("stroke=\"#CC0000\"").count() >= 12, "whiskers on the histograms that vary");
+        let start = html.find("id=\"halfcar-data\">").unwrap() + "id=\"halfcar-data\">".len();
+        let end = html[start..].find("</script>").unwrap() + start;
+        let v: serde_json::Value = serde_json::from_str(&html[start..end]).unwrap();
+        assert_eq!(v["interval"]["result"], serde_json::to_value(&threaded).unwrap());
+    }
+
+    #[test]
     fn text_is_escaped() {
         assert_eq!(esc("<img src=x onerror=alert(1)>&\""), "&lt;img src=x onerror=alert(1)&gt;&amp;&quot;");
         let (spec, acc) = small();
-        let html = render(&ReportInput { spec: &spec, acc: &acc, generated: "<script>alert(1)</script>", study: None }).unwrap();
+        let html = render(&ReportInput { spec: &spec, acc: &acc, generated: "<script>alert(1)</script>", study: None, interval: None }).unwrap();
         assert!(!html.contains("<script>alert"));
         assert!(html.contains("\\u003cscript>alert(1)\\u003c/script>"), "embedded JSON must not close its element");
     }

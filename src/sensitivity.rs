@@ -460,6 +460,18 @@ pub fn interval(spec: &RunSpec, bx: &IntervalBox, threads: usize) -> Result<Inte
     Ok(interval_result(spec, &v))
 }
 
+/// The vertex method on one thread (the wasm build, and reports).
+pub fn interval_sequential(spec: &RunSpec, bx: &IntervalBox) -> Result<IntervalResult> {
+    let n_out = outputs(spec.method).len();
+    let total = (1u32 << N_PARAMS) + INTERVAL_INTERIOR;
+    let mut values = vec![0.0; total as usize * n_out];
+    for (m, row) in values.chunks_mut(n_out).enumerate() {
+        let p = interval_point(spec, bx, m as u32)?;
+        evaluate(&p, &spec.road, &spec.band, spec.method, row)?;
+    }
+    Ok(interval_result(spec, &values))
+}
+
 /// Point `m` of the interval plan: corners first (m < 2¹²), then interior
 /// samples drawn from the seed.
 pub fn interval_point(spec: &RunSpec, bx: &IntervalBox, m: u32) -> Result<ParamValues> {

@@ -242,14 +242,24 @@ impl Accumulator {
     /// `halfcar report`). `generated` is the date text to print; `study` is
     /// optionally the array of [`Accumulator::compare_with_paper`] results
     /// of a paper-study run, to include Tables 2 and 3.
+    /// `interval_k`, when given, adds interval bounds over mean ± k·σ (a
+    /// table and whiskers on the histograms).
     #[wasm_bindgen(js_name = renderReport)]
-    pub fn render_report(&self, generated: &str, study: JsValue) -> Result<String, JsError> {
+    pub fn render_report(&self, generated: &str, study: JsValue, interval_k: Option<f64>) -> Result<String, JsError> {
         let rows: Option<Vec<study::RowComparison>> = if study.is_undefined() || study.is_null() {
             None
         } else {
             Some(serde_wasm_bindgen::from_value(study).map_err(|e| JsError::new(&format!("study rows: {e}")))?)
         };
-        crate::report::render(&crate::report::ReportInput { spec: &self.spec, acc: &self.acc, generated, study: rows.as_deref() }).map_err(js_err)
+        let bounds = match interval_k {
+            None => None,
+            Some(k) => {
+                let bx = crate::sensitivity::IntervalBox::from_sigma(&self.spec, k).map_err(js_err)?;
+                Some((k, crate::sensitivity::interval_sequential(&self.spec, &bx).map_err(js_err)?))
+            }
+        };
+        let interval = bounds.as_ref().map(|(k, r)| crate::report::IntervalReport { k: *k, result: r });
+        crate::report::render(&crate::report::ReportInput { spec: &self.spec, acc: &self.acc, generated, study: rows.as_deref(), interval }).map_err(js_err)
     }
 
     /// Comparison with the paper's Tables 2 and 3 for a study row
@@ -395,15 +405,8 @@ pub fn fosm(config: JsValue) -> Result<JsValue, JsError> {
 /// 4096 interior checks; run it in a worker).
 #[wasm_bindgen(js_name = intervalBounds)]
 pub fn interval_bounds(config: JsValue, k: f64) -> Result<JsValue, JsError> {
-    use crate::sensitivity::{interval_point, interval_result, IntervalBox, INTERVAL_INTERIOR};
+    use crate::sensitivity::{interval_sequential, IntervalBox};
     let spec = parse_spec(config)?;
     let bx = IntervalBox::from_sigma(&spec, k).map_err(js_err)?;
-    let n_out = montecarlo::outputs(spec.method).len();
-    let total = (1u32 << N_PARAMS) + INTERVAL_INTERIOR;
-    let mut values = vec![0.0; total as usize * n_out];
-    for (m, row) in values.chunks_mut(n_out).enumerate() {
-        let p = interval_point(&spec, &bx, m as u32).map_err(js_err)?;
-        montecarlo::evaluate(&p, &spec.road, &spec.band, spec.method, row).map_err(js_err)?;
-    }
-    to_js(&interval_result(&spec, &values))
+    to_js(&interval_sequential(&spec, &bx).map_err(js_err)?)
 }

@@ -408,7 +408,11 @@ async function boot() {
   configBtn.addEventListener('click', () => form.current.config && exportConfigJson(form.current.config));
   reportBtn.addEventListener('click', () => {
     try {
-      if (lastComplete) exportReport(wasm, lastComplete.acc, { config: lastComplete.cfg, study: lastStudy });
+      if (lastComplete) {
+        // Bounds computed in the Sensitivity view for these inputs go into the report too.
+        const b = lastBounds && sameModel(lastComplete.cfg, lastBounds.cfg) ? lastBounds : null;
+        exportReport(wasm, lastComplete.acc, { config: lastComplete.cfg, study: lastStudy, intervalK: b ? b.k : undefined });
+      }
     } catch (e) {
       notice('error', messageOf(e));
     }

@@ -24,7 +24,7 @@ export function exportConfigJson(config) {
 
 // ---------------------------------------------------------------------------
 // HOOK (issue 4): "Download report".
-// The core renders the report: `Accumulator.renderReport(generated, study)`
+// The core renders the report: `Accumulator.renderReport(generated, study, intervalK)`
 // returns a single-file HTML report of the run (the same renderer as
 // `halfcar report`); `study` is optionally the array of compareWithPaper()
 // results of a paper-study run, to include Tables 2 and 3. The button is
@@ -43,10 +43,11 @@ export function reportAvailable(bindings) {
  * @param acc      the run's Accumulator
  * @param o.config the run's config
  * @param o.study  compareWithPaper() results of a paper study, or null
+ * @param o.intervalK k of interval bounds mean ± k·σ to include, or undefined
  */
-export function exportReport(bindings, acc, { config, study = null }) {
+export function exportReport(bindings, acc, { config, study = null, intervalK = undefined }) {
   if (!reportAvailable(bindings)) throw new Error('Download report: this wasm build has no renderReport (issue 4)');
   const generated = new Date().toISOString().replace('T', ' ').replace(/\.\d+Z$/, ' UTC');
-  const html = acc.renderReport(generated, study && study.length ? study : null);
+  const html = acc.renderReport(generated, study && study.length ? study : null, intervalK);
   download(`${stamp(config)}-report.html`, html, 'text/html');
 }

@@ -18,11 +18,11 @@ USAGE:
                 [--band LO HI] [--json]
       Run the paper's study (Tables 2 and 3: n = 0, each parameter alone with
       n = 0.1, all with n = 0.1) and print it beside the paper's values.
-  halfcar report --config FILE --out FILE.html [--threads N] [--study] [--date TEXT]
+  halfcar report --config FILE --out FILE.html [--threads N] [--study] [--interval K] [--date TEXT]
       Run a configuration and write a self-contained HTML report (inline SVG,
       no scripts; the same renderer as the page's \"Download report\").
       --study adds the paper's Tables 2 and 3 (run with the config's band,
-      method, N and seed).
+      method, N and seed); --interval K adds bounds over mean ± K·σ.
   halfcar sensitivity --config FILE [--threads N] [--json]
       Sobol first-order and total indices of every output (Saltelli sampling,
       base size N = the config's samples, N·14 model runs) with bootstrap
@@ -195,6 +195,7 @@ fn dispatch(args: &[String]) -> Result<String, CliError> {
             let path = o.value("--config")?.ok_or_else(|| CliError::Usage("report needs --config FILE".into()))?;
             let out = o.value("--out")?.ok_or_else(|| CliError::Usage("report needs --out FILE.html".into()))?;
             let with_study = o.flag("--study");
+            let interval_k: Option<f64> = o.number("--interval", "a number (k of mean ± k·σ)")?;
             let date = o.value("--date")?.map(str::to_string).unwrap_or_else(now_utc);
             let t = threads(&mut o)?;
             o.finish()?;
@@ -206,7 +207,12 @@ fn dispatch(args: &[String]) -> Result<String, CliError> {
             } else {
                 None
             };
-            let html = halfcar::report::render(&halfcar::report::ReportInput { spec: &spec, acc: &acc, generated: &date, study: study_rows.as_deref() })?;
+            let bounds = match interval_k {
+                None => None,
+                Some(k) => Some((k, sensitivity::interval(&spec, &sensitivity::IntervalBox::from_sigma(&spec, k)?, t)?)),
+            };
+            let interval = bounds.as_ref().map(|(k, r)| halfcar::report::IntervalReport { k: *k, result: r });
+            let html = halfcar::report::render(&halfcar::report::ReportInput { spec: &spec, acc: &acc, generated: &date, study: study_rows.as_deref(), interval })?;
             std::fs::write(out, html.as_bytes()).map_err(|e| CliError::Input(format!("cannot write '{out}': {e}")))?;
             Ok(format!("halfcar: wrote {out} ({} bytes)", html.len()))
         }
