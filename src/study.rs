@@ -33,25 +33,8 @@ impl Varied {
 
 /// The 14 rows of Table 3 in the paper's order (Table 2 omits the c_s rows).
 pub fn rows() -> Vec<Varied> {
-    let mut v = vec![Varied::None];
-    for p in [
-        Param::Ms,
-        Param::Is,
-        Param::Mu1,
-        Param::Mu2,
-        Param::Cs1,
-        Param::Cs2,
-        Param::Ks1,
-        Param::Ks2,
-        Param::Kt1,
-        Param::Kt2,
-        Param::L1,
-        Param::L2,
-    ] {
-        v.push(Varied::One(p));
-    }
-    v.push(Varied::All);
-    v
+    // Table 3's parameter rows follow the paper's parameter order, which is Param::ALL's.
+    std::iter::once(Varied::None).chain(Param::ALL.map(Varied::One)).chain(std::iter::once(Varied::All)).collect()
 }
 
 /// Coefficient of variation of the paper's study.

@@ -8,6 +8,9 @@
 //! `cargo run --release -- run --config tests/fixtures/small_config.json > tests/fixtures/small_run.json`
 #![cfg(not(target_arch = "wasm32"))]
 
+mod common;
+
+use common::assert_same;
 use halfcar::config::Config;
 use halfcar::montecarlo::RunOutput;
 
@@ -38,21 +41,4 @@ fn native_matches_the_cross_platform_fixture() {
 fn repeated_runs_are_identical() {
     let s = spec();
     assert_eq!(s.run(2).unwrap().summary(s.seed), s.run(2).unwrap().summary(s.seed));
-}
-
-/// Bit-for-bit comparison that names the first differing field.
-fn assert_same(got: &serde_json::Value, want: &serde_json::Value, path: &str) {
-    match (got, want) {
-        (serde_json::Value::Object(a), serde_json::Value::Object(b)) => {
-            assert_eq!(a.keys().collect::<Vec<_>>(), b.keys().collect::<Vec<_>>(), "keys of {path}");
-            for (k, v) in a {
-                assert_same(v, &b[k], &format!("{path}.{k}"));
-            }
-        }
-        (serde_json::Value::Number(a), serde_json::Value::Number(b)) => {
-            let (x, y) = (a.as_f64().unwrap(), b.as_f64().unwrap());
-            assert!(x.to_bits() == y.to_bits(), "{path}: {x:e} != {y:e}");
-        }
-        _ => assert_eq!(got, want, "{path}"),
-    }
 }

@@ -4,6 +4,9 @@
 //! input as errors naming the field.
 #![cfg(target_arch = "wasm32")]
 
+mod common;
+
+use common::assert_same;
 use halfcar::config::Config;
 use halfcar::montecarlo::{Accumulator, RunOutput};
 use wasm_bindgen_test::*;
@@ -38,21 +41,4 @@ fn bindings_reject_bad_config_with_the_field_named() {
     let err = halfcar::wasm::Runner::new(nan.into()).err().expect("NaN must fail");
     let text: String = js_sys::Error::from(wasm_bindgen::JsValue::from(err)).message().into();
     assert!(text.contains("road.speed"), "{text}");
-}
-
-/// Bit-for-bit comparison that names the first differing field.
-fn assert_same(got: &serde_json::Value, want: &serde_json::Value, path: &str) {
-    match (got, want) {
-        (serde_json::Value::Object(a), serde_json::Value::Object(b)) => {
-            assert_eq!(a.keys().collect::<Vec<_>>(), b.keys().collect::<Vec<_>>(), "keys of {path}");
-            for (k, v) in a {
-                assert_same(v, &b[k], &format!("{path}.{k}"));
-            }
-        }
-        (serde_json::Value::Number(a), serde_json::Value::Number(b)) => {
-            let (x, y) = (a.as_f64().unwrap(), b.as_f64().unwrap());
-            assert!(x.to_bits() == y.to_bits(), "{path}: {x:e} != {y:e}");
-        }
-        _ => assert_eq!(got, want, "{path}"),
-    }
 }
