@@ -70,8 +70,10 @@ test-e2e:         # node --test on tests/e2e/*.test.mjs against the built www/
 
 ## benchmarks --------------------------------------------------------------------
 
-bench:
-	$(CARGO) bench
+bench: build       # criterion, CLI, wasm in Node, headless-browser workers and the NumPy baseline: one table
+	$(CARGO) build --release
+	@$(PYTHON) -c "import numpy, scipy" 2>/dev/null || $(PYTHON) -m pip install --quiet numpy scipy
+	$(PYTHON) bench/run.py
 
 ## cleaning ----------------------------------------------------------------------
 
