@@ -288,9 +288,19 @@ fn static_response(sys: &SystemMatrices) -> Result<[Vector4<f64>; 2]> {
 /// `adj(Q)[r][w] = (−1)^{r+w} det(Q without row w and column r)`.
 fn adjugate_column(q: &nalgebra::Matrix4<Complex>, w: usize) -> CVec4 {
     let mut out = CVec4::zeros();
+    // The three indices other than `k`, without allocating.
+    let others = |k: usize| -> [usize; 3] {
+        let mut o = [0; 3];
+        let mut n = 0;
+        for x in (0..4).filter(|&x| x != k) {
+            o[n] = x;
+            n += 1;
+        }
+        o
+    };
+    let rows = others(w);
     for r in 0..4 {
-        let rows: Vec<usize> = (0..4).filter(|&x| x != w).collect();
-        let cols: Vec<usize> = (0..4).filter(|&x| x != r).collect();
+        let cols = others(r);
         let minor = Matrix3::from_fn(|a, b| q[(rows[a], cols[b])]);
         let sign = if (r + w) % 2 == 0 { 1.0 } else { -1.0 };
         out[r] = minor.determinant() * sign;
