@@ -139,6 +139,24 @@ pub fn quantile_sorted(sorted: &[f64], p: f64) -> f64 {
     }
 }
 
+/// The same type-7 quantile as [`quantile_sorted`] without sorting: the two
+/// order statistics it interpolates are found by selection (O(N); the page
+/// summarises up to 200 000 kept samples per output during a run). `data` is
+/// reordered; the result is bit-identical to sorting first.
+pub fn quantile_select(data: &mut [f64], p: f64) -> f64 {
+    let n = data.len();
+    if n < 2 {
+        return data.first().copied().unwrap_or(f64::NAN);
+    }
+    let h = (n as f64 - 1.0) * p.clamp(0.0, 1.0);
+    let lo = h.floor() as usize;
+    let (_, a, right) = data.select_nth_unstable_by(lo, f64::total_cmp);
+    let a = *a;
+    // Everything right of the selected element is ≥ it; the next order statistic is their minimum.
+    let b = right.iter().copied().min_by(f64::total_cmp).unwrap_or(a);
+    a + (h - lo as f64) * (b - a)
+}
+
 /// Equal-width histogram.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Histogram {
@@ -241,18 +259,17 @@ pub struct Summary {
 
 impl Summary {
     /// Summarise moments plus the kept samples used for the quantiles
-    /// (`kept` is sorted in place).
+    /// (`kept` is reordered in place).
     pub fn new(m: &Moments, kept: &mut [f64]) -> Self {
-        kept.sort_by(f64::total_cmp);
         let mean = m.mean();
         Summary {
             mean,
             std: m.std(),
             min: m.min(),
             max: m.max(),
-            p05: quantile_sorted(kept, 0.05),
-            p50: quantile_sorted(kept, 0.50),
-            p95: quantile_sorted(kept, 0.95),
+            p05: quantile_select(kept, 0.05),
+            p50: quantile_select(kept, 0.50),
+            p95: quantile_select(kept, 0.95),
             cov: (mean != 0.0).then(|| m.std() / mean.abs()),
             se_mean: m.se_mean(),
             se_std: m.se_std(),
@@ -327,6 +344,25 @@ mod tests {
         assert_eq!(quantile_sorted(&s, 0.0), 1.0);
         assert_eq!(quantile_sorted(&s, 1.0), 4.0);
         assert!((quantile_sorted(&s, 0.05) - 1.15).abs() < 1e-15);
+    }
+
+    #[test]
+    fn selection_quantiles_equal_sorted_ones_bit_for_bit() {
+        let mut state = 99u64;
+        for n in [1usize, 2, 3, 10, 101, 1000, 4097] {
+            let data: Vec<f64> = (0..n)
+                .map(|_| {
+                    state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                    ((state >> 11) as f64 / (1u64 << 53) as f64 - 0.3) * 1e3
+                })
+                .collect();
+            let mut sorted = data.clone();
+            sorted.sort_by(f64::total_cmp);
+            for p in [0.0, 0.05, 0.5, 0.95, 1.0, 0.333] {
+                let mut work = data.clone();
+                assert_eq!(quantile_select(&mut work, p).to_bits(), quantile_sorted(&sorted, p).to_bits(), "n {n} p {p}");
+            }
+        }
     }
 
     #[test]
