@@ -3,22 +3,17 @@
 //
 //   node --test tests/e2e/        (after `make build`; `make test-e2e`)
 
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFile } from 'node:fs/promises';
-import { startServer, launchBrowser, openPage, cliRun, cliPaper, artifact, matchesDisplay, smallConfig } from './helpers.mjs';
+import { useServerAndBrowser, openPage, cliRun, cliPaper, artifact, matchesDisplay, smallConfig } from './helpers.mjs';
 
 let server;
 let browser;
 
-before(async () => {
-  server = await startServer();
-  browser = await launchBrowser();
-});
-
-after(async () => {
-  if (browser) await browser.close();
-  if (server) await server.stop();
+useServerAndBrowser((s, b) => {
+  server = s;
+  browser = b;
 });
 
 test('the page loads with no console errors', async () => {

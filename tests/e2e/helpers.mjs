@@ -7,10 +7,30 @@ import { tmpdir } from 'node:os';
 import { join, dirname } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { chromium } from 'playwright-core';
+import { before, after } from 'node:test';
 
 export const ROOT = join(dirname(fileURLToPath(import.meta.url)), '..', '..');
 export const ARTIFACTS = join(ROOT, 'tests', 'e2e', 'artifacts');
 const CLI = join(ROOT, 'target', 'release', 'halfcar');
+
+/**
+ * The suite fixture of the page tests: before the tests, start the static
+ * server and a browser and hand both to `set(server, browser)`; after them,
+ * close both.
+ */
+export function useServerAndBrowser(set) {
+  let server;
+  let browser;
+  before(async () => {
+    server = await startServer();
+    browser = await launchBrowser();
+    set(server, browser);
+  });
+  after(async () => {
+    if (browser) await browser.close();
+    if (server) await server.stop();
+  });
+}
 
 /** Start scripts/serve.py on a free port; resolves to {url, stop()}. */
 export function startServer() {

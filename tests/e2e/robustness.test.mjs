@@ -1,21 +1,16 @@
 // Cancelling, bad input, hostile links, worker crashes and the main-thread
 // fallback.
 
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { startServer, launchBrowser, openPage, cliRun, smallConfig } from './helpers.mjs';
+import { useServerAndBrowser, openPage, cliRun, smallConfig } from './helpers.mjs';
 
 let server;
 let browser;
 
-before(async () => {
-  server = await startServer();
-  browser = await launchBrowser();
-});
-
-after(async () => {
-  if (browser) await browser.close();
-  if (server) await server.stop();
+useServerAndBrowser((s, b) => {
+  server = s;
+  browser = b;
 });
 
 const done = (page, timeout = 60000) =>

@@ -6,13 +6,13 @@
 //
 //   node --test tests/e2e/        (after `make build` and `cargo build --release`)
 
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
 import { mkdtempSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { startServer, launchBrowser, openPage, ensureCli, artifact, matchesDisplay, smallConfig } from './helpers.mjs';
+import { useServerAndBrowser, openPage, ensureCli, artifact, matchesDisplay, smallConfig } from './helpers.mjs';
 import { createPool } from '../../www/js/pool.js';
 import { createBatchServer } from '../../www/js/batch-loop.js';
 
@@ -32,14 +32,9 @@ function cli(cmd, config, args = []) {
 let server;
 let browser;
 
-before(async () => {
-  server = await startServer();
-  browser = await launchBrowser();
-});
-
-after(async () => {
-  if (browser) await browser.close();
-  if (server) await server.stop();
+useServerAndBrowser((s, b) => {
+  server = s;
+  browser = b;
 });
 
 test('Sobol through the pool equals `halfcar sensitivity --json`, for 1 and 2 workers', async () => {
