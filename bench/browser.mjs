@@ -12,7 +12,6 @@
 // scripts/serve.py on a free port and /usr/bin/chromium (CHROMIUM_PATH) via
 // playwright-core from tests/e2e/node_modules, with a fresh user-data dir.
 
-import { spawn } from 'node:child_process';
 import { createRequire } from 'node:module';
 import { mkdtempSync, rmSync, readFileSync, readdirSync, existsSync, cpSync } from 'node:fs';
 import { tmpdir } from 'node:os';
@@ -63,25 +62,8 @@ try {
 }
 if (!existsSync(path.join(SITE, 'pkg', 'halfcar_bg.wasm'))) fail(`${SITE}/pkg/halfcar_bg.wasm is missing (run \`make build\`)`);
 
-// ---- server --------------------------------------------------------------------------------
-function startServer() {
-  return new Promise((resolve, reject) => {
-    const proc = spawn('python3', [path.join(ROOT, 'scripts', 'serve.py'), '0', '--quiet', '--root', SITE], { cwd: ROOT, stdio: ['ignore', 'pipe', 'pipe'] });
-    let out = '';
-    let err = '';
-    const timer = setTimeout(() => { proc.kill(); reject(new Error(`serve.py did not start: ${err}`)); }, 15000);
-    proc.stdout.on('data', (d) => {
-      out += d;
-      const m = /halfcar: open (http:\/\/127\.0\.0\.1:\d+\/)/.exec(out);
-      if (m) {
-        clearTimeout(timer);
-        resolve({ url: m[1], proc });
-      }
-    });
-    proc.stderr.on('data', (d) => { err += d; });
-    proc.on('exit', (code) => { clearTimeout(timer); if (!/halfcar: open/.test(out)) reject(new Error(`serve.py exited ${code}: ${err}`)); });
-  });
-}
+// The e2e tests' static server (scripts/serve.py on a free port), serving SITE.
+const { startServer } = await import('../tests/e2e/helpers.mjs');
 
 // ---- memory of the browser's processes (Linux /proc) ----------------------------------------
 function childrenOf() {
@@ -227,7 +209,7 @@ async function pageBig({ config, workers }) {
 
 // ---- main -----------------------------------------------------------------------------------
 started = true;
-const server = await startServer();
+const server = await startServer({ root: SITE });
 const userDataDir = mkdtempSync(path.join(tmpdir(), 'halfcar-bench-'));
 let context;
 const results = { samples_per_row: SAMPLES };
@@ -313,14 +295,14 @@ try {
   // 10⁶ samples of one configuration.
   if (!SKIP_BIG && phase('big')) {
     const config = { ...rows.modal[13].config, samples: BIG };
-    const rss0 = browserRssMb(server.proc.pid);
+    const rss0 = browserRssMb(server.pid);
     let rssMax = rss0;
-    const timer = setInterval(() => { rssMax = Math.max(rssMax, browserRssMb(server.proc.pid)); }, 200);
+    const timer = setInterval(() => { rssMax = Math.max(rssMax, browserRssMb(server.pid)); }, 200);
     const r = await page.evaluate(pageBig, { config, workers: 2 });
     clearInterval(timer);
     r.browser_rss_start_mb = rss0;
     r.browser_rss_max_mb = rssMax;
-    r.browser_rss_end_mb = browserRssMb(server.proc.pid);
+    r.browser_rss_end_mb = browserRssMb(server.pid);
     results.big = r;
     log(`${BIG} samples (all parameters, modal, 2 workers): ${r.seconds.toFixed(2)} s; longest frame gap ${r.max_frame_gap_ms.toFixed(0)} ms, `
       + `${r.long_tasks} long tasks (longest ${r.longest_task_ms.toFixed(0)} ms); JS heap ${r.js_heap_max_mb === null ? 'n/a' : r.js_heap_max_mb.toFixed(1) + ' MB max'}; `
@@ -331,7 +313,7 @@ try {
   failure = e;
 } finally {
   if (context) await context.close().catch(() => {});
-  server.proc.kill('SIGTERM');
+  await server.stop();
   rmSync(userDataDir, { recursive: true, force: true });
   if (tempSite) rmSync(tempSite, { recursive: true, force: true });
 }

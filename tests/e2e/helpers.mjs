@@ -32,10 +32,11 @@ export function useServerAndBrowser(set) {
   });
 }
 
-/** Start scripts/serve.py on a free port; resolves to {url, stop()}. */
-export function startServer() {
+/** Start scripts/serve.py on a free port (serving `root`, default www/); resolves to {url, pid, stop()}. */
+export function startServer({ root } = {}) {
   return new Promise((resolve, reject) => {
-    const proc = spawn('python3', [join(ROOT, 'scripts', 'serve.py'), '0', '--quiet'], { cwd: ROOT, stdio: ['ignore', 'pipe', 'pipe'] });
+    const args = [join(ROOT, 'scripts', 'serve.py'), '0', '--quiet', ...(root ? ['--root', root] : [])];
+    const proc = spawn('python3', args, { cwd: ROOT, stdio: ['ignore', 'pipe', 'pipe'] });
     let out = '';
     let err = '';
     const timer = setTimeout(() => { proc.kill(); reject(new Error(`serve.py did not start: ${err}`)); }, 15000);
@@ -46,6 +47,7 @@ export function startServer() {
         clearTimeout(timer);
         resolve({
           url: m[1],
+          pid: proc.pid,
           stop: () => new Promise((res) => {
             if (proc.exitCode !== null) return res();
             proc.once('exit', () => res());
