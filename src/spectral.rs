@@ -381,6 +381,86 @@ impl BandKernel {
     }
 }
 
+/// The modal method's band integrals in the modal basis. Each modal output is
+/// `G(ω) = γ/(iω) + Σ_j β_j E_j(ω)` with real coefficients
+/// `β_j = (c·φ_j)(φ_j·f_i)` and `γ = c·z_static + d_i`, and one basis function per
+/// mode, `E_j = (H_j(ω) − H_j(0))/(iω)` (displacement type, `T/(iω)`) or
+/// `iωH_j(ω)` (acceleration type). The real Gram matrices
+/// `Γ_jl = Re ∫ E_j Ē_l dω` are the same for every output and both wheels, so
+/// they are formed once per vehicle from the 8 × 8 pole Gram matrix; each of
+/// the 20 (output, wheel) integrals is then a 4 × 4 real quadratic form
+/// instead of an 8 × 8 complex Hermitian one. Same integrals, same
+/// cancellation bound as [`BandKernel::integrate_with_bound`].
+struct ModalGram {
+    /// `Γ` for the displacement and the acceleration basis.
+    gram: [[[f64; 4]; 4]; 2],
+    /// `x_j = Re ∫ Ē_j(ω)/(iω) dω = Im Σ_{p∈j} σ̄_p v_p`: the cross term with γ
+    /// (displacement basis).
+    cross: [f64; 4],
+    /// `B_j = Σ_{p∈j} |σ_p| ‖1/(ω − q_p)‖`: the norm bound of each basis function, per kind.
+    bounds: [[f64; 4]; 2],
+    /// `√(1/a − 1/b)` = ‖1/ω‖.
+    inv_norm: f64,
+    inv_diff: f64,
+}
+
+impl ModalGram {
+    /// `poles` are [`PoleResidue::modal`]'s (mode j's at 2j and 2j + 1).
+    fn new(poles: &[Complex; 8], kernel: &BandKernel) -> Self {
+        // Partial-fraction coefficients σ_p of E_j: H_j's residues ∓1/(q⁺ − q⁻)
+        // times −i/q_p (displacement) or i q_p (acceleration).
+        let mut sigma = [[Complex::new(0.0, 0.0); 8]; 2];
+        for j in 0..4 {
+            let inv = Complex::new(1.0, 0.0) / (poles[2 * j] - poles[2 * j + 1]);
+            for (p, rho) in [(2 * j, -inv), (2 * j + 1, inv)] {
+                sigma[0][p] = rho * (-I / poles[p]);
+                sigma[1][p] = rho * (I * poles[p]);
+            }
+        }
+        let mut gram = [[[0.0; 4]; 4]; 2];
+        let mut bounds = [[0.0; 4]; 2];
+        for kind in 0..2 {
+            let s = &sigma[kind];
+            for j in 0..4 {
+                for l in j..4 {
+                    let mut g = 0.0;
+                    for p in [2 * j, 2 * j + 1] {
+                        for q in [2 * l, 2 * l + 1] {
+                            g += (s[p] * s[q].conj() * kernel.w[p][q]).re;
+                        }
+                    }
+                    gram[kind][j][l] = g;
+                    gram[kind][l][j] = g;
+                }
+                bounds[kind][j] = s[2 * j].norm_sqr().sqrt() * kernel.norms[2 * j] + s[2 * j + 1].norm_sqr().sqrt() * kernel.norms[2 * j + 1];
+            }
+        }
+        let cross = std::array::from_fn(|j| (sigma[0][2 * j].conj() * kernel.v[2 * j] + sigma[0][2 * j + 1].conj() * kernel.v[2 * j + 1]).im);
+        ModalGram { gram, cross, bounds, inv_norm: kernel.inv_diff.sqrt(), inv_diff: kernel.inv_diff }
+    }
+
+    /// `∫ |γ/(iω) + Σ β_j E_j|² dω` and its cancellation bound (see
+    /// [`BandKernel::integrate_with_bound`]); `γ` must be 0 for acceleration outputs.
+    fn integrate_with_bound(&self, acceleration: bool, gamma: f64, beta: &[f64; 4]) -> (f64, f64) {
+        let kind = usize::from(acceleration);
+        let g = &self.gram[kind];
+        let mut quad = 0.0;
+        let mut bound = gamma.abs() * self.inv_norm;
+        let mut cross = 0.0;
+        for j in 0..4 {
+            let mut row = 0.5 * g[j][j] * beta[j];
+            for l in j + 1..4 {
+                row += g[j][l] * beta[l];
+            }
+            quad += 2.0 * beta[j] * row;
+            bound += beta[j].abs() * self.bounds[kind][j];
+            cross += beta[j] * self.cross[j];
+        }
+        let value = if acceleration { quad } else { gamma * gamma * self.inv_diff + 2.0 * gamma * cross + quad };
+        (value, bound * bound)
+    }
+}
+
 /// Pole separation below which the partial fractions are not trusted.
 const MIN_POLE_SEPARATION: f64 = 1e-4;
 /// Largest accepted ratio of the terms' norm bound to the closed-form result
@@ -444,22 +524,11 @@ impl ResponseAnalysis {
         let mut ok = pr.min_relative_separation() >= MIN_POLE_SEPARATION;
         if ok {
             let kernel = BandKernel::new(&pr.poles, band);
-            let scaled = ScaledResidues::new(&pr);
-            let mut worst = 0.0f64;
-            for (out, map) in mean_square.iter_mut().zip(&maps) {
-                if map.derived_from.is_some() {
-                    continue; // filled below from its base response
-                }
-                let (mut sum, mut bound) = (0.0, 0.0);
-                for i in 0..2 {
-                    let (g0, s) = weights(&pr, &scaled, map, i);
-                    let (v, b) = kernel.integrate_with_bound(g0, &s);
-                    sum += v;
-                    bound += b;
-                }
-                worst = worst.max(bound / sum);
-                *out = scale * sum;
-            }
+            let (ms, worst) = match method {
+                Method::Modal => modal_basis_integrals(&sys, &modal, &pr, &kernel, &maps),
+                Method::Exact => pole_basis_integrals(&pr, &kernel, &maps),
+            };
+            mean_square = ms.map(|x| scale * x);
             fill_derived(&mut mean_square, &maps);
             ok = mean_square.iter().all(|x| x.is_finite() && *x > 0.0) && worst <= MAX_CANCELLATION;
         }
@@ -478,6 +547,57 @@ impl ResponseAnalysis {
         }
         Ok(ResponseAnalysis { modal, damped, mean_square, used_quadrature })
     }
+}
+
+/// Band integrals `∫ Σ_i |G_i|² dω` of the independent outputs (derived ones
+/// left 0) by [`ModalGram`] (modal method only), and the largest cancellation
+/// ratio (bound / value) among them.
+fn modal_basis_integrals(sys: &SystemMatrices, modal: &ModalAnalysis, pr: &PoleResidue, kernel: &BandKernel, maps: &[OutputMap; N_RESPONSES]) -> ([f64; N_RESPONSES], f64) {
+    let gram = ModalGram::new(&pr.poles, kernel);
+    // a_ij = φ_j·f_i: f_i has one non-zero entry, k_ti at index 2 + i.
+    let a: [[f64; 4]; 2] = std::array::from_fn(|i| std::array::from_fn(|j| modal.shapes[(2 + i, j)] * sys.road_force[i][2 + i]));
+    let mut out = [0.0; N_RESPONSES];
+    let mut worst = 0.0f64;
+    for (o, map) in out.iter_mut().zip(maps) {
+        if map.derived_from.is_some() {
+            continue;
+        }
+        let c_phi: [f64; 4] = std::array::from_fn(|j| map.c.dot(&modal.shapes.column(j)));
+        let (mut sum, mut bound) = (0.0, 0.0);
+        for i in 0..2 {
+            let beta = std::array::from_fn(|j| c_phi[j] * a[i][j]);
+            let gamma = if map.acceleration { 0.0 } else { map.c.dot(&pr.static_z[i]) + map.d[i] };
+            let (v, b) = gram.integrate_with_bound(map.acceleration, gamma, &beta);
+            sum += v;
+            bound += b;
+        }
+        worst = worst.max(bound / sum);
+        *o = sum;
+    }
+    (out, worst)
+}
+
+/// As [`modal_basis_integrals`], for any pole–residue form (the exact method):
+/// one 8 × 8 Hermitian form per (output, wheel).
+fn pole_basis_integrals(pr: &PoleResidue, kernel: &BandKernel, maps: &[OutputMap; N_RESPONSES]) -> ([f64; N_RESPONSES], f64) {
+    let scaled = ScaledResidues::new(pr);
+    let mut out = [0.0; N_RESPONSES];
+    let mut worst = 0.0f64;
+    for (o, map) in out.iter_mut().zip(maps) {
+        if map.derived_from.is_some() {
+            continue;
+        }
+        let (mut sum, mut bound) = (0.0, 0.0);
+        for i in 0..2 {
+            let (g0, s) = weights(pr, &scaled, map, i);
+            let (v, b) = kernel.integrate_with_bound(g0, &s);
+            sum += v;
+            bound += b;
+        }
+        worst = worst.max(bound / sum);
+        *o = sum;
+    }
+    (out, worst)
 }
 
 /// Partial-fraction weights of `G(ω)` for one output and input:
@@ -644,6 +764,34 @@ mod tests {
                 for (r, (x, y)) in Response::ALL.iter().zip(a.mean_square.iter().zip(q)) {
                     assert!((x - y).abs() < 1e-9 * y, "{method:?} {band:?} {}: {x} vs {y}", r.info().key);
                 }
+            }
+        }
+    }
+
+    /// The modal-basis Gram form (what the modal method uses) equals the
+    /// general 8 × 8 pole-basis form on the same modal pole–residue form, for
+    /// light, heavy and over-critical (ζ > 1, poles on the imaginary axis) damping.
+    #[test]
+    fn modal_basis_equals_pole_basis() {
+        for damper_scale in [0.05, 1.0, 8.0, 40.0] {
+            let m = mean();
+            let p = m.with(Param::Cs1, m.get(Param::Cs1) * damper_scale).unwrap();
+            let p = p.with(Param::Cs2, m.get(Param::Cs2) * damper_scale * 0.7).unwrap();
+            let sys = SystemMatrices::new(&p);
+            let modal = ModalAnalysis::new(&sys).unwrap();
+            let pr = PoleResidue::modal(&sys, &modal).unwrap();
+            let maps = Response::ALL.map(|r| r.map(&p));
+            for band in [Band::iso2631(), Band::new(0.1, 1000.0).unwrap()] {
+                let kernel = BandKernel::new(&pr.poles, &band);
+                let (a, wa) = modal_basis_integrals(&sys, &modal, &pr, &kernel, &maps);
+                let (b, wb) = pole_basis_integrals(&pr, &kernel, &maps);
+                for k in 0..N_RESPONSES {
+                    assert!((a[k] - b[k]).abs() <= 1e-12 * b[k].abs().max(1e-300), "scale {damper_scale} {}: {} vs {}", Response::ALL[k].info().key, a[k], b[k]);
+                }
+                assert!((wa - wb).abs() <= 1e-9 * wb, "cancellation bound {wa} vs {wb}");
+            }
+            if damper_scale >= 40.0 {
+                assert!(modal.zeta.iter().any(|&z| z > 1.0), "case meant to include an over-critical mode: ζ = {:?}", modal.zeta);
             }
         }
     }
