@@ -118,6 +118,10 @@ pub struct DampedModes {
     pub eigenvalues: [Complex; 8],
     /// Four modes sorted by `omega_n_rad_s`.
     pub modes: [DampedMode; 4],
+    /// Null vectors u_k of `Q(λ_k)` (`Q(λ_k) u_k = 0`, largest entry 1), in
+    /// the order of `eigenvalues`, when they were computed
+    /// ([`DampedModes::from_modal`]); `None` from the Schur path.
+    pub vectors: Option<[Vector4<Complex>; 8]>,
 }
 
 impl DampedModes {
@@ -151,8 +155,114 @@ impl DampedModes {
         // Canonical order (also makes the pole set independent of the solver's order).
         eigenvalues.sort_by(|a, b| a.norm_sqr().total_cmp(&b.norm_sqr()).then(a.im.total_cmp(&b.im)));
         let modes = pair_modes(&eigenvalues)?;
-        Ok(DampedModes { eigenvalues, modes })
+        Ok(DampedModes { eigenvalues, modes, vectors: None })
     }
+
+    /// The same eigenvalues, with their null vectors, found from the
+    /// undamped modes by a Rayleigh-functional iteration on `Q(λ)`, several
+    /// times cheaper than the 8 × 8 Schur decomposition. Each modal pole
+    /// (eq. 14's λ = −ζ_jω_j ± iω_j√(1 − ζ_j²)) with u = φ_j starts
+    /// `u ← Q(λ)⁻¹Q'(λ)u`, then λ ← the root of `uᵀQ(λ)u = 0` nearest λ
+    /// (the symmetric problem's Rayleigh functional). The result is accepted
+    /// only if every residual `‖Q(λ)u‖` is at rounding level and the eight
+    /// eigenvalues (four and their conjugates, or both real roots of an
+    /// overdamped mode) are distinct: eight distinct roots of the degree-8
+    /// polynomial det Q are all of them. Otherwise [`DampedModes::new`] is used.
+    pub fn from_modal(sys: &SystemMatrices, modal: &ModalAnalysis) -> Result<Self> {
+        match rayleigh_eigenpairs(sys, modal) {
+            Some((eigenvalues, vectors)) => {
+                let modes = pair_modes(&eigenvalues)?;
+                Ok(DampedModes { eigenvalues, modes, vectors: Some(vectors) })
+            }
+            None => Self::new(sys),
+        }
+    }
+}
+
+/// Largest accepted relative residual `‖Q(λ)u‖ / ((‖K‖ + |λ|‖C‖ + |λ|²‖M‖)‖u‖)`.
+const MAX_RAYLEIGH_RESIDUAL: f64 = 1e-12;
+/// Smallest accepted separation of two eigenvalues, relative to the largest.
+const MIN_RAYLEIGH_SEPARATION: f64 = 1e-6;
+
+/// See [`DampedModes::from_modal`]; `None` when any check fails.
+fn rayleigh_eigenpairs(sys: &SystemMatrices, modal: &ModalAnalysis) -> Option<([Complex; 8], [Vector4<Complex>; 8])> {
+    let mut pairs: Vec<(Complex, Vector4<Complex>)> = Vec::with_capacity(8);
+    for j in 0..4 {
+        let (w, z) = (modal.omega_rad_s[j], modal.zeta[j]);
+        let phi: Vector4<Complex> = modal.shapes.column(j).map(|x| Complex::new(x, 0.0));
+        if z < 1.0 {
+            let (l, u) = rayleigh_iteration(sys, Complex::new(-z * w, w * (1.0 - z * z).sqrt()), phi)?;
+            pairs.push((l, u));
+            pairs.push((l.conj(), u.map(|x| x.conj())));
+        } else {
+            let r = (z * z - 1.0).sqrt();
+            for l0 in [-w * (z + r), -w / (z + r)] {
+                pairs.push(rayleigh_iteration(sys, Complex::new(l0, 0.0), phi)?);
+            }
+        }
+    }
+    let scale2 = pairs.iter().map(|(l, _)| l.norm_sqr()).fold(0.0, f64::max);
+    for a in 0..8 {
+        if !(pairs[a].0.re < 0.0 && pairs[a].0.im.is_finite()) {
+            return None;
+        }
+        for b in a + 1..8 {
+            if !((pairs[a].0 - pairs[b].0).norm_sqr() >= MIN_RAYLEIGH_SEPARATION * MIN_RAYLEIGH_SEPARATION * scale2) {
+                return None;
+            }
+        }
+    }
+    // Canonical order, as DampedModes::new.
+    pairs.sort_by(|a, b| a.0.norm_sqr().total_cmp(&b.0.norm_sqr()).then(a.0.im.total_cmp(&b.0.im)));
+    Some((std::array::from_fn(|k| pairs[k].0), std::array::from_fn(|k| pairs[k].1)))
+}
+
+/// One eigenpair of `Q(λ) = K + λC + λ²M` from a nearby start (see
+/// [`DampedModes::from_modal`]); `None` if it does not converge to a
+/// rounding-level residual within a few steps.
+fn rayleigh_iteration(sys: &SystemMatrices, lambda0: Complex, u0: Vector4<Complex>) -> Option<(Complex, Vector4<Complex>)> {
+    let (mut lambda, mut u) = (lambda0, u0);
+    for _ in 0..MAX_RAYLEIGH_STEPS {
+        let q = crate::numerics::quadratic_matrix(sys, lambda);
+        let (cu, mu) = (rmul(&sys.damping, &u), u.component_mul(&sys.mass_diag.map(|m| Complex::new(m, 0.0))));
+        let Some(next) = crate::numerics::solve4(&q, &(cu + mu * (2.0 * lambda))) else { break };
+        let big = next.iter().fold(Complex::new(0.0, 0.0), |acc, x| if x.norm_sqr() > acc.norm_sqr() { *x } else { acc });
+        if !(big.norm_sqr() > 0.0 && big.norm_sqr().is_finite()) {
+            break; // Q(λ) singular to working precision: λ is as good as it gets
+        }
+        u = next / big;
+        // uᵀQ(λ)u = a λ² + b λ + c (transposes, not conjugates).
+        let a = u.dot(&u.component_mul(&sys.mass_diag.map(|m| Complex::new(m, 0.0))));
+        let b = u.dot(&rmul(&sys.damping, &u));
+        let c = u.dot(&rmul(&sys.stiffness, &u));
+        let d = crate::numerics::csqrt(b * b - a * c * 4.0);
+        let r1 = if (-b + d).norm_sqr() >= (-b - d).norm_sqr() { (-b + d) / (a * 2.0) } else { (-b - d) / (a * 2.0) };
+        let r2 = c / (a * r1);
+        let next_lambda = if (r1 - lambda).norm_sqr() <= (r2 - lambda).norm_sqr() { r1 } else { r2 };
+        let step = (next_lambda - lambda).norm_sqr();
+        lambda = next_lambda;
+        // The iteration converges at least quadratically, so after a step of
+        // 1e-9 relative the error is at rounding level; the residual check
+        // below verifies it.
+        if step <= 1e-18 * lambda.norm_sqr() {
+            break;
+        }
+    }
+    let l = lambda.norm_sqr().sqrt();
+    let scale = sys.stiffness.norm() + l * sys.damping.norm() + l * l * sys.mass_diag.norm();
+    let residual = rmul(&sys.stiffness, &u) + rmul(&sys.damping, &u) * lambda + u.component_mul(&sys.mass_diag.map(|m| Complex::new(m, 0.0))) * (lambda * lambda);
+    (residual.norm() <= MAX_RAYLEIGH_RESIDUAL * scale * u.norm() && lambda.re.is_finite() && lambda.im.is_finite()).then_some((lambda, u))
+}
+
+/// Largest number of Rayleigh steps (three to five suffice from the modal poles).
+const MAX_RAYLEIGH_STEPS: usize = 8;
+
+/// `A u` for real `A` and complex `u`, as two real products.
+#[inline]
+pub(crate) fn rmul(a: &Matrix4<f64>, u: &Vector4<Complex>) -> Vector4<Complex> {
+    let re = a * u.map(|x| x.re);
+    let im = a * u.map(|x| x.im);
+    Vector4::from_fn(|i, _| Complex::new(re[i], im[i]))
 }
 
 /// `(M^{-1/2} K M^{-1/2}, M^{-1/2} C M^{-1/2})`.
@@ -264,6 +374,42 @@ mod tests {
             // Smallest singular value relative to the largest: ~ machine precision.
             let sv = q.singular_values();
             assert!(sv.min() < 1e-12 * sv.max(), "{l}: {}", sv.min() / sv.max());
+        }
+    }
+
+    /// The Rayleigh-functional eigenpairs equal the Schur eigenvalues, have
+    /// rounding-level residuals, and are used (not the fallback) for light,
+    /// typical and heavy suspension damping. At 40× the dampers the modal
+    /// poles are too far from the exact ones, several iterations converge to
+    /// the same root, and the distinctness check must hand over to Schur.
+    #[test]
+    fn rayleigh_eigenpairs_equal_schur() {
+        use crate::params::Param;
+        let p = ParamValues::table1();
+        for scale in [1e-3, 0.3, 1.0, 5.0, 40.0] {
+            let q = p.with(Param::Cs1, p.get(Param::Cs1) * scale).unwrap();
+            let q = q.with(Param::Cs2, p.get(Param::Cs2) * scale * 0.8).unwrap();
+            let sys = SystemMatrices::new(&q);
+            let modal = ModalAnalysis::new(&sys).unwrap();
+            let schur = DampedModes::new(&sys).unwrap();
+            let fast = DampedModes::from_modal(&sys, &modal).unwrap();
+            if scale > 10.0 {
+                assert!(fast.vectors.is_none(), "scale {scale}: expected the Schur fallback");
+                assert_eq!(fast, schur);
+                continue;
+            }
+            let vectors = fast.vectors.expect("Rayleigh path taken");
+            let big = schur.eigenvalues.iter().map(|l| l.norm()).fold(0.0, f64::max);
+            for k in 0..8 {
+                let (a, b) = (fast.eigenvalues[k], schur.eigenvalues[k]);
+                assert!((a - b).norm() <= 1e-11 * big, "scale {scale}, λ_{k}: {a} vs {b}");
+                let r = crate::numerics::quadratic_matrix(&sys, a) * vectors[k];
+                let qn = sys.stiffness.norm() + a.norm() * sys.damping.norm() + a.norm_sqr() * sys.mass_diag.norm();
+                assert!(r.norm() <= 1e-12 * qn * vectors[k].norm(), "scale {scale}: residual {}", r.norm() / qn);
+            }
+            for j in 0..4 {
+                assert!((fast.modes[j].zeta - schur.modes[j].zeta).abs() <= 1e-10 * schur.modes[j].zeta);
+            }
         }
     }
 }

@@ -15,6 +15,58 @@ pub fn cabs(z: Complex) -> f64 {
     libm::hypot(z.re, z.im)
 }
 
+/// Principal square root (branch cut on the negative real axis) with
+/// `libm::hypot`, not num-complex's `sqrt` (platform maths, polar form).
+#[inline]
+pub fn csqrt(z: Complex) -> Complex {
+    if z.re == 0.0 && z.im == 0.0 {
+        return Complex::new(0.0, z.im);
+    }
+    let t = ((z.re.abs() + libm::hypot(z.re, z.im)) * 0.5).sqrt();
+    if z.re >= 0.0 {
+        Complex::new(t, z.im / (2.0 * t))
+    } else {
+        Complex::new(z.im.abs() / (2.0 * t), t.copysign(z.im))
+    }
+}
+
+/// Solve `A x = b` for a complex 4 × 4 matrix by Gaussian elimination with
+/// partial pivoting (what nalgebra's `lu().solve()` does, unrolled for 4 × 4
+/// in the per-sample hot loop). `None` when a pivot is exactly zero.
+pub fn solve4(a: &Matrix4<Complex>, b: &nalgebra::Vector4<Complex>) -> Option<nalgebra::Vector4<Complex>> {
+    let mut m = [[Complex::new(0.0, 0.0); 5]; 4];
+    for i in 0..4 {
+        for j in 0..4 {
+            m[i][j] = a[(i, j)];
+        }
+        m[i][4] = b[i];
+    }
+    for col in 0..4 {
+        let piv = (col..4).max_by(|&x, &y| m[x][col].norm_sqr().total_cmp(&m[y][col].norm_sqr()))?;
+        if m[piv][col].norm_sqr() == 0.0 {
+            return None;
+        }
+        m.swap(col, piv);
+        let inv = Complex::new(1.0, 0.0) / m[col][col];
+        for r in col + 1..4 {
+            let f = m[r][col] * inv;
+            for c in col + 1..5 {
+                let t = m[col][c];
+                m[r][c] -= f * t;
+            }
+        }
+    }
+    let mut x = nalgebra::Vector4::<Complex>::zeros();
+    for r in (0..4).rev() {
+        let mut acc = m[r][4];
+        for c in r + 1..4 {
+            acc -= m[r][c] * x[c];
+        }
+        x[r] = acc / m[r][r];
+    }
+    Some(x)
+}
+
 /// The quadratic matrix `Q(λ) = K + λC + λ²M` (complex symmetric).
 pub fn quadratic_matrix(sys: &SystemMatrices, lambda: Complex) -> Matrix4<Complex> {
     let l2 = lambda * lambda;
@@ -184,5 +236,38 @@ mod tests {
         let exact = 2f64.powi(21) / 21.0;
         assert!((got[0] - exact).abs() < 1e-12 * exact);
         assert!((got[1] - 2.0).abs() < 1e-14);
+    }
+
+    /// csqrt against num-complex's sqrt on every quadrant and the axes:
+    /// squares back to z and has Re ≥ 0 (principal branch).
+    #[test]
+    fn csqrt_is_the_principal_root() {
+        for (re, im) in [(4.0, 0.0), (-4.0, 0.0), (-4.0, -0.0), (0.0, 2.0), (0.0, -2.0), (3.0, 4.0), (-3.0, 4.0), (-3.0, -4.0), (3.0, -4.0), (1e-300, 1e300), (-1e200, 1e-200)] {
+            let z = Complex::new(re, im);
+            let r = csqrt(z);
+            let reference = z.sqrt();
+            assert!((r - reference).norm() <= 1e-15 * reference.norm(), "{z}: {r} vs {reference}");
+            assert!(r.re >= 0.0);
+        }
+        assert_eq!(csqrt(Complex::new(0.0, 0.0)), Complex::new(0.0, 0.0));
+    }
+
+    /// solve4 against nalgebra's LU on random and badly scaled systems.
+    #[test]
+    fn solve4_matches_lu() {
+        let mut seed = 7u64;
+        let mut next = || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for scale in [1.0, 1e-8, 1e8] {
+            let a = Matrix4::from_fn(|i, _| Complex::new(next(), next()) * if i == 0 { scale } else { 1.0 });
+            let b = nalgebra::Vector4::from_fn(|_, _| Complex::new(next(), next()));
+            let x = solve4(&a, &b).unwrap();
+            let y = a.lu().solve(&b).unwrap();
+            assert!((x - y).norm() <= 1e-12 * y.norm(), "{x} vs {y}");
+            assert!((a * x - b).norm() <= 1e-13 * a.norm() * x.norm(), "backward error");
+        }
+        assert!(solve4(&Matrix4::zeros(), &nalgebra::Vector4::zeros()).is_none());
     }
 }

@@ -193,6 +193,18 @@ pub struct PoleResidue {
     pub poles: [Complex; 8],
     residues: [[CVec4; 8]; 2],
     static_z: [Vector4<f64>; 2],
+    /// Rank-one factors `R_ik = u_k ξ_ik` of the exact residues, when the
+    /// damped modes came with their vectors.
+    rank_one: Option<RankOne>,
+}
+
+/// `R_ik = u_k ξ_ik`: the residue of `Q(s)⁻¹` at a simple eigenvalue is
+/// `u_k u_kᵀ/(u_kᵀQ'(λ_k)u_k)` (Q symmetric), so every output's weight is
+/// `(c·u_k)` times a factor that does not depend on the output.
+#[derive(Debug, Clone)]
+struct RankOne {
+    u: [CVec4; 8],
+    xi: [[Complex; 8]; 2],
 }
 
 impl PoleResidue {
@@ -223,14 +235,34 @@ impl PoleResidue {
                 residues[i][2 * j + 1] = ac * inv;
             }
         }
-        Ok(PoleResidue { poles, residues, static_z: static_response(sys)? })
+        Ok(PoleResidue { poles, residues, static_z: static_response(sys)?, rank_one: None })
     }
 
     /// Exact form: with λ_k the eigenvalues of `Q(λ) = K + λC + λ²M`,
     /// `Q(s)⁻¹ = Σ_k adj Q(λ_k) / (det M · Π_{l≠k}(λ_k − λ_l)) / (s − λ_k)`;
     /// at `s = iω`, `1/(iω − λ_k) = −i/(ω − q_k)` with `q_k = −iλ_k`.
+    ///
+    /// When `damped` carries the null vectors u_k, the residues come from the
+    /// rank-one form instead: `Q(s)⁻¹ ≈ u_k u_kᵀ/((s − λ_k) u_kᵀQ'(λ_k)u_k)`
+    /// near λ_k, `Q' = C + 2λM`, so `R_ik = −i u_k (u_k·f_i)/(u_kᵀQ'(λ_k)u_k)`.
     pub fn exact(sys: &SystemMatrices, damped: &DampedModes) -> Result<Self> {
         let lam = damped.eigenvalues;
+        if let Some(u) = &damped.vectors {
+            let mut poles = [Complex::new(0.0, 0.0); 8];
+            let mut xi = [[Complex::new(0.0, 0.0); 8]; 2];
+            let mut residues = [[CVec4::zeros(); 8]; 2];
+            for k in 0..8 {
+                poles[k] = -I * lam[k];
+                let uk = &u[k];
+                let dq_u = crate::modal::rmul(&sys.damping, uk) + sys.mass_diag.map(|m| Complex::new(m, 0.0)).component_mul(uk) * (2.0 * lam[k]);
+                let norm = uk.dot(&dq_u);
+                for (i, f) in sys.road_force.iter().enumerate() {
+                    xi[i][k] = -I * uk[2 + i] * f[2 + i] / norm; // f_i = k_ti e_{2+i}
+                    residues[i][k] = uk * xi[i][k];
+                }
+            }
+            return Ok(PoleResidue { poles, residues, static_z: static_response(sys)?, rank_one: Some(RankOne { u: *u, xi }) });
+        }
         let det_m: f64 = sys.mass_diag.iter().product();
         let mut poles = [Complex::new(0.0, 0.0); 8];
         let mut residues = [[CVec4::zeros(); 8]; 2];
@@ -249,7 +281,7 @@ impl PoleResidue {
                 residues[i][k] = col * (-I / den);
             }
         }
-        Ok(PoleResidue { poles, residues, static_z: static_response(sys)? })
+        Ok(PoleResidue { poles, residues, static_z: static_response(sys)?, rank_one: None })
     }
 
     /// Smallest pole separation relative to the largest pole magnitude.
@@ -513,7 +545,7 @@ impl ResponseAnalysis {
                 format!("mode {} is overdamped {:.1e}-fold (ζ > {MAX_MODAL_ZETA}): its poles spread too far apart to be resolved accurately", j + 1, modal.zeta[j]),
             ));
         }
-        let damped = if damped_modes || method == Method::Exact { Some(DampedModes::new(&sys)?) } else { None };
+        let damped = if damped_modes || method == Method::Exact { Some(DampedModes::from_modal(&sys, &modal)?) } else { None };
         let pr = match method {
             Method::Modal => PoleResidue::modal(&sys, &modal)?,
             Method::Exact => PoleResidue::exact(&sys, damped.as_ref().expect("computed above"))?,
@@ -526,7 +558,10 @@ impl ResponseAnalysis {
             let kernel = BandKernel::new(&pr.poles, band);
             let (ms, worst) = match method {
                 Method::Modal => modal_basis_integrals(&sys, &modal, &pr, &kernel, &maps),
-                Method::Exact => pole_basis_integrals(&pr, &kernel, &maps),
+                Method::Exact => match &pr.rank_one {
+                    Some(r) => rank_one_integrals(&pr, r, &kernel, &maps),
+                    None => pole_basis_integrals(&pr, &kernel, &maps),
+                },
             };
             mean_square = ms.map(|x| scale * x);
             fill_derived(&mut mean_square, &maps);
@@ -570,6 +605,77 @@ fn modal_basis_integrals(sys: &SystemMatrices, modal: &ModalAnalysis, pr: &PoleR
             let (v, b) = gram.integrate_with_bound(map.acceleration, gamma, &beta);
             sum += v;
             bound += b;
+        }
+        worst = worst.max(bound / sum);
+        *o = sum;
+    }
+    (out, worst)
+}
+
+/// As [`pole_basis_integrals`], with rank-one residues `R_ik = u_k ξ_ik`
+/// ([`RankOne`]): every weight is `s_ik = y_k ξ_ik κ_k` with `y_k = c·u_k` and
+/// the kind's pole factor κ_k (−i/q_k or i q_k), so the sum over both wheels is
+/// one Hermitian form `Re Σ y_k ȳ_m H_km` with
+/// `H_km = W_km κ_k κ̄_m Σ_i ξ_ik ξ̄_im`, formed once per vehicle: one 8 × 8
+/// form per output instead of one per (output, wheel).
+fn rank_one_integrals(pr: &PoleResidue, r: &RankOne, kernel: &BandKernel, maps: &[OutputMap; N_RESPONSES]) -> ([f64; N_RESPONSES], f64) {
+    let kappa: [[Complex; 8]; 2] = [pr.poles.map(|q| -I / q), pr.poles.map(|q| I * q)];
+    let mut h = [[[Complex::new(0.0, 0.0); 8]; 8]; 2];
+    // t_ik = |ξ_ik κ_k| ‖1/(ω − q_k)‖ for the bound; e_ik = −i conj(ξ_ik κ_k) v_k for the static cross term.
+    let mut t = [[[0.0; 8]; 2]; 2];
+    let mut e = [[Complex::new(0.0, 0.0); 8]; 2];
+    for kind in 0..2 {
+        let g: [[Complex; 8]; 2] = std::array::from_fn(|i| std::array::from_fn(|k| r.xi[i][k] * kappa[kind][k]));
+        for k in 0..8 {
+            for m in k..8 {
+                let x = kernel.w[k][m] * (g[0][k] * g[0][m].conj() + g[1][k] * g[1][m].conj());
+                h[kind][k][m] = x;
+                h[kind][m][k] = x.conj();
+            }
+            for i in 0..2 {
+                t[kind][i][k] = g[i][k].norm_sqr().sqrt() * kernel.norms[k];
+                if kind == 0 {
+                    e[i][k] = -I * g[i][k].conj() * kernel.v[k];
+                }
+            }
+        }
+    }
+    let inv_norm = kernel.inv_diff.sqrt();
+    let mut out = [0.0; N_RESPONSES];
+    let mut worst = 0.0f64;
+    for (o, map) in out.iter_mut().zip(maps) {
+        if map.derived_from.is_some() {
+            continue;
+        }
+        let kind = usize::from(map.acceleration);
+        let y: [Complex; 8] = std::array::from_fn(|k| rdot(&map.c, &r.u[k]));
+        let hk = &h[kind];
+        let mut quad = 0.0;
+        for k in 0..8 {
+            quad += y[k].norm_sqr() * hk[k][k].re;
+            let mut row = Complex::new(0.0, 0.0);
+            for m in k + 1..8 {
+                row += y[m].conj() * hk[k][m];
+            }
+            quad += 2.0 * (y[k] * row).re;
+        }
+        let gamma: [f64; 2] = if map.acceleration { [0.0; 2] } else { std::array::from_fn(|i| map.c.dot(&pr.static_z[i]) + map.d[i]) };
+        let mut sum = quad;
+        if !map.acceleration {
+            let mut cross = Complex::new(0.0, 0.0);
+            for k in 0..8 {
+                cross += y[k].conj() * (e[0][k] * gamma[0] + e[1][k] * gamma[1]);
+            }
+            sum += (gamma[0] * gamma[0] + gamma[1] * gamma[1]) * kernel.inv_diff + 2.0 * cross.re;
+        }
+        let ynorm: [f64; 8] = y.map(|x| x.norm_sqr().sqrt());
+        let mut bound = 0.0;
+        for i in 0..2 {
+            let mut b = gamma[i].abs() * inv_norm;
+            for k in 0..8 {
+                b += ynorm[k] * t[kind][i][k];
+            }
+            bound += b * b;
         }
         worst = worst.max(bound / sum);
         *o = sum;
@@ -742,10 +848,12 @@ mod tests {
         let sys = SystemMatrices::new(&mean());
         let modal = ModalAnalysis::new(&sys).unwrap();
         let exact = PoleResidue::exact(&sys, &DampedModes::new(&sys).unwrap()).unwrap();
+        let rank_one = PoleResidue::exact(&sys, &DampedModes::from_modal(&sys, &modal).unwrap()).unwrap();
+        assert!(exact.rank_one.is_none() && rank_one.rank_one.is_some());
         let modal_pr = PoleResidue::modal(&sys, &modal).unwrap();
         for &w in &[0.3, 4.7, 6.4, 20.0, 29.3, 44.2, 300.0] {
             for i in 0..2 {
-                for (pr, m) in [(&exact, Method::Exact), (&modal_pr, Method::Modal)] {
+                for (pr, m) in [(&exact, Method::Exact), (&rank_one, Method::Exact), (&modal_pr, Method::Modal)] {
                     let a = pr.transfer(i, w);
                     let b = direct_transfer(&sys, &modal, m, i, w);
                     assert!((a - b).norm() < 1e-10 * b.norm(), "{m:?} ω={w} i={i}: {a} vs {b}");
@@ -792,6 +900,36 @@ mod tests {
             }
             if damper_scale >= 40.0 {
                 assert!(modal.zeta.iter().any(|&z| z > 1.0), "case meant to include an over-critical mode: ζ = {:?}", modal.zeta);
+            }
+        }
+    }
+
+    /// The exact method's rank-one form (one Hermitian form per output, both
+    /// wheels summed) equals the per-wheel pole-basis form on the same
+    /// residues, and the adjugate-based residues (Schur eigenvalues) give the
+    /// same mean squares, for light to heavy damping.
+    #[test]
+    fn rank_one_form_equals_pole_basis() {
+        for damper_scale in [0.05, 1.0, 5.0] {
+            let m = mean();
+            let p = m.with(Param::Cs1, m.get(Param::Cs1) * damper_scale).unwrap();
+            let p = p.with(Param::Cs2, m.get(Param::Cs2) * damper_scale * 0.7).unwrap();
+            let sys = SystemMatrices::new(&p);
+            let modal = ModalAnalysis::new(&sys).unwrap();
+            let pr = PoleResidue::exact(&sys, &DampedModes::from_modal(&sys, &modal).unwrap()).unwrap();
+            let adj = PoleResidue::exact(&sys, &DampedModes::new(&sys).unwrap()).unwrap();
+            let maps = Response::ALL.map(|r| r.map(&p));
+            for band in [Band::iso2631(), Band::new(0.1, 1000.0).unwrap()] {
+                let kernel = BandKernel::new(&pr.poles, &band);
+                let (a, wa) = rank_one_integrals(&pr, pr.rank_one.as_ref().unwrap(), &kernel, &maps);
+                let (b, wb) = pole_basis_integrals(&pr, &kernel, &maps);
+                let (c, _) = pole_basis_integrals(&adj, &BandKernel::new(&adj.poles, &band), &maps);
+                for k in 0..N_RESPONSES {
+                    let key = Response::ALL[k].info().key;
+                    assert!((a[k] - b[k]).abs() <= 1e-12 * b[k].abs(), "scale {damper_scale} {key}: {} vs {}", a[k], b[k]);
+                    assert!((a[k] - c[k]).abs() <= 1e-9 * c[k].abs(), "scale {damper_scale} {key}: {} vs adjugate {}", a[k], c[k]);
+                }
+                assert!((wa - wb).abs() <= 1e-9 * wb, "cancellation bound {wa} vs {wb}");
             }
         }
     }
