@@ -130,14 +130,15 @@ impl Uncertainty {
     }
 }
 
-/// Standard normal deviate by Marsaglia's polar method (libm logarithm).
+/// Standard normal deviate by Marsaglia's polar method (libm logarithm; the
+/// square root is IEEE, correctly rounded on every platform).
 fn standard_normal(rng: &mut ChaCha8Rng) -> f64 {
     loop {
         let u = 2.0 * rng.random::<f64>() - 1.0;
         let v = 2.0 * rng.random::<f64>() - 1.0;
         let s = u * u + v * v;
         if s > 0.0 && s < 1.0 {
-            return u * libm::sqrt(-2.0 * libm::log(s) / s);
+            return u * (-2.0 * libm::log(s) / s).sqrt();
         }
     }
 }
