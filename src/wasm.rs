@@ -268,6 +268,20 @@ impl Accumulator {
     pub fn compare_with_paper(&self, varied: &str) -> Result<JsValue, JsError> {
         to_js(&study::compare(study::find_varied(varied), &self.acc.summary(self.spec.seed)))
     }
+
+    /// `{comparison, summary}`: [`Accumulator::compare_with_paper`] and
+    /// [`Accumulator::summary`] from one summary (the study needs both per row).
+    #[wasm_bindgen(js_name = studyRow)]
+    pub fn study_row(&self, varied: &str) -> Result<JsValue, JsError> {
+        #[derive(serde::Serialize)]
+        struct Row {
+            comparison: study::RowComparison,
+            summary: RunOutput,
+        }
+        let summary = self.acc.summary(self.spec.seed);
+        let comparison = study::compare(study::find_varied(varied), &summary);
+        to_js(&Row { comparison, summary: RunOutput::new(&self.spec, summary) })
+    }
 }
 
 /// Deterministic analysis of the config's mean vehicle: eq. (8) matrices,

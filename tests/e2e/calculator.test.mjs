@@ -121,6 +121,34 @@ test('the paper study: 14 rows equal `halfcar paper`, Tables 2 and 3 rendered', 
   await page.close();
 });
 
+test('the study as one pool job: cancel mid-way, a crashing worker during it, then the CLI numbers', async () => {
+  const { page, errors } = await openPage(browser.context, server.url);
+  await page.click('#tab-study');
+  // Cancel while it runs: the text says how many rows were done, nothing is thrown at the page.
+  const cancelled = await page.evaluate(async () => {
+    const p = window.halfcar.study({ samples: 20000, seed: 5 }, { workers: 2 });
+    await new Promise((r) => setTimeout(r, 150));
+    window.halfcar.cancel();
+    try { await p; return 'finished'; } catch (e) { return e && e.cancelled ? 'cancelled' : String(e); }
+  });
+  assert.equal(cancelled, 'cancelled');
+  assert.match(await page.textContent('#study-progress-text'), /^Cancelled after \d+ of 14 rows\.$/);
+  // A worker that crashes during the study: replaced, its batch retried, rows still exact and in order.
+  const rows = await page.evaluate(() => {
+    window.halfcar._test.crashNextBatch();
+    return window.halfcar.study({ samples: 700, seed: 9 }, { workers: 2 });
+  });
+  const cli = cliPaper(['--samples', '700', '--seed', '9']);
+  assert.deepEqual(rows.map((r) => r.varied), cli.rows.map((r) => r.varied));
+  for (let i = 0; i < rows.length; i += 1) {
+    assert.deepStrictEqual(rows[i].summary.outputs, cli.rows[i].outputs, `row ${rows[i].varied}`);
+  }
+  assert.match(await page.textContent('#notices'), /simulated worker crash/);
+  assert.equal(await page.locator('#table3-table tbody tr').count(), 14);
+  assert.deepEqual(errors.filter((e) => !/simulated worker crash/.test(e)), []);
+  await page.close();
+});
+
 test('a screenshot of the results', async () => {
   const { page, errors } = await openPage(browser.context, server.url);
   await page.click('#run'); // the page default: N = 10 000

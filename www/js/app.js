@@ -3,7 +3,7 @@
 // does DOM, state and scheduling.
 
 import init, * as wasm from '../pkg/halfcar.js';
-import { createBatchServer } from './batch-loop.js';
+import { createBatchServer, rowOf } from './batch-loop.js';
 import { createPool, createMainThreadExecutor } from './pool.js';
 import { createForm, configFromHash, configFromText, hashOf, HASH_PREFIX } from './state.js';
 import { createHistogramGrid, createPsdPlot, drawModeShapes } from './plots.js';
@@ -16,6 +16,7 @@ import { h, byId } from './dom.js';
 import { int, duration, message as messageOf } from './format.js';
 
 const PLOT_INTERVAL_MS = 200; // redraw tables and plots at most this often during a run
+const STUDY_DEPTH = 6; // batches in flight per worker during the paper study
 const PSD_POINTS = 160;
 const PSD_SAMPLES = 500;
 
@@ -160,6 +161,73 @@ async function boot() {
       },
     });
     return { cfg, acc, promise, size };
+  }
+
+  /**
+   * The paper study's rows as one pool run (kind 'study'), so that workers
+   * go on with the next rows while a finished row is summarised and drawn.
+   * Calls `onRow(i, acc)` once per row, in row order, as soon as row i and
+   * all rows before it are merged; the accumulators are freed afterwards.
+   * @param rows        [{varied, config}] (paperStudyRows)
+   * @param o.onMerged  (samples merged over all rows) => void
+   * @returns {Promise<void>}  rejects with CancelledError when cancelled, or with onRow's error
+   */
+  async function accumulateStudy(rows, { onMerged, onRow, workers } = {}) {
+    const cfgs = rows.map((r) => wasm.normalizeConfig(r.config));
+    const offsets = [];
+    let total = 0;
+    for (const c of cfgs) {
+      offsets.push(total);
+      const runner = new wasm.Runner(c);
+      total += runner.nBatches;
+      runner.free();
+    }
+    const left = cfgs.map((_, i) => (i + 1 < cfgs.length ? offsets[i + 1] : total) - offsets[i]);
+    const accs = [];
+    let next = 0;
+    let merged = 0;
+    let failed = null;
+    let closed = false;
+    const emitReady = () => {
+      while (!closed && !failed && next < cfgs.length && left[next] === 0) {
+        const i = next;
+        next += 1;
+        try {
+          onRow(i, accs[i]);
+        } catch (e) {
+          failed = e;
+          pool.cancel('a study row could not be shown');
+        }
+      }
+    };
+    try {
+      for (const c of cfgs) accs.push(new wasm.Accumulator(c));
+      await pool.run({ rows: cfgs, offsets }, {
+        nBatches: total,
+        size: Math.max(1, Math.min(8, Number(workers) || form.workers())),
+        kind: 'study',
+        // Enough work queued in each worker to cover a row's summary and table
+        // rendering on the main thread (~10 ms) without running dry.
+        depth: STUDY_DEPTH,
+        onBatch: (b) => {
+          const row = rowOf(offsets, b.index);
+          accs[row].addBatch(b.index - offsets[row], b.count, b.values, b.redraws, b.quadratureFallbacks);
+          merged += b.count;
+          left[row] -= 1;
+          if (onMerged) onMerged(merged);
+          // After the pool has handed out the next batches (it does so when
+          // this message handler returns).
+          if (left[row] === 0 && row === next) queueMicrotask(emitReady);
+        },
+      });
+      emitReady();
+    } catch (e) {
+      throw failed || e;
+    } finally {
+      closed = true;
+      for (const a of accs) a.free();
+    }
+    if (failed) throw failed;
   }
 
   /** The job whose results are on screen: {cfg, acc, table, grid, ...}. */
@@ -331,16 +399,7 @@ async function boot() {
     baseConfig: () => form.current.config,
     cancel: () => pool.cancel('cancelled by the user'),
     onDone: (rows) => { lastStudy = rows.map((r) => r.comparison); },
-    accumulate: async (config, { onMerged, workers } = {}) => {
-      const { acc, promise } = launch(config, { workers, onProgress: (a) => onMerged && onMerged(a.mergedSamples) });
-      try {
-        await promise;
-        return acc;
-      } catch (e) {
-        acc.free();
-        throw e;
-      }
-    },
+    accumulateStudy: (rows, opts) => accumulateStudy(rows, opts),
   });
 
   // ---- the sensitivity view ----

@@ -12,7 +12,11 @@
 //   in  {type:'init', module?}            instantiate the compiled module (if given)
 //   out {type:'ready', version} | {type:'error', kind:'crash', message}
 //   in  {type:'run', runId, config, kind?} make the Runner of a run (replaces the old one);
-//                                         kind 'sobol': a SobolRunner (values only, no redraws)
+//                                         kind 'sobol': a SobolRunner (values only, no redraws);
+//                                         kind 'study': config {rows: [config], offsets: [first
+//                                         batch of each row]}, one Runner per row, batch indices
+//                                         numbered across the rows (the paper study as one run,
+//                                         so the workers never wait between rows)
 //   in  {type:'batch', runId, index}      compute one batch of that run
 //   out {type:'batch', runId, index, count, values, redraws, quadratureFallbacks}
 //       (values and redraws are Float64Arrays whose buffers are transferred)
@@ -34,6 +38,44 @@ const CALLABLE = ['psdBand', 'meanVehicle', 'fosm', 'intervalBounds'];
  *                  throws asynchronously; the main-thread executor reports).
  * @returns {{handle(msg): void}}
  */
+/**
+ * Row of a global batch index: the last row whose first batch is ≤ index.
+ * @param offsets  first global batch index of each row, ascending, offsets[0] = 0
+ */
+export function rowOf(offsets, index) {
+  let lo = 0;
+  let hi = offsets.length - 1;
+  while (lo < hi) {
+    const mid = (lo + hi + 1) >> 1;
+    if (offsets[mid] <= index) lo = mid;
+    else hi = mid - 1;
+  }
+  return lo;
+}
+
+/** Runners of several configs behind one Runner interface (kind 'study'). */
+function studyRunner(bindings, { rows, offsets }) {
+  const runners = [];
+  try {
+    for (const c of rows) runners.push(new bindings.Runner(c));
+  } catch (e) {
+    for (const r of runners) r.free();
+    throw e;
+  }
+  return {
+    runBatch(index) {
+      const row = rowOf(offsets, index);
+      const b = runners[row].runBatch(index - offsets[row]);
+      // The same fields, with the index numbered across the rows.
+      return {
+        index, count: b.count, values: b.values, redraws: b.redraws, quadratureFallbacks: b.quadratureFallbacks,
+        free: () => b.free(),
+      };
+    },
+    free() { for (const r of runners) r.free(); },
+  };
+}
+
 export function createBatchServer(bindings, post, hooks = {}) {
   let runId = null;
   let runner = null;
@@ -66,7 +108,9 @@ export function createBatchServer(bindings, post, hooks = {}) {
       case 'run':
         dropRunner();
         try {
-          runner = msg.kind === 'sobol' ? new bindings.SobolRunner(msg.config) : new bindings.Runner(msg.config);
+          runner = msg.kind === 'sobol' ? new bindings.SobolRunner(msg.config)
+            : msg.kind === 'study' ? studyRunner(bindings, msg.config)
+              : new bindings.Runner(msg.config);
           runId = msg.runId;
         } catch (e) {
           post({ type: 'error', kind: kindOf(e), runId: msg.runId, index: -1, message: text(e) });

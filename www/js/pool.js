@@ -302,7 +302,7 @@ export function createPool({ createWorker, createFallback, module, onNotice = ()
         c.slot = slot;
         slot.exec.postMessage({ type: 'call', callId: c.id, fn: c.fn, args: c.args });
       }
-      while (current && slot.inflight.length < depth) {
+      while (current && slot.inflight.length < (current.depth || depth)) {
         const run = current;
         const mine = slot.inflight.filter((f) => f.runId === run.runId);
         // A batch retried after a crash runs alone on its worker, so that a
@@ -368,10 +368,12 @@ export function createPool({ createWorker, createFallback, module, onNotice = ()
    * @param o.onBatch  (batch) => void, called once per index, in arrival order;
    *                   if it throws the run fails with that error
    * @param o.size     workers to use
-   * @param o.kind     'mc' (default: Runner batches) or 'sobol' (SobolRunner batches)
+   * @param o.kind     'mc' (default: Runner batches), 'sobol' (SobolRunner
+   *                   batches) or 'study' (several configs, see batch-loop.js)
+   * @param o.depth    batches in flight per worker for this run (default: the pool's)
    * @returns {Promise<{batches}>}  rejects with CancelledError when cancelled
    */
-  function run(config, { nBatches, onBatch, size, kind = 'mc' }) {
+  function run(config, { nBatches, onBatch, size, kind = 'mc', depth: runDepth }) {
     cancel('superseded by a new run');
     resize(size);
     return new Promise((resolve, reject) => {
@@ -383,6 +385,7 @@ export function createPool({ createWorker, createFallback, module, onNotice = ()
         runId: ++runSeq,
         config,
         kind,
+        depth: runDepth,
         nBatches,
         next: 0,
         retry: [],

@@ -16,11 +16,11 @@ const MARK = { ok: '✓', warn: '!', bad: '✗', unknown: '?' };
 
 /**
  * @param o.bindings      wasm bindings
- * @param o.accumulate    (config, {onMerged(samples)}) => Promise<Accumulator>  (runs on the pool)
+ * @param o.accumulateStudy (rows, {onMerged(samples), onRow(i, acc)}) => Promise  (runs the rows on the pool as one job)
  * @param o.baseConfig    () => a valid config (band, method, N, seed) or null
  * @param o.cancel        () => void: cancel whatever runs on the pool
  */
-export function createStudyView({ bindings, accumulate, baseConfig, cancel, onDone = () => {} }) {
+export function createStudyView({ bindings, accumulateStudy, baseConfig, cancel, onDone = () => {} }) {
   const params = new Map(bindings.parameterInfo().map((p) => [p.key, p]));
   const responses = new Map(bindings.responseInfo().map((r) => [r.key, r]));
   const outputs = new Map(bindings.outputInfo('modal').map((o) => [o.key, o]));
@@ -139,24 +139,22 @@ export function createStudyView({ bindings, accumulate, baseConfig, cancel, onDo
       const rate = done / ((performance.now() - t0) / 1000);
       text.textContent = `${label}: ${int(done)} / ${int(total)} samples · ${int(rate)} samples/s · ${duration((total - done) / rate)} left`;
     };
+    let rowsDone = 0;
     try {
-      for (let i = 0; i < rows.length; i += 1) {
-        const { varied, config } = rows[i];
-        const label = `row ${i + 1} of ${rows.length} (${varied})`;
-        const acc = await accumulate(config, {
-          onMerged: (merged) => {
-            // Painted once per frame at most, not per batch.
-            latest = { label, done: i * perRow + merged };
-            if (!painting) {
-              painting = true;
-              requestAnimationFrame(paint);
-            }
-          },
-        });
-        try {
-          const comparison = acc.compareWithPaper(varied);
-          const summary = acc.summary();
+      await accumulateStudy(rows, {
+        onMerged: (merged) => {
+          // Painted once per frame at most, not per batch.
+          latest = { label: `${rowsDone} of ${rows.length} rows done`, done: merged };
+          if (!painting) {
+            painting = true;
+            requestAnimationFrame(paint);
+          }
+        },
+        onRow: (i, acc) => {
+          const { varied } = rows[i];
+          const { comparison, summary } = acc.studyRow(varied);
           results.push({ varied, comparison, summary });
+          rowsDone = i + 1;
           if (comparison.table2.length) {
             if (!tables.t2) tables.t2 = newTable(t2, comparison.table2, 'table2-table');
             addRow(tables.t2, comparison, comparison.table2);
@@ -166,10 +164,8 @@ export function createStudyView({ bindings, accumulate, baseConfig, cancel, onDo
             addRow(tables.t3, comparison, comparison.table3);
           }
           renderTally();
-        } finally {
-          acc.free();
-        }
-      }
+        },
+      });
       progress.value = total;
       text.textContent = `Done: ${rows.length} rows × ${int(perRow)} samples in ${duration((performance.now() - t0) / 1000)}.`;
       return results;
