@@ -399,10 +399,7 @@ impl Accumulator {
     fn merge(&mut self, b: BatchResult) {
         let n_out = self.keys.len();
         for c in 0..n_out {
-            let mut m = Moments::default();
-            for row in b.values.chunks(n_out) {
-                m.push(row[c]);
-            }
+            let m = Moments::of_values(b.values.chunks(n_out).map(|row| row[c]));
             self.moments[c].merge(&m);
             let room = KEEP_CAP.saturating_sub(self.kept[c].len());
             self.kept[c].extend(b.values.chunks(n_out).take(room).map(|row| row[c]));

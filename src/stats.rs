@@ -43,6 +43,47 @@ impl Moments {
         self.max = self.max.max(x);
     }
 
+    /// Moments of a batch of values in two passes (mean first, then the sums
+    /// of powers of the deviations `d = x − x̄`, corrected for the rounding of
+    /// x̄ by the shift `δ = Σd/n`: `M₂ = S₂ − nδ²`, `M₃ = S₃ − 3δS₂ + 2nδ³`,
+    /// `M₄ = S₄ − 4δS₃ + 6δ²S₂ − 3nδ⁴`). The same moments as pushing the
+    /// values one by one, to rounding, with no division per value: what a
+    /// Monte-Carlo batch is reduced with before [`Moments::merge`].
+    pub fn of_values<I: Iterator<Item = f64> + Clone>(values: I) -> Self {
+        let (mut n, mut sum, mut min, mut max) = (0u64, 0.0, f64::INFINITY, f64::NEG_INFINITY);
+        for x in values.clone() {
+            n += 1;
+            sum += x;
+            min = min.min(x);
+            max = max.max(x);
+        }
+        if n == 0 {
+            return Moments::default();
+        }
+        let nf = n as f64;
+        let mean = sum / nf;
+        let (mut s1, mut s2, mut s3, mut s4) = (0.0, 0.0, 0.0, 0.0);
+        for x in values {
+            let d = x - mean;
+            let d2 = d * d;
+            s1 += d;
+            s2 += d2;
+            s3 += d2 * d;
+            s4 += d2 * d2;
+        }
+        let delta = s1 / nf;
+        let (delta2, delta3) = (delta * delta, delta * delta * delta);
+        Moments {
+            n,
+            mean: mean + delta,
+            m2: (s2 - nf * delta2).max(0.0),
+            m3: s3 - 3.0 * delta * s2 + 2.0 * nf * delta3,
+            m4: (s4 - 4.0 * delta * s3 + 6.0 * delta2 * s2 - 3.0 * nf * delta2 * delta2).max(0.0),
+            min,
+            max,
+        }
+    }
+
     /// Merge another set of moments into this one (Pébay 2008, eqs. 3.1–3.3).
     pub fn merge(&mut self, o: &Moments) {
         if o.n == 0 {
@@ -295,12 +336,15 @@ mod tests {
         let mut all = Moments::default();
         xs.iter().for_each(|&x| all.push(x));
         let mut merged = Moments::default();
+        let mut batched = Moments::default();
         for chunk in xs.chunks(77) {
             let mut b = Moments::default();
             chunk.iter().for_each(|&x| b.push(x));
             merged.merge(&b);
+            batched.merge(&Moments::of_values(chunk.iter().copied()));
         }
-        for m in [all, merged] {
+        assert_eq!((batched.min, batched.max, batched.n), (all.min, all.max, all.n));
+        for m in [all, merged, batched, Moments::of_values(xs.iter().copied())] {
             assert!((m.mean - mean).abs() < 1e-12 * mean);
             assert!((m.m2 - m2).abs() < 1e-9 * m2);
             assert!((m.m3 - m3).abs() < 1e-7 * m2.powf(1.5));
@@ -313,9 +357,13 @@ mod tests {
     fn constant_data_has_exactly_zero_spread() {
         let mut m = Moments::default();
         (0..100).for_each(|_| m.push(4.6806));
-        assert_eq!(m.std(), 0.0);
-        assert_eq!(m.mean(), 4.6806);
-        assert_eq!(m.se_std(), None);
+        let b = Moments::of_values(std::iter::repeat_n(4.6806, 100));
+        for m in [m, b] {
+            assert_eq!(m.std(), 0.0);
+            assert_eq!(m.mean(), 4.6806);
+            assert_eq!(m.se_std(), None);
+        }
+        assert_eq!(Moments::of_values(std::iter::empty()), Moments::default());
     }
 
     /// Normal data: se(s) tends to σ/√(2(N−1)).
