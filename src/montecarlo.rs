@@ -18,6 +18,7 @@ use rand::RngExt;
 use rand_chacha::rand_core::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
+use std::cell::RefCell;
 use std::collections::BTreeMap;
 
 /// Samples per batch (fixed: part of the reproducibility contract).
@@ -339,6 +340,17 @@ pub struct Accumulator {
     redraws: [u64; N_PARAMS],
     fallbacks: u64,
     merged_samples: u64,
+    /// Quantiles and histogram counts of the kept samples, with the number
+    /// of kept samples they were computed from. Once the keep cap is reached
+    /// the kept samples no longer change, so the summaries and histograms a
+    /// page redraws during a long run only recompute the moments' parts.
+    cache: RefCell<KeptCache>,
+}
+
+#[derive(Debug, Clone, Default)]
+struct KeptCache {
+    quantiles: BTreeMap<usize, (usize, [f64; 3])>,
+    histograms: BTreeMap<(usize, usize), (usize, Histogram)>,
 }
 
 /// Results of a run, in the shape printed by `halfcar run`.
@@ -374,6 +386,7 @@ impl Accumulator {
             redraws: [0; N_PARAMS],
             fallbacks: 0,
             merged_samples: 0,
+            cache: RefCell::default(),
         }
     }
 
@@ -442,7 +455,16 @@ impl Accumulator {
         let c = self.keys.iter().position(|k| k == key)?;
         let m = &self.moments[c];
         let kept = &self.kept[c];
-        Some(histogram(kept, bins).with_normal_fit(kept.len() as u64, m.mean(), m.std()))
+        let mut cache = self.cache.borrow_mut();
+        let h = match cache.histograms.get(&(c, bins)) {
+            Some((len, h)) if *len == kept.len() => h.clone(),
+            _ => {
+                let h = histogram(kept, bins);
+                cache.histograms.insert((c, bins), (kept.len(), h.clone()));
+                h
+            }
+        };
+        Some(h.with_normal_fit(kept.len() as u64, m.mean(), m.std()))
     }
 
     /// Summary of everything merged so far.
@@ -451,7 +473,7 @@ impl Accumulator {
             .keys
             .iter()
             .enumerate()
-            .map(|(c, k)| (k.clone(), Summary::new(&self.moments[c], &mut self.kept[c].clone())))
+            .map(|(c, k)| (k.clone(), Summary::with_quantiles(&self.moments[c], self.quantiles(c))))
             .collect();
         RunSummary {
             samples: self.merged_samples,
@@ -460,6 +482,20 @@ impl Accumulator {
             redraws: Param::ALL.iter().map(|p| (p.key().to_string(), self.redraws[p.index()])).collect(),
             quadrature_fallbacks: self.fallbacks,
             quantile_samples: self.kept.first().map_or(0, |k| k.len() as u64),
+        }
+    }
+
+    /// Quantiles of output `c`'s kept samples, recomputed only when they changed.
+    fn quantiles(&self, c: usize) -> [f64; 3] {
+        let len = self.kept[c].len();
+        let mut cache = self.cache.borrow_mut();
+        match cache.quantiles.get(&c) {
+            Some((n, q)) if *n == len => *q,
+            _ => {
+                let q = Summary::quantiles(&mut self.kept[c].clone());
+                cache.quantiles.insert(c, (len, q));
+                q
+            }
         }
     }
 
@@ -530,6 +566,32 @@ mod tests {
         let b = s.run(3).unwrap().summary(s.seed);
         assert_eq!(a, b);
         assert_eq!(a.samples, 1100);
+    }
+
+    /// The cached quantiles and histogram counts (summaries redrawn during a
+    /// run) equal a fresh computation after every batch, before and after the
+    /// keep cap stops the kept samples from changing.
+    #[test]
+    fn cached_quantiles_and_histograms_equal_fresh_ones() {
+        let s = spec(0.1, 6 * BATCH_SIZE as u64);
+        let mut acc = Accumulator::new(&s);
+        for b in 0..s.n_batches() {
+            acc.add(s.run_batch(b).unwrap()).unwrap();
+            if b == 3 {
+                // Pretend the cap was reached here: the kept samples stop growing.
+                for k in acc.kept.iter_mut() {
+                    k.truncate(2 * BATCH_SIZE);
+                }
+            }
+            let cached = (acc.summary(7), acc.histogram("body", 30).unwrap());
+            let again = (acc.summary(7), acc.histogram("body", 30).unwrap());
+            assert_eq!(cached, again);
+            let fresh = Accumulator { cache: RefCell::default(), ..acc.clone() };
+            assert_eq!(cached.0, fresh.summary(7), "batch {b}");
+            assert_eq!(cached.1, fresh.histogram("body", 30).unwrap(), "batch {b}");
+            let c = acc.keys.iter().position(|k| k == "body").unwrap();
+            assert_eq!(cached.0.outputs["body"], Summary::new(&acc.moments[c], &mut acc.kept[c].clone()));
+        }
     }
 
     #[test]

@@ -302,15 +302,25 @@ impl Summary {
     /// Summarise moments plus the kept samples used for the quantiles
     /// (`kept` is reordered in place).
     pub fn new(m: &Moments, kept: &mut [f64]) -> Self {
+        Self::with_quantiles(m, Self::quantiles(kept))
+    }
+
+    /// The 5, 50 and 95 % quantiles of `kept` (reordered in place).
+    pub fn quantiles(kept: &mut [f64]) -> [f64; 3] {
+        [quantile_select(kept, 0.05), quantile_select(kept, 0.50), quantile_select(kept, 0.95)]
+    }
+
+    /// Summarise moments with quantiles from [`Summary::quantiles`].
+    pub fn with_quantiles(m: &Moments, [p05, p50, p95]: [f64; 3]) -> Self {
         let mean = m.mean();
         Summary {
             mean,
             std: m.std(),
             min: m.min(),
             max: m.max(),
-            p05: quantile_select(kept, 0.05),
-            p50: quantile_select(kept, 0.50),
-            p95: quantile_select(kept, 0.95),
+            p05,
+            p50,
+            p95,
             cov: (mean != 0.0).then(|| m.std() / mean.abs()),
             se_mean: m.se_mean(),
             se_std: m.se_std(),

@@ -84,10 +84,10 @@ export function createMainThreadExecutor(bindings, createBatchServer) {
  * @param {() => object} o.createFallback    makes the main-thread executor
  * @param {WebAssembly.Module} o.module      compiled once, posted to each worker
  * @param {(n: {level: string, text: string}) => void} [o.onNotice]
- * @param {number} [o.depth=2]               batches in flight per worker
+ * @param {number} [o.depth=4]               batches in flight per worker
  * @param {number} [o.startTimeoutMs=20000]  a worker that is not ready by then has failed
  */
-export function createPool({ createWorker, createFallback, module, onNotice = () => {}, depth = 2, startTimeoutMs = 20000 }) {
+export function createPool({ createWorker, createFallback, module, onNotice = () => {}, depth = 4, startTimeoutMs = 20000 }) {
   let slots = [];
   let fallbackMode = false;
   let fallbackReason = '';
