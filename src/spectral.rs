@@ -419,10 +419,10 @@ impl BandKernel {
 /// mode, `E_j = (H_j(ω) − H_j(0))/(iω)` (displacement type, `T/(iω)`) or
 /// `iωH_j(ω)` (acceleration type). The real Gram matrices
 /// `Γ_jl = Re ∫ E_j Ē_l dω` are the same for every output and both wheels, so
-/// they are formed once per vehicle from the 8 × 8 pole Gram matrix; each of
-/// the 20 (output, wheel) integrals is then a 4 × 4 real quadratic form
-/// instead of an 8 × 8 complex Hermitian one. Same integrals, same
-/// cancellation bound as [`BandKernel::integrate_with_bound`].
+/// they are formed once per vehicle from the 8 × 8 pole Gram matrix; each
+/// output's integral is then a 4 × 4 real quadratic form
+/// ([`modal_basis_integrals`]) instead of two 8 × 8 complex Hermitian ones.
+/// Same integrals, same cancellation bound as [`BandKernel::integrate_with_bound`].
 struct ModalGram {
     /// `Γ` for the displacement and the acceleration basis.
     gram: [[[f64; 4]; 4]; 2],
@@ -469,27 +469,6 @@ impl ModalGram {
         }
         let cross = std::array::from_fn(|j| (sigma[0][2 * j].conj() * kernel.v[2 * j] + sigma[0][2 * j + 1].conj() * kernel.v[2 * j + 1]).im);
         ModalGram { gram, cross, bounds, inv_norm: kernel.inv_diff.sqrt(), inv_diff: kernel.inv_diff }
-    }
-
-    /// `∫ |γ/(iω) + Σ β_j E_j|² dω` and its cancellation bound (see
-    /// [`BandKernel::integrate_with_bound`]); `γ` must be 0 for acceleration outputs.
-    fn integrate_with_bound(&self, acceleration: bool, gamma: f64, beta: &[f64; 4]) -> (f64, f64) {
-        let kind = usize::from(acceleration);
-        let g = &self.gram[kind];
-        let mut quad = 0.0;
-        let mut bound = gamma.abs() * self.inv_norm;
-        let mut cross = 0.0;
-        for j in 0..4 {
-            let mut row = 0.5 * g[j][j] * beta[j];
-            for l in j + 1..4 {
-                row += g[j][l] * beta[l];
-            }
-            quad += 2.0 * beta[j] * row;
-            bound += beta[j].abs() * self.bounds[kind][j];
-            cross += beta[j] * self.cross[j];
-        }
-        let value = if acceleration { quad } else { gamma * gamma * self.inv_diff + 2.0 * gamma * cross + quad };
-        (value, bound * bound)
     }
 }
 
@@ -586,25 +565,55 @@ impl ResponseAnalysis {
 
 /// Band integrals `∫ Σ_i |G_i|² dω` of the independent outputs (derived ones
 /// left 0) by [`ModalGram`] (modal method only), and the largest cancellation
-/// ratio (bound / value) among them.
+/// ratio (bound / value) among them. With `β_ij = (c·φ_j) a_ij`,
+/// `a_ij = φ_j·f_i`, the sum over both wheels is one 4 × 4 form per output:
+/// `Σ_i β_iᵀΓβ_i = Σ_jl (c·φ_j)(c·φ_l) Γ_jl Σ_i a_ij a_il`.
 fn modal_basis_integrals(sys: &SystemMatrices, modal: &ModalAnalysis, pr: &PoleResidue, kernel: &BandKernel, maps: &[OutputMap; N_RESPONSES]) -> ([f64; N_RESPONSES], f64) {
     let gram = ModalGram::new(&pr.poles, kernel);
     // a_ij = φ_j·f_i: f_i has one non-zero entry, k_ti at index 2 + i.
     let a: [[f64; 4]; 2] = std::array::from_fn(|i| std::array::from_fn(|j| modal.shapes[(2 + i, j)] * sys.road_force[i][2 + i]));
+    // Γ_jl Σ_i a_ij a_il per kind, upper triangle with the off-diagonal doubled.
+    let mut summed = [[[0.0; 4]; 4]; 2];
+    for (kind, g) in gram.gram.iter().enumerate() {
+        for j in 0..4 {
+            for l in j..4 {
+                let w = if l == j { 1.0 } else { 2.0 };
+                summed[kind][j][l] = w * g[j][l] * (a[0][j] * a[0][l] + a[1][j] * a[1][l]);
+            }
+        }
+    }
     let mut out = [0.0; N_RESPONSES];
     let mut worst = 0.0f64;
     for (o, map) in out.iter_mut().zip(maps) {
         if map.derived_from.is_some() {
             continue;
         }
+        let kind = usize::from(map.acceleration);
         let c_phi: [f64; 4] = std::array::from_fn(|j| map.c.dot(&modal.shapes.column(j)));
-        let (mut sum, mut bound) = (0.0, 0.0);
+        let sg = &summed[kind];
+        let mut sum = 0.0;
+        for j in 0..4 {
+            let mut row = 0.0;
+            for l in j..4 {
+                row += sg[j][l] * c_phi[l];
+            }
+            sum += c_phi[j] * row;
+        }
+        let gamma: [f64; 2] = if map.acceleration { [0.0; 2] } else { std::array::from_fn(|i| map.c.dot(&pr.static_z[i]) + map.d[i]) };
+        if !map.acceleration {
+            let mut cross = 0.0;
+            for j in 0..4 {
+                cross += c_phi[j] * gram.cross[j] * (gamma[0] * a[0][j] + gamma[1] * a[1][j]);
+            }
+            sum += (gamma[0] * gamma[0] + gamma[1] * gamma[1]) * gram.inv_diff + 2.0 * cross;
+        }
+        let mut bound = 0.0;
         for i in 0..2 {
-            let beta = std::array::from_fn(|j| c_phi[j] * a[i][j]);
-            let gamma = if map.acceleration { 0.0 } else { map.c.dot(&pr.static_z[i]) + map.d[i] };
-            let (v, b) = gram.integrate_with_bound(map.acceleration, gamma, &beta);
-            sum += v;
-            bound += b;
+            let mut b = gamma[i].abs() * gram.inv_norm;
+            for j in 0..4 {
+                b += (c_phi[j] * a[i][j]).abs() * gram.bounds[kind][j];
+            }
+            bound += b * b;
         }
         worst = worst.max(bound / sum);
         *o = sum;
