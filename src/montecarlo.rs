@@ -112,18 +112,19 @@ impl Uncertainty {
     pub fn draw(&self, seed: u64, index: u64) -> Result<(ParamValues, [u32; N_PARAMS])> {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         rng.set_stream(index);
+        let mut normal = PolarNormal::new(&mut rng);
         let mut values = [0.0; N_PARAMS];
         let mut redraws = [0u32; N_PARAMS];
         for p in Param::ALL {
             let s = self.specs[p.index()];
             let sigma = s.cov * s.mean;
-            let mut x = s.mean + sigma * standard_normal(&mut rng);
+            let mut x = s.mean + sigma * normal.next();
             while x <= 0.0 {
                 redraws[p.index()] += 1;
                 if redraws[p.index()] > MAX_REDRAWS {
                     return Err(Error::invalid(format!("parameters.{}.cov", p.key()), s.cov, "too large: positive values cannot be drawn"));
                 }
-                x = s.mean + sigma * standard_normal(&mut rng);
+                x = s.mean + sigma * normal.next();
             }
             values[p.index()] = x;
         }
@@ -131,15 +132,34 @@ impl Uncertainty {
     }
 }
 
-/// Standard normal deviate by Marsaglia's polar method (libm logarithm; the
-/// square root is IEEE, correctly rounded on every platform).
-fn standard_normal(rng: &mut ChaCha8Rng) -> f64 {
-    loop {
-        let u = 2.0 * rng.random::<f64>() - 1.0;
-        let v = 2.0 * rng.random::<f64>() - 1.0;
-        let s = u * u + v * v;
-        if s > 0.0 && s < 1.0 {
-            return u * (-2.0 * libm::log(s) / s).sqrt();
+/// Standard normal deviates by Marsaglia's polar method, both of each
+/// accepted pair used (libm logarithm; the square root is IEEE, correctly
+/// rounded on every platform). Parameter k of a sample takes deviate k of
+/// its stream (plus its redraws), so runs that vary different parameters
+/// share their draws (common random numbers across the study's rows).
+struct PolarNormal<'a> {
+    rng: &'a mut ChaCha8Rng,
+    spare: Option<f64>,
+}
+
+impl<'a> PolarNormal<'a> {
+    fn new(rng: &'a mut ChaCha8Rng) -> Self {
+        PolarNormal { rng, spare: None }
+    }
+
+    fn next(&mut self) -> f64 {
+        if let Some(x) = self.spare.take() {
+            return x;
+        }
+        loop {
+            let u = 2.0 * self.rng.random::<f64>() - 1.0;
+            let v = 2.0 * self.rng.random::<f64>() - 1.0;
+            let s = u * u + v * v;
+            if s > 0.0 && s < 1.0 {
+                let f = (-2.0 * libm::log(s) / s).sqrt();
+                self.spare = Some(v * f);
+                return u * f;
+            }
         }
     }
 }
