@@ -9,7 +9,7 @@
 
 use crate::error::{Error, Result};
 use crate::model::SystemMatrices;
-use crate::numerics::{cabs, Complex};
+use crate::numerics::{cabs, max_num, min_num, Complex};
 use nalgebra::{Matrix4, SMatrix, SymmetricEigen, Vector4};
 
 /// Largest accepted ratio ω_max²/ω_min² (relative accuracy of ω_min² ≈ 1e-16 × ratio).
@@ -37,7 +37,7 @@ impl ModalAnalysis {
             .ok_or_else(|| Error::numerical("modal analysis", "symmetric eigen-solver did not converge"))?;
         // Eigenvalues are accurate to ~ε·λ_max absolutely, so ω₁² loses
         // relative accuracy as λ_max/λ_min grows; refuse beyond ~1e-6 relative.
-        let (lmin, lmax) = eig.eigenvalues.iter().fold((f64::INFINITY, 0.0f64), |(a, b), &l| (a.min(l), b.max(l)));
+        let (lmin, lmax) = eig.eigenvalues.iter().fold((f64::INFINITY, 0.0f64), |(a, b), &l| (min_num(a, l), max_num(b, l)));
         if lmin > 0.0 && lmax / lmin > MAX_EIGEN_RATIO {
             return Err(Error::numerical(
                 "modal analysis",
@@ -143,7 +143,7 @@ impl DampedModes {
         let ev = schur.complex_eigenvalues();
         let mut eigenvalues = [Complex::new(0.0, 0.0); 8];
         eigenvalues.copy_from_slice(ev.as_slice());
-        let largest = eigenvalues.iter().map(|l| cabs(*l)).fold(0.0, f64::max);
+        let largest = eigenvalues.iter().map(|l| cabs(*l)).fold(0.0, max_num);
         for l in eigenvalues.iter_mut() {
             if cabs(*l) < REFINE_BELOW * largest {
                 *l = crate::numerics::refine_quadratic_eigenvalue(sys, *l);
@@ -201,7 +201,7 @@ fn rayleigh_eigenpairs(sys: &SystemMatrices, modal: &ModalAnalysis) -> Option<([
             }
         }
     }
-    let scale2 = pairs.iter().map(|(l, _)| l.norm_sqr()).fold(0.0, f64::max);
+    let scale2 = pairs.iter().map(|(l, _)| l.norm_sqr()).fold(0.0, max_num);
     for a in 0..8 {
         if !(pairs[a].0.re < 0.0 && pairs[a].0.im.is_finite()) {
             return None;

@@ -15,6 +15,29 @@ pub fn cabs(z: Complex) -> f64 {
     libm::hypot(z.re, z.im)
 }
 
+/// `max(a, b)` as one comparison, ignoring a NaN `b` (as `f64::max` does)
+/// when `a` is not NaN. `f64::max` itself compiles to a call of libm's
+/// `fmax` in wasm (whose `f64.max` propagates NaN), which per-value loops
+/// cannot afford; every use here folds from a non-NaN start.
+#[inline]
+pub fn max_num(a: f64, b: f64) -> f64 {
+    if b > a {
+        b
+    } else {
+        a
+    }
+}
+
+/// `min(a, b)` as one comparison; see [`max_num`].
+#[inline]
+pub fn min_num(a: f64, b: f64) -> f64 {
+    if b < a {
+        b
+    } else {
+        a
+    }
+}
+
 /// Principal square root (branch cut on the negative real axis) with
 /// `libm::hypot`, not num-complex's `sqrt` (platform maths, polar form).
 #[inline]

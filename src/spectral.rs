@@ -18,7 +18,7 @@
 use crate::error::{Error, Result};
 use crate::modal::{DampedModes, ModalAnalysis};
 use crate::model::SystemMatrices;
-use crate::numerics::{adaptive_gk15, Complex};
+use crate::numerics::{adaptive_gk15, max_num, min_num, Complex};
 use crate::params::{Param, ParamValues};
 use crate::road::{Band, Road};
 use nalgebra::{Matrix3, Vector4};
@@ -287,11 +287,11 @@ impl PoleResidue {
     /// Smallest pole separation relative to the largest pole magnitude.
     pub fn min_relative_separation(&self) -> f64 {
         // Squared moduli (no hypot in this per-sample check).
-        let scale2 = self.poles.iter().map(|q| q.norm_sqr()).fold(0.0, f64::max);
+        let scale2 = self.poles.iter().map(|q| q.norm_sqr()).fold(0.0, max_num);
         let mut sep2 = f64::INFINITY;
         for k in 0..8 {
             for l in k + 1..8 {
-                sep2 = sep2.min((self.poles[k] - self.poles[l]).norm_sqr());
+                sep2 = min_num(sep2, (self.poles[k] - self.poles[l]).norm_sqr());
             }
         }
         (sep2 / scale2).sqrt()
@@ -380,7 +380,7 @@ impl BandKernel {
                 w[m][k] = w[k][m].conj();
             }
         }
-        let norms = std::array::from_fn(|k| w[k][k].re.max(0.0).sqrt());
+        let norms = std::array::from_fn(|k| max_num(0.0, w[k][k].re).sqrt());
         BandKernel { inv_diff: 1.0 / a - 1.0 / b, v, w, norms }
     }
 
@@ -615,7 +615,7 @@ fn modal_basis_integrals(sys: &SystemMatrices, modal: &ModalAnalysis, pr: &PoleR
             }
             bound += b * b;
         }
-        worst = worst.max(bound / sum);
+        worst = max_num(worst, bound / sum);
         *o = sum;
     }
     (out, worst)
@@ -686,7 +686,7 @@ fn rank_one_integrals(pr: &PoleResidue, r: &RankOne, kernel: &BandKernel, maps: 
             }
             bound += b * b;
         }
-        worst = worst.max(bound / sum);
+        worst = max_num(worst, bound / sum);
         *o = sum;
     }
     (out, worst)
@@ -709,7 +709,7 @@ fn pole_basis_integrals(pr: &PoleResidue, kernel: &BandKernel, maps: &[OutputMap
             sum += v;
             bound += b;
         }
-        worst = worst.max(bound / sum);
+        worst = max_num(worst, bound / sum);
         *o = sum;
     }
     (out, worst)

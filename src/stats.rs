@@ -1,6 +1,7 @@
 //! Statistics of Monte-Carlo outputs: streaming moments that merge exactly
 //! in a fixed order, quantiles, histograms and standard errors.
 
+use crate::numerics::{max_num, min_num};
 use serde::Serialize;
 
 /// Running central moments of one output (count, mean, M2, M3, M4, min, max).
@@ -39,8 +40,8 @@ impl Moments {
         self.m4 += term1 * delta_n2 * (n * n - 3.0 * n + 3.0) + 6.0 * delta_n2 * self.m2 - 4.0 * delta_n * self.m3;
         self.m3 += term1 * delta_n * (n - 2.0) - 3.0 * delta_n * self.m2;
         self.m2 += term1;
-        self.min = self.min.min(x);
-        self.max = self.max.max(x);
+        self.min = min_num(self.min, x);
+        self.max = max_num(self.max, x);
     }
 
     /// Moments of a batch of values in two passes (mean first, then the sums
@@ -54,8 +55,8 @@ impl Moments {
         for x in values.clone() {
             n += 1;
             sum += x;
-            min = min.min(x);
-            max = max.max(x);
+            min = min_num(min, x);
+            max = max_num(max, x);
         }
         if n == 0 {
             return Moments::default();
@@ -107,7 +108,7 @@ impl Moments {
             + d4 * na * nb * (na * na - na * nb + nb * nb) / (n * n * n)
             + 6.0 * d2 * (na * na * o.m2 + nb * nb * self.m2) / (n * n)
             + 4.0 * delta * (na * o.m3 - nb * self.m3) / n;
-        *self = Moments { n: self.n + o.n, mean, m2, m3, m4, min: self.min.min(o.min), max: self.max.max(o.max) };
+        *self = Moments { n: self.n + o.n, mean, m2, m3, m4, min: min_num(self.min, o.min), max: max_num(self.max, o.max) };
     }
 
     /// Number of values.
@@ -231,7 +232,7 @@ const CURVE_POINTS: usize = 121;
 /// bin of zero width around the value when all values are equal).
 pub fn histogram(values: &[f64], bins: usize) -> Histogram {
     let bins = bins.max(1);
-    let (lo, hi) = values.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
+    let (lo, hi) = values.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (min_num(a, x), max_num(b, x)));
     if values.is_empty() {
         return Histogram { edges: vec![0.0, 0.0], counts: vec![0], normal_counts: vec![], normal: None };
     }
@@ -305,9 +306,33 @@ impl Summary {
         Self::with_quantiles(m, Self::quantiles(kept))
     }
 
-    /// The 5, 50 and 95 % quantiles of `kept` (reordered in place).
+    /// The 5, 50 and 95 % quantiles of `kept` (reordered in place), as
+    /// [`quantile_select`] gives them (bit for bit) but with nested
+    /// selections: the median splits the data, the 5 % point is selected in
+    /// the lower part and the 95 % point in the upper part (about 2N
+    /// comparisons instead of 3N).
     pub fn quantiles(kept: &mut [f64]) -> [f64; 3] {
-        [quantile_select(kept, 0.05), quantile_select(kept, 0.50), quantile_select(kept, 0.95)]
+        let n = kept.len();
+        let index = |p: f64| ((n as f64 - 1.0) * p).floor() as usize;
+        let (i05, i50, i95) = (index(0.05), index(0.50), index(0.95));
+        if n < 4 || !(i05 < i50 && i50 + 1 < i95) {
+            return [quantile_select(kept, 0.05), quantile_select(kept, 0.50), quantile_select(kept, 0.95)];
+        }
+        let type7 = |p: f64, a: f64, b: f64| {
+            let h = (n as f64 - 1.0) * p;
+            a + (h - h.floor()) * (b - a)
+        };
+        let (lower, mid, upper) = kept.select_nth_unstable_by(i50, f64::total_cmp);
+        let mid = *mid;
+        // Order statistic i + 1 is the minimum of everything right of i.
+        let next50 = upper.iter().copied().min_by(f64::total_cmp).unwrap_or(mid);
+        let (_, a05, rest05) = lower.select_nth_unstable_by(i05, f64::total_cmp);
+        let a05 = *a05;
+        let next05 = rest05.iter().copied().min_by(f64::total_cmp).map_or(mid, |x| if x.total_cmp(&mid).is_le() { x } else { mid });
+        let (_, a95, rest95) = upper.select_nth_unstable_by(i95 - i50 - 1, f64::total_cmp);
+        let a95 = *a95;
+        let next95 = rest95.iter().copied().min_by(f64::total_cmp).unwrap_or(a95);
+        [type7(0.05, a05, next05), type7(0.50, mid, next50), type7(0.95, a95, next95)]
     }
 
     /// Summarise moments with quantiles from [`Summary::quantiles`].
@@ -407,7 +432,7 @@ mod tests {
     #[test]
     fn selection_quantiles_equal_sorted_ones_bit_for_bit() {
         let mut state = 99u64;
-        for n in [1usize, 2, 3, 10, 101, 1000, 4097] {
+        for n in [1usize, 2, 3, 4, 5, 6, 7, 10, 20, 21, 22, 41, 101, 1000, 4097] {
             let data: Vec<f64> = (0..n)
                 .map(|_| {
                     state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
@@ -419,6 +444,24 @@ mod tests {
             for p in [0.0, 0.05, 0.5, 0.95, 1.0, 0.333] {
                 let mut work = data.clone();
                 assert_eq!(quantile_select(&mut work, p).to_bits(), quantile_sorted(&sorted, p).to_bits(), "n {n} p {p}");
+            }
+            let q = Summary::quantiles(&mut data.clone());
+            for (k, p) in [0.05, 0.5, 0.95].into_iter().enumerate() {
+                assert_eq!(q[k].to_bits(), quantile_sorted(&sorted, p).to_bits(), "nested: n {n} p {p}");
+            }
+        }
+    }
+
+    /// Nested quantiles with many ties (values on a coarse grid) equal sorting.
+    #[test]
+    fn nested_quantiles_with_ties_equal_sorted_ones() {
+        for n in [4usize, 9, 40, 333, 2000] {
+            let data: Vec<f64> = (0..n).map(|i| ((i * 37) % 7) as f64).collect();
+            let mut sorted = data.clone();
+            sorted.sort_by(f64::total_cmp);
+            let q = Summary::quantiles(&mut data.clone());
+            for (k, p) in [0.05, 0.5, 0.95].into_iter().enumerate() {
+                assert_eq!(q[k].to_bits(), quantile_sorted(&sorted, p).to_bits(), "n {n} p {p}");
             }
         }
     }
