@@ -21,8 +21,10 @@ use serde::{Deserialize, Serialize};
 use std::cell::RefCell;
 use std::collections::BTreeMap;
 
-/// Samples per batch (fixed: part of the reproducibility contract).
-pub const BATCH_SIZE: usize = 250;
+/// Samples per batch (fixed: part of the reproducibility contract). 1000
+/// keeps the per-batch cost of a page worker (messages, typed arrays, the
+/// merge on the main thread) near 1 % of a batch (3 ms modal, 10 ms exact).
+pub const BATCH_SIZE: usize = 1000;
 /// Largest accepted number of samples.
 pub const MAX_SAMPLES: u64 = 10_000_000;
 /// Largest seed: 2⁵³ − 1, so that JavaScript numbers carry it exactly.
