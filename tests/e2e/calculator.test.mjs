@@ -149,6 +149,25 @@ test('the study as one pool job: cancel mid-way, a crashing worker during it, th
   await page.close();
 });
 
+test('consecutive runs reuse the histogram plots (same outputs) and show the new data', async () => {
+  const { page, errors } = await openPage(browser.context, server.url);
+  const a = smallConfig({ samples: 1200, seed: 31 });
+  const b = smallConfig({ samples: 1300, seed: 32 });
+  await page.evaluate((c) => window.halfcar.run(c, { workers: 2 }), a);
+  const firstCanvas = await page.evaluateHandle(() => document.querySelector('#histograms canvas'));
+  const got = await page.evaluate((c) => window.halfcar.run(c, { workers: 2 }), b);
+  assert.deepStrictEqual(got, cliRun(b));
+  assert.equal(await page.evaluate((el) => el.isConnected, firstCanvas), true, 'the same plot instances, not rebuilt');
+  assert.equal(await page.locator('#histograms canvas').count(), 20);
+  assert.equal(await page.evaluate(() => document.querySelector('#histograms').classList.contains('stale')), false, 'not dimmed once the new data is drawn');
+  // A different method rebuilds the grid (28 outputs with the exact damped modes).
+  await page.evaluate((c) => window.halfcar.run(c, { workers: 2 }), smallConfig({ samples: 1000, seed: 33, method: 'exact' }));
+  assert.equal(await page.evaluate((el) => el.isConnected, firstCanvas), false);
+  assert.ok(await page.locator('#histograms canvas').count() > 20);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
 test('a screenshot of the results', async () => {
   const { page, errors } = await openPage(browser.context, server.url);
   await page.click('#run'); // the page default: N = 10 000

@@ -246,12 +246,15 @@ async function boot() {
   }
 
   function showJob(job) {
+    const outputs = wasm.outputInfo(job.cfg.method);
+    // Same outputs (same method): keep the histogram plots and give them the new data.
+    const keep = shown && shown.grid && shown.grid.hasOutputs(outputs) ? shown.grid : null;
     if (shown) {
-      if (shown.grid) shown.grid.destroy();
+      if (shown.grid && !keep) shown.grid.destroy();
+      if (keep) keep.reset(); // before the old accumulator is freed: the grid must not redraw from it
       if (shown.acc && shown !== lastComplete) shown.acc.free();
     }
     shown = job;
-    const outputs = wasm.outputInfo(job.cfg.method);
     job.table = createSummaryTable(byId('summary-wrap'), outputs);
     job.fosm = createFosmTable(fosmContainer(byId('run-notes')), outputs);
     try {
@@ -260,7 +263,7 @@ async function boot() {
       job.fosm.setFosm(null, messageOf(e));
     }
     byId('hist-section').hidden = false;
-    job.grid = createHistogramGrid(byId('histograms'), outputs, wasm);
+    job.grid = keep || createHistogramGrid(byId('histograms'), outputs, wasm);
     job.grid.setFreqUnit(freqUnit());
     byId('hist-note').textContent = 'Bars: counts per bin over the kept samples; curve: the fitted normal distribution (mean and std of all samples).';
     applyBounds(job);
@@ -357,6 +360,12 @@ async function boot() {
         setRunning(false);
         drawJob(job);
         const done = job.acc.mergedSamples;
+        if (!done && job.grid) {
+          // Nothing of this run to show: no dimmed plots of the previous one either.
+          job.grid.destroy();
+          job.grid = createHistogramGrid(byId('histograms'), wasm.outputInfo(job.cfg.method), wasm);
+          job.grid.setFreqUnit(freqUnit());
+        }
         if (e && e.cancelled) {
           progressText.textContent = `Cancelled (${e.message}) at ${int(done)} / ${int(job.cfg.samples)} samples.`;
           resultsStatus.textContent = done ? `Partial results: the first ${int(done)} samples of a cancelled run (not exported).` : 'Cancelled before any batch finished.';

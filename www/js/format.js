@@ -29,9 +29,11 @@ export function paperStyle(x) {
   return Math.abs(x) >= 1e-3 ? x.toFixed(4) : expo(x, 5);
 }
 
+const INT_FORMAT = new Intl.NumberFormat('en-US', { maximumFractionDigits: 0 }); // one, not one per call
+
 /** An integer with thin-space digit groups: 10 000. */
 export function int(n) {
-  return new Intl.NumberFormat('en-US', { maximumFractionDigits: 0 }).format(n).replace(/,/g, '\u202f');
+  return INT_FORMAT.format(n).replace(/,/g, '\u202f');
 }
 
 /** A duration in seconds as "12 s", "3 min 05 s". */

@@ -161,9 +161,23 @@ export function createHistogramGrid(container, outputs, bindings) {
   }
 
   return {
+    /** True when this grid shows exactly these outputs (it can be reused for a new run). */
+    hasOutputs(list) {
+      return list.length === cards.size && list.every((o) => cards.has(o.key));
+    },
+    /**
+     * Keep the plots for a new run instead of rebuilding them (20 uPlot
+     * instances per run): forget the old data, show the old curves dimmed
+     * until the new run's first update.
+     */
+    reset() {
+      lastData = null;
+      container.classList.add('stale');
+    },
     /** Redraw from the accumulator (histogram per output) and the summary. */
     update(acc, summary, bins = 40) {
       lastData = { acc, summary, bins };
+      container.classList.remove('stale');
       for (const [key, card] of cards) {
         let hist;
         try {
@@ -188,6 +202,7 @@ export function createHistogramGrid(container, outputs, bindings) {
       if (lastData) this.update(lastData.acc, lastData.summary, lastData.bins);
     },
     destroy() {
+      container.classList.remove('stale');
       if (ro) ro.disconnect();
       for (const c of cards.values()) if (c.u) c.u.destroy();
       cards.clear();
