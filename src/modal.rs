@@ -186,18 +186,26 @@ const MIN_RAYLEIGH_SEPARATION: f64 = 1e-6;
 
 /// See [`DampedModes::from_modal`]; `None` when any check fails.
 fn rayleigh_eigenpairs(sys: &SystemMatrices, modal: &ModalAnalysis) -> Option<([Complex; 8], [Vector4<Complex>; 8])> {
+    // Modal damping matrix C̃ = ΦᵀCΦ: its off-diagonal terms are what the
+    // modal poles leave out; a perturbation step in them starts each
+    // iteration closer (one step fewer).
+    let ct = modal.shapes.transpose() * sys.damping * modal.shapes;
+    let start = |j: usize, l0: Complex| -> (Complex, Vector4<Complex>) {
+        perturbed_start(modal, &ct, j, l0)
+    };
     let mut pairs: Vec<(Complex, Vector4<Complex>)> = Vec::with_capacity(8);
     for j in 0..4 {
         let (w, z) = (modal.omega_rad_s[j], modal.zeta[j]);
-        let phi: Vector4<Complex> = modal.shapes.column(j).map(|x| Complex::new(x, 0.0));
         if z < 1.0 {
-            let (l, u) = rayleigh_iteration(sys, Complex::new(-z * w, w * (1.0 - z * z).sqrt()), phi)?;
+            let (l0, u0) = start(j, Complex::new(-z * w, w * (1.0 - z * z).sqrt()));
+            let (l, u) = rayleigh_iteration(sys, l0, u0)?;
             pairs.push((l, u));
             pairs.push((l.conj(), u.map(|x| x.conj())));
         } else {
             let r = (z * z - 1.0).sqrt();
             for l0 in [-w * (z + r), -w / (z + r)] {
-                pairs.push(rayleigh_iteration(sys, Complex::new(l0, 0.0), phi)?);
+                let (l0, u0) = start(j, Complex::new(l0, 0.0));
+                pairs.push(rayleigh_iteration(sys, l0, u0)?);
             }
         }
     }
@@ -215,6 +223,31 @@ fn rayleigh_eigenpairs(sys: &SystemMatrices, modal: &ModalAnalysis) -> Option<([
     // Canonical order, as DampedModes::new.
     pairs.sort_by(|a, b| a.0.norm_sqr().total_cmp(&b.0.norm_sqr()).then(a.0.im.total_cmp(&b.0.im)));
     Some((std::array::from_fn(|k| pairs[k].0), std::array::from_fn(|k| pairs[k].1)))
+}
+
+/// Second-order perturbation of the modal pole `λ⁰` of mode j by the modal
+/// damping's off-diagonal terms. In modal coordinates the problem is
+/// `(λ²I + λC̃ + Ω²)η = 0`; with `D_l(λ) = λ² + λc̃_ll + ω_l²` and
+/// `η = e_j + Σ_{l≠j} ε_l e_l`: `ε_l ≈ −λc̃_lj/D_l(λ)` and
+/// `λ ≈ λ⁰ + Σ_{l≠j} (λ⁰c̃_jl)²/D_l(λ⁰) / D_j'(λ⁰)`. Returns (λ, Φη).
+fn perturbed_start(modal: &ModalAnalysis, ct: &Matrix4<f64>, j: usize, l0: Complex) -> (Complex, Vector4<Complex>) {
+    let d = |l: usize, lam: Complex| lam * lam + lam * ct[(l, l)] + modal.omega_rad_s[l] * modal.omega_rad_s[l];
+    let mut shift = Complex::new(0.0, 0.0);
+    for l in (0..4).filter(|&l| l != j) {
+        let t = l0 * ct[(j, l)];
+        shift += t * t / d(l, l0);
+    }
+    let lam = l0 + shift / (l0 * 2.0 + ct[(j, j)]);
+    let mut u: Vector4<Complex> = modal.shapes.column(j).map(|x| Complex::new(x, 0.0));
+    for l in (0..4).filter(|&l| l != j) {
+        let eps = -(lam * ct[(l, j)]) / d(l, lam);
+        u += modal.shapes.column(l).map(|x| Complex::new(x, 0.0)) * eps;
+    }
+    if lam.re.is_finite() && lam.im.is_finite() && u.iter().all(|x| x.re.is_finite() && x.im.is_finite()) {
+        (lam, u)
+    } else {
+        (l0, modal.shapes.column(j).map(|x| Complex::new(x, 0.0)))
+    }
 }
 
 /// One eigenpair of `Q(λ) = K + λC + λ²M` from a nearby start (see
@@ -374,6 +407,23 @@ mod tests {
             // Smallest singular value relative to the largest: ~ machine precision.
             let sv = q.singular_values();
             assert!(sv.min() < 1e-12 * sv.max(), "{l}: {}", sv.min() / sv.max());
+        }
+    }
+
+    /// The perturbation start is an order of magnitude closer to the exact
+    /// eigenvalue than the modal pole (Table 1 vehicle, all four modes).
+    #[test]
+    fn perturbed_start_improves_on_the_modal_pole() {
+        let sys = SystemMatrices::new(&ParamValues::table1());
+        let modal = ModalAnalysis::new(&sys).unwrap();
+        let exact = DampedModes::new(&sys).unwrap();
+        let ct = modal.shapes.transpose() * sys.damping * modal.shapes;
+        for j in 0..4 {
+            let (w, z) = (modal.omega_rad_s[j], modal.zeta[j]);
+            let l0 = Complex::new(-z * w, w * (1.0 - z * z).sqrt());
+            let nearest = |l: Complex| exact.eigenvalues.iter().map(|e| (e - l).norm()).fold(f64::INFINITY, f64::min);
+            let (l1, _) = perturbed_start(&modal, &ct, j, l0);
+            assert!(nearest(l1) < 0.1 * nearest(l0), "mode {j}: {} vs {}", nearest(l1), nearest(l0));
         }
     }
 
