@@ -205,6 +205,10 @@ pub struct PoleResidue {
 struct RankOne {
     u: [CVec4; 8],
     xi: [[Complex; 8]; 2],
+    /// `(k, k')` with `λ_k' = λ̄_k` and `u_k' = ū_k` exactly, when all eight
+    /// eigenvalues come in such pairs (no overdamped mode): then `c·u_k' =
+    /// conj(c·u_k)` for every output and the forms need only four weights.
+    pairs: Option<[(usize, usize); 4]>,
 }
 
 impl PoleResidue {
@@ -261,7 +265,8 @@ impl PoleResidue {
                     residues[i][k] = uk * xi[i][k];
                 }
             }
-            return Ok(PoleResidue { poles, residues, static_z: static_response(sys)?, rank_one: Some(RankOne { u: *u, xi }) });
+            let pairs = conjugate_pairs(&lam, u);
+            return Ok(PoleResidue { poles, residues, static_z: static_response(sys)?, rank_one: Some(RankOne { u: *u, xi, pairs }) });
         }
         let det_m: f64 = sys.mass_diag.iter().product();
         let mut poles = [Complex::new(0.0, 0.0); 8];
@@ -305,6 +310,21 @@ impl PoleResidue {
         }
         z
     }
+}
+
+/// The pairing of [`RankOne::pairs`], or `None` if some eigenpair has no
+/// exactly conjugate partner (a real eigenvalue of an overdamped mode).
+fn conjugate_pairs(lam: &[Complex; 8], u: &[CVec4; 8]) -> Option<[(usize, usize); 4]> {
+    let mut pairs = [(0, 0); 4];
+    let mut n = 0;
+    for k in 0..8 {
+        if lam[k].im > 0.0 {
+            let m = (0..8).find(|&m| lam[m] == lam[k].conj() && u[m] == u[k].map(|x| x.conj()))?;
+            *pairs.get_mut(n)? = (k, m);
+            n += 1;
+        }
+    }
+    (n == 4).then_some(pairs)
 }
 
 /// `K⁻¹ f_i`: static response to unit road displacement under each wheel.
@@ -650,6 +670,9 @@ fn rank_one_integrals(pr: &PoleResidue, r: &RankOne, kernel: &BandKernel, maps: 
         }
     }
     let inv_norm = kernel.inv_diff.sqrt();
+    if let Some(pairs) = r.pairs {
+        return paired_integrals(pr, r, &pairs, &h, &t, &e, kernel.inv_diff, inv_norm, maps);
+    }
     let mut out = [0.0; N_RESPONSES];
     let mut worst = 0.0f64;
     for (o, map) in out.iter_mut().zip(maps) {
@@ -683,6 +706,80 @@ fn rank_one_integrals(pr: &PoleResidue, r: &RankOne, kernel: &BandKernel, maps: 
             let mut b = gamma[i].abs() * inv_norm;
             for k in 0..8 {
                 b += ynorm[k] * t[kind][i][k];
+            }
+            bound += b * b;
+        }
+        worst = max_num(worst, bound / sum);
+        *o = sum;
+    }
+    (out, worst)
+}
+
+/// [`rank_one_integrals`] when the eigenpairs come in conjugate pairs
+/// `(k, k')`: with `y_k' = ȳ_k`, `Re Σ_km y_k ȳ_m H_km` over the eight poles is
+/// `Re Σ_ab (y_a ȳ_b E_ab + y_a y_b F_ab)` over the four pairs, with
+/// `E_ab = H_{k_a k_b} + conj H_{k'_a k'_b}` (Hermitian) and
+/// `F_ab = H_{k_a k'_b} + conj H_{k'_a k_b}` (symmetric): two 4 × 4 forms per
+/// output instead of one 8 × 8, and four weights `y` instead of eight.
+#[allow(clippy::too_many_arguments)]
+fn paired_integrals(
+    pr: &PoleResidue,
+    r: &RankOne,
+    pairs: &[(usize, usize); 4],
+    h: &[[[Complex; 8]; 8]; 2],
+    t: &[[[f64; 8]; 2]; 2],
+    e: &[[Complex; 8]; 2],
+    inv_diff: f64,
+    inv_norm: f64,
+    maps: &[OutputMap; N_RESPONSES],
+) -> ([f64; N_RESPONSES], f64) {
+    let zero = Complex::new(0.0, 0.0);
+    let mut ef = [[[(zero, zero); 4]; 4]; 2];
+    let mut tp = [[[0.0; 4]; 2]; 2];
+    for kind in 0..2 {
+        let hk = &h[kind];
+        for (a, &(ka, ka2)) in pairs.iter().enumerate() {
+            for (b, &(kb, kb2)) in pairs.iter().enumerate().skip(a) {
+                let w = if a == b { 1.0 } else { 2.0 }; // off-diagonal terms of the symmetric sums, twice
+                ef[kind][a][b] = ((hk[ka][kb] + hk[ka2][kb2].conj()) * w, (hk[ka][kb2] + hk[ka2][kb].conj()) * w);
+            }
+            for i in 0..2 {
+                tp[kind][i][a] = t[kind][i][ka] + t[kind][i][ka2];
+            }
+        }
+    }
+    let mut out = [0.0; N_RESPONSES];
+    let mut worst = 0.0f64;
+    for (o, map) in out.iter_mut().zip(maps) {
+        if map.derived_from.is_some() {
+            continue;
+        }
+        let kind = usize::from(map.acceleration);
+        let y: [Complex; 4] = std::array::from_fn(|a| rdot(&map.c, &r.u[pairs[a].0]));
+        let mut quad = 0.0;
+        for a in 0..4 {
+            let (mut herm, mut symm) = (zero, zero);
+            for b in a..4 {
+                let (eab, fab) = ef[kind][a][b];
+                herm += y[b].conj() * eab;
+                symm += y[b] * fab;
+            }
+            quad += (y[a] * (herm + symm)).re;
+        }
+        let gamma: [f64; 2] = if map.acceleration { [0.0; 2] } else { std::array::from_fn(|i| map.c.dot(&pr.static_z[i]) + map.d[i]) };
+        let mut sum = quad;
+        if !map.acceleration {
+            let mut cross = zero;
+            for (a, &(ka, ka2)) in pairs.iter().enumerate() {
+                cross += y[a].conj() * (e[0][ka] * gamma[0] + e[1][ka] * gamma[1]) + y[a] * (e[0][ka2] * gamma[0] + e[1][ka2] * gamma[1]);
+            }
+            sum += (gamma[0] * gamma[0] + gamma[1] * gamma[1]) * inv_diff + 2.0 * cross.re;
+        }
+        let mut bound = 0.0;
+        for i in 0..2 {
+            let mut b = gamma[i].abs() * inv_norm;
+            for a in 0..4 {
+                b += y[a].norm_sqr().sqrt() * tp[kind][i][a];
             }
             bound += b * b;
         }
@@ -930,8 +1027,15 @@ mod tests {
             let maps = Response::ALL.map(|r| r.map(&p));
             for band in [Band::iso2631(), Band::new(0.1, 1000.0).unwrap()] {
                 let kernel = BandKernel::new(&pr.poles, &band);
-                let (a, wa) = rank_one_integrals(&pr, pr.rank_one.as_ref().unwrap(), &kernel, &maps);
+                let r = pr.rank_one.as_ref().unwrap();
+                assert!(r.pairs.is_some(), "scale {damper_scale}: all modes underdamped, so paired");
+                let (a, wa) = rank_one_integrals(&pr, r, &kernel, &maps);
+                let unpaired = RankOne { pairs: None, ..r.clone() };
+                let (a8, _) = rank_one_integrals(&pr, &unpaired, &kernel, &maps);
                 let (b, wb) = pole_basis_integrals(&pr, &kernel, &maps);
+                for k in 0..N_RESPONSES {
+                    assert!((a[k] - a8[k]).abs() <= 1e-12 * a8[k].abs(), "paired vs 8 × 8 form, {}: {} vs {}", Response::ALL[k].info().key, a[k], a8[k]);
+                }
                 let (c, _) = pole_basis_integrals(&adj, &BandKernel::new(&adj.poles, &band), &maps);
                 for k in 0..N_RESPONSES {
                     let key = Response::ALL[k].info().key;
