@@ -583,6 +583,32 @@ impl ResponseAnalysis {
     }
 }
 
+/// `(value, cancellation bound)` of every independent output's band integral
+/// (derived ones left 0), and the largest ratio bound / value among them.
+fn each_output(maps: &[OutputMap; N_RESPONSES], mut integral: impl FnMut(&OutputMap) -> (f64, f64)) -> ([f64; N_RESPONSES], f64) {
+    let mut out = [0.0; N_RESPONSES];
+    let mut worst = 0.0f64;
+    for (o, map) in out.iter_mut().zip(maps) {
+        if map.derived_from.is_some() {
+            continue;
+        }
+        let (value, bound) = integral(map);
+        worst = max_num(worst, bound / value);
+        *o = value;
+    }
+    (out, worst)
+}
+
+/// `γ_i = c·z_static,i + d_i`, the static gain of a displacement output per
+/// wheel (the coefficient of 1/(iω)); 0 for acceleration outputs.
+fn static_gains(pr: &PoleResidue, map: &OutputMap) -> [f64; 2] {
+    if map.acceleration {
+        [0.0; 2]
+    } else {
+        std::array::from_fn(|i| map.c.dot(&pr.static_z[i]) + map.d[i])
+    }
+}
+
 /// Band integrals `∫ Σ_i |G_i|² dω` of the independent outputs (derived ones
 /// left 0) by [`ModalGram`] (modal method only), and the largest cancellation
 /// ratio (bound / value) among them. With `β_ij = (c·φ_j) a_ij`,
@@ -602,12 +628,7 @@ fn modal_basis_integrals(sys: &SystemMatrices, modal: &ModalAnalysis, pr: &PoleR
             }
         }
     }
-    let mut out = [0.0; N_RESPONSES];
-    let mut worst = 0.0f64;
-    for (o, map) in out.iter_mut().zip(maps) {
-        if map.derived_from.is_some() {
-            continue;
-        }
+    each_output(maps, |map| {
         let kind = usize::from(map.acceleration);
         let c_phi: [f64; 4] = std::array::from_fn(|j| map.c.dot(&modal.shapes.column(j)));
         let sg = &summed[kind];
@@ -619,7 +640,7 @@ fn modal_basis_integrals(sys: &SystemMatrices, modal: &ModalAnalysis, pr: &PoleR
             }
             sum += c_phi[j] * row;
         }
-        let gamma: [f64; 2] = if map.acceleration { [0.0; 2] } else { std::array::from_fn(|i| map.c.dot(&pr.static_z[i]) + map.d[i]) };
+        let gamma = static_gains(pr, map);
         if !map.acceleration {
             let mut cross = 0.0;
             for j in 0..4 {
@@ -635,10 +656,8 @@ fn modal_basis_integrals(sys: &SystemMatrices, modal: &ModalAnalysis, pr: &PoleR
             }
             bound += b * b;
         }
-        worst = max_num(worst, bound / sum);
-        *o = sum;
-    }
-    (out, worst)
+        (sum, bound)
+    })
 }
 
 /// As [`pole_basis_integrals`], with rank-one residues `R_ik = u_k ξ_ik`
@@ -673,12 +692,7 @@ fn rank_one_integrals(pr: &PoleResidue, r: &RankOne, kernel: &BandKernel, maps: 
     if let Some(pairs) = r.pairs {
         return paired_integrals(pr, r, &pairs, &h, &t, &e, kernel.inv_diff, inv_norm, maps);
     }
-    let mut out = [0.0; N_RESPONSES];
-    let mut worst = 0.0f64;
-    for (o, map) in out.iter_mut().zip(maps) {
-        if map.derived_from.is_some() {
-            continue;
-        }
+    each_output(maps, |map| {
         let kind = usize::from(map.acceleration);
         let y: [Complex; 8] = std::array::from_fn(|k| rdot(&map.c, &r.u[k]));
         let hk = &h[kind];
@@ -691,7 +705,7 @@ fn rank_one_integrals(pr: &PoleResidue, r: &RankOne, kernel: &BandKernel, maps: 
             }
             quad += 2.0 * (y[k] * row).re;
         }
-        let gamma: [f64; 2] = if map.acceleration { [0.0; 2] } else { std::array::from_fn(|i| map.c.dot(&pr.static_z[i]) + map.d[i]) };
+        let gamma = static_gains(pr, map);
         let mut sum = quad;
         if !map.acceleration {
             let mut cross = Complex::new(0.0, 0.0);
@@ -709,10 +723,8 @@ fn rank_one_integrals(pr: &PoleResidue, r: &RankOne, kernel: &BandKernel, maps: 
             }
             bound += b * b;
         }
-        worst = max_num(worst, bound / sum);
-        *o = sum;
-    }
-    (out, worst)
+        (sum, bound)
+    })
 }
 
 /// [`rank_one_integrals`] when the eigenpairs come in conjugate pairs
@@ -748,12 +760,7 @@ fn paired_integrals(
             }
         }
     }
-    let mut out = [0.0; N_RESPONSES];
-    let mut worst = 0.0f64;
-    for (o, map) in out.iter_mut().zip(maps) {
-        if map.derived_from.is_some() {
-            continue;
-        }
+    each_output(maps, |map| {
         let kind = usize::from(map.acceleration);
         let y: [Complex; 4] = std::array::from_fn(|a| rdot(&map.c, &r.u[pairs[a].0]));
         let mut quad = 0.0;
@@ -766,7 +773,7 @@ fn paired_integrals(
             }
             quad += (y[a] * (herm + symm)).re;
         }
-        let gamma: [f64; 2] = if map.acceleration { [0.0; 2] } else { std::array::from_fn(|i| map.c.dot(&pr.static_z[i]) + map.d[i]) };
+        let gamma = static_gains(pr, map);
         let mut sum = quad;
         if !map.acceleration {
             let mut cross = zero;
@@ -783,22 +790,15 @@ fn paired_integrals(
             }
             bound += b * b;
         }
-        worst = max_num(worst, bound / sum);
-        *o = sum;
-    }
-    (out, worst)
+        (sum, bound)
+    })
 }
 
 /// As [`modal_basis_integrals`], for any pole–residue form (the exact method):
 /// one 8 × 8 Hermitian form per (output, wheel).
 fn pole_basis_integrals(pr: &PoleResidue, kernel: &BandKernel, maps: &[OutputMap; N_RESPONSES]) -> ([f64; N_RESPONSES], f64) {
     let scaled = ScaledResidues::new(pr);
-    let mut out = [0.0; N_RESPONSES];
-    let mut worst = 0.0f64;
-    for (o, map) in out.iter_mut().zip(maps) {
-        if map.derived_from.is_some() {
-            continue;
-        }
+    each_output(maps, |map| {
         let (mut sum, mut bound) = (0.0, 0.0);
         for i in 0..2 {
             let (g0, s) = weights(pr, &scaled, map, i);
@@ -806,10 +806,8 @@ fn pole_basis_integrals(pr: &PoleResidue, kernel: &BandKernel, maps: &[OutputMap
             sum += v;
             bound += b;
         }
-        worst = max_num(worst, bound / sum);
-        *o = sum;
-    }
-    (out, worst)
+        (sum, bound)
+    })
 }
 
 /// Partial-fraction weights of `G(ω)` for one output and input:
