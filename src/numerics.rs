@@ -9,10 +9,19 @@ use nalgebra::Matrix4;
 /// Complex number type used throughout (nalgebra's re-export of num-complex).
 pub type Complex = nalgebra::Complex<f64>;
 
-/// Modulus |z| via `libm::hypot` (num-complex's `norm` calls the platform's hypot).
+/// Modulus |z| as `m·√((re/m)² + (im/m)²)`, `m = max(|re|, |im|)`: IEEE
+/// operations only (so native and wasm agree bit for bit) and no overflow or
+/// underflow; within 2 ulp of the exact modulus. Not libm's `hypot`, whose
+/// internal software square root costs wasm ~8 % of the exact method's time.
 #[inline]
 pub fn cabs(z: Complex) -> f64 {
-    libm::hypot(z.re, z.im)
+    let (a, b) = (z.re.abs(), z.im.abs());
+    let m = max_num(a, b);
+    if m == 0.0 || !m.is_finite() {
+        return m + min_num(a, b); // 0, ∞ or NaN as appropriate
+    }
+    let (x, y) = (a / m, b / m);
+    m * (x * x + y * y).sqrt()
 }
 
 /// `max(a, b)` as one comparison, ignoring a NaN `b` (as `f64::max` does)
@@ -38,14 +47,14 @@ pub fn min_num(a: f64, b: f64) -> f64 {
     }
 }
 
-/// Principal square root (branch cut on the negative real axis) with
-/// `libm::hypot`, not num-complex's `sqrt` (platform maths, polar form).
+/// Principal square root (branch cut on the negative real axis) from
+/// [`cabs`], not num-complex's `sqrt` (platform maths, polar form).
 #[inline]
 pub fn csqrt(z: Complex) -> Complex {
     if z.re == 0.0 && z.im == 0.0 {
         return Complex::new(0.0, z.im);
     }
-    let t = ((z.re.abs() + libm::hypot(z.re, z.im)) * 0.5).sqrt();
+    let t = ((z.re.abs() + cabs(z)) * 0.5).sqrt();
     if z.re >= 0.0 {
         Complex::new(t, z.im / (2.0 * t))
     } else {
@@ -292,5 +301,28 @@ mod tests {
             assert!((a * x - b).norm() <= 1e-13 * a.norm() * x.norm(), "backward error");
         }
         assert!(solve4(&Matrix4::zeros(), &nalgebra::Vector4::zeros()).is_none());
+    }
+
+    /// cabs against libm's hypot: within 2 ulp on random, tiny and huge
+    /// values; exact special cases.
+    #[test]
+    fn cabs_matches_hypot() {
+        let mut seed = 11u64;
+        let mut next = || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for scale in [1.0, 1e-300, 1e300, 1e-160, 1e160] {
+            for _ in 0..2000 {
+                let (re, im) = (next() * scale, next() * scale * next());
+                let (got, want) = (cabs(Complex::new(re, im)), libm::hypot(re, im));
+                assert!((got - want).abs() <= 2.0 * f64::EPSILON * want, "{re} {im}: {got} vs {want}");
+            }
+        }
+        assert_eq!(cabs(Complex::new(0.0, 0.0)), 0.0);
+        assert_eq!(cabs(Complex::new(-3.0, 4.0)), 5.0);
+        assert_eq!(cabs(Complex::new(f64::INFINITY, 1.0)), f64::INFINITY);
+        assert_eq!(cabs(Complex::new(1.0, f64::NEG_INFINITY)), f64::INFINITY);
+        assert!(cabs(Complex::new(f64::NAN, 1.0)).is_nan() && cabs(Complex::new(1.0, f64::NAN)).is_nan());
     }
 }
