@@ -161,7 +161,8 @@ impl DampedModes {
     /// The same eigenvalues, with their null vectors, found from the
     /// undamped modes by a Rayleigh-functional iteration on `Q(λ)`, several
     /// times cheaper than the 8 × 8 Schur decomposition. Each modal pole
-    /// (eq. 14's λ = −ζ_jω_j ± iω_j√(1 − ζ_j²)) with u = φ_j starts
+    /// (eq. 14's λ = −ζ_jω_j ± iω_j√(1 − ζ_j²)), corrected to second order in
+    /// the off-diagonal modal damping ([`perturbed_start`]), starts
     /// `u ← Q(λ)⁻¹Q'(λ)u`, then λ ← the root of `uᵀQ(λ)u = 0` nearest λ
     /// (the symmetric problem's Rayleigh functional). The result is accepted
     /// only if every residual `‖Q(λ)u‖` is at rounding level and the eight
@@ -287,7 +288,7 @@ fn rayleigh_iteration(sys: &SystemMatrices, lambda0: Complex, u0: Vector4<Comple
     (residual.norm() <= MAX_RAYLEIGH_RESIDUAL * scale * u.norm() && lambda.re.is_finite() && lambda.im.is_finite()).then_some((lambda, u))
 }
 
-/// Largest number of Rayleigh steps (three to five suffice from the modal poles).
+/// Largest number of Rayleigh steps (two, rarely three, suffice from the perturbed start).
 const MAX_RAYLEIGH_STEPS: usize = 8;
 
 /// `A u` for real `A` and complex `u`, as two real products.

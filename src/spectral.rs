@@ -794,8 +794,10 @@ fn paired_integrals(
     })
 }
 
-/// As [`modal_basis_integrals`], for any pole–residue form (the exact method):
-/// one 8 × 8 Hermitian form per (output, wheel).
+/// The band integrals for any pole–residue form: one 8 × 8 Hermitian form per
+/// (output, wheel). Used by the exact method when its residues come from the
+/// adjugate (the Schur fallback), and by the tests as the reference for the
+/// faster forms above.
 fn pole_basis_integrals(pr: &PoleResidue, kernel: &BandKernel, maps: &[OutputMap; N_RESPONSES]) -> ([f64; N_RESPONSES], f64) {
     let scaled = ScaledResidues::new(pr);
     each_output(maps, |map| {
