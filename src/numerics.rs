@@ -250,8 +250,16 @@ fn gk15<const N: usize>(f: &mut impl FnMut(f64) -> [f64; N], a: f64, b: f64) -> 
 }
 
 #[cfg(all(test, not(target_arch = "wasm32")))]
-mod tests {
+pub(crate) mod tests {
     use super::*;
+    use rand::RngExt;
+    use rand_chacha::rand_core::SeedableRng;
+
+    /// Uniform deviates on [−½, ½) from the project's ChaCha8 generator, for test data.
+    pub(crate) fn centred_uniform(seed: u64) -> impl FnMut() -> f64 {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+        move || rng.random::<f64>() - 0.5
+    }
 
     /// A Lorentzian peak of half-width 1e-4: ∫_0^1 ε/((x−½)²+ε²) dx = 2·atan(½/ε).
     #[test]
@@ -287,11 +295,7 @@ mod tests {
     /// solve4 against nalgebra's LU on random and badly scaled systems.
     #[test]
     fn solve4_matches_lu() {
-        let mut seed = 7u64;
-        let mut next = || {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        };
+        let mut next = centred_uniform(7);
         for scale in [1.0, 1e-8, 1e8] {
             let a = Matrix4::from_fn(|i, _| Complex::new(next(), next()) * if i == 0 { scale } else { 1.0 });
             let b = nalgebra::Vector4::from_fn(|_, _| Complex::new(next(), next()));
@@ -307,11 +311,7 @@ mod tests {
     /// values; exact special cases.
     #[test]
     fn cabs_matches_hypot() {
-        let mut seed = 11u64;
-        let mut next = || {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        };
+        let mut next = centred_uniform(11);
         for scale in [1.0, 1e-300, 1e300, 1e-160, 1e160] {
             for _ in 0..2000 {
                 let (re, im) = (next() * scale, next() * scale * next());

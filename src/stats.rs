@@ -406,11 +406,8 @@ mod tests {
     fn se_std_matches_normal_theory() {
         // Deterministic normal-ish sample: Φ⁻¹ at plotting positions is not
         // available, so use the sum of 12 uniforms (kurtosis 2.9).
-        let mut state = 12345u64;
-        let mut u = || {
-            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut centred = crate::numerics::tests::centred_uniform(12345);
+        let mut u = || centred() + 0.5;
         let mut m = Moments::default();
         for _ in 0..20000 {
             m.push((0..12).map(|_| u()).sum::<f64>() - 6.0);
@@ -431,13 +428,10 @@ mod tests {
 
     #[test]
     fn selection_quantiles_equal_sorted_ones_bit_for_bit() {
-        let mut state = 99u64;
+        let mut u = crate::numerics::tests::centred_uniform(99);
         for n in [1usize, 2, 3, 4, 5, 6, 7, 10, 20, 21, 22, 41, 101, 1000, 4097] {
             let data: Vec<f64> = (0..n)
-                .map(|_| {
-                    state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-                    ((state >> 11) as f64 / (1u64 << 53) as f64 - 0.3) * 1e3
-                })
+                .map(|_| (u() + 0.2) * 1e3)
                 .collect();
             let mut sorted = data.clone();
             sorted.sort_by(f64::total_cmp);
