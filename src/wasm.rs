@@ -240,8 +240,8 @@ impl Accumulator {
 
     /// The single-file HTML report of this run (same renderer as
     /// `halfcar report`). `generated` is the date text to print; `study` is
-    /// optionally the array of [`Accumulator::compare_with_paper`] results
-    /// of a paper-study run, to include Tables 2 and 3.
+    /// optionally the array of the `comparison` parts of
+    /// [`Accumulator::study_row`] over a paper study's rows, to include Tables 2 and 3.
     /// `interval_k`, when given, adds interval bounds over mean ± k·σ (a
     /// table and whiskers on the histograms).
     #[wasm_bindgen(js_name = renderReport)]
@@ -262,15 +262,9 @@ impl Accumulator {
         crate::report::render(&crate::report::ReportInput { spec: &self.spec, acc: &self.acc, generated, study: rows.as_deref(), interval }).map_err(js_err)
     }
 
-    /// Comparison with the paper's Tables 2 and 3 for a study row
-    /// (`none`, a parameter key or `all`).
-    #[wasm_bindgen(js_name = compareWithPaper)]
-    pub fn compare_with_paper(&self, varied: &str) -> Result<JsValue, JsError> {
-        to_js(&study::compare(study::find_varied(varied), &self.acc.summary(self.spec.seed)))
-    }
-
-    /// `{comparison, summary}`: [`Accumulator::compare_with_paper`] and
-    /// [`Accumulator::summary`] from one summary (the study needs both per row).
+    /// `{comparison, summary}` for a study row (`none`, a parameter key or
+    /// `all`): the comparison with the paper's Tables 2 and 3 and
+    /// [`Accumulator::summary`], both from one summary.
     #[wasm_bindgen(js_name = studyRow)]
     pub fn study_row(&self, varied: &str) -> Result<JsValue, JsError> {
         #[derive(serde::Serialize)]
@@ -300,7 +294,7 @@ pub fn psd_band(config: JsValue, points: usize, samples: usize) -> Result<JsValu
     to_js(&montecarlo::psd_band(&spec, points.clamp(2, 2000), samples.min(2000)).map_err(js_err)?)
 }
 
-/// The study's 14 rows as complete configs: `[{varied, config}]` (titles come with `compareWithPaper`).
+/// The study's 14 rows as complete configs: `[{varied, config}]` (titles come with `studyRow`).
 #[wasm_bindgen(js_name = paperStudyRows)]
 pub fn paper_study_rows(config: JsValue) -> Result<JsValue, JsError> {
     let base = parse_spec(config)?;

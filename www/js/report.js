@@ -26,7 +26,7 @@ export function exportConfigJson(config) {
 // HOOK (issue 4): "Download report".
 // The core renders the report: `Accumulator.renderReport(generated, study, intervalK)`
 // returns a single-file HTML report of the run (the same renderer as
-// `halfcar report`); `study` is optionally the array of compareWithPaper()
+// `halfcar report`); `study` is optionally the array of studyRow().comparison
 // results of a paper-study run, to include Tables 2 and 3. The button is
 // shown only when the loaded wasm has the method (feature detection), so
 // the page also works with an older build. `importReport(html)` reads the
@@ -42,7 +42,7 @@ export function reportAvailable(bindings) {
  * Download the HTML report of a completed run.
  * @param acc      the run's Accumulator
  * @param o.config the run's config
- * @param o.study  compareWithPaper() results of a paper study, or null
+ * @param o.study  studyRow().comparison of each row of a paper study, or null
  * @param o.intervalK k of interval bounds mean ± k·σ to include, or undefined
  */
 export function exportReport(bindings, acc, { config, study = null, intervalK = undefined }) {
