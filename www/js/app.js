@@ -129,7 +129,7 @@ async function boot() {
   let study = null;
   let sens = null;
   let lastBounds = null; // {cfg, k, result} of the last interval bounds, for the histogram whiskers
-  let lastStudy = null; // compareWithPaper() rows of the last complete study, for the report
+  let lastStudy = null; // studyRow().comparison of each row of the last complete study, for the report
 
   function showMeanVehicle(config) {
     try {
@@ -174,15 +174,16 @@ async function boot() {
    */
   async function accumulateStudy(rows, { onMerged, onRow, workers } = {}) {
     const cfgs = rows.map((r) => wasm.normalizeConfig(r.config));
-    const offsets = [];
+    const offsets = []; // first batch of each row, numbered across the rows
+    const left = []; // batches of each row not merged yet
     let total = 0;
     for (const c of cfgs) {
-      offsets.push(total);
       const runner = new wasm.Runner(c);
+      offsets.push(total);
+      left.push(runner.nBatches);
       total += runner.nBatches;
       runner.free();
     }
-    const left = cfgs.map((_, i) => (i + 1 < cfgs.length ? offsets[i + 1] : total) - offsets[i]);
     const accs = [];
     let next = 0;
     let merged = 0;
@@ -245,6 +246,13 @@ async function boot() {
     return r ? r.value : 'rad';
   }
 
+  /** An empty histogram grid for the outputs of `job`'s method. */
+  function newGrid(job) {
+    const grid = createHistogramGrid(byId('histograms'), wasm.outputInfo(job.cfg.method), wasm);
+    grid.setFreqUnit(freqUnit());
+    return grid;
+  }
+
   function showJob(job) {
     const outputs = wasm.outputInfo(job.cfg.method);
     // Same outputs (same method): keep the histogram plots and give them the new data.
@@ -263,8 +271,7 @@ async function boot() {
       job.fosm.setFosm(null, messageOf(e));
     }
     byId('hist-section').hidden = false;
-    job.grid = keep || createHistogramGrid(byId('histograms'), outputs, wasm);
-    job.grid.setFreqUnit(freqUnit());
+    job.grid = keep || newGrid(job);
     byId('hist-note').textContent = 'Bars: counts per bin over the kept samples; curve: the fitted normal distribution (mean and std of all samples).';
     applyBounds(job);
     byId('psd-section').hidden = true;
@@ -363,8 +370,7 @@ async function boot() {
         if (!done && job.grid) {
           // Nothing of this run to show: no dimmed plots of the previous one either.
           job.grid.destroy();
-          job.grid = createHistogramGrid(byId('histograms'), wasm.outputInfo(job.cfg.method), wasm);
-          job.grid.setFreqUnit(freqUnit());
+          job.grid = newGrid(job);
         }
         if (e && e.cancelled) {
           progressText.textContent = `Cancelled (${e.message}) at ${int(done)} / ${int(job.cfg.samples)} samples.`;
