@@ -21,7 +21,7 @@ use crate::model::SystemMatrices;
 use crate::numerics::{adaptive_gk15, max_num, min_num, Complex};
 use crate::params::{Param, ParamValues};
 use crate::road::{Band, Road};
-use nalgebra::{Matrix3, Vector4};
+use nalgebra::{Matrix3, Matrix4, Vector4};
 use serde::{Deserialize, Serialize};
 
 /// How the response is computed.
@@ -191,11 +191,23 @@ const I: Complex = Complex::new(0.0, 1.0);
 pub struct PoleResidue {
     /// Poles q_k in the ω-plane (Im q_k > 0), rad/s.
     pub poles: [Complex; 8],
-    residues: [[CVec4; 8]; 2],
+    residues: Residues,
     static_z: [Vector4<f64>; 2],
-    /// Rank-one factors `R_ik = u_k ξ_ik` of the exact residues, when the
-    /// damped modes came with their vectors.
-    rank_one: Option<RankOne>,
+}
+
+/// The residues `R_ik`, in the factored form each method produces them in.
+/// The per-sample closed forms use the factors directly, so the 16 residue
+/// vectors are only assembled ([`PoleResidue::residue`]) by the adjugate
+/// path, the quadrature fallback's pole–residue form and the tests.
+#[derive(Debug, Clone)]
+enum Residues {
+    /// Modal: `R_{i,2j} = −φ_j a_ij/(q_j⁺ − q_j⁻)`, `R_{i,2j+1} = +φ_j a_ij/(q_j⁺ − q_j⁻)`
+    /// with `a_ij = φ_j·f_i`.
+    Modal { shapes: Matrix4<f64>, a: [[f64; 4]; 2], inv_split: [Complex; 4] },
+    /// Exact, from the damped modes' vectors (rank one).
+    RankOne(RankOne),
+    /// Exact, from the adjugate of `Q(λ_k)` (Schur eigenvalues without vectors).
+    Full([[CVec4; 8]; 2]),
 }
 
 /// `R_ik = u_k ξ_ik`: the residue of `Q(s)⁻¹` at a simple eigenvalue is
@@ -217,7 +229,7 @@ impl PoleResidue {
     /// residues `∓1/(q_j⁺ − q_j⁻)`.
     pub fn modal(sys: &SystemMatrices, modal: &ModalAnalysis) -> Result<Self> {
         let mut poles = [Complex::new(0.0, 0.0); 8];
-        let mut residues = [[CVec4::zeros(); 8]; 2];
+        let mut inv_split = [Complex::new(0.0, 0.0); 4];
         for j in 0..4 {
             let (w, z) = (modal.omega_rad_s[j], modal.zeta[j]);
             let (qp, qm) = if z < 1.0 {
@@ -230,16 +242,10 @@ impl PoleResidue {
             };
             poles[2 * j] = qp;
             poles[2 * j + 1] = qm;
-            let inv = Complex::new(1.0, 0.0) / (qp - qm);
-            let phi = modal.shapes.column(j).into_owned();
-            for (i, f) in sys.road_force.iter().enumerate() {
-                let a = phi * phi.dot(f);
-                let ac = a.map(|x| Complex::new(x, 0.0));
-                residues[i][2 * j] = ac * (-inv);
-                residues[i][2 * j + 1] = ac * inv;
-            }
+            inv_split[j] = Complex::new(1.0, 0.0) / (qp - qm);
         }
-        Ok(PoleResidue { poles, residues, static_z: static_response(sys)?, rank_one: None })
+        let a = modal_loads(sys, modal);
+        Ok(PoleResidue { poles, residues: Residues::Modal { shapes: modal.shapes, a, inv_split }, static_z: static_response(sys)? })
     }
 
     /// Exact form: with λ_k the eigenvalues of `Q(λ) = K + λC + λ²M`,
@@ -254,7 +260,6 @@ impl PoleResidue {
         if let Some(u) = &damped.vectors {
             let mut poles = [Complex::new(0.0, 0.0); 8];
             let mut xi = [[Complex::new(0.0, 0.0); 8]; 2];
-            let mut residues = [[CVec4::zeros(); 8]; 2];
             for k in 0..8 {
                 poles[k] = -I * lam[k];
                 let uk = &u[k];
@@ -262,11 +267,10 @@ impl PoleResidue {
                 let norm = uk.dot(&dq_u);
                 for (i, f) in sys.road_force.iter().enumerate() {
                     xi[i][k] = -I * uk[2 + i] * f[2 + i] / norm; // f_i = k_ti e_{2+i}
-                    residues[i][k] = uk * xi[i][k];
                 }
             }
             let pairs = conjugate_pairs(&lam, u);
-            return Ok(PoleResidue { poles, residues, static_z: static_response(sys)?, rank_one: Some(RankOne { u: *u, xi, pairs }) });
+            return Ok(PoleResidue { poles, residues: Residues::RankOne(RankOne { u: *u, xi, pairs }), static_z: static_response(sys)? });
         }
         let det_m: f64 = sys.mass_diag.iter().product();
         let mut poles = [Complex::new(0.0, 0.0); 8];
@@ -286,7 +290,20 @@ impl PoleResidue {
                 residues[i][k] = col * (-I / den);
             }
         }
-        Ok(PoleResidue { poles, residues, static_z: static_response(sys)?, rank_one: None })
+        Ok(PoleResidue { poles, residues: Residues::Full(residues), static_z: static_response(sys)? })
+    }
+
+    /// Residue vector `R_ik` (wheel `i`, pole `k`).
+    pub fn residue(&self, i: usize, k: usize) -> CVec4 {
+        match &self.residues {
+            Residues::Modal { shapes, a, inv_split } => {
+                let j = k / 2;
+                let r = if k % 2 == 0 { -inv_split[j] } else { inv_split[j] } * a[i][j];
+                shapes.column(j).map(|x| r * x)
+            }
+            Residues::RankOne(r) => r.u[k] * r.xi[i][k],
+            Residues::Full(res) => res[i][k],
+        }
     }
 
     /// Smallest pole separation relative to the largest pole magnitude.
@@ -306,10 +323,16 @@ impl PoleResidue {
     pub fn transfer(&self, i: usize, omega_rad_s: f64) -> CVec4 {
         let mut z = CVec4::zeros();
         for k in 0..8 {
-            z += self.residues[i][k] / (Complex::new(omega_rad_s, 0.0) - self.poles[k]);
+            z += self.residue(i, k) / (Complex::new(omega_rad_s, 0.0) - self.poles[k]);
         }
         z
     }
+}
+
+/// `a_ij = φ_j·f_i`, the modal load of mode j per unit road displacement under
+/// wheel i: f_i has one non-zero entry, k_ti at index 2 + i.
+fn modal_loads(sys: &SystemMatrices, modal: &ModalAnalysis) -> [[f64; 4]; 2] {
+    std::array::from_fn(|i| std::array::from_fn(|j| modal.shapes[(2 + i, j)] * sys.road_force[i][2 + i]))
 }
 
 /// The pairing of [`RankOne::pairs`], or `None` if some eigenpair has no
@@ -557,9 +580,9 @@ impl ResponseAnalysis {
             let kernel = BandKernel::new(&pr.poles, band);
             let (ms, worst) = match method {
                 Method::Modal => modal_basis_integrals(&sys, &modal, &pr, &kernel, &maps),
-                Method::Exact => match &pr.rank_one {
-                    Some(r) => rank_one_integrals(&pr, r, &kernel, &maps),
-                    None => pole_basis_integrals(&pr, &kernel, &maps),
+                Method::Exact => match &pr.residues {
+                    Residues::RankOne(r) => rank_one_integrals(&pr, r, &kernel, &maps),
+                    _ => pole_basis_integrals(&pr, &kernel, &maps),
                 },
             };
             mean_square = ms.map(|x| scale * x);
@@ -616,8 +639,7 @@ fn static_gains(pr: &PoleResidue, map: &OutputMap) -> [f64; 2] {
 /// `Σ_i β_iᵀΓβ_i = Σ_jl (c·φ_j)(c·φ_l) Γ_jl Σ_i a_ij a_il`.
 fn modal_basis_integrals(sys: &SystemMatrices, modal: &ModalAnalysis, pr: &PoleResidue, kernel: &BandKernel, maps: &[OutputMap; N_RESPONSES]) -> ([f64; N_RESPONSES], f64) {
     let gram = ModalGram::new(&pr.poles, kernel);
-    // a_ij = φ_j·f_i: f_i has one non-zero entry, k_ti at index 2 + i.
-    let a: [[f64; 4]; 2] = std::array::from_fn(|i| std::array::from_fn(|j| modal.shapes[(2 + i, j)] * sys.road_force[i][2 + i]));
+    let a = modal_loads(sys, modal);
     // Γ_jl Σ_i a_ij a_il per kind, upper triangle with the off-diagonal doubled.
     let mut summed = [[[0.0; 4]; 4]; 2];
     for (kind, g) in gram.gram.iter().enumerate() {
@@ -841,8 +863,8 @@ impl ScaledResidues {
         let inv: [Complex; 8] = pr.poles.map(|q| -I / q);
         let mul: [Complex; 8] = pr.poles.map(|q| I * q);
         ScaledResidues {
-            displacement: std::array::from_fn(|i| std::array::from_fn(|k| pr.residues[i][k] * inv[k])),
-            acceleration: std::array::from_fn(|i| std::array::from_fn(|k| pr.residues[i][k] * mul[k])),
+            displacement: std::array::from_fn(|i| std::array::from_fn(|k| pr.residue(i, k) * inv[k])),
+            acceleration: std::array::from_fn(|i| std::array::from_fn(|k| pr.residue(i, k) * mul[k])),
         }
     }
 }
@@ -955,7 +977,7 @@ mod tests {
         let modal = ModalAnalysis::new(&sys).unwrap();
         let exact = PoleResidue::exact(&sys, &DampedModes::new(&sys).unwrap()).unwrap();
         let rank_one = PoleResidue::exact(&sys, &DampedModes::from_modal(&sys, &modal).unwrap()).unwrap();
-        assert!(exact.rank_one.is_none() && rank_one.rank_one.is_some());
+        assert!(matches!(exact.residues, Residues::Full(_)) && matches!(rank_one.residues, Residues::RankOne(_)));
         let modal_pr = PoleResidue::modal(&sys, &modal).unwrap();
         for &w in &[0.3, 4.7, 6.4, 20.0, 29.3, 44.2, 300.0] {
             for i in 0..2 {
@@ -1027,7 +1049,7 @@ mod tests {
             let maps = Response::ALL.map(|r| r.map(&p));
             for band in [Band::iso2631(), Band::new(0.1, 1000.0).unwrap()] {
                 let kernel = BandKernel::new(&pr.poles, &band);
-                let r = pr.rank_one.as_ref().unwrap();
+                let Residues::RankOne(r) = &pr.residues else { panic!("the damped modes came with vectors") };
                 assert!(r.pairs.is_some(), "scale {damper_scale}: all modes underdamped, so paired");
                 let (a, wa) = rank_one_integrals(&pr, r, &kernel, &maps);
                 let unpaired = RankOne { pairs: None, ..r.clone() };
