@@ -514,7 +514,7 @@ impl Accumulator {
         match cache.quantiles.get(&c) {
             Some((n, q)) if *n == len => *q,
             _ => {
-                let q = Summary::quantiles(&mut self.kept[c].clone());
+                let q = Summary::quantiles(&self.kept[c]);
                 cache.quantiles.insert(c, (len, q));
                 q
             }
@@ -612,7 +612,7 @@ mod tests {
             assert_eq!(cached.0, fresh.summary(7), "batch {b}");
             assert_eq!(cached.1, fresh.histogram("body", 30).unwrap(), "batch {b}");
             let c = acc.keys.iter().position(|k| k == "body").unwrap();
-            assert_eq!(cached.0.outputs["body"], Summary::new(&acc.moments[c], &mut acc.kept[c].clone()));
+            assert_eq!(cached.0.outputs["body"], Summary::new(&acc.moments[c], &acc.kept[c]));
         }
     }
 

@@ -199,6 +199,23 @@ pub fn quantile_select(data: &mut [f64], p: f64) -> f64 {
     a + (h - lo as f64) * (b - a)
 }
 
+/// Order-preserving map of `f64` to `u64`: `total_order_key(x) < total_order_key(y)`
+/// exactly when `x.total_cmp(&y)` is `Less` (IEEE 754 totalOrder: −NaN < −∞ < … < −0 <
+/// +0 < … < +∞ < +NaN). Negative numbers have all bits flipped, the others the sign bit set.
+pub fn total_order_key(x: f64) -> u64 {
+    let b = x.to_bits();
+    if b >> 63 == 1 {
+        !b
+    } else {
+        b | (1 << 63)
+    }
+}
+
+/// Inverse of [`total_order_key`].
+pub fn from_total_order_key(k: u64) -> f64 {
+    f64::from_bits(if k >> 63 == 1 { k & !(1 << 63) } else { !k })
+}
+
 /// Equal-width histogram.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Histogram {
@@ -300,38 +317,42 @@ pub struct Summary {
 }
 
 impl Summary {
-    /// Summarise moments plus the kept samples used for the quantiles
-    /// (`kept` is reordered in place).
-    pub fn new(m: &Moments, kept: &mut [f64]) -> Self {
+    /// Summarise moments plus the kept samples used for the quantiles.
+    pub fn new(m: &Moments, kept: &[f64]) -> Self {
         Self::with_quantiles(m, Self::quantiles(kept))
     }
 
-    /// The 5, 50 and 95 % quantiles of `kept` (reordered in place), as
-    /// [`quantile_select`] gives them (bit for bit) but with nested
-    /// selections: the median splits the data, the 5 % point is selected in
-    /// the lower part and the 95 % point in the upper part (about 2N
-    /// comparisons instead of 3N).
-    pub fn quantiles(kept: &mut [f64]) -> [f64; 3] {
-        let n = kept.len();
+    /// The 5, 50 and 95 % quantiles of `values`, as [`quantile_select`]
+    /// gives them (bit for bit) but with nested selections: the median
+    /// splits the data, the 5 % point is selected in the lower part and the
+    /// 95 % point in the upper part (about 2N comparisons instead of 3N).
+    /// The selections run on [`total_order_key`]s, integer comparisons in the
+    /// order of `f64::total_cmp` (about twice as fast as comparing the floats
+    /// by `total_cmp`, and the same order statistics).
+    pub fn quantiles(values: &[f64]) -> [f64; 3] {
+        let n = values.len();
         let index = |p: f64| ((n as f64 - 1.0) * p).floor() as usize;
         let (i05, i50, i95) = (index(0.05), index(0.50), index(0.95));
         if n < 4 || !(i05 < i50 && i50 + 1 < i95) {
-            return [quantile_select(kept, 0.05), quantile_select(kept, 0.50), quantile_select(kept, 0.95)];
+            let mut work = values.to_vec();
+            return [quantile_select(&mut work, 0.05), quantile_select(&mut work, 0.50), quantile_select(&mut work, 0.95)];
         }
-        let type7 = |p: f64, a: f64, b: f64| {
+        let type7 = |p: f64, a: u64, b: u64| {
+            let (a, b) = (from_total_order_key(a), from_total_order_key(b));
             let h = (n as f64 - 1.0) * p;
             a + (h - h.floor()) * (b - a)
         };
-        let (lower, mid, upper) = kept.select_nth_unstable_by(i50, f64::total_cmp);
+        let mut keys: Vec<u64> = values.iter().map(|&x| total_order_key(x)).collect();
+        let (lower, mid, upper) = keys.select_nth_unstable(i50);
         let mid = *mid;
         // Order statistic i + 1 is the minimum of everything right of i.
-        let next50 = upper.iter().copied().min_by(f64::total_cmp).unwrap_or(mid);
-        let (_, a05, rest05) = lower.select_nth_unstable_by(i05, f64::total_cmp);
+        let next50 = upper.iter().copied().min().unwrap_or(mid);
+        let (_, a05, rest05) = lower.select_nth_unstable(i05);
         let a05 = *a05;
-        let next05 = rest05.iter().copied().min_by(f64::total_cmp).map_or(mid, |x| if x.total_cmp(&mid).is_le() { x } else { mid });
-        let (_, a95, rest95) = upper.select_nth_unstable_by(i95 - i50 - 1, f64::total_cmp);
+        let next05 = rest05.iter().copied().min().map_or(mid, |x| x.min(mid));
+        let (_, a95, rest95) = upper.select_nth_unstable(i95 - i50 - 1);
         let a95 = *a95;
-        let next95 = rest95.iter().copied().min_by(f64::total_cmp).unwrap_or(a95);
+        let next95 = rest95.iter().copied().min().unwrap_or(a95);
         [type7(0.05, a05, next05), type7(0.50, mid, next50), type7(0.95, a95, next95)]
     }
 
@@ -439,9 +460,23 @@ mod tests {
                 let mut work = data.clone();
                 assert_eq!(quantile_select(&mut work, p).to_bits(), quantile_sorted(&sorted, p).to_bits(), "n {n} p {p}");
             }
-            let q = Summary::quantiles(&mut data.clone());
+            let q = Summary::quantiles(&data);
             for (k, p) in [0.05, 0.5, 0.95].into_iter().enumerate() {
                 assert_eq!(q[k].to_bits(), quantile_sorted(&sorted, p).to_bits(), "nested: n {n} p {p}");
+            }
+        }
+    }
+
+    /// The integer keys order every kind of f64 as `total_cmp` does, and invert exactly.
+    #[test]
+    fn total_order_keys_follow_total_cmp() {
+        let mut xs = vec![f64::NEG_INFINITY, -f64::MAX, -1.5, -f64::MIN_POSITIVE, -5e-324, -0.0, 0.0, 5e-324, f64::MIN_POSITIVE, 1.0, 1.0 + f64::EPSILON, f64::MAX, f64::INFINITY, f64::NAN, -f64::NAN];
+        let mut u = crate::numerics::tests::centred_uniform(7);
+        xs.extend((0..200).map(|_| u() * 1e3));
+        for &x in &xs {
+            assert_eq!(from_total_order_key(total_order_key(x)).to_bits(), x.to_bits());
+            for &y in &xs {
+                assert_eq!(total_order_key(x).cmp(&total_order_key(y)), x.total_cmp(&y), "{x:e} vs {y:e}");
             }
         }
     }
@@ -453,7 +488,7 @@ mod tests {
             let data: Vec<f64> = (0..n).map(|i| ((i * 37) % 7) as f64).collect();
             let mut sorted = data.clone();
             sorted.sort_by(f64::total_cmp);
-            let q = Summary::quantiles(&mut data.clone());
+            let q = Summary::quantiles(&data);
             for (k, p) in [0.05, 0.5, 0.95].into_iter().enumerate() {
                 assert_eq!(q[k].to_bits(), quantile_sorted(&sorted, p).to_bits(), "n {n} p {p}");
             }
