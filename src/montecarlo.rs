@@ -248,7 +248,9 @@ pub struct BatchResult {
     pub index: usize,
     /// Samples in this batch.
     pub count: usize,
-    /// `count × n_outputs` values, row-major (sample by sample).
+    /// `n_outputs × count` values, column-major: output `c` of sample `k`
+    /// at `c·count + k`, so that merging reads and copies each output's
+    /// values contiguously.
     pub values: Vec<f64>,
     /// Redraws per parameter, in [`Param::ALL`] order.
     pub redraws: [u64; N_PARAMS],
@@ -276,17 +278,21 @@ impl RunSpec {
         let count = BATCH_SIZE.min(self.samples as usize - start);
         let n_out = self.n_outputs();
         let mut values = vec![0.0; count * n_out];
+        let mut row = vec![0.0; n_out];
         let mut redraws = [0u64; N_PARAMS];
         let mut fallbacks = 0;
-        for (k, row) in values.chunks_mut(n_out).enumerate() {
+        for k in 0..count {
             let i = (start + k) as u64;
             let (p, r) = self.uncertainty.draw(self.seed, i)?;
             for (t, x) in redraws.iter_mut().zip(r) {
                 *t += u64::from(x);
             }
-            let fell_back = evaluate(&p, &self.road, &self.band, self.method, row)
+            let fell_back = evaluate(&p, &self.road, &self.band, self.method, &mut row)
                 .map_err(|e| annotate_sample(e, i, &p))?;
             fallbacks += u64::from(fell_back);
+            for (c, &x) in row.iter().enumerate() {
+                values[c * count + k] = x;
+            }
         }
         Ok(BatchResult { index, count, values, redraws, quadrature_fallbacks: fallbacks })
     }
@@ -404,7 +410,8 @@ impl Accumulator {
             next: 0,
             pending: BTreeMap::new(),
             moments: vec![Moments::default(); n],
-            kept: vec![Vec::new(); n],
+            // Reserved once: growing by doubling would copy every kept value again.
+            kept: (0..n).map(|_| Vec::with_capacity((spec.samples as usize).min(KEEP_CAP))).collect(),
             redraws: [0; N_PARAMS],
             fallbacks: 0,
             merged_samples: 0,
@@ -433,11 +440,10 @@ impl Accumulator {
 
     fn merge(&mut self, b: BatchResult) {
         let n_out = self.keys.len();
-        for c in 0..n_out {
-            let m = Moments::of_values(b.values.chunks(n_out).map(|row| row[c]));
-            self.moments[c].merge(&m);
+        for (c, column) in b.values.chunks_exact(b.count.max(1)).take(n_out).enumerate() {
+            self.moments[c].merge(&Moments::of_values(column.iter().copied()));
             let room = KEEP_CAP.saturating_sub(self.kept[c].len());
-            self.kept[c].extend(b.values.chunks(n_out).take(room).map(|row| row[c]));
+            self.kept[c].extend_from_slice(&column[..room.min(column.len())]);
         }
         for (t, r) in self.redraws.iter_mut().zip(b.redraws) {
             *t += r;
@@ -560,6 +566,27 @@ mod tests {
         assert_eq!(u.draw(1, 5).unwrap(), u.draw(1, 5).unwrap());
         assert_ne!(u.draw(1, 5).unwrap().0, u.draw(1, 6).unwrap().0);
         assert_ne!(u.draw(1, 5).unwrap().0, u.draw(2, 5).unwrap().0);
+    }
+
+    /// A batch holds its samples' outputs column by column, and the
+    /// accumulator keeps each output's values in sample order.
+    #[test]
+    fn batches_are_column_major() {
+        let s = spec(0.1, BATCH_SIZE as u64 + 7);
+        let b = s.run_batch(1).unwrap();
+        let n_out = s.n_outputs();
+        assert_eq!((b.count, b.values.len()), (7, 7 * n_out));
+        for k in 0..b.count {
+            let (p, _) = s.uncertainty.draw(s.seed, (BATCH_SIZE + k) as u64).unwrap();
+            let mut row = vec![0.0; n_out];
+            evaluate(&p, &s.road, &s.band, s.method, &mut row).unwrap();
+            for c in 0..n_out {
+                assert_eq!(b.values[c * b.count + k].to_bits(), row[c].to_bits(), "sample {k} output {c}");
+            }
+        }
+        let acc = s.run(1).unwrap();
+        let key = &acc.keys()[3];
+        assert_eq!(acc.kept(key).unwrap()[BATCH_SIZE + 2].to_bits(), b.values[3 * b.count + 2].to_bits());
     }
 
     #[test]
