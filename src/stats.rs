@@ -216,6 +216,57 @@ pub fn from_total_order_key(k: u64) -> f64 {
     f64::from_bits(if k >> 63 == 1 { k & !(1 << 63) } else { !k })
 }
 
+/// The order statistics of `keys` at `ranks` (0-based, each below the
+/// length, in any order): one radix step, then selection in small buckets.
+/// The keys are counted per bucket of width 2^shift above the smallest key
+/// (2^11 buckets over the keys' range), the bucket holding each wanted rank
+/// is found from the counts, and only those buckets' keys are gathered and
+/// selected in. Exact for any data; with every key in one bucket (a range
+/// dominated by a few outliers) it degrades to one selection over that bucket.
+pub fn order_statistics<const R: usize>(keys: &[u64], ranks: [usize; R]) -> [u64; R] {
+    let (lo, hi) = keys.iter().fold((u64::MAX, 0), |(a, b), &k| (a.min(k), b.max(k)));
+    order_statistics_in(keys, lo, hi, ranks)
+}
+
+/// [`order_statistics`] with the smallest and largest key already known.
+fn order_statistics_in<const R: usize>(keys: &[u64], lo: u64, hi: u64, ranks: [usize; R]) -> [u64; R] {
+    const BITS: u32 = 11;
+    const BUCKETS: usize = 1 << BITS;
+    const NONE: u8 = u8::MAX;
+    if lo >= hi {
+        return [lo; R]; // all equal (or no keys, which no caller passes)
+    }
+    let shift = (u64::BITS - (hi - lo).leading_zeros()).saturating_sub(BITS);
+    let bucket = |k: u64| ((k - lo) >> shift) as usize;
+    // Counts per bucket at b + 1, then summed in place: starts[b] = keys in buckets below b.
+    let mut starts = [0u32; BUCKETS + 1];
+    for &k in keys {
+        starts[bucket(k) + 1] += 1;
+    }
+    for b in 0..BUCKETS {
+        starts[b + 1] += starts[b];
+    }
+    let place = ranks.map(|r| {
+        let b = starts.partition_point(|&s| s as usize <= r) - 1;
+        (b, r - starts[b] as usize)
+    });
+    let mut slot = [NONE; BUCKETS];
+    let mut groups: Vec<Vec<u64>> = Vec::with_capacity(R);
+    for &(b, _) in &place {
+        if slot[b] == NONE {
+            slot[b] = groups.len() as u8;
+            groups.push(Vec::with_capacity((starts[b + 1] - starts[b]) as usize));
+        }
+    }
+    for &k in keys {
+        let s = slot[bucket(k)];
+        if s != NONE {
+            groups[s as usize].push(k);
+        }
+    }
+    place.map(|(b, offset)| *groups[slot[b] as usize].select_nth_unstable(offset).1)
+}
+
 /// Equal-width histogram.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Histogram {
@@ -322,38 +373,37 @@ impl Summary {
         Self::with_quantiles(m, Self::quantiles(kept))
     }
 
-    /// The 5, 50 and 95 % quantiles of `values`, as [`quantile_select`]
-    /// gives them (bit for bit) but with nested selections: the median
-    /// splits the data, the 5 % point is selected in the lower part and the
-    /// 95 % point in the upper part (about 2N comparisons instead of 3N).
-    /// The selections run on [`total_order_key`]s, integer comparisons in the
-    /// order of `f64::total_cmp` (about twice as fast as comparing the floats
-    /// by `total_cmp`, and the same order statistics).
+    /// The 5, 50 and 95 % quantiles of `values` (type 7, as
+    /// [`quantile_sorted`] and [`quantile_select`] give them, bit for bit).
+    /// The six order statistics they interpolate come from one
+    /// [`order_statistics`] call: a counting pass and a few small selections
+    /// instead of three selections over the whole data (the page summarises
+    /// every output of every study row on its main thread).
     pub fn quantiles(values: &[f64]) -> [f64; 3] {
         let n = values.len();
-        let index = |p: f64| ((n as f64 - 1.0) * p).floor() as usize;
-        let (i05, i50, i95) = (index(0.05), index(0.50), index(0.95));
-        if n < 4 || !(i05 < i50 && i50 + 1 < i95) {
-            let mut work = values.to_vec();
-            return [quantile_select(&mut work, 0.05), quantile_select(&mut work, 0.50), quantile_select(&mut work, 0.95)];
+        match values {
+            [] => return [f64::NAN; 3],
+            [x] => return [*x; 3],
+            _ => {}
         }
-        let type7 = |p: f64, a: u64, b: u64| {
-            let (a, b) = (from_total_order_key(a), from_total_order_key(b));
-            let h = (n as f64 - 1.0) * p;
-            a + (h - h.floor()) * (b - a)
-        };
-        let mut keys: Vec<u64> = values.iter().map(|&x| total_order_key(x)).collect();
-        let (lower, mid, upper) = keys.select_nth_unstable(i50);
-        let mid = *mid;
-        // Order statistic i + 1 is the minimum of everything right of i.
-        let next50 = upper.iter().copied().min().unwrap_or(mid);
-        let (_, a05, rest05) = lower.select_nth_unstable(i05);
-        let a05 = *a05;
-        let next05 = rest05.iter().copied().min().map_or(mid, |x| x.min(mid));
-        let (_, a95, rest95) = upper.select_nth_unstable(i95 - i50 - 1);
-        let a95 = *a95;
-        let next95 = rest95.iter().copied().min().unwrap_or(a95);
-        [type7(0.05, a05, next05), type7(0.50, mid, next50), type7(0.95, a95, next95)]
+        let h = [0.05, 0.50, 0.95].map(|p| (n as f64 - 1.0) * p);
+        let lo = h.map(|h| h.floor() as usize);
+        let ranks = [lo[0], (lo[0] + 1).min(n - 1), lo[1], (lo[1] + 1).min(n - 1), lo[2], (lo[2] + 1).min(n - 1)];
+        let (mut lo_key, mut hi_key) = (u64::MAX, 0);
+        let keys: Vec<u64> = values
+            .iter()
+            .map(|&x| {
+                let k = total_order_key(x);
+                lo_key = lo_key.min(k);
+                hi_key = hi_key.max(k);
+                k
+            })
+            .collect();
+        let x = order_statistics_in(&keys, lo_key, hi_key, ranks).map(from_total_order_key);
+        std::array::from_fn(|q| {
+            let (a, b) = (x[2 * q], x[2 * q + 1]);
+            a + (h[q] - lo[q] as f64) * (b - a)
+        })
     }
 
     /// Summarise moments with quantiles from [`Summary::quantiles`].
@@ -464,6 +514,25 @@ mod tests {
             for (k, p) in [0.05, 0.5, 0.95].into_iter().enumerate() {
                 assert_eq!(q[k].to_bits(), quantile_sorted(&sorted, p).to_bits(), "nested: n {n} p {p}");
             }
+        }
+    }
+
+    /// The bucketed order statistics equal sorting: spread data, clustered
+    /// data with outliers (one bucket holds almost everything), ties, tiny inputs.
+    #[test]
+    fn order_statistics_equal_sorting() {
+        let mut u = crate::numerics::tests::centred_uniform(5);
+        let mut cases: Vec<Vec<u64>> = vec![vec![3], vec![2, 1], vec![5, 5, 5, 5], (0..1000).map(|i| (i * 7919) % 13).collect()];
+        cases.push((0..5000).map(|_| total_order_key(1.0 + u())).collect());
+        let mut outliers: Vec<u64> = (0..3000).map(|_| total_order_key(2.0 + 1e-9 * u())).collect();
+        outliers.extend([total_order_key(-1e300), total_order_key(1e300), 0, u64::MAX]);
+        cases.push(outliers);
+        for keys in cases {
+            let mut sorted = keys.clone();
+            sorted.sort_unstable();
+            let n = keys.len();
+            let ranks = [0, n - 1, n / 2, (n / 3).min(n - 1), n / 2, (n * 19 / 20).min(n - 1)];
+            assert_eq!(order_statistics(&keys, ranks), ranks.map(|r| sorted[r]), "n {n}");
         }
     }
 
