@@ -741,10 +741,8 @@ pub fn psd_band(spec: &RunSpec, points: usize, samples: usize) -> Result<PsdBand
             p95: Vec::with_capacity(omegas.len()),
         };
         for f in 0..omegas.len() {
-            let mut col: Vec<f64> = per_sample.iter().map(|s| s[f][r_idx]).collect();
-            col.sort_by(f64::total_cmp);
-            let q = |p| if col.is_empty() { curves.mean_vehicle[f] } else { crate::stats::quantile_sorted(&col, p) };
-            let (a, b, c) = (q(0.05), q(0.5), q(0.95));
+            let col: Vec<f64> = per_sample.iter().map(|s| s[f][r_idx]).collect();
+            let [a, b, c] = if col.is_empty() { [curves.mean_vehicle[f]; 3] } else { Summary::quantiles(&col) };
             curves.p05.push(a);
             curves.p50.push(b);
             curves.p95.push(c);

@@ -66,12 +66,21 @@ pub fn csqrt(z: Complex) -> Complex {
 /// partial pivoting (what nalgebra's `lu().solve()` does, unrolled for 4 × 4
 /// in the per-sample hot loop). `None` when a pivot is exactly zero.
 pub fn solve4(a: &Matrix4<Complex>, b: &nalgebra::Vector4<Complex>) -> Option<nalgebra::Vector4<Complex>> {
-    let mut m = [[Complex::new(0.0, 0.0); 5]; 4];
+    solve4_many(a, [*b]).map(|[x]| x)
+}
+
+/// [`solve4`] for `N` right-hand sides with one elimination.
+pub fn solve4_many<const N: usize>(a: &Matrix4<Complex>, b: [nalgebra::Vector4<Complex>; N]) -> Option<[nalgebra::Vector4<Complex>; N]> {
+    let zero = Complex::new(0.0, 0.0);
+    let mut m = [[zero; 4]; 4];
+    let mut rhs = [[zero; N]; 4];
     for i in 0..4 {
         for j in 0..4 {
             m[i][j] = a[(i, j)];
         }
-        m[i][4] = b[i];
+        for (k, bk) in b.iter().enumerate() {
+            rhs[i][k] = bk[i];
+        }
     }
     for col in 0..4 {
         let piv = (col..4).max_by(|&x, &y| m[x][col].norm_sqr().total_cmp(&m[y][col].norm_sqr()))?;
@@ -79,24 +88,31 @@ pub fn solve4(a: &Matrix4<Complex>, b: &nalgebra::Vector4<Complex>) -> Option<na
             return None;
         }
         m.swap(col, piv);
+        rhs.swap(col, piv);
         let inv = Complex::new(1.0, 0.0) / m[col][col];
         for r in col + 1..4 {
             let f = m[r][col] * inv;
-            for c in col + 1..5 {
+            for c in col + 1..4 {
                 let t = m[col][c];
                 m[r][c] -= f * t;
             }
+            for k in 0..N {
+                let t = rhs[col][k];
+                rhs[r][k] -= f * t;
+            }
         }
     }
-    let mut x = nalgebra::Vector4::<Complex>::zeros();
-    for r in (0..4).rev() {
-        let mut acc = m[r][4];
-        for c in r + 1..4 {
-            acc -= m[r][c] * x[c];
+    Some(std::array::from_fn(|k| {
+        let mut x = nalgebra::Vector4::<Complex>::zeros();
+        for r in (0..4).rev() {
+            let mut acc = rhs[r][k];
+            for c in r + 1..4 {
+                acc -= m[r][c] * x[c];
+            }
+            x[r] = acc / m[r][r];
         }
-        x[r] = acc / m[r][r];
-    }
-    Some(x)
+        x
+    }))
 }
 
 /// The quadratic matrix `Q(λ) = K + λC + λ²M` (complex symmetric).
@@ -305,6 +321,20 @@ pub(crate) mod tests {
             assert!((a * x - b).norm() <= 1e-13 * a.norm() * x.norm(), "backward error");
         }
         assert!(solve4(&Matrix4::zeros(), &nalgebra::Vector4::zeros()).is_none());
+    }
+
+    /// Several right-hand sides in one elimination give each single solve, bit for bit.
+    #[test]
+    fn solve4_many_equals_single_solves() {
+        let mut next = centred_uniform(8);
+        let a = Matrix4::from_fn(|_, _| Complex::new(next(), next()));
+        let b: [nalgebra::Vector4<Complex>; 3] = std::array::from_fn(|_| nalgebra::Vector4::from_fn(|_, _| Complex::new(next(), next())));
+        let many = solve4_many(&a, b).unwrap();
+        for k in 0..3 {
+            assert_eq!(many[k], solve4(&a, &b[k]).unwrap());
+            let y = a.lu().solve(&b[k]).unwrap();
+            assert!((many[k] - y).norm() <= 1e-12 * y.norm());
+        }
     }
 
     /// cabs against libm's hypot: within 2 ulp on random, tiny and huge

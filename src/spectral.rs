@@ -873,21 +873,29 @@ impl ScaledResidues {
 /// evaluated directly (no pole–residue form): exact `(K − ω²M + iωC)⁻¹ f_i`, or
 /// modal `Σ_j φ_j (φ_j·f_i) H_j(ω)` (eq. 17).
 pub fn direct_transfer(sys: &SystemMatrices, modal: &ModalAnalysis, method: Method, i: usize, omega_rad_s: f64) -> CVec4 {
-    let f = sys.road_force[i];
+    direct_transfers(sys, modal, method, omega_rad_s)[i]
+}
+
+/// [`direct_transfer`] for both wheels at once: one elimination of
+/// `Q(iω)` with both right-hand sides (exact) or one set of modal receptances `H_j(ω)` (modal) per frequency.
+fn direct_transfers(sys: &SystemMatrices, modal: &ModalAnalysis, method: Method, omega_rad_s: f64) -> [CVec4; 2] {
+    let f = &sys.road_force;
     match method {
         Method::Exact => {
             let q = crate::numerics::quadratic_matrix(sys, Complex::new(0.0, omega_rad_s));
-            let rhs = f.map(|x| Complex::new(x, 0.0));
-            q.lu().solve(&rhs).unwrap_or_else(|| CVec4::repeat(Complex::new(f64::NAN, f64::NAN)))
+            let rhs = f.map(|fi| fi.map(|x| Complex::new(x, 0.0)));
+            crate::numerics::solve4_many(&q, rhs).unwrap_or([CVec4::repeat(Complex::new(f64::NAN, f64::NAN)); 2])
         }
         Method::Modal => {
-            let mut z = CVec4::zeros();
+            let mut z = [CVec4::zeros(); 2];
             for j in 0..4 {
                 let (w, zeta) = (modal.omega_rad_s[j], modal.zeta[j]);
                 let h = Complex::new(1.0, 0.0) / Complex::new(w * w - omega_rad_s * omega_rad_s, 2.0 * zeta * w * omega_rad_s);
                 let phi = modal.shapes.column(j);
-                let a = phi.dot(&f);
-                z += phi.map(|x| Complex::new(x * a, 0.0)) * h;
+                for (zi, fi) in z.iter_mut().zip(f) {
+                    let a = phi.dot(fi);
+                    *zi += phi.map(|x| Complex::new(x * a, 0.0)) * h;
+                }
             }
             z
         }
@@ -897,15 +905,13 @@ pub fn direct_transfer(sys: &SystemMatrices, modal: &ModalAnalysis, method: Meth
 /// `Σ_i |G_i(ω)|²` for every response at one frequency, from [`direct_transfer`];
 /// times `A_b·v` this is the two-sided response PSD `S_y(ω)` (eq. 16).
 fn psd_unit(sys: &SystemMatrices, modal: &ModalAnalysis, method: Method, maps: &[OutputMap; N_RESPONSES], omega: f64) -> [f64; N_RESPONSES] {
-    let z = [direct_transfer(sys, modal, method, 0, omega), direct_transfer(sys, modal, method, 1, omega)];
+    let z = direct_transfers(sys, modal, method, omega);
+    // |T/(iω)|² = |T|²/ω² (displacement type), |iωT|² = ω²|T|² (acceleration type).
+    let (disp, accel) = (1.0 / (omega * omega), omega * omega);
     let mut out = [0.0; N_RESPONSES];
     for (o, map) in out.iter_mut().zip(maps) {
-        let c = map.c.map(|x| Complex::new(x, 0.0));
-        for i in 0..2 {
-            let t = c.dot(&z[i]) + map.d[i];
-            let g = if map.acceleration { I * omega * t } else { t / (I * omega) };
-            *o += g.norm_sqr();
-        }
+        let t2: f64 = (0..2).map(|i| (rdot(&map.c, &z[i]) + map.d[i]).norm_sqr()).sum();
+        *o = t2 * if map.acceleration { accel } else { disp };
     }
     out
 }

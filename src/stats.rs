@@ -219,7 +219,7 @@ pub fn from_total_order_key(k: u64) -> f64 {
 /// The order statistics of `keys` at `ranks` (0-based, each below the
 /// length, in any order): one radix step, then selection in small buckets.
 /// The keys are counted per bucket of width 2^shift above the smallest key
-/// (2^11 buckets over the keys' range), the bucket holding each wanted rank
+/// (about N/4 buckets, at most 2^11, over the keys' range), the bucket holding each wanted rank
 /// is found from the counts, and only those buckets' keys are gathered and
 /// selected in. Exact for any data; with every key in one bucket (a range
 /// dominated by a few outliers) it degrades to one selection over that bucket.
@@ -230,27 +230,29 @@ pub fn order_statistics<const R: usize>(keys: &[u64], ranks: [usize; R]) -> [u64
 
 /// [`order_statistics`] with the smallest and largest key already known.
 fn order_statistics_in<const R: usize>(keys: &[u64], lo: u64, hi: u64, ranks: [usize; R]) -> [u64; R] {
-    const BITS: u32 = 11;
-    const BUCKETS: usize = 1 << BITS;
     const NONE: u8 = u8::MAX;
     if lo >= hi {
         return [lo; R]; // all equal (or no keys, which no caller passes)
     }
-    let shift = (u64::BITS - (hi - lo).leading_zeros()).saturating_sub(BITS);
+    // About four keys per bucket, between 2^4 and 2^11 buckets: a few
+    // hundred values (a PSD band) do not pay for zeroing thousands of counts.
+    let bits = (usize::BITS - keys.len().leading_zeros()).saturating_sub(2).clamp(4, 11);
+    let buckets = 1usize << bits;
+    let shift = (u64::BITS - (hi - lo).leading_zeros()).saturating_sub(bits);
     let bucket = |k: u64| ((k - lo) >> shift) as usize;
     // Counts per bucket at b + 1, then summed in place: starts[b] = keys in buckets below b.
-    let mut starts = [0u32; BUCKETS + 1];
+    let mut starts = vec![0u32; buckets + 1];
     for &k in keys {
         starts[bucket(k) + 1] += 1;
     }
-    for b in 0..BUCKETS {
+    for b in 0..buckets {
         starts[b + 1] += starts[b];
     }
     let place = ranks.map(|r| {
         let b = starts.partition_point(|&s| s as usize <= r) - 1;
         (b, r - starts[b] as usize)
     });
-    let mut slot = [NONE; BUCKETS];
+    let mut slot = vec![NONE; buckets];
     let mut groups: Vec<Vec<u64>> = Vec::with_capacity(R);
     for &(b, _) in &place {
         if slot[b] == NONE {
