@@ -209,6 +209,12 @@ impl Accumulator {
             .map_err(js_err)
     }
 
+    /// Number of batches of the run (what [`Runner::n_batches`] gives for the same config).
+    #[wasm_bindgen(getter, js_name = nBatches)]
+    pub fn n_batches(&self) -> usize {
+        self.spec.n_batches()
+    }
+
     /// Samples merged so far.
     #[wasm_bindgen(getter, js_name = mergedSamples)]
     pub fn merged_samples(&self) -> f64 {

@@ -173,17 +173,10 @@ async function boot() {
    * @returns {Promise<void>}  rejects with CancelledError when cancelled, or with onRow's error
    */
   async function accumulateStudy(rows, { onMerged, onRow, workers } = {}) {
-    const cfgs = rows.map((r) => wasm.normalizeConfig(r.config));
+    // paperStudyRows gives complete configs (the Accumulators below validate them).
+    const cfgs = rows.map((r) => r.config);
     const offsets = []; // first batch of each row, numbered across the rows
     const left = []; // batches of each row not merged yet
-    let total = 0;
-    for (const c of cfgs) {
-      const runner = new wasm.Runner(c);
-      offsets.push(total);
-      left.push(runner.nBatches);
-      total += runner.nBatches;
-      runner.free();
-    }
     const accs = [];
     let next = 0;
     let merged = 0;
@@ -202,7 +195,14 @@ async function boot() {
       }
     };
     try {
-      for (const c of cfgs) accs.push(new wasm.Accumulator(c));
+      let total = 0;
+      for (const c of cfgs) {
+        const acc = new wasm.Accumulator(c);
+        accs.push(acc);
+        offsets.push(total);
+        left.push(acc.nBatches);
+        total += acc.nBatches;
+      }
       await pool.run({ rows: cfgs, offsets }, {
         nBatches: total,
         size: Math.max(1, Math.min(8, Number(workers) || form.workers())),

@@ -14,7 +14,8 @@
 //   in  {type:'run', runId, config, kind?} make the Runner of a run (replaces the old one);
 //                                         kind 'sobol': a SobolRunner (values only, no redraws);
 //                                         kind 'study': config {rows: [config], offsets: [first
-//                                         batch of each row]}, one Runner per row, batch indices
+//                                         batch of each row]}, one Runner per row (made on the row's
+//                                         first batch), batch indices
 //                                         numbered across the rows (the paper study as one run,
 //                                         so the workers never wait between rows)
 //   in  {type:'batch', runId, index}      compute one batch of that run
@@ -53,18 +54,17 @@ export function rowOf(offsets, index) {
   return lo;
 }
 
-/** Runners of several configs behind one Runner interface (kind 'study'). */
+/**
+ * Runners of several configs behind one Runner interface (kind 'study').
+ * Each row's Runner is made on its first batch, so the first batch starts
+ * without waiting for all fourteen.
+ */
 function studyRunner(bindings, { rows, offsets }) {
-  const runners = [];
-  try {
-    for (const c of rows) runners.push(new bindings.Runner(c));
-  } catch (e) {
-    for (const r of runners) r.free();
-    throw e;
-  }
+  const runners = rows.map(() => null);
   return {
     runBatch(index) {
       const row = rowOf(offsets, index);
+      if (!runners[row]) runners[row] = new bindings.Runner(rows[row]);
       const b = runners[row].runBatch(index - offsets[row]);
       // The same fields, with the index numbered across the rows.
       return {
@@ -72,7 +72,7 @@ function studyRunner(bindings, { rows, offsets }) {
         free: () => b.free(),
       };
     },
-    free() { for (const r of runners) r.free(); },
+    free() { for (const r of runners) if (r) r.free(); },
   };
 }
 
