@@ -135,7 +135,7 @@ pub struct Batch {
     pub index: usize,
     /// Samples in the batch.
     pub count: usize,
-    /// `count × nOutputs` values, row-major.
+    /// `nOutputs × count` values, column-major (output by output).
     pub values: Float64Array,
     /// Redraws per parameter.
     pub redraws: Float64Array,
