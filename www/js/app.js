@@ -335,7 +335,10 @@ async function boot() {
       const msg = messageOf(e);
       throw new Error(msg);
     }
-    const job = { id: ++jobSeq, ...launched, t0: performance.now(), lastDraw: 0, drawCost: 0, finished: false };
+    // lastDraw = t0: the first partial draw comes PLOT_INTERVAL_MS into the run,
+    // so a run shorter than that is drawn once, when it completes.
+    const t0 = performance.now();
+    const job = { id: ++jobSeq, ...launched, t0, lastDraw: t0, drawCost: 0, finished: false };
     showJob(job);
     setRunning(true);
     csvBtn.disabled = true;
