@@ -197,8 +197,9 @@ pub struct PoleResidue {
 
 /// The residues `R_ik`, in the factored form each method produces them in.
 /// The per-sample closed forms use the factors directly, so the 16 residue
-/// vectors are only assembled ([`PoleResidue::residue`]) by the adjugate
-/// path, the quadrature fallback's pole–residue form and the tests.
+/// vectors are only assembled ([`PoleResidue::residue`]) for the adjugate
+/// path's integrals ([`pole_basis_integrals`]), [`PoleResidue::transfer`] and
+/// the tests.
 #[derive(Debug, Clone)]
 enum Residues {
     /// Modal: `R_{i,2j} = −φ_j a_ij/(q_j⁺ − q_j⁻)`, `R_{i,2j+1} = +φ_j a_ij/(q_j⁺ − q_j⁻)`
@@ -876,8 +877,11 @@ pub fn direct_transfer(sys: &SystemMatrices, modal: &ModalAnalysis, method: Meth
     direct_transfers(sys, modal, method, omega_rad_s)[i]
 }
 
-/// [`direct_transfer`] for both wheels at once: one elimination of
-/// `Q(iω)` with both right-hand sides (exact) or one set of modal receptances `H_j(ω)` (modal) per frequency.
+/// [`direct_transfer`] for both wheels at once, per frequency: one
+/// elimination of `Q(iω)` with both right-hand sides ([`solve4_many`],
+/// exact) or one set of modal receptances `H_j(ω)` (modal).
+///
+/// [`solve4_many`]: crate::numerics::solve4_many
 fn direct_transfers(sys: &SystemMatrices, modal: &ModalAnalysis, method: Method, omega_rad_s: f64) -> [CVec4; 2] {
     let f = &sys.road_force;
     match method {
