@@ -217,12 +217,13 @@ pub fn from_total_order_key(k: u64) -> f64 {
 }
 
 /// The order statistics of `keys` at `ranks` (0-based, each below the
-/// length, in any order): one radix step, then selection in small buckets.
-/// The keys are counted per bucket of width 2^shift above the smallest key
-/// (about N/4 buckets, at most 2^11, over the keys' range), the bucket holding each wanted rank
-/// is found from the counts, and only those buckets' keys are gathered and
-/// selected in. Exact for any data; with every key in one bucket (a range
-/// dominated by a few outliers) it degrades to one selection over that bucket.
+/// length, in any order; at most 254 ranks): one radix step, then selection
+/// in small buckets. The keys are counted per bucket of width 2^shift above
+/// the smallest key (about N/4 buckets, at most 2^11, over the keys' range),
+/// the bucket holding each wanted rank is found from the counts, and only
+/// those buckets' keys are gathered and selected in. Exact for any data; with
+/// every key in one bucket (a range dominated by a few outliers) it degrades
+/// to one selection over that bucket.
 pub fn order_statistics<const R: usize>(keys: &[u64], ranks: [usize; R]) -> [u64; R] {
     let (lo, hi) = keys.iter().fold((u64::MAX, 0), |(a, b), &k| (a.min(k), b.max(k)));
     order_statistics_in(keys, lo, hi, ranks)
@@ -231,6 +232,7 @@ pub fn order_statistics<const R: usize>(keys: &[u64], ranks: [usize; R]) -> [u64
 /// [`order_statistics`] with the smallest and largest key already known.
 fn order_statistics_in<const R: usize>(keys: &[u64], lo: u64, hi: u64, ranks: [usize; R]) -> [u64; R] {
     const NONE: u8 = u8::MAX;
+    const { assert!(R < NONE as usize, "group numbers are u8, NONE excluded") };
     if lo >= hi {
         return [lo; R]; // all equal (or no keys, which no caller passes)
     }
