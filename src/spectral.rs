@@ -202,13 +202,24 @@ pub struct PoleResidue {
 /// the tests.
 #[derive(Debug, Clone)]
 enum Residues {
-    /// Modal: `R_{i,2j} = −φ_j a_ij/(q_j⁺ − q_j⁻)`, `R_{i,2j+1} = +φ_j a_ij/(q_j⁺ − q_j⁻)`
-    /// with `a_ij = φ_j·f_i`.
-    Modal { shapes: Matrix4<f64>, a: [[f64; 4]; 2], inv_split: [Complex; 4] },
+    /// Modal (eq. 17's superposition).
+    Modal(ModalResidues),
     /// Exact, from the damped modes' vectors (rank one).
     RankOne(RankOne),
     /// Exact, from the adjugate of `Q(λ_k)` (Schur eigenvalues without vectors).
     Full([[CVec4; 8]; 2]),
+}
+
+/// Modal residues `R_{i,2j} = −φ_j a_ij/(q_j⁺ − q_j⁻)`, `R_{i,2j+1} = +φ_j a_ij/(q_j⁺ − q_j⁻)`.
+#[derive(Debug, Clone)]
+struct ModalResidues {
+    /// Mode shapes φ_j (columns).
+    shapes: Matrix4<f64>,
+    /// `a_ij = φ_j·f_i`, the modal load of mode j per unit road displacement
+    /// under wheel i (f_i has one non-zero entry, k_ti at index 2 + i).
+    a: [[f64; 4]; 2],
+    /// `1/(q_j⁺ − q_j⁻)`.
+    inv_split: [Complex; 4],
 }
 
 /// `R_ik = u_k ξ_ik`: the residue of `Q(s)⁻¹` at a simple eigenvalue is
@@ -245,8 +256,9 @@ impl PoleResidue {
             poles[2 * j + 1] = qm;
             inv_split[j] = Complex::new(1.0, 0.0) / (qp - qm);
         }
-        let a = modal_loads(sys, modal);
-        Ok(PoleResidue { poles, residues: Residues::Modal { shapes: modal.shapes, a, inv_split }, static_z: static_response(sys)? })
+        let a = std::array::from_fn(|i| std::array::from_fn(|j| modal.shapes[(2 + i, j)] * sys.road_force[i][2 + i]));
+        let residues = Residues::Modal(ModalResidues { shapes: modal.shapes, a, inv_split });
+        Ok(PoleResidue { poles, residues, static_z: static_response(sys)? })
     }
 
     /// Exact form: with λ_k the eigenvalues of `Q(λ) = K + λC + λ²M`,
@@ -297,10 +309,10 @@ impl PoleResidue {
     /// Residue vector `R_ik` (wheel `i`, pole `k`).
     pub fn residue(&self, i: usize, k: usize) -> CVec4 {
         match &self.residues {
-            Residues::Modal { shapes, a, inv_split } => {
+            Residues::Modal(m) => {
                 let j = k / 2;
-                let r = if k % 2 == 0 { -inv_split[j] } else { inv_split[j] } * a[i][j];
-                shapes.column(j).map(|x| r * x)
+                let r = if k % 2 == 0 { -m.inv_split[j] } else { m.inv_split[j] } * m.a[i][j];
+                m.shapes.column(j).map(|x| r * x)
             }
             Residues::RankOne(r) => r.u[k] * r.xi[i][k],
             Residues::Full(res) => res[i][k],
@@ -328,12 +340,6 @@ impl PoleResidue {
         }
         z
     }
-}
-
-/// `a_ij = φ_j·f_i`, the modal load of mode j per unit road displacement under
-/// wheel i: f_i has one non-zero entry, k_ti at index 2 + i.
-fn modal_loads(sys: &SystemMatrices, modal: &ModalAnalysis) -> [[f64; 4]; 2] {
-    std::array::from_fn(|i| std::array::from_fn(|j| modal.shapes[(2 + i, j)] * sys.road_force[i][2 + i]))
 }
 
 /// The pairing of [`RankOne::pairs`], or `None` if some eigenpair has no
@@ -481,13 +487,13 @@ struct ModalGram {
 }
 
 impl ModalGram {
-    /// `poles` are [`PoleResidue::modal`]'s (mode j's at 2j and 2j + 1).
-    fn new(poles: &[Complex; 8], kernel: &BandKernel) -> Self {
+    /// `poles` and `inv_split` are [`PoleResidue::modal`]'s (mode j's poles
+    /// at 2j and 2j + 1).
+    fn new(poles: &[Complex; 8], inv_split: &[Complex; 4], kernel: &BandKernel) -> Self {
         // Partial-fraction coefficients σ_p of E_j: H_j's residues ∓1/(q⁺ − q⁻)
         // times −i/q_p (displacement) or i q_p (acceleration).
         let mut sigma = [[Complex::new(0.0, 0.0); 8]; 2];
-        for j in 0..4 {
-            let inv = Complex::new(1.0, 0.0) / (poles[2 * j] - poles[2 * j + 1]);
+        for (j, &inv) in inv_split.iter().enumerate() {
             for (p, rho) in [(2 * j, -inv), (2 * j + 1, inv)] {
                 sigma[0][p] = rho * (-I / poles[p]);
                 sigma[1][p] = rho * (I * poles[p]);
@@ -579,12 +585,11 @@ impl ResponseAnalysis {
         let mut ok = pr.min_relative_separation() >= MIN_POLE_SEPARATION;
         if ok {
             let kernel = BandKernel::new(&pr.poles, band);
-            let (ms, worst) = match method {
-                Method::Modal => modal_basis_integrals(&sys, &modal, &pr, &kernel, &maps),
-                Method::Exact => match &pr.residues {
-                    Residues::RankOne(r) => rank_one_integrals(&pr, r, &kernel, &maps),
-                    _ => pole_basis_integrals(&pr, &kernel, &maps),
-                },
+            // The integral form follows the form the residues came in.
+            let (ms, worst) = match &pr.residues {
+                Residues::Modal(m) => modal_basis_integrals(&pr, m, &kernel, &maps),
+                Residues::RankOne(r) => rank_one_integrals(&pr, r, &kernel, &maps),
+                Residues::Full(_) => pole_basis_integrals(&pr, &kernel, &maps),
             };
             mean_square = ms.map(|x| scale * x);
             fill_derived(&mut mean_square, &maps);
@@ -638,9 +643,9 @@ fn static_gains(pr: &PoleResidue, map: &OutputMap) -> [f64; 2] {
 /// ratio (bound / value) among them. With `β_ij = (c·φ_j) a_ij`,
 /// `a_ij = φ_j·f_i`, the sum over both wheels is one 4 × 4 form per output:
 /// `Σ_i β_iᵀΓβ_i = Σ_jl (c·φ_j)(c·φ_l) Γ_jl Σ_i a_ij a_il`.
-fn modal_basis_integrals(sys: &SystemMatrices, modal: &ModalAnalysis, pr: &PoleResidue, kernel: &BandKernel, maps: &[OutputMap; N_RESPONSES]) -> ([f64; N_RESPONSES], f64) {
-    let gram = ModalGram::new(&pr.poles, kernel);
-    let a = modal_loads(sys, modal);
+fn modal_basis_integrals(pr: &PoleResidue, m: &ModalResidues, kernel: &BandKernel, maps: &[OutputMap; N_RESPONSES]) -> ([f64; N_RESPONSES], f64) {
+    let gram = ModalGram::new(&pr.poles, &m.inv_split, kernel);
+    let a = &m.a;
     // Γ_jl Σ_i a_ij a_il per kind, upper triangle with the off-diagonal doubled.
     let mut summed = [[[0.0; 4]; 4]; 2];
     for (kind, g) in gram.gram.iter().enumerate() {
@@ -653,7 +658,7 @@ fn modal_basis_integrals(sys: &SystemMatrices, modal: &ModalAnalysis, pr: &PoleR
     }
     each_output(maps, |map| {
         let kind = usize::from(map.acceleration);
-        let c_phi: [f64; 4] = std::array::from_fn(|j| map.c.dot(&modal.shapes.column(j)));
+        let c_phi: [f64; 4] = std::array::from_fn(|j| map.c.dot(&m.shapes.column(j)));
         let sg = &summed[kind];
         let mut sum = 0.0;
         for j in 0..4 {
@@ -842,7 +847,7 @@ fn pole_basis_integrals(pr: &PoleResidue, kernel: &BandKernel, maps: &[OutputMap
 fn weights(pr: &PoleResidue, scaled: &ScaledResidues, map: &OutputMap, i: usize) -> (Complex, [Complex; 8]) {
     let vectors = if map.acceleration { &scaled.acceleration[i] } else { &scaled.displacement[i] };
     let s = std::array::from_fn(|k| rdot(&map.c, &vectors[k]));
-    let g0 = if map.acceleration { Complex::new(0.0, 0.0) } else { -I * (map.c.dot(&pr.static_z[i]) + map.d[i]) };
+    let g0 = if map.acceleration { Complex::new(0.0, 0.0) } else { -I * static_gains(pr, map)[i] };
     (g0, s)
 }
 
@@ -1029,7 +1034,8 @@ mod tests {
             let maps = Response::ALL.map(|r| r.map(&p));
             for band in [Band::iso2631(), Band::new(0.1, 1000.0).unwrap()] {
                 let kernel = BandKernel::new(&pr.poles, &band);
-                let (a, wa) = modal_basis_integrals(&sys, &modal, &pr, &kernel, &maps);
+                let Residues::Modal(mr) = &pr.residues else { panic!("PoleResidue::modal gives modal residues") };
+                let (a, wa) = modal_basis_integrals(&pr, mr, &kernel, &maps);
                 let (b, wb) = pole_basis_integrals(&pr, &kernel, &maps);
                 for k in 0..N_RESPONSES {
                     assert!((a[k] - b[k]).abs() <= 1e-12 * b[k].abs().max(1e-300), "scale {damper_scale} {}: {} vs {}", Response::ALL[k].info().key, a[k], b[k]);
