@@ -256,19 +256,21 @@ fn perturbed_start(modal: &ModalAnalysis, ct: &Matrix4<f64>, j: usize, l0: Compl
 /// rounding-level residual within a few steps.
 fn rayleigh_iteration(sys: &SystemMatrices, lambda0: Complex, u0: Vector4<Complex>) -> Option<(Complex, Vector4<Complex>)> {
     let (mut lambda, mut u) = (lambda0, u0);
+    // K u, C u and M u of the current u: for the next step's right-hand side,
+    // the Rayleigh quadratic and the final residual.
+    let products = |u: &Vector4<Complex>| (rmul(&sys.stiffness, u), rmul(&sys.damping, u), mass_mul(sys, u));
+    let (mut ku, mut cu, mut mu) = products(&u);
     for _ in 0..MAX_RAYLEIGH_STEPS {
         let q = crate::numerics::quadratic_matrix(sys, lambda);
-        let (cu, mu) = (rmul(&sys.damping, &u), u.component_mul(&sys.mass_diag.map(|m| Complex::new(m, 0.0))));
         let Some(next) = crate::numerics::solve4(&q, &(cu + mu * (2.0 * lambda))) else { break };
         let big = next.iter().fold(Complex::new(0.0, 0.0), |acc, x| if x.norm_sqr() > acc.norm_sqr() { *x } else { acc });
         if !(big.norm_sqr() > 0.0 && big.norm_sqr().is_finite()) {
             break; // Q(λ) singular to working precision: λ is as good as it gets
         }
         u = next / big;
+        (ku, cu, mu) = products(&u);
         // uᵀQ(λ)u = a λ² + b λ + c (transposes, not conjugates).
-        let a = u.dot(&u.component_mul(&sys.mass_diag.map(|m| Complex::new(m, 0.0))));
-        let b = u.dot(&rmul(&sys.damping, &u));
-        let c = u.dot(&rmul(&sys.stiffness, &u));
+        let (a, b, c) = (u.dot(&mu), u.dot(&cu), u.dot(&ku));
         let d = crate::numerics::csqrt(b * b - a * c * 4.0);
         let r1 = if (-b + d).norm_sqr() >= (-b - d).norm_sqr() { (-b + d) / (a * 2.0) } else { (-b - d) / (a * 2.0) };
         let r2 = c / (a * r1);
@@ -284,12 +286,18 @@ fn rayleigh_iteration(sys: &SystemMatrices, lambda0: Complex, u0: Vector4<Comple
     }
     let l = lambda.norm_sqr().sqrt();
     let scale = sys.stiffness.norm() + l * sys.damping.norm() + l * l * sys.mass_diag.norm();
-    let residual = rmul(&sys.stiffness, &u) + rmul(&sys.damping, &u) * lambda + u.component_mul(&sys.mass_diag.map(|m| Complex::new(m, 0.0))) * (lambda * lambda);
+    let residual = ku + cu * lambda + mu * (lambda * lambda);
     (residual.norm() <= MAX_RAYLEIGH_RESIDUAL * scale * u.norm() && lambda.re.is_finite() && lambda.im.is_finite()).then_some((lambda, u))
 }
 
 /// Largest number of Rayleigh steps (two, rarely three, suffice from the perturbed start).
 const MAX_RAYLEIGH_STEPS: usize = 8;
+
+/// `M u` for the diagonal mass matrix and complex `u`.
+#[inline]
+pub(crate) fn mass_mul(sys: &SystemMatrices, u: &Vector4<Complex>) -> Vector4<Complex> {
+    u.component_mul(&sys.mass_diag.map(|m| Complex::new(m, 0.0)))
+}
 
 /// `A u` for real `A` and complex `u`, as two real products.
 #[inline]

@@ -276,7 +276,7 @@ impl PoleResidue {
             for k in 0..8 {
                 poles[k] = -I * lam[k];
                 let uk = &u[k];
-                let dq_u = crate::modal::rmul(&sys.damping, uk) + sys.mass_diag.map(|m| Complex::new(m, 0.0)).component_mul(uk) * (2.0 * lam[k]);
+                let dq_u = crate::modal::rmul(&sys.damping, uk) + crate::modal::mass_mul(sys, uk) * (2.0 * lam[k]);
                 let norm = uk.dot(&dq_u);
                 for (i, f) in sys.road_force.iter().enumerate() {
                     xi[i][k] = -I * uk[2 + i] * f[2 + i] / norm; // f_i = k_ti e_{2+i}
