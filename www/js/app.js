@@ -417,7 +417,7 @@ async function boot() {
     baseConfig: () => form.current.config,
     cancel: () => pool.cancel('cancelled by the user'),
     onDone: (rows) => { lastStudy = rows.map((r) => r.comparison); },
-    accumulateStudy: (rows, opts) => accumulateStudy(rows, opts),
+    accumulateStudy,
   });
 
   // ---- the sensitivity view ----

@@ -33,13 +33,6 @@
 const CALLABLE = ['psdBand', 'meanVehicle', 'fosm', 'intervalBounds'];
 
 /**
- * @param bindings  the wasm bindings (Runner, initSync, psdBand, …)
- * @param post      (message, transferList) => void
- * @param hooks     {crash(message)}: how to die for the test hook (a worker
- *                  throws asynchronously; the main-thread executor reports).
- * @returns {{handle(msg): void}}
- */
-/**
  * Row of a global batch index: the last row whose first batch is ≤ index.
  * @param offsets  first global batch index of each row, ascending, offsets[0] = 0
  */
@@ -76,6 +69,13 @@ function studyRunner(bindings, { rows, offsets }) {
   };
 }
 
+/**
+ * @param bindings  the wasm bindings (Runner, initSync, psdBand, …)
+ * @param post      (message, transferList) => void
+ * @param hooks     {crash(message)}: how to die for the test hook (a worker
+ *                  throws asynchronously; the main-thread executor reports).
+ * @returns {{handle(msg): void}}
+ */
 export function createBatchServer(bindings, post, hooks = {}) {
   let runId = null;
   let runner = null;

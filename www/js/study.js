@@ -1,6 +1,6 @@
-// The "Paper study" view: the 14 rows of the paper (paperStudyRows) run one
-// after another through the pool, rendered as Tables 2 and 3 beside the
-// printed values with the core's deviation Δ (Accumulator.studyRow).
+// The "Paper study" view: the 14 rows of the paper (paperStudyRows) run as
+// one job on the pool, each row rendered as soon as it is merged, as Tables 2
+// and 3 beside the printed values with the core's deviation Δ (Accumulator.studyRow).
 
 import { h, byId, replace, symbol } from './dom.js';
 import { sig, paperStyle, signed, int, duration } from './format.js';
