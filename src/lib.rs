@@ -10,7 +10,7 @@
 //! Modules follow the paper:
 //! [`params`] (Table 1), [`model`] (eqs. 1–8), [`modal`] (eqs. 12–14),
 //! [`road`] (eq. 9, band), [`spectral`] (eqs. 16–21), [`montecarlo`]
-//! (section 3), [`stats`], [`study`] (section 4, Tables 2–3), [`config`]
+//! (section 3, with [`stream`], the per-sample random streams), [`stats`], [`study`] (section 4, Tables 2–3), [`config`]
 //! (the JSON input shared by the CLI and the page).
 
 // `!(x > 0.0)` is used on purpose: it is true for NaN too.
@@ -28,6 +28,7 @@ pub mod road;
 pub mod sensitivity;
 pub mod spectral;
 pub mod stats;
+pub mod stream;
 pub mod study;
 
 #[cfg(target_arch = "wasm32")]

@@ -2,7 +2,7 @@
 //! the accumulation of their outputs.
 //!
 //! Reproducibility: sample `i` draws its parameters from its own ChaCha8
-//! stream (key from the seed, stream number `i`), always twelve draws in
+//! stream (key from the seed, stream number `i`: [`crate::stream`]), always twelve draws in
 //! [`Param::ALL`] order, so a sample's values depend only on `(seed, i)`.
 //! Samples are grouped in batches of [`BATCH_SIZE`]; batch statistics are
 //! merged in batch order. Results are therefore bit-identical for any number
@@ -14,9 +14,7 @@ use crate::params::{Param, ParamValues, N_PARAMS};
 use crate::road::{Band, Road};
 use crate::spectral::{Method, Response, ResponseAnalysis, N_RESPONSES};
 use crate::stats::{histogram, Histogram, Moments, Summary};
-use rand::RngExt;
-use rand_chacha::rand_core::SeedableRng;
-use rand_chacha::ChaCha8Rng;
+use crate::stream::{SampleStream, SampleStreams};
 use serde::{Deserialize, Serialize};
 use std::cell::RefCell;
 use std::collections::BTreeMap;
@@ -112,8 +110,13 @@ impl Uncertainty {
     /// Draw sample `index` of the run seeded `seed`: its parameters and the
     /// number of redraws per parameter caused by truncation at zero.
     pub fn draw(&self, seed: u64, index: u64) -> Result<(ParamValues, [u32; N_PARAMS])> {
-        let mut rng = ChaCha8Rng::seed_from_u64(seed);
-        rng.set_stream(index);
+        self.draw_from(&SampleStreams::new(seed), index)
+    }
+
+    /// [`Uncertainty::draw`] with the run's key already derived from its
+    /// seed (once per batch rather than once per sample).
+    pub fn draw_from(&self, streams: &SampleStreams, index: u64) -> Result<(ParamValues, [u32; N_PARAMS])> {
+        let mut rng = streams.stream(index);
         let mut normal = PolarNormal::new(&mut rng);
         let mut values = [0.0; N_PARAMS];
         let mut redraws = [0u32; N_PARAMS];
@@ -140,12 +143,12 @@ impl Uncertainty {
 /// its stream (plus its redraws), so runs that vary different parameters
 /// share their draws (common random numbers across the study's rows).
 struct PolarNormal<'a> {
-    rng: &'a mut ChaCha8Rng,
+    rng: &'a mut SampleStream,
     spare: Option<f64>,
 }
 
 impl<'a> PolarNormal<'a> {
-    fn new(rng: &'a mut ChaCha8Rng) -> Self {
+    fn new(rng: &'a mut SampleStream) -> Self {
         PolarNormal { rng, spare: None }
     }
 
@@ -154,8 +157,8 @@ impl<'a> PolarNormal<'a> {
             return x;
         }
         loop {
-            let u = 2.0 * self.rng.random::<f64>() - 1.0;
-            let v = 2.0 * self.rng.random::<f64>() - 1.0;
+            let u = 2.0 * self.rng.next_f64() - 1.0;
+            let v = 2.0 * self.rng.next_f64() - 1.0;
             let s = u * u + v * v;
             if s > 0.0 && s < 1.0 {
                 let f = (-2.0 * libm::log(s) / s).sqrt();
@@ -281,9 +284,10 @@ impl RunSpec {
         let mut row = vec![0.0; n_out];
         let mut redraws = [0u64; N_PARAMS];
         let mut fallbacks = 0;
+        let streams = SampleStreams::new(self.seed);
         for k in 0..count {
             let i = (start + k) as u64;
-            let (p, r) = self.uncertainty.draw(self.seed, i)?;
+            let (p, r) = self.uncertainty.draw_from(&streams, i)?;
             for (t, x) in redraws.iter_mut().zip(r) {
                 *t += u64::from(x);
             }
@@ -726,8 +730,9 @@ pub fn psd_band(spec: &RunSpec, points: usize, samples: usize) -> Result<PsdBand
     let mean = response_psd(&spec.uncertainty.mean_vehicle(), &spec.road, spec.method, &omegas)?;
     let n = samples.min(spec.samples as usize);
     let mut per_sample = Vec::with_capacity(n);
+    let streams = SampleStreams::new(spec.seed);
     for i in 0..n as u64 {
-        let (p, _) = spec.uncertainty.draw(spec.seed, i)?;
+        let (p, _) = spec.uncertainty.draw_from(&streams, i)?;
         per_sample.push(response_psd(&p, &spec.road, spec.method, &omegas)?);
     }
     let mut responses = BTreeMap::new();

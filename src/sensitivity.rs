@@ -7,6 +7,7 @@ use crate::error::{Error, Result};
 use crate::montecarlo::{evaluate, outputs, RunSpec};
 use crate::params::{Param, ParamValues, N_PARAMS};
 use crate::stats::Moments;
+use crate::stream::SampleStreams;
 use rand::RngExt;
 use rand_chacha::rand_core::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -75,10 +76,11 @@ impl SobolPlan {
         let mut values = vec![0.0; count * (N_PARAMS + 2) * n_out];
         let u = &self.spec.uncertainty;
         let s = &self.spec;
+        let (streams_a, streams_b) = (SampleStreams::new(s.seed ^ A_TAG), SampleStreams::new(s.seed ^ B_TAG));
         for (r, chunk) in values.chunks_mut((N_PARAMS + 2) * n_out).enumerate() {
             let j = (start + r) as u64;
-            let a = u.draw(s.seed ^ A_TAG, j)?.0;
-            let b = u.draw(s.seed ^ B_TAG, j)?.0;
+            let a = u.draw_from(&streams_a, j)?.0;
+            let b = u.draw_from(&streams_b, j)?.0;
             let mut rows = chunk.chunks_mut(n_out);
             evaluate(&a, &s.road, &s.band, s.method, rows.next().expect("row"))?;
             evaluate(&b, &s.road, &s.band, s.method, rows.next().expect("row"))?;
