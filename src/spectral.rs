@@ -319,14 +319,24 @@ impl PoleResidue {
         }
     }
 
-    /// Smallest pole separation relative to the largest pole magnitude.
+    /// Smallest separation, relative to the largest pole magnitude, of the
+    /// poles whose closeness the residues divide by: for the modal form the
+    /// two poles of each mode (the residues carry 1/(q_j⁺ − q_j⁻); poles of
+    /// different modes may coincide, the Gram matrix's denominators
+    /// q_k − q̄_l stay ≥ Im q_k + Im q_l), for the exact forms every pair.
     pub fn min_relative_separation(&self) -> f64 {
         // Squared moduli (no hypot in this per-sample check).
         let scale2 = self.poles.iter().map(|q| q.norm_sqr()).fold(0.0, max_num);
         let mut sep2 = f64::INFINITY;
-        for k in 0..8 {
-            for l in k + 1..8 {
-                sep2 = min_num(sep2, (self.poles[k] - self.poles[l]).norm_sqr());
+        if let Residues::Modal(_) = self.residues {
+            for j in 0..4 {
+                sep2 = min_num(sep2, (self.poles[2 * j] - self.poles[2 * j + 1]).norm_sqr());
+            }
+        } else {
+            for k in 0..8 {
+                for l in k + 1..8 {
+                    sep2 = min_num(sep2, (self.poles[k] - self.poles[l]).norm_sqr());
+                }
             }
         }
         (sep2 / scale2).sqrt()
@@ -1017,6 +1027,40 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// A symmetric vehicle with I_s = m_s l² has bounce and pitch at one
+    /// frequency (and equal wheel hops): two modes share their poles exactly.
+    /// The modal closed form only divides by each mode's own pole split, so it
+    /// stays in use and agrees with the quadrature; the exact method, whose
+    /// residues divide by every pole difference, falls back to the quadrature.
+    #[test]
+    fn coincident_modes_keep_the_modal_closed_form() {
+        let m = mean();
+        let l = 1.5;
+        let mut p = m;
+        for (param, v) in [
+            (Param::L1, l),
+            (Param::L2, l),
+            (Param::Is, m.get(Param::Ms) * l * l),
+            (Param::Mu2, m.get(Param::Mu1)),
+            (Param::Ks2, m.get(Param::Ks1)),
+            (Param::Cs2, m.get(Param::Cs1)),
+            (Param::Kt2, m.get(Param::Kt1)),
+        ] {
+            p = p.with(param, v).unwrap();
+        }
+        let modal = ModalAnalysis::new(&SystemMatrices::new(&p)).unwrap();
+        let w = modal.omega_rad_s;
+        assert!((w[1] - w[0]).abs() < 1e-12 * w[1] && (w[3] - w[2]).abs() < 1e-12 * w[3], "{w:?}");
+        let band = Band::iso2631();
+        let a = ResponseAnalysis::new(&p, &Road::default(), &band, Method::Modal).unwrap();
+        assert!(!a.used_quadrature);
+        let q = mean_squares_by_quadrature(&p, &Road::default(), &band, Method::Modal).unwrap();
+        for (r, (x, y)) in Response::ALL.iter().zip(a.mean_square.iter().zip(q)) {
+            assert!((x - y).abs() < 1e-9 * y, "{}: {x} vs {y}", r.info().key);
+        }
+        assert!(ResponseAnalysis::new(&p, &Road::default(), &band, Method::Exact).unwrap().used_quadrature);
     }
 
     /// The modal-basis Gram form (what the modal method uses) equals the
