@@ -10,8 +10,9 @@
 //! Modules follow the paper:
 //! [`params`] (Table 1), [`model`] (eqs. 1–8), [`modal`] (eqs. 12–14),
 //! [`road`] (eq. 9, band), [`spectral`] (eqs. 16–21), [`montecarlo`]
-//! (section 3, with [`stream`], the per-sample random streams), [`stats`], [`study`] (section 4, Tables 2–3), [`config`]
-//! (the JSON input shared by the CLI and the page).
+//! (section 3, with [`stream`], the per-sample random streams), [`stats`],
+//! [`study`] (section 4, Tables 2–3), [`config`] (the JSON input shared by
+//! the CLI and the page).
 
 // `!(x > 0.0)` is used on purpose: it is true for NaN too.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]

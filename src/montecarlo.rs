@@ -2,8 +2,9 @@
 //! the accumulation of their outputs.
 //!
 //! Reproducibility: sample `i` draws its parameters from its own ChaCha8
-//! stream (key from the seed, stream number `i`: [`crate::stream`]), always twelve draws in
-//! [`Param::ALL`] order, so a sample's values depend only on `(seed, i)`.
+//! stream (key from the seed, stream number `i`: [`crate::stream`]), always
+//! twelve draws in [`Param::ALL`] order, so a sample's values depend only on
+//! `(seed, i)`.
 //! Samples are grouped in batches of [`BATCH_SIZE`]; batch statistics are
 //! merged in batch order. Results are therefore bit-identical for any number
 //! of threads or web workers, and between native and wasm builds (all
