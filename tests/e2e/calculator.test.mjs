@@ -149,20 +149,43 @@ test('the study as one pool job: cancel mid-way, a crashing worker during it, th
   await page.close();
 });
 
-test('consecutive runs reuse the histogram plots (same outputs) and show the new data', async () => {
+test('consecutive runs reuse the histogram plots and tables (same outputs) and show the new data', async () => {
   const { page, errors } = await openPage(browser.context, server.url);
   const a = smallConfig({ samples: 1200, seed: 31 });
-  const b = smallConfig({ samples: 1300, seed: 32 });
+  const b = smallConfig({ samples: 30000, seed: 32 }); // long enough to look at the tables before its first draw
   await page.evaluate((c) => window.halfcar.run(c, { workers: 2 }), a);
   const firstCanvas = await page.evaluateHandle(() => document.querySelector('#histograms canvas'));
-  const got = await page.evaluate((c) => window.halfcar.run(c, { workers: 2 }), b);
-  assert.deepStrictEqual(got, cliRun(b));
+  const firstTables = await page.evaluateHandle(() => [document.querySelector('#summary-table'), document.querySelector('#fosm-table')]);
+  // What the tables show as the next run starts (before its first draw), and when it is done.
+  const { got, atStart } = await page.evaluate(async (c) => {
+    const p = window.halfcar.run(c, { workers: 2 });
+    await new Promise((r) => setTimeout(r, 0)); // the run has started (its tables are set up), no batch is back yet
+    const text = (sel) => document.querySelector(sel).textContent;
+    const atStart = {
+      summary: text('#summary-table td[data-key="body"][data-stat="mean"]'),
+      mc: text('#fosm-table td[data-mc-key="body"][data-mc-stat="mean"]'),
+      fosm: text('#fosm-table td[data-fosm-key="body"][data-fosm-stat="mean"] .fosm-value'),
+    };
+    return { got: await p, atStart };
+  }, b);
+  const cli = cliRun(b);
+  assert.deepStrictEqual(got, cli);
+  assert.deepEqual({ summary: atStart.summary, mc: atStart.mc }, { summary: '—', mc: '—' }, 'the kept tables are emptied for the new run');
+  assert.notEqual(atStart.fosm, '—', 'the FOSM estimates are there from the start');
   assert.equal(await page.evaluate((el) => el.isConnected, firstCanvas), true, 'the same plot instances, not rebuilt');
+  assert.deepEqual(await page.evaluate(([s, f]) => [s.isConnected, f.isConnected], firstTables), [true, true], 'the same tables');
+  const cells = await page.$$eval('#summary-table td[data-key]', (tds) => tds.map((td) => [td.dataset.key, td.dataset.stat, td.textContent]));
+  assert.equal(cells.length, Object.keys(cli.outputs).length * 7);
+  for (const [key, stat, text] of cells) assert.ok(matchesDisplay(text, cli.outputs[key][stat]), `${key}.${stat}: shown ${text}, CLI ${cli.outputs[key][stat]}`);
+  const mc = await page.$$eval('#fosm-table td[data-mc-key]', (tds) => tds.map((td) => [td.dataset.mcKey, td.dataset.mcStat, td.textContent]));
+  for (const [key, stat, text] of mc) assert.ok(matchesDisplay(text, cli.outputs[key][stat]), `FOSM table, MC ${key}.${stat}: shown ${text}`);
   assert.equal(await page.locator('#histograms canvas').count(), 20);
   assert.equal(await page.evaluate(() => document.querySelector('#histograms').classList.contains('stale')), false, 'not dimmed once the new data is drawn');
   // A different method rebuilds the grid (28 outputs with the exact damped modes).
   await page.evaluate((c) => window.halfcar.run(c, { workers: 2 }), smallConfig({ samples: 1000, seed: 33, method: 'exact' }));
   assert.equal(await page.evaluate((el) => el.isConnected, firstCanvas), false);
+  assert.deepEqual(await page.evaluate(([s, f]) => [s.isConnected, f.isConnected], firstTables), [false, false], 'new tables for the new outputs');
+  assert.equal(await page.locator('#summary-table tbody[data-group="damped_mode"]').count(), 1);
   assert.ok(await page.locator('#histograms canvas').count() > 20);
   assert.deepEqual(errors, []);
   await page.close();

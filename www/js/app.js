@@ -255,16 +255,25 @@ async function boot() {
 
   function showJob(job) {
     const outputs = wasm.outputInfo(job.cfg.method);
-    // Same outputs (same method): keep the histogram plots and give them the new data.
+    // Same outputs (same method): keep the histogram plots and the tables and give them the new data.
     const keep = shown && shown.grid && shown.grid.hasOutputs(outputs) ? shown.grid : null;
+    const keepTables = shown && shown.table && shown.fosm && shown.table.hasOutputs(outputs) && shown.fosm.hasOutputs(outputs)
+      ? { table: shown.table, fosm: shown.fosm } : null;
     if (shown) {
       if (shown.grid && !keep) shown.grid.destroy();
       if (keep) keep.reset(); // before the old accumulator is freed: the grid must not redraw from it
       if (shown.acc && shown !== lastComplete) shown.acc.free();
     }
     shown = job;
-    job.table = createSummaryTable(byId('summary-wrap'), outputs);
-    job.fosm = createFosmTable(fosmContainer(byId('run-notes')), outputs);
+    if (keepTables) {
+      job.table = keepTables.table;
+      job.fosm = keepTables.fosm;
+      job.table.reset();
+      job.fosm.reset();
+    } else {
+      job.table = createSummaryTable(byId('summary-wrap'), outputs);
+      job.fosm = createFosmTable(fosmContainer(byId('run-notes')), outputs);
+    }
     try {
       job.fosm.setFosm(wasm.fosm(job.cfg)); // instant: there while the Monte Carlo runs
     } catch (e) {

@@ -23,7 +23,9 @@ const COLUMNS = [
 ];
 
 /**
- * The summary table: built once per run (for its outputs), updated in place.
+ * The summary table: built for a set of outputs, updated in place, and kept
+ * for the next run with the same outputs (reset to '—'; rebuilding it was a
+ * tenth of a 10 000-sample run's time on the page).
  * Cells carry data-key (output) and data-stat (statistic) for the tests.
  */
 export function createSummaryTable(container, outputs) {
@@ -51,7 +53,16 @@ export function createSummaryTable(container, outputs) {
     table.append(tb);
   }
   replace(container, table);
+  const keys = new Set(outputs.map((o) => o.key));
   return {
+    /** True when the table was built for exactly these outputs. */
+    hasOutputs(list) {
+      return list.length === keys.size && list.every((o) => keys.has(o.key));
+    },
+    /** Back to '—' everywhere, for a new run. */
+    reset() {
+      for (const td of cells.values()) td.textContent = '—';
+    },
     update(summary) {
       for (const [key, stats] of Object.entries(summary.outputs)) {
         for (const [stat] of COLUMNS) {
