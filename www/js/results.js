@@ -24,8 +24,8 @@ const COLUMNS = [
 
 /**
  * The summary table: built for a set of outputs, updated in place, and kept
- * for the next run with the same outputs (reset to '—'; rebuilding it was a
- * tenth of a 10 000-sample run's time on the page).
+ * for the next run with the same outputs (reset to '—'; rebuilding it and the
+ * FOSM table took about 5 ms of a 10 000-sample run's ~65 ms on the page).
  * Cells carry data-key (output) and data-stat (statistic) for the tests.
  */
 export function createSummaryTable(container, outputs) {
