@@ -181,24 +181,6 @@ pub fn quantile_sorted(sorted: &[f64], p: f64) -> f64 {
     }
 }
 
-/// The same type-7 quantile as [`quantile_sorted`] without sorting: the two
-/// order statistics it interpolates are found by selection (O(N); the page
-/// summarises up to 200 000 kept samples per output during a run). `data` is
-/// reordered; the result is bit-identical to sorting first.
-pub fn quantile_select(data: &mut [f64], p: f64) -> f64 {
-    let n = data.len();
-    if n < 2 {
-        return data.first().copied().unwrap_or(f64::NAN);
-    }
-    let h = (n as f64 - 1.0) * p.clamp(0.0, 1.0);
-    let lo = h.floor() as usize;
-    let (_, a, right) = data.select_nth_unstable_by(lo, f64::total_cmp);
-    let a = *a;
-    // Everything right of the selected element is ≥ it; the next order statistic is their minimum.
-    let b = right.iter().copied().min_by(f64::total_cmp).unwrap_or(a);
-    a + (h - lo as f64) * (b - a)
-}
-
 /// Order-preserving map of `f64` to `u64`: `total_order_key(x) < total_order_key(y)`
 /// exactly when `x.total_cmp(&y)` is `Less` (IEEE 754 totalOrder: −NaN < −∞ < … < −0 <
 /// +0 < … < +∞ < +NaN). Negative numbers have all bits flipped, the others the sign bit set.
@@ -378,7 +360,7 @@ impl Summary {
     }
 
     /// The 5, 50 and 95 % quantiles of `values` (type 7, as
-    /// [`quantile_sorted`] and [`quantile_select`] give them, bit for bit).
+    /// [`quantile_sorted`] gives them after sorting, bit for bit).
     /// The six order statistics they interpolate come from one
     /// [`order_statistics`] call: a counting pass and a few small selections
     /// instead of three selections over the whole data (the page summarises
@@ -510,13 +492,9 @@ mod tests {
                 .collect();
             let mut sorted = data.clone();
             sorted.sort_by(f64::total_cmp);
-            for p in [0.0, 0.05, 0.5, 0.95, 1.0, 0.333] {
-                let mut work = data.clone();
-                assert_eq!(quantile_select(&mut work, p).to_bits(), quantile_sorted(&sorted, p).to_bits(), "n {n} p {p}");
-            }
             let q = Summary::quantiles(&data);
             for (k, p) in [0.05, 0.5, 0.95].into_iter().enumerate() {
-                assert_eq!(q[k].to_bits(), quantile_sorted(&sorted, p).to_bits(), "nested: n {n} p {p}");
+                assert_eq!(q[k].to_bits(), quantile_sorted(&sorted, p).to_bits(), "n {n} p {p}");
             }
         }
     }
