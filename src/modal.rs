@@ -191,21 +191,18 @@ fn rayleigh_eigenpairs(sys: &SystemMatrices, modal: &ModalAnalysis) -> Option<([
     // modal poles leave out; a perturbation step in them starts each
     // iteration closer (one step fewer).
     let ct = modal.shapes.transpose() * sys.damping * modal.shapes;
-    let start = |j: usize, l0: Complex| -> (Complex, Vector4<Complex>) {
-        perturbed_start(modal, &ct, j, l0)
-    };
     let mut pairs: Vec<(Complex, Vector4<Complex>)> = Vec::with_capacity(8);
     for j in 0..4 {
         let (w, z) = (modal.omega_rad_s[j], modal.zeta[j]);
         if z < 1.0 {
-            let (l0, u0) = start(j, Complex::new(-z * w, w * (1.0 - z * z).sqrt()));
+            let (l0, u0) = perturbed_start(modal, &ct, j, Complex::new(-z * w, w * (1.0 - z * z).sqrt()));
             let (l, u) = rayleigh_iteration(sys, l0, u0)?;
             pairs.push((l, u));
             pairs.push((l.conj(), u.map(|x| x.conj())));
         } else {
             let r = (z * z - 1.0).sqrt();
             for l0 in [-w * (z + r), -w / (z + r)] {
-                let (l0, u0) = start(j, Complex::new(l0, 0.0));
+                let (l0, u0) = perturbed_start(modal, &ct, j, Complex::new(l0, 0.0));
                 pairs.push(rayleigh_iteration(sys, l0, u0)?);
             }
         }
@@ -239,15 +236,16 @@ fn perturbed_start(modal: &ModalAnalysis, ct: &Matrix4<f64>, j: usize, l0: Compl
         shift += t * t / d(l, l0);
     }
     let lam = l0 + shift / (l0 * 2.0 + ct[(j, j)]);
-    let mut u: Vector4<Complex> = modal.shapes.column(j).map(|x| Complex::new(x, 0.0));
+    let phi = |l: usize| -> Vector4<Complex> { modal.shapes.column(l).map(|x| Complex::new(x, 0.0)) };
+    let mut u = phi(j);
     for l in (0..4).filter(|&l| l != j) {
         let eps = -(lam * ct[(l, j)]) / d(l, lam);
-        u += modal.shapes.column(l).map(|x| Complex::new(x, 0.0)) * eps;
+        u += phi(l) * eps;
     }
     if lam.re.is_finite() && lam.im.is_finite() && u.iter().all(|x| x.re.is_finite() && x.im.is_finite()) {
         (lam, u)
     } else {
-        (l0, modal.shapes.column(j).map(|x| Complex::new(x, 0.0)))
+        (l0, phi(j))
     }
 }
 
