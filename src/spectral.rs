@@ -417,6 +417,8 @@ fn log_ratio(z1: Complex, z2: Complex) -> Complex {
 struct BandKernel {
     /// `1/a − 1/b` = ∫ dω/ω².
     inv_diff: f64,
+    /// `√(1/a − 1/b)` = ‖1/ω‖ on [a, b], for the cancellation bounds.
+    inv_norm: f64,
     /// `(conj L_k − ln(b/a)) / conj q_k` = ∫ dω / (ω (ω − q̄_k)).
     v: [Complex; 8],
     /// `(L_k − conj L_l)/(q_k − q̄_l)` = ∫ dω / ((ω − q_k)(ω − q̄_l)), Hermitian:
@@ -441,7 +443,8 @@ impl BandKernel {
             }
         }
         let norms = std::array::from_fn(|k| max_num(0.0, w[k][k].re).sqrt());
-        BandKernel { inv_diff: 1.0 / a - 1.0 / b, v, w, norms }
+        let inv_diff = 1.0 / a - 1.0 / b;
+        BandKernel { inv_diff, inv_norm: inv_diff.sqrt(), v, w, norms }
     }
 
     /// The integral `‖g₀/ω + Σ s_k/(ω − q_k)‖²` and, by the triangle
@@ -449,7 +452,7 @@ impl BandKernel {
     /// bounds how much rounding the partial fractions' cancellation amplifies.
     fn integrate_with_bound(&self, g0: Complex, s: &[Complex; 8]) -> (f64, f64) {
         // √(norm_sqr) rather than hypot: sqrt is exact everywhere and far cheaper.
-        let mut bound = g0.norm_sqr().sqrt() * self.inv_diff.sqrt();
+        let mut bound = g0.norm_sqr().sqrt() * self.inv_norm;
         for k in 0..8 {
             bound += s[k].norm_sqr().sqrt() * self.norms[k];
         }
@@ -491,9 +494,6 @@ struct ModalGram {
     cross: [f64; 4],
     /// `B_j = Σ_{p∈j} |σ_p| ‖1/(ω − q_p)‖`: the norm bound of each basis function, per kind.
     bounds: [[f64; 4]; 2],
-    /// `√(1/a − 1/b)` = ‖1/ω‖.
-    inv_norm: f64,
-    inv_diff: f64,
 }
 
 impl ModalGram {
@@ -528,7 +528,7 @@ impl ModalGram {
             }
         }
         let cross = std::array::from_fn(|j| (sigma[0][2 * j].conj() * kernel.v[2 * j] + sigma[0][2 * j + 1].conj() * kernel.v[2 * j + 1]).im);
-        ModalGram { gram, cross, bounds, inv_norm: kernel.inv_diff.sqrt(), inv_diff: kernel.inv_diff }
+        ModalGram { gram, cross, bounds }
     }
 }
 
@@ -684,11 +684,11 @@ fn modal_basis_integrals(pr: &PoleResidue, m: &ModalResidues, kernel: &BandKerne
             for j in 0..4 {
                 cross += c_phi[j] * gram.cross[j] * (gamma[0] * a[0][j] + gamma[1] * a[1][j]);
             }
-            sum += (gamma[0] * gamma[0] + gamma[1] * gamma[1]) * gram.inv_diff + 2.0 * cross;
+            sum += (gamma[0] * gamma[0] + gamma[1] * gamma[1]) * kernel.inv_diff + 2.0 * cross;
         }
         let mut bound = 0.0;
         for i in 0..2 {
-            let mut b = gamma[i].abs() * gram.inv_norm;
+            let mut b = gamma[i].abs() * kernel.inv_norm;
             for j in 0..4 {
                 b += (c_phi[j] * a[i][j]).abs() * gram.bounds[kind][j];
             }
@@ -726,9 +726,8 @@ fn rank_one_integrals(pr: &PoleResidue, r: &RankOne, kernel: &BandKernel, maps: 
             }
         }
     }
-    let inv_norm = kernel.inv_diff.sqrt();
     if let Some(pairs) = r.pairs {
-        return paired_integrals(pr, r, &pairs, &h, &t, &e, kernel.inv_diff, inv_norm, maps);
+        return paired_integrals(pr, r, &pairs, &h, &t, &e, kernel, maps);
     }
     each_output(maps, |map| {
         let kind = usize::from(map.acceleration);
@@ -755,7 +754,7 @@ fn rank_one_integrals(pr: &PoleResidue, r: &RankOne, kernel: &BandKernel, maps: 
         let ynorm: [f64; 8] = y.map(|x| x.norm_sqr().sqrt());
         let mut bound = 0.0;
         for i in 0..2 {
-            let mut b = gamma[i].abs() * inv_norm;
+            let mut b = gamma[i].abs() * kernel.inv_norm;
             for k in 0..8 {
                 b += ynorm[k] * t[kind][i][k];
             }
@@ -779,8 +778,7 @@ fn paired_integrals(
     h: &[[[Complex; 8]; 8]; 2],
     t: &[[[f64; 8]; 2]; 2],
     e: &[[Complex; 8]; 2],
-    inv_diff: f64,
-    inv_norm: f64,
+    kernel: &BandKernel,
     maps: &[OutputMap; N_RESPONSES],
 ) -> ([f64; N_RESPONSES], f64) {
     let zero = Complex::new(0.0, 0.0);
@@ -818,11 +816,11 @@ fn paired_integrals(
             for (a, &(ka, ka2)) in pairs.iter().enumerate() {
                 cross += y[a].conj() * (e[0][ka] * gamma[0] + e[1][ka] * gamma[1]) + y[a] * (e[0][ka2] * gamma[0] + e[1][ka2] * gamma[1]);
             }
-            sum += (gamma[0] * gamma[0] + gamma[1] * gamma[1]) * inv_diff + 2.0 * cross.re;
+            sum += (gamma[0] * gamma[0] + gamma[1] * gamma[1]) * kernel.inv_diff + 2.0 * cross.re;
         }
         let mut bound = 0.0;
         for i in 0..2 {
-            let mut b = gamma[i].abs() * inv_norm;
+            let mut b = gamma[i].abs() * kernel.inv_norm;
             for a in 0..4 {
                 b += y[a].norm_sqr().sqrt() * tp[kind][i][a];
             }
