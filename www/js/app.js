@@ -248,31 +248,34 @@ async function boot() {
 
   /** An empty histogram grid for the outputs of `job`'s method. */
   function newGrid(job) {
-    const grid = createHistogramGrid(byId('histograms'), wasm.outputInfo(job.cfg.method), wasm);
+    const grid = createHistogramGrid(byId('histograms'), job.outputs, wasm);
     grid.setFreqUnit(freqUnit());
     return grid;
   }
 
+  /** The same output columns in the same order (what a job's plots and tables were built for). */
+  const sameOutputs = (a, b) => a.length === b.length && a.every((o, i) => o.key === b[i].key);
+
   function showJob(job) {
-    const outputs = wasm.outputInfo(job.cfg.method);
-    // Same outputs (same method): keep the histogram plots and the tables and give them the new data.
-    const keep = shown && shown.grid && shown.grid.hasOutputs(outputs) ? shown.grid : null;
-    const keepTables = shown && shown.table && shown.fosm && shown.table.hasOutputs(outputs) && shown.fosm.hasOutputs(outputs)
-      ? { table: shown.table, fosm: shown.fosm } : null;
+    job.outputs = wasm.outputInfo(job.cfg.method);
+    // Same outputs (same method): keep the histogram plots and the tables, emptied, for the new data.
+    const kept = shown && sameOutputs(shown.outputs, job.outputs) ? shown : null;
     if (shown) {
-      if (shown.grid && !keep) shown.grid.destroy();
-      if (keep) keep.reset(); // before the old accumulator is freed: the grid must not redraw from it
+      if (kept) kept.grid.reset(); // before the old accumulator is freed: the grid must not redraw from it
+      else shown.grid.destroy();
       if (shown.acc && shown !== lastComplete) shown.acc.free();
     }
     shown = job;
-    if (keepTables) {
-      job.table = keepTables.table;
-      job.fosm = keepTables.fosm;
+    if (kept) {
+      job.grid = kept.grid;
+      job.table = kept.table;
+      job.fosm = kept.fosm;
       job.table.reset();
       job.fosm.reset();
     } else {
-      job.table = createSummaryTable(byId('summary-wrap'), outputs);
-      job.fosm = createFosmTable(fosmContainer(byId('run-notes')), outputs);
+      job.table = createSummaryTable(byId('summary-wrap'), job.outputs);
+      job.fosm = createFosmTable(fosmContainer(byId('run-notes')), job.outputs);
+      job.grid = newGrid(job);
     }
     try {
       job.fosm.setFosm(wasm.fosm(job.cfg)); // instant: there while the Monte Carlo runs
@@ -280,7 +283,6 @@ async function boot() {
       job.fosm.setFosm(null, messageOf(e));
     }
     byId('hist-section').hidden = false;
-    job.grid = keep || newGrid(job);
     byId('hist-note').textContent = 'Bars: counts per bin over the kept samples; curve: the fitted normal distribution (mean and std of all samples).';
     applyBounds(job);
     byId('psd-section').hidden = true;

@@ -36,7 +36,7 @@ export function fosmContainer(after) {
 /**
  * The FOSM table for `outputs` (outputInfo of the run's method), in `container`,
  * kept for the next run with the same outputs (`reset`).
- * @returns {{hasOutputs(list), reset(), setFosm(fosm|null, error?), update(summary)}}
+ * @returns {{reset(), setFosm(fosm|null, error?), update(summary)}}
  */
 export function createFosmTable(container, outputs) {
   const cells = []; // {key, stat, mcStat, value, diff, td}
@@ -109,12 +109,7 @@ export function createFosmTable(container, outputs) {
     }
   }
 
-  const keys = new Set(outputs.map((o) => o.key));
   return {
-    /** True when the table was built for exactly these outputs. */
-    hasOutputs(list) {
-      return list.length === keys.size && list.every((o) => keys.has(o.key));
-    },
     /** Empty again, for a new run: no estimates, no Monte-Carlo statistics. */
     reset() {
       fosm = null;

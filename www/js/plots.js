@@ -161,10 +161,6 @@ export function createHistogramGrid(container, outputs, bindings) {
   }
 
   return {
-    /** True when this grid shows exactly these outputs (it can be reused for a new run). */
-    hasOutputs(list) {
-      return list.length === cards.size && list.every((o) => cards.has(o.key));
-    },
     /**
      * Keep the plots for a new run instead of rebuilding them (20 uPlot
      * instances per run): forget the old data, show the old curves dimmed

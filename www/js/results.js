@@ -53,12 +53,7 @@ export function createSummaryTable(container, outputs) {
     table.append(tb);
   }
   replace(container, table);
-  const keys = new Set(outputs.map((o) => o.key));
   return {
-    /** True when the table was built for exactly these outputs. */
-    hasOutputs(list) {
-      return list.length === keys.size && list.every((o) => keys.has(o.key));
-    },
     /** Back to '—' everywhere, for a new run. */
     reset() {
       for (const td of cells.values()) td.textContent = '—';
