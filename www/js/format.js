@@ -36,9 +36,11 @@ export function int(n) {
   return INT_FORMAT.format(n).replace(/,/g, '\u202f');
 }
 
-/** A duration in seconds as "12 s", "3 min 05 s". */
+/** A duration in seconds as "47 ms", "2.5 s", "12 s", "3 min 05 s". */
 export function duration(seconds) {
   if (!Number.isFinite(seconds) || seconds < 0) return '—';
+  // Below a second in milliseconds: a 10 000-sample run takes ~50 ms, which "0.0 s" hid.
+  if (seconds < 1) return `${Math.round(seconds * 1000)} ms`;
   if (seconds < 10) return `${seconds.toFixed(1)} s`;
   if (seconds < 60) return `${Math.round(seconds)} s`;
   const m = Math.floor(seconds / 60);
