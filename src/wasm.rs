@@ -209,6 +209,16 @@ impl Accumulator {
             .map_err(js_err)
     }
 
+    /// Compute batch `index` of this accumulator's own run and add it, without
+    /// the values leaving wasm: a worker reducing a whole run itself (the paper
+    /// study's rows) needs no `Runner` and no copies through JS. The same
+    /// numbers as [`Runner::run_batch`] then [`Accumulator::add_batch`].
+    #[wasm_bindgen(js_name = computeBatch)]
+    pub fn compute_batch(&mut self, index: usize) -> Result<(), JsError> {
+        let b = self.spec.run_batch(index).map_err(js_err)?;
+        self.acc.add(b).map_err(js_err)
+    }
+
     /// Number of batches of the run (what [`Runner::n_batches`] gives for the same config).
     #[wasm_bindgen(getter, js_name = nBatches)]
     pub fn n_batches(&self) -> usize {

@@ -42,3 +42,25 @@ fn bindings_reject_bad_config_with_the_field_named() {
     let text: String = js_sys::Error::from(wasm_bindgen::JsValue::from(err)).message().into();
     assert!(text.contains("road.speed"), "{text}");
 }
+
+#[wasm_bindgen_test]
+fn accumulator_compute_batch_equals_the_native_fixture() {
+    // The binding a worker uses to reduce a whole run itself (the paper study's
+    // rows): the same numbers as Runner batches merged on the main thread.
+    let cfg = js_sys::JSON::parse(include_str!("fixtures/small_config.json")).unwrap();
+    let mut acc = halfcar::wasm::Accumulator::new(cfg).unwrap();
+    let n = acc.n_batches();
+    assert!(n > 1, "the fixture has several batches");
+    for b in 0..n {
+        acc.compute_batch(b).unwrap();
+    }
+    assert!(acc.is_complete());
+    assert!(acc.compute_batch(n).is_err(), "an index past the run is rejected");
+    assert!(acc.compute_batch(0).is_err(), "a batch cannot be added twice");
+    let summary = acc.summary().unwrap();
+    let text: String = js_sys::JSON::stringify(&summary).unwrap().into();
+    let got: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let mut want: serde_json::Value = serde_json::from_str(include_str!("fixtures/small_run.json")).unwrap();
+    want["version"] = got["version"].clone();
+    assert_same(&got, &want, "");
+}
