@@ -124,14 +124,27 @@ test('the paper study: 14 rows equal `halfcar paper`, Tables 2 and 3 rendered', 
 test('the study as one pool job: cancel mid-way, a crashing worker during it, then the CLI numbers', async () => {
   const { page, errors } = await openPage(browser.context, server.url);
   await page.click('#tab-study');
-  // Cancel while it runs: the text says how many rows were done, nothing is thrown at the page.
+  // Rows long enough (~0.3 s each per worker) for the progress inside a row to show before any
+  // row is done; cancel then: the text says how many rows were done, nothing is thrown at the
+  // page, and the workers busy with a row are restarted instead of finishing it.
   const cancelled = await page.evaluate(async () => {
-    const p = window.halfcar.study({ samples: 20000, seed: 5 }, { workers: 2 });
-    await new Promise((r) => setTimeout(r, 150));
+    const p = window.halfcar.study({ samples: 100000, seed: 5 }, { workers: 2 });
+    const started = performance.now();
+    let progress = 0;
+    while (performance.now() - started < 5000 && progress === 0) {
+      await new Promise((r) => setTimeout(r, 20));
+      progress = document.querySelector('#study-progress').value;
+    }
+    const rowsShown = document.querySelectorAll('#table3-table tbody tr').length;
     window.halfcar.cancel();
-    try { await p; return 'finished'; } catch (e) { return e && e.cancelled ? 'cancelled' : String(e); }
+    let outcome;
+    try { await p; outcome = 'finished'; } catch (e) { outcome = e && e.cancelled ? 'cancelled' : String(e); }
+    return { outcome, progress, rowsShown, pool: window.halfcar._test.poolInfo() };
   });
-  assert.equal(cancelled, 'cancelled');
+  assert.equal(cancelled.outcome, 'cancelled');
+  assert.ok(cancelled.progress > 0 && cancelled.progress < 200000, `progress within the first rows: ${cancelled.progress}`);
+  assert.equal(cancelled.rowsShown, 0, 'no row was done when the progress first moved');
+  assert.equal(cancelled.pool.inflight, 0, 'the busy workers were restarted, nothing left in flight');
   assert.match(await page.textContent('#study-progress-text'), /^Cancelled after \d+ of 14 rows\.$/);
   // A worker that crashes during the study: replaced, its batch retried, rows still exact and in order.
   const rows = await page.evaluate(() => {

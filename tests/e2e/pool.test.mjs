@@ -9,7 +9,7 @@ import { createBatchServer } from '../../www/js/batch-loop.js';
 
 /** Bindings whose Runner makes a batch [runTag, index] per sample. */
 function fakeBindings() {
-  return {
+  const b = {
     initSync() {},
     version: () => 'fake',
     Runner: class {
@@ -24,31 +24,63 @@ function fakeBindings() {
       }
       free() {}
     },
+    // A study row: `config.batches` batches of `config.ms` milliseconds of busy work each.
+    Accumulator: class {
+      constructor(config) {
+        this.config = config;
+        this.merged = 0;
+        bindings.live += 1;
+      }
+      get nBatches() { return this.config.batches; }
+      get mergedSamples() { return this.merged * 10; }
+      computeBatch(b) {
+        if (b !== this.merged) throw new Error(`batch ${b} out of order`);
+        if (b === this.config.failAt) throw new Error(`sample ${b * 10} (eigen): not finite`);
+        const until = Date.now() + this.config.ms;
+        while (Date.now() < until) { /* busy, as the wasm is */ }
+        this.merged += 1;
+        bindings.computed.push([this.config.tag, b]);
+      }
+      studyRow(varied) { return { comparison: { varied }, summary: { tag: this.config.tag, samples: this.merged * 10 } }; }
+      free() { bindings.live -= 1; }
+    },
+    live: 0,
+    computed: [],
   };
+  const bindings = b;
+  return b;
 }
 
 const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
 
-/** A Worker-like object: messages handled after a random delay; `crashOn(msg)` decides to die instead. */
-function fakeWorker(bindings, { crashOn = () => false, maxDelay = 3 } = {}) {
+/**
+ * A Worker-like object: messages handled after a random delay; `crashOn(msg)` decides to die instead.
+ * `yields`: a study row gives the thread back between its batches (these fake workers share the
+ * test's thread, where real ones run beside it).
+ */
+function fakeWorker(bindings, { crashOn = () => false, maxDelay = 3, yields = false } = {}) {
   let dead = false;
+  let queue = Promise.resolve(); // messages wait for a study row, as in a worker
   const w = {
     onmessage: null,
     onerror: null,
     postMessage(msg) {
       setTimeout(() => {
-        if (dead) return;
-        if (crashOn(msg)) {
-          dead = true;
-          if (w.onerror) w.onerror({ message: `crash on batch ${msg.index}` });
-          return;
-        }
-        server.handle(msg);
+        queue = queue.then(() => {
+          if (dead) return undefined;
+          if (crashOn(msg)) {
+            dead = true;
+            if (w.onerror) w.onerror({ message: `crash on batch ${msg.index}` });
+            return undefined;
+          }
+          return server.handle(msg);
+        });
       }, Math.random() * maxDelay);
     },
     terminate() { dead = true; },
   };
-  const server = createBatchServer(bindings, (data) => setTimeout(() => !dead && w.onmessage && w.onmessage({ data }), Math.random() * maxDelay));
+  const hooks = yields ? { pause: () => new Promise((r) => setTimeout(() => r(dead), 0)) } : {};
+  const server = createBatchServer(bindings, (data) => setTimeout(() => !dead && w.onmessage && w.onmessage({ data }), Math.random() * maxDelay), hooks);
   return w;
 }
 
@@ -180,5 +212,96 @@ test('pool.call runs a whitelisted binding on a worker', async () => {
   const pool = createPool({ module: {}, createWorker: () => fakeWorker(bindings), createFallback: () => assert.fail('no fallback') });
   assert.deepEqual(await pool.call('psdBand', { tag: 3 }, 7), { points: 7, tag: 3 });
   await assert.rejects(pool.call('defaultConfig'), /not callable/);
+  pool.terminate();
+});
+
+/** A study of `n` rows of `batches` × `ms`, rows tagged by `tag`. */
+function studyConfig(tag, n, batches, ms, failAt) {
+  const rows = Array.from({ length: n }, (_, i) => ({ tag: tag + i, batches, ms, failAt: i === 2 ? failAt : undefined }));
+  return { rows, varied: rows.map((_, i) => `row${i}`) };
+}
+
+test('the study: one unit per row, summarised in the worker, progress inside long rows', async () => {
+  const bindings = fakeBindings();
+  const pool = createPool({ module: {}, createWorker: () => fakeWorker(bindings), createFallback: () => assert.fail('no fallback') });
+  const rows = new Map();
+  const progress = [];
+  await pool.run(studyConfig(100, 6, 40, 4), {
+    nBatches: 6, size: 2, kind: 'study', depth: 1, longTasks: true,
+    onBatch: (m) => {
+      assert.ok(!rows.has(m.index), `row ${m.index} delivered twice`);
+      assert.equal(m.values, undefined, 'no samples cross to the main thread');
+      rows.set(m.index, m);
+    },
+    onProgress: (m) => progress.push(m),
+  });
+  assert.deepEqual([...rows.keys()].sort(), [0, 1, 2, 3, 4, 5]);
+  for (const [i, m] of rows) {
+    assert.deepEqual(m.row, { comparison: { varied: `row${i}` }, summary: { tag: 100 + i, samples: 400 } });
+    assert.equal(m.count, 400);
+  }
+  // 40 batches of 4 ms: a row takes ~160 ms, so it reports once or twice (every 100 ms) before it is done.
+  assert.ok(progress.length >= 6, `progress messages: ${progress.length}`);
+  for (const m of progress) assert.ok(m.samples > 0 && m.samples < 400 && m.index >= 0 && m.index < 6);
+  assert.equal(bindings.live, 0, 'every row accumulator freed');
+  // A row that fails fails the study with the core's message.
+  await assert.rejects(
+    pool.run(studyConfig(200, 4, 5, 0, 3), { nBatches: 4, size: 2, kind: 'study', depth: 1, longTasks: true, onBatch: () => {} }),
+    /sample 30 \(eigen\)/,
+  );
+  pool.terminate();
+});
+
+test('the study: cancel restarts the workers busy with a row; the next run gets only its own rows', async () => {
+  const bindings = fakeBindings();
+  bindings.psdBand = (cfg, points) => ({ points, tag: cfg.tag });
+  let made = 0;
+  const pool = createPool({ module: {}, createWorker: () => { made += 1; return fakeWorker(bindings, { yields: true }); }, createFallback: () => assert.fail('no fallback') });
+  const first = pool.run(studyConfig(300, 4, 500, 1), { nBatches: 4, size: 2, kind: 'study', depth: 1, longTasks: true, onBatch: () => assert.fail('no row of the cancelled study') });
+  await sleep(50); // both workers are in their first row (500 batches of 1 ms)
+  assert.equal(made, 2);
+  assert.ok(bindings.computed.length > 0, 'the rows have started');
+  const call = pool.call('psdBand', { tag: 9 }, 5); // queued behind a row
+  await sleep(10);
+  const before = bindings.computed.length;
+  pool.cancel('by the test');
+  await assert.rejects(first, (e) => e.cancelled);
+  assert.deepEqual(await call, { points: 5, tag: 9 }, 'a call waiting behind the row is answered by the new worker');
+  assert.equal(made, 4, 'both busy workers replaced');
+  assert.equal(pool.info.inflight, 0);
+  await sleep(20);
+  assert.ok(bindings.computed.length <= before + 2, 'the replaced workers\' rows stopped');
+  const seen = [];
+  await pool.run(studyConfig(400, 3, 2, 0), { nBatches: 3, size: 2, kind: 'study', depth: 1, longTasks: true, onBatch: (m) => seen.push(m.row.summary.tag) });
+  assert.deepEqual(seen.sort(), [400, 401, 402]);
+  pool.terminate();
+});
+
+test('the study on the main-thread executor: a row yields between its batches and stops when cancelled', async () => {
+  const bindings = fakeBindings();
+  const pool = createPool({
+    module: {},
+    createWorker: () => { throw new Error('no workers here'); },
+    createFallback: () => createMainThreadExecutor(bindings, createBatchServer),
+  });
+  let ticks = 0;
+  const ticker = setInterval(() => { ticks += 1; }, 5);
+  const rows = [];
+  await pool.run(studyConfig(500, 2, 30, 2), { nBatches: 2, size: 2, kind: 'study', depth: 1, longTasks: true, onBatch: (m) => rows.push(m.row.summary) });
+  clearInterval(ticker);
+  assert.deepEqual(rows.map((r) => r.samples), [300, 300]);
+  // 60 batches of 2 ms: other tasks ran in between (a blocking row would let the ticker run ~once).
+  assert.ok(ticks >= 10, `timer ticks during the rows: ${ticks}`);
+  // Cancel mid-row: the row stops at its next batch, no more batches are computed.
+  bindings.computed.length = 0;
+  const run = pool.run(studyConfig(600, 2, 1000, 1), { nBatches: 2, size: 1, kind: 'study', depth: 1, longTasks: true, onBatch: () => assert.fail('cancelled') });
+  await sleep(40);
+  pool.cancel();
+  await assert.rejects(run, (e) => e.cancelled);
+  const atCancel = bindings.computed.length;
+  assert.ok(atCancel > 0 && atCancel < 1000, `batches computed before the cancel: ${atCancel}`);
+  await sleep(40);
+  assert.ok(bindings.computed.length <= atCancel + 1, 'the cancelled row stopped');
+  assert.equal(bindings.live, 0, 'its accumulator freed');
   pool.terminate();
 });

@@ -3,7 +3,7 @@
 
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { useServerAndBrowser, openPage, cliRun, smallConfig } from './helpers.mjs';
+import { useServerAndBrowser, openPage, cliRun, cliPaper, smallConfig } from './helpers.mjs';
 
 let server;
 let browser;
@@ -204,6 +204,13 @@ test('without workers the page computes on the main thread, with a notice', asyn
   assert.deepStrictEqual(got.outputs, cliRun(cfg).outputs);
   assert.match(await page.textContent('#notices'), /Web workers are not available .*workers are blocked by the test.*main thread/);
   assert.equal(await page.evaluate(() => window.halfcar._test.poolInfo().mainThread), true);
+  // The paper study too: its rows run on the main thread between frames, with the CLI numbers.
+  const rows = await page.evaluate(() => window.halfcar.study({ samples: 1500, seed: 4 }, { workers: 2 }));
+  const paper = cliPaper(['--samples', '1500', '--seed', '4']);
+  assert.equal(rows.length, 14);
+  for (let i = 0; i < rows.length; i += 1) {
+    assert.deepStrictEqual(rows[i].summary.outputs, paper.rows[i].outputs, `row ${rows[i].varied}`);
+  }
   // The UI run and Cancel work there too.
   await page.fill('#samples', '200000');
   await page.click('#run');

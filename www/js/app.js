@@ -3,7 +3,7 @@
 // does DOM, state and scheduling.
 
 import init, * as wasm from '../pkg/halfcar.js';
-import { createBatchServer, rowOf } from './batch-loop.js';
+import { createBatchServer } from './batch-loop.js';
 import { createPool, createMainThreadExecutor } from './pool.js';
 import { createForm, configFromHash, configFromText, hashOf, HASH_PREFIX } from './state.js';
 import { createHistogramGrid, createPsdPlot, drawModeShapes } from './plots.js';
@@ -16,7 +16,6 @@ import { h, byId } from './dom.js';
 import { int, duration, message as messageOf } from './format.js';
 
 const PLOT_INTERVAL_MS = 200; // redraw tables and plots at most this often during a run
-const STUDY_DEPTH = 6; // batches in flight per worker during the paper study
 const PSD_POINTS = 160;
 const PSD_SAMPLES = 500;
 
@@ -164,30 +163,30 @@ async function boot() {
   }
 
   /**
-   * The paper study's rows as one pool run (kind 'study'), so that workers
-   * go on with the next rows while a finished row is summarised and drawn.
-   * Calls `onRow(i, acc)` once per row, in row order, as soon as row i and
-   * all rows before it are merged; the accumulators are freed afterwards.
+   * The paper study's rows as one pool run (kind 'study'): each worker runs
+   * and summarises whole rows (batch-loop.js), so the main thread receives
+   * one small summary per row and no samples. Calls `onRow(i, {comparison,
+   * summary})` once per row, in row order, as soon as row i and all rows
+   * before it are done.
    * @param rows        [{varied, config}] (paperStudyRows)
-   * @param o.onMerged  (samples merged over all rows) => void
+   * @param o.onMerged  (samples done over all rows) => void
    * @returns {Promise<void>}  rejects with CancelledError when cancelled, or with onRow's error
    */
   async function accumulateStudy(rows, { onMerged, onRow, workers } = {}) {
-    // paperStudyRows gives complete configs (the Accumulators below validate them).
-    const cfgs = rows.map((r) => r.config);
-    const offsets = []; // first batch of each row, numbered across the rows
-    const left = []; // batches of each row not merged yet
-    const accs = [];
+    const done = rows.map(() => null); // {comparison, summary} of each finished row
+    const partial = rows.map(() => 0); // samples of each row done so far
     let next = 0;
-    let merged = 0;
     let failed = null;
     let closed = false;
+    const report = () => {
+      if (onMerged) onMerged(partial.reduce((a, b) => a + b, 0));
+    };
     const emitReady = () => {
-      while (!closed && !failed && next < cfgs.length && left[next] === 0) {
+      while (!closed && !failed && next < rows.length && done[next]) {
         const i = next;
         next += 1;
         try {
-          onRow(i, accs[i]);
+          onRow(i, done[i]);
         } catch (e) {
           failed = e;
           pool.cancel('a study row could not be shown');
@@ -195,30 +194,25 @@ async function boot() {
       }
     };
     try {
-      let total = 0;
-      for (const c of cfgs) {
-        const acc = new wasm.Accumulator(c);
-        accs.push(acc);
-        offsets.push(total);
-        left.push(acc.nBatches);
-        total += acc.nBatches;
-      }
-      await pool.run({ rows: cfgs, offsets }, {
-        nBatches: total,
+      await pool.run({ rows: rows.map((r) => r.config), varied: rows.map((r) => r.varied) }, {
+        nBatches: rows.length,
         size: Math.max(1, Math.min(8, Number(workers) || form.workers())),
         kind: 'study',
-        // Enough work queued in each worker to cover a row's summary and table
-        // rendering on the main thread (~10 ms) without running dry.
-        depth: STUDY_DEPTH,
+        // One row per worker at a time: the rows end together, and a
+        // cancelled study restarts the busy workers (longTasks).
+        depth: 1,
+        longTasks: true,
+        onProgress: (m) => {
+          partial[m.index] = m.samples;
+          report();
+        },
         onBatch: (b) => {
-          const row = rowOf(offsets, b.index);
-          accs[row].addBatch(b.index - offsets[row], b.count, b.values, b.redraws, b.quadratureFallbacks);
-          merged += b.count;
-          left[row] -= 1;
-          if (onMerged) onMerged(merged);
-          // After the pool has handed out the next batches (it does so when
-          // this message handler returns).
-          if (left[row] === 0 && row === next) queueMicrotask(emitReady);
+          done[b.index] = b.row;
+          partial[b.index] = b.count;
+          report();
+          // After the pool has handed out the next row (it does so when this
+          // message handler returns).
+          if (b.index === next) queueMicrotask(emitReady);
         },
       });
       emitReady();
@@ -226,7 +220,6 @@ async function boot() {
       throw failed || e;
     } finally {
       closed = true;
-      for (const a of accs) a.free();
     }
     if (failed) throw failed;
   }

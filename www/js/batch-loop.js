@@ -13,14 +13,17 @@
 //   out {type:'ready', version} | {type:'error', kind:'crash', message}
 //   in  {type:'run', runId, config, kind?} make the Runner of a run (replaces the old one);
 //                                         kind 'sobol': a SobolRunner (values only, no redraws);
-//                                         kind 'study': config {rows: [config], offsets: [first
-//                                         batch of each row]}, one Runner per row (made on the row's
-//                                         first batch), batch indices
-//                                         numbered across the rows (the paper study as one run,
-//                                         so the workers never wait between rows)
+//                                         kind 'study': config {rows: [config], varied: [key]}, the
+//                                         paper study's rows; a "batch" is then a whole row,
+//                                         computed and summarised here (Accumulator.computeBatch,
+//                                         studyRow), so no sample crosses to the main thread
 //   in  {type:'batch', runId, index}      compute one batch of that run
 //   out {type:'batch', runId, index, count, values, redraws, quadratureFallbacks}
 //       (values and redraws are Float64Arrays whose buffers are transferred)
+//   out {type:'batch', runId, index, count, row}   (kind 'study': row = studyRow's
+//       {comparison, summary}, count = the row's samples)
+//   out {type:'progress', runId, index, samples}  (kind 'study': samples of row `index` done
+//       so far, at most every PROGRESS_MS while a row runs)
 //   out {type:'stale', runId, index}      the batch belongs to a run that is no longer current here
 //   out {type:'error', kind, runId, index, message}
 //       kind 'compute': the core rejected the work (deterministic, e.g. a sample
@@ -32,40 +35,40 @@
 
 const CALLABLE = ['psdBand', 'meanVehicle', 'fosm', 'intervalBounds'];
 
-/**
- * Row of a global batch index: the last row whose first batch is ≤ index.
- * @param offsets  first global batch index of each row, ascending, offsets[0] = 0
- */
-export function rowOf(offsets, index) {
-  let lo = 0;
-  let hi = offsets.length - 1;
-  while (lo < hi) {
-    const mid = (lo + hi + 1) >> 1;
-    if (offsets[mid] <= index) lo = mid;
-    else hi = mid - 1;
-  }
-  return lo;
-}
+/** Milliseconds between progress messages while a study row runs. */
+const PROGRESS_MS = 100;
 
 /**
- * Runners of several configs behind one Runner interface (kind 'study').
- * Each row's Runner is made on its first batch, so the first batch starts
- * without waiting for all fourteen.
+ * The paper study's rows (kind 'study'): "batch" i is the whole row i, run
+ * into an Accumulator and summarised here. A row is one unit so that its
+ * batches merge in order in one place whatever the number of workers (the
+ * numbers stay those of `halfcar paper`), and so that the main thread only
+ * receives 14 small summaries instead of every sample.
  */
-function studyRunner(bindings, { rows, offsets }) {
-  const runners = rows.map(() => null);
+function studyRunner(bindings, { rows, varied }, post, hooks) {
   return {
-    runBatch(index) {
-      const row = rowOf(offsets, index);
-      if (!runners[row]) runners[row] = new bindings.Runner(rows[row]);
-      const b = runners[row].runBatch(index - offsets[row]);
-      // The same fields, with the index numbered across the rows.
-      return {
-        index, count: b.count, values: b.values, redraws: b.redraws, quadratureFallbacks: b.quadratureFallbacks,
-        free: () => b.free(),
-      };
+    async runRow(runId, index) {
+      const acc = new bindings.Accumulator(rows[index]);
+      try {
+        const n = acc.nBatches;
+        let last = Date.now();
+        for (let b = 0; b < n; b += 1) {
+          acc.computeBatch(b);
+          // The main-thread executor yields between batches (a worker does not:
+          // it would only delay the row); a terminated executor stops here.
+          if (hooks.pause && b + 1 < n && await hooks.pause()) return null;
+          const now = Date.now();
+          if (now - last >= PROGRESS_MS && b + 1 < n) {
+            last = now;
+            post({ type: 'progress', runId, index, samples: acc.mergedSamples });
+          }
+        }
+        return { count: acc.mergedSamples, row: acc.studyRow(varied[index]) };
+      } finally {
+        try { acc.free(); } catch (_) { /* a trapped instance: the error above is what counts */ }
+      }
     },
-    free() { for (const r of runners) if (r) r.free(); },
+    free() {},
   };
 }
 
@@ -73,8 +76,10 @@ function studyRunner(bindings, { rows, offsets }) {
  * @param bindings  the wasm bindings (Runner, initSync, psdBand, …)
  * @param post      (message, transferList) => void
  * @param hooks     {crash(message)}: how to die for the test hook (a worker
- *                  throws asynchronously; the main-thread executor reports).
- * @returns {{handle(msg): void}}
+ *                  throws asynchronously; the main-thread executor reports);
+ *                  {pause(): Promise<boolean>}: the main-thread executor's yield
+ *                  between a study row's batches (true: terminated, stop).
+ * @returns {{handle(msg): (void|Promise)}}  a promise while a study row runs
  */
 export function createBatchServer(bindings, post, hooks = {}) {
   let runId = null;
@@ -109,7 +114,7 @@ export function createBatchServer(bindings, post, hooks = {}) {
         dropRunner();
         try {
           runner = msg.kind === 'sobol' ? new bindings.SobolRunner(msg.config)
-            : msg.kind === 'study' ? studyRunner(bindings, msg.config)
+            : msg.kind === 'study' ? studyRunner(bindings, msg.config, post, hooks)
               : new bindings.Runner(msg.config);
           runId = msg.runId;
         } catch (e) {
@@ -125,6 +130,14 @@ export function createBatchServer(bindings, post, hooks = {}) {
           // Test hook (window.halfcar._test.crashNextBatch): die without answering.
           (hooks.crash || ((m) => { throw new Error(m); }))('simulated worker crash (test hook)');
           return;
+        }
+        if (runner.runRow) {
+          // Resolves when the row is posted (the main-thread executor waits for it).
+          const id = runId;
+          return runner.runRow(id, msg.index).then(
+            (r) => { if (r) post({ type: 'batch', runId: id, index: msg.index, count: r.count, row: r.row }); },
+            (e) => post({ type: 'error', kind: kindOf(e), runId: id, index: msg.index, message: text(e) }),
+          );
         }
         let b;
         try {

@@ -39,6 +39,7 @@ export class CancelledError extends Error {
 export function createMainThreadExecutor(bindings, createBatchServer) {
   const queue = [];
   let scheduled = false;
+  let busy = false; // a study row is running (it yields between its batches)
   let terminated = false;
   const exec = {
     onmessage: null,
@@ -61,10 +62,14 @@ export function createMainThreadExecutor(bindings, createBatchServer) {
     (data) => {
       if (!terminated && exec.onmessage) exec.onmessage({ data });
     },
-    { crash: (message) => setTimeout(() => !terminated && exec.onerror && exec.onerror({ message }), 0) },
+    {
+      crash: (message) => setTimeout(() => !terminated && exec.onerror && exec.onerror({ message }), 0),
+      // Between a study row's batches: let the page render; true once terminated (the row stops).
+      pause: () => new Promise((resolve) => setTimeout(() => resolve(terminated), 0)),
+    },
   );
   function schedule() {
-    if (scheduled || terminated) return;
+    if (scheduled || busy || terminated) return;
     scheduled = true;
     setTimeout(step, 0);
   }
@@ -72,7 +77,16 @@ export function createMainThreadExecutor(bindings, createBatchServer) {
     scheduled = false;
     if (terminated) return;
     const msg = queue.shift();
-    if (msg) server.handle(msg);
+    const pending = msg ? server.handle(msg) : undefined;
+    if (pending && typeof pending.then === 'function') {
+      // Messages wait until the row is done, as they would in a worker.
+      busy = true;
+      pending.then(() => {
+        busy = false;
+        if (queue.length) schedule();
+      });
+      return;
+    }
     if (queue.length) schedule();
   }
   return exec;
@@ -249,6 +263,15 @@ export function createPool({ createWorker, createFallback, module, onNotice = ()
           }
         }
         break;
+      case 'progress':
+        if (current && m.runId === current.runId && current.onProgress) {
+          try {
+            current.onProgress(m);
+          } catch (e) {
+            fail(e);
+          }
+        }
+        return; // nothing changed for the scheduling
       case 'stale':
         removeInflight(slot, m.runId, m.index);
         if (current && m.runId === current.runId && !current.delivered[m.index]) {
@@ -335,10 +358,31 @@ export function createPool({ createWorker, createFallback, module, onNotice = ()
     }
   }
 
+  /**
+   * A run whose units take long (`longTasks`, the study's rows) is not left to
+   * finish in the workers once it is cancelled or failed: the workers still
+   * busy with it are restarted, so the next run does not queue behind it.
+   */
+  function stop(run) {
+    if (!run.longTasks) return;
+    for (const slot of slots) {
+      if (slot.exec && slot.inflight.some((f) => f.runId === run.runId)) {
+        // Calls waiting behind the row are sent again to the new worker.
+        for (const c of [...calls.values()].filter((x) => x.slot === slot).reverse()) {
+          c.slot = null;
+          callQueue.unshift(c);
+        }
+        kill(slot);
+        spawn(slot);
+      }
+    }
+  }
+
   function fail(err) {
     if (!current) return;
     const run = current;
     current = null;
+    stop(run);
     run.reject(err);
   }
 
@@ -367,13 +411,16 @@ export function createPool({ createWorker, createFallback, module, onNotice = ()
    * @param o.nBatches number of batches
    * @param o.onBatch  (batch) => void, called once per index, in arrival order;
    *                   if it throws the run fails with that error
+   * @param o.onProgress ({index, samples}) => void: a long unit's progress (kind 'study')
    * @param o.size     workers to use
    * @param o.kind     'mc' (default: Runner batches), 'sobol' (SobolRunner
-   *                   batches) or 'study' (several configs, see batch-loop.js)
+   *                   batches) or 'study' (one unit per row of several configs, see batch-loop.js)
    * @param o.depth    batches in flight per worker for this run (default: the pool's)
+   * @param o.longTasks units take long (the study's rows): on cancel or failure the
+   *                   workers busy with them are restarted instead of waited for
    * @returns {Promise<{batches}>}  rejects with CancelledError when cancelled
    */
-  function run(config, { nBatches, onBatch, size, kind = 'mc', depth: runDepth }) {
+  function run(config, { nBatches, onBatch, onProgress, size, kind = 'mc', depth: runDepth, longTasks = false }) {
     cancel('superseded by a new run');
     resize(size);
     return new Promise((resolve, reject) => {
@@ -386,6 +433,7 @@ export function createPool({ createWorker, createFallback, module, onNotice = ()
         config,
         kind,
         depth: runDepth,
+        longTasks,
         nBatches,
         next: 0,
         retry: [],
@@ -393,6 +441,7 @@ export function createPool({ createWorker, createFallback, module, onNotice = ()
         delivered: new Uint8Array(nBatches),
         done: 0,
         onBatch,
+        onProgress,
         resolve,
         reject,
       };
@@ -405,6 +454,7 @@ export function createPool({ createWorker, createFallback, module, onNotice = ()
     if (!current) return false;
     const run = current;
     current = null;
+    stop(run);
     run.reject(new CancelledError(reason));
     return true;
   }

@@ -16,7 +16,8 @@ const MARK = { ok: '✓', warn: '!', bad: '✗', unknown: '?' };
 
 /**
  * @param o.bindings      wasm bindings
- * @param o.accumulateStudy (rows, {onMerged(samples), onRow(i, acc)}) => Promise  (runs the rows on the pool as one job)
+ * @param o.accumulateStudy (rows, {onMerged(samples), onRow(i, {comparison, summary})}) => Promise
+ *                        (runs the rows on the pool as one job; each row is summarised in its worker)
  * @param o.baseConfig    () => a valid config (band, method, N, seed) or null
  * @param o.cancel        () => void: cancel whatever runs on the pool
  */
@@ -150,9 +151,8 @@ export function createStudyView({ bindings, accumulateStudy, baseConfig, cancel,
             requestAnimationFrame(paint);
           }
         },
-        onRow: (i, acc) => {
+        onRow: (i, { comparison, summary }) => {
           const { varied } = rows[i];
-          const { comparison, summary } = acc.studyRow(varied);
           results.push({ varied, comparison, summary });
           rowsDone = i + 1;
           if (comparison.table2.length) {
