@@ -12,7 +12,7 @@ import { exportSamplesCsv, exportResultsJson, exportConfigJson, reportAvailable,
 import { createStudyView } from './study.js';
 import { createSensitivityView, sameModel } from './sensitivity.js';
 import { createFosmTable, fosmContainer } from './fosm.js';
-import { h, byId } from './dom.js';
+import { h, byId, framePainter } from './dom.js';
 import { int, duration, message as messageOf } from './format.js';
 
 const PLOT_INTERVAL_MS = 200; // redraw tables and plots at most this often during a run
@@ -228,7 +228,6 @@ async function boot() {
   let shown = null;
   let lastComplete = null;
   let jobSeq = 0;
-  let frameQueued = false;
   const psdPlot = createPsdPlot(byId('psd-plot'));
   let psdData = null;
   const psdSelect = byId('psd-response');
@@ -304,7 +303,6 @@ async function boot() {
   }
 
   function onFrame() {
-    frameQueued = false;
     const job = shown;
     if (!job || job.finished) return;
     progress.max = job.cfg.samples;
@@ -318,12 +316,7 @@ async function boot() {
       job.drawCost = job.lastDraw - now;
     }
   }
-  function scheduleFrame() {
-    if (!frameQueued) {
-      frameQueued = true;
-      requestAnimationFrame(onFrame);
-    }
-  }
+  const scheduleFrame = framePainter(onFrame);
 
   function setRunning(on) {
     cancelBtn.disabled = !on;

@@ -88,3 +88,30 @@ export function download(filename, text, type = 'application/json') {
   a.remove();
   setTimeout(() => URL.revokeObjectURL(url), 10_000);
 }
+
+/** Progress is repainted at most this often during a run (ms). */
+export const PROGRESS_INTERVAL_MS = 100;
+
+/**
+ * A request function that calls `paint()` in an animation frame, at most
+ * every `intervalMs`, however often it is requested (once per batch). Each
+ * repaint of a progress bar and its text cost about 4 ms of style, layout and
+ * paint on the main thread (trace of a 10⁶-sample run), which on a 2-core
+ * machine is taken from the workers; ten a second show progress as well.
+ */
+export function framePainter(paint, intervalMs = PROGRESS_INTERVAL_MS) {
+  let queued = false;
+  let last = -Infinity;
+  const onFrame = () => {
+    queued = false;
+    last = performance.now();
+    paint();
+  };
+  return function request() {
+    if (queued) return;
+    queued = true;
+    const wait = last + intervalMs - performance.now();
+    if (wait > 0) setTimeout(() => requestAnimationFrame(onFrame), wait);
+    else requestAnimationFrame(onFrame);
+  };
+}

@@ -10,7 +10,7 @@
 // Every number is the core's; this file ranks and thresholds them only to
 // choose words and colours.
 
-import { h, s, byId, replace, symbol, rich } from './dom.js';
+import { h, s, byId, replace, symbol, rich, framePainter } from './dom.js';
 import { sig, int, duration, message as messageOf } from './format.js';
 import { OKABE_ITO } from './plots.js';
 
@@ -271,15 +271,13 @@ export function createSensitivityView({ bindings, pool, baseConfig, workers, onB
     text.textContent = `Starting ${int(evaluations)} model runs on ${size} worker${size > 1 ? 's' : ''}…`;
     const t0 = performance.now();
     let rows = 0;
-    let painting = false;
-    const paint = () => {
-      painting = false;
+    const requestPaint = framePainter(() => {
       if (!running) return;
       const done = rows * perRow;
       const rate = done / ((performance.now() - t0) / 1000);
       progress.value = done;
       text.textContent = `${int(done)} / ${int(evaluations)} model runs · ${int(rate)} runs/s · ${duration((evaluations - done) / rate)} left`;
-    };
+    });
     try {
       await pool.run(cfg, {
         kind: 'sobol',
@@ -288,10 +286,7 @@ export function createSensitivityView({ bindings, pool, baseConfig, workers, onB
         onBatch: (b) => {
           collector.add(b.index, b.count, b.values);
           rows += b.count;
-          if (!painting) {
-            painting = true;
-            requestAnimationFrame(paint);
-          }
+          requestPaint();
         },
       });
       const result = collector.finish();

@@ -2,7 +2,7 @@
 // one job on the pool, each row rendered as soon as it is merged, as Tables 2
 // and 3 beside the printed values with the core's deviation Δ (Accumulator.studyRow).
 
-import { h, byId, replace, symbol } from './dom.js';
+import { h, byId, replace, symbol, framePainter } from './dom.js';
 import { sig, paperStyle, signed, int, duration } from './format.js';
 
 /** CSS class of a deviation: |Δ| ≤ 2 ok, ≤ 3 warn, > 3 bad; null: no Δ. */
@@ -131,25 +131,19 @@ export function createStudyView({ bindings, accumulateStudy, baseConfig, cancel,
     progress.max = total;
     progress.value = 0;
     let latest = null;
-    let painting = false;
-    const paint = () => {
-      painting = false;
+    const requestPaint = framePainter(() => {
       if (!latest || !running) return;
       const { label, done } = latest;
       progress.value = done;
       const rate = done / ((performance.now() - t0) / 1000);
       text.textContent = `${label}: ${int(done)} / ${int(total)} samples · ${int(rate)} samples/s · ${duration((total - done) / rate)} left`;
-    };
+    });
     let rowsDone = 0;
     try {
       await accumulateStudy(rows, {
         onMerged: (merged) => {
-          // Painted once per frame at most, not per batch.
           latest = { label: `${rowsDone} of ${rows.length} rows done`, done: merged };
-          if (!painting) {
-            painting = true;
-            requestAnimationFrame(paint);
-          }
+          requestPaint();
         },
         onRow: (i, { comparison, summary }) => {
           const { varied } = rows[i];
