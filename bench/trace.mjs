@@ -5,7 +5,10 @@
 // On 2 cores the main thread's CPU time competes with the workers', so it is
 // the figure that bounds the 2-worker speed-up (docs/performance.md).
 //
-//   node bench/trace.mjs [--what study|run] [--workers W] [--samples N] [--out trace.json] [--root DIR]
+//   node bench/trace.mjs [--what study|run|big] [--workers W] [--samples N] [--out trace.json] [--root DIR]
+//
+// --what big: one run of the all-parameters row (N = --samples, default 10^6), as the
+// 10^6-sample row of bench/browser.mjs.
 //
 // --root DIR serves another copy of the site (experiments on a patched www/ copy).
 //
@@ -21,15 +24,15 @@ function arg(name, dflt) {
 }
 const WHAT = arg('--what', 'study');
 const WORKERS = Number(arg('--workers', 2));
-const SAMPLES = Number(arg('--samples', 10000));
+const SAMPLES = Number(arg('--samples', WHAT === 'big' ? 1_000_000 : 10000));
 const OUT = arg('--out', null);
 const ROOT_DIR = arg('--root', undefined);
-if (!['study', 'run'].includes(WHAT)) {
-  console.error('trace.mjs: --what must be study or run');
+if (!['study', 'run', 'big'].includes(WHAT)) {
+  console.error('trace.mjs: --what must be study, run or big');
   process.exit(2);
 }
 
-/** In the page: the study, or the last four study rows as single runs; returns ms. */
+/** In the page: the study, the last four study rows as single runs, or one big run; returns ms. */
 async function pass({ what, workers, samples, mark }) {
   if (mark) performance.mark('halfcar-trace-start');
   const t0 = performance.now();
@@ -38,7 +41,8 @@ async function pass({ what, workers, samples, mark }) {
   } else {
     const wasm = await import(new URL('pkg/halfcar.js', location.href).href);
     const rows = wasm.paperStudyRows({ samples, seed: 1, method: 'modal' });
-    for (const r of rows.slice(-4)) await window.halfcar.run(r.config, { workers });
+    if (what === 'big') await window.halfcar.run(rows[13].config, { workers });
+    else for (const r of rows.slice(-4)) await window.halfcar.run(r.config, { workers });
   }
   const ms = performance.now() - t0;
   if (mark) performance.mark('halfcar-trace-end');
@@ -50,7 +54,7 @@ const browser = await launchBrowser();
 try {
   const { page } = await openPage(browser.context, server.url);
   const opts = { what: WHAT, workers: WORKERS, samples: SAMPLES };
-  for (let i = 0; i < 3; i++) await page.evaluate(pass, opts);
+  for (let i = 0; i < (WHAT === 'big' ? 1 : 3); i++) await page.evaluate(pass, opts);
   await page.waitForTimeout(500); // the last run's PSD
   const cdp = await browser.context.newCDPSession(page);
   const events = [];
