@@ -117,6 +117,15 @@ test('the paper study: 14 rows equal `halfcar paper`, Tables 2 and 3 rendered', 
   assert.equal(t2cells, 12 * 8);
   assert.equal(coloured, t2cells, 'every Table 2 cell has a Δ class');
   assert.equal(await page.getAttribute('a:has-text("validation notes")', 'href'), 'validation.html');
+  // With 1 worker every row is a whole unit; with 4 the last 3 rows are handed out batch by batch
+  // and merged on the main thread: the same numbers either way.
+  for (const workers of [1, 4]) {
+    const again = await page.evaluate((w) => window.halfcar.study({ samples: 400, seed: 3 }, { workers: w }), workers);
+    for (let i = 0; i < again.length; i += 1) {
+      assert.deepStrictEqual(again[i].summary.outputs, cli.rows[i].outputs, `${workers} worker(s), row ${again[i].varied}`);
+    }
+  }
+  assert.equal(await page.locator('#table3-table tbody tr').count(), 14, 'the tables hold the last study only');
   assert.deepEqual(errors, []);
   await page.close();
 });

@@ -5,7 +5,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { createPool, createMainThreadExecutor } from '../../www/js/pool.js';
-import { createBatchServer } from '../../www/js/batch-loop.js';
+import { createBatchServer, studyUnit } from '../../www/js/batch-loop.js';
 
 /** Bindings whose Runner makes a batch [runTag, index] per sample. */
 function fakeBindings() {
@@ -215,11 +215,37 @@ test('pool.call runs a whitelisted binding on a worker', async () => {
   pool.terminate();
 });
 
-/** A study of `n` rows of `batches` × `ms`, rows tagged by `tag`. */
+/** A study of `n` whole rows of `batches` × `ms`, rows tagged by `tag` (no rows handed out by batch). */
 function studyConfig(tag, n, batches, ms, failAt) {
   const rows = Array.from({ length: n }, (_, i) => ({ tag: tag + i, batches, ms, failAt: i === 2 ? failAt : undefined }));
-  return { rows, varied: rows.map((_, i) => `row${i}`) };
+  return { rows, varied: rows.map((_, i) => `row${i}`), head: n, tailStarts: [] };
 }
+
+test('studyUnit: whole rows first, then the other rows batch by batch', () => {
+  const cfg = { head: 3, tailStarts: [0, 4, 5] }; // rows 3, 4, 5 with 4, 1 and 2 batches
+  const want = [{ row: 0 }, { row: 1 }, { row: 2 },
+    { row: 3, batch: 0 }, { row: 3, batch: 1 }, { row: 3, batch: 2 }, { row: 3, batch: 3 },
+    { row: 4, batch: 0 }, { row: 5, batch: 0 }, { row: 5, batch: 1 }];
+  assert.deepEqual(want.map((_, u) => studyUnit(cfg, u)), want);
+  assert.deepEqual(studyUnit({ head: 14, tailStarts: [] }, 13), { row: 13 });
+});
+
+test('the study: the last rows handed out by batch come back as batches of their row', async () => {
+  const bindings = fakeBindings();
+  const pool = createPool({ module: {}, createWorker: () => fakeWorker(bindings), createFallback: () => assert.fail('no fallback') });
+  const cfg = { ...studyConfig(700, 4, 3, 1), head: 2, tailStarts: [0, 5] }; // rows 2 and 3 by batch: 5 and 2 batches
+  const got = new Map();
+  await pool.run(cfg, { nBatches: 2 + 7, size: 3, kind: 'study', depth: 1, longTasks: true, onBatch: (m) => got.set(m.index, m) });
+  assert.deepEqual([...got.keys()].sort((a, b) => a - b), [0, 1, 2, 3, 4, 5, 6, 7, 8]);
+  assert.equal(got.get(0).row.summary.tag, 700);
+  assert.equal(got.get(1).row.summary.tag, 701);
+  for (let u = 2; u < 9; u += 1) {
+    const { row, batch } = studyUnit(cfg, u);
+    assert.deepEqual([...got.get(u).values], [700 + row, batch], `unit ${u}: batch ${batch} of row ${row}`);
+    assert.equal(got.get(u).row, undefined);
+  }
+  pool.terminate();
+});
 
 test('the study: one unit per row, summarised in the worker, progress inside long rows', async () => {
   const bindings = fakeBindings();

@@ -3,7 +3,7 @@
 // does DOM, state and scheduling.
 
 import init, * as wasm from '../pkg/halfcar.js';
-import { createBatchServer } from './batch-loop.js';
+import { createBatchServer, studyUnit } from './batch-loop.js';
 import { createPool, createMainThreadExecutor } from './pool.js';
 import { createForm, configFromHash, configFromText, hashOf, HASH_PREFIX } from './state.js';
 import { createHistogramGrid, createPsdPlot, drawModeShapes } from './plots.js';
@@ -163,18 +163,22 @@ async function boot() {
   }
 
   /**
-   * The paper study's rows as one pool run (kind 'study'): each worker runs
-   * and summarises whole rows (batch-loop.js), so the main thread receives
-   * one small summary per row and no samples. Calls `onRow(i, {comparison,
-   * summary})` once per row, in row order, as soon as row i and all rows
-   * before it are done.
+   * The paper study's rows as one pool run (kind 'study', batch-loop.js).
+   * Each worker runs and summarises whole rows, so the main thread receives
+   * one small summary per row; the last `size − 1` rows are handed out batch
+   * by batch and merged here, so that the workers end together. Calls
+   * `onRow(i, {comparison, summary})` once per row, in row order, as soon as
+   * row i and all rows before it are done.
    * @param rows        [{varied, config}] (paperStudyRows)
    * @param o.onMerged  (samples done over all rows) => void
    * @returns {Promise<void>}  rejects with CancelledError when cancelled, or with onRow's error
    */
   async function accumulateStudy(rows, { onMerged, onRow, workers } = {}) {
+    const size = Math.max(1, Math.min(8, Number(workers) || form.workers()));
+    const head = rows.length - Math.min(size - 1, rows.length - 1);
     const done = rows.map(() => null); // {comparison, summary} of each finished row
     const partial = rows.map(() => 0); // samples of each row done so far
+    const accs = new Map(); // row -> Accumulator of the rows merged here
     let next = 0;
     let failed = null;
     let closed = false;
@@ -194,12 +198,22 @@ async function boot() {
       }
     };
     try {
-      await pool.run({ rows: rows.map((r) => r.config), varied: rows.map((r) => r.varied) }, {
-        nBatches: rows.length,
-        size: Math.max(1, Math.min(8, Number(workers) || form.workers())),
+      const tailStarts = [];
+      let units = head;
+      for (let r = head; r < rows.length; r += 1) {
+        // paperStudyRows gives complete configs (the Accumulator validates it).
+        const acc = new wasm.Accumulator(rows[r].config);
+        accs.set(r, acc);
+        tailStarts.push(units - head);
+        units += acc.nBatches;
+      }
+      const config = { rows: rows.map((r) => r.config), varied: rows.map((r) => r.varied), head, tailStarts };
+      await pool.run(config, {
+        nBatches: units,
+        size,
         kind: 'study',
-        // One row per worker at a time: the rows end together, and a
-        // cancelled study restarts the busy workers (longTasks).
+        // One unit per worker at a time: the rows end together, and a
+        // cancelled study restarts the workers busy with a row (longTasks).
         depth: 1,
         longTasks: true,
         onProgress: (m) => {
@@ -207,12 +221,23 @@ async function boot() {
           report();
         },
         onBatch: (b) => {
-          done[b.index] = b.row;
-          partial[b.index] = b.count;
+          let row;
+          if (b.row) {
+            row = b.index;
+            done[row] = b.row;
+            partial[row] = b.count;
+          } else {
+            const u = studyUnit(config, b.index);
+            row = u.row;
+            const acc = accs.get(row);
+            acc.addBatch(u.batch, b.count, b.values, b.redraws, b.quadratureFallbacks);
+            partial[row] += b.count;
+            if (acc.isComplete) done[row] = acc.studyRow(rows[row].varied);
+          }
           report();
-          // After the pool has handed out the next row (it does so when this
+          // After the pool has handed out the next unit (it does so when this
           // message handler returns).
-          if (b.index === next) queueMicrotask(emitReady);
+          if (done[row] && row === next) queueMicrotask(emitReady);
         },
       });
       emitReady();
@@ -220,6 +245,7 @@ async function boot() {
       throw failed || e;
     } finally {
       closed = true;
+      for (const a of accs.values()) a.free();
     }
     if (failed) throw failed;
   }

@@ -13,17 +13,18 @@
 //   out {type:'ready', version} | {type:'error', kind:'crash', message}
 //   in  {type:'run', runId, config, kind?} make the Runner of a run (replaces the old one);
 //                                         kind 'sobol': a SobolRunner (values only, no redraws);
-//                                         kind 'study': config {rows: [config], varied: [key]}, the
-//                                         paper study's rows; a "batch" is then a whole row,
-//                                         computed and summarised here (Accumulator.computeBatch,
-//                                         studyRow), so no sample crosses to the main thread
+//                                         kind 'study': config {rows: [config], varied: [key], head,
+//                                         tailStarts}, the paper study's rows: units below `head` are
+//                                         whole rows, computed and summarised here
+//                                         (Accumulator.computeBatch, studyRow); the units after them
+//                                         are the batches of the other rows (studyUnit)
 //   in  {type:'batch', runId, index}      compute one batch of that run
 //   out {type:'batch', runId, index, count, values, redraws, quadratureFallbacks}
 //       (values and redraws are Float64Arrays whose buffers are transferred)
-//   out {type:'batch', runId, index, count, row}   (kind 'study': row = studyRow's
+//   out {type:'batch', runId, index, count, row}   (kind 'study', a whole row: row = studyRow's
 //       {comparison, summary}, count = the row's samples)
 //   out {type:'progress', runId, index, samples}  (kind 'study': samples of row `index` done
-//       so far, at most every PROGRESS_MS while a row runs)
+//       so far, at most every PROGRESS_MS while a whole row runs)
 //   out {type:'stale', runId, index}      the batch belongs to a run that is no longer current here
 //   out {type:'error', kind, runId, index, message}
 //       kind 'compute': the core rejected the work (deterministic, e.g. a sample
@@ -39,14 +40,48 @@ const CALLABLE = ['psdBand', 'meanVehicle', 'fosm', 'intervalBounds'];
 const PROGRESS_MS = 100;
 
 /**
- * The paper study's rows (kind 'study'): "batch" i is the whole row i, run
- * into an Accumulator and summarised here. A row is one unit so that its
- * batches merge in order in one place whatever the number of workers (the
- * numbers stay those of `halfcar paper`), and so that the main thread only
- * receives 14 small summaries instead of every sample.
+ * Position of `t` among consecutive ranges: the last k with starts[k] ≤ t.
+ * @param starts  first index of each range, ascending, starts[0] = 0
  */
-function studyRunner(bindings, { rows, varied }, post, hooks) {
+export function rangeOf(starts, t) {
+  let lo = 0;
+  let hi = starts.length - 1;
+  while (lo < hi) {
+    const mid = (lo + hi + 1) >> 1;
+    if (starts[mid] <= t) lo = mid;
+    else hi = mid - 1;
+  }
+  return lo;
+}
+
+/**
+ * Which row (and batch) a unit of the study is: units 0 … head − 1 are the
+ * whole rows 0 … head − 1; the units after them are the batches of the
+ * remaining rows, row after row (`tailStarts`: first unit, counted from
+ * `head`, of each remaining row).
+ * @returns {{row: number, batch?: number}}
+ */
+export function studyUnit({ head, tailStarts }, unit) {
+  if (unit < head) return { row: unit };
+  const t = unit - head;
+  const k = rangeOf(tailStarts, t);
+  return { row: head + k, batch: t - tailStarts[k] };
+}
+
+/**
+ * The paper study's rows (kind 'study'). A whole row is one unit, run into
+ * an Accumulator and summarised here: its batches merge in order in one
+ * place whatever the number of workers (the numbers stay those of `halfcar
+ * paper`), and the main thread receives a small summary instead of every
+ * sample. The last rows (`head` onwards) are handed out batch by batch, like
+ * a single run, and merged on the main thread: whole rows alone would leave a
+ * worker idle for up to a row at the end.
+ */
+function studyRunner(bindings, config, post, hooks) {
+  const { rows, varied } = config;
+  const runners = new Map(); // Runners of the rows handed out by batch, made on their first batch
   return {
+    isRow(unit) { return unit < config.head; },
     async runRow(runId, index) {
       const acc = new bindings.Accumulator(rows[index]);
       try {
@@ -68,7 +103,17 @@ function studyRunner(bindings, { rows, varied }, post, hooks) {
         try { acc.free(); } catch (_) { /* a trapped instance: the error above is what counts */ }
       }
     },
-    free() {},
+    runBatch(unit) {
+      const { row, batch } = studyUnit(config, unit);
+      if (!runners.has(row)) runners.set(row, new bindings.Runner(rows[row]));
+      const b = runners.get(row).runBatch(batch);
+      // The same fields, with the unit as the index.
+      return {
+        index: unit, count: b.count, values: b.values, redraws: b.redraws, quadratureFallbacks: b.quadratureFallbacks,
+        free: () => b.free(),
+      };
+    },
+    free() { for (const r of runners.values()) r.free(); },
   };
 }
 
@@ -131,7 +176,7 @@ export function createBatchServer(bindings, post, hooks = {}) {
           (hooks.crash || ((m) => { throw new Error(m); }))('simulated worker crash (test hook)');
           return;
         }
-        if (runner.runRow) {
+        if (runner.isRow && runner.isRow(msg.index)) {
           // Resolves when the row is posted (the main-thread executor waits for it).
           const id = runId;
           return runner.runRow(id, msg.index).then(
