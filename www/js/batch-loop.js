@@ -1,12 +1,13 @@
 // The batch-running loop, shared by
 //   - the module worker (worker.js),
 //   - the main-thread fallback executor (pool.js, createMainThreadExecutor),
-//   - later, the single-file build's classic Blob workers (issue 4), which
-//     will inline this file with wasm-bindgen's `--target no-modules` glue.
+//   - the single-file build's classic Blob workers (scripts/build_dist.py),
+//     which inline this file with wasm-bindgen's `--target no-modules` glue.
 // It therefore imports nothing, uses no URL and no `import.meta`: the wasm
 // bindings object is a parameter (the ES-module namespace of
 // www/pkg/halfcar.js here, the `wasm_bindgen` global of the no-modules glue
-// there). It computes nothing itself: every number comes from `Runner`.
+// there). It computes nothing itself: every number comes from `Runner`,
+// `SobolRunner` or (the study's whole rows) `Accumulator`.
 //
 // Protocol (every message carries `type`; run-scoped ones carry `runId`):
 //   in  {type:'init', module?}            instantiate the compiled module (if given)

@@ -1,8 +1,9 @@
 // Module worker: receives the compiled WebAssembly.Module from the main
 // thread (compiled once there), instantiates it, then runs batches with
-// Runner and posts them back with their Float64Array buffers transferred.
-// All the logic is in batch-loop.js, which is shared with the main-thread
-// fallback and the future single-file build.
+// Runner and posts them back with their Float64Array buffers transferred
+// (the paper study's whole rows: their summaries). All the logic is in
+// batch-loop.js, which is shared with the main-thread fallback and the
+// single-file build's workers.
 import * as bindings from '../pkg/halfcar.js';
 import { createBatchServer } from './batch-loop.js';
 
