@@ -176,6 +176,7 @@ test('consecutive runs reuse the histogram plots and tables (same outputs) and s
   const a = smallConfig({ samples: 1200, seed: 31 });
   const b = smallConfig({ samples: 30000, seed: 32 }); // long enough to look at the tables before its first draw
   await page.evaluate((c) => window.halfcar.run(c, { workers: 2 }), a);
+  await page.waitForSelector('#psd-section:not([hidden]) canvas', { timeout: 30000 });
   const firstCanvas = await page.evaluateHandle(() => document.querySelector('#histograms canvas'));
   const firstTables = await page.evaluateHandle(() => [document.querySelector('#summary-table'), document.querySelector('#fosm-table')]);
   // What the tables show as the next run starts (before its first draw), and when it is done.
@@ -187,6 +188,9 @@ test('consecutive runs reuse the histogram plots and tables (same outputs) and s
       summary: text('#summary-table td[data-key="body"][data-stat="mean"]'),
       mc: text('#fosm-table td[data-mc-key="body"][data-mc-stat="mean"]'),
       fosm: text('#fosm-table td[data-fosm-key="body"][data-fosm-stat="mean"] .fosm-value'),
+      // The previous PSDs stay in place, dimmed (hiding them would shift the page below).
+      psdShown: !document.querySelector('#psd-section').hidden && !document.querySelector('#psd-plot').hidden,
+      psdDimmed: document.querySelector('#psd-plot').classList.contains('stale'),
     };
     return { got: await p, atStart };
   }, b);
@@ -194,6 +198,9 @@ test('consecutive runs reuse the histogram plots and tables (same outputs) and s
   assert.deepStrictEqual(got, cli);
   assert.deepEqual({ summary: atStart.summary, mc: atStart.mc }, { summary: '—', mc: '—' }, 'the kept tables are emptied for the new run');
   assert.notEqual(atStart.fosm, '—', 'the FOSM estimates are there from the start');
+  assert.deepEqual({ shown: atStart.psdShown, dimmed: atStart.psdDimmed }, { shown: true, dimmed: true }, 'the previous PSDs, dimmed');
+  await page.waitForFunction(() => !document.querySelector('#psd-plot').classList.contains('stale'), null, { timeout: 30000 });
+  assert.match(await page.textContent('#psd-note'), /over the first 500 samples/, 'this run\'s PSDs');
   assert.equal(await page.evaluate((el) => el.isConnected, firstCanvas), true, 'the same plot instances, not rebuilt');
   assert.deepEqual(await page.evaluate(([s, f]) => [s.isConnected, f.isConnected], firstTables), [true, true], 'the same tables');
   const cells = await page.$$eval('#summary-table td[data-key]', (tds) => tds.map((td) => [td.dataset.key, td.dataset.stat, td.textContent]));

@@ -303,8 +303,12 @@ async function boot() {
     byId('hist-section').hidden = false;
     byId('hist-note').textContent = 'Bars: counts per bin over the kept samples; curve: the fitted normal distribution (mean and std of all samples).';
     applyBounds(job);
-    byId('psd-section').hidden = true;
-    psdData = null;
+    if (psdData) {
+      // The previous run's PSDs stay, dimmed, until this run's arrive:
+      // hiding the section would shift everything below it twice per run.
+      byId('psd-plot').classList.add('stale');
+      byId('psd-note').textContent = 'PSDs of the previous run (dimmed) until this run is done.';
+    }
     byId('run-notes').textContent = '';
     resultsStatus.textContent = `Running: N = ${int(job.cfg.samples)}, seed ${job.cfg.seed}, ${job.cfg.method} method, ${job.size} worker${job.size > 1 ? 's' : ''}${pool.info.mainThread ? ' (main thread)' : ''}…`;
   }
@@ -391,6 +395,7 @@ async function boot() {
       job.finished = true;
       if (shown === job) {
         setRunning(false);
+        hidePsd();
         drawJob(job);
         const done = job.acc.mergedSamples;
         if (!done && job.grid) {
@@ -417,11 +422,23 @@ async function boot() {
       if (shown !== job) return;
       psdData = psd;
       byId('psd-section').hidden = false;
+      byId('psd-plot').hidden = false;
+      byId('psd-plot').classList.remove('stale');
       byId('psd-note').textContent = `Two-sided PSDs per rad/s at ${psd.omega_rad_s.length} log-spaced frequencies; shaded: 5–95 % over the first ${int(psd.samples)} samples, dashed: their median, black: the mean vehicle.`;
       drawPsd();
     } catch (e) {
-      if (shown === job) byId('psd-note').textContent = `PSDs: ${messageOf(e)}`;
+      if (shown !== job) return;
+      hidePsd();
+      byId('psd-section').hidden = false;
+      byId('psd-note').textContent = `PSDs: ${messageOf(e)}`;
     }
+  }
+  /** No PSDs for what is shown (a run cancelled or failed, or their computation failed). */
+  function hidePsd() {
+    psdData = null;
+    byId('psd-section').hidden = true;
+    byId('psd-plot').hidden = true;
+    byId('psd-plot').classList.remove('stale');
   }
   function drawPsd() {
     if (!psdData) return;
