@@ -146,10 +146,8 @@ async function boot() {
   /** Start a run on the pool; the caller owns (and frees) the returned accumulator. */
   function launch(config, { workers, onProgress }) {
     const cfg = wasm.normalizeConfig(config);
-    const runner = new wasm.Runner(cfg);
-    const nBatches = runner.nBatches;
-    runner.free();
     const acc = new wasm.Accumulator(cfg);
+    const nBatches = acc.nBatches;
     const size = Math.max(1, Math.min(8, Number(workers) || form.workers()));
     const promise = pool.run(cfg, {
       nBatches,
