@@ -131,6 +131,26 @@ test('every control is reachable with the keyboard, with a visible focus', async
   await page.close();
 });
 
+test('a phone, a laptop and a projector: no view is wider than the window (wide tables scroll in their box)', async () => {
+  const { page, errors } = await openPage(browser.context, server.url);
+  const cfg = smallConfig({ samples: 600, seed: 5 });
+  await page.evaluate((c) => window.halfcar.run(c, { workers: 2 }), cfg);
+  await page.evaluate(() => window.halfcar.study({ samples: 200, seed: 5 }, { workers: 2 }));
+  for (const [width, height] of [[390, 844], [800, 600], [1280, 720]]) {
+    await page.setViewportSize({ width, height });
+    for (const tab of ['#tab-calc', '#tab-study', '#tab-sens']) {
+      await page.click(tab);
+      const { scroll, client } = await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => r({
+        scroll: document.documentElement.scrollWidth, client: document.documentElement.clientWidth,
+      }))));
+      assert.ok(scroll <= client, `${width}×${height}, ${tab}: the page is ${scroll} px wide in a ${client} px window`);
+    }
+  }
+  await page.setViewportSize({ width: 1600, height: 1000 });
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
 test('links: a valid #config loads, hostile or malformed ones are rejected as text', async () => {
   const cfg = { samples: 1234, seed: 99, method: 'exact', parameters: { ms: { mean: 1500, cov: 0.2 } } };
   let { page, errors } = await openPage(browser.context, `${server.url}#config=${encodeURIComponent(JSON.stringify(cfg))}`);

@@ -128,5 +128,6 @@ export function renderMeanTables(container, mv, responses) {
       h('td', { class: 'num' }, sig(mv.mean_square_exact[r.key], 5))))));
   const checks = h('p', { class: 'help' },
     `Eigen residual ${sig(mv.eigen_residual, 2)}, mass-orthonormality error ${sig(mv.orthonormality_error, 2)}.`);
-  replace(container, h('div', { class: 'two-tables' }, modes, ms), checks);
+  // Each in its own scroll box: the modal table is wider than the results column on a laptop.
+  replace(container, h('div', { class: 'two-tables' }, h('div', { class: 'table-scroll' }, modes), h('div', { class: 'table-scroll' }, ms)), checks);
 }
