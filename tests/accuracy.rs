@@ -168,8 +168,29 @@ proptest! {
 
     /// As damping → 0 the modal (decoupled) damping approximation becomes
     /// exact: the relative modal–exact difference shrinks with the damping.
+    /// What it neglects, the off-diagonal modal damping c̃_jk = φ_jᵀCφ_k,
+    /// matters in proportion to ε = max |c̃_jk| ω_k / |ω_k² − ω_j²| (first-order
+    /// perturbation of mode j's resonance by mode k), so the difference only
+    /// falls once ε is small: for two nearly coincident wheel-hop modes
+    /// (0.4 % apart) it stays ~20 % down to ζ ≈ 10⁻³. The vehicle's dampers
+    /// are therefore scaled to ε = 0.03 (by at most 0.1) and then ten times
+    /// less, where a first-order effect falls tenfold (3000 cases: the ratio
+    /// was 0.01 in the median, 0.13 at worst; 9 % skipped, refused as undamped).
     #[test]
     fn modal_tends_to_exact_as_damping_vanishes(p in vehicles()) {
+        let sys = SystemMatrices::new(&p);
+        let modes = ModalAnalysis::new(&sys).unwrap();
+        let c = modes.shapes.transpose() * sys.damping * modes.shapes;
+        let w = modes.omega_rad_s;
+        let mut eps = 0.0f64;
+        for j in 0..4 {
+            for k in 0..4 {
+                if j != k {
+                    eps = eps.max(c[(j, k)].abs() * w[k] / (w[k] * w[k] - w[j] * w[j]).abs());
+                }
+            }
+        }
+        let s1 = (0.03 / eps).min(0.1);
         let diff = |scale: f64| -> Option<f64> {
             let v = p.with(Param::Cs1, p.get(Param::Cs1) * scale).unwrap();
             let v = v.with(Param::Cs2, v.get(Param::Cs2) * scale).unwrap();
@@ -179,8 +200,8 @@ proptest! {
             let e = ResponseAnalysis::new(&v, &Road::default(), &band, Method::Exact).ok()?;
             Some(max_rel(&m.mean_square, &e.mean_square).0)
         };
-        let (Some(d1), Some(d2)) = (diff(1e-1), diff(3e-3)) else { return Ok(()) };
-        prop_assert!(d2 < 0.3 * d1.max(1e-12) || d2 < 1e-6, "difference did not shrink: {d1:e} -> {d2:e}");
+        let (Some(d1), Some(d2)) = (diff(s1), diff(s1 / 10.0)) else { return Ok(()) };
+        prop_assert!(d2 < 0.3 * d1.max(1e-12) || d2 < 1e-6, "difference did not shrink: {d1:e} -> {d2:e} (ε = {eps:e} at the vehicle's own damping, scales {s1:e}, {:e})", s1 / 10.0);
     }
 }
 
