@@ -173,9 +173,13 @@ proptest! {
     /// perturbation of mode j's resonance by mode k), so the difference only
     /// falls once ε is small: for two nearly coincident wheel-hop modes
     /// (0.4 % apart) it stays ~20 % down to ζ ≈ 10⁻³. The vehicle's dampers
-    /// are therefore scaled to ε = 0.03 (by at most 0.1) and then ten times
-    /// less, where a first-order effect falls tenfold (3000 cases: the ratio
-    /// was 0.01 in the median, 0.13 at worst; 9 % skipped, refused as undamped).
+    /// are therefore scaled to ε = 0.03 (by at most 0.1) and to ten times
+    /// less. The difference mostly falls as the square of the scale (the
+    /// first-order term is odd about each resonance), but in some vehicles a
+    /// linear part of the opposite sign makes one output's difference cross
+    /// zero near ε = 0.03; the larger difference at ε = 0.03 and 0.06 is the
+    /// reference. Over 5480 evaluated cases the ratio was 0.003 in the median
+    /// and 0.10 at worst (limit 0.3); 9 % were skipped, refused as undamped.
     #[test]
     fn modal_tends_to_exact_as_damping_vanishes(p in vehicles()) {
         let sys = SystemMatrices::new(&p);
@@ -200,8 +204,9 @@ proptest! {
             let e = ResponseAnalysis::new(&v, &Road::default(), &band, Method::Exact).ok()?;
             Some(max_rel(&m.mean_square, &e.mean_square).0)
         };
-        let (Some(d1), Some(d2)) = (diff(s1), diff(s1 / 10.0)) else { return Ok(()) };
-        prop_assert!(d2 < 0.3 * d1.max(1e-12) || d2 < 1e-6, "difference did not shrink: {d1:e} -> {d2:e} (ε = {eps:e} at the vehicle's own damping, scales {s1:e}, {:e})", s1 / 10.0);
+        let (Some(d1a), Some(d1b), Some(d2)) = (diff(s1), diff(2.0 * s1), diff(s1 / 10.0)) else { return Ok(()) };
+        let d1 = d1a.max(d1b);
+        prop_assert!(d2 < 0.3 * d1.max(1e-12) || d2 < 1e-6, "difference did not shrink: {d1a:e}, {d1b:e} -> {d2:e} (ε = {eps:e} at the vehicle's own damping, scales {s1:e} and twice, {:e})", s1 / 10.0);
     }
 }
 
