@@ -376,14 +376,16 @@ pub fn histogram_svg(hist: &Histogram, info: &OutputInfo, bounds: Option<(f64, f
     s
 }
 
+/// The report's CSS. Sections scroll sideways where their tables are wider
+/// than the window (a phone); printed, they are laid out in full.
 const STYLE: &str = "body{font:15px/1.45 system-ui,-apple-system,'Segoe UI',sans-serif;color:#111;max-width:1100px;margin:1.5rem auto;padding:0 1rem}\
 h1{font-size:1.5rem;margin:.2rem 0}h2{font-size:1.2rem;border-bottom:2px solid #0072B2;margin-top:1.6rem}h3{font-size:1.05rem}\
 .meta{color:#444}table{border-collapse:collapse;margin:.5rem 0;font-size:.9rem}th,td{border:1px solid #bbb;padding:.2rem .45rem;text-align:left}\
 td.n{text-align:right;font-variant-numeric:tabular-nums}thead th{background:#eef4fa}.grid{display:grid;grid-template-columns:repeat(auto-fill,minmax(330px,1fr));gap:.6rem}\
 figure{margin:0;break-inside:avoid;page-break-inside:avoid}figure svg{width:100%;height:auto}figcaption{font-size:.85rem;color:#333}\
 .cmp td{font-size:.8rem}.ok{background:#e6f4ea}.warn{background:#fff4d6}.bad{background:#fde2e1}.na{background:#f1f1f1}.warn,.note{color:#333}\
-p.warn{background:#fff4d6;padding:.4rem}\
-@media print{body{margin:0;max-width:none;font-size:11pt}@page{margin:14mm}section{break-inside:auto}h2{break-after:avoid}\
+p.warn{background:#fff4d6;padding:.4rem}section{overflow-x:auto}\
+@media print{body{margin:0;max-width:none;font-size:11pt}@page{margin:14mm}section{break-inside:auto;overflow:visible}h2{break-after:avoid}\
 .grid{grid-template-columns:repeat(2,1fr)}table{break-inside:auto}tr{break-inside:avoid}}";
 
 const NOTES: &str = "<section><h2>Notes</h2><ul>\

@@ -388,6 +388,11 @@ test('single-file reports: page = CLI numbers, import reproduces, renders withou
       const box = await p.locator('figure svg').first().boundingBox();
       assert.ok(box && box.width > 200 && box.height > 100, `the first chart is laid out: ${JSON.stringify(box)}`);
       if (!withStudy) await p.screenshot({ path: artifact('report.png'), fullPage: true });
+      // On a phone the wide tables scroll in their section; the page is no wider than the window.
+      await p.setViewportSize({ width: 390, height: 844 });
+      const narrow = await p.evaluate(() => [document.documentElement.scrollWidth, document.documentElement.clientWidth]);
+      assert.ok(narrow[0] <= narrow[1], `${name} on a phone: ${narrow[0]} px wide in a ${narrow[1]} px window`);
+      await p.setViewportSize({ width: 1600, height: 1000 });
       for (const fmt of ['A4', 'Letter']) {
         const pdf = artifact(`${name}-${fmt}.pdf`);
         await p.pdf({ path: pdf, format: fmt, printBackground: true });
