@@ -177,8 +177,8 @@ proptest! {
     /// less. The difference mostly falls as the square of the scale (the
     /// first-order term is odd about each resonance), but in some vehicles a
     /// linear part of the opposite sign makes one output's difference cross
-    /// zero near ε = 0.03; the larger difference at ε = 0.03 and 0.06 is the
-    /// reference. Over 5480 evaluated cases the ratio was 0.003 in the median
+    /// zero near ε = 0.03; the larger difference at the first scale and at
+    /// twice it is the reference. Over 5480 evaluated cases the ratio was 0.003 in the median
     /// and 0.10 at worst (limit 0.3); 9 % were skipped, refused as undamped.
     #[test]
     fn modal_tends_to_exact_as_damping_vanishes(p in vehicles()) {
@@ -195,6 +195,9 @@ proptest! {
             }
         }
         let s1 = (0.03 / eps).min(0.1);
+        if !(s1 > 0.0) {
+            return Ok(()); // coincident modes (ε infinite): no damping scale makes the coupling small
+        }
         let diff = |scale: f64| -> Option<f64> {
             let v = p.with(Param::Cs1, p.get(Param::Cs1) * scale).unwrap();
             let v = v.with(Param::Cs2, v.get(Param::Cs2) * scale).unwrap();
