@@ -195,7 +195,7 @@ proptest! {
             }
         }
         let s1 = (0.03 / eps).min(0.1);
-        if !(s1 > 0.0) {
+        if s1 <= 0.0 {
             return Ok(()); // coincident modes (ε infinite): no damping scale makes the coupling small
         }
         let diff = |scale: f64| -> Option<f64> {
