@@ -116,7 +116,7 @@ impl SobolPlan {
         for r in results.into_inner().map_err(|_| Error::numerical("Sobol", "a worker thread panicked"))? {
             acc.add(r.ok_or_else(|| Error::numerical("Sobol", "a batch is missing"))??)?;
         }
-        acc.finish()
+        acc.finish_threads(threads)
     }
 }
 
@@ -152,25 +152,146 @@ impl SobolAccumulator {
         self.batches.iter().filter(|b| b.is_some()).count()
     }
 
-    /// Estimate first-order (Saltelli 2010) and total (Jansen 1999) indices
-    /// with bootstrap 95 % intervals, for every output.
-    pub fn finish(&self) -> Result<SobolResult> {
-        let keys: Vec<String> = outputs(self.plan.spec.method).into_iter().map(|o| o.key).collect();
-        let n_out = keys.len();
+    /// Base sample size N.
+    pub fn base_samples(&self) -> u64 {
+        self.plan.base
+    }
+
+    /// Model evaluations, N·(k + 2).
+    pub fn evaluations(&self) -> u64 {
+        self.plan.evaluations()
+    }
+
+    /// Output keys in column order.
+    pub fn keys(&self) -> Vec<String> {
+        outputs(self.plan.spec.method).into_iter().map(|o| o.key).collect()
+    }
+
+    /// The model outputs of output column `c` over the N base rows, with the
+    /// seed of its bootstrap: what [`OutputIndices::estimate`] needs, so that
+    /// the outputs can be estimated apart (on threads, or in the page's workers).
+    pub fn output_sample(&self, c: usize) -> Result<OutputSample> {
+        let n_out = outputs(self.plan.spec.method).len();
+        if c >= n_out {
+            return Err(Error::invalid("output column", c, format!("must be below {n_out}")));
+        }
         let stride = (N_PARAMS + 2) * n_out;
         let mut rows: Vec<&[f64]> = Vec::with_capacity(self.plan.base as usize);
         for b in &self.batches {
             let b = b.as_ref().ok_or_else(|| Error::numerical("Sobol", "not every batch has been computed"))?;
             rows.extend(b.values.chunks(stride));
         }
+        Ok(OutputSample {
+            fa: rows.iter().map(|r| r[c]).collect(),
+            fb: rows.iter().map(|r| r[n_out + c]).collect(),
+            fab: (0..N_PARAMS).map(|i| rows.iter().map(|r| r[(2 + i) * n_out + c]).collect()).collect(),
+            seed: bootstrap_seed(self.plan.spec.seed, c),
+        })
+    }
+
+    /// The result from every output's indices (in any order).
+    pub fn result(&self, outputs: BTreeMap<String, OutputIndices>) -> SobolResult {
+        SobolResult { base_samples: self.plan.base, evaluations: self.plan.evaluations(), outputs }
+    }
+
+    /// Estimate first-order (Saltelli 2010) and total (Jansen 1999) indices
+    /// with bootstrap 95 % intervals, for every output.
+    pub fn finish(&self) -> Result<SobolResult> {
         let mut out = BTreeMap::new();
-        for (c, key) in keys.iter().enumerate() {
-            let fa: Vec<f64> = rows.iter().map(|r| r[c]).collect();
-            let fb: Vec<f64> = rows.iter().map(|r| r[n_out + c]).collect();
-            let fab: Vec<Vec<f64>> = (0..N_PARAMS).map(|i| rows.iter().map(|r| r[(2 + i) * n_out + c]).collect()).collect();
-            out.insert(key.clone(), OutputIndices::estimate(&fa, &fb, &fab, self.plan.spec.seed ^ c as u64));
+        for (c, key) in self.keys().into_iter().enumerate() {
+            out.insert(key, OutputIndices::estimate(&self.output_sample(c)?));
         }
-        Ok(SobolResult { base_samples: self.plan.base, evaluations: self.plan.evaluations(), outputs: out })
+        Ok(self.result(out))
+    }
+
+    /// [`SobolAccumulator::finish`] with the outputs shared among `threads`
+    /// native threads (the bootstrap is most of a Sobol run's time). The
+    /// result does not depend on `threads`.
+    #[cfg(not(target_arch = "wasm32"))]
+    pub fn finish_threads(&self, threads: usize) -> Result<SobolResult> {
+        let keys = self.keys();
+        let next = std::sync::atomic::AtomicUsize::new(0);
+        let done = std::sync::Mutex::new(BTreeMap::new());
+        let failed = std::sync::Mutex::new(None);
+        std::thread::scope(|sc| {
+            for _ in 0..threads.clamp(1, 256) {
+                sc.spawn(|| loop {
+                    let c = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                    if c >= keys.len() {
+                        break;
+                    }
+                    match self.output_sample(c) {
+                        Ok(sample) => {
+                            let est = OutputIndices::estimate(&sample);
+                            if let Ok(mut d) = done.lock() {
+                                d.insert(keys[c].clone(), est);
+                            }
+                        }
+                        Err(e) => {
+                            if let Ok(mut f) = failed.lock() {
+                                f.get_or_insert(e);
+                            }
+                        }
+                    }
+                });
+            }
+        });
+        if let Some(e) = failed.into_inner().ok().flatten() {
+            return Err(e);
+        }
+        let out = done.into_inner().map_err(|_| Error::numerical("Sobol", "a worker thread panicked"))?;
+        if out.len() != keys.len() {
+            return Err(Error::numerical("Sobol", "an output's indices are missing"));
+        }
+        Ok(self.result(out))
+    }
+}
+
+/// Seed of output column `c`'s bootstrap resamples.
+pub fn bootstrap_seed(run_seed: u64, c: usize) -> u64 {
+    run_seed ^ c as u64
+}
+
+/// One output's model values on the Saltelli design: `f(A)`, `f(B)` and
+/// `f(A_B⁽ⁱ⁾)` for each parameter i, over the N base rows, and the seed of
+/// its bootstrap resamples.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OutputSample {
+    /// f(A), N values.
+    pub fa: Vec<f64>,
+    /// f(B), N values.
+    pub fb: Vec<f64>,
+    /// f(A_B⁽ⁱ⁾), one vector of N values per parameter.
+    pub fab: Vec<Vec<f64>>,
+    /// Seed of the bootstrap resamples ([`bootstrap_seed`]).
+    pub seed: u64,
+}
+
+impl OutputSample {
+    /// `f(A), f(B), f(A_B⁽¹⁾) … f(A_B⁽¹²⁾)`, N values each, one after the
+    /// other: the layout the page hands to a worker.
+    pub fn packed(&self) -> Vec<f64> {
+        let mut v = Vec::with_capacity(self.fa.len() * (N_PARAMS + 2));
+        v.extend_from_slice(&self.fa);
+        v.extend_from_slice(&self.fb);
+        for f in &self.fab {
+            v.extend_from_slice(f);
+        }
+        v
+    }
+
+    /// The inverse of [`OutputSample::packed`]; the length must be a
+    /// positive multiple of 14.
+    pub fn from_packed(data: &[f64], seed: u64) -> Result<Self> {
+        let k = N_PARAMS + 2;
+        if data.is_empty() || data.len() % k != 0 {
+            return Err(Error::invalid("Sobol output sample", data.len(), format!("must hold {k} × N values")));
+        }
+        let n = data.len() / k;
+        let mut cols = data.chunks_exact(n).map(<[f64]>::to_vec);
+        let fa = cols.next().expect("14 columns");
+        let fb = cols.next().expect("14 columns");
+        Ok(OutputSample { fa, fb, fab: cols.collect(), seed })
     }
 }
 
@@ -235,7 +356,10 @@ pub fn sobol_estimates(fa: &[f64], fb: &[f64], fab: &[Vec<f64>], idx: &[usize]) 
 }
 
 impl OutputIndices {
-    fn estimate(fa: &[f64], fb: &[f64], fab: &[Vec<f64>], seed: u64) -> Self {
+    /// The indices of one output and their bootstrap intervals
+    /// ([`BOOTSTRAP`] resamples of the N rows, with replacement).
+    pub fn estimate(sample: &OutputSample) -> Self {
+        let (fa, fb, fab, seed) = (&sample.fa[..], &sample.fb[..], &sample.fab[..], sample.seed);
         let n = fa.len();
         let all: Vec<usize> = (0..n).collect();
         let (v, s, st) = sobol_estimates(fa, fb, fab, &all);

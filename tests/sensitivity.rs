@@ -8,7 +8,7 @@ use halfcar::modal::ModalAnalysis;
 use halfcar::model::SystemMatrices;
 use halfcar::montecarlo::{evaluate, outputs, RunSpec};
 use halfcar::params::{Param, ParamValues};
-use halfcar::sensitivity::{fosm, interval, IntervalBox, SobolPlan};
+use halfcar::sensitivity::{fosm, interval, IntervalBox, OutputIndices, OutputSample, SobolAccumulator, SobolPlan};
 
 fn all_cov(n: f64, samples: u64) -> RunSpec {
     let entries: Vec<String> = Param::ALL.iter().map(|p| format!("\"{}\":{{\"cov\":{n}}}", p.key())).collect();
@@ -116,4 +116,36 @@ fn interval_rejects_a_box_reaching_zero() {
     let spec = all_cov(0.3, 10);
     let e = IntervalBox::from_sigma(&spec, 4.0).unwrap_err();
     assert!(e.field().starts_with("interval."), "{e}");
+}
+
+/// The outputs estimated apart (threads here, the page's workers through
+/// `OutputSample::packed`) give exactly `finish`'s numbers.
+#[test]
+fn sobol_outputs_estimated_apart_equal_finish() {
+    let spec = all_cov(0.1, 300);
+    let plan = SobolPlan::new(&spec, 300).unwrap();
+    let mut acc = SobolAccumulator::new(&plan);
+    for b in (0..plan.n_batches()).rev() {
+        acc.add(plan.run_batch(b).unwrap()).unwrap();
+    }
+    let whole = acc.finish().unwrap();
+    for threads in [1, 2, 3] {
+        assert_eq!(acc.finish_threads(threads).unwrap(), whole, "{threads} threads");
+    }
+    let keys = acc.keys();
+    assert_eq!(keys.len(), whole.outputs.len());
+    for (c, key) in keys.iter().enumerate() {
+        let sample = acc.output_sample(c).unwrap();
+        let packed = sample.packed();
+        assert_eq!(packed.len(), 300 * 14);
+        let back = OutputSample::from_packed(&packed, sample.seed).unwrap();
+        assert_eq!(back, sample);
+        assert_eq!(OutputIndices::estimate(&back), whole.outputs[key], "{key}");
+    }
+    assert!(acc.output_sample(keys.len()).is_err(), "a column past the outputs");
+    assert!(OutputSample::from_packed(&[1.0; 13], 0).is_err(), "not 14 columns");
+    assert!(OutputSample::from_packed(&[], 0).is_err());
+    // Not every batch in: no sample yet.
+    let partial = SobolAccumulator::new(&plan);
+    assert!(partial.output_sample(0).is_err());
 }
