@@ -417,6 +417,43 @@ impl SobolCollector {
     pub fn finish(&self) -> Result<JsValue, JsError> {
         to_js(&self.acc.finish().map_err(js_err)?)
     }
+
+    /// Output keys in column order (the `outputs` of [`SobolCollector::finish`]).
+    #[wasm_bindgen(js_name = outputKeys)]
+    pub fn output_keys(&self) -> Vec<String> {
+        self.acc.keys()
+    }
+
+    /// The model values of output column `column` (`f(A), f(B), f(A_B⁽ⁱ⁾)`,
+    /// N each), for [`sobol_output`] in a worker: the page estimates the
+    /// outputs' bootstrap intervals there, in parallel, instead of
+    /// [`SobolCollector::finish`] on the main thread.
+    #[wasm_bindgen(js_name = outputSample)]
+    pub fn output_sample(&self, column: usize) -> Result<Float64Array, JsError> {
+        Ok(Float64Array::from(self.acc.output_sample(column).map_err(js_err)?.packed().as_slice()))
+    }
+
+    /// `base_samples` of the result (N).
+    #[wasm_bindgen(getter, js_name = baseSamples)]
+    pub fn base_samples(&self) -> f64 {
+        self.acc.base_samples() as f64
+    }
+
+    /// `evaluations` of the result (N·14).
+    #[wasm_bindgen(getter)]
+    pub fn evaluations(&self) -> f64 {
+        self.acc.evaluations() as f64
+    }
+}
+
+/// One output's Sobol indices with bootstrap intervals, from
+/// [`SobolCollector::output_sample`] of column `column` of a run of `config`:
+/// the same numbers as that output in [`SobolCollector::finish`].
+#[wasm_bindgen(js_name = sobolOutput)]
+pub fn sobol_output(config: JsValue, column: usize, samples: Vec<f64>) -> Result<JsValue, JsError> {
+    let spec = parse_spec(config)?;
+    let sample = crate::sensitivity::OutputSample::from_packed(&samples, crate::sensitivity::bootstrap_seed(spec.seed, column)).map_err(js_err)?;
+    to_js(&crate::sensitivity::OutputIndices::estimate(&sample))
 }
 
 /// First-order second-moment estimates of every output (instant).

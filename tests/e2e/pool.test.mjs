@@ -215,6 +215,33 @@ test('pool.call runs a whitelisted binding on a worker', async () => {
   pool.terminate();
 });
 
+test('calls made together spread over the workers, one at a time each', async () => {
+  let made = 0;
+  const running = new Map(); // worker -> calls running on it now
+  const pool = createPool({
+    module: {},
+    createWorker: () => {
+      const id = ++made;
+      const own = { ...fakeBindings(), sobolOutput: () => {
+        running.set(id, (running.get(id) || 0) + 1);
+        assert.equal(running.get(id), 1, `worker ${id} runs one call at a time`);
+        const until = Date.now() + 5;
+        while (Date.now() < until) { /* busy */ }
+        running.set(id, 0);
+        return { worker: id };
+      } };
+      return fakeWorker(own);
+    },
+    createFallback: () => assert.fail('no fallback'),
+  });
+  pool.prepare(2);
+  await sleep(20);
+  const got = await Promise.all(Array.from({ length: 8 }, (_, c) => pool.call('sobolOutput', {}, c, [])));
+  const workers = new Set(got.map((r) => r.worker));
+  assert.deepEqual([...workers].sort(), [1, 2], 'both workers answered');
+  pool.terminate();
+});
+
 /** A study of `n` whole rows of `batches` × `ms`, rows tagged by `tag` (no rows handed out by batch). */
 function studyConfig(tag, n, batches, ms, failAt) {
   const rows = Array.from({ length: n }, (_, i) => ({ tag: tag + i, batches, ms, failAt: i === 2 ? failAt : undefined }));

@@ -167,6 +167,45 @@ test('Cancel stops a Sobol run', async () => {
   await page.close();
 });
 
+test('the bootstrap intervals run on the workers: the page keeps drawing frames, and Cancel stops them', async () => {
+  const { page, errors } = await openPage(browser.context, server.url);
+  await page.click('#tab-sens');
+  // N = 10 000: the 20 outputs' bootstrap (200 resamples each) took 2.4 s on the main thread before.
+  const r = await page.evaluate(async () => {
+    const gaps = [];
+    let last = performance.now();
+    let inBootstrap = false;
+    let on = true;
+    const frame = (t) => {
+      if (inBootstrap) gaps.push(t - last);
+      last = t;
+      inBootstrap = /bootstrap intervals/.test(document.querySelector('#sobol-progress-text').textContent);
+      if (on) requestAnimationFrame(frame);
+    };
+    requestAnimationFrame(frame);
+    const result = await window.halfcar.sensitivity({ samples: 10000, seed: 3 }, { workers: 2 });
+    on = false;
+    return { outputs: Object.keys(result.outputs).length, frames: gaps.length, maxGap: Math.max(...gaps) };
+  });
+  assert.equal(r.outputs, 20);
+  assert.ok(r.frames >= 5, `frames drawn during the bootstrap: ${r.frames}`);
+  assert.ok(r.maxGap < 500, `longest frame gap during the bootstrap: ${r.maxGap} ms`);
+  // Cancel once the model runs are done, during the bootstrap.
+  await page.click('#tab-calc');
+  await page.fill('#samples', '20000');
+  await page.click('#tab-sens');
+  await page.click('#sobol-run');
+  await page.waitForFunction(() => /bootstrap intervals/.test(document.querySelector('#sobol-progress-text').textContent), null, { timeout: 60000 });
+  await page.click('#sobol-cancel');
+  await page.waitForFunction(() => /^Cancelled/.test(document.querySelector('#sobol-progress-text').textContent), null, { timeout: 10000 });
+  assert.match(await page.textContent('#sobol-progress-text'), /during the bootstrap intervals/);
+  assert.equal(await page.locator('#sobol-run').isDisabled(), false);
+  const again = await page.evaluate(() => window.halfcar.sensitivity({ samples: 100, seed: 4 }, { workers: 2 }));
+  assert.equal(Object.keys(again.outputs).length, 20, 'the next run completes');
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
 test('a screenshot of the Sensitivity view', async () => {
   const { page, errors } = await openPage(browser.context, server.url);
   await page.fill('#samples', '2000'); // the Calculator's N is the Sobol N

@@ -623,7 +623,10 @@ async function boot() {
     },
     sensitivity: (config, { workers } = {}) => sens.runSobol(config || form.current.config || form.defaults, { workers }),
     interval: (config, k = 1) => sens.interval(config || form.current.config || form.defaults, k),
-    cancel: () => pool.cancel('cancelled'),
+    cancel: () => {
+      sens.cancel('cancelled');
+      pool.cancel('cancelled');
+    },
   };
 }
 

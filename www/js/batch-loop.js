@@ -35,7 +35,7 @@
 //   out {type:'result', callId, value} | {type:'call-error', callId, message, kind}
 //   in  {type:'end'}                      free the Runner
 
-const CALLABLE = ['psdBand', 'meanVehicle', 'fosm', 'intervalBounds'];
+const CALLABLE = ['psdBand', 'meanVehicle', 'fosm', 'intervalBounds', 'sobolOutput'];
 
 /** Milliseconds between progress messages while a study row runs. */
 const PROGRESS_MS = 100;

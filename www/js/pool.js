@@ -173,6 +173,13 @@ export function createPool({ createWorker, createFallback, module, onNotice = ()
     return mine;
   }
 
+  /** Calls sent to `slot` and not answered yet. */
+  function callsOn(slot) {
+    let n = 0;
+    for (const c of calls.values()) if (c.slot === slot) n += 1;
+    return n;
+  }
+
   function failCalls(slot, message) {
     for (const [id, c] of calls) {
       if (c.slot === slot) {
@@ -320,7 +327,9 @@ export function createPool({ createWorker, createFallback, module, onNotice = ()
   function pump() {
     for (const slot of slots) {
       if (!slot.ready || !slot.exec) continue;
-      while (callQueue.length && slot.inflight.length < depth + 1) {
+      // One call at a time per worker, so that several calls (the Sobol outputs'
+      // bootstrap) spread over the workers instead of queueing on the first.
+      while (callQueue.length && slot.inflight.length < depth + 1 && !callsOn(slot)) {
         const c = callQueue.shift();
         c.slot = slot;
         slot.exec.postMessage({ type: 'call', callId: c.id, fn: c.fn, args: c.args });
@@ -459,7 +468,7 @@ export function createPool({ createWorker, createFallback, module, onNotice = ()
     return true;
   }
 
-  /** Call a whitelisted binding (psdBand, meanVehicle, fosm, intervalBounds) on a worker. */
+  /** Call a whitelisted binding (psdBand, meanVehicle, fosm, intervalBounds, sobolOutput) on a worker. */
   function call(fn, ...args) {
     if (slots.length === 0) resize(1);
     return new Promise((resolve, reject) => {

@@ -13,6 +13,7 @@
 import { h, s, byId, replace, symbol, rich, framePainter } from './dom.js';
 import { sig, int, duration, message as messageOf } from './format.js';
 import { OKABE_ITO } from './plots.js';
+import { CancelledError } from './pool.js';
 
 /** ColorBrewer "Blues" (sequential, colour-blind safe, prints in grey). */
 const BLUES = ['#f7fbff', '#deebf7', '#c6dbef', '#9ecae1', '#6baed6', '#4292c6', '#2171b5', '#08519c', '#08306b'];
@@ -250,7 +251,43 @@ export function createSensitivityView({ bindings, pool, baseConfig, workers, onB
 
   // ---- Sobol on the pool ------------------------------------------------------
 
-  /** Run the Sobol analysis of `config`; resolves to SobolCollector.finish(). */
+  let stopBootstrap = null; // set while the bootstrap runs: stops it (cancel)
+
+  /**
+   * The indices and bootstrap intervals of every output, one `sobolOutput`
+   * call per output on the workers (`size` at a time), instead of
+   * SobolCollector.finish() on the main thread: the bootstrap is most of a
+   * Sobol run (2.4 s of 2.8 s at N = 10 000 in one thread), and the page
+   * would freeze for it. Same numbers as finish().
+   */
+  async function bootstrap(cfg, collector, size, onOutput) {
+    const keys = collector.outputKeys();
+    const got = new Array(keys.length);
+    let next = 0;
+    let stopped = null;
+    stopBootstrap = (reason) => { stopped = stopped || new CancelledError(reason); };
+    const lane = async () => {
+      while (next < keys.length && !stopped) {
+        const c = next;
+        next += 1;
+        got[c] = await pool.call('sobolOutput', cfg, c, collector.outputSample(c));
+        onOutput();
+      }
+    };
+    try {
+      await Promise.all(Array.from({ length: Math.min(size, keys.length) }, lane));
+    } finally {
+      stopBootstrap = null;
+    }
+    if (stopped) throw stopped;
+    return {
+      base_samples: collector.baseSamples,
+      evaluations: collector.evaluations,
+      outputs: Object.fromEntries(keys.map((k, c) => [k, got[c]])),
+    };
+  }
+
+  /** Run the Sobol analysis of `config`; resolves to SobolCollector.finish()'s numbers. */
   async function runSobol(config, { workers: w } = {}) {
     const cfg = bindings.normalizeConfig(config);
     const runner = new bindings.SobolRunner(cfg); // throws with the field named (N above the cap)
@@ -289,7 +326,13 @@ export function createSensitivityView({ bindings, pool, baseConfig, workers, onB
           requestPaint();
         },
       });
-      const result = collector.finish();
+      const keys = collector.outputKeys().length;
+      let estimated = 0;
+      text.textContent = `${int(evaluations)} model runs done; bootstrap intervals of ${keys} outputs…`;
+      const result = await bootstrap(cfg, collector, size, () => {
+        estimated += 1;
+        text.textContent = `${int(evaluations)} model runs done; bootstrap intervals: ${estimated} of ${keys} outputs…`;
+      });
       running = false;
       progress.value = evaluations;
       text.textContent = `Done: ${int(evaluations)} model runs (N = ${int(cfg.samples)}) in ${duration((performance.now() - t0) / 1000)}.`;
@@ -299,7 +342,9 @@ export function createSensitivityView({ bindings, pool, baseConfig, workers, onB
     } catch (e) {
       const done = rows * perRow;
       text.textContent = e && e.cancelled
-        ? `Cancelled (${e.message}) after ${int(done)} of ${int(evaluations)} model runs.`
+        ? (done >= evaluations
+          ? `Cancelled (${e.message}) during the bootstrap intervals, after all ${int(evaluations)} model runs.`
+          : `Cancelled (${e.message}) after ${int(done)} of ${int(evaluations)} model runs.`)
         : `Failed: ${messageOf(e)}`;
       clearSobol(e && e.cancelled ? 'Cancelled: no indices (they need every batch).' : 'The run failed; see the message above.');
       throw e instanceof Error ? e : new Error(String(e));
@@ -322,7 +367,13 @@ export function createSensitivityView({ bindings, pool, baseConfig, workers, onB
       if (!(e && e.cancelled)) text.textContent = `Failed: ${messageOf(e)}`;
     });
   });
-  cancelBtn.addEventListener('click', () => { if (running) pool.cancel('cancelled by the user'); });
+  /** Cancel a Sobol run: its batches, or its bootstrap once they are done. */
+  function cancel(reason = 'cancelled by the user') {
+    if (!running) return;
+    if (stopBootstrap) stopBootstrap(reason);
+    else pool.cancel(reason);
+  }
+  cancelBtn.addEventListener('click', () => cancel());
   byId('sens-study-link').addEventListener('click', () => showStudy());
 
   // ---- interval bounds ----------------------------------------------------------
@@ -417,6 +468,7 @@ export function createSensitivityView({ bindings, pool, baseConfig, workers, onB
 
   return {
     runSobol,
+    cancel,
     interval,
     showSettings,
     get running() { return running; },
