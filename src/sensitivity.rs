@@ -95,26 +95,9 @@ impl SobolPlan {
     /// Compute every batch on `threads` threads and estimate the indices.
     #[cfg(not(target_arch = "wasm32"))]
     pub fn run(&self, threads: usize) -> Result<SobolResult> {
-        let n = self.n_batches();
-        let next = std::sync::atomic::AtomicUsize::new(0);
-        let results = std::sync::Mutex::new(vec![None; n]);
-        std::thread::scope(|sc| {
-            for _ in 0..threads.clamp(1, 256) {
-                sc.spawn(|| loop {
-                    let b = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                    if b >= n {
-                        break;
-                    }
-                    let r = self.run_batch(b);
-                    if let Ok(mut v) = results.lock() {
-                        v[b] = Some(r);
-                    }
-                });
-            }
-        });
         let mut acc = SobolAccumulator::new(self);
-        for r in results.into_inner().map_err(|_| Error::numerical("Sobol", "a worker thread panicked"))? {
-            acc.add(r.ok_or_else(|| Error::numerical("Sobol", "a batch is missing"))??)?;
+        for b in map_on_threads(self.n_batches(), threads, "Sobol", |b| self.run_batch(b))? {
+            acc.add(b)?;
         }
         acc.finish_threads(threads)
     }
@@ -210,46 +193,40 @@ impl SobolAccumulator {
     #[cfg(not(target_arch = "wasm32"))]
     pub fn finish_threads(&self, threads: usize) -> Result<SobolResult> {
         let keys = self.keys();
-        let next = std::sync::atomic::AtomicUsize::new(0);
-        let done = std::sync::Mutex::new(BTreeMap::new());
-        let failed = std::sync::Mutex::new(None);
-        std::thread::scope(|sc| {
-            for _ in 0..threads.clamp(1, 256) {
-                sc.spawn(|| loop {
-                    let c = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                    if c >= keys.len() {
-                        break;
-                    }
-                    match self.output_sample(c) {
-                        Ok(sample) => {
-                            let est = OutputIndices::estimate(&sample);
-                            if let Ok(mut d) = done.lock() {
-                                d.insert(keys[c].clone(), est);
-                            }
-                        }
-                        Err(e) => {
-                            if let Ok(mut f) = failed.lock() {
-                                f.get_or_insert(e);
-                            }
-                        }
-                    }
-                });
-            }
-        });
-        if let Some(e) = failed.into_inner().ok().flatten() {
-            return Err(e);
-        }
-        let out = done.into_inner().map_err(|_| Error::numerical("Sobol", "a worker thread panicked"))?;
-        if out.len() != keys.len() {
-            return Err(Error::numerical("Sobol", "an output's indices are missing"));
-        }
-        Ok(self.result(out))
+        let est = map_on_threads(keys.len(), threads, "Sobol", |c| Ok(OutputIndices::estimate(&self.output_sample(c)?)))?;
+        Ok(self.result(keys.into_iter().zip(est).collect()))
     }
 }
 
 /// Seed of output column `c`'s bootstrap resamples.
 pub fn bootstrap_seed(run_seed: u64, c: usize) -> u64 {
     run_seed ^ c as u64
+}
+
+/// `f(0) … f(n − 1)` on `threads` native threads, handed out in order as
+/// threads free up: the results in index order, or the error of the lowest
+/// index that failed (whatever the thread timing).
+#[cfg(not(target_arch = "wasm32"))]
+fn map_on_threads<T: Send>(n: usize, threads: usize, what: &str, f: impl Fn(usize) -> Result<T> + Sync) -> Result<Vec<T>> {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    let next = AtomicUsize::new(0);
+    let done = std::sync::Mutex::new((0..n).map(|_| None).collect::<Vec<Option<Result<T>>>>());
+    std::thread::scope(|sc| {
+        for _ in 0..threads.clamp(1, 256) {
+            sc.spawn(|| loop {
+                let i = next.fetch_add(1, Ordering::Relaxed);
+                if i >= n {
+                    break;
+                }
+                let r = f(i);
+                if let Ok(mut d) = done.lock() {
+                    d[i] = Some(r);
+                }
+            });
+        }
+    });
+    let done = done.into_inner().map_err(|_| Error::numerical(what, "a worker thread panicked"))?;
+    done.into_iter().map(|r| r.unwrap_or_else(|| Err(Error::numerical(what, "a result is missing")))).collect()
 }
 
 /// One output's model values on the Saltelli design: `f(A)`, `f(B)` and
@@ -549,41 +526,13 @@ pub const INTERVAL_INTERIOR: u32 = 4096;
 #[cfg(not(target_arch = "wasm32"))]
 pub fn interval(spec: &RunSpec, bx: &IntervalBox, threads: usize) -> Result<IntervalResult> {
     let n_out = outputs(spec.method).len();
-    let total = (1u32 << N_PARAMS) + INTERVAL_INTERIOR;
-    let next = std::sync::atomic::AtomicU32::new(0);
-    let values = std::sync::Mutex::new(vec![0.0; total as usize * n_out]);
-    let failed = std::sync::Mutex::new(None);
-    std::thread::scope(|sc| {
-        for _ in 0..threads.clamp(1, 256) {
-            sc.spawn(|| {
-                let mut row = vec![0.0; n_out];
-                loop {
-                    let m = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                    if m >= total {
-                        break;
-                    }
-                    let r = interval_point(spec, bx, m).and_then(|p| evaluate(&p, &spec.road, &spec.band, spec.method, &mut row));
-                    match r {
-                        Ok(_) => {
-                            if let Ok(mut v) = values.lock() {
-                                v[m as usize * n_out..(m as usize + 1) * n_out].copy_from_slice(&row);
-                            }
-                        }
-                        Err(e) => {
-                            if let Ok(mut f) = failed.lock() {
-                                f.get_or_insert(e);
-                            }
-                        }
-                    }
-                }
-            });
-        }
-    });
-    if let Some(e) = failed.into_inner().ok().flatten() {
-        return Err(e);
-    }
-    let v = values.into_inner().map_err(|_| Error::numerical("interval", "a worker thread panicked"))?;
-    Ok(interval_result(spec, &v))
+    let total = (1usize << N_PARAMS) + INTERVAL_INTERIOR as usize;
+    let rows = map_on_threads(total, threads, "interval", |m| {
+        let mut row = vec![0.0; n_out];
+        evaluate(&interval_point(spec, bx, m as u32)?, &spec.road, &spec.band, spec.method, &mut row)?;
+        Ok(row)
+    })?;
+    Ok(interval_result(spec, &rows.concat()))
 }
 
 /// The vertex method on one thread (the wasm build, and reports).
