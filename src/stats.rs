@@ -363,8 +363,8 @@ impl Summary {
     /// [`quantile_sorted`] gives them after sorting, bit for bit).
     /// The six order statistics they interpolate come from one
     /// [`order_statistics`] call: a counting pass and a few small selections
-    /// instead of three selections over the whole data (the page summarises
-    /// every output of every study row on its main thread).
+    /// instead of three selections over the whole data (every output of
+    /// every summary, during a run and for each of the study's rows).
     pub fn quantiles(values: &[f64]) -> [f64; 3] {
         let n = values.len();
         match values {

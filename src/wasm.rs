@@ -178,7 +178,9 @@ impl Runner {
     }
 }
 
-/// Merges batches on the main thread, in batch order whatever the arrival order.
+/// Merges batches in batch order whatever the arrival order: a run's on the
+/// main thread, or a study row computed and summarised whole in a worker
+/// ([`Accumulator::compute_batch`]).
 #[wasm_bindgen]
 pub struct Accumulator {
     spec: RunSpec,
@@ -386,7 +388,9 @@ impl SobolRunner {
     }
 }
 
-/// Collects Sobol batches on the main thread and estimates the indices.
+/// Collects Sobol batches on the main thread; the indices come from
+/// [`SobolCollector::finish`], or output by output from [`sobol_output`]
+/// in the workers (what the page does).
 #[wasm_bindgen]
 pub struct SobolCollector {
     acc: crate::sensitivity::SobolAccumulator,
