@@ -65,7 +65,10 @@ pub struct ParamEntries {
 
 impl ParamEntries {
     fn as_array(&self) -> [Option<ParamEntry>; N_PARAMS] {
-        [self.ms, self.Is, self.mu1, self.mu2, self.cs1, self.cs2, self.ks1, self.ks2, self.kt1, self.kt2, self.l1, self.l2]
+        [
+            self.ms, self.Is, self.mu1, self.mu2, self.cs1, self.cs2, self.ks1, self.ks2, self.kt1, self.kt2, self.l1,
+            self.l2,
+        ]
     }
 
     #[allow(non_snake_case)]
@@ -120,10 +123,16 @@ impl Config {
     /// Parse JSON text; errors name the field (`parameters.ms.cov: invalid type …`).
     pub fn from_json(text: &str) -> Result<Self> {
         if text.len() > MAX_JSON_BYTES {
-            return Err(Error::Parse { field: ".".into(), message: format!("document larger than {MAX_JSON_BYTES} bytes") });
+            return Err(Error::Parse {
+                field: ".".into(),
+                message: format!("document larger than {MAX_JSON_BYTES} bytes"),
+            });
         }
         if json_depth(text) > MAX_JSON_DEPTH {
-            return Err(Error::Parse { field: ".".into(), message: format!("nested deeper than {MAX_JSON_DEPTH} levels") });
+            return Err(Error::Parse {
+                field: ".".into(),
+                message: format!("nested deeper than {MAX_JSON_DEPTH} levels"),
+            });
         }
         let value: serde_json::Value = serde_json::from_str(text)
             .map_err(|e| Error::Parse { field: ".".into(), message: strip_position(&e.to_string()) })?;

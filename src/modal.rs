@@ -37,7 +37,8 @@ impl ModalAnalysis {
             .ok_or_else(|| Error::numerical("modal analysis", "symmetric eigen-solver did not converge"))?;
         // Eigenvalues are accurate to ~ε·λ_max absolutely, so ω₁² loses
         // relative accuracy as λ_max/λ_min grows; refuse beyond ~1e-6 relative.
-        let (lmin, lmax) = eig.eigenvalues.iter().fold((f64::INFINITY, 0.0f64), |(a, b), &l| (min_num(a, l), max_num(b, l)));
+        let (lmin, lmax) =
+            eig.eigenvalues.iter().fold((f64::INFINITY, 0.0f64), |(a, b), &l| (min_num(a, l), max_num(b, l)));
         if lmin > 0.0 && lmax / lmin > MAX_EIGEN_RATIO {
             return Err(Error::numerical(
                 "modal analysis",
@@ -252,7 +253,11 @@ fn perturbed_start(modal: &ModalAnalysis, ct: &Matrix4<f64>, j: usize, l0: Compl
 /// One eigenpair of `Q(λ) = K + λC + λ²M` from a nearby start (see
 /// [`DampedModes::from_modal`]); `None` if it does not converge to a
 /// rounding-level residual within a few steps.
-fn rayleigh_iteration(sys: &SystemMatrices, lambda0: Complex, u0: Vector4<Complex>) -> Option<(Complex, Vector4<Complex>)> {
+fn rayleigh_iteration(
+    sys: &SystemMatrices,
+    lambda0: Complex,
+    u0: Vector4<Complex>,
+) -> Option<(Complex, Vector4<Complex>)> {
     let (mut lambda, mut u) = (lambda0, u0);
     // K u, C u and M u of the current u: for the next step's right-hand side,
     // the Rayleigh quadratic and the final residual.
@@ -261,7 +266,8 @@ fn rayleigh_iteration(sys: &SystemMatrices, lambda0: Complex, u0: Vector4<Comple
     for _ in 0..MAX_RAYLEIGH_STEPS {
         let q = crate::numerics::quadratic_matrix(sys, lambda);
         let Some(next) = crate::numerics::solve4(&q, &(cu + mu * (2.0 * lambda))) else { break };
-        let big = next.iter().fold(Complex::new(0.0, 0.0), |acc, x| if x.norm_sqr() > acc.norm_sqr() { *x } else { acc });
+        let big =
+            next.iter().fold(Complex::new(0.0, 0.0), |acc, x| if x.norm_sqr() > acc.norm_sqr() { *x } else { acc });
         if !(big.norm_sqr() > 0.0 && big.norm_sqr().is_finite()) {
             break; // Q(λ) singular to working precision: λ is as good as it gets
         }
@@ -285,7 +291,8 @@ fn rayleigh_iteration(sys: &SystemMatrices, lambda0: Complex, u0: Vector4<Comple
     let l = lambda.norm_sqr().sqrt();
     let scale = sys.stiffness.norm() + l * sys.damping.norm() + l * l * sys.mass_diag.norm();
     let residual = ku + cu * lambda + mu * (lambda * lambda);
-    (residual.norm() <= MAX_RAYLEIGH_RESIDUAL * scale * u.norm() && lambda.re.is_finite() && lambda.im.is_finite()).then_some((lambda, u))
+    (residual.norm() <= MAX_RAYLEIGH_RESIDUAL * scale * u.norm() && lambda.re.is_finite() && lambda.im.is_finite())
+        .then_some((lambda, u))
 }
 
 /// Largest number of Rayleigh steps (two, rarely three, suffice from the perturbed start).
@@ -336,9 +343,7 @@ fn pair_modes(ev: &[Complex; 8]) -> Result<[DampedMode; 4]> {
         }
     }
     modes.sort_by(|a, b| a.omega_n_rad_s.total_cmp(&b.omega_n_rad_s));
-    modes
-        .try_into()
-        .map_err(|_| Error::numerical("damped modes", "eigenvalues do not form four modes"))
+    modes.try_into().map_err(|_| Error::numerical("damped modes", "eigenvalues do not form four modes"))
 }
 
 #[cfg(all(test, not(target_arch = "wasm32")))]
@@ -376,10 +381,14 @@ mod tests {
         let m = ModalAnalysis::new(&SystemMatrices::new(&p)).unwrap();
         let pm = PaperMatrices::new(&p);
         let a = pm.mass.try_inverse().unwrap() * pm.stiffness;
-        let mut w: Vec<f64> = a.complex_eigenvalues().iter().map(|c| {
-            assert!(c.im.abs() < 1e-9 * c.re.abs());
-            c.re.sqrt()
-        }).collect();
+        let mut w: Vec<f64> = a
+            .complex_eigenvalues()
+            .iter()
+            .map(|c| {
+                assert!(c.im.abs() < 1e-9 * c.re.abs());
+                c.re.sqrt()
+            })
+            .collect();
         w.sort_by(f64::total_cmp);
         for (a, b) in w.iter().zip(m.omega_rad_s) {
             assert!((a - b).abs() < 1e-9 * b, "{a} vs {b}");

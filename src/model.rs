@@ -101,24 +101,7 @@ impl PaperMatrices {
         let (l1, l2) = (p.get(Param::L1), p.get(Param::L2));
         let l = l1 + l2;
         let coupling = |a: f64, b: f64, t1: f64, t2: f64| {
-            Matrix4::new(
-                a,
-                -a,
-                b,
-                -b,
-                l1 * a,
-                -l1 * a,
-                -l2 * b,
-                l2 * b,
-                -a,
-                a + t1,
-                0.0,
-                0.0,
-                0.0,
-                0.0,
-                -b,
-                b + t2,
-            )
+            Matrix4::new(a, -a, b, -b, l1 * a, -l1 * a, -l2 * b, l2 * b, -a, a + t1, 0.0, 0.0, 0.0, 0.0, -b, b + t2)
         };
         PaperMatrices {
             mass: Matrix4::new(

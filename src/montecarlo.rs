@@ -128,7 +128,11 @@ impl Uncertainty {
             while x <= 0.0 {
                 redraws[p.index()] += 1;
                 if redraws[p.index()] > MAX_REDRAWS {
-                    return Err(Error::invalid(format!("parameters.{}.cov", p.key()), s.cov, "too large: positive values cannot be drawn"));
+                    return Err(Error::invalid(
+                        format!("parameters.{}.cov", p.key()),
+                        s.cov,
+                        "too large: positive values cannot be drawn",
+                    ));
                 }
                 x = s.mean + sigma * normal.next();
             }
@@ -206,21 +210,46 @@ pub struct OutputInfo {
 pub fn outputs(method: Method) -> Vec<OutputInfo> {
     let mut v = Vec::new();
     for j in 1..=4 {
-        v.push(OutputInfo { key: format!("omega_{j}"), label: format!("natural frequency ω{j} (undamped)"), unit: "rad/s".into(), group: "frequency" });
+        v.push(OutputInfo {
+            key: format!("omega_{j}"),
+            label: format!("natural frequency ω{j} (undamped)"),
+            unit: "rad/s".into(),
+            group: "frequency",
+        });
     }
     for j in 1..=4 {
-        v.push(OutputInfo { key: format!("zeta_{j}"), label: format!("modal damping ratio ζ{j} (eq. 14)"), unit: "–".into(), group: "damping" });
+        v.push(OutputInfo {
+            key: format!("zeta_{j}"),
+            label: format!("modal damping ratio ζ{j} (eq. 14)"),
+            unit: "–".into(),
+            group: "damping",
+        });
     }
     for r in Response::ALL {
         let i = r.info();
-        v.push(OutputInfo { key: i.key.into(), label: format!("mean square of {}", i.label), unit: i.unit.into(), group: "mean_square" });
+        v.push(OutputInfo {
+            key: i.key.into(),
+            label: format!("mean square of {}", i.label),
+            unit: i.unit.into(),
+            group: "mean_square",
+        });
     }
     if method == Method::Exact {
         for j in 1..=4 {
-            v.push(OutputInfo { key: format!("omega_damped_{j}"), label: format!("damped natural frequency ω{j},d (exact)"), unit: "rad/s".into(), group: "damped_mode" });
+            v.push(OutputInfo {
+                key: format!("omega_damped_{j}"),
+                label: format!("damped natural frequency ω{j},d (exact)"),
+                unit: "rad/s".into(),
+                group: "damped_mode",
+            });
         }
         for j in 1..=4 {
-            v.push(OutputInfo { key: format!("zeta_exact_{j}"), label: format!("true damping ratio ζ{j} (exact)"), unit: "–".into(), group: "damped_mode" });
+            v.push(OutputInfo {
+                key: format!("zeta_exact_{j}"),
+                label: format!("true damping ratio ζ{j} (exact)"),
+                unit: "–".into(),
+                group: "damped_mode",
+            });
         }
     }
     v
@@ -292,8 +321,8 @@ impl RunSpec {
             for (t, x) in redraws.iter_mut().zip(r) {
                 *t += u64::from(x);
             }
-            let fell_back = evaluate(&p, &self.road, &self.band, self.method, &mut row)
-                .map_err(|e| annotate_sample(e, i, &p))?;
+            let fell_back =
+                evaluate(&p, &self.road, &self.band, self.method, &mut row).map_err(|e| annotate_sample(e, i, &p))?;
             fallbacks += u64::from(fell_back);
             for (c, &x) in row.iter().enumerate() {
                 values[c * count + k] = x;

@@ -70,7 +70,10 @@ pub fn solve4(a: &Matrix4<Complex>, b: &nalgebra::Vector4<Complex>) -> Option<na
 }
 
 /// [`solve4`] for `N` right-hand sides with one elimination.
-pub fn solve4_many<const N: usize>(a: &Matrix4<Complex>, b: [nalgebra::Vector4<Complex>; N]) -> Option<[nalgebra::Vector4<Complex>; N]> {
+pub fn solve4_many<const N: usize>(
+    a: &Matrix4<Complex>,
+    b: [nalgebra::Vector4<Complex>; N],
+) -> Option<[nalgebra::Vector4<Complex>; N]> {
     let zero = Complex::new(0.0, 0.0);
     let mut m = [[zero; 4]; 4];
     let mut rhs = [[zero; N]; 4];
@@ -192,11 +195,7 @@ const WG: [f64; 4] = [
 /// component's Kronrod–Gauss difference is below `rel_tol` times that
 /// component's running total; panels narrower than 1e-13 of the interval are
 /// accepted as they are. Returns the integrals.
-pub fn adaptive_gk15<const N: usize>(
-    f: &mut impl FnMut(f64) -> [f64; N],
-    breaks: &[f64],
-    rel_tol: f64,
-) -> [f64; N] {
+pub fn adaptive_gk15<const N: usize>(f: &mut impl FnMut(f64) -> [f64; N], breaks: &[f64], rel_tol: f64) -> [f64; N] {
     let mut panels: Vec<(f64, f64)> = breaks.windows(2).filter(|w| w[1] > w[0]).map(|w| (w[0], w[1])).collect();
     let width = breaks.last().copied().unwrap_or(0.0) - breaks.first().copied().unwrap_or(0.0);
     // First pass: integrate every panel to know the scale of each component.
@@ -298,7 +297,19 @@ pub(crate) mod tests {
     /// squares back to z and has Re ≥ 0 (principal branch).
     #[test]
     fn csqrt_is_the_principal_root() {
-        for (re, im) in [(4.0, 0.0), (-4.0, 0.0), (-4.0, -0.0), (0.0, 2.0), (0.0, -2.0), (3.0, 4.0), (-3.0, 4.0), (-3.0, -4.0), (3.0, -4.0), (1e-300, 1e300), (-1e200, 1e-200)] {
+        for (re, im) in [
+            (4.0, 0.0),
+            (-4.0, 0.0),
+            (-4.0, -0.0),
+            (0.0, 2.0),
+            (0.0, -2.0),
+            (3.0, 4.0),
+            (-3.0, 4.0),
+            (-3.0, -4.0),
+            (3.0, -4.0),
+            (1e-300, 1e300),
+            (-1e200, 1e-200),
+        ] {
             let z = Complex::new(re, im);
             let r = csqrt(z);
             let reference = z.sqrt();
@@ -328,7 +339,8 @@ pub(crate) mod tests {
     fn solve4_many_equals_single_solves() {
         let mut next = centred_uniform(8);
         let a = Matrix4::from_fn(|_, _| Complex::new(next(), next()));
-        let b: [nalgebra::Vector4<Complex>; 3] = std::array::from_fn(|_| nalgebra::Vector4::from_fn(|_, _| Complex::new(next(), next())));
+        let b: [nalgebra::Vector4<Complex>; 3] =
+            std::array::from_fn(|_| nalgebra::Vector4::from_fn(|_, _| Complex::new(next(), next())));
         let many = solve4_many(&a, b).unwrap();
         for k in 0..3 {
             assert_eq!(many[k], solve4(&a, &b[k]).unwrap());

@@ -140,11 +140,7 @@ impl ParamValues {
         for p in Param::ALL {
             let v = values[p.index()];
             if !(v.is_finite() && v > 0.0) {
-                return Err(Error::invalid(
-                    format!("parameters.{}", p.key()),
-                    v,
-                    "must be finite and > 0",
-                ));
+                return Err(Error::invalid(format!("parameters.{}", p.key()), v, "must be finite and > 0"));
             }
         }
         Ok(ParamValues(values))

@@ -186,14 +186,27 @@ Band of integration {}–{} rad/s. Method: {}. N = {}, seed {}. Redraws from tru
             );
         }
     }
-    let _ = write!(h, "</tbody></table><p class=\"note\">Quantiles and histograms use the first {} samples.</p></section>", summary.quantile_samples);
+    let _ = write!(
+        h,
+        "</tbody></table><p class=\"note\">Quantiles and histograms use the first {} samples.</p></section>",
+        summary.quantile_samples
+    );
 
     // Histograms.
     h.push_str("<section><h2>Distributions</h2><div class=\"grid\">");
     for o in &infos {
         if let Some(hist) = input.acc.histogram(&o.key, REPORT_BINS) {
-            let bounds = input.interval.and_then(|iv| iv.result.outputs.get(&o.key)).map(|b| (b.bound_lower, b.bound_upper, b.vertex_exact));
-            let _ = write!(h, "<figure>{}<figcaption>{} — {}</figcaption></figure>", histogram_svg(&hist, o, bounds), esc(&o.key), esc(&o.label));
+            let bounds = input
+                .interval
+                .and_then(|iv| iv.result.outputs.get(&o.key))
+                .map(|b| (b.bound_lower, b.bound_upper, b.vertex_exact));
+            let _ = write!(
+                h,
+                "<figure>{}<figcaption>{} — {}</figcaption></figure>",
+                histogram_svg(&hist, o, bounds),
+                esc(&o.key),
+                esc(&o.label)
+            );
         }
     }
     h.push_str("</div></section>");
@@ -206,10 +219,20 @@ Band of integration {}–{} rad/s. Method: {}. N = {}, seed {}. Redraws from tru
     }
 
     h.push_str(NOTES);
-    let data = Embedded { format: "halfcar-report-1", generated: input.generated, run, study: input.study, interval: input.interval };
+    let data = Embedded {
+        format: "halfcar-report-1",
+        generated: input.generated,
+        run,
+        study: input.study,
+        interval: input.interval,
+    };
     let json = serde_json::to_string(&data).map_err(|e| Error::numerical("report", e.to_string()))?;
     // `<` is escaped so the JSON cannot close the element it sits in.
-    let _ = write!(h, "<script type=\"application/json\" id=\"{DATA_ID}\">{}</script></body></html>\n", json.replace('<', "\\u003c"));
+    let _ = write!(
+        h,
+        "<script type=\"application/json\" id=\"{DATA_ID}\">{}</script></body></html>\n",
+        json.replace('<', "\\u003c")
+    );
     Ok(h)
 }
 
@@ -219,7 +242,8 @@ pub fn extract_config(html: &str) -> Result<Config> {
     let bad = |m: &str| Error::Parse { field: "report".into(), message: m.into() };
     let start = html.find(&marker).ok_or_else(|| bad("no embedded halfcar data: not a halfcar report"))? + marker.len();
     let end = html[start..].find("</script>").ok_or_else(|| bad("the embedded data is not terminated"))? + start;
-    let v: serde_json::Value = serde_json::from_str(&html[start..end]).map_err(|e| bad(&format!("embedded data is not JSON: {e}")))?;
+    let v: serde_json::Value =
+        serde_json::from_str(&html[start..end]).map_err(|e| bad(&format!("embedded data is not JSON: {e}")))?;
     if v.get("format").and_then(|f| f.as_str()) != Some("halfcar-report-1") {
         return Err(bad("unknown report format"));
     }
@@ -253,7 +277,10 @@ fn interval_table(iv: IntervalReport, infos: &[OutputInfo]) -> String {
 
 fn study_tables(rows: &[RowComparison]) -> String {
     let mut h = String::from("<section class=\"study\"><h2>The paper's study</h2><p>Computed ± standard error, the paper's printed value, and Δ = (computed − printed)/√(2se² + u²) (u: the printed rounding). |Δ| ≤ 2: agrees; &gt; 3: does not (see the validation notes).</p>");
-    for (t, title, keys) in [(2, "Table 2 — natural frequencies (rad/s)", &crate::study::TABLE2_KEYS), (3, "Table 3 — mean squares (SI)", &crate::study::TABLE3_KEYS)] {
+    for (t, title, keys) in [
+        (2, "Table 2 — natural frequencies (rad/s)", &crate::study::TABLE2_KEYS),
+        (3, "Table 3 — mean squares (SI)", &crate::study::TABLE3_KEYS),
+    ] {
         let _ = write!(h, "<h3>{}</h3><table class=\"cmp\"><thead><tr><th>row</th>", esc(title));
         for k in keys.iter() {
             let _ = write!(h, "<th>{} mean</th><th>{} std</th>", esc(k), esc(k));
@@ -272,7 +299,13 @@ fn study_tables(rows: &[RowComparison]) -> String {
                     Some(d) => ("bad", format!("Δ {d:+.1}")),
                     None => ("na", "units unknown".into()),
                 };
-                let _ = write!(h, "<td class=\"{cls}\">{}<br><small>paper {} · {}</small></td>", num(c.computed), esc(&c.printed.to_string()), esc(&d));
+                let _ = write!(
+                    h,
+                    "<td class=\"{cls}\">{}<br><small>paper {} · {}</small></td>",
+                    num(c.computed),
+                    esc(&c.printed.to_string()),
+                    esc(&d)
+                );
             }
             h.push_str("</tr>");
         }
@@ -291,11 +324,7 @@ pub fn nice_ticks(lo: f64, hi: f64, target: usize) -> Vec<f64> {
     let mag = libm::pow(10.0, libm::floor(libm::log10(raw)));
     let step = [1.0, 2.0, 5.0, 10.0].iter().map(|m| m * mag).find(|s| *s >= raw).unwrap_or(10.0 * mag);
     let first = libm::ceil(lo / step) * step;
-    (0..)
-        .map(|i| first + step * i as f64)
-        .take_while(|x| *x <= hi + step * 1e-9)
-        .take(50)
-        .collect()
+    (0..).map(|i| first + step * i as f64).take_while(|x| *x <= hi + step * 1e-9).take(50).collect()
 }
 
 fn tick_label(x: f64, step: f64) -> String {
@@ -326,9 +355,17 @@ pub fn histogram_svg(hist: &Histogram, info: &OutputInfo, bounds: Option<(f64, f
             hi = hi.max(bu);
         }
     }
-    let ymax = hist.counts.iter().map(|&c| c as f64).chain(hist.normal_counts.iter().copied()).fold(0.0, f64::max).max(1.0);
+    let ymax =
+        hist.counts.iter().map(|&c| c as f64).chain(hist.normal_counts.iter().copied()).fold(0.0, f64::max).max(1.0);
     if !(hi > lo) {
-        let _ = write!(s, "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\" font-size=\"13\">all samples equal {} {}</text></svg>", w / 2.0, hgt / 2.0, esc(&num(lo)), esc(&info.unit));
+        let _ = write!(
+            s,
+            "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\" font-size=\"13\">all samples equal {} {}</text></svg>",
+            w / 2.0,
+            hgt / 2.0,
+            esc(&num(lo)),
+            esc(&info.unit)
+        );
         return s;
     }
     let xs = |x: f64| ml + (x - lo) / (hi - lo) * pw;
@@ -344,7 +381,8 @@ pub fn histogram_svg(hist: &Histogram, info: &OutputInfo, bounds: Option<(f64, f
             .enumerate()
             .map(|(k, &y)| format!("{:.2},{:.2}", xs(0.5 * (hist.edges[k] + hist.edges[k + 1])), ys(y)))
             .collect();
-        let _ = write!(s, "<polyline points=\"{}\" fill=\"none\" stroke=\"#D55E00\" stroke-width=\"1.8\"/>", pts.join(" "));
+        let _ =
+            write!(s, "<polyline points=\"{}\" fill=\"none\" stroke=\"#D55E00\" stroke-width=\"1.8\"/>", pts.join(" "));
     }
     if let Some((bl, bu, exact)) = bounds {
         let y = mt + 6.0;
@@ -370,8 +408,19 @@ pub fn histogram_svg(hist: &Histogram, info: &OutputInfo, bounds: Option<(f64, f
     for t in &yt {
         let _ = write!(s, "<line x1=\"{}\" y1=\"{1:.2}\" x2=\"{ml}\" y2=\"{1:.2}\" stroke=\"#333\"/><text x=\"{2}\" y=\"{3:.2}\" text-anchor=\"end\" font-size=\"11\">{4}</text>", ml - 4.0, ys(*t), ml - 6.0, ys(*t) + 4.0, esc(&tick_label(*t, ystep)));
     }
-    let _ = write!(s, "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\" font-size=\"12\">{} ({})</text>", ml + pw / 2.0, hgt - 6.0, esc(&info.key), esc(&info.unit));
-    let _ = write!(s, "<text transform=\"translate(12 {}) rotate(-90)\" text-anchor=\"middle\" font-size=\"12\">samples</text>", mt + ph / 2.0);
+    let _ = write!(
+        s,
+        "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\" font-size=\"12\">{} ({})</text>",
+        ml + pw / 2.0,
+        hgt - 6.0,
+        esc(&info.key),
+        esc(&info.unit)
+    );
+    let _ = write!(
+        s,
+        "<text transform=\"translate(12 {}) rotate(-90)\" text-anchor=\"middle\" font-size=\"12\">samples</text>",
+        mt + ph / 2.0
+    );
     s.push_str("</svg>");
     s
 }
@@ -401,7 +450,10 @@ mod tests {
     use super::*;
 
     fn small() -> (RunSpec, Accumulator) {
-        let spec = Config::from_json(r#"{"parameters":{"ms":{"cov":0.1},"l1":{"cov":0.1}},"samples":300,"seed":3}"#).unwrap().to_spec().unwrap();
+        let spec = Config::from_json(r#"{"parameters":{"ms":{"cov":0.1},"l1":{"cov":0.1}},"samples":300,"seed":3}"#)
+            .unwrap()
+            .to_spec()
+            .unwrap();
         let acc = spec.run(1).unwrap();
         (spec, acc)
     }
@@ -409,7 +461,14 @@ mod tests {
     #[test]
     fn report_round_trips_its_config_and_has_no_external_references() {
         let (spec, acc) = small();
-        let html = render(&ReportInput { spec: &spec, acc: &acc, generated: "2026-01-01T00:00:00Z", study: None, interval: None }).unwrap();
+        let html = render(&ReportInput {
+            spec: &spec,
+            acc: &acc,
+            generated: "2026-01-01T00:00:00Z",
+            study: None,
+            interval: None,
+        })
+        .unwrap();
         assert_eq!(extract_config(&html).unwrap().to_spec().unwrap(), spec);
         for bad in ["http://", "https://", "src=", "<script src", "@import", "url("] {
             assert!(!html.contains(bad), "report references {bad}");
@@ -425,7 +484,14 @@ mod tests {
         let threaded = interval(&spec, &bx, 2).unwrap();
         // The page (one thread, wasm) and the CLI (threads) compute the same bounds.
         assert_eq!(interval_sequential(&spec, &bx).unwrap(), threaded);
-        let html = render(&ReportInput { spec: &spec, acc: &acc, generated: "g", study: None, interval: Some(IntervalReport { k: 1.0, result: &threaded }) }).unwrap();
+        let html = render(&ReportInput {
+            spec: &spec,
+            acc: &acc,
+            generated: "g",
+            study: None,
+            interval: Some(IntervalReport { k: 1.0, result: &threaded }),
+        })
+        .unwrap();
         assert!(html.contains("Interval bounds (mean ± 1.0000·σ)"));
         assert!(html.matches("stroke=\"#CC0000\"").count() >= 12, "whiskers on the histograms that vary");
         let start = html.find("id=\"halfcar-data\">").unwrap() + "id=\"halfcar-data\">".len();
@@ -438,7 +504,14 @@ mod tests {
     fn text_is_escaped() {
         assert_eq!(esc("<img src=x onerror=alert(1)>&\""), "&lt;img src=x onerror=alert(1)&gt;&amp;&quot;");
         let (spec, acc) = small();
-        let html = render(&ReportInput { spec: &spec, acc: &acc, generated: "<script>alert(1)</script>", study: None, interval: None }).unwrap();
+        let html = render(&ReportInput {
+            spec: &spec,
+            acc: &acc,
+            generated: "<script>alert(1)</script>",
+            study: None,
+            interval: None,
+        })
+        .unwrap();
         assert!(!html.contains("<script>alert"));
         assert!(html.contains("\\u003cscript>alert(1)\\u003c/script>"), "embedded JSON must not close its element");
     }
@@ -446,7 +519,8 @@ mod tests {
     #[test]
     fn extract_rejects_other_documents() {
         assert!(extract_config("<html></html>").is_err());
-        assert!(extract_config("<script type=\"application/json\" id=\"halfcar-data\">{\"format\":\"x\"}</script>").is_err());
+        assert!(extract_config("<script type=\"application/json\" id=\"halfcar-data\">{\"format\":\"x\"}</script>")
+            .is_err());
     }
 
     #[test]

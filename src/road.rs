@@ -25,7 +25,9 @@ impl Road {
     /// Validate: A_b within [1e-12, 1] m and v within [1e-3, 1000] m/s
     /// (finite, positive, and far beyond any real road or speed at both ends).
     pub fn validated(self) -> Result<Self> {
-        for (name, v, lo, hi, unit) in [("road.a_b", self.a_b, 1e-12, 1.0, "m"), ("road.speed", self.speed, 1e-3, 1e3, "m/s")] {
+        for (name, v, lo, hi, unit) in
+            [("road.a_b", self.a_b, 1e-12, 1.0, "m"), ("road.speed", self.speed, 1e-3, 1e3, "m/s")]
+        {
             if !(v.is_finite() && v > 0.0) {
                 return Err(Error::invalid(name, v, "must be finite and > 0"));
             }
@@ -73,7 +75,11 @@ impl Band {
             return Err(Error::invalid("band_rad_s", shown, "both edges must be finite numbers"));
         }
         if lo_rad_s <= 0.0 {
-            return Err(Error::invalid("band_rad_s", shown, "the lower edge must be > 0 (displacement mean squares diverge at ω → 0)"));
+            return Err(Error::invalid(
+                "band_rad_s",
+                shown,
+                "the lower edge must be > 0 (displacement mean squares diverge at ω → 0)",
+            ));
         }
         if lo_rad_s >= hi_rad_s {
             return Err(Error::invalid("band_rad_s", shown, "the lower edge must be below the upper edge"));
@@ -124,7 +130,9 @@ mod tests {
     #[test]
     fn band_rules() {
         assert!(Band::new(1.0, 2.0).is_ok());
-        for (lo, hi) in [(0.0, 1.0), (-1.0, 1.0), (2.0, 1.0), (1.0, 1.0), (f64::NAN, 1.0), (1.0, f64::INFINITY), (1.0, 1e9)] {
+        for (lo, hi) in
+            [(0.0, 1.0), (-1.0, 1.0), (2.0, 1.0), (1.0, 1.0), (f64::NAN, 1.0), (1.0, f64::INFINITY), (1.0, 1e9)]
+        {
             let e = Band::new(lo, hi).unwrap_err();
             assert_eq!(e.field(), "band_rad_s");
         }

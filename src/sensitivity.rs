@@ -50,7 +50,11 @@ impl SobolPlan {
     /// Plan for the config's means and CoVs with `base` rows (N).
     pub fn new(spec: &RunSpec, base: u64) -> Result<Self> {
         if base < 2 || base > SOBOL_MAX_BASE {
-            return Err(Error::invalid("samples", base, format!("Sobol base sample size must be from 2 to {SOBOL_MAX_BASE}")));
+            return Err(Error::invalid(
+                "samples",
+                base,
+                format!("Sobol base sample size must be from 2 to {SOBOL_MAX_BASE}"),
+            ));
         }
         Ok(SobolPlan { spec: spec.clone(), base })
     }
@@ -193,7 +197,8 @@ impl SobolAccumulator {
     #[cfg(not(target_arch = "wasm32"))]
     pub fn finish_threads(&self, threads: usize) -> Result<SobolResult> {
         let keys = self.keys();
-        let est = map_on_threads(keys.len(), threads, "Sobol", |c| Ok(OutputIndices::estimate(&self.output_sample(c)?)))?;
+        let est =
+            map_on_threads(keys.len(), threads, "Sobol", |c| Ok(OutputIndices::estimate(&self.output_sample(c)?)))?;
         Ok(self.result(keys.into_iter().zip(est).collect()))
     }
 }
@@ -207,7 +212,12 @@ pub fn bootstrap_seed(run_seed: u64, c: usize) -> u64 {
 /// threads free up: the results in index order, or the error of the lowest
 /// index that failed (whatever the thread timing).
 #[cfg(not(target_arch = "wasm32"))]
-fn map_on_threads<T: Send>(n: usize, threads: usize, what: &str, f: impl Fn(usize) -> Result<T> + Sync) -> Result<Vec<T>> {
+fn map_on_threads<T: Send>(
+    n: usize,
+    threads: usize,
+    what: &str,
+    f: impl Fn(usize) -> Result<T> + Sync,
+) -> Result<Vec<T>> {
     use std::sync::atomic::{AtomicUsize, Ordering};
     let next = AtomicUsize::new(0);
     let done = std::sync::Mutex::new((0..n).map(|_| None).collect::<Vec<Option<Result<T>>>>());
@@ -430,7 +440,11 @@ pub fn fosm(spec: &RunSpec) -> Result<BTreeMap<String, FosmOutput>> {
                 mean_second_order: f0[c] + second,
                 std: var.sqrt(),
                 gradient: names.iter().zip(&grad[c]).map(|(k, g)| (*k, *g)).collect(),
-                variance_share: names.iter().zip(&contrib).map(|(k, x)| (*k, if var > 0.0 { x / var } else { 0.0 })).collect(),
+                variance_share: names
+                    .iter()
+                    .zip(&contrib)
+                    .map(|(k, x)| (*k, if var > 0.0 { x / var } else { 0.0 }))
+                    .collect(),
             },
         );
     }
@@ -466,7 +480,11 @@ impl IntervalBox {
         for p in Param::ALL {
             let (a, b) = (lo[p.index()], hi[p.index()]);
             if !(a.is_finite() && b.is_finite() && a > 0.0 && a <= b) {
-                return Err(Error::invalid(format!("interval.{}", p.key()), format!("[{a}, {b}]"), "needs 0 < lower ≤ upper (reduce k or the CoV)"));
+                return Err(Error::invalid(
+                    format!("interval.{}", p.key()),
+                    format!("[{a}, {b}]"),
+                    "needs 0 < lower ≤ upper (reduce k or the CoV)",
+                ));
             }
         }
         Ok(IntervalBox { lo, hi })
@@ -583,7 +601,8 @@ pub fn interval_result(spec: &RunSpec, values: &[f64]) -> IntervalResult {
                 hi_m = m;
             }
         }
-        let (smin, smax) = rows[corners..].iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), r| (a.min(r[c]), b.max(r[c])));
+        let (smin, smax) =
+            rows[corners..].iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), r| (a.min(r[c]), b.max(r[c])));
         let tol = 1e-12 * lo.abs().max(hi.abs());
         out.insert(
             key.clone(),
@@ -621,11 +640,16 @@ mod tests {
         let fa: Vec<f64> = a.iter().map(f).collect();
         let fb: Vec<f64> = b.iter().map(f).collect();
         let fab: Vec<Vec<f64>> = (0..3)
-            .map(|i| a.iter().zip(&b).map(|(x, y)| {
-                let mut z = *x;
-                z[i] = y[i];
-                f(&z)
-            }).collect())
+            .map(|i| {
+                a.iter()
+                    .zip(&b)
+                    .map(|(x, y)| {
+                        let mut z = *x;
+                        z[i] = y[i];
+                        f(&z)
+                    })
+                    .collect()
+            })
             .collect();
         let idx: Vec<usize> = (0..n).collect();
         let (v, s, st) = sobol_estimates(&fa, &fb, &fab, &idx);

@@ -283,7 +283,11 @@ impl PoleResidue {
                 }
             }
             let pairs = conjugate_pairs(&lam, u);
-            return Ok(PoleResidue { poles, residues: Residues::RankOne(RankOne { u: *u, xi, pairs }), static_z: static_response(sys)? });
+            return Ok(PoleResidue {
+                poles,
+                residues: Residues::RankOne(RankOne { u: *u, xi, pairs }),
+                static_z: static_response(sys)?,
+            });
         }
         let det_m: f64 = sys.mass_diag.iter().product();
         let mut poles = [Complex::new(0.0, 0.0); 8];
@@ -524,10 +528,13 @@ impl ModalGram {
                     gram[kind][j][l] = g;
                     gram[kind][l][j] = g;
                 }
-                bounds[kind][j] = s[2 * j].norm_sqr().sqrt() * kernel.norms[2 * j] + s[2 * j + 1].norm_sqr().sqrt() * kernel.norms[2 * j + 1];
+                bounds[kind][j] = s[2 * j].norm_sqr().sqrt() * kernel.norms[2 * j]
+                    + s[2 * j + 1].norm_sqr().sqrt() * kernel.norms[2 * j + 1];
             }
         }
-        let cross = std::array::from_fn(|j| (sigma[0][2 * j].conj() * kernel.v[2 * j] + sigma[0][2 * j + 1].conj() * kernel.v[2 * j + 1]).im);
+        let cross = std::array::from_fn(|j| {
+            (sigma[0][2 * j].conj() * kernel.v[2 * j] + sigma[0][2 * j + 1].conj() * kernel.v[2 * j + 1]).im
+        });
         ModalGram { gram, cross, bounds }
     }
 }
@@ -584,7 +591,8 @@ impl ResponseAnalysis {
                 format!("mode {} is overdamped {:.1e}-fold (ζ > {MAX_MODAL_ZETA}): its poles spread too far apart to be resolved accurately", j + 1, modal.zeta[j]),
             ));
         }
-        let damped = if damped_modes || method == Method::Exact { Some(DampedModes::from_modal(&sys, &modal)?) } else { None };
+        let damped =
+            if damped_modes || method == Method::Exact { Some(DampedModes::from_modal(&sys, &modal)?) } else { None };
         let pr = match method {
             Method::Modal => PoleResidue::modal(&sys, &modal)?,
             Method::Exact => PoleResidue::exact(&sys, damped.as_ref().expect("computed above"))?,
@@ -624,7 +632,10 @@ impl ResponseAnalysis {
 
 /// `(value, cancellation bound)` of every independent output's band integral
 /// (derived ones left 0), and the largest ratio bound / value among them.
-fn each_output(maps: &[OutputMap; N_RESPONSES], mut integral: impl FnMut(&OutputMap) -> (f64, f64)) -> ([f64; N_RESPONSES], f64) {
+fn each_output(
+    maps: &[OutputMap; N_RESPONSES],
+    mut integral: impl FnMut(&OutputMap) -> (f64, f64),
+) -> ([f64; N_RESPONSES], f64) {
     let mut out = [0.0; N_RESPONSES];
     let mut worst = 0.0f64;
     for (o, map) in out.iter_mut().zip(maps) {
@@ -653,7 +664,12 @@ fn static_gains(pr: &PoleResidue, map: &OutputMap) -> [f64; 2] {
 /// ratio (bound / value) among them. With `β_ij = (c·φ_j) a_ij`,
 /// `a_ij = φ_j·f_i`, the sum over both wheels is one 4 × 4 form per output:
 /// `Σ_i β_iᵀΓβ_i = Σ_jl (c·φ_j)(c·φ_l) Γ_jl Σ_i a_ij a_il`.
-fn modal_basis_integrals(pr: &PoleResidue, m: &ModalResidues, kernel: &BandKernel, maps: &[OutputMap; N_RESPONSES]) -> ([f64; N_RESPONSES], f64) {
+fn modal_basis_integrals(
+    pr: &PoleResidue,
+    m: &ModalResidues,
+    kernel: &BandKernel,
+    maps: &[OutputMap; N_RESPONSES],
+) -> ([f64; N_RESPONSES], f64) {
     let gram = ModalGram::new(&pr.poles, &m.inv_split, kernel);
     let a = &m.a;
     // Γ_jl Σ_i a_ij a_il per kind, upper triangle with the off-diagonal doubled.
@@ -704,7 +720,12 @@ fn modal_basis_integrals(pr: &PoleResidue, m: &ModalResidues, kernel: &BandKerne
 /// one Hermitian form `Re Σ y_k ȳ_m H_km` with
 /// `H_km = W_km κ_k κ̄_m Σ_i ξ_ik ξ̄_im`, formed once per vehicle: one 8 × 8
 /// form per output instead of one per (output, wheel).
-fn rank_one_integrals(pr: &PoleResidue, r: &RankOne, kernel: &BandKernel, maps: &[OutputMap; N_RESPONSES]) -> ([f64; N_RESPONSES], f64) {
+fn rank_one_integrals(
+    pr: &PoleResidue,
+    r: &RankOne,
+    kernel: &BandKernel,
+    maps: &[OutputMap; N_RESPONSES],
+) -> ([f64; N_RESPONSES], f64) {
     let kappa: [[Complex; 8]; 2] = [pr.poles.map(|q| -I / q), pr.poles.map(|q| I * q)];
     let mut h = [[[Complex::new(0.0, 0.0); 8]; 8]; 2];
     // t_ik = |ξ_ik κ_k| ‖1/(ω − q_k)‖ for the bound; e_ik = −i conj(ξ_ik κ_k) v_k for the static cross term.
@@ -814,7 +835,8 @@ fn paired_integrals(
         if !map.acceleration {
             let mut cross = zero;
             for (a, &(ka, ka2)) in pairs.iter().enumerate() {
-                cross += y[a].conj() * (e[0][ka] * gamma[0] + e[1][ka] * gamma[1]) + y[a] * (e[0][ka2] * gamma[0] + e[1][ka2] * gamma[1]);
+                cross += y[a].conj() * (e[0][ka] * gamma[0] + e[1][ka] * gamma[1])
+                    + y[a] * (e[0][ka2] * gamma[0] + e[1][ka2] * gamma[1]);
             }
             sum += (gamma[0] * gamma[0] + gamma[1] * gamma[1]) * kernel.inv_diff + 2.0 * cross.re;
         }
@@ -834,7 +856,11 @@ fn paired_integrals(
 /// (output, wheel). Used by the exact method when its residues come from the
 /// adjugate (the Schur fallback), and by the tests as the reference for the
 /// faster forms above.
-fn pole_basis_integrals(pr: &PoleResidue, kernel: &BandKernel, maps: &[OutputMap; N_RESPONSES]) -> ([f64; N_RESPONSES], f64) {
+fn pole_basis_integrals(
+    pr: &PoleResidue,
+    kernel: &BandKernel,
+    maps: &[OutputMap; N_RESPONSES],
+) -> ([f64; N_RESPONSES], f64) {
     let scaled = ScaledResidues::new(pr);
     each_output(maps, |map| {
         let (mut sum, mut bound) = (0.0, 0.0);
@@ -862,7 +888,10 @@ fn weights(pr: &PoleResidue, scaled: &ScaledResidues, map: &OutputMap, i: usize)
 /// `c·z` for real `c` and complex `z`.
 #[inline]
 fn rdot(c: &Vector4<f64>, z: &CVec4) -> Complex {
-    Complex::new(c[0] * z[0].re + c[1] * z[1].re + c[2] * z[2].re + c[3] * z[3].re, c[0] * z[0].im + c[1] * z[1].im + c[2] * z[2].im + c[3] * z[3].im)
+    Complex::new(
+        c[0] * z[0].re + c[1] * z[1].re + c[2] * z[2].re + c[3] * z[3].re,
+        c[0] * z[0].im + c[1] * z[1].im + c[2] * z[2].im + c[3] * z[3].im,
+    )
 }
 
 /// The z-residues premultiplied by each output kind's pole factor, once per
@@ -886,7 +915,13 @@ impl ScaledResidues {
 /// Response transfer `z(ω)` per unit road displacement under wheel `i`,
 /// evaluated directly (no pole–residue form): exact `(K − ω²M + iωC)⁻¹ f_i`, or
 /// modal `Σ_j φ_j (φ_j·f_i) H_j(ω)` (eq. 17).
-pub fn direct_transfer(sys: &SystemMatrices, modal: &ModalAnalysis, method: Method, i: usize, omega_rad_s: f64) -> CVec4 {
+pub fn direct_transfer(
+    sys: &SystemMatrices,
+    modal: &ModalAnalysis,
+    method: Method,
+    i: usize,
+    omega_rad_s: f64,
+) -> CVec4 {
     direct_transfers(sys, modal, method, omega_rad_s)[i]
 }
 
@@ -907,7 +942,8 @@ fn direct_transfers(sys: &SystemMatrices, modal: &ModalAnalysis, method: Method,
             let mut z = [CVec4::zeros(); 2];
             for j in 0..4 {
                 let (w, zeta) = (modal.omega_rad_s[j], modal.zeta[j]);
-                let h = Complex::new(1.0, 0.0) / Complex::new(w * w - omega_rad_s * omega_rad_s, 2.0 * zeta * w * omega_rad_s);
+                let h = Complex::new(1.0, 0.0)
+                    / Complex::new(w * w - omega_rad_s * omega_rad_s, 2.0 * zeta * w * omega_rad_s);
                 let phi = modal.shapes.column(j);
                 for (zi, fi) in z.iter_mut().zip(f) {
                     let a = phi.dot(fi);
@@ -921,7 +957,13 @@ fn direct_transfers(sys: &SystemMatrices, modal: &ModalAnalysis, method: Method,
 
 /// `Σ_i |G_i(ω)|²` for every response at one frequency, from [`direct_transfer`];
 /// times `A_b·v` this is the two-sided response PSD `S_y(ω)` (eq. 16).
-fn psd_unit(sys: &SystemMatrices, modal: &ModalAnalysis, method: Method, maps: &[OutputMap; N_RESPONSES], omega: f64) -> [f64; N_RESPONSES] {
+fn psd_unit(
+    sys: &SystemMatrices,
+    modal: &ModalAnalysis,
+    method: Method,
+    maps: &[OutputMap; N_RESPONSES],
+    omega: f64,
+) -> [f64; N_RESPONSES] {
     let z = direct_transfers(sys, modal, method, omega);
     // |T/(iω)|² = |T|²/ω² (displacement type), |iωT|² = ω²|T|² (acceleration type).
     let (disp, accel) = (1.0 / (omega * omega), omega * omega);
@@ -962,7 +1004,12 @@ fn quadrature_mean_squares(
 
 /// Two-sided response PSDs `S_y(ω)` (eq. 16; units of the mean square per
 /// rad/s) of every response at each frequency in `omegas_rad_s`.
-pub fn response_psd(p: &ParamValues, road: &Road, method: Method, omegas_rad_s: &[f64]) -> Result<Vec<[f64; N_RESPONSES]>> {
+pub fn response_psd(
+    p: &ParamValues,
+    road: &Road,
+    method: Method,
+    omegas_rad_s: &[f64],
+) -> Result<Vec<[f64; N_RESPONSES]>> {
     let sys = SystemMatrices::new(p);
     let modal = ModalAnalysis::new(&sys)?;
     let maps = Response::ALL.map(|r| r.map(p));
@@ -974,7 +1021,12 @@ pub fn response_psd(p: &ParamValues, road: &Road, method: Method, omegas_rad_s: 
 
 /// Mean squares by adaptive quadrature of the directly evaluated PSD only
 /// (no partial fractions): an independent check used by the tests.
-pub fn mean_squares_by_quadrature(p: &ParamValues, road: &Road, band: &Band, method: Method) -> Result<[f64; N_RESPONSES]> {
+pub fn mean_squares_by_quadrature(
+    p: &ParamValues,
+    road: &Road,
+    band: &Band,
+    method: Method,
+) -> Result<[f64; N_RESPONSES]> {
     let sys = SystemMatrices::new(p);
     let modal = ModalAnalysis::new(&sys)?;
     let pr = match method {
@@ -1080,12 +1132,22 @@ mod tests {
                 let (a, wa) = modal_basis_integrals(&pr, mr, &kernel, &maps);
                 let (b, wb) = pole_basis_integrals(&pr, &kernel, &maps);
                 for k in 0..N_RESPONSES {
-                    assert!((a[k] - b[k]).abs() <= 1e-12 * b[k].abs().max(1e-300), "scale {damper_scale} {}: {} vs {}", Response::ALL[k].info().key, a[k], b[k]);
+                    assert!(
+                        (a[k] - b[k]).abs() <= 1e-12 * b[k].abs().max(1e-300),
+                        "scale {damper_scale} {}: {} vs {}",
+                        Response::ALL[k].info().key,
+                        a[k],
+                        b[k]
+                    );
                 }
                 assert!((wa - wb).abs() <= 1e-9 * wb, "cancellation bound {wa} vs {wb}");
             }
             if damper_scale >= 40.0 {
-                assert!(modal.zeta.iter().any(|&z| z > 1.0), "case meant to include an over-critical mode: ζ = {:?}", modal.zeta);
+                assert!(
+                    modal.zeta.iter().any(|&z| z > 1.0),
+                    "case meant to include an over-critical mode: ζ = {:?}",
+                    modal.zeta
+                );
             }
         }
     }
@@ -1114,13 +1176,29 @@ mod tests {
                 let (a8, _) = rank_one_integrals(&pr, &unpaired, &kernel, &maps);
                 let (b, wb) = pole_basis_integrals(&pr, &kernel, &maps);
                 for k in 0..N_RESPONSES {
-                    assert!((a[k] - a8[k]).abs() <= 1e-12 * a8[k].abs(), "paired vs 8 × 8 form, {}: {} vs {}", Response::ALL[k].info().key, a[k], a8[k]);
+                    assert!(
+                        (a[k] - a8[k]).abs() <= 1e-12 * a8[k].abs(),
+                        "paired vs 8 × 8 form, {}: {} vs {}",
+                        Response::ALL[k].info().key,
+                        a[k],
+                        a8[k]
+                    );
                 }
                 let (c, _) = pole_basis_integrals(&adj, &BandKernel::new(&adj.poles, &band), &maps);
                 for k in 0..N_RESPONSES {
                     let key = Response::ALL[k].info().key;
-                    assert!((a[k] - b[k]).abs() <= 1e-12 * b[k].abs(), "scale {damper_scale} {key}: {} vs {}", a[k], b[k]);
-                    assert!((a[k] - c[k]).abs() <= 1e-9 * c[k].abs(), "scale {damper_scale} {key}: {} vs adjugate {}", a[k], c[k]);
+                    assert!(
+                        (a[k] - b[k]).abs() <= 1e-12 * b[k].abs(),
+                        "scale {damper_scale} {key}: {} vs {}",
+                        a[k],
+                        b[k]
+                    );
+                    assert!(
+                        (a[k] - c[k]).abs() <= 1e-9 * c[k].abs(),
+                        "scale {damper_scale} {key}: {} vs adjugate {}",
+                        a[k],
+                        c[k]
+                    );
                 }
                 assert!((wa - wb).abs() <= 1e-9 * wb, "cancellation bound {wa} vs {wb}");
             }

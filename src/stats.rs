@@ -108,7 +108,8 @@ impl Moments {
             + d4 * na * nb * (na * na - na * nb + nb * nb) / (n * n * n)
             + 6.0 * d2 * (na * na * o.m2 + nb * nb * self.m2) / (n * n)
             + 4.0 * delta * (na * o.m3 - nb * self.m3) / n;
-        *self = Moments { n: self.n + o.n, mean, m2, m3, m4, min: min_num(self.min, o.min), max: max_num(self.max, o.max) };
+        *self =
+            Moments { n: self.n + o.n, mean, m2, m3, m4, min: min_num(self.min, o.min), max: max_num(self.max, o.max) };
     }
 
     /// Number of values.
@@ -291,7 +292,12 @@ pub fn histogram(values: &[f64], bins: usize) -> Histogram {
         return Histogram { edges: vec![0.0, 0.0], counts: vec![0], normal_counts: vec![], normal: None };
     }
     if hi <= lo {
-        return Histogram { edges: vec![lo, hi], counts: vec![values.len() as u64], normal_counts: vec![], normal: None };
+        return Histogram {
+            edges: vec![lo, hi],
+            counts: vec![values.len() as u64],
+            normal_counts: vec![],
+            normal: None,
+        };
     }
     let width = (hi - lo) / bins as f64;
     let edges = (0..=bins).map(|i| if i == bins { hi } else { lo + width * i as f64 }).collect();
@@ -316,12 +322,16 @@ impl Histogram {
             self.normal_counts = cdf.windows(2).map(|w| n as f64 * (w[1] - w[0])).collect();
             let (lo, hi) = (self.edges[0], self.edges[self.edges.len() - 1]);
             let width = (hi - lo) / self.counts.len() as f64;
-            let x: Vec<f64> = (0..CURVE_POINTS).map(|i| lo + (hi - lo) * i as f64 / (CURVE_POINTS - 1) as f64).collect();
+            let x: Vec<f64> =
+                (0..CURVE_POINTS).map(|i| lo + (hi - lo) * i as f64 / (CURVE_POINTS - 1) as f64).collect();
             let k = n as f64 * width / (sigma * (2.0 * std::f64::consts::PI).sqrt());
-            let y = x.iter().map(|&v| {
-                let t = (v - mu) / sigma;
-                k * libm::exp(-0.5 * t * t)
-            }).collect();
+            let y = x
+                .iter()
+                .map(|&v| {
+                    let t = (v - mu) / sigma;
+                    k * libm::exp(-0.5 * t * t)
+                })
+                .collect();
             self.normal = Some(NormalCurve { x, y });
         }
         self
@@ -487,9 +497,7 @@ mod tests {
     fn selection_quantiles_equal_sorted_ones_bit_for_bit() {
         let mut u = crate::numerics::tests::centred_uniform(99);
         for n in [1usize, 2, 3, 4, 5, 6, 7, 10, 20, 21, 22, 41, 101, 1000, 4097] {
-            let data: Vec<f64> = (0..n)
-                .map(|_| (u() + 0.2) * 1e3)
-                .collect();
+            let data: Vec<f64> = (0..n).map(|_| (u() + 0.2) * 1e3).collect();
             let mut sorted = data.clone();
             sorted.sort_by(f64::total_cmp);
             let q = Summary::quantiles(&data);
@@ -504,7 +512,8 @@ mod tests {
     #[test]
     fn order_statistics_equal_sorting() {
         let mut u = crate::numerics::tests::centred_uniform(5);
-        let mut cases: Vec<Vec<u64>> = vec![vec![3], vec![2, 1], vec![5, 5, 5, 5], (0..1000).map(|i| (i * 7919) % 13).collect()];
+        let mut cases: Vec<Vec<u64>> =
+            vec![vec![3], vec![2, 1], vec![5, 5, 5, 5], (0..1000).map(|i| (i * 7919) % 13).collect()];
         cases.push((0..5000).map(|_| total_order_key(1.0 + u())).collect());
         let mut outliers: Vec<u64> = (0..3000).map(|_| total_order_key(2.0 + 1e-9 * u())).collect();
         outliers.extend([total_order_key(-1e300), total_order_key(1e300), 0, u64::MAX]);
@@ -521,7 +530,23 @@ mod tests {
     /// The integer keys order every kind of f64 as `total_cmp` does, and invert exactly.
     #[test]
     fn total_order_keys_follow_total_cmp() {
-        let mut xs = vec![f64::NEG_INFINITY, -f64::MAX, -1.5, -f64::MIN_POSITIVE, -5e-324, -0.0, 0.0, 5e-324, f64::MIN_POSITIVE, 1.0, 1.0 + f64::EPSILON, f64::MAX, f64::INFINITY, f64::NAN, -f64::NAN];
+        let mut xs = vec![
+            f64::NEG_INFINITY,
+            -f64::MAX,
+            -1.5,
+            -f64::MIN_POSITIVE,
+            -5e-324,
+            -0.0,
+            0.0,
+            5e-324,
+            f64::MIN_POSITIVE,
+            1.0,
+            1.0 + f64::EPSILON,
+            f64::MAX,
+            f64::INFINITY,
+            f64::NAN,
+            -f64::NAN,
+        ];
         let mut u = crate::numerics::tests::centred_uniform(7);
         xs.extend((0..200).map(|_| u() * 1e3));
         for &x in &xs {
@@ -558,7 +583,8 @@ mod tests {
 
     #[test]
     fn normal_fit_integrates_to_the_mass_inside_the_range() {
-        let h = Histogram { edges: vec![-1.0, 0.0, 1.0], counts: vec![0, 0], normal_counts: vec![], normal: None }.with_normal_fit(1000, 0.0, 1.0);
+        let h = Histogram { edges: vec![-1.0, 0.0, 1.0], counts: vec![0, 0], normal_counts: vec![], normal: None }
+            .with_normal_fit(1000, 0.0, 1.0);
         // Φ(1) − Φ(0) = 0.341344746068543 (tables).
         assert!((h.normal_counts[1] - 341.344746068543).abs() < 1e-9);
         assert!((h.normal_counts[0] - h.normal_counts[1]).abs() < 1e-9);

@@ -41,10 +41,22 @@ impl SampleStreams {
     pub fn stream(&self, index: u64) -> SampleStream {
         let k = &self.key;
         let input = [
-            SIGMA[0], SIGMA[1], SIGMA[2], SIGMA[3],
-            k[0], k[1], k[2], k[3], k[4], k[5], k[6], k[7],
-            0, 0, // block counter, 64 bits little-endian
-            index as u32, (index >> 32) as u32,
+            SIGMA[0],
+            SIGMA[1],
+            SIGMA[2],
+            SIGMA[3],
+            k[0],
+            k[1],
+            k[2],
+            k[3],
+            k[4],
+            k[5],
+            k[6],
+            k[7],
+            0,
+            0, // block counter, 64 bits little-endian
+            index as u32,
+            (index >> 32) as u32,
         ];
         SampleStream { input, block: [0; 16], next: 16 }
     }

@@ -49,7 +49,11 @@ pub fn row_spec(varied: Varied, band: Band, method: Method, samples: u64, seed: 
             Varied::One(q) => q == p,
             Varied::All => true,
         };
-        ParamSpec { mean: p.info().table1, cov: if random { STUDY_COV } else { 0.0 }, distribution: Distribution::Normal }
+        ParamSpec {
+            mean: p.info().table1,
+            cov: if random { STUDY_COV } else { 0.0 },
+            distribution: Distribution::Normal,
+        }
     });
     Ok(RunSpec { uncertainty: Uncertainty::new(specs)?, road: Road::default(), band, method, samples, seed })
 }
@@ -248,11 +252,20 @@ impl MeanVehicle {
         let m = &modal.modal;
         let shape = |j: usize| -> nalgebra::Vector4<f64> { m.shapes.column(j).into_owned() };
         let (l1, l2) = (p.get(Param::L1), p.get(Param::L2));
-        let ms = |a: &ResponseAnalysis| Response::ALL.iter().zip(a.mean_square).map(|(r, v)| (r.info().key, v)).collect();
+        let ms =
+            |a: &ResponseAnalysis| Response::ALL.iter().zip(a.mean_square).map(|(r, v)| (r.info().key, v)).collect();
         Ok(MeanVehicle {
             parameters: Param::ALL.iter().map(|q| (q.key(), p.get(*q))).collect(),
-            paper_matrices: MatrixSet { mass: rows_of(&pm.mass), damping: rows_of(&pm.damping), stiffness: rows_of(&pm.stiffness) },
-            symmetric_matrices: MatrixSet { mass: rows_of(&sys.mass()), damping: rows_of(&sys.damping), stiffness: rows_of(&sys.stiffness) },
+            paper_matrices: MatrixSet {
+                mass: rows_of(&pm.mass),
+                damping: rows_of(&pm.damping),
+                stiffness: rows_of(&pm.stiffness),
+            },
+            symmetric_matrices: MatrixSet {
+                mass: rows_of(&sys.mass()),
+                damping: rows_of(&sys.damping),
+                stiffness: rows_of(&sys.stiffness),
+            },
             omega_rad_s: m.omega_rad_s,
             frequency_hz: m.omega_rad_s.map(|w| w / (2.0 * std::f64::consts::PI)),
             zeta: m.zeta,
@@ -261,7 +274,16 @@ impl MeanVehicle {
             damped_modes: exact
                 .damped
                 .as_ref()
-                .map(|d| d.modes.iter().map(|x| DampedModeOut { omega_n_rad_s: x.omega_n_rad_s, omega_d_rad_s: x.omega_d_rad_s, zeta: x.zeta }).collect())
+                .map(|d| {
+                    d.modes
+                        .iter()
+                        .map(|x| DampedModeOut {
+                            omega_n_rad_s: x.omega_n_rad_s,
+                            omega_d_rad_s: x.omega_d_rad_s,
+                            zeta: x.zeta,
+                        })
+                        .collect()
+                })
                 .unwrap_or_default(),
             band_rad_s: [spec.band.lo_rad_s(), spec.band.hi_rad_s()],
             mean_square_modal: ms(&modal),
@@ -318,8 +340,17 @@ pub fn compare(varied: Varied, summary: &RunSummary) -> RowComparison {
     if let Some(paper) = table2(varied) {
         for (j, key) in TABLE2_KEYS.iter().enumerate() {
             if let Some(o) = stats(key) {
-                for (stat, x, se, p) in [("mean", o.mean, o.se_mean, paper[j].0), ("std", o.std, o.se_std, paper[j].1)] {
-                    t2.push(Cell { output: key.to_string(), statistic: stat.to_string(), computed: x, se, printed: p, paper_si: Some(p), deviation: Some(deviation(x, se, p)) });
+                for (stat, x, se, p) in [("mean", o.mean, o.se_mean, paper[j].0), ("std", o.std, o.se_std, paper[j].1)]
+                {
+                    t2.push(Cell {
+                        output: key.to_string(),
+                        statistic: stat.to_string(),
+                        computed: x,
+                        se,
+                        printed: p,
+                        paper_si: Some(p),
+                        deviation: Some(deviation(x, se, p)),
+                    });
                 }
             }
         }
@@ -328,9 +359,19 @@ pub fn compare(varied: Varied, summary: &RunSummary) -> RowComparison {
     for (j, key) in TABLE3_KEYS.iter().enumerate() {
         if let Some(o) = stats(key) {
             let scale = TABLE3_SCALE[j];
-            for (k, (stat, x, se, p)) in [("mean", o.mean, o.se_mean, paper[j].0), ("std", o.std, o.se_std, paper[j].1)].into_iter().enumerate() {
+            for (k, (stat, x, se, p)) in
+                [("mean", o.mean, o.se_mean, paper[j].0), ("std", o.std, o.se_std, paper[j].1)].into_iter().enumerate()
+            {
                 let si = scale.map(|(a, b)| p * if k == 0 { a } else { b });
-                t3.push(Cell { output: key.to_string(), statistic: stat.to_string(), computed: x, se, printed: p, paper_si: si, deviation: si.map(|q| deviation(x, se, q)) });
+                t3.push(Cell {
+                    output: key.to_string(),
+                    statistic: stat.to_string(),
+                    computed: x,
+                    se,
+                    printed: p,
+                    paper_si: si,
+                    deviation: si.map(|q| deviation(x, se, q)),
+                });
             }
         }
     }

@@ -92,7 +92,8 @@ pub fn parameter_info() -> Result<JsValue, JsError> {
 /// Output columns (key, label, unit, group) for a method name.
 #[wasm_bindgen(js_name = outputInfo)]
 pub fn output_info(method: &str) -> Result<JsValue, JsError> {
-    let m = Method::from_name(method).ok_or_else(|| JsError::new(&format!("method = {method}: must be modal or exact")))?;
+    let m =
+        Method::from_name(method).ok_or_else(|| JsError::new(&format!("method = {method}: must be modal or exact")))?;
     to_js(&montecarlo::outputs(m))
 }
 
@@ -198,7 +199,14 @@ impl Accumulator {
 
     /// Add one batch (as produced by [`Runner::run_batch`]).
     #[wasm_bindgen(js_name = addBatch)]
-    pub fn add_batch(&mut self, index: usize, count: usize, values: Vec<f64>, redraws: Vec<f64>, quadrature_fallbacks: f64) -> Result<(), JsError> {
+    pub fn add_batch(
+        &mut self,
+        index: usize,
+        count: usize,
+        values: Vec<f64>,
+        redraws: Vec<f64>,
+        quadrature_fallbacks: f64,
+    ) -> Result<(), JsError> {
         let mut r = [0u64; N_PARAMS];
         if redraws.len() != N_PARAMS {
             return Err(JsError::new("batch: redraws must have 12 entries"));
@@ -246,7 +254,10 @@ impl Accumulator {
 
     /// Histogram `{edges, counts}` of one output over the kept samples.
     pub fn histogram(&self, key: &str, bins: usize) -> Result<JsValue, JsError> {
-        let h = self.acc.histogram(key, bins.clamp(1, 1000)).ok_or_else(|| JsError::new(&format!("unknown output '{key}'")))?;
+        let h = self
+            .acc
+            .histogram(key, bins.clamp(1, 1000))
+            .ok_or_else(|| JsError::new(&format!("unknown output '{key}'")))?;
         to_js(&h)
     }
 
@@ -277,7 +288,14 @@ impl Accumulator {
             }
         };
         let interval = bounds.as_ref().map(|(k, r)| crate::report::IntervalReport { k: *k, result: r });
-        crate::report::render(&crate::report::ReportInput { spec: &self.spec, acc: &self.acc, generated, study: rows.as_deref(), interval }).map_err(js_err)
+        crate::report::render(&crate::report::ReportInput {
+            spec: &self.spec,
+            acc: &self.acc,
+            generated,
+            study: rows.as_deref(),
+            interval,
+        })
+        .map_err(js_err)
     }
 
     /// `{comparison, summary}` for a study row (`none`, a parameter key or
@@ -321,7 +339,8 @@ pub fn paper_study_rows(config: JsValue) -> Result<JsValue, JsError> {
         let spec = study::row_spec(v, base.band, base.method, base.samples, base.seed).map_err(js_err)?;
         let o = js_sys::Object::new();
         Reflect::set(&o, &"varied".into(), &v.name().into()).map_err(|_| JsError::new("cannot build row"))?;
-        Reflect::set(&o, &"config".into(), &to_js(&Config::from_spec(&spec))?).map_err(|_| JsError::new("cannot build row"))?;
+        Reflect::set(&o, &"config".into(), &to_js(&Config::from_spec(&spec))?)
+            .map_err(|_| JsError::new("cannot build row"))?;
         out.push(&o);
     }
     Ok(out.into())
@@ -456,7 +475,9 @@ impl SobolCollector {
 #[wasm_bindgen(js_name = sobolOutput)]
 pub fn sobol_output(config: JsValue, column: usize, samples: Vec<f64>) -> Result<JsValue, JsError> {
     let spec = parse_spec(config)?;
-    let sample = crate::sensitivity::OutputSample::from_packed(&samples, crate::sensitivity::bootstrap_seed(spec.seed, column)).map_err(js_err)?;
+    let sample =
+        crate::sensitivity::OutputSample::from_packed(&samples, crate::sensitivity::bootstrap_seed(spec.seed, column))
+            .map_err(js_err)?;
     to_js(&crate::sensitivity::OutputIndices::estimate(&sample))
 }
 

@@ -17,7 +17,13 @@ use proptest::prelude::*;
 
 /// Largest relative difference over the twelve mean squares.
 fn max_rel(a: &[f64], b: &[f64]) -> (f64, usize) {
-    a.iter().zip(b).enumerate().map(|(i, (x, y))| ((x - y).abs() / y.abs(), i)).fold((0.0, 0), |m, v| if v.0 > m.0 { v } else { m })
+    a.iter().zip(b).enumerate().map(|(i, (x, y))| ((x - y).abs() / y.abs(), i)).fold((0.0, 0), |m, v| {
+        if v.0 > m.0 {
+            v
+        } else {
+            m
+        }
+    })
 }
 
 /// Composite Simpson on a log grid (ω = e^u, dω = ω du): 2·10⁵ panels.
@@ -29,7 +35,13 @@ fn simpson_log(p: &ParamValues, band: &Band, method: Method) -> Vec<f64> {
     let psd = response_psd(p, &Road::default(), method, &omegas).unwrap();
     let mut sum = vec![0.0; 12];
     for (i, (w, row)) in omegas.iter().zip(&psd).enumerate() {
-        let wt = if i == 0 || i == n { 1.0 } else if i % 2 == 1 { 4.0 } else { 2.0 };
+        let wt = if i == 0 || i == n {
+            1.0
+        } else if i % 2 == 1 {
+            4.0
+        } else {
+            2.0
+        };
         for (s, v) in sum.iter_mut().zip(row) {
             *s += wt * v * w;
         }

@@ -4,15 +4,16 @@
 #![cfg(not(target_arch = "wasm32"))]
 
 use halfcar::config::Config;
-use halfcar::model::SystemMatrices;
 use halfcar::modal::ModalAnalysis;
+use halfcar::model::SystemMatrices;
 use halfcar::params::{Param, ParamValues};
 use halfcar::road::{Band, Road};
 use halfcar::spectral::{mean_squares_by_quadrature, Method, ResponseAnalysis};
 use halfcar::Error;
 
 /// Bad JSON values for a number field, as JSON text.
-const BAD_NUMBERS: [&str; 12] = ["\"\"", "\"abc\"", "null", "true", "[]", "{}", "-1", "0", "1e300", "1e-300", "-1e-300", "1e999"];
+const BAD_NUMBERS: [&str; 12] =
+    ["\"\"", "\"abc\"", "null", "true", "[]", "{}", "-1", "0", "1e300", "1e-300", "-1e-300", "1e999"];
 
 fn check(text: &str, field: &str, tried: &mut usize) {
     *tried += 1;
@@ -39,8 +40,16 @@ fn table_of_bad_values_for_every_field() {
     let mut fields: Vec<(String, Make, &[&str])> = Vec::new();
     for p in Param::ALL {
         let k = p.key();
-        fields.push((format!("parameters.{k}.mean"), Box::new(move |v: &str| format!("{{\"parameters\":{{\"{k}\":{{\"mean\":{v}}}}}}}")), &["null"]));
-        fields.push((format!("parameters.{k}.cov"), Box::new(move |v: &str| format!("{{\"parameters\":{{\"{k}\":{{\"cov\":{v}}}}}}}")), &["null", "0", "1e-300"]));
+        fields.push((
+            format!("parameters.{k}.mean"),
+            Box::new(move |v: &str| format!("{{\"parameters\":{{\"{k}\":{{\"mean\":{v}}}}}}}")),
+            &["null"],
+        ));
+        fields.push((
+            format!("parameters.{k}.cov"),
+            Box::new(move |v: &str| format!("{{\"parameters\":{{\"{k}\":{{\"cov\":{v}}}}}}}")),
+            &["null", "0", "1e-300"],
+        ));
     }
     fields.push(("road.a_b".into(), Box::new(|v: &str| format!("{{\"road\":{{\"a_b\":{v}}}}}")), &["null"]));
     fields.push(("road.speed".into(), Box::new(|v: &str| format!("{{\"road\":{{\"speed\":{v}}}}}")), &["null"]));
@@ -119,7 +128,11 @@ fn extreme_vehicles_are_accurate_or_refused() {
         let bits = m.wrapping_mul(2654435761) ^ (m << 7);
         vehicles.push(std::array::from_fn(|i| {
             let info = Param::ALL[i].info();
-            if bits >> i & 1 == 1 { info.max } else { info.min }
+            if bits >> i & 1 == 1 {
+                info.max
+            } else {
+                info.min
+            }
         }));
     }
     for p in Param::ALL {

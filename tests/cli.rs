@@ -6,7 +6,11 @@ use std::process::Command;
 
 fn halfcar(args: &[&str]) -> (i32, String, String) {
     let out = Command::new(env!("CARGO_BIN_EXE_halfcar")).args(args).output().expect("run halfcar");
-    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stdout).into(), String::from_utf8_lossy(&out.stderr).into())
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into(),
+        String::from_utf8_lossy(&out.stderr).into(),
+    )
 }
 
 fn write_config(name: &str, text: &str) -> String {
@@ -25,7 +29,20 @@ fn run_prints_the_documented_json_shape() {
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert_eq!(v["samples"], 300);
     assert_eq!(v["seed"], 5);
-    let names = ["omega_1", "omega_2", "omega_3", "omega_4", "zeta_1", "zeta_4", "body", "pitch", "front_wheel", "rear_wheel", "front_tyre_load", "body_accel"];
+    let names = [
+        "omega_1",
+        "omega_2",
+        "omega_3",
+        "omega_4",
+        "zeta_1",
+        "zeta_4",
+        "body",
+        "pitch",
+        "front_wheel",
+        "rear_wheel",
+        "front_tyre_load",
+        "body_accel",
+    ];
     for n in names {
         for k in ["mean", "std", "min", "max", "p05", "p50", "p95"] {
             assert!(v["outputs"][n][k].is_number(), "{n}.{k} missing");
@@ -42,15 +59,24 @@ fn bad_input_exits_2_with_a_message_naming_the_field() {
         (vec!["run".into(), "--config".into(), "/nonexistent/x.json".into()], "cannot read config file"),
         (vec!["run".into(), "--config".into(), write_config("a.json", "{not json")], "invalid input"),
         (vec!["run".into(), "--config".into(), write_config("b.json", r#"{"sample": 10}"#)], "unknown field `sample`"),
-        (vec!["run".into(), "--config".into(), write_config("c.json", r#"{"parameters":{"ks1":{"mean":-5}}}"#)], "parameters.ks1.mean = -5"),
-        (vec!["run".into(), "--config".into(), write_config("d.json", r#"{"parameters":{"l1":{"cov":1.2}}}"#)], "parameters.l1.cov"),
+        (
+            vec!["run".into(), "--config".into(), write_config("c.json", r#"{"parameters":{"ks1":{"mean":-5}}}"#)],
+            "parameters.ks1.mean = -5",
+        ),
+        (
+            vec!["run".into(), "--config".into(), write_config("d.json", r#"{"parameters":{"l1":{"cov":1.2}}}"#)],
+            "parameters.l1.cov",
+        ),
         (vec!["run".into(), "--config".into(), write_config("e.json", r#"{"band_rad_s":[10, 1]}"#)], "band_rad_s"),
         (vec!["run".into(), "--config".into(), write_config("f.json", r#"{"method":"fem"}"#)], "method"),
         (vec!["run".into(), "--config".into(), write_config("g.json", r#"{"samples":0}"#)], "samples"),
         (vec!["run".into(), "--config".into(), write_config("h.json", r#"{"seed":-1}"#)], "seed"),
         (vec!["run".into(), "--config".into(), write_config("i.json", "[]")], "expected an object"),
         (vec!["run".into()], "run needs --config"),
-        (vec!["run".into(), "--config".into(), write_config("j.json", "{}"), "--threads".into(), "0".into()], "--threads"),
+        (
+            vec!["run".into(), "--config".into(), write_config("j.json", "{}"), "--threads".into(), "0".into()],
+            "--threads",
+        ),
         (vec!["paper".into(), "--samples".into(), "ten".into()], "--samples"),
         (vec!["paper".into(), "--band".into(), "5".into()], "--band"),
         (vec!["paper".into(), "--method".into(), "x".into()], "--method"),

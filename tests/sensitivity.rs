@@ -12,7 +12,10 @@ use halfcar::sensitivity::{fosm, interval, IntervalBox, OutputIndices, OutputSam
 
 fn all_cov(n: f64, samples: u64) -> RunSpec {
     let entries: Vec<String> = Param::ALL.iter().map(|p| format!("\"{}\":{{\"cov\":{n}}}", p.key())).collect();
-    Config::from_json(&format!("{{\"parameters\":{{{}}},\"samples\":{samples},\"seed\":11}}", entries.join(","))).unwrap().to_spec().unwrap()
+    Config::from_json(&format!("{{\"parameters\":{{{}}},\"samples\":{samples},\"seed\":11}}", entries.join(",")))
+        .unwrap()
+        .to_spec()
+        .unwrap()
 }
 
 /// dω_j/dp = (φ_jᵀ ∂K/∂p φ_j − ω_j² φ_jᵀ ∂M/∂p φ_j) / (2ω_j) for mass-normalised φ_j;
@@ -50,7 +53,12 @@ fn fosm_agrees_with_monte_carlo_at_small_cov() {
     let mc = spec.run(2).unwrap().summary(spec.seed);
     for (key, o) in &mc.outputs {
         let e = &f[key];
-        assert!((e.mean - o.mean).abs() < 1e-3 * o.mean.abs() + 4.0 * o.se_mean.unwrap(), "{key} mean {} vs {}", e.mean, o.mean);
+        assert!(
+            (e.mean - o.mean).abs() < 1e-3 * o.mean.abs() + 4.0 * o.se_mean.unwrap(),
+            "{key} mean {} vs {}",
+            e.mean,
+            o.mean
+        );
         assert!((e.std / o.std - 1.0).abs() < 0.03, "{key} std {} vs {}", e.std, o.std);
     }
 }
@@ -105,7 +113,13 @@ fn interval_bounds_contain_the_monte_carlo_samples_inside_the_box() {
         for (c, key) in keys.iter().enumerate() {
             let b = &r.outputs[key];
             let tol = 1e-12 * b.bound_upper.abs();
-            assert!(row[c] >= b.bound_lower - tol && row[c] <= b.bound_upper + tol, "{key}: sample {i} = {} outside [{}, {}]", row[c], b.bound_lower, b.bound_upper);
+            assert!(
+                row[c] >= b.bound_lower - tol && row[c] <= b.bound_upper + tol,
+                "{key}: sample {i} = {} outside [{}, {}]",
+                row[c],
+                b.bound_lower,
+                b.bound_upper
+            );
         }
     }
     assert!(inside > 20, "only {inside} samples inside the box");

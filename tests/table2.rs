@@ -12,7 +12,8 @@ use halfcar::study::{self, Varied};
 
 /// ω₁ in the rows that randomise a body parameter (and all): the paper's
 /// mean is low and its standard deviation ten times ours (docs/validation.md).
-const NOT_REPRODUCED: [(&str, &str); 5] = [("ms", "omega_1"), ("Is", "omega_1"), ("l1", "omega_1"), ("l2", "omega_1"), ("all", "omega_1")];
+const NOT_REPRODUCED: [(&str, &str); 5] =
+    [("ms", "omega_1"), ("Is", "omega_1"), ("l1", "omega_1"), ("l2", "omega_1"), ("all", "omega_1")];
 
 /// ω₃ std in the all-parameters row: the paper's 2.0153 is 3.2 % above the
 /// converged 1.951 ± 0.002 (N = 400 000, docs/validation.md), 4.3 of the
@@ -43,21 +44,42 @@ fn single_parameter_rows_within_three_combined_standard_errors() {
         for c in &cmp.table2 {
             let d = c.deviation.unwrap();
             let excluded = NOT_REPRODUCED.contains(&(row.varied, c.output.as_str()));
-            let marginal = MARGINAL.iter().find(|m| (m.0, m.1, m.2) == (row.varied, c.output.as_str(), c.statistic.as_str()));
+            let marginal =
+                MARGINAL.iter().find(|m| (m.0, m.1, m.2) == (row.varied, c.output.as_str(), c.statistic.as_str()));
             if let Some(&(_, _, _, lo, hi)) = marginal {
-                assert!(d > lo && d < hi, "{} {} {}: Δ = {d:.2} outside the expected [{lo}, {hi}]: update MARGINAL and docs/validation.md", row.varied, c.output, c.statistic);
+                assert!(
+                    d > lo && d < hi,
+                    "{} {} {}: Δ = {d:.2} outside the expected [{lo}, {hi}]: update MARGINAL and docs/validation.md",
+                    row.varied,
+                    c.output,
+                    c.statistic
+                );
             } else if excluded {
-                assert!(d.abs() > 20.0, "{} {} {} now agrees (Δ = {d:.1}): update NOT_REPRODUCED and docs/validation.md", row.varied, c.output, c.statistic);
+                assert!(
+                    d.abs() > 20.0,
+                    "{} {} {} now agrees (Δ = {d:.1}): update NOT_REPRODUCED and docs/validation.md",
+                    row.varied,
+                    c.output,
+                    c.statistic
+                );
             } else {
                 checked += 1;
                 largest = largest.max(d.abs());
                 if d.abs() > 3.0 {
-                    failures.push(format!("{} {} {}: computed {} printed {} Δ = {d:.2}", row.varied, c.output, c.statistic, c.computed, c.printed));
+                    failures.push(format!(
+                        "{} {} {}: computed {} printed {} Δ = {d:.2}",
+                        row.varied, c.output, c.statistic, c.computed, c.printed
+                    ));
                 }
             }
         }
     }
     assert_eq!(checked, 12 * 8 - 2 * NOT_REPRODUCED.len() - MARGINAL.len());
     eprintln!("largest |Δ| among the {checked} checked entries: {largest:.2}");
-    assert!(failures.is_empty(), "{} of {checked} entries beyond 3 combined standard errors:\n{}", failures.len(), failures.join("\n"));
+    assert!(
+        failures.is_empty(),
+        "{} of {checked} entries beyond 3 combined standard errors:\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
 }

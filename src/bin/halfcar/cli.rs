@@ -138,7 +138,8 @@ fn threads(o: &mut Options) -> Result<usize, CliError> {
 
 fn read_config(path: Option<&str>) -> Result<Config, CliError> {
     let Some(path) = path else { return Ok(Config::default()) };
-    let text = std::fs::read_to_string(path).map_err(|e| CliError::Input(format!("cannot read config file '{path}': {e}")))?;
+    let text =
+        std::fs::read_to_string(path).map_err(|e| CliError::Input(format!("cannot read config file '{path}': {e}")))?;
     Config::from_json(&text).map_err(|e| CliError::Input(format!("config file '{path}': {e}")))
 }
 
@@ -165,12 +166,15 @@ fn dispatch(args: &[String]) -> Result<String, CliError> {
             let seed: u64 = o.number("--seed", "a whole number")?.unwrap_or(1);
             let method = match o.value("--method")? {
                 None => Method::Modal,
-                Some(m) => Method::from_name(m).ok_or_else(|| CliError::Input(format!("--method = {m}: must be modal or exact")))?,
+                Some(m) => Method::from_name(m)
+                    .ok_or_else(|| CliError::Input(format!("--method = {m}: must be modal or exact")))?,
             };
             let band = match o.values("--band", 2)? {
                 None => Band::iso2631(),
                 Some(v) => {
-                    let p = |s: &str| s.parse::<f64>().map_err(|_| CliError::Input(format!("--band = {s}: must be a number (rad/s)")));
+                    let p = |s: &str| {
+                        s.parse::<f64>().map_err(|_| CliError::Input(format!("--band = {s}: must be a number (rad/s)")))
+                    };
                     Band::new(p(v[0])?, p(v[1])?)?
                 }
             };
@@ -209,10 +213,18 @@ fn dispatch(args: &[String]) -> Result<String, CliError> {
             };
             let bounds = match interval_k {
                 None => None,
-                Some(k) => Some((k, sensitivity::interval(&spec, &sensitivity::IntervalBox::from_sigma(&spec, k)?, t)?)),
+                Some(k) => {
+                    Some((k, sensitivity::interval(&spec, &sensitivity::IntervalBox::from_sigma(&spec, k)?, t)?))
+                }
             };
             let interval = bounds.as_ref().map(|(k, r)| halfcar::report::IntervalReport { k: *k, result: r });
-            let html = halfcar::report::render(&halfcar::report::ReportInput { spec: &spec, acc: &acc, generated: &date, study: study_rows.as_deref(), interval })?;
+            let html = halfcar::report::render(&halfcar::report::ReportInput {
+                spec: &spec,
+                acc: &acc,
+                generated: &date,
+                study: study_rows.as_deref(),
+                interval,
+            })?;
             std::fs::write(out, html.as_bytes()).map_err(|e| CliError::Input(format!("cannot write '{out}': {e}")))?;
             Ok(format!("halfcar: wrote {out} ({} bytes)", html.len()))
         }
@@ -247,15 +259,27 @@ fn dispatch(args: &[String]) -> Result<String, CliError> {
             let bx = sensitivity::IntervalBox::from_sigma(&spec, k)?;
             let r = sensitivity::interval(&spec, &bx, t)?;
             if json {
-                to_json(&serde_json::json!({"version": halfcar::VERSION, "config": Config::from_spec(&spec), "k": k, "result": r}))
+                to_json(
+                    &serde_json::json!({"version": halfcar::VERSION, "config": Config::from_spec(&spec), "k": k, "result": r}),
+                )
             } else {
-                let mut s = format!("Interval bounds over mean ± {k}·σ (vertex method, {} corners; {} interior samples check it)\n", r.corners, r.interior_samples);
+                let mut s = format!(
+                    "Interval bounds over mean ± {k}·σ (vertex method, {} corners; {} interior samples check it)\n",
+                    r.corners, r.interior_samples
+                );
                 for (key, b) in &r.outputs {
                     s.push_str(&format!(
                         "  {key:<18} [{:.6e}, {:.6e}]{}\n",
                         b.lower,
                         b.upper,
-                        if b.vertex_exact { String::new() } else { format!("  NOT exact: interior samples reach [{:.6e}, {:.6e}]", b.sampled_min, b.sampled_max) }
+                        if b.vertex_exact {
+                            String::new()
+                        } else {
+                            format!(
+                                "  NOT exact: interior samples reach [{:.6e}, {:.6e}]",
+                                b.sampled_min, b.sampled_max
+                            )
+                        }
                     ));
                 }
                 Ok(s)
@@ -276,7 +300,10 @@ fn now_utc() -> String {
     humantime::format_rfc3339_seconds(std::time::SystemTime::now()).to_string()
 }
 
-fn render_sensitivity(sobol: &sensitivity::SobolResult, fosm: &std::collections::BTreeMap<String, sensitivity::FosmOutput>) -> String {
+fn render_sensitivity(
+    sobol: &sensitivity::SobolResult,
+    fosm: &std::collections::BTreeMap<String, sensitivity::FosmOutput>,
+) -> String {
     use std::fmt::Write;
     let mut s = format!(
         "Sobol indices (Saltelli/Jansen estimators, N = {}, {} model runs; bootstrap 95 % intervals) and FOSM\n",
