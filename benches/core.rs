@@ -2,36 +2,49 @@
 //! squares) by each method, one batch, and the whole paper study.
 //! Run with `cargo bench` (or `make bench`).
 
-use criterion::{criterion_group, criterion_main, Criterion};
-use halfcar::montecarlo::{evaluate, outputs, Uncertainty};
-use halfcar::road::{Band, Road};
-use halfcar::spectral::Method;
-use halfcar::study;
-use std::hint::black_box;
+// criterion_group! and criterion_main! generate undocumented public functions.
+#![allow(missing_docs)]
 
-fn one_sample(c: &mut Criterion) {
-    let u = Uncertainty::table1_with_cov(0.1).unwrap();
-    let (p, _) = u.draw(1, 0).unwrap();
-    let (road, band) = (Road::default(), Band::iso2631());
-    for method in [Method::Modal, Method::Exact] {
-        let mut out = vec![0.0; outputs(method).len()];
-        c.bench_function(&format!("sample/{}", method.name()), |b| {
-            b.iter(|| evaluate(black_box(&p), &road, &band, method, &mut out).unwrap())
-        });
+// Native only (criterion needs threads and a clock); for wasm32 (`make lint`
+// checks every target there too) the bench is an empty program.
+#[cfg(target_arch = "wasm32")]
+fn main() {}
+
+#[cfg(not(target_arch = "wasm32"))]
+criterion::criterion_main!(native::benches);
+
+#[cfg(not(target_arch = "wasm32"))]
+mod native {
+    use criterion::{criterion_group, Criterion};
+    use halfcar::montecarlo::{evaluate, outputs, Uncertainty};
+    use halfcar::road::{Band, Road};
+    use halfcar::spectral::Method;
+    use halfcar::study;
+    use std::hint::black_box;
+
+    fn one_sample(c: &mut Criterion) {
+        let u = Uncertainty::table1_with_cov(0.1).unwrap();
+        let (p, _) = u.draw(1, 0).unwrap();
+        let (road, band) = (Road::default(), Band::iso2631());
+        for method in [Method::Modal, Method::Exact] {
+            let mut out = vec![0.0; outputs(method).len()];
+            c.bench_function(&format!("sample/{}", method.name()), |b| {
+                b.iter(|| evaluate(black_box(&p), &road, &band, method, &mut out).unwrap())
+            });
+        }
+        c.bench_function("sample/draw", |b| b.iter(|| u.draw(black_box(1), black_box(12345)).unwrap()));
     }
-    c.bench_function("sample/draw", |b| b.iter(|| u.draw(black_box(1), black_box(12345)).unwrap()));
-}
 
-fn paper_study(c: &mut Criterion) {
-    let mut g = c.benchmark_group("paper_study");
-    g.sample_size(10);
-    for method in [Method::Modal, Method::Exact] {
-        g.bench_function(format!("{}_1_thread", method.name()), |b| {
-            b.iter(|| study::run(Band::iso2631(), method, 10_000, 1, 1).unwrap())
-        });
+    fn paper_study(c: &mut Criterion) {
+        let mut g = c.benchmark_group("paper_study");
+        g.sample_size(10);
+        for method in [Method::Modal, Method::Exact] {
+            g.bench_function(format!("{}_1_thread", method.name()), |b| {
+                b.iter(|| study::run(Band::iso2631(), method, 10_000, 1, 1).unwrap())
+            });
+        }
+        g.finish();
     }
-    g.finish();
-}
 
-criterion_group!(benches, one_sample, paper_study);
-criterion_main!(benches);
+    criterion_group!(benches, one_sample, paper_study);
+}

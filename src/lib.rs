@@ -14,9 +14,6 @@
 //! [`study`] (section 4, Tables 2–3), [`config`] (the JSON input shared by
 //! the CLI and the page).
 
-// `!(x > 0.0)` is used on purpose: it is true for NaN too.
-#![allow(clippy::neg_cmp_op_on_partial_ord)]
-
 pub mod config;
 pub mod error;
 pub mod modal;

@@ -466,12 +466,12 @@ mod tests {
             }
             let vectors = fast.vectors.expect("Rayleigh path taken");
             let big = schur.eigenvalues.iter().map(|l| l.norm()).fold(0.0, f64::max);
-            for k in 0..8 {
+            for (k, vector) in vectors.iter().enumerate() {
                 let (a, b) = (fast.eigenvalues[k], schur.eigenvalues[k]);
                 assert!((a - b).norm() <= 1e-11 * big, "scale {scale}, λ_{k}: {a} vs {b}");
-                let r = crate::numerics::quadratic_matrix(&sys, a) * vectors[k];
+                let r = crate::numerics::quadratic_matrix(&sys, a) * vector;
                 let qn = sys.stiffness.norm() + a.norm() * sys.damping.norm() + a.norm_sqr() * sys.mass_diag.norm();
-                assert!(r.norm() <= 1e-12 * qn * vectors[k].norm(), "scale {scale}: residual {}", r.norm() / qn);
+                assert!(r.norm() <= 1e-12 * qn * vector.norm(), "scale {scale}: residual {}", r.norm() / qn);
             }
             for j in 0..4 {
                 assert!((fast.modes[j].zeta - schur.modes[j].zeta).abs() <= 1e-10 * schur.modes[j].zeta);

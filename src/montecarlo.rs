@@ -614,8 +614,8 @@ mod tests {
             let (p, _) = s.uncertainty.draw(s.seed, (BATCH_SIZE + k) as u64).unwrap();
             let mut row = vec![0.0; n_out];
             evaluate(&p, &s.road, &s.band, s.method, &mut row).unwrap();
-            for c in 0..n_out {
-                assert_eq!(b.values[c * b.count + k].to_bits(), row[c].to_bits(), "sample {k} output {c}");
+            for (c, x) in row.iter().enumerate() {
+                assert_eq!(b.values[c * b.count + k].to_bits(), x.to_bits(), "sample {k} output {c}");
             }
         }
         let acc = s.run(1).unwrap();

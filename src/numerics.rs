@@ -93,15 +93,16 @@ pub fn solve4_many<const N: usize>(
         m.swap(col, piv);
         rhs.swap(col, piv);
         let inv = Complex::new(1.0, 0.0) / m[col][col];
-        for r in col + 1..4 {
-            let f = m[r][col] * inv;
-            for c in col + 1..4 {
-                let t = m[col][c];
-                m[r][c] -= f * t;
+        let (top, below) = m.split_at_mut(col + 1);
+        let (rhs_top, rhs_below) = rhs.split_at_mut(col + 1);
+        let (pivot_row, pivot_rhs) = (&top[col], &rhs_top[col]);
+        for (row, row_rhs) in below.iter_mut().zip(rhs_below.iter_mut()) {
+            let f = row[col] * inv;
+            for (x, &t) in row[col + 1..].iter_mut().zip(&pivot_row[col + 1..]) {
+                *x -= f * t;
             }
-            for k in 0..N {
-                let t = rhs[col][k];
-                rhs[r][k] -= f * t;
+            for (x, &t) in row_rhs.iter_mut().zip(pivot_rhs) {
+                *x -= f * t;
             }
         }
     }

@@ -228,9 +228,9 @@ Band of integration {}–{} rad/s. Method: {}. N = {}, seed {}. Redraws from tru
     };
     let json = serde_json::to_string(&data).map_err(|e| Error::numerical("report", e.to_string()))?;
     // `<` is escaped so the JSON cannot close the element it sits in.
-    let _ = write!(
+    let _ = writeln!(
         h,
-        "<script type=\"application/json\" id=\"{DATA_ID}\">{}</script></body></html>\n",
+        "<script type=\"application/json\" id=\"{DATA_ID}\">{}</script></body></html>",
         json.replace('<', "\\u003c")
     );
     Ok(h)

@@ -49,7 +49,7 @@ pub struct SobolBatch {
 impl SobolPlan {
     /// Plan for the config's means and CoVs with `base` rows (N).
     pub fn new(spec: &RunSpec, base: u64) -> Result<Self> {
-        if base < 2 || base > SOBOL_MAX_BASE {
+        if !(2..=SOBOL_MAX_BASE).contains(&base) {
             return Err(Error::invalid(
                 "samples",
                 base,
@@ -271,7 +271,7 @@ impl OutputSample {
     /// positive multiple of 14.
     pub fn from_packed(data: &[f64], seed: u64) -> Result<Self> {
         let k = N_PARAMS + 2;
-        if data.is_empty() || data.len() % k != 0 {
+        if data.is_empty() || !data.len().is_multiple_of(k) {
             return Err(Error::invalid("Sobol output sample", data.len(), format!("must hold {k} × N values")));
         }
         let n = data.len() / k;
@@ -461,7 +461,7 @@ pub struct IntervalBox {
 impl IntervalBox {
     /// `mean ± k·σ` for each parameter (σ = CoV·mean); every lower edge must stay > 0.
     pub fn from_sigma(spec: &RunSpec, k: f64) -> Result<Self> {
-        if !(k.is_finite() && k >= 0.0 && k <= 10.0) {
+        if !(k.is_finite() && (0.0..=10.0).contains(&k)) {
             return Err(Error::invalid("k", k, "must be a number from 0 to 10"));
         }
         let mut lo = [0.0; N_PARAMS];

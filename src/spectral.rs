@@ -200,6 +200,9 @@ pub struct PoleResidue {
 /// vectors are only assembled ([`PoleResidue::residue`]) for the adjugate
 /// path's integrals ([`pole_basis_integrals`]), [`PoleResidue::transfer`] and
 /// the tests.
+// Built once per sample on the stack, never stored in bulk: boxing the
+// larger variants (wasm32's usize makes them differ more) would allocate per sample.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone)]
 enum Residues {
     /// Modal (eq. 17's superposition).
@@ -315,7 +318,7 @@ impl PoleResidue {
         match &self.residues {
             Residues::Modal(m) => {
                 let j = k / 2;
-                let r = if k % 2 == 0 { -m.inv_split[j] } else { m.inv_split[j] } * m.a[i][j];
+                let r = if k.is_multiple_of(2) { -m.inv_split[j] } else { m.inv_split[j] } * m.a[i][j];
                 m.shapes.column(j).map(|x| r * x)
             }
             Residues::RankOne(r) => r.u[k] * r.xi[i][k],
@@ -387,10 +390,8 @@ fn adjugate_column(q: &nalgebra::Matrix4<Complex>, w: usize) -> CVec4 {
     // The three indices other than `k`, without allocating.
     let others = |k: usize| -> [usize; 3] {
         let mut o = [0; 3];
-        let mut n = 0;
-        for x in (0..4).filter(|&x| x != k) {
-            o[n] = x;
-            n += 1;
+        for (slot, x) in o.iter_mut().zip((0..4).filter(|&x| x != k)) {
+            *slot = x;
         }
         o
     };
@@ -398,7 +399,7 @@ fn adjugate_column(q: &nalgebra::Matrix4<Complex>, w: usize) -> CVec4 {
     for r in 0..4 {
         let cols = others(r);
         let minor = Matrix3::from_fn(|a, b| q[(rows[a], cols[b])]);
-        let sign = if (r + w) % 2 == 0 { 1.0 } else { -1.0 };
+        let sign = if (r + w).is_multiple_of(2) { 1.0 } else { -1.0 };
         out[r] = minor.determinant() * sign;
     }
     out
@@ -457,8 +458,8 @@ impl BandKernel {
     fn integrate_with_bound(&self, g0: Complex, s: &[Complex; 8]) -> (f64, f64) {
         // √(norm_sqr) rather than hypot: sqrt is exact everywhere and far cheaper.
         let mut bound = g0.norm_sqr().sqrt() * self.inv_norm;
-        for k in 0..8 {
-            bound += s[k].norm_sqr().sqrt() * self.norms[k];
+        for (sk, norm) in s.iter().zip(&self.norms) {
+            bound += sk.norm_sqr().sqrt() * norm;
         }
         (self.integrate(g0, s), bound * bound)
     }
@@ -471,8 +472,8 @@ impl BandKernel {
             // Hermitian form: diagonal plus twice the real part above it.
             quad += (s[k] * s[k].conj() * self.w[k][k]).re;
             let mut row = Complex::new(0.0, 0.0);
-            for m in k + 1..8 {
-                row += s[m].conj() * self.w[k][m];
+            for (sm, wkm) in s[k + 1..].iter().zip(&self.w[k][k + 1..]) {
+                row += sm.conj() * wkm;
             }
             quad += 2.0 * (s[k] * row).re;
         }
@@ -518,6 +519,8 @@ impl ModalGram {
         for kind in 0..2 {
             let s = &sigma[kind];
             for j in 0..4 {
+                // The symmetric fill writes Γ_jl and Γ_lj: an index loop says it plainly.
+                #[allow(clippy::needless_range_loop)]
                 for l in j..4 {
                     let mut g = 0.0;
                     for p in [2 * j, 2 * j + 1] {

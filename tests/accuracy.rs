@@ -33,7 +33,7 @@ fn simpson_log(p: &ParamValues, band: &Band, method: Method) -> Vec<f64> {
     let h = (ub - ua) / n as f64;
     let omegas: Vec<f64> = (0..=n).map(|i| (ua + h * i as f64).exp()).collect();
     let psd = response_psd(p, &Road::default(), method, &omegas).unwrap();
-    let mut sum = vec![0.0; 12];
+    let mut sum = [0.0; 12];
     for (i, (w, row)) in omegas.iter().zip(&psd).enumerate() {
         let wt = if i == 0 || i == n {
             1.0
