@@ -3,8 +3,8 @@
 #   make serve    build the calculator and serve it on http://127.0.0.1:8080/
 #   make test     install what is missing, then run every test suite
 #
-# Other targets: setup, build, dist, bench, clean, distclean, and the single test
-# stages test-native, test-wasm, test-e2e (these assume setup/build ran).
+# Other targets: setup, lint, build, dist, bench, clean, distclean, and the single
+# test stages test-native, test-wasm, test-e2e (these assume setup/build ran).
 
 SHELL := /bin/bash
 .SHELLFLAGS := -eu -o pipefail -c
@@ -21,7 +21,7 @@ E2E_DIR := tests/e2e
 # The e2e test files, if any (node_modules excluded).
 E2E_TESTS = $(shell find $(E2E_DIR) -name node_modules -prune -o -name '*.test.mjs' -print 2>/dev/null | sort)
 
-.PHONY: audit help setup setup-wasm build dist serve test test-native test-wasm test-e2e bench clean distclean
+.PHONY: audit help setup setup-wasm setup-lint lint build dist serve test test-native test-wasm test-e2e bench clean distclean
 
 help:
 	@sed -n '3,7p' Makefile | sed 's/^# \{0,1\}//'
@@ -33,6 +33,19 @@ setup:            # everything: wasm tool chain, Chromium, npm packages
 
 setup-wasm:       # only what the wasm build needs
 	bash scripts/setup.sh wasm
+
+setup-lint:       # only what `make lint` needs (the wasm target, the npm packages)
+	bash scripts/setup.sh lint
+
+## lint (the first stage of `make test`) ---------------------------------------
+
+lint: setup-lint  # formatting, clippy native and wasm32, MSRV, ESLint, Python syntax
+	$(CARGO) fmt --check
+	$(CARGO) clippy --all-targets --locked -- -D warnings
+	$(CARGO) clippy --all-targets --locked --target wasm32-unknown-unknown -- -D warnings
+	$(PYTHON) scripts/check_msrv.py
+	npx --no-install eslint --max-warnings 0
+	$(PYTHON) -m py_compile scripts/*.py bench/*.py tools/reference/*.py
 
 ## build and serve -------------------------------------------------------------
 
@@ -49,6 +62,7 @@ serve: build
 ## tests (in order, stopping at the first failure) --------------------------------
 
 test: setup
+	@$(MAKE) --no-print-directory lint
 	@$(MAKE) --no-print-directory test-native
 	@$(MAKE) --no-print-directory test-wasm
 	@$(MAKE) --no-print-directory dist
@@ -82,7 +96,7 @@ clean:
 	rm -rf www/pkg dist $(E2E_DIR)/artifacts
 
 distclean: clean  # also the npm packages
-	rm -rf $(E2E_DIR)/node_modules
+	rm -rf node_modules
 
 ## dependency audit (not part of `make test`) -----------------------------------
 

@@ -10,7 +10,7 @@
 // Needs `make build` (www/pkg) and the page's window.halfcar API
 // ({ready, run(config, {workers}), study(config, {workers})}). Starts
 // scripts/serve.py on a free port and /usr/bin/chromium (CHROMIUM_PATH) via
-// playwright-core from tests/e2e/node_modules, with a fresh user-data dir.
+// playwright-core from the repository's node_modules, with a fresh user-data dir.
 
 import { createRequire } from 'node:module';
 import { mkdtempSync, rmSync, readFileSync, readdirSync, existsSync, cpSync } from 'node:fs';
@@ -19,7 +19,7 @@ import path from 'node:path';
 import { fileURLToPath } from 'node:url';
 
 const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..');
-const require = createRequire(path.join(ROOT, 'tests', 'e2e', 'package.json'));
+const require = createRequire(path.join(ROOT, 'package.json'));
 
 function arg(name, dflt) {
   const i = process.argv.indexOf(name);
@@ -58,7 +58,7 @@ let chromium;
 try {
   ({ chromium } = require('playwright-core'));
 } catch (e) {
-  fail(`cannot load playwright-core from tests/e2e/node_modules (run \`make setup\`): ${e.message}`);
+  fail(`cannot load playwright-core from node_modules (run \`make setup\`): ${e.message}`);
 }
 if (!existsSync(path.join(SITE, 'pkg', 'halfcar_bg.wasm'))) fail(`${SITE}/pkg/halfcar_bg.wasm is missing (run \`make build\`)`);
 

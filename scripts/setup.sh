@@ -3,12 +3,13 @@
 #
 #   scripts/setup.sh            everything (what `make setup` / `make test` run)
 #   scripts/setup.sh wasm       only the Rust -> wasm tool chain (`make build`)
+#   scripts/setup.sh lint       only what `make lint` needs (wasm target, npm packages)
 #   scripts/setup.sh --dry-run  say what would be installed, install nothing
 #
 # Idempotent: on a machine where everything is present it only checks and
 # takes a few seconds. It never downloads prebuilt binaries from outside the
 # package registries: wasm-pack and wasm-bindgen-cli come from crates.io
-# (`cargo install`), Chromium from Debian, playwright-core from npm.
+# (`cargo install`), Chromium from Debian, ESLint and playwright-core from npm.
 set -euo pipefail
 
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -17,15 +18,14 @@ export PATH="$HOME/.cargo/bin:$PATH"
 
 WASM_TARGET=wasm32-unknown-unknown
 WASM_PACK_VERSION=0.15.1      # installed when wasm-pack is missing
-E2E_DIR=tests/e2e
 
 what=all
 dry=0
 for arg in "$@"; do
   case "$arg" in
-    all | wasm) what="$arg" ;;
+    all | wasm | lint) what="$arg" ;;
     --dry-run | -n) dry=1 ;;
-    -h | --help) sed -n '2,11p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h | --help) sed -n '2,12p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "setup: unknown argument '$arg' (try --help)" >&2; exit 2 ;;
   esac
 done
@@ -37,11 +37,19 @@ run() {
   echo "setup: + $*"
   if [ "$dry" = 0 ]; then "$@"; fi
 }
-# run_in DIR CMD...: the same, inside DIR
-run_in() {
-  local dir="$1"; shift
-  echo "setup: + (cd $dir && $*)"
-  if [ "$dry" = 0 ]; then (cd "$dir" && "$@"); fi
+
+# --- npm packages (package.json at the root: ESLint, playwright-core; no
+# native binaries, no browser download) --------------------------------------
+npm_packages() {
+  command -v node >/dev/null || die "'node' is not on PATH (Node.js 20+ is needed for the lint and the tests)"
+  command -v npm >/dev/null || die "'npm' is not on PATH"
+  local stamp=node_modules/.package-lock.json   # npm's own record of node_modules
+  if [ -f "$stamp" ] && [ "$stamp" -nt package.json ] && [ "$stamp" -nt package-lock.json ]; then
+    log "npm packages: present"
+  else
+    run npm ci --no-audit --no-fund --loglevel=error
+    if [ "$dry" = 0 ]; then touch "$stamp"; fi
+  fi
 }
 
 for tool in cargo rustup python3; do
@@ -53,6 +61,12 @@ if rustup target list --installed | grep -qx "$WASM_TARGET"; then
   log "rust target $WASM_TARGET: present"
 else
   run rustup target add "$WASM_TARGET"
+fi
+
+if [ "$what" = lint ]; then
+  npm_packages
+  log "done (lint)"
+  exit 0
 fi
 
 # --- wasm-pack ----------------------------------------------------------------
@@ -111,9 +125,6 @@ fi
 # --- Chromium + ChromeDriver (Debian), for the browser tests ------------------
 # and poppler-utils (pdftoppm, pdfinfo, pdftotext): the report test checks
 # the printed PDF's pages.
-command -v node >/dev/null || die "'node' is not on PATH (Node.js 20+ is needed for the tests)"
-command -v npm >/dev/null || die "'npm' is not on PATH"
-
 if [ -x /usr/bin/chromium ] && [ -x /usr/bin/chromedriver ] && command -v pdftoppm >/dev/null; then
   log "chromium + chromedriver + poppler-utils: present"
 elif [ "$(id -u)" = 0 ]; then
@@ -126,22 +137,6 @@ else
   log "  (the browser tests are skipped or fail without it)"
 fi
 
-# --- npm packages for the end-to-end tests (playwright-core, no browser download)
-if [ -f "$E2E_DIR/package.json" ]; then
-  stamp="$E2E_DIR/node_modules/.package-lock.json"   # npm's own record of node_modules
-  if [ -f "$stamp" ] && [ "$stamp" -nt "$E2E_DIR/package.json" ] \
-      && { [ ! -f "$E2E_DIR/package-lock.json" ] || [ "$stamp" -nt "$E2E_DIR/package-lock.json" ]; }; then
-    log "npm packages in $E2E_DIR: present"
-  else
-    if [ -f "$E2E_DIR/package-lock.json" ]; then
-      run_in "$E2E_DIR" npm ci --no-audit --no-fund --loglevel=error
-    else
-      run_in "$E2E_DIR" npm install --no-audit --no-fund --loglevel=error
-    fi
-    if [ "$dry" = 0 ]; then touch "$stamp"; fi
-  fi
-else
-  log "npm packages: skipped (no $E2E_DIR/package.json)"
-fi
+npm_packages
 
 log "done"

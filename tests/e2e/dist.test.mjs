@@ -328,7 +328,7 @@ test('single-file reports: page = CLI numbers, import reproduces, renders withou
   const fromCli = cliReport(cfg, 'report-cli');
   const pageData = embedded(fromPage.html);
   assert.deepStrictEqual(pageData, embedded(fromCli), 'the page and `halfcar report` embed the same numbers');
-  const { format, ...runData } = pageData;
+  const { format: _format, ...runData } = pageData;
   assert.deepStrictEqual(runData, run, 'the embedded data is the run');
   assert.ok(fromPage.html.length < 2e6, `report of N = 10 000: ${fromPage.html.length} bytes`);
   assert.ok(statSync(fromPage.path).size < 2e6);

@@ -264,7 +264,7 @@ async function boot() {
 
   /** An empty histogram grid for the outputs of `job`'s method. */
   function newGrid(job) {
-    const grid = createHistogramGrid(byId('histograms'), job.outputs, wasm);
+    const grid = createHistogramGrid(byId('histograms'), job.outputs);
     grid.setFreqUnit(freqUnit());
     return grid;
   }
@@ -357,8 +357,7 @@ async function boot() {
     try {
       launched = launch(config, { workers, onProgress: scheduleFrame });
     } catch (e) {
-      const msg = messageOf(e);
-      throw new Error(msg);
+      throw new Error(messageOf(e), { cause: e });
     }
     // lastDraw = t0: the first partial draw comes PLOT_INTERVAL_MS into the run,
     // so a run shorter than that is drawn once, when it completes.

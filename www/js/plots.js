@@ -87,9 +87,8 @@ function observeWidth(container, getCharts, height) {
  * A grid of histograms, one per output.
  * @param container   element to fill
  * @param outputs     outputInfo(method) entries to show
- * @param bindings    wasm bindings
  */
-export function createHistogramGrid(container, outputs, bindings) {
+export function createHistogramGrid(container, outputs) {
   const cards = new Map(); // key -> {el, plotEl, note, u, info}
   const isFrequency = (info) => info.unit === 'rad/s';
   let freqUnit = 'rad';

@@ -93,7 +93,7 @@ export function createSensitivityView({ bindings, pool, baseConfig, workers, onB
   function showSettings(cfg) {
     if (!cfg || running) return;
     byId('sens-settings').textContent = settingsText(cfg);
-    let runs = null;
+    let runs;
     try {
       const r = new bindings.SobolRunner(cfg);
       runs = r.evaluations;

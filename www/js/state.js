@@ -195,7 +195,7 @@ export function createForm(bindings, { onChange = () => {} } = {}) {
 
   /** Inputs and the error element of a field path from a core message. */
   function targets(field) {
-    let m = /^parameters\.(\w+)(?:\.(mean|cov|distribution))?$/.exec(field);
+    const m = /^parameters\.(\w+)(?:\.(mean|cov|distribution))?$/.exec(field);
     if (m && params.some((p) => p.key === m[1])) {
       const id = `p-${m[1]}-${m[2] === 'cov' ? 'cov' : 'mean'}`;
       return { inputs: [id], err: `${id}-err`, row: `p-${m[1]}-err-row` };
