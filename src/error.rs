@@ -34,6 +34,14 @@ pub enum Error {
         /// Why it failed.
         message: String,
     },
+    /// A fault that is a bug, not a property of the input: a poisoned lock,
+    /// a result that cannot be serialised, a batch that never arrived.
+    Internal {
+        /// What was being done.
+        context: String,
+        /// What went wrong.
+        message: String,
+    },
 }
 
 impl Error {
@@ -47,11 +55,16 @@ impl Error {
         Error::Numerical { context: context.into(), message: message.into() }
     }
 
-    /// The field this error is about (`""` for numerical failures).
+    /// Shorthand for [`Error::Internal`].
+    pub fn internal(context: impl Into<String>, message: impl Into<String>) -> Self {
+        Error::Internal { context: context.into(), message: message.into() }
+    }
+
+    /// The field this error is about (`""` for numerical and internal failures).
     pub fn field(&self) -> &str {
         match self {
             Error::Invalid { field, .. } | Error::Parse { field, .. } => field,
-            Error::Numerical { .. } => "",
+            Error::Numerical { .. } | Error::Internal { .. } => "",
         }
     }
 }
@@ -66,6 +79,9 @@ impl fmt::Display for Error {
             Error::Parse { field, message } => write!(f, "{field}: {message}"),
             Error::Numerical { context, message } => {
                 write!(f, "{context}: {message} (outside the supported range)")
+            }
+            Error::Internal { context, message } => {
+                write!(f, "{context}: {message} (an internal error of halfcar {}: please report it)", crate::VERSION)
             }
         }
     }

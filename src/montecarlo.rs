@@ -350,7 +350,7 @@ impl RunSpec {
                     }
                     match self.run_batch(b) {
                         Ok(r) => {
-                            let added = acc.lock().map_err(|_| Error::numerical("Monte Carlo", "accumulator poisoned"));
+                            let added = acc.lock().map_err(|_| Error::internal("Monte Carlo", "accumulator poisoned"));
                             if let Err(e) = added.and_then(|mut a| a.add(r)) {
                                 if let Ok(mut f) = failed.lock() {
                                     *f = Some((b, e));
@@ -372,7 +372,7 @@ impl RunSpec {
         if let Some((_, e)) = failed.into_inner().ok().flatten() {
             return Err(e);
         }
-        acc.into_inner().map_err(|_| Error::numerical("Monte Carlo", "a worker thread panicked"))
+        acc.into_inner().map_err(|_| Error::internal("Monte Carlo", "a worker thread panicked"))
     }
 }
 

@@ -226,7 +226,7 @@ Band of integration {}–{} rad/s. Method: {}. N = {}, seed {}. Redraws from tru
         study: input.study,
         interval: input.interval,
     };
-    let json = serde_json::to_string(&data).map_err(|e| Error::numerical("report", e.to_string()))?;
+    let json = serde_json::to_string(&data).map_err(|e| Error::internal("report", format!("cannot serialise the embedded data: {e}")))?;
     // `<` is escaped so the JSON cannot close the element it sits in.
     let _ = writeln!(
         h,

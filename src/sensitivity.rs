@@ -165,7 +165,7 @@ impl SobolAccumulator {
         let stride = (N_PARAMS + 2) * n_out;
         let mut rows: Vec<&[f64]> = Vec::with_capacity(self.plan.base as usize);
         for b in &self.batches {
-            let b = b.as_ref().ok_or_else(|| Error::numerical("Sobol", "not every batch has been computed"))?;
+            let b = b.as_ref().ok_or_else(|| Error::internal("Sobol", "not every batch has been computed"))?;
             rows.extend(b.values.chunks(stride));
         }
         Ok(OutputSample {
@@ -235,8 +235,8 @@ fn map_on_threads<T: Send>(
             });
         }
     });
-    let done = done.into_inner().map_err(|_| Error::numerical(what, "a worker thread panicked"))?;
-    done.into_iter().map(|r| r.unwrap_or_else(|| Err(Error::numerical(what, "a result is missing")))).collect()
+    let done = done.into_inner().map_err(|_| Error::internal(what, "a worker thread panicked"))?;
+    done.into_iter().map(|r| r.unwrap_or_else(|| Err(Error::internal(what, "a result is missing")))).collect()
 }
 
 /// One output's model values on the Saltelli design: `f(A)`, `f(B)` and

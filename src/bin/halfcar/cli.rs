@@ -57,6 +57,10 @@ pub fn main() -> ExitCode {
             eprintln!("halfcar: error: {e}");
             ExitCode::from(3)
         }
+        Err(CliError::Internal(e)) => {
+            eprintln!("halfcar: error: {e}");
+            ExitCode::from(4)
+        }
     }
 }
 
@@ -64,12 +68,14 @@ enum CliError {
     Usage(String),
     Input(String),
     Numerical(String),
+    Internal(String),
 }
 
 impl From<Error> for CliError {
     fn from(e: Error) -> Self {
         match e {
             Error::Numerical { .. } => CliError::Numerical(e.to_string()),
+            Error::Internal { .. } => CliError::Internal(e.to_string()),
             _ => CliError::Input(e.to_string()),
         }
     }
@@ -144,7 +150,7 @@ fn read_config(path: Option<&str>) -> Result<Config, CliError> {
 }
 
 fn to_json<T: serde::Serialize>(v: &T) -> Result<String, CliError> {
-    serde_json::to_string_pretty(v).map_err(|e| CliError::Numerical(format!("cannot write JSON: {e}")))
+    serde_json::to_string_pretty(v).map_err(|e| CliError::Internal(format!("cannot write JSON: {e}")))
 }
 
 fn dispatch(args: &[String]) -> Result<String, CliError> {

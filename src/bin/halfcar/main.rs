@@ -1,7 +1,7 @@
 //! `halfcar` command-line tool over the library: runs a configuration, the
 //! paper's study, or the deterministic analysis of the mean vehicle.
 //! Exit status 2 and one message on stderr for bad input, 3 for a numerical
-//! failure.
+//! failure, 4 for an internal error (a bug).
 
 #[cfg(not(target_arch = "wasm32"))]
 mod cli;
