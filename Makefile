@@ -4,7 +4,7 @@
 #   make test     install what is missing, then run every test suite
 #
 # Other targets: setup, lint, build, dist, bench, clean, distclean, and the single
-# test stages test-native, test-wasm, test-e2e (these assume setup/build ran).
+# test stages test-native, test-js, test-wasm, test-e2e (these assume setup/build ran).
 
 SHELL := /bin/bash
 .SHELLFLAGS := -eu -o pipefail -c
@@ -21,7 +21,7 @@ E2E_DIR := tests/e2e
 # The e2e test files, if any (node_modules excluded).
 E2E_TESTS = $(shell find $(E2E_DIR) -name node_modules -prune -o -name '*.test.mjs' -print 2>/dev/null | sort)
 
-.PHONY: audit help setup setup-wasm setup-lint lint build dist serve test test-native test-wasm test-e2e bench clean distclean
+.PHONY: audit help setup setup-wasm setup-lint lint build dist serve test test-native test-js test-wasm test-e2e bench clean distclean
 
 help:
 	@sed -n '3,7p' Makefile | sed 's/^# \{0,1\}//'
@@ -64,12 +64,16 @@ serve: build
 test: setup
 	@$(MAKE) --no-print-directory lint
 	@$(MAKE) --no-print-directory test-native
+	@$(MAKE) --no-print-directory test-js
 	@$(MAKE) --no-print-directory test-wasm
 	@$(MAKE) --no-print-directory dist
 	@$(MAKE) --no-print-directory test-e2e
 
 test-native:      # unit + integration tests, native
 	$(CARGO) test --release
+
+test-js:          # node --test on tests/js/*.test.mjs: the page's modules without a browser
+	node --test tests/js/*.test.mjs
 
 test-wasm:        # wasm-pack test --node --release, as set in wasm-pack.toml [test]
 	$(PYTHON) scripts/build.py --wasm-test

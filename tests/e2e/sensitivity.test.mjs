@@ -1,8 +1,9 @@
-// The Sensitivity view (issue 7) against the command line: Sobol indices
-// through the worker pool (1 and 2 workers) equal `halfcar sensitivity
-// --json`, the FOSM table of the Calculator equals its `fosm`, the interval
-// table equals `halfcar interval --json`, Cancel stops a Sobol run, and a
-// screenshot of the view. Also the pool's 'sobol' job kind without a browser.
+// The Sensitivity view against the command line: Sobol indices through the
+// worker pool (1 and 2 workers) equal `halfcar sensitivity --json`, the FOSM
+// table of the Calculator equals its `fosm`, the interval table equals
+// `halfcar interval --json`, Cancel stops a Sobol run, and a screenshot of
+// the view. (The pool's 'sobol' job kind without a browser:
+// tests/js/sobol-pool.test.mjs.)
 //
 //   node --test tests/e2e/        (after `make build` and `cargo build --release`)
 
@@ -13,8 +14,6 @@ import { mkdtempSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { useServerAndBrowser, openPage, ensureCli, artifact, matchesDisplay, smallConfig } from './helpers.mjs';
-import { createPool } from '../../www/js/pool.js';
-import { createBatchServer } from '../../www/js/batch-loop.js';
 
 /** `halfcar CMD --config FILE ARGS --json` for `config`. */
 function cli(cmd, config, args = []) {
@@ -222,35 +221,4 @@ test('a screenshot of the Sensitivity view', async () => {
   await page.screenshot({ path: artifact('sensitivity.png'), fullPage: true });
   assert.deepEqual(errors, []);
   await page.close();
-});
-
-// ---- the pool's 'sobol' job kind, without a browser ------------------------------------
-
-test('the pool runs SobolRunner batches for kind "sobol" and Runner batches otherwise', async () => {
-  const made = [];
-  const bindings = {
-    initSync() {},
-    version: () => 'fake',
-    Runner: class { constructor() { made.push('mc'); } runBatch(i) { return { index: i, count: 1, values: new Float64Array([0, i]), redraws: new Float64Array(12), quadratureFallbacks: 0, free() {} }; } free() {} },
-    SobolRunner: class { constructor() { made.push('sobol'); } runBatch(i) { return { index: i, count: 2, values: new Float64Array([1, i]), free() {} }; } free() {} },
-  };
-  const worker = () => {
-    const w = { onmessage: null, onerror: null, terminate() {} };
-    const server = createBatchServer(bindings, (data) => setTimeout(() => w.onmessage && w.onmessage({ data }), Math.random() * 2));
-    w.postMessage = (msg) => setTimeout(() => server.handle(msg), Math.random() * 2);
-    return w;
-  };
-  const pool = createPool({ createWorker: worker, createFallback: worker, module: null });
-  for (const kind of ['sobol', undefined]) {
-    const seen = new Map();
-    await pool.run({}, { kind, nBatches: 37, size: 3, onBatch: (b) => seen.set(b.index, b) });
-    assert.equal(seen.size, 37);
-    for (const [i, b] of seen) {
-      assert.equal(b.values[0], kind === 'sobol' ? 1 : 0);
-      assert.equal(b.values[1], i);
-      assert.equal(b.redraws === undefined, kind === 'sobol');
-    }
-  }
-  assert.ok(made.includes('sobol') && made.includes('mc'));
-  pool.terminate();
 });

@@ -59,3 +59,8 @@ export function message(e) {
   const text = e instanceof Error ? e.message : typeof e === 'string' ? e : (e && e.message) || String(e);
   return text.replace(/\s+/g, ' ').trim();
 }
+
+/** The settings of a run on one line: "N = 10 000, seed 1, modal, band 3.1416–502.65 rad/s". */
+export function settingsText(cfg) {
+  return `N = ${int(cfg.samples)}, seed ${cfg.seed}, ${cfg.method}, band ${sig(cfg.band_rad_s[0], 5)}–${sig(cfg.band_rad_s[1], 5)} rad/s`;
+}

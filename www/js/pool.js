@@ -1,10 +1,10 @@
 // Worker pool: hands out the batch indices of one run to a set of executors
 // as they free up, and delivers every batch of the current run exactly once.
 //
-// No URL, no import: the host injects how to make a worker (`createWorker`)
-// and how to make the main-thread fallback (`createFallback`), so the same
-// file serves the ES-module page and the single-file build (issue 4: classic
-// workers from Blob URLs).
+// No URL and no wasm import: the host injects how to make a worker
+// (`createWorker`) and how to make the main-thread fallback
+// (`createFallback`), so the same file serves the ES-module page and the
+// single-file build (classic workers from Blob URLs).
 //
 // Guarantees:
 //  - a run id on every message; results of any other run are ignored, so no
@@ -18,6 +18,8 @@
 //  - when workers cannot start at all (`new Worker` throws, or they fail to
 //    start twice), the pool switches to one main-thread executor that runs a
 //    batch per task, between frames, and says so through `onNotice`.
+
+import { workerCount } from './workers.js';
 
 /** Error with `cancelled = true`, used to reject runs that were cancelled. */
 export class CancelledError extends Error {
@@ -396,7 +398,7 @@ export function createPool({ createWorker, createFallback, module, onNotice = ()
   }
 
   function resize(n) {
-    const want = fallbackMode ? 1 : Math.max(1, n | 0);
+    const want = fallbackMode ? 1 : workerCount(n);
     while (slots.length < want && !fallbackMode) {
       // Pushed before spawning: if the worker cannot be created, enterFallback
       // replaces the whole slot list (this one included) and the loop ends.
@@ -421,7 +423,7 @@ export function createPool({ createWorker, createFallback, module, onNotice = ()
    * @param o.onBatch  (batch) => void, called once per index, in arrival order;
    *                   if it throws the run fails with that error
    * @param o.onProgress ({index, samples}) => void: a long unit's progress (kind 'study')
-   * @param o.size     workers to use
+   * @param o.size     workers to use (a worker count: workerCount)
    * @param o.kind     'mc' (default: Runner batches), 'sobol' (SobolRunner
    *                   batches) or 'study' (one unit per row of several configs, see batch-loop.js)
    * @param o.depth    batches in flight per worker for this run (default: the pool's)

@@ -23,7 +23,7 @@ export function exportConfigJson(config) {
 }
 
 // ---------------------------------------------------------------------------
-// HOOK (issue 4): "Download report".
+// "Download report".
 // The core renders the report: `Accumulator.renderReport(generated, study, intervalK)`
 // returns a single-file HTML report of the run (the same renderer as
 // `halfcar report`); `study` is optionally the array of studyRow().comparison
@@ -46,7 +46,7 @@ export function reportAvailable(bindings) {
  * @param o.intervalK k of interval bounds mean ± k·σ to include, or undefined
  */
 export function exportReport(bindings, acc, { config, study = null, intervalK = undefined }) {
-  if (!reportAvailable(bindings)) throw new Error('Download report: this wasm build has no renderReport (issue 4)');
+  if (!reportAvailable(bindings)) throw new Error('Download report: this wasm build has no renderReport');
   const generated = new Date().toISOString().replace('T', ' ').replace(/\.\d+Z$/, ' UTC');
   const html = acc.renderReport(generated, study && study.length ? study : null, intervalK);
   download(`${stamp(config)}-report.html`, html, 'text/html');

@@ -1,4 +1,4 @@
-// The "Sensitivity" view (issue 7): which parameter matters?
+// The "Sensitivity" view: which parameter matters?
 //  - Sobol indices: SobolRunner batches on the worker pool (job kind 'sobol'),
 //    merged by a SobolCollector on the main thread in any order, so the
 //    result is the same for any number of workers; rendered as a heat-map of
@@ -10,10 +10,13 @@
 // Every number is the core's; this file ranks and thresholds them only to
 // choose words and colours.
 
-import { h, s, byId, replace, symbol, rich, framePainter } from './dom.js';
-import { sig, int, duration, message as messageOf } from './format.js';
+import { h, s, byId, replace, symbol, rich } from './dom.js';
+import { sig, int, duration, message as messageOf, settingsText } from './format.js';
 import { OKABE_ITO } from './plots.js';
 import { CancelledError } from './pool.js';
+import { shortLabel as outputName } from './results.js';
+import { createRunControls, USER_CANCEL } from './run-controls.js';
+import { workersText } from './workers.js';
 
 /** ColorBrewer "Blues" (sequential, colour-blind safe, prints in grey). */
 const BLUES = ['#f7fbff', '#deebf7', '#c6dbef', '#9ecae1', '#6baed6', '#4292c6', '#2171b5', '#08519c', '#08306b'];
@@ -64,16 +67,19 @@ export function sameModel(a, b) {
  * @param o.bindings    wasm bindings (SobolRunner, SobolCollector, parameterInfo, outputInfo, normalizeConfig)
  * @param o.pool        the worker pool (run with kind 'sobol', call)
  * @param o.baseConfig  () => the form's valid config, or null
- * @param o.workers     () => the form's worker count
+ * @param o.workers     () => the worker count of a Sobol run started by its button
  * @param o.onBounds    ({cfg, k, result}) => void, after bounds are computed
  * @param o.showStudy   () => void: select the Paper study tab
  */
 export function createSensitivityView({ bindings, pool, baseConfig, workers, onBounds = () => {}, showStudy = () => {} }) {
   const params = bindings.parameterInfo();
-  const runBtn = byId('sobol-run');
-  const cancelBtn = byId('sobol-cancel');
-  const progress = byId('sobol-progress');
-  const text = byId('sobol-progress-text');
+  const controls = createRunControls({
+    runBtn: byId('sobol-run'),
+    cancelBtn: byId('sobol-cancel'),
+    progress: byId('sobol-progress'),
+    text: byId('sobol-progress-text'),
+    onCancel: (reason) => cancel(reason),
+  });
   const cost = byId('sobol-cost');
   const heat = byId('sobol-heatmap');
   const bars = byId('sobol-bars');
@@ -83,15 +89,11 @@ export function createSensitivityView({ bindings, pool, baseConfig, workers, onB
   const intervalStatus = byId('interval-status');
   const intervalTable = byId('interval-table');
   const maxBase = 100000; // SOBOL_MAX_BASE of the core; the core checks it (SobolRunner throws)
-  let running = false;
   let intervalBusy = false;
-
-  function settingsText(cfg) {
-    return `N = ${int(cfg.samples)}, seed ${cfg.seed}, ${cfg.method}, band ${sig(cfg.band_rad_s[0], 5)}–${sig(cfg.band_rad_s[1], 5)} rad/s`;
-  }
+  let lastBounds = null; // {cfg, k, result} of the last interval bounds
 
   function showSettings(cfg) {
-    if (!cfg || running) return;
+    if (!cfg || controls.busy) return;
     byId('sens-settings').textContent = settingsText(cfg);
     let runs;
     try {
@@ -112,10 +114,6 @@ export function createSensitivityView({ bindings, pool, baseConfig, workers, onB
 
   function outputsOf(cfg) {
     return bindings.outputInfo(cfg.method);
-  }
-
-  function outputName(o) {
-    return o.label.replace(/^(mean square of |natural frequency |modal damping ratio )/, '');
   }
 
   function legend() {
@@ -287,93 +285,63 @@ export function createSensitivityView({ bindings, pool, baseConfig, workers, onB
     };
   }
 
-  /** Run the Sobol analysis of `config`; resolves to SobolCollector.finish()'s numbers. */
-  async function runSobol(config, { workers: w } = {}) {
+  /** Run the Sobol analysis of `config` on `workers` workers; resolves to SobolCollector.finish()'s numbers. */
+  async function runSobol(config, { workers: size = workers() } = {}) {
     const cfg = bindings.normalizeConfig(config);
     const runner = new bindings.SobolRunner(cfg); // throws with the field named (N above the cap)
     const nBatches = runner.nBatches;
     const evaluations = runner.evaluations;
     runner.free();
     const collector = new bindings.SobolCollector(cfg);
-    const size = Math.max(1, Math.min(8, Number(w) || workers()));
     const perRow = evaluations / cfg.samples;
-    running = true;
-    runBtn.disabled = true;
-    cancelBtn.disabled = false;
-    text.setAttribute('aria-busy', 'true');
+    let rows = 0;
     byId('sens-settings').textContent = settingsText(cfg);
     clearSobol('Running…');
-    progress.max = evaluations;
-    progress.value = 0;
-    text.textContent = `Starting ${int(evaluations)} model runs on ${size} worker${size > 1 ? 's' : ''}…`;
-    const t0 = performance.now();
-    let rows = 0;
-    const requestPaint = framePainter(() => {
-      if (!running) return;
-      const done = rows * perRow;
-      const rate = done / ((performance.now() - t0) / 1000);
-      progress.value = done;
-      text.textContent = `${int(done)} / ${int(evaluations)} model runs · ${int(rate)} runs/s · ${duration((evaluations - done) / rate)} left`;
+    return controls.run(evaluations, async () => {
+      controls.say(`Starting ${int(evaluations)} model runs on ${workersText(size)}…`);
+      const requestPaint = controls.painter(() => controls.show(rows * perRow, evaluations, { unit: 'model runs', perSecond: 'runs/s' }));
+      try {
+        await pool.run(cfg, {
+          kind: 'sobol',
+          nBatches,
+          size,
+          onBatch: (b) => {
+            collector.add(b.index, b.count, b.values);
+            rows += b.count;
+            requestPaint();
+          },
+        });
+        const keys = collector.outputKeys().length;
+        let estimated = 0;
+        controls.say(`${int(evaluations)} model runs done; bootstrap intervals of ${keys} outputs…`);
+        const result = await bootstrap(cfg, collector, size, () => {
+          estimated += 1;
+          controls.say(`${int(evaluations)} model runs done; bootstrap intervals: ${estimated} of ${keys} outputs…`);
+        });
+        controls.finish(`Done: ${int(evaluations)} model runs (N = ${int(cfg.samples)}) in ${duration(controls.seconds())}.`);
+        renderHeatmap(result, cfg);
+        renderBars(result, cfg);
+        return result;
+      } catch (e) {
+        clearSobol(e && e.cancelled ? 'Cancelled: no indices (they need every batch).' : 'The run failed; see the message above.');
+        throw e;
+      } finally {
+        collector.free();
+      }
+    }, {
+      cancelled: (e) => (rows * perRow >= evaluations
+        ? `Cancelled (${e.message}) during the bootstrap intervals, after all ${int(evaluations)} model runs.`
+        : `Cancelled (${e.message}) after ${int(rows * perRow)} of ${int(evaluations)} model runs.`),
     });
-    try {
-      await pool.run(cfg, {
-        kind: 'sobol',
-        nBatches,
-        size,
-        onBatch: (b) => {
-          collector.add(b.index, b.count, b.values);
-          rows += b.count;
-          requestPaint();
-        },
-      });
-      const keys = collector.outputKeys().length;
-      let estimated = 0;
-      text.textContent = `${int(evaluations)} model runs done; bootstrap intervals of ${keys} outputs…`;
-      const result = await bootstrap(cfg, collector, size, () => {
-        estimated += 1;
-        text.textContent = `${int(evaluations)} model runs done; bootstrap intervals: ${estimated} of ${keys} outputs…`;
-      });
-      running = false;
-      progress.value = evaluations;
-      text.textContent = `Done: ${int(evaluations)} model runs (N = ${int(cfg.samples)}) in ${duration((performance.now() - t0) / 1000)}.`;
-      renderHeatmap(result, cfg);
-      renderBars(result, cfg);
-      return result;
-    } catch (e) {
-      const done = rows * perRow;
-      text.textContent = e && e.cancelled
-        ? (done >= evaluations
-          ? `Cancelled (${e.message}) during the bootstrap intervals, after all ${int(evaluations)} model runs.`
-          : `Cancelled (${e.message}) after ${int(done)} of ${int(evaluations)} model runs.`)
-        : `Failed: ${messageOf(e)}`;
-      clearSobol(e && e.cancelled ? 'Cancelled: no indices (they need every batch).' : 'The run failed; see the message above.');
-      throw e instanceof Error ? e : new Error(String(e));
-    } finally {
-      running = false;
-      collector.free();
-      runBtn.disabled = false;
-      cancelBtn.disabled = true;
-      text.setAttribute('aria-busy', 'false');
-    }
   }
 
-  runBtn.addEventListener('click', () => {
-    const base = baseConfig();
-    if (!base) {
-      text.textContent = 'Fix the inputs in the Calculator view first (they set the parameters, road, band, method, N and seed).';
-      return;
-    }
-    runSobol(base).catch((e) => {
-      if (!(e && e.cancelled)) text.textContent = `Failed: ${messageOf(e)}`;
-    });
-  });
+  controls.onRun(baseConfig, 'Fix the inputs in the Calculator view first (they set the parameters, road, band, method, N and seed).', runSobol);
   /** Cancel a Sobol run: its batches, or its bootstrap once they are done. */
-  function cancel(reason = 'cancelled by the user') {
-    if (!running) return;
+  function cancel(reason = USER_CANCEL) {
+    if (!controls.busy) return;
     if (stopBootstrap) stopBootstrap(reason);
     else pool.cancel(reason);
   }
-  cancelBtn.addEventListener('click', () => cancel());
   byId('sens-study-link').addEventListener('click', () => showStudy());
 
   // ---- interval bounds ----------------------------------------------------------
@@ -430,7 +398,8 @@ export function createSensitivityView({ bindings, pool, baseConfig, workers, onB
     try {
       const res = await pool.call('intervalBounds', cfg, k);
       renderInterval(res, cfg, k);
-      try { onBounds({ cfg, k, result: res }); } catch (_) { /* drawing the whiskers must not fail the bounds */ }
+      lastBounds = { cfg, k, result: res };
+      try { onBounds(lastBounds); } catch (_) { /* drawing the whiskers must not fail the bounds */ }
       return res;
     } catch (e) {
       intervalStatus.textContent = `Bounds: ${messageOf(e)}`;
@@ -471,6 +440,8 @@ export function createSensitivityView({ bindings, pool, baseConfig, workers, onB
     cancel,
     interval,
     showSettings,
-    get running() { return running; },
+    /** The last interval bounds {cfg, k, result} when they were computed for the inputs of `cfg`, else null. */
+    boundsFor: (cfg) => (lastBounds && sameModel(cfg, lastBounds.cfg) ? lastBounds : null),
+    get running() { return controls.busy; },
   };
 }

@@ -5,6 +5,7 @@
 
 import { h, byId, symbol } from './dom.js';
 import { int, exact, message as messageOf } from './format.js';
+import { workerCount } from './workers.js';
 
 const TWO_PI = 2 * Math.PI; // Hz <-> rad/s, a unit conversion for display and input only
 const NUMBER_RE = /^[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$/;
@@ -59,7 +60,7 @@ export function createForm(bindings, { onChange = () => {} } = {}) {
     `1 to ${int(maxSamples)}. Means and standard deviations use all samples; quantiles, histograms and the CSV use the first ${int(bindings.keepCap())}.`;
 
   // ---- workers --------------------------------------------------------------------
-  const hc = Math.min(8, Math.max(1, navigator.hardwareConcurrency || 1));
+  const hc = workerCount(navigator.hardwareConcurrency);
   const sel = byId('workers');
   sel.append(h('option', { value: 'auto' }, `auto (${hc})`));
   for (const n of [1, 2, 4, 8]) sel.append(h('option', { value: String(n) }, String(n)));

@@ -2,8 +2,10 @@
 // one job on the pool, each row rendered as soon as it is merged, as Tables 2
 // and 3 beside the printed values with the core's deviation Δ (Accumulator.studyRow).
 
-import { h, byId, replace, symbol, framePainter } from './dom.js';
-import { sig, paperStyle, signed, int, duration } from './format.js';
+import { h, byId, replace, symbol } from './dom.js';
+import { sig, paperStyle, signed, int, duration, settingsText } from './format.js';
+import { createRunControls } from './run-controls.js';
+import { accumulateStudy } from './study-scheduler.js';
 
 /** CSS class of a deviation: |Δ| ≤ 2 ok, ≤ 3 warn, > 3 bad; null: no Δ. */
 export function deviationClass(d) {
@@ -15,25 +17,27 @@ export function deviationClass(d) {
 const MARK = { ok: '✓', warn: '!', bad: '✗', unknown: '?' };
 
 /**
- * @param o.bindings      wasm bindings
- * @param o.accumulateStudy (rows, {onMerged(samples), onRow(i, {comparison, summary})}) => Promise
- *                        (runs the rows on the pool as one job; each row is summarised in its worker)
- * @param o.baseConfig    () => a valid config (band, method, N, seed) or null
- * @param o.cancel        () => void: cancel whatever runs on the pool
+ * @param o.bindings    wasm bindings
+ * @param o.pool        the worker pool (the rows run on it as one job, study-scheduler.js)
+ * @param o.baseConfig  () => a valid config (band, method, N, seed) or null
+ * @param o.workers     () => the worker count of a study started by its button
  */
-export function createStudyView({ bindings, accumulateStudy, baseConfig, cancel, onDone = () => {} }) {
+export function createStudyView({ bindings, pool, baseConfig, workers }) {
   const params = new Map(bindings.parameterInfo().map((p) => [p.key, p]));
   const responses = new Map(bindings.responseInfo().map((r) => [r.key, r]));
   const outputs = new Map(bindings.outputInfo('modal').map((o) => [o.key, o]));
-  const runBtn = byId('study-run');
-  const cancelBtn = byId('study-cancel');
-  const progress = byId('study-progress');
-  const text = byId('study-progress-text');
+  const controls = createRunControls({
+    runBtn: byId('study-run'),
+    cancelBtn: byId('study-cancel'),
+    progress: byId('study-progress'),
+    text: byId('study-progress-text'),
+    onCancel: (reason) => pool.cancel(reason),
+  });
   const tally = byId('study-tally');
   const t2 = byId('table2');
   const t3 = byId('table3');
-  let running = false;
   let tables = null;
+  let lastComparisons = null; // of the last complete study, for the report
 
   function rowTitle(varied) {
     if (varied === 'none') return ['n = 0 ', h('span', { class: 'help' }, '(mean vehicle)')];
@@ -108,39 +112,27 @@ export function createStudyView({ bindings, accumulateStudy, baseConfig, cancel,
   }
   clear();
 
-  function settingsText(cfg) {
-    return `N = ${int(cfg.samples)}, seed ${cfg.seed}, ${cfg.method}, band ${sig(cfg.band_rad_s[0], 5)}–${sig(cfg.band_rad_s[1], 5)} rad/s`;
-  }
-
   /**
-   * Run the 14 rows; resolves to [{varied, comparison, summary}].
+   * Run the 14 rows on `workers` workers; resolves to [{varied, comparison, summary}].
    * Rejects (CancelledError) when cancelled.
    */
-  async function run(base) {
+  async function run(base, { workers: size = workers() } = {}) {
     const rows = bindings.paperStudyRows(base);
     clear();
-    running = true;
-    runBtn.disabled = true;
-    cancelBtn.disabled = false;
-    text.setAttribute('aria-busy', 'true');
     byId('study-settings').textContent = settingsText(base);
     const perRow = base.samples;
     const total = rows.length * perRow;
-    const t0 = performance.now();
     const results = [];
-    progress.max = total;
-    progress.value = 0;
-    let latest = null;
-    const requestPaint = framePainter(() => {
-      if (!latest || !running) return;
-      const { label, done } = latest;
-      progress.value = done;
-      const rate = done / ((performance.now() - t0) / 1000);
-      text.textContent = `${label}: ${int(done)} / ${int(total)} samples · ${int(rate)} samples/s · ${duration((total - done) / rate)} left`;
-    });
     let rowsDone = 0;
-    try {
+    return controls.run(total, async () => {
+      let latest = null;
+      const requestPaint = controls.painter(() => {
+        if (latest) controls.show(latest.done, total, { label: latest.label });
+      });
       await accumulateStudy(rows, {
+        pool,
+        bindings,
+        workers: size,
         onMerged: (merged) => {
           latest = { label: `${rowsDone} of ${rows.length} rows done`, done: merged };
           requestPaint();
@@ -160,33 +152,19 @@ export function createStudyView({ bindings, accumulateStudy, baseConfig, cancel,
           renderTally();
         },
       });
-      progress.value = total;
-      text.textContent = `Done: ${rows.length} rows × ${int(perRow)} samples in ${duration((performance.now() - t0) / 1000)}.`;
+      controls.finish(`Done: ${rows.length} rows × ${int(perRow)} samples in ${duration(controls.seconds())}.`);
+      lastComparisons = results.map((r) => r.comparison);
       return results;
-    } catch (e) {
-      text.textContent = e && e.cancelled ? `Cancelled after ${results.length} of ${rows.length} rows.` : `Failed: ${e && e.message ? e.message : e}`;
-      throw e;
-    } finally {
-      running = false;
-      runBtn.disabled = false;
-      cancelBtn.disabled = true;
-      text.setAttribute('aria-busy', 'false');
-    }
+    }, { cancelled: () => `Cancelled after ${results.length} of ${rows.length} rows.` });
   }
 
-  runBtn.addEventListener('click', () => {
-    const base = baseConfig();
-    if (!base) {
-      text.textContent = 'Fix the inputs in the Calculator view first (they set band, method, N and seed).';
-      return;
-    }
-    run(base).then(onDone, () => { /* shown in the progress text */ });
-  });
-  cancelBtn.addEventListener('click', () => cancel());
+  controls.onRun(baseConfig, 'Fix the inputs in the Calculator view first (they set band, method, N and seed).', run);
 
   return {
     run,
-    get running() { return running; },
-    showSettings(cfg) { if (cfg && !running) byId('study-settings').textContent = settingsText(cfg); },
+    get running() { return controls.busy; },
+    /** studyRow().comparison of each row of the last complete study, or null. */
+    get comparisons() { return lastComparisons; },
+    showSettings(cfg) { if (cfg && !controls.busy) byId('study-settings').textContent = settingsText(cfg); },
   };
 }

@@ -1,0 +1,41 @@
+// The Calculator's "Mean vehicle" section: the deterministic analysis of the
+// current inputs' mean values (meanVehicle: modes, mode shapes, mean squares,
+// the matrices of eq. 8), redrawn shortly after the inputs change.
+
+import { byId } from './dom.js';
+import { message as messageOf } from './format.js';
+import { drawModeShapes } from './plots.js';
+import { renderMatrices, renderMeanTables } from './results.js';
+
+const DELAY_MS = 120; // after the last change of the inputs
+
+/** @param bindings  the wasm bindings (meanVehicle, responseInfo) */
+export function createMeanVehicleView(bindings) {
+  const responses = bindings.responseInfo();
+  const status = byId('mean-status');
+  let timer = null;
+
+  function draw(config) {
+    try {
+      const mv = bindings.meanVehicle(config);
+      drawModeShapes(byId('mode-shapes'), mv);
+      renderMeanTables(byId('mean-tables'), mv, responses);
+      renderMatrices(byId('matrices'), mv);
+      status.textContent = 'Deterministic analysis of the mean values (no sampling).';
+    } catch (e) {
+      status.textContent = `Mean vehicle: ${messageOf(e)}`;
+    }
+  }
+
+  return {
+    /** The mean vehicle of `config` (a valid config), drawn DELAY_MS after the last call. */
+    show(config) {
+      clearTimeout(timer);
+      timer = setTimeout(() => draw(config), DELAY_MS);
+    },
+    /** The inputs have errors: say so (the last drawing stays). */
+    invalid() {
+      status.textContent = 'The inputs have errors: fix them to see the mean vehicle.';
+    },
+  };
+}
