@@ -12,10 +12,11 @@
 
 use crate::error::{Error, Result};
 use crate::montecarlo::{Distribution, ParamSpec, RunSpec, Uncertainty, MAX_SAMPLES, MAX_SEED};
-use crate::params::{Param, N_PARAMS};
+use crate::params::Param;
 use crate::road::{Band, Road};
 use crate::spectral::Method;
 use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
 
 /// One parameter's entry.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
@@ -32,51 +33,9 @@ pub struct ParamEntry {
     pub distribution: Option<Distribution>,
 }
 
-/// The twelve parameter entries, by their paper names.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-#[allow(non_snake_case, missing_docs)]
-pub struct ParamEntries {
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub ms: Option<ParamEntry>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub Is: Option<ParamEntry>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub mu1: Option<ParamEntry>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub mu2: Option<ParamEntry>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub cs1: Option<ParamEntry>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub cs2: Option<ParamEntry>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub ks1: Option<ParamEntry>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub ks2: Option<ParamEntry>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub kt1: Option<ParamEntry>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub kt2: Option<ParamEntry>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub l1: Option<ParamEntry>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub l2: Option<ParamEntry>,
-}
-
-impl ParamEntries {
-    fn as_array(&self) -> [Option<ParamEntry>; N_PARAMS] {
-        [
-            self.ms, self.Is, self.mu1, self.mu2, self.cs1, self.cs2, self.ks1, self.ks2, self.kt1, self.kt2, self.l1,
-            self.l2,
-        ]
-    }
-
-    #[allow(non_snake_case)]
-    fn from_array(a: [Option<ParamEntry>; N_PARAMS]) -> Self {
-        let [ms, Is, mu1, mu2, cs1, cs2, ks1, ks2, kt1, kt2, l1, l2] = a;
-        ParamEntries { ms, Is, mu1, mu2, cs1, cs2, ks1, ks2, kt1, kt2, l1, l2 }
-    }
-}
+/// The parameter entries, keyed by the paper's names (`ms`, `Is`, …, `l2`);
+/// a parameter without an entry takes its Table 1 mean and CoV 0.
+pub type ParamEntries = BTreeMap<Param, ParamEntry>;
 
 /// Road entry.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
@@ -94,7 +53,7 @@ pub struct RoadEntry {
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Config {
-    /// Parameter means and CoVs.
+    /// Parameter means and CoVs (serialised in [`Param::ALL`] order, the map's order).
     #[serde(default)]
     pub parameters: ParamEntries,
     /// Road.
@@ -112,6 +71,12 @@ pub struct Config {
     /// Seed.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub seed: Option<u64>,
+}
+
+/// Every field error of `config` (empty when it is valid): the whole form's
+/// errors at once, for the page to show at their fields. See [`Config::validate`].
+pub fn validate_config(config: &Config) -> Vec<Error> {
+    config.validate().err().unwrap_or_default()
 }
 
 /// Deepest nesting accepted in a configuration document.
@@ -164,45 +129,60 @@ impl Config {
         })
     }
 
-    /// Validate and complete with defaults.
+    /// Validate and complete with defaults; the first of [`Config::validate`]'s errors.
     pub fn to_spec(&self) -> Result<RunSpec> {
-        let entries = self.parameters.as_array();
-        let mut specs = [ParamSpec { mean: 0.0, cov: 0.0, distribution: Distribution::Normal }; N_PARAMS];
-        for p in Param::ALL {
-            let e = entries[p.index()].unwrap_or_default();
-            specs[p.index()] = ParamSpec {
+        self.validate().map_err(|errors| errors.into_iter().next().expect("validate returns at least one error"))
+    }
+
+    /// Validate the whole config and complete it with defaults, or return
+    /// every field error, in field order (parameters in [`Param::ALL`] order,
+    /// mean before CoV; road; band; samples; seed), at most one per field.
+    pub fn validate(&self) -> std::result::Result<RunSpec, Vec<Error>> {
+        let specs = Param::ALL.map(|p| {
+            let e = self.parameters.get(&p).copied().unwrap_or_default();
+            ParamSpec {
                 mean: e.mean.unwrap_or(p.info().table1),
                 cov: e.cov.unwrap_or(0.0),
                 distribution: e.distribution.unwrap_or_default(),
-            };
-        }
-        let uncertainty = Uncertainty::new(specs)?;
+            }
+        });
+        let mut errors = Uncertainty::errors(&specs);
         let r = self.road.unwrap_or_default();
         let d = Road::default();
-        let road = Road { a_b: r.a_b.unwrap_or(d.a_b), speed: r.speed.unwrap_or(d.speed) }.validated()?;
+        let road = Road { a_b: r.a_b.unwrap_or(d.a_b), speed: r.speed.unwrap_or(d.speed) };
+        errors.extend(road.errors());
         let band = match self.band_rad_s {
-            Some([lo, hi]) => Band::new(lo, hi)?,
-            None => Band::iso2631(),
+            Some([lo, hi]) => Band::new(lo, hi).map_err(|e| errors.push(e)).ok(),
+            None => Some(Band::iso2631()),
         };
         let samples = self.samples.unwrap_or(10_000);
         if samples == 0 || samples > MAX_SAMPLES {
-            return Err(Error::invalid("samples", samples, format!("must be an integer from 1 to {MAX_SAMPLES}")));
+            errors.push(Error::invalid("samples", samples, format!("must be an integer from 1 to {MAX_SAMPLES}")));
         }
         let seed = self.seed.unwrap_or(1);
         if seed > MAX_SEED {
-            return Err(Error::invalid("seed", seed, format!("must be an integer from 0 to {MAX_SEED} (2^53 − 1)")));
+            errors.push(Error::invalid("seed", seed, format!("must be an integer from 0 to {MAX_SEED} (2^53 − 1)")));
         }
-        Ok(RunSpec { uncertainty, road, band, method: self.method.unwrap_or_default(), samples, seed })
+        match (band, errors.is_empty()) {
+            (Some(band), true) => {
+                let uncertainty = Uncertainty::new(specs).map_err(|e| vec![e])?;
+                Ok(RunSpec { uncertainty, road, band, method: self.method.unwrap_or_default(), samples, seed })
+            }
+            _ => Err(errors),
+        }
     }
 
     /// The complete configuration of a validated run (every field explicit).
     pub fn from_spec(spec: &RunSpec) -> Self {
-        let entries = Param::ALL.map(|p| {
-            let s = spec.uncertainty.spec(p);
-            Some(ParamEntry { mean: Some(s.mean), cov: Some(s.cov), distribution: Some(s.distribution) })
-        });
+        let parameters = Param::ALL
+            .into_iter()
+            .map(|p| {
+                let s = spec.uncertainty.spec(p);
+                (p, ParamEntry { mean: Some(s.mean), cov: Some(s.cov), distribution: Some(s.distribution) })
+            })
+            .collect();
         Config {
-            parameters: ParamEntries::from_array(entries),
+            parameters,
             road: Some(RoadEntry { a_b: Some(spec.road.a_b), speed: Some(spec.road.speed) }),
             band_rad_s: Some([spec.band.lo_rad_s(), spec.band.hi_rad_s()]),
             method: Some(spec.method),
@@ -321,6 +301,43 @@ mod tests {
             let e = Config::from_json(text).and_then(|c| c.to_spec()).unwrap_err();
             assert!(e.field().starts_with(field), "{text}: {e} (field {:?})", e.field());
         }
+    }
+
+    /// Every field error at once, in field order; the first is `to_spec`'s.
+    #[test]
+    fn validate_returns_every_field_error() {
+        let text = r#"{"parameters":{"ms":{"mean":-1,"cov":2},"kt2":{"mean":1e12},"l2":{"cov":-0.1}},
+            "road":{"a_b":0,"speed":1e9},"band_rad_s":[5,1],"samples":0,"seed":9007199254740992}"#;
+        let c = Config::from_json(text).unwrap();
+        let errors = validate_config(&c);
+        let fields: Vec<&str> = errors.iter().map(Error::field).collect();
+        assert_eq!(
+            fields,
+            [
+                "parameters.ms.mean",
+                "parameters.ms.cov",
+                "parameters.kt2.mean",
+                "parameters.l2.cov",
+                "road.a_b",
+                "road.speed",
+                "band_rad_s",
+                "samples",
+                "seed"
+            ]
+        );
+        assert_eq!(c.to_spec().unwrap_err(), errors[0]);
+        assert!(validate_config(&Config::default()).is_empty());
+        // One bad field among good ones: exactly that one.
+        let one = Config::from_json(r#"{"parameters":{"cs2":{"cov":1}}}"#).unwrap();
+        assert_eq!(validate_config(&one).iter().map(Error::field).collect::<Vec<_>>(), ["parameters.cs2.cov"]);
+    }
+
+    #[test]
+    fn an_unknown_parameter_lists_the_known_ones() {
+        let e = Config::from_json(r#"{"parameters":{"mz":{"mean":1}}}"#).unwrap_err();
+        assert!(e.field().starts_with("parameters"), "{e}");
+        let text = e.to_string();
+        assert!(text.contains("unknown parameter `mz`") && text.contains("ms, Is, mu1"), "{text}");
     }
 
     #[test]

@@ -1,6 +1,7 @@
 //! Typed errors of the core. Every variant names the offending field so that
 //! the CLI, the wasm bindings and the page can show one clear message.
 
+use serde::Serialize;
 use std::fmt;
 
 /// Result alias used throughout the crate.
@@ -60,6 +61,16 @@ impl Error {
         Error::Internal { context: context.into(), message: message.into() }
     }
 
+    /// `invalid`, `parse`, `numerical` or `internal`.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Error::Invalid { .. } => "invalid",
+            Error::Parse { .. } => "parse",
+            Error::Numerical { .. } => "numerical",
+            Error::Internal { .. } => "internal",
+        }
+    }
+
     /// The field this error is about (`""` for numerical and internal failures).
     pub fn field(&self) -> &str {
         match self {
@@ -88,3 +99,73 @@ impl fmt::Display for Error {
 }
 
 impl std::error::Error for Error {}
+
+/// An error as the page receives it: its parts kept apart, so that a form
+/// can put it at its field without reading the message back.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ErrorInfo {
+    /// [`Error::kind`].
+    pub kind: &'static str,
+    /// Dotted path of the field (`parameters.ms.cov`, `band_rad_s`); `""`
+    /// for numerical and internal errors.
+    pub field: String,
+    /// The offending value as given (invalid values only).
+    pub value: Option<String>,
+    /// The rule broken (invalid), the parser's complaint (parse), or why the
+    /// computation failed (numerical, internal).
+    pub rule: String,
+    /// What was being computed (numerical and internal errors only).
+    pub context: Option<String>,
+    /// The whole message, as the CLI prints it.
+    pub message: String,
+}
+
+impl From<&Error> for ErrorInfo {
+    fn from(e: &Error) -> Self {
+        let message = e.to_string();
+        let kind = e.kind();
+        match e {
+            Error::Invalid { field, value, rule } => ErrorInfo {
+                kind,
+                field: field.clone(),
+                value: Some(value.clone()),
+                rule: rule.clone(),
+                context: None,
+                message,
+            },
+            Error::Parse { field, message: why } => {
+                ErrorInfo { kind, field: field.clone(), value: None, rule: why.clone(), context: None, message }
+            }
+            Error::Numerical { context, message: why } | Error::Internal { context, message: why } => ErrorInfo {
+                kind,
+                field: String::new(),
+                value: None,
+                rule: why.clone(),
+                context: Some(context.clone()),
+                message,
+            },
+        }
+    }
+}
+
+#[cfg(all(test, not(target_arch = "wasm32")))]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn info_keeps_the_parts_apart() {
+        let e = Error::invalid("parameters.ms.cov", 1.5, "must be in [0, 1)");
+        let i = ErrorInfo::from(&e);
+        assert_eq!(
+            (i.kind, i.field.as_str(), i.value.as_deref(), i.rule.as_str()),
+            ("invalid", "parameters.ms.cov", Some("1.5"), "must be in [0, 1)")
+        );
+        assert_eq!(i.message, "parameters.ms.cov = 1.5: must be in [0, 1)");
+        let n = ErrorInfo::from(&Error::numerical("modal analysis", "did not converge"));
+        assert_eq!((n.kind, n.field.as_str(), n.context.as_deref()), ("numerical", "", Some("modal analysis")));
+        assert!(n.message.ends_with("(outside the supported range)"));
+        let b = ErrorInfo::from(&Error::internal("Monte Carlo", "accumulator poisoned"));
+        assert_eq!(b.kind, "internal");
+        assert!(!b.message.contains("outside the supported range") && b.message.contains("please report it"));
+    }
+}

@@ -12,7 +12,7 @@
 //! [`road`] (eq. 9, band), [`spectral`] (eqs. 16–21), [`montecarlo`]
 //! (section 3, with [`stream`], the per-sample random streams), [`stats`],
 //! [`study`] (section 4, Tables 2–3), [`config`] (the JSON input shared by
-//! the CLI and the page).
+//! the CLI and the page), [`output`] (the JSON documents it prints).
 
 pub mod config;
 pub mod error;
@@ -20,6 +20,7 @@ pub mod modal;
 pub mod model;
 pub mod montecarlo;
 pub mod numerics;
+pub mod output;
 pub mod params;
 pub mod report;
 pub mod road;

@@ -64,28 +64,37 @@ pub struct Uncertainty {
 
 impl Uncertainty {
     /// Validate: each mean finite, > 0 and within the parameter's accepted
-    /// range; each CoV finite and in [0, 1).
+    /// range; each CoV finite and in [0, 1). The first of [`Uncertainty::errors`].
     pub fn new(specs: [ParamSpec; N_PARAMS]) -> Result<Self> {
+        if let Some(e) = Self::errors(&specs).into_iter().next() {
+            return Err(e);
+        }
+        let mean = ParamValues::new(specs.map(|s| s.mean))?;
+        Ok(Uncertainty { specs, mean })
+    }
+
+    /// Every rule the specs break, in [`Param::ALL`] order, at most one error
+    /// per field (`parameters.P.mean`, `parameters.P.cov`).
+    pub fn errors(specs: &[ParamSpec; N_PARAMS]) -> Vec<Error> {
+        let mut errors = Vec::new();
         for p in Param::ALL {
             let s = specs[p.index()];
             let info = p.info();
             let field = format!("parameters.{}.mean", info.key);
             if !(s.mean.is_finite() && s.mean > 0.0) {
-                return Err(Error::invalid(field, s.mean, "must be finite and > 0"));
-            }
-            if s.mean < info.min || s.mean > info.max {
-                return Err(Error::invalid(
+                errors.push(Error::invalid(field, s.mean, "must be finite and > 0"));
+            } else if s.mean < info.min || s.mean > info.max {
+                errors.push(Error::invalid(
                     field,
                     s.mean,
                     format!("must lie within [{:e}, {:e}] {} (supported range)", info.min, info.max, info.unit),
                 ));
             }
             if !(s.cov.is_finite() && (0.0..1.0).contains(&s.cov)) {
-                return Err(Error::invalid(format!("parameters.{}.cov", info.key), s.cov, "must be in [0, 1)"));
+                errors.push(Error::invalid(format!("parameters.{}.cov", info.key), s.cov, "must be in [0, 1)"));
             }
         }
-        let mean = ParamValues::new(specs.map(|s| s.mean))?;
-        Ok(Uncertainty { specs, mean })
+        errors
     }
 
     /// Table 1 means with the same CoV `n` for every parameter.
@@ -191,6 +200,91 @@ pub struct RunSpec {
     pub seed: u64,
 }
 
+/// The quantities a run outputs, each a block of consecutive columns.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Quantity {
+    /// ω₁…ω₄: undamped natural frequencies, ascending (eq. 13), rad/s.
+    Omega,
+    /// ζ₁…ζ₄: modal damping ratios (eq. 14).
+    Zeta,
+    /// The twelve mean squares (eqs. 16–21), in [`Response::ALL`] order.
+    MeanSquare,
+    /// Damped natural frequencies Im λ of the coupled system (exact method only), rad/s.
+    OmegaDamped,
+    /// True damping ratios −Re λ/|λ| of the coupled system (exact method only).
+    ZetaExact,
+}
+
+/// The column table, in column order: each quantity, its number of
+/// columns, and whether only the exact method outputs it. The exact-only
+/// quantities come last, so a modal run's columns are a prefix of an exact
+/// run's. Column offsets, counts, keys and labels all derive from this.
+const COLUMNS: [(Quantity, usize, bool); 5] = [
+    (Quantity::Omega, 4, false),
+    (Quantity::Zeta, 4, false),
+    (Quantity::MeanSquare, N_RESPONSES, false),
+    (Quantity::OmegaDamped, 4, true),
+    (Quantity::ZetaExact, 4, true),
+];
+
+impl Quantity {
+    /// The columns this quantity occupies.
+    pub const fn columns(self) -> std::ops::Range<usize> {
+        let mut start = 0;
+        let mut k = 0;
+        while k < COLUMNS.len() {
+            let (q, width, _) = COLUMNS[k];
+            if q as usize == self as usize {
+                return start..start + width;
+            }
+            start += width;
+            k += 1;
+        }
+        panic!("every quantity is in the column table")
+    }
+
+    /// Description of column `j` (0-based) of this quantity.
+    fn info(self, j: usize) -> OutputInfo {
+        let n = j + 1;
+        let (key, label, unit, group) = match self {
+            Quantity::Omega => {
+                (format!("omega_{n}"), format!("natural frequency ω{n} (undamped)"), "rad/s".into(), "frequency")
+            }
+            Quantity::Zeta => {
+                (format!("zeta_{n}"), format!("modal damping ratio ζ{n} (eq. 14)"), "–".into(), "damping")
+            }
+            Quantity::MeanSquare => {
+                let r = Response::ALL[j].info();
+                (r.key.into(), format!("mean square of {}", r.label), r.unit.into(), "mean_square")
+            }
+            Quantity::OmegaDamped => (
+                format!("omega_damped_{n}"),
+                format!("damped natural frequency ω{n},d (exact)"),
+                "rad/s".into(),
+                "damped_mode",
+            ),
+            Quantity::ZetaExact => {
+                (format!("zeta_exact_{n}"), format!("true damping ratio ζ{n} (exact)"), "–".into(), "damped_mode")
+            }
+        };
+        OutputInfo { key, label, unit, group }
+    }
+}
+
+/// Number of output columns of a run with `method`.
+pub const fn n_outputs(method: Method) -> usize {
+    let mut n = 0;
+    let mut k = 0;
+    while k < COLUMNS.len() {
+        let (_, width, exact_only) = COLUMNS[k];
+        if !exact_only || matches!(method, Method::Exact) {
+            n += width;
+        }
+        k += 1;
+    }
+    n
+}
+
 /// Description of one Monte-Carlo output column.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct OutputInfo {
@@ -206,66 +300,29 @@ pub struct OutputInfo {
 
 /// Output columns of a run with `method`, in column order: ω₁…ω₄ (rad/s),
 /// ζ₁…ζ₄ (eq. 14), the twelve mean squares, and for the exact method the
-/// damped natural frequencies and true damping ratios.
+/// damped natural frequencies and true damping ratios (the column table).
 pub fn outputs(method: Method) -> Vec<OutputInfo> {
-    let mut v = Vec::new();
-    for j in 1..=4 {
-        v.push(OutputInfo {
-            key: format!("omega_{j}"),
-            label: format!("natural frequency ω{j} (undamped)"),
-            unit: "rad/s".into(),
-            group: "frequency",
-        });
-    }
-    for j in 1..=4 {
-        v.push(OutputInfo {
-            key: format!("zeta_{j}"),
-            label: format!("modal damping ratio ζ{j} (eq. 14)"),
-            unit: "–".into(),
-            group: "damping",
-        });
-    }
-    for r in Response::ALL {
-        let i = r.info();
-        v.push(OutputInfo {
-            key: i.key.into(),
-            label: format!("mean square of {}", i.label),
-            unit: i.unit.into(),
-            group: "mean_square",
-        });
-    }
-    if method == Method::Exact {
-        for j in 1..=4 {
-            v.push(OutputInfo {
-                key: format!("omega_damped_{j}"),
-                label: format!("damped natural frequency ω{j},d (exact)"),
-                unit: "rad/s".into(),
-                group: "damped_mode",
-            });
-        }
-        for j in 1..=4 {
-            v.push(OutputInfo {
-                key: format!("zeta_exact_{j}"),
-                label: format!("true damping ratio ζ{j} (exact)"),
-                unit: "–".into(),
-                group: "damped_mode",
-            });
-        }
-    }
-    v
+    COLUMNS
+        .iter()
+        .filter(|&&(_, _, exact_only)| !exact_only || method == Method::Exact)
+        .flat_map(|&(q, width, _)| (0..width).map(move |j| q.info(j)))
+        .collect()
 }
 
-/// Evaluate one vehicle: write its outputs (in [`outputs`] order) into `out`.
-/// Returns whether the band integrals fell back to quadrature.
+/// Evaluate one vehicle: write its outputs (in [`outputs`] order) into `out`,
+/// which holds [`n_outputs`] values. Returns whether the band integrals fell
+/// back to quadrature.
 pub fn evaluate(p: &ParamValues, road: &Road, band: &Band, method: Method, out: &mut [f64]) -> Result<bool> {
     let a = ResponseAnalysis::new(p, road, band, method)?;
-    out[0..4].copy_from_slice(&a.modal.omega_rad_s);
-    out[4..8].copy_from_slice(&a.modal.zeta);
-    out[8..8 + N_RESPONSES].copy_from_slice(&a.mean_square);
+    out[Quantity::Omega.columns()].copy_from_slice(&a.modal.omega_rad_s);
+    out[Quantity::Zeta.columns()].copy_from_slice(&a.modal.zeta);
+    out[Quantity::MeanSquare.columns()].copy_from_slice(&a.mean_square);
     if let Some(d) = &a.damped {
-        for j in 0..4 {
-            out[8 + N_RESPONSES + j] = d.modes[j].omega_d_rad_s;
-            out[12 + N_RESPONSES + j] = d.modes[j].zeta;
+        for (x, m) in out[Quantity::OmegaDamped.columns()].iter_mut().zip(&d.modes) {
+            *x = m.omega_d_rad_s;
+        }
+        for (x, m) in out[Quantity::ZetaExact.columns()].iter_mut().zip(&d.modes) {
+            *x = m.zeta;
         }
     }
     if let Some(bad) = out.iter().position(|x| !x.is_finite()) {
@@ -294,7 +351,7 @@ pub struct BatchResult {
 impl RunSpec {
     /// Number of output columns.
     pub fn n_outputs(&self) -> usize {
-        outputs(self.method).len()
+        n_outputs(self.method)
     }
 
     /// Number of batches.
@@ -594,6 +651,27 @@ mod tests {
         }
     }
 
+    /// The quantities' columns tile the output row in table order, the
+    /// exact-only ones last, and the descriptions match the counts.
+    #[test]
+    fn the_column_table_tiles_the_outputs() {
+        let mut next = 0;
+        for (q, width, _) in COLUMNS {
+            assert_eq!(q.columns(), next..next + width, "{q:?}");
+            next += width;
+        }
+        assert_eq!(next, n_outputs(Method::Exact));
+        assert_eq!(Quantity::OmegaDamped.columns().start, n_outputs(Method::Modal));
+        for method in [Method::Modal, Method::Exact] {
+            let infos = outputs(method);
+            assert_eq!(infos.len(), n_outputs(method));
+            let keys: std::collections::BTreeSet<_> = infos.iter().map(|o| o.key.as_str()).collect();
+            assert_eq!(keys.len(), infos.len(), "keys are unique");
+        }
+        assert_eq!(outputs(Method::Exact)[Quantity::MeanSquare.columns().start].key, "body");
+        assert_eq!(outputs(Method::Exact)[Quantity::ZetaExact.columns().end - 1].key, "zeta_exact_4");
+    }
+
     #[test]
     fn a_sample_depends_only_on_seed_and_index() {
         let u = Uncertainty::table1_with_cov(0.1).unwrap();
@@ -697,92 +775,4 @@ mod tests {
             assert_eq!(Uncertainty::new(specs).unwrap_err().field(), "parameters.l1.cov");
         }
     }
-}
-
-/// Everything `halfcar run` prints: tool version, the complete configuration
-/// and the statistics. The page's `window.halfcar.run` resolves to the same shape.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct RunOutput {
-    /// Tool version.
-    pub version: &'static str,
-    /// The complete configuration (defaults filled in).
-    pub config: crate::config::Config,
-    /// Statistics.
-    #[serde(flatten)]
-    pub summary: RunSummary,
-}
-
-impl RunOutput {
-    /// Bundle a summary with its run's configuration.
-    pub fn new(spec: &RunSpec, summary: RunSummary) -> Self {
-        RunOutput { version: crate::VERSION, config: crate::config::Config::from_spec(spec), summary }
-    }
-}
-
-/// Response PSDs of the mean vehicle with the Monte-Carlo spread.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct PsdBand {
-    /// Log-spaced circular frequencies across the band, rad/s.
-    pub omega_rad_s: Vec<f64>,
-    /// Samples used for the quantiles.
-    pub samples: usize,
-    /// Per response key: the curves.
-    pub responses: BTreeMap<&'static str, PsdCurves>,
-}
-
-/// Two-sided PSD curves of one response (units of the mean square per rad/s).
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct PsdCurves {
-    /// Unit of the PSD.
-    pub unit: String,
-    /// The mean vehicle's PSD.
-    pub mean_vehicle: Vec<f64>,
-    /// 5 % quantile over the samples at each frequency.
-    pub p05: Vec<f64>,
-    /// Median.
-    pub p50: Vec<f64>,
-    /// 95 % quantile.
-    pub p95: Vec<f64>,
-}
-
-/// `points` log-spaced frequencies across `band`, rad/s.
-pub fn log_grid(band: &Band, points: usize) -> Vec<f64> {
-    let (lo, hi) = (band.lo_rad_s(), band.hi_rad_s());
-    let n = points.max(2);
-    (0..n).map(|i| if i + 1 == n { hi } else { lo * libm::pow(hi / lo, i as f64 / (n - 1) as f64) }).collect()
-}
-
-/// PSDs of the mean vehicle and their 5/50/95 % quantiles over the first
-/// `samples` Monte-Carlo samples of `spec` (same draws as the run).
-pub fn psd_band(spec: &RunSpec, points: usize, samples: usize) -> Result<PsdBand> {
-    use crate::spectral::response_psd;
-    let omegas = log_grid(&spec.band, points);
-    let mean = response_psd(&spec.uncertainty.mean_vehicle(), &spec.road, spec.method, &omegas)?;
-    let n = samples.min(spec.samples as usize);
-    let mut per_sample = Vec::with_capacity(n);
-    let streams = SampleStreams::new(spec.seed);
-    for i in 0..n as u64 {
-        let (p, _) = spec.uncertainty.draw_from(&streams, i)?;
-        per_sample.push(response_psd(&p, &spec.road, spec.method, &omegas)?);
-    }
-    let mut responses = BTreeMap::new();
-    for (r_idx, r) in Response::ALL.iter().enumerate() {
-        let info = r.info();
-        let mut curves = PsdCurves {
-            unit: format!("{}/(rad/s)", info.unit),
-            mean_vehicle: mean.iter().map(|row| row[r_idx]).collect(),
-            p05: Vec::with_capacity(omegas.len()),
-            p50: Vec::with_capacity(omegas.len()),
-            p95: Vec::with_capacity(omegas.len()),
-        };
-        for f in 0..omegas.len() {
-            let col: Vec<f64> = per_sample.iter().map(|s| s[f][r_idx]).collect();
-            let [a, b, c] = if col.is_empty() { [curves.mean_vehicle[f]; 3] } else { Summary::quantiles(&col) };
-            curves.p05.push(a);
-            curves.p50.push(b);
-            curves.p95.push(c);
-        }
-        responses.insert(info.key, curves);
-    }
-    Ok(PsdBand { omega_rad_s: omegas, samples: n, responses })
 }

@@ -8,7 +8,9 @@ use serde::{Deserialize, Serialize};
 pub const N_PARAMS: usize = 12;
 
 /// One of the twelve random parameters, in the paper's order.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+/// Serialised as its config key; ordered as in [`Param::ALL`] (so a map keyed
+/// by `Param` lists the parameters in the paper's order).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
 pub enum Param {
     /// Body (sprung) mass m_s, kg.
     #[serde(rename = "ms")]
@@ -46,6 +48,17 @@ pub enum Param {
     /// Distance l_2 from the centre of gravity to the rear axle, m.
     #[serde(rename = "l2")]
     L2,
+}
+
+/// From its config key; an unknown key is an error that lists the known ones.
+impl<'de> Deserialize<'de> for Param {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        let key = String::deserialize(d)?;
+        Param::from_key(&key).ok_or_else(|| {
+            let known: Vec<&str> = Param::ALL.iter().map(|p| p.key()).collect();
+            serde::de::Error::custom(format!("unknown parameter `{key}`, expected one of {}", known.join(", ")))
+        })
+    }
 }
 
 /// Static description of a parameter, for tables, forms and reports.

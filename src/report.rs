@@ -8,11 +8,12 @@
 
 use crate::config::Config;
 use crate::error::{Error, Result};
-use crate::montecarlo::{outputs, Accumulator, OutputInfo, RunOutput, RunSpec};
+use crate::montecarlo::{outputs, Accumulator, OutputInfo, RunSpec};
+use crate::output::{MeanVehicle, RunOutput};
 use crate::params::Param;
 use crate::sensitivity::IntervalResult;
 use crate::stats::Histogram;
-use crate::study::{MeanVehicle, RowComparison};
+use crate::study::RowComparison;
 use serde::Serialize;
 use std::fmt::Write;
 
@@ -226,7 +227,8 @@ Band of integration {}–{} rad/s. Method: {}. N = {}, seed {}. Redraws from tru
         study: input.study,
         interval: input.interval,
     };
-    let json = serde_json::to_string(&data).map_err(|e| Error::internal("report", format!("cannot serialise the embedded data: {e}")))?;
+    let json = serde_json::to_string(&data)
+        .map_err(|e| Error::internal("report", format!("cannot serialise the embedded data: {e}")))?;
     // `<` is escaped so the JSON cannot close the element it sits in.
     let _ = writeln!(
         h,

@@ -24,18 +24,27 @@ impl Default for Road {
 impl Road {
     /// Validate: A_b within [1e-12, 1] m and v within [1e-3, 1000] m/s
     /// (finite, positive, and far beyond any real road or speed at both ends).
+    /// The first of [`Road::errors`].
     pub fn validated(self) -> Result<Self> {
+        match self.errors().into_iter().next() {
+            Some(e) => Err(e),
+            None => Ok(self),
+        }
+    }
+
+    /// Every rule the road breaks, one error per field (`road.a_b`, `road.speed`).
+    pub fn errors(&self) -> Vec<Error> {
+        let mut errors = Vec::new();
         for (name, v, lo, hi, unit) in
             [("road.a_b", self.a_b, 1e-12, 1.0, "m"), ("road.speed", self.speed, 1e-3, 1e3, "m/s")]
         {
             if !(v.is_finite() && v > 0.0) {
-                return Err(Error::invalid(name, v, "must be finite and > 0"));
-            }
-            if v < lo || v > hi {
-                return Err(Error::invalid(name, v, format!("must lie within [{lo:e}, {hi:e}] {unit}")));
+                errors.push(Error::invalid(name, v, "must be finite and > 0"));
+            } else if v < lo || v > hi {
+                errors.push(Error::invalid(name, v, format!("must lie within [{lo:e}, {hi:e}] {unit}")));
             }
         }
-        Ok(self)
+        errors
     }
 
     /// `A_b·v`, m²/s: the two-sided PSD of the road *velocity* `ẋ_r`, which is white.

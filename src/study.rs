@@ -2,7 +2,7 @@
 //! parameter at a time or all together, N = 10 000; and the printed values
 //! of Tables 2 and 3 to compare against.
 
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::montecarlo::{Distribution, ParamSpec, RunSpec, RunSummary, Uncertainty};
 use crate::params::Param;
 use crate::road::{Band, Road};
@@ -28,6 +28,26 @@ impl Varied {
             Varied::One(p) => p.key(),
             Varied::All => "all",
         }
+    }
+
+    /// The study row named `name` (`none`, a parameter key, `all`).
+    pub fn from_name(name: &str) -> Result<Varied> {
+        rows()
+            .into_iter()
+            .find(|v| v.name() == name)
+            .ok_or_else(|| Error::invalid("varied", name, "must be none, all or a parameter key (ms, Is, mu1, …, l2)"))
+    }
+}
+
+impl std::fmt::Display for Varied {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl Serialize for Varied {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> std::result::Result<S::Ok, S::Error> {
+        s.serialize_str(self.name())
     }
 }
 
@@ -114,8 +134,8 @@ pub const TABLE3_KEYS: [&str; 4] = ["body", "pitch", "front_wheel", "rear_wheel"
 /// One computed row of the study.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct StudyRow {
-    /// `none`, a parameter key, or `all`.
-    pub varied: &'static str,
+    /// Which parameters are random (serialised as its name).
+    pub varied: Varied,
     /// Statistics of every output, as `halfcar run` prints them.
     #[serde(flatten)]
     pub summary: RunSummary,
@@ -151,7 +171,7 @@ pub fn run(band: Band, method: Method, samples: u64, seed: u64, threads: usize) 
         .into_iter()
         .map(|v| {
             let spec = row_spec(v, band, method, samples, seed)?;
-            Ok(StudyRow { varied: v.name(), summary: spec.run(threads)?.summary(seed) })
+            Ok(StudyRow { varied: v, summary: spec.run(threads)?.summary(seed) })
         })
         .collect()
 }
@@ -168,6 +188,16 @@ mod tests {
         assert_eq!(r[5].name(), "cs1");
         assert_eq!(r[13].name(), "all");
         assert_eq!(r.iter().filter(|v| table2(**v).is_some()).count(), 12);
+        for v in &r {
+            assert_eq!(Varied::from_name(v.name()).unwrap(), *v);
+        }
+    }
+
+    #[test]
+    fn an_unknown_row_name_is_an_error() {
+        for bad in ["", "None", "ms ", "mz", "all_"] {
+            assert_eq!(Varied::from_name(bad).unwrap_err().field(), "varied", "{bad:?}");
+        }
     }
 
     #[test]
@@ -176,121 +206,6 @@ mod tests {
         for p in Param::ALL {
             assert_eq!(s.uncertainty.spec(p).cov, if p == Param::L2 { 0.1 } else { 0.0 });
         }
-    }
-}
-
-/// Deterministic analysis of a configuration's mean vehicle, for the page's
-/// matrices / modes view and `halfcar mean`.
-#[derive(Debug, Clone, Serialize)]
-pub struct MeanVehicle {
-    /// Parameter values by key.
-    pub parameters: std::collections::BTreeMap<&'static str, f64>,
-    /// [M], [C], [K] of eq. (8) in X = [x_s1, x_u1, x_s2, x_u2], row by row.
-    pub paper_matrices: MatrixSet,
-    /// The symmetric form in z = [x_s, θ, x_u1, x_u2], row by row.
-    pub symmetric_matrices: MatrixSet,
-    /// Undamped natural frequencies, rad/s.
-    pub omega_rad_s: [f64; 4],
-    /// Undamped natural frequencies, Hz.
-    pub frequency_hz: [f64; 4],
-    /// Modal damping ratios (eq. 14).
-    pub zeta: [f64; 4],
-    /// Mass-normalised mode shapes in z (one array per mode).
-    pub shapes_z: [[f64; 4]; 4],
-    /// The same shapes in the paper's X coordinates.
-    pub shapes_paper: [[f64; 4]; 4],
-    /// Exact damped modes (state-space eigenvalues).
-    pub damped_modes: Vec<DampedModeOut>,
-    /// Band of the mean squares, rad/s.
-    pub band_rad_s: [f64; 2],
-    /// Mean squares by the modal method.
-    pub mean_square_modal: std::collections::BTreeMap<&'static str, f64>,
-    /// Mean squares by the exact method.
-    pub mean_square_exact: std::collections::BTreeMap<&'static str, f64>,
-    /// Largest relative eigen residual ‖Kφ − ω²Mφ‖/(‖K‖‖φ‖).
-    pub eigen_residual: f64,
-    /// Largest |ΦᵀMΦ − I| entry.
-    pub orthonormality_error: f64,
-}
-
-/// Three 4×4 matrices, row by row.
-#[derive(Debug, Clone, Serialize)]
-pub struct MatrixSet {
-    /// Mass matrix.
-    pub mass: [[f64; 4]; 4],
-    /// Damping matrix.
-    pub damping: [[f64; 4]; 4],
-    /// Stiffness matrix.
-    pub stiffness: [[f64; 4]; 4],
-}
-
-/// One exact damped mode.
-#[derive(Debug, Clone, Serialize)]
-pub struct DampedModeOut {
-    /// |λ|, rad/s.
-    pub omega_n_rad_s: f64,
-    /// Im λ, rad/s.
-    pub omega_d_rad_s: f64,
-    /// −Re λ/|λ|.
-    pub zeta: f64,
-}
-
-fn rows_of(m: &nalgebra::Matrix4<f64>) -> [[f64; 4]; 4] {
-    std::array::from_fn(|i| std::array::from_fn(|j| m[(i, j)]))
-}
-
-impl MeanVehicle {
-    /// Analyse the mean vehicle of `spec` with both methods.
-    pub fn new(spec: &RunSpec) -> Result<Self> {
-        use crate::model::{z_to_paper, PaperMatrices, SystemMatrices};
-        use crate::spectral::{Response, ResponseAnalysis};
-        let p = spec.uncertainty.mean_vehicle();
-        let sys = SystemMatrices::new(&p);
-        let pm = PaperMatrices::new(&p);
-        let modal = ResponseAnalysis::with_options(&p, &spec.road, &spec.band, Method::Modal, true)?;
-        let exact = ResponseAnalysis::new(&p, &spec.road, &spec.band, Method::Exact)?;
-        let m = &modal.modal;
-        let shape = |j: usize| -> nalgebra::Vector4<f64> { m.shapes.column(j).into_owned() };
-        let (l1, l2) = (p.get(Param::L1), p.get(Param::L2));
-        let ms =
-            |a: &ResponseAnalysis| Response::ALL.iter().zip(a.mean_square).map(|(r, v)| (r.info().key, v)).collect();
-        Ok(MeanVehicle {
-            parameters: Param::ALL.iter().map(|q| (q.key(), p.get(*q))).collect(),
-            paper_matrices: MatrixSet {
-                mass: rows_of(&pm.mass),
-                damping: rows_of(&pm.damping),
-                stiffness: rows_of(&pm.stiffness),
-            },
-            symmetric_matrices: MatrixSet {
-                mass: rows_of(&sys.mass()),
-                damping: rows_of(&sys.damping),
-                stiffness: rows_of(&sys.stiffness),
-            },
-            omega_rad_s: m.omega_rad_s,
-            frequency_hz: m.omega_rad_s.map(|w| w / (2.0 * std::f64::consts::PI)),
-            zeta: m.zeta,
-            shapes_z: std::array::from_fn(|j| shape(j).into()),
-            shapes_paper: std::array::from_fn(|j| z_to_paper(&shape(j), l1, l2).into()),
-            damped_modes: exact
-                .damped
-                .as_ref()
-                .map(|d| {
-                    d.modes
-                        .iter()
-                        .map(|x| DampedModeOut {
-                            omega_n_rad_s: x.omega_n_rad_s,
-                            omega_d_rad_s: x.omega_d_rad_s,
-                            zeta: x.zeta,
-                        })
-                        .collect()
-                })
-                .unwrap_or_default(),
-            band_rad_s: [spec.band.lo_rad_s(), spec.band.hi_rad_s()],
-            mean_square_modal: ms(&modal),
-            mean_square_exact: ms(&exact),
-            eigen_residual: m.residual(&sys),
-            orthonormality_error: m.orthonormality_error(&sys),
-        })
     }
 }
 
@@ -392,7 +307,7 @@ pub fn render_text(rows: &[StudyRow], band: Band, method: Method, samples: u64, 
         band.hi_rad_s()
     );
     let _ = writeln!(s, "Each cell: computed ± Monte-Carlo standard error | paper's printed value | Δ = (computed − paper)/√(2se² + u²): our and the paper's Monte-Carlo errors (same N) and the printed rounding u = (half a last digit)/√3.\n");
-    let comparisons: Vec<RowComparison> = rows.iter().map(|r| compare(find_varied(r.varied), &r.summary)).collect();
+    let comparisons: Vec<RowComparison> = rows.iter().map(|r| compare(r.varied, &r.summary)).collect();
     let _ = writeln!(s, "Table 2 — natural frequencies ω_j, rad/s");
     for c in comparisons.iter().filter(|c| !c.table2.is_empty()) {
         let _ = writeln!(s, "{}", c.title);
@@ -410,11 +325,6 @@ pub fn render_text(rows: &[StudyRow], band: Band, method: Method, samples: u64, 
     }
     let _ = writeln!(s, "\nWhy entries differ from the paper: docs/validation.md");
     s
-}
-
-/// The study row named `name` (`none`, a parameter key, `all`).
-pub fn find_varied(name: &str) -> Varied {
-    rows().into_iter().find(|v| v.name() == name).unwrap_or(Varied::None)
 }
 
 fn row_title(v: Varied) -> String {

@@ -1,36 +1,60 @@
 //! WebAssembly bindings: a thin layer over the core for the page and its
 //! workers. Config objects come in through serde (the same shape as the
 //! CLI's `--config`), numbers go out as typed arrays or plain objects, and
-//! every error becomes a JS `Error` whose message names the field.
+//! every error becomes a JS `Error` that keeps its structure: besides the
+//! message it carries `kind`, `field`, `value`, `rule` and `context`
+//! ([`ErrorInfo`]), so the page never parses a message.
 //! No maths here.
 
 use crate::config::Config;
-use crate::montecarlo::{self, Accumulator as CoreAccumulator, BatchResult, RunOutput, RunSpec};
+use crate::error::ErrorInfo;
+use crate::montecarlo::{self, Accumulator as CoreAccumulator, BatchResult, RunSpec};
+use crate::output::{self, MeanVehicle, RunOutput};
 use crate::params::{Param, N_PARAMS};
 use crate::spectral::{Method, Response};
-use crate::study::{self, MeanVehicle};
+use crate::study::{self, Varied};
 use crate::Error;
 use js_sys::{Array, Float64Array, Reflect};
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
 
-fn js_err(e: Error) -> JsError {
-    JsError::new(&e.to_string())
+/// What every binding throws: a JS `Error` whose message is the CLI's, with
+/// the parts of [`ErrorInfo`] as properties.
+fn js_err(e: Error) -> JsValue {
+    let info = ErrorInfo::from(&e);
+    let err = js_sys::Error::new(&info.message);
+    let opt = |v: &Option<String>| v.as_deref().map_or(JsValue::NULL, JsValue::from_str);
+    for (key, value) in [
+        ("kind", JsValue::from_str(info.kind)),
+        ("field", JsValue::from_str(&info.field)),
+        ("value", opt(&info.value)),
+        ("rule", JsValue::from_str(&info.rule)),
+        ("context", opt(&info.context)),
+    ] {
+        // Setting a property on a fresh Error object cannot fail.
+        let _ = Reflect::set(&err, &JsValue::from_str(key), &value);
+    }
+    err.into()
 }
 
-fn to_js<T: Serialize + ?Sized>(v: &T) -> Result<JsValue, JsError> {
+/// A fault of the bindings themselves (a bug, not the input).
+fn internal(context: &str, message: impl std::fmt::Display) -> JsValue {
+    js_err(Error::internal(context, message.to_string()))
+}
+
+fn to_js<T: Serialize + ?Sized>(v: &T) -> Result<JsValue, JsValue> {
     v.serialize(&serde_wasm_bindgen::Serializer::json_compatible())
-        .map_err(|e| JsError::new(&format!("cannot convert result: {e}")))
+        .map_err(|e| internal("bindings", format!("cannot convert the result: {e}")))
 }
 
 /// Objects are required where the schema has objects (serde would accept
 /// an array as a positional struct).
-fn require_object(v: &JsValue, field: &str) -> Result<(), JsError> {
+fn require_object(v: &JsValue, field: &str) -> Result<(), Error> {
     if v.is_undefined() || v.is_null() && field != "." {
         return Ok(());
     }
     if !v.is_object() || Array::is_array(v) {
-        return Err(JsError::new(&format!("{field}: expected an object")));
+        return Err(Error::Parse { field: field.into(), message: "expected an object".into() });
     }
     Ok(())
 }
@@ -39,7 +63,7 @@ fn get(v: &JsValue, key: &str) -> JsValue {
     Reflect::get(v, &JsValue::from_str(key)).unwrap_or(JsValue::UNDEFINED)
 }
 
-fn parse_config(v: JsValue) -> Result<Config, JsError> {
+fn parse_config(v: JsValue) -> Result<Config, Error> {
     require_object(&v, ".")?;
     let params = get(&v, "parameters");
     require_object(&params, "parameters")?;
@@ -49,11 +73,11 @@ fn parse_config(v: JsValue) -> Result<Config, JsError> {
         }
     }
     require_object(&get(&v, "road"), "road")?;
-    Config::deserialize_named(serde_wasm_bindgen::Deserializer::from(v)).map_err(js_err)
+    Config::deserialize_named(serde_wasm_bindgen::Deserializer::from(v))
 }
 
-fn parse_spec(v: JsValue) -> Result<RunSpec, JsError> {
-    parse_config(v)?.to_spec().map_err(js_err)
+fn parse_spec(v: JsValue) -> Result<RunSpec, JsValue> {
+    parse_config(v).and_then(|c| c.to_spec()).map_err(js_err)
 }
 
 /// Tool version.
@@ -65,35 +89,56 @@ pub fn version() -> String {
 /// The complete default configuration (Table 1, CoV 0, the paper's road,
 /// 0.5–80 Hz band, modal, N = 10 000, seed 1).
 #[wasm_bindgen(js_name = defaultConfig)]
-pub fn default_config() -> Result<JsValue, JsError> {
+pub fn default_config() -> Result<JsValue, JsValue> {
     let spec = Config::default().to_spec().map_err(js_err)?;
     to_js(&Config::from_spec(&spec))
 }
 
+/// Validate a config and return `{config, errors}`: `config` complete (every
+/// field explicit) when it is valid, else `null`; `errors` every field error
+/// at once ([`crate::config::validate_config`]), each `{kind, field, value, rule,
+/// context, message}`, or the one parse error when the document's shape is wrong.
+#[wasm_bindgen(js_name = validateConfig)]
+pub fn validate_config(config: JsValue) -> Result<JsValue, JsValue> {
+    #[derive(Serialize)]
+    struct Validated {
+        config: Option<Config>,
+        errors: Vec<ErrorInfo>,
+    }
+    let out = match parse_config(config) {
+        Err(e) => Validated { config: None, errors: vec![ErrorInfo::from(&e)] },
+        Ok(c) => match c.validate() {
+            Ok(spec) => Validated { config: Some(Config::from_spec(&spec)), errors: Vec::new() },
+            Err(errors) => Validated { config: None, errors: errors.iter().map(ErrorInfo::from).collect() },
+        },
+    };
+    to_js(&out)
+}
+
 /// Validate a config and return it complete (every field explicit).
 #[wasm_bindgen(js_name = normalizeConfig)]
-pub fn normalize_config(config: JsValue) -> Result<JsValue, JsError> {
+pub fn normalize_config(config: JsValue) -> Result<JsValue, JsValue> {
     to_js(&Config::from_spec(&parse_spec(config)?))
 }
 
 /// Parse and validate a config given as JSON text (import, URL hash).
 #[wasm_bindgen(js_name = parseConfigJson)]
-pub fn parse_config_json(text: &str) -> Result<JsValue, JsError> {
+pub fn parse_config_json(text: &str) -> Result<JsValue, JsValue> {
     let spec = Config::from_json(text).and_then(|c| c.to_spec()).map_err(js_err)?;
     to_js(&Config::from_spec(&spec))
 }
 
 /// Key, symbol, meaning, unit, Table 1 value and accepted range of each parameter.
 #[wasm_bindgen(js_name = parameterInfo)]
-pub fn parameter_info() -> Result<JsValue, JsError> {
+pub fn parameter_info() -> Result<JsValue, JsValue> {
     to_js(&Param::ALL.map(|p| p.info()))
 }
 
 /// Output columns (key, label, unit, group) for a method name.
 #[wasm_bindgen(js_name = outputInfo)]
-pub fn output_info(method: &str) -> Result<JsValue, JsError> {
+pub fn output_info(method: &str) -> Result<JsValue, JsValue> {
     let m =
-        Method::from_name(method).ok_or_else(|| JsError::new(&format!("method = {method}: must be modal or exact")))?;
+        Method::from_name(method).ok_or_else(|| js_err(Error::invalid("method", method, "must be modal or exact")))?;
     to_js(&montecarlo::outputs(m))
 }
 
@@ -117,9 +162,9 @@ pub fn keep_cap() -> usize {
 
 /// A fresh random seed in [0, 2⁵³ − 1], from the platform's entropy.
 #[wasm_bindgen(js_name = newSeed)]
-pub fn new_seed() -> Result<f64, JsError> {
+pub fn new_seed() -> Result<f64, JsValue> {
     let mut b = [0u8; 8];
-    getrandom::fill(&mut b).map_err(|e| JsError::new(&format!("no entropy: {e}")))?;
+    getrandom::fill(&mut b).map_err(|e| internal("new seed", format!("the platform gave no entropy: {e}")))?;
     Ok((u64::from_le_bytes(b) & montecarlo::MAX_SEED) as f64)
 }
 
@@ -149,7 +194,7 @@ pub struct Batch {
 impl Runner {
     /// Validate the config; throws with the field named.
     #[wasm_bindgen(constructor)]
-    pub fn new(config: JsValue) -> Result<Runner, JsError> {
+    pub fn new(config: JsValue) -> Result<Runner, JsValue> {
         Ok(Runner { spec: parse_spec(config)? })
     }
 
@@ -167,7 +212,7 @@ impl Runner {
 
     /// Compute batch `index`.
     #[wasm_bindgen(js_name = runBatch)]
-    pub fn run_batch(&self, index: usize) -> Result<Batch, JsError> {
+    pub fn run_batch(&self, index: usize) -> Result<Batch, JsValue> {
         let b = self.spec.run_batch(index).map_err(js_err)?;
         Ok(Batch {
             index: b.index,
@@ -192,7 +237,7 @@ pub struct Accumulator {
 impl Accumulator {
     /// An empty accumulator for a config.
     #[wasm_bindgen(constructor)]
-    pub fn new(config: JsValue) -> Result<Accumulator, JsError> {
+    pub fn new(config: JsValue) -> Result<Accumulator, JsValue> {
         let spec = parse_spec(config)?;
         Ok(Accumulator { acc: CoreAccumulator::new(&spec), spec })
     }
@@ -206,10 +251,10 @@ impl Accumulator {
         values: Vec<f64>,
         redraws: Vec<f64>,
         quadrature_fallbacks: f64,
-    ) -> Result<(), JsError> {
+    ) -> Result<(), JsValue> {
         let mut r = [0u64; N_PARAMS];
         if redraws.len() != N_PARAMS {
-            return Err(JsError::new("batch: redraws must have 12 entries"));
+            return Err(internal("batch", format!("redraws must have {N_PARAMS} entries, not {}", redraws.len())));
         }
         for (t, x) in r.iter_mut().zip(&redraws) {
             *t = *x as u64;
@@ -224,7 +269,7 @@ impl Accumulator {
     /// study's rows) needs no `Runner` and no copies through JS. The same
     /// numbers as [`Runner::run_batch`] then [`Accumulator::add_batch`].
     #[wasm_bindgen(js_name = computeBatch)]
-    pub fn compute_batch(&mut self, index: usize) -> Result<(), JsError> {
+    pub fn compute_batch(&mut self, index: usize) -> Result<(), JsValue> {
         let b = self.spec.run_batch(index).map_err(js_err)?;
         self.acc.add(b).map_err(js_err)
     }
@@ -248,16 +293,16 @@ impl Accumulator {
     }
 
     /// Everything `halfcar run` prints, for the samples merged so far.
-    pub fn summary(&self) -> Result<JsValue, JsError> {
+    pub fn summary(&self) -> Result<JsValue, JsValue> {
         to_js(&RunOutput::new(&self.spec, self.acc.summary(self.spec.seed)))
     }
 
     /// Histogram `{edges, counts}` of one output over the kept samples.
-    pub fn histogram(&self, key: &str, bins: usize) -> Result<JsValue, JsError> {
+    pub fn histogram(&self, key: &str, bins: usize) -> Result<JsValue, JsValue> {
         let h = self
             .acc
             .histogram(key, bins.clamp(1, 1000))
-            .ok_or_else(|| JsError::new(&format!("unknown output '{key}'")))?;
+            .ok_or_else(|| js_err(Error::invalid("output", key, "is not an output of this run")))?;
         to_js(&h)
     }
 
@@ -274,11 +319,14 @@ impl Accumulator {
     /// `interval_k`, when given, adds interval bounds over mean ± k·σ (a
     /// table and whiskers on the histograms).
     #[wasm_bindgen(js_name = renderReport)]
-    pub fn render_report(&self, generated: &str, study: JsValue, interval_k: Option<f64>) -> Result<String, JsError> {
+    pub fn render_report(&self, generated: &str, study: JsValue, interval_k: Option<f64>) -> Result<String, JsValue> {
         let rows: Option<Vec<study::RowComparison>> = if study.is_undefined() || study.is_null() {
             None
         } else {
-            Some(serde_wasm_bindgen::from_value(study).map_err(|e| JsError::new(&format!("study rows: {e}")))?)
+            Some(
+                serde_wasm_bindgen::from_value(study)
+                    .map_err(|e| js_err(Error::Parse { field: "study".into(), message: e.to_string() }))?,
+            )
         };
         let bounds = match interval_k {
             None => None,
@@ -302,14 +350,14 @@ impl Accumulator {
     /// `all`): the comparison with the paper's Tables 2 and 3 and
     /// [`Accumulator::summary`], both from one summary.
     #[wasm_bindgen(js_name = studyRow)]
-    pub fn study_row(&self, varied: &str) -> Result<JsValue, JsError> {
+    pub fn study_row(&self, varied: &str) -> Result<JsValue, JsValue> {
         #[derive(serde::Serialize)]
         struct Row {
             comparison: study::RowComparison,
             summary: RunOutput,
         }
         let summary = self.acc.summary(self.spec.seed);
-        let comparison = study::compare(study::find_varied(varied), &summary);
+        let comparison = study::compare(Varied::from_name(varied).map_err(js_err)?, &summary);
         to_js(&Row { comparison, summary: RunOutput::new(&self.spec, summary) })
     }
 }
@@ -317,7 +365,7 @@ impl Accumulator {
 /// Deterministic analysis of the config's mean vehicle: eq. (8) matrices,
 /// modes, damped modes, mean squares by both methods.
 #[wasm_bindgen(js_name = meanVehicle)]
-pub fn mean_vehicle(config: JsValue) -> Result<JsValue, JsError> {
+pub fn mean_vehicle(config: JsValue) -> Result<JsValue, JsValue> {
     to_js(&MeanVehicle::new(&parse_spec(config)?).map_err(js_err)?)
 }
 
@@ -325,22 +373,23 @@ pub fn mean_vehicle(config: JsValue) -> Result<JsValue, JsError> {
 /// over the first `samples` samples, on `points` log-spaced frequencies
 /// across the config's band.
 #[wasm_bindgen(js_name = psdBand)]
-pub fn psd_band(config: JsValue, points: usize, samples: usize) -> Result<JsValue, JsError> {
+pub fn psd_band(config: JsValue, points: usize, samples: usize) -> Result<JsValue, JsValue> {
     let spec = parse_spec(config)?;
-    to_js(&montecarlo::psd_band(&spec, points.clamp(2, 2000), samples.min(2000)).map_err(js_err)?)
+    to_js(&output::psd_band(&spec, points.clamp(2, 2000), samples.min(2000)).map_err(js_err)?)
 }
 
 /// The study's 14 rows as complete configs: `[{varied, config}]` (titles come with `studyRow`).
 #[wasm_bindgen(js_name = paperStudyRows)]
-pub fn paper_study_rows(config: JsValue) -> Result<JsValue, JsError> {
+pub fn paper_study_rows(config: JsValue) -> Result<JsValue, JsValue> {
     let base = parse_spec(config)?;
     let out = Array::new();
     for v in study::rows() {
         let spec = study::row_spec(v, base.band, base.method, base.samples, base.seed).map_err(js_err)?;
         let o = js_sys::Object::new();
-        Reflect::set(&o, &"varied".into(), &v.name().into()).map_err(|_| JsError::new("cannot build row"))?;
+        Reflect::set(&o, &"varied".into(), &v.name().into())
+            .map_err(|_| internal("study rows", "cannot build a row"))?;
         Reflect::set(&o, &"config".into(), &to_js(&Config::from_spec(&spec))?)
-            .map_err(|_| JsError::new("cannot build row"))?;
+            .map_err(|_| internal("study rows", "cannot build a row"))?;
         out.push(&o);
     }
     Ok(out.into())
@@ -349,14 +398,14 @@ pub fn paper_study_rows(config: JsValue) -> Result<JsValue, JsError> {
 /// The config embedded in a halfcar report (HTML text), completed and
 /// validated, so that importing a report reproduces its run.
 #[wasm_bindgen(js_name = importReport)]
-pub fn import_report(html: &str) -> Result<JsValue, JsError> {
+pub fn import_report(html: &str) -> Result<JsValue, JsValue> {
     let spec = crate::report::extract_config(html).and_then(|c| c.to_spec()).map_err(js_err)?;
     to_js(&Config::from_spec(&spec))
 }
 
 /// Keys, labels and units of the mean-square responses.
 #[wasm_bindgen(js_name = responseInfo)]
-pub fn response_info() -> Result<JsValue, JsError> {
+pub fn response_info() -> Result<JsValue, JsValue> {
     to_js(&Response::ALL.map(|r| r.info()))
 }
 
@@ -382,7 +431,7 @@ pub struct SobolBatchOut {
 impl SobolRunner {
     /// Validate the config; throws with the field named.
     #[wasm_bindgen(constructor)]
-    pub fn new(config: JsValue) -> Result<SobolRunner, JsError> {
+    pub fn new(config: JsValue) -> Result<SobolRunner, JsValue> {
         let spec = parse_spec(config)?;
         Ok(SobolRunner { plan: crate::sensitivity::SobolPlan::new(&spec, spec.samples).map_err(js_err)? })
     }
@@ -401,7 +450,7 @@ impl SobolRunner {
 
     /// Compute batch `index`.
     #[wasm_bindgen(js_name = runBatch)]
-    pub fn run_batch(&self, index: usize) -> Result<SobolBatchOut, JsError> {
+    pub fn run_batch(&self, index: usize) -> Result<SobolBatchOut, JsValue> {
         let b = self.plan.run_batch(index).map_err(js_err)?;
         Ok(SobolBatchOut { index: b.index, count: b.count, values: Float64Array::from(b.values.as_slice()) })
     }
@@ -419,14 +468,14 @@ pub struct SobolCollector {
 impl SobolCollector {
     /// An empty collector for a config.
     #[wasm_bindgen(constructor)]
-    pub fn new(config: JsValue) -> Result<SobolCollector, JsError> {
+    pub fn new(config: JsValue) -> Result<SobolCollector, JsValue> {
         let spec = parse_spec(config)?;
         let plan = crate::sensitivity::SobolPlan::new(&spec, spec.samples).map_err(js_err)?;
         Ok(SobolCollector { acc: crate::sensitivity::SobolAccumulator::new(&plan) })
     }
 
     /// Add one batch.
-    pub fn add(&mut self, index: usize, count: usize, values: Vec<f64>) -> Result<(), JsError> {
+    pub fn add(&mut self, index: usize, count: usize, values: Vec<f64>) -> Result<(), JsValue> {
         self.acc.add(crate::sensitivity::SobolBatch { index, count, values }).map_err(js_err)
     }
 
@@ -437,7 +486,7 @@ impl SobolCollector {
     }
 
     /// `{base_samples, evaluations, outputs: {NAME: {first_order, total, first_order_ci, total_ci, variance}}}`.
-    pub fn finish(&self) -> Result<JsValue, JsError> {
+    pub fn finish(&self) -> Result<JsValue, JsValue> {
         to_js(&self.acc.finish().map_err(js_err)?)
     }
 
@@ -452,7 +501,7 @@ impl SobolCollector {
     /// outputs' bootstrap intervals there, in parallel, instead of
     /// [`SobolCollector::finish`] on the main thread.
     #[wasm_bindgen(js_name = outputSample)]
-    pub fn output_sample(&self, column: usize) -> Result<Float64Array, JsError> {
+    pub fn output_sample(&self, column: usize) -> Result<Float64Array, JsValue> {
         Ok(Float64Array::from(self.acc.output_sample(column).map_err(js_err)?.packed().as_slice()))
     }
 
@@ -473,7 +522,7 @@ impl SobolCollector {
 /// [`SobolCollector::output_sample`] of column `column` of a run of `config`:
 /// the same numbers as that output in [`SobolCollector::finish`].
 #[wasm_bindgen(js_name = sobolOutput)]
-pub fn sobol_output(config: JsValue, column: usize, samples: Vec<f64>) -> Result<JsValue, JsError> {
+pub fn sobol_output(config: JsValue, column: usize, samples: Vec<f64>) -> Result<JsValue, JsValue> {
     let spec = parse_spec(config)?;
     let sample =
         crate::sensitivity::OutputSample::from_packed(&samples, crate::sensitivity::bootstrap_seed(spec.seed, column))
@@ -483,14 +532,14 @@ pub fn sobol_output(config: JsValue, column: usize, samples: Vec<f64>) -> Result
 
 /// First-order second-moment estimates of every output (instant).
 #[wasm_bindgen]
-pub fn fosm(config: JsValue) -> Result<JsValue, JsError> {
+pub fn fosm(config: JsValue) -> Result<JsValue, JsValue> {
     to_js(&crate::sensitivity::fosm(&parse_spec(config)?).map_err(js_err)?)
 }
 
 /// Interval bounds over mean ± k·σ by the vertex method (4096 corners and
 /// 4096 interior checks; run it in a worker).
 #[wasm_bindgen(js_name = intervalBounds)]
-pub fn interval_bounds(config: JsValue, k: f64) -> Result<JsValue, JsError> {
+pub fn interval_bounds(config: JsValue, k: f64) -> Result<JsValue, JsValue> {
     use crate::sensitivity::{interval_sequential, IntervalBox};
     let spec = parse_spec(config)?;
     let bx = IntervalBox::from_sigma(&spec, k).map_err(js_err)?;

@@ -12,7 +12,7 @@ mod common;
 
 use common::assert_same;
 use halfcar::config::Config;
-use halfcar::montecarlo::RunOutput;
+use halfcar::output::RunOutput;
 
 fn spec() -> halfcar::montecarlo::RunSpec {
     Config::from_json(include_str!("fixtures/small_config.json")).unwrap().to_spec().unwrap()

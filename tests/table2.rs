@@ -40,12 +40,13 @@ fn single_parameter_rows_within_three_combined_standard_errors() {
     let mut largest = 0.0f64;
     let mut failures = Vec::new();
     for row in &rows {
-        let cmp = study::compare(study::find_varied(row.varied), &row.summary);
+        let cmp = study::compare(row.varied, &row.summary);
         for c in &cmp.table2 {
             let d = c.deviation.unwrap();
-            let excluded = NOT_REPRODUCED.contains(&(row.varied, c.output.as_str()));
-            let marginal =
-                MARGINAL.iter().find(|m| (m.0, m.1, m.2) == (row.varied, c.output.as_str(), c.statistic.as_str()));
+            let excluded = NOT_REPRODUCED.contains(&(row.varied.name(), c.output.as_str()));
+            let marginal = MARGINAL
+                .iter()
+                .find(|m| (m.0, m.1, m.2) == (row.varied.name(), c.output.as_str(), c.statistic.as_str()));
             if let Some(&(_, _, _, lo, hi)) = marginal {
                 assert!(
                     d > lo && d < hi,

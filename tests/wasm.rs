@@ -1,14 +1,16 @@
 //! wasm32 tests, run headless in Node by `wasm-pack test --node`: the wasm
 //! build gives bit-identical numbers to the native build (the fixture is
 //! checked natively by tests/determinism.rs), and the bindings report bad
-//! input as errors naming the field.
+//! input as errors that keep their structure (kind, field, value, rule).
 #![cfg(target_arch = "wasm32")]
 
 mod common;
 
 use common::assert_same;
 use halfcar::config::Config;
-use halfcar::montecarlo::{Accumulator, RunOutput};
+use halfcar::montecarlo::Accumulator;
+use halfcar::output::RunOutput;
+use wasm_bindgen::JsCast;
 use wasm_bindgen_test::*;
 
 #[wasm_bindgen_test]
@@ -29,7 +31,7 @@ fn wasm_matches_the_native_fixture_bit_for_bit() {
 fn bindings_reject_bad_config_with_the_field_named() {
     let cfg = js_sys::JSON::parse(r#"{"parameters":{"ms":{"cov":2}}}"#).unwrap();
     let err = halfcar::wasm::Runner::new(cfg).err().expect("must fail");
-    let msg: js_sys::Error = wasm_bindgen::JsValue::from(err).into();
+    let msg: js_sys::Error = err.into();
     let text: String = msg.message().into();
     assert!(text.contains("parameters.ms.cov"), "{text}");
     let arr = js_sys::JSON::parse(r#"{"parameters":[]}"#).unwrap();
@@ -39,7 +41,7 @@ fn bindings_reject_bad_config_with_the_field_named() {
     js_sys::Reflect::set(&road, &"speed".into(), &f64::NAN.into()).unwrap();
     js_sys::Reflect::set(&nan, &"road".into(), &road).unwrap();
     let err = halfcar::wasm::Runner::new(nan.into()).err().expect("NaN must fail");
-    let text: String = js_sys::Error::from(wasm_bindgen::JsValue::from(err)).message().into();
+    let text: String = js_sys::Error::from(err).message().into();
     assert!(text.contains("road.speed"), "{text}");
 }
 
@@ -63,4 +65,48 @@ fn accumulator_compute_batch_equals_the_native_fixture() {
     let mut want: serde_json::Value = serde_json::from_str(include_str!("fixtures/small_run.json")).unwrap();
     want["version"] = got["version"].clone();
     assert_same(&got, &want, "");
+}
+
+fn prop(v: &wasm_bindgen::JsValue, key: &str) -> wasm_bindgen::JsValue {
+    js_sys::Reflect::get(v, &key.into()).unwrap()
+}
+
+#[wasm_bindgen_test]
+fn a_thrown_error_keeps_its_parts() {
+    let cfg = js_sys::JSON::parse(r#"{"parameters":{"ms":{"cov":1.5}}}"#).unwrap();
+    let err = halfcar::wasm::Runner::new(cfg).err().expect("must fail");
+    assert!(err.is_instance_of::<js_sys::Error>());
+    assert_eq!(prop(&err, "kind").as_string().as_deref(), Some("invalid"));
+    assert_eq!(prop(&err, "field").as_string().as_deref(), Some("parameters.ms.cov"));
+    assert_eq!(prop(&err, "value").as_string().as_deref(), Some("1.5"));
+    assert_eq!(prop(&err, "rule").as_string().as_deref(), Some("must be in [0, 1)"));
+    assert!(prop(&err, "context").is_null());
+    let msg: String = js_sys::Error::from(err).message().into();
+    assert_eq!(msg, "parameters.ms.cov = 1.5: must be in [0, 1)");
+    let shape = js_sys::JSON::parse(r#"{"road": [1, 2]}"#).unwrap();
+    let err = halfcar::wasm::Runner::new(shape).err().expect("must fail");
+    assert_eq!(prop(&err, "kind").as_string().as_deref(), Some("parse"));
+    assert_eq!(prop(&err, "field").as_string().as_deref(), Some("road"));
+}
+
+#[wasm_bindgen_test]
+fn validate_config_returns_every_field_error_at_once() {
+    let cfg = js_sys::JSON::parse(
+        r#"{"parameters":{"ms":{"mean":-1,"cov":2},"l2":{"cov":-0.1}},"road":{"speed":0},"samples":0,"seed":9007199254740992}"#,
+    )
+    .unwrap();
+    let out = halfcar::wasm::validate_config(cfg).unwrap();
+    assert!(prop(&out, "config").is_null());
+    let errors = js_sys::Array::from(&prop(&out, "errors"));
+    let fields: Vec<String> = errors.iter().map(|e| prop(&e, "field").as_string().unwrap()).collect();
+    assert_eq!(
+        fields,
+        ["parameters.ms.mean", "parameters.ms.cov", "parameters.l2.cov", "road.speed", "samples", "seed"]
+    );
+    for e in errors.iter() {
+        assert_eq!(prop(&e, "kind").as_string().as_deref(), Some("invalid"));
+    }
+    let good = halfcar::wasm::validate_config(js_sys::Object::new().into()).unwrap();
+    assert_eq!(js_sys::Array::from(&prop(&good, "errors")).length(), 0);
+    assert_eq!(prop(&prop(&good, "config"), "samples").as_f64(), Some(10_000.0));
 }

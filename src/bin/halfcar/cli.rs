@@ -1,7 +1,7 @@
 //! The command-line interface (native only).
 
 use halfcar::config::Config;
-use halfcar::montecarlo::RunOutput;
+use halfcar::output::{IntervalOutput, MeanVehicle, PaperOutput, RunOutput, SensitivityOutput};
 use halfcar::road::Band;
 use halfcar::spectral::Method;
 use halfcar::{sensitivity, study, Error};
@@ -159,146 +159,167 @@ fn dispatch(args: &[String]) -> Result<String, CliError> {
     match cmd.as_str() {
         "--help" | "-h" | "help" => Ok(USAGE.to_string()),
         "--version" | "-V" => Ok(format!("halfcar {}", halfcar::VERSION)),
-        "run" => {
-            let path = o.value("--config")?.ok_or_else(|| CliError::Usage("run needs --config FILE".into()))?;
-            let t = threads(&mut o)?;
-            o.finish()?;
-            let spec = read_config(Some(path))?.to_spec()?;
-            let acc = spec.run(t)?;
-            to_json(&RunOutput::new(&spec, acc.summary(spec.seed)))
-        }
-        "paper" => {
-            let samples: u64 = o.number("--samples", "a whole number")?.unwrap_or(10_000);
-            let seed: u64 = o.number("--seed", "a whole number")?.unwrap_or(1);
-            let method = match o.value("--method")? {
-                None => Method::Modal,
-                Some(m) => Method::from_name(m)
-                    .ok_or_else(|| CliError::Input(format!("--method = {m}: must be modal or exact")))?,
-            };
-            let band = match o.values("--band", 2)? {
-                None => Band::iso2631(),
-                Some(v) => {
-                    let p = |s: &str| {
-                        s.parse::<f64>().map_err(|_| CliError::Input(format!("--band = {s}: must be a number (rad/s)")))
-                    };
-                    Band::new(p(v[0])?, p(v[1])?)?
-                }
-            };
-            let json = o.flag("--json");
-            let t = threads(&mut o)?;
-            o.finish()?;
-            // Validate N and seed through the same rules as a config file.
-            Config { samples: Some(samples), seed: Some(seed), ..Config::default() }.to_spec()?;
-            let rows = study::run(band, method, samples, seed, t)?;
-            if json {
-                to_json(&serde_json::json!({
-                    "version": halfcar::VERSION,
-                    "samples": samples, "seed": seed, "method": method.name(),
-                    "band_rad_s": [band.lo_rad_s(), band.hi_rad_s()],
-                    "rows": rows,
-                }))
-            } else {
-                Ok(halfcar::study::render_text(&rows, band, method, samples, seed))
-            }
-        }
-        "report" => {
-            let path = o.value("--config")?.ok_or_else(|| CliError::Usage("report needs --config FILE".into()))?;
-            let out = o.value("--out")?.ok_or_else(|| CliError::Usage("report needs --out FILE.html".into()))?;
-            let with_study = o.flag("--study");
-            let interval_k: Option<f64> = o.number("--interval", "a number (k of mean ± k·σ)")?;
-            let date = o.value("--date")?.map(str::to_string).unwrap_or_else(now_utc);
-            let t = threads(&mut o)?;
-            o.finish()?;
-            let spec = read_config(Some(path))?.to_spec()?;
-            let acc = spec.run(t)?;
-            let study_rows = if with_study {
-                let rows = study::run(spec.band, spec.method, spec.samples, spec.seed, t)?;
-                Some(rows.iter().map(|r| study::compare(study::find_varied(r.varied), &r.summary)).collect::<Vec<_>>())
-            } else {
-                None
-            };
-            let bounds = match interval_k {
-                None => None,
-                Some(k) => {
-                    Some((k, sensitivity::interval(&spec, &sensitivity::IntervalBox::from_sigma(&spec, k)?, t)?))
-                }
-            };
-            let interval = bounds.as_ref().map(|(k, r)| halfcar::report::IntervalReport { k: *k, result: r });
-            let html = halfcar::report::render(&halfcar::report::ReportInput {
-                spec: &spec,
-                acc: &acc,
-                generated: &date,
-                study: study_rows.as_deref(),
-                interval,
-            })?;
-            std::fs::write(out, html.as_bytes()).map_err(|e| CliError::Input(format!("cannot write '{out}': {e}")))?;
-            Ok(format!("halfcar: wrote {out} ({} bytes)", html.len()))
-        }
-        "sensitivity" => {
-            let path = o.value("--config")?.ok_or_else(|| CliError::Usage("sensitivity needs --config FILE".into()))?;
-            let json = o.flag("--json");
-            let t = threads(&mut o)?;
-            o.finish()?;
-            let spec = read_config(Some(path))?.to_spec()?;
-            let sobol = sensitivity::SobolPlan::new(&spec, spec.samples)?.run(t)?;
-            let fosm = sensitivity::fosm(&spec)?;
-            if json {
-                to_json(&serde_json::json!({
-                    "version": halfcar::VERSION,
-                    "config": Config::from_spec(&spec),
-                    "base_samples": sobol.base_samples,
-                    "evaluations": sobol.evaluations,
-                    "outputs": sobol.outputs,
-                    "fosm": fosm,
-                }))
-            } else {
-                Ok(render_sensitivity(&sobol, &fosm))
-            }
-        }
-        "interval" => {
-            let path = o.value("--config")?.ok_or_else(|| CliError::Usage("interval needs --config FILE".into()))?;
-            let k: f64 = o.number("--k", "a number")?.unwrap_or(1.0);
-            let json = o.flag("--json");
-            let t = threads(&mut o)?;
-            o.finish()?;
-            let spec = read_config(Some(path))?.to_spec()?;
-            let bx = sensitivity::IntervalBox::from_sigma(&spec, k)?;
-            let r = sensitivity::interval(&spec, &bx, t)?;
-            if json {
-                to_json(
-                    &serde_json::json!({"version": halfcar::VERSION, "config": Config::from_spec(&spec), "k": k, "result": r}),
-                )
-            } else {
-                let mut s = format!(
-                    "Interval bounds over mean ± {k}·σ (vertex method, {} corners; {} interior samples check it)\n",
-                    r.corners, r.interior_samples
-                );
-                for (key, b) in &r.outputs {
-                    s.push_str(&format!(
-                        "  {key:<18} [{:.6e}, {:.6e}]{}\n",
-                        b.lower,
-                        b.upper,
-                        if b.vertex_exact {
-                            String::new()
-                        } else {
-                            format!(
-                                "  NOT exact: interior samples reach [{:.6e}, {:.6e}]",
-                                b.sampled_min, b.sampled_max
-                            )
-                        }
-                    ));
-                }
-                Ok(s)
-            }
-        }
-        "mean" => {
-            let path = o.value("--config")?;
-            o.finish()?;
-            let spec = read_config(path)?.to_spec()?;
-            to_json(&halfcar::study::MeanVehicle::new(&spec)?)
-        }
+        "run" => run(&mut o)?.print(),
+        "paper" => paper(&mut o)?.print(),
+        "report" => report(&mut o),
+        "sensitivity" => sensitivity(&mut o)?.print(),
+        "interval" => interval(&mut o)?.print(),
+        "mean" => mean(&mut o)?.print(),
         other => Err(CliError::Usage(format!("unknown command '{other}'"))),
     }
+}
+
+/// A subcommand's typed document and, unless `--json` asked for the
+/// document itself, its text rendering.
+struct Printed<T> {
+    doc: T,
+    text: Option<String>,
+}
+
+impl<T: serde::Serialize> Printed<T> {
+    fn json(doc: T) -> Self {
+        Printed { doc, text: None }
+    }
+
+    /// The document as JSON when `json`, else `text(&doc)`.
+    fn either(doc: T, json: bool, text: impl FnOnce(&T) -> String) -> Self {
+        let text = (!json).then(|| text(&doc));
+        Printed { doc, text }
+    }
+
+    fn print(self) -> Result<String, CliError> {
+        match self.text {
+            Some(t) => Ok(t),
+            None => to_json(&self.doc),
+        }
+    }
+}
+
+/// `halfcar run --config FILE [--threads N]`.
+fn run(o: &mut Options) -> Result<Printed<RunOutput>, CliError> {
+    let path = o.value("--config")?.ok_or_else(|| CliError::Usage("run needs --config FILE".into()))?;
+    let t = threads(o)?;
+    o.finish()?;
+    let spec = read_config(Some(path))?.to_spec()?;
+    let acc = spec.run(t)?;
+    Ok(Printed::json(RunOutput::new(&spec, acc.summary(spec.seed))))
+}
+
+/// `halfcar paper [--samples N] [--seed S] [--method M] [--band LO HI] [--json] [--threads N]`.
+fn paper(o: &mut Options) -> Result<Printed<PaperOutput>, CliError> {
+    let samples: u64 = o.number("--samples", "a whole number")?.unwrap_or(10_000);
+    let seed: u64 = o.number("--seed", "a whole number")?.unwrap_or(1);
+    let method = match o.value("--method")? {
+        None => Method::Modal,
+        Some(m) => {
+            Method::from_name(m).ok_or_else(|| CliError::Input(format!("--method = {m}: must be modal or exact")))?
+        }
+    };
+    let band = match o.values("--band", 2)? {
+        None => Band::iso2631(),
+        Some(v) => {
+            let p = |s: &str| {
+                s.parse::<f64>().map_err(|_| CliError::Input(format!("--band = {s}: must be a number (rad/s)")))
+            };
+            Band::new(p(v[0])?, p(v[1])?)?
+        }
+    };
+    let json = o.flag("--json");
+    let t = threads(o)?;
+    o.finish()?;
+    // Validate N and seed through the same rules as a config file.
+    Config { samples: Some(samples), seed: Some(seed), ..Config::default() }.to_spec()?;
+    let rows = study::run(band, method, samples, seed, t)?;
+    let doc = PaperOutput::new(band, method, samples, seed, rows);
+    Ok(Printed::either(doc, json, |d| study::render_text(&d.rows, band, method, samples, seed)))
+}
+
+/// `halfcar report --config FILE --out FILE.html [--study] [--interval K] [--date TEXT] [--threads N]`:
+/// writes the file and says so.
+fn report(o: &mut Options) -> Result<String, CliError> {
+    let path = o.value("--config")?.ok_or_else(|| CliError::Usage("report needs --config FILE".into()))?;
+    let out = o.value("--out")?.ok_or_else(|| CliError::Usage("report needs --out FILE.html".into()))?;
+    let with_study = o.flag("--study");
+    let interval_k: Option<f64> = o.number("--interval", "a number (k of mean ± k·σ)")?;
+    let date = o.value("--date")?.map(str::to_string).unwrap_or_else(now_utc);
+    let t = threads(o)?;
+    o.finish()?;
+    let spec = read_config(Some(path))?.to_spec()?;
+    let acc = spec.run(t)?;
+    let study_rows = if with_study {
+        let rows = study::run(spec.band, spec.method, spec.samples, spec.seed, t)?;
+        Some(rows.iter().map(|r| study::compare(r.varied, &r.summary)).collect::<Vec<_>>())
+    } else {
+        None
+    };
+    let bounds = match interval_k {
+        None => None,
+        Some(k) => Some((k, sensitivity::interval(&spec, &sensitivity::IntervalBox::from_sigma(&spec, k)?, t)?)),
+    };
+    let interval = bounds.as_ref().map(|(k, r)| halfcar::report::IntervalReport { k: *k, result: r });
+    let html = halfcar::report::render(&halfcar::report::ReportInput {
+        spec: &spec,
+        acc: &acc,
+        generated: &date,
+        study: study_rows.as_deref(),
+        interval,
+    })?;
+    std::fs::write(out, html.as_bytes()).map_err(|e| CliError::Input(format!("cannot write '{out}': {e}")))?;
+    Ok(format!("halfcar: wrote {out} ({} bytes)", html.len()))
+}
+
+/// `halfcar sensitivity --config FILE [--json] [--threads N]`.
+fn sensitivity(o: &mut Options) -> Result<Printed<SensitivityOutput>, CliError> {
+    let path = o.value("--config")?.ok_or_else(|| CliError::Usage("sensitivity needs --config FILE".into()))?;
+    let json = o.flag("--json");
+    let t = threads(o)?;
+    o.finish()?;
+    let spec = read_config(Some(path))?.to_spec()?;
+    let sobol = sensitivity::SobolPlan::new(&spec, spec.samples)?.run(t)?;
+    let fosm = sensitivity::fosm(&spec)?;
+    Ok(Printed::either(SensitivityOutput::new(&spec, sobol, fosm), json, render_sensitivity))
+}
+
+/// `halfcar interval --config FILE [--k K] [--json] [--threads N]`.
+fn interval(o: &mut Options) -> Result<Printed<IntervalOutput>, CliError> {
+    let path = o.value("--config")?.ok_or_else(|| CliError::Usage("interval needs --config FILE".into()))?;
+    let k: f64 = o.number("--k", "a number")?.unwrap_or(1.0);
+    let json = o.flag("--json");
+    let t = threads(o)?;
+    o.finish()?;
+    let spec = read_config(Some(path))?.to_spec()?;
+    let bx = sensitivity::IntervalBox::from_sigma(&spec, k)?;
+    let r = sensitivity::interval(&spec, &bx, t)?;
+    Ok(Printed::either(IntervalOutput::new(&spec, k, r), json, render_interval))
+}
+
+/// `halfcar mean [--config FILE]`.
+fn mean(o: &mut Options) -> Result<Printed<MeanVehicle>, CliError> {
+    let path = o.value("--config")?;
+    o.finish()?;
+    let spec = read_config(path)?.to_spec()?;
+    Ok(Printed::json(MeanVehicle::new(&spec)?))
+}
+
+fn render_interval(d: &IntervalOutput) -> String {
+    let r = &d.result;
+    let mut s = format!(
+        "Interval bounds over mean ± {}·σ (vertex method, {} corners; {} interior samples check it)\n",
+        d.k, r.corners, r.interior_samples
+    );
+    for (key, b) in &r.outputs {
+        s.push_str(&format!(
+            "  {key:<18} [{:.6e}, {:.6e}]{}\n",
+            b.lower,
+            b.upper,
+            if b.vertex_exact {
+                String::new()
+            } else {
+                format!("  NOT exact: interior samples reach [{:.6e}, {:.6e}]", b.sampled_min, b.sampled_max)
+            }
+        ));
+    }
+    s
 }
 
 /// Current UTC time as RFC 3339 (seconds).
@@ -306,16 +327,13 @@ fn now_utc() -> String {
     humantime::format_rfc3339_seconds(std::time::SystemTime::now()).to_string()
 }
 
-fn render_sensitivity(
-    sobol: &sensitivity::SobolResult,
-    fosm: &std::collections::BTreeMap<String, sensitivity::FosmOutput>,
-) -> String {
+fn render_sensitivity(d: &SensitivityOutput) -> String {
     use std::fmt::Write;
     let mut s = format!(
         "Sobol indices (Saltelli/Jansen estimators, N = {}, {} model runs; bootstrap 95 % intervals) and FOSM\n",
-        sobol.base_samples, sobol.evaluations
+        d.base_samples, d.evaluations
     );
-    for (key, o) in &sobol.outputs {
+    for (key, o) in &d.outputs {
         let mut ranked: Vec<(&str, f64)> = o.total.iter().map(|(k, v)| (*k, *v)).collect();
         ranked.sort_by(|a, b| b.1.total_cmp(&a.1));
         let _ = write!(s, "{key}:");
@@ -327,7 +345,7 @@ fn render_sensitivity(
             let ci = o.total_ci[p];
             let _ = write!(s, "  {p} S_T={st:.3} [{:.3},{:.3}] S={:.3}", ci[0], ci[1], o.first_order[p]);
         }
-        if let Some(f) = fosm.get(key) {
+        if let Some(f) = d.fosm.get(key) {
             let _ = write!(s, "   | FOSM mean {:.5e} std {:.5e}", f.mean, f.std);
         }
         s.push('\n');
