@@ -92,7 +92,7 @@ fn a_thrown_error_keeps_its_parts() {
 #[wasm_bindgen_test]
 fn validate_config_returns_every_field_error_at_once() {
     let cfg = js_sys::JSON::parse(
-        r#"{"parameters":{"ms":{"mean":-1,"cov":2},"l2":{"cov":-0.1}},"road":{"speed":0},"samples":0,"seed":9007199254740992}"#,
+        r#"{"parameters":{"ms":{"mean":-1,"cov":2},"l2":{"cov":-0.1}},"road":{"speed":0},"band_rad_s":[5,1],"samples":0}"#,
     )
     .unwrap();
     let out = halfcar::wasm::validate_config(cfg).unwrap();
@@ -101,7 +101,7 @@ fn validate_config_returns_every_field_error_at_once() {
     let fields: Vec<String> = errors.iter().map(|e| prop(&e, "field").as_string().unwrap()).collect();
     assert_eq!(
         fields,
-        ["parameters.ms.mean", "parameters.ms.cov", "parameters.l2.cov", "road.speed", "samples", "seed"]
+        ["parameters.ms.mean", "parameters.ms.cov", "parameters.l2.cov", "road.speed", "band_rad_s", "samples"]
     );
     for e in errors.iter() {
         assert_eq!(prop(&e, "kind").as_string().as_deref(), Some("invalid"));

@@ -1,6 +1,6 @@
 // UI state: the input form <-> the config object, validation through the
-// core (normalizeConfig), the errors shown at their fields, and the config in
-// the URL hash. What the user typed is never rewritten here: inputs change
+// core (validateConfig: every field's error at once, each with its field
+// path), the errors shown at their fields, and the config in the URL hash. What the user typed is never rewritten here: inputs change
 // only on an explicit load (default, reset, "n for all", import, link).
 
 import { h, byId, symbol } from './dom.js';
@@ -145,30 +145,21 @@ export function createForm(bindings, { onChange = () => {} } = {}) {
   }
 
   /**
-   * Validate the inputs with the core. The core names the first bad field;
-   * to show every bad field at once that field is replaced by its default and
-   * the core asked again (a bounded number of times).
+   * Validate the inputs with the core. A field that is empty or not a number
+   * is reported here and left out of what the core checks (so the core sees
+   * its default); the core reports every other bad field at once, each with
+   * its field path.
    */
   function validate() {
     const { config, errors } = read();
-    const candidate = structuredClone(config);
-    const seen = new Set();
-    for (const e of errors) {
-      seen.add(e.field);
-      substitute(candidate, e.field);
-    }
+    if (config.band_rad_s.some((x) => x === undefined)) delete config.band_rad_s;
     let normalized = null;
-    for (let round = 0; round < 40; round += 1) {
-      try {
-        normalized = bindings.normalizeConfig(candidate);
-        break;
-      } catch (err) {
-        const text = messageOf(err);
-        const field = fieldOf(text);
-        errors.push({ field, message: text });
-        if (seen.has(field) || !substitute(candidate, field)) break;
-        seen.add(field);
-      }
+    try {
+      const v = bindings.validateConfig(config);
+      for (const e of v.errors) errors.push({ field: e.field, message: e.message });
+      normalized = v.config;
+    } catch (err) {
+      errors.push({ field: (err && err.field) || '.', message: messageOf(err) });
     }
     last = { config: errors.length ? null : normalized, errors };
     show(errors);
@@ -176,24 +167,9 @@ export function createForm(bindings, { onChange = () => {} } = {}) {
     return last;
   }
 
-  /** Put the default value at `field` of `cfg` (false if the field is not known). */
-  function substitute(cfg, field) {
-    const m = /^parameters\.(\w+)(?:\.(mean|cov|distribution))?$/.exec(field);
-    if (m && defaults.parameters[m[1]]) {
-      if (m[2]) cfg.parameters[m[1]][m[2]] = defaults.parameters[m[1]][m[2]];
-      else cfg.parameters[m[1]] = { ...defaults.parameters[m[1]] };
-      return true;
-    }
-    if (field === 'road') { cfg.road = { ...defaults.road }; return true; }
-    if (field === 'road.a_b' || field === 'road.speed') { cfg.road[field.slice(5)] = defaults.road[field.slice(5)]; return true; }
-    if (field.startsWith('band_rad_s')) { cfg.band_rad_s = [...defaults.band_rad_s]; return true; }
-    if (field === 'samples' || field === 'seed' || field === 'method') { cfg[field] = defaults[field]; return true; }
-    return false;
-  }
-
   // ---- errors at their fields -------------------------------------------------------
 
-  /** Inputs and the error element of a field path from a core message. */
+  /** Inputs and the error element of a field path (an error's `field`). */
   function targets(field) {
     const m = /^parameters\.(\w+)(?:\.(mean|cov|distribution))?$/.exec(field);
     if (m && params.some((p) => p.key === m[1])) {
@@ -291,12 +267,6 @@ export function createForm(bindings, { onChange = () => {} } = {}) {
     },
     autoWorkers: hc,
   };
-}
-
-/** The field path a core message starts with ("parameters.ms.cov = 1.5: …" -> "parameters.ms.cov"). */
-export function fieldOf(text) {
-  const m = /^([A-Za-z_][\w]*(?:\.[A-Za-z_]\w*)*(?:\[\d+\])?)(?: = |: )/.exec(text);
-  return m ? m[1] : '.';
 }
 
 // ---- URL hash -------------------------------------------------------------------------
