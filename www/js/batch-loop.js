@@ -27,12 +27,15 @@
 //   out {type:'progress', runId, index, samples}  (kind 'study': samples of row `index` done
 //       so far, at most every PROGRESS_MS while a whole row runs)
 //   out {type:'stale', runId, index}      the batch belongs to a run that is no longer current here
-//   out {type:'error', kind, runId, index, message}
+//   out {type:'error', kind, runId, index, message, detail}
 //       kind 'compute': the core rejected the work (deterministic, e.g. a sample
 //       outside the supported range); kind 'crash': the instance is unusable
 //       (wasm trap, out of memory), the host should replace the worker.
+//       detail: the core error's own parts {kind, field, value, rule, context}
+//       (null for an error that is not the core's), so that the host rethrows
+//       an error as structured as the one thrown here
 //   in  {type:'call', callId, fn, args}   one whitelisted binding call (CALLABLE below)
-//   out {type:'result', callId, value} | {type:'call-error', callId, message, kind}
+//   out {type:'result', callId, value} | {type:'call-error', callId, message, kind, detail}
 //   in  {type:'end'}                      free the Runner
 
 const CALLABLE = ['psdBand', 'meanVehicle', 'fosm', 'intervalBounds', 'sobolOutput'];
@@ -138,6 +141,12 @@ export function createBatchServer(bindings, post, hooks = {}) {
   function text(e) {
     return e && e.message ? String(e.message) : String(e);
   }
+  /** The structured parts of a core error (the bindings throw Errors carrying them), or null. */
+  function detail(e) {
+    if (!e || typeof e.kind !== 'string') return null;
+    const { kind, field, value, rule, context } = e;
+    return { kind, field, value, rule, context };
+  }
   function dropRunner() {
     if (runner) {
       try { runner.free(); } catch (_) { /* already gone */ }
@@ -164,7 +173,7 @@ export function createBatchServer(bindings, post, hooks = {}) {
               : new bindings.Runner(msg.config);
           runId = msg.runId;
         } catch (e) {
-          post({ type: 'error', kind: kindOf(e), runId: msg.runId, index: -1, message: text(e) });
+          post({ type: 'error', kind: kindOf(e), runId: msg.runId, index: -1, message: text(e), detail: detail(e) });
         }
         return;
       case 'batch': {
@@ -182,7 +191,7 @@ export function createBatchServer(bindings, post, hooks = {}) {
           const id = runId;
           return runner.runRow(id, msg.index).then(
             (r) => { if (r) post({ type: 'batch', runId: id, index: msg.index, count: r.count, row: r.row }); },
-            (e) => post({ type: 'error', kind: kindOf(e), runId: id, index: msg.index, message: text(e) }),
+            (e) => post({ type: 'error', kind: kindOf(e), runId: id, index: msg.index, message: text(e), detail: detail(e) }),
           );
         }
         let b;
@@ -193,7 +202,7 @@ export function createBatchServer(bindings, post, hooks = {}) {
           const out = { type: 'batch', runId, index: b.index, count: b.count, values, redraws, quadratureFallbacks: b.quadratureFallbacks };
           post(out, redraws ? [values.buffer, redraws.buffer] : [values.buffer]);
         } catch (e) {
-          post({ type: 'error', kind: kindOf(e), runId: msg.runId, index: msg.index, message: text(e) });
+          post({ type: 'error', kind: kindOf(e), runId: msg.runId, index: msg.index, message: text(e), detail: detail(e) });
         } finally {
           if (b) {
             try { b.free(); } catch (_) { /* nothing to free */ }
@@ -206,7 +215,7 @@ export function createBatchServer(bindings, post, hooks = {}) {
           if (!CALLABLE.includes(msg.fn)) throw new Error(`${msg.fn}: not callable in a worker`);
           post({ type: 'result', callId: msg.callId, value: bindings[msg.fn](...msg.args) });
         } catch (e) {
-          post({ type: 'call-error', callId: msg.callId, message: text(e), kind: kindOf(e) });
+          post({ type: 'call-error', callId: msg.callId, message: text(e), kind: kindOf(e), detail: detail(e) });
         }
         return;
       case 'end':

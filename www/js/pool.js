@@ -297,7 +297,7 @@ export function createPool({ createWorker, createFallback, module, onNotice = ()
           return;
         }
         removeInflight(slot, m.runId, m.index);
-        if (current && m.runId === current.runId) fail(new Error(m.message));
+        if (current && m.runId === current.runId) fail(errorOf(m));
         break;
       case 'result':
       case 'call-error': {
@@ -305,7 +305,7 @@ export function createPool({ createWorker, createFallback, module, onNotice = ()
         if (!c) break;
         calls.delete(m.callId);
         if (m.type === 'result') c.resolve(m.value);
-        else c.reject(new Error(m.message));
+        else c.reject(errorOf(m));
         if (m.kind === 'crash') {
           onCrash(slot, m.message);
           return;
@@ -511,6 +511,17 @@ export function createPool({ createWorker, createFallback, module, onNotice = ()
       };
     },
   };
+}
+
+/**
+ * The Error a worker's error message stands for: its message, and the core
+ * error's parts (kind, field, value, rule, context) as properties, as the
+ * bindings throw them.
+ */
+export function errorOf(m) {
+  const e = new Error(m.message);
+  if (m.detail) Object.assign(e, m.detail);
+  return e;
 }
 
 function text(e) {
