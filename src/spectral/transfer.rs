@@ -1,0 +1,94 @@
+//! The transfer functions evaluated directly at each frequency, without the
+//! pole–residue form: the exact receptance `(K − ω²M + iωC)⁻¹` or the modal
+//! superposition of eq. (17), and from them the response PSDs of eq. (16).
+//! The closed forms are checked against these, and the quadrature fallback
+//! integrates them.
+
+use super::response::{OutputMap, Response, N_RESPONSES};
+use super::{rdot, CVec4, Method};
+use crate::error::Result;
+use crate::modal::ModalAnalysis;
+use crate::model::SystemMatrices;
+use crate::numerics::Complex;
+use crate::params::ParamValues;
+use crate::road::Road;
+
+/// Response transfer `z(ω)` per unit road displacement under wheel `i`,
+/// evaluated directly (no pole–residue form): exact `(K − ω²M + iωC)⁻¹ f_i`, or
+/// modal `Σ_j φ_j (φ_j·f_i) H_j(ω)` (eq. 17).
+pub fn direct_transfer(
+    sys: &SystemMatrices,
+    modal: &ModalAnalysis,
+    method: Method,
+    i: usize,
+    omega_rad_s: f64,
+) -> CVec4 {
+    direct_transfers(sys, modal, method, omega_rad_s)[i]
+}
+
+/// [`direct_transfer`] for both wheels at once, per frequency: one
+/// elimination of `Q(iω)` with both right-hand sides ([`solve4_many`],
+/// exact) or one set of modal receptances `H_j(ω)` (modal).
+///
+/// [`solve4_many`]: crate::numerics::solve4_many
+fn direct_transfers(sys: &SystemMatrices, modal: &ModalAnalysis, method: Method, omega_rad_s: f64) -> [CVec4; 2] {
+    let f = &sys.road_force;
+    match method {
+        Method::Exact => {
+            let q = crate::numerics::quadratic_matrix(sys, Complex::new(0.0, omega_rad_s));
+            let rhs = f.map(|fi| fi.map(|x| Complex::new(x, 0.0)));
+            crate::numerics::solve4_many(&q, rhs).unwrap_or([CVec4::repeat(Complex::new(f64::NAN, f64::NAN)); 2])
+        }
+        Method::Modal => {
+            let mut z = [CVec4::zeros(); 2];
+            for j in 0..4 {
+                let (w, zeta) = (modal.omega_rad_s[j], modal.zeta[j]);
+                let h = Complex::new(1.0, 0.0)
+                    / Complex::new(w * w - omega_rad_s * omega_rad_s, 2.0 * zeta * w * omega_rad_s);
+                let phi = modal.shapes.column(j);
+                for (zi, fi) in z.iter_mut().zip(f) {
+                    let a = phi.dot(fi);
+                    *zi += phi.map(|x| Complex::new(x * a, 0.0)) * h;
+                }
+            }
+            z
+        }
+    }
+}
+
+/// `Σ_i |G_i(ω)|²` for every response at one frequency, from [`direct_transfer`];
+/// times `A_b·v` this is the two-sided response PSD `S_y(ω)` (eq. 16).
+pub(super) fn psd_unit(
+    sys: &SystemMatrices,
+    modal: &ModalAnalysis,
+    method: Method,
+    maps: &[OutputMap; N_RESPONSES],
+    omega: f64,
+) -> [f64; N_RESPONSES] {
+    let z = direct_transfers(sys, modal, method, omega);
+    // |T/(iω)|² = |T|²/ω² (displacement type), |iωT|² = ω²|T|² (acceleration type).
+    let (disp, accel) = (1.0 / (omega * omega), omega * omega);
+    let mut out = [0.0; N_RESPONSES];
+    for (o, map) in out.iter_mut().zip(maps) {
+        let t2: f64 = (0..2).map(|i| (rdot(&map.c, &z[i]) + map.d[i]).norm_sqr()).sum();
+        *o = t2 * if map.acceleration { accel } else { disp };
+    }
+    out
+}
+
+/// Two-sided response PSDs `S_y(ω)` (eq. 16; units of the mean square per
+/// rad/s) of every response at each frequency in `omegas_rad_s`.
+pub fn response_psd(
+    p: &ParamValues,
+    road: &Road,
+    method: Method,
+    omegas_rad_s: &[f64],
+) -> Result<Vec<[f64; N_RESPONSES]>> {
+    let sys = SystemMatrices::new(p);
+    let modal = ModalAnalysis::new(&sys)?;
+    let maps = Response::ALL.map(|r| r.map(p));
+    Ok(omegas_rad_s
+        .iter()
+        .map(|&w| psd_unit(&sys, &modal, method, &maps, w).map(|x| x * road.velocity_psd()))
+        .collect())
+}
