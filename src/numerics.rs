@@ -3,7 +3,6 @@
 //! Transcendental functions go through the pure-Rust `libm` crate, never the
 //! platform's maths library, so native and wasm builds round identically.
 
-use crate::model::SystemMatrices;
 use nalgebra::Matrix4;
 
 /// Complex number type used throughout (nalgebra's re-export of num-complex).
@@ -117,44 +116,6 @@ pub fn solve4_many<const N: usize>(
         }
         x
     }))
-}
-
-/// The quadratic matrix `Q(λ) = K + λC + λ²M` (complex symmetric).
-pub fn quadratic_matrix(sys: &SystemMatrices, lambda: Complex) -> Matrix4<Complex> {
-    let l2 = lambda * lambda;
-    Matrix4::from_fn(|i, j| {
-        let m = if i == j { sys.mass_diag[i] } else { 0.0 };
-        Complex::new(sys.stiffness[(i, j)], 0.0) + lambda * sys.damping[(i, j)] + l2 * m
-    })
-}
-
-/// Newton refinement of an eigenvalue of the quadratic problem:
-/// `λ ← λ − 1 / tr(Q(λ)⁻¹ Q'(λ))`, since `d ln det Q / dλ = tr(Q⁻¹ Q')` with
-/// `Q' = C + 2λM`. Up to three steps; a step that does not reduce |det Q| is undone.
-pub fn refine_quadratic_eigenvalue(sys: &SystemMatrices, lambda0: Complex) -> Complex {
-    let mut lambda = lambda0;
-    let mut det = cabs(quadratic_matrix(sys, lambda).determinant());
-    for _ in 0..3 {
-        let q = quadratic_matrix(sys, lambda);
-        let Some(qinv) = q.try_inverse() else { break };
-        let dq = Matrix4::from_fn(|i, j| {
-            let m = if i == j { sys.mass_diag[i] } else { 0.0 };
-            Complex::new(sys.damping[(i, j)], 0.0) + lambda * (2.0 * m)
-        });
-        let tr = (qinv * dq).trace();
-        if !(cabs(tr) > 0.0 && cabs(tr).is_finite()) {
-            break;
-        }
-        let next = lambda - Complex::new(1.0, 0.0) / tr;
-        let next_det = cabs(quadratic_matrix(sys, next).determinant());
-        if next_det.is_finite() && next_det < det {
-            lambda = next;
-            det = next_det;
-        } else {
-            break;
-        }
-    }
-    lambda
 }
 
 /// Gauss–Kronrod 7–15 nodes on [−1, 1] (QUADPACK `qk15`): abscissae of the

@@ -131,7 +131,7 @@ impl PoleResidue {
                     den *= lam[k] - ll;
                 }
             }
-            let q = crate::numerics::quadratic_matrix(sys, lam[k]);
+            let q = crate::modal::quadratic_matrix(sys, lam[k]);
             for (i, f) in sys.road_force.iter().enumerate() {
                 let w = 2 + i; // the only non-zero entry of f_i
                 let col = adjugate_column(&q, w) * Complex::new(f[w], 0.0);

@@ -35,7 +35,7 @@ fn direct_transfers(sys: &SystemMatrices, modal: &ModalAnalysis, method: Method,
     let f = &sys.road_force;
     match method {
         Method::Exact => {
-            let q = crate::numerics::quadratic_matrix(sys, Complex::new(0.0, omega_rad_s));
+            let q = crate::modal::quadratic_matrix(sys, Complex::new(0.0, omega_rad_s));
             let rhs = f.map(|fi| fi.map(|x| Complex::new(x, 0.0)));
             crate::numerics::solve4_many(&q, rhs).unwrap_or([CVec4::repeat(Complex::new(f64::NAN, f64::NAN)); 2])
         }
