@@ -226,7 +226,8 @@ Band of integration {}–{} rad/s. Method: {}. N = {}, seed {}. Redraws from tru
         study: input.study,
         interval: input.interval,
     };
-    let json = serde_json::to_string(&data).map_err(|e| Error::internal("report", format!("cannot serialise the embedded data: {e}")))?;
+    let json = serde_json::to_string(&data)
+        .map_err(|e| Error::internal("report", format!("cannot serialise the embedded data: {e}")))?;
     // `<` is escaped so the JSON cannot close the element it sits in.
     let _ = writeln!(
         h,
