@@ -108,7 +108,7 @@ pub fn render(input: &ReportInput) -> Result<String> {
 <meta http-equiv=\"Content-Security-Policy\" content=\"default-src 'none'; style-src 'unsafe-inline'; img-src data:\">\
 <meta name=\"viewport\" content=\"width=device-width, initial-scale=1\"><title>{}</title><style>{}</style></head><body>",
         esc(&title),
-        STYLE
+        joined(STYLE)
     );
     let _ = write!(
         h,
@@ -218,7 +218,7 @@ Band of integration {}–{} rad/s. Method: {}. N = {}, seed {}. Redraws from tru
         h.push_str(&study_tables(rows));
     }
 
-    h.push_str(NOTES);
+    h.push_str(&joined(NOTES));
     let data = Embedded {
         format: "halfcar-report-1",
         generated: input.generated,
@@ -426,25 +426,21 @@ pub fn histogram_svg(hist: &Histogram, info: &OutputInfo, bounds: Option<(f64, f
     s
 }
 
-/// The report's CSS. Sections scroll sideways where their tables are wider
-/// than the window (a phone); printed, they are laid out in full.
-const STYLE: &str = "body{font:15px/1.45 system-ui,-apple-system,'Segoe UI',sans-serif;color:#111;max-width:1100px;margin:1.5rem auto;padding:0 1rem}\
-h1{font-size:1.5rem;margin:.2rem 0}h2{font-size:1.2rem;border-bottom:2px solid #0072B2;margin-top:1.6rem}h3{font-size:1.05rem}\
-.meta{color:#444}table{border-collapse:collapse;margin:.5rem 0;font-size:.9rem}th,td{border:1px solid #bbb;padding:.2rem .45rem;text-align:left}\
-td.n{text-align:right;font-variant-numeric:tabular-nums}thead th{background:#eef4fa}.grid{display:grid;grid-template-columns:repeat(auto-fill,minmax(330px,1fr));gap:.6rem}\
-figure{margin:0;break-inside:avoid;page-break-inside:avoid}figure svg{width:100%;height:auto}figcaption{font-size:.85rem;color:#333}\
-.cmp td{font-size:.8rem}.ok{background:#e6f4ea}.warn{background:#fff4d6}.bad{background:#fde2e1}.na{background:#f1f1f1}.warn,.note{color:#333}\
-p.warn{background:#fff4d6;padding:.4rem}section{overflow-x:auto}\
-@media print{body{margin:0;max-width:none;font-size:11pt}@page{margin:14mm}section{break-inside:auto;overflow:visible}h2{break-after:avoid}\
-.grid{grid-template-columns:repeat(2,1fr)}table{break-inside:auto}tr{break-inside:avoid}}";
+/// The report's stylesheet (`report.css`, put on one line by [`joined`]).
+/// Sections scroll sideways where their tables are wider than the window (a
+/// phone); printed, they are laid out in full.
+const STYLE: &str = include_str!("report.css");
 
-const NOTES: &str = "<section><h2>Notes</h2><ul>\
-<li><b>Natural frequencies</b> ω<sub>j</sub> are the undamped modes of the 4-DOF half car (body bounce, pitch, front and rear wheel hop), from the symmetric eigenproblem in (x<sub>s</sub>, θ, x<sub>u1</sub>, x<sub>u2</sub>) — the same eigenvalues as the paper's eq. (8). ζ<sub>j</sub> are the modal damping ratios of eq. (14), which drop the coupling of the modes through damping; the exact method's ζ and ω<sub>d</sub> come from the coupled system.</li>\
-<li><b>Mean squares</b> are integrals of the response PSD over the band, E[y²] = 2∫<sub>lo</sub><sup>hi</sup> S<sub>y</sub>(ω) dω, for the road PSD S(ω) = A<sub>b</sub>·v/ω² under each wheel, the two tracks independent.</li>\
-<li><b>Band dependence.</b> Because S ∝ 1/ω² and the body and wheels follow the road statically, the displacement mean squares (body, pitch, wheels) grow without bound as the lower band edge goes to 0: they are only meaningful with the band stated. Suspension and tyre deflections, tyre loads and accelerations converge without a band.</li>\
-<li><b>Statistics.</b> std uses the N − 1 divisor; quantiles are type 7 (linear interpolation); the standard error of the mean is s/√N. Parameters are normal with the given mean and CoV, truncated to positive values by redrawing. The orange curve is the normal distribution with the sample mean and standard deviation.</li>\
-<li><b>Reproducing this run.</b> The config is embedded in this file; the calculator's Import accepts this report and reproduces the numbers exactly (same seed).</li>\
-</ul></section>";
+/// The notes that close every report (`notes.html`, put on one line by [`joined`]).
+const NOTES: &str = include_str!("notes.html");
+
+/// An asset file as one line: each line's line break and leading whitespace
+/// are dropped, as a `\` at the end of a line does in a Rust string. The files
+/// are laid out one rule or element per line, indented, for reading; a line
+/// break never stands for a space, so lines break only between rules or elements.
+fn joined(asset: &str) -> String {
+    asset.lines().map(str::trim_start).collect()
+}
 
 #[cfg(all(test, not(target_arch = "wasm32")))]
 mod tests {
