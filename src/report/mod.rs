@@ -105,14 +105,18 @@ pub fn render(input: &ReportInput) -> Result<String> {
     let _ = write!(
         h,
         "<!doctype html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\
-<meta http-equiv=\"Content-Security-Policy\" content=\"default-src 'none'; style-src 'unsafe-inline'; img-src data:\">\
-<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\"><title>{}</title><style>{}</style></head><body>",
+         <meta http-equiv=\"Content-Security-Policy\" \
+         content=\"default-src 'none'; style-src 'unsafe-inline'; img-src data:\">\
+         <meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\
+         <title>{}</title><style>{}</style></head><body>",
         esc(&title),
         joined(STYLE)
     );
     let _ = write!(
         h,
-        "<header><h1>Stochastic half-car model — Monte-Carlo report</h1><p class=\"meta\">Generated {} by halfcar {} · {} samples · seed {} · method <b>{}</b> · band {}–{} rad/s ({}–{} Hz)</p></header>",
+        "<header><h1>Stochastic half-car model — Monte-Carlo report</h1>\
+         <p class=\"meta\">Generated {} by halfcar {} · {} samples · seed {} · method <b>{}</b> · \
+         band {}–{} rad/s ({}–{} Hz)</p></header>",
         esc(input.generated),
         esc(crate::VERSION),
         summary.samples,
@@ -128,21 +132,39 @@ pub fn render(input: &ReportInput) -> Result<String> {
     }
 
     // Inputs.
-    h.push_str("<section><h2>Inputs</h2><table><thead><tr><th>parameter</th><th>meaning</th><th>mean</th><th>CoV σ/μ</th><th>unit</th><th>distribution</th></tr></thead><tbody>");
+    h.push_str(
+        "<section><h2>Inputs</h2><table><thead><tr><th>parameter</th><th>meaning</th><th>mean</th><th>CoV σ/μ</th>\
+         <th>unit</th><th>distribution</th></tr></thead><tbody>",
+    );
     for p in Param::ALL {
         let i = p.info();
         let s = spec.uncertainty.spec(p);
-        let _ = write!(h, "<tr><td>{}</td><td>{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td><td>{}</td><td>normal, truncated &gt; 0</td></tr>", esc(i.symbol), esc(i.label), num(s.mean), num(s.cov), esc(i.unit));
+        let _ = write!(
+            h,
+            "<tr><td>{}</td><td>{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td><td>{}</td>\
+             <td>normal, truncated &gt; 0</td></tr>",
+            esc(i.symbol),
+            esc(i.label),
+            num(s.mean),
+            num(s.cov),
+            esc(i.unit)
+        );
     }
     let _ = write!(
         h,
-        "</tbody></table><p>Road: two-sided displacement PSD S(ω) = A<sub>b</sub>·v/ω² with A<sub>b</sub> = {} m, v = {} m/s; front and rear tracks independent. \
-Band of integration {}–{} rad/s. Method: {}. N = {}, seed {}. Redraws from truncation at zero: {}. Samples whose band integrals used the quadrature fallback: {}.</p></section>",
+        "</tbody></table><p>Road: two-sided displacement PSD S(ω) = A<sub>b</sub>·v/ω² with A<sub>b</sub> = {} m, \
+         v = {} m/s; front and rear tracks independent. Band of integration {}–{} rad/s. Method: {}. N = {}, \
+         seed {}. Redraws from truncation at zero: {}. Samples whose band integrals used the quadrature \
+         fallback: {}.</p></section>",
         num(spec.road.a_b),
         num(spec.road.speed),
         num(spec.band.lo_rad_s()),
         num(spec.band.hi_rad_s()),
-        if spec.method == crate::spectral::Method::Modal { "modal superposition with decoupled modal damping (the paper, eqs. 14–18)" } else { "exact direct frequency response (K − ω²M + iωC)⁻¹" },
+        if spec.method == crate::spectral::Method::Modal {
+            "modal superposition with decoupled modal damping (the paper, eqs. 14–18)"
+        } else {
+            "exact direct frequency response (K − ω²M + iωC)⁻¹"
+        },
         spec.samples,
         spec.seed,
         summary.redraws.values().sum::<u64>(),
@@ -150,12 +172,16 @@ Band of integration {}–{} rad/s. Method: {}. N = {}, seed {}. Redraws from tru
     );
 
     // Mean vehicle.
-    h.push_str("<section><h2>Mean vehicle</h2><table><thead><tr><th>mode</th><th>ω (rad/s)</th><th>f (Hz)</th><th>ζ modal (eq. 14)</th><th>ω<sub>d</sub> exact (rad/s)</th><th>ζ exact</th></tr></thead><tbody>");
+    h.push_str(
+        "<section><h2>Mean vehicle</h2><table><thead><tr><th>mode</th><th>ω (rad/s)</th><th>f (Hz)</th>\
+         <th>ζ modal (eq. 14)</th><th>ω<sub>d</sub> exact (rad/s)</th><th>ζ exact</th></tr></thead><tbody>",
+    );
     for j in 0..4 {
         let d = mean.damped_modes.get(j);
         let _ = write!(
             h,
-            "<tr><td>{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td></tr>",
+            "<tr><td>{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td>\
+             <td class=\"n\">{}</td><td class=\"n\">{}</td></tr>",
             j + 1,
             num(mean.omega_rad_s[j]),
             num(mean.frequency_hz[j]),
@@ -167,12 +193,17 @@ Band of integration {}–{} rad/s. Method: {}. N = {}, seed {}. Redraws from tru
     h.push_str("</tbody></table></section>");
 
     // Results.
-    h.push_str("<section><h2>Results</h2><table><thead><tr><th>output</th><th>unit</th><th>mean</th><th>std (N−1)</th><th>CoV</th><th>5 %</th><th>50 %</th><th>95 %</th><th>s.e. of mean</th></tr></thead><tbody>");
+    h.push_str(
+        "<section><h2>Results</h2><table><thead><tr><th>output</th><th>unit</th><th>mean</th><th>std (N−1)</th>\
+         <th>CoV</th><th>5 %</th><th>50 %</th><th>95 %</th><th>s.e. of mean</th></tr></thead><tbody>",
+    );
     for o in &infos {
         if let Some(s) = summary.outputs.get(&o.key) {
             let _ = write!(
                 h,
-                "<tr><td title=\"{}\">{}</td><td>{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td></tr>",
+                "<tr><td title=\"{}\">{}</td><td>{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td>\
+                 <td class=\"n\">{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td>\
+                 <td class=\"n\">{}</td></tr>",
                 esc(&o.label),
                 esc(&o.key),
                 esc(&o.unit),
@@ -254,7 +285,11 @@ pub fn extract_config(html: &str) -> Result<Config> {
 
 fn interval_table(iv: IntervalReport, infos: &[OutputInfo]) -> String {
     let mut h = format!(
-        "<section><h2>Interval bounds (mean ± {}·σ)</h2><p>Vertex method over all {} corners of the box, checked by {} interior samples; where an interior sample falls outside the corners' range the bounds are widened to it and marked. In the histograms the bounds are the red whiskers.</p><table><thead><tr><th>output</th><th>unit</th><th>lower</th><th>upper</th><th>vertex method exact</th></tr></thead><tbody>",
+        "<section><h2>Interval bounds (mean ± {}·σ)</h2><p>Vertex method over all {} corners of the box, checked by \
+         {} interior samples; where an interior sample falls outside the corners' range the bounds are widened to it \
+         and marked. In the histograms the bounds are the red whiskers.</p>\
+         <table><thead><tr><th>output</th><th>unit</th><th>lower</th><th>upper</th><th>vertex method exact</th></tr>\
+         </thead><tbody>",
         num(iv.k),
         iv.result.corners,
         iv.result.interior_samples
@@ -277,7 +312,11 @@ fn interval_table(iv: IntervalReport, infos: &[OutputInfo]) -> String {
 }
 
 fn study_tables(rows: &[RowComparison]) -> String {
-    let mut h = String::from("<section class=\"study\"><h2>The paper's study</h2><p>Computed ± standard error, the paper's printed value, and Δ = (computed − printed)/√(2se² + u²) (u: the printed rounding). |Δ| ≤ 2: agrees; &gt; 3: does not (see the validation notes).</p>");
+    let mut h = String::from(
+        "<section class=\"study\"><h2>The paper's study</h2><p>Computed ± standard error, the paper's printed value, \
+         and Δ = (computed − printed)/√(2se² + u²) (u: the printed rounding). |Δ| ≤ 2: agrees; &gt; 3: does not (see \
+         the validation notes).</p>",
+    );
     for (t, title, keys) in [
         (2, "Table 2 — natural frequencies (rad/s)", &crate::study::TABLE2_KEYS),
         (3, "Table 3 — mean squares (SI)", &crate::study::TABLE3_KEYS),
@@ -373,7 +412,15 @@ pub fn histogram_svg(hist: &Histogram, info: &OutputInfo, bounds: Option<(f64, f
     let ys = |y: f64| mt + ph - y / ymax * ph;
     for (k, &c) in hist.counts.iter().enumerate() {
         let (x0, x1) = (xs(hist.edges[k]), xs(hist.edges[k + 1]));
-        let _ = write!(s, "<rect x=\"{:.2}\" y=\"{:.2}\" width=\"{:.2}\" height=\"{:.2}\" fill=\"#56B4E9\" stroke=\"#0072B2\" stroke-width=\"0.5\"/>", x0, ys(c as f64), (x1 - x0).max(0.0), ph - (ys(c as f64) - mt));
+        let _ = write!(
+            s,
+            "<rect x=\"{:.2}\" y=\"{:.2}\" width=\"{:.2}\" height=\"{:.2}\" \
+             fill=\"#56B4E9\" stroke=\"#0072B2\" stroke-width=\"0.5\"/>",
+            x0,
+            ys(c as f64),
+            (x1 - x0).max(0.0),
+            ph - (ys(c as f64) - mt)
+        );
     }
     if !hist.normal_counts.is_empty() {
         let pts: Vec<String> = hist
@@ -390,7 +437,10 @@ pub fn histogram_svg(hist: &Histogram, info: &OutputInfo, bounds: Option<(f64, f
         let dash = if exact { "" } else { " stroke-dasharray=\"4 3\"" };
         let _ = write!(
             s,
-            "<g stroke=\"#CC0000\" stroke-width=\"1.6\"{dash}><line x1=\"{0:.2}\" y1=\"{y}\" x2=\"{1:.2}\" y2=\"{y}\"/><line x1=\"{0:.2}\" y1=\"{2}\" x2=\"{0:.2}\" y2=\"{3}\"/><line x1=\"{1:.2}\" y1=\"{2}\" x2=\"{1:.2}\" y2=\"{3}\"/></g>",
+            "<g stroke=\"#CC0000\" stroke-width=\"1.6\"{dash}>\
+             <line x1=\"{0:.2}\" y1=\"{y}\" x2=\"{1:.2}\" y2=\"{y}\"/>\
+             <line x1=\"{0:.2}\" y1=\"{2}\" x2=\"{0:.2}\" y2=\"{3}\"/>\
+             <line x1=\"{1:.2}\" y1=\"{2}\" x2=\"{1:.2}\" y2=\"{3}\"/></g>",
             xs(bl),
             xs(bu),
             y - 5.0,
@@ -398,16 +448,42 @@ pub fn histogram_svg(hist: &Histogram, info: &OutputInfo, bounds: Option<(f64, f
         );
     }
     // Axes.
-    let _ = write!(s, "<g stroke=\"#333\" stroke-width=\"1\"><line x1=\"{ml}\" y1=\"{}\" x2=\"{}\" y2=\"{}\"/><line x1=\"{ml}\" y1=\"{mt}\" x2=\"{ml}\" y2=\"{}\"/></g>", mt + ph, ml + pw, mt + ph, mt + ph);
+    let _ = write!(
+        s,
+        "<g stroke=\"#333\" stroke-width=\"1\"><line x1=\"{ml}\" y1=\"{}\" x2=\"{}\" y2=\"{}\"/>\
+         <line x1=\"{ml}\" y1=\"{mt}\" x2=\"{ml}\" y2=\"{}\"/></g>",
+        mt + ph,
+        ml + pw,
+        mt + ph,
+        mt + ph
+    );
     let xt = nice_ticks(lo, hi, 5);
     let step = if xt.len() > 1 { xt[1] - xt[0] } else { hi - lo };
     for t in &xt {
-        let _ = write!(s, "<line x1=\"{0:.2}\" y1=\"{1}\" x2=\"{0:.2}\" y2=\"{2}\" stroke=\"#333\"/><text x=\"{0:.2}\" y=\"{3}\" text-anchor=\"middle\" font-size=\"11\">{4}</text>", xs(*t), mt + ph, mt + ph + 4.0, mt + ph + 16.0, esc(&tick_label(*t, step)));
+        let _ = write!(
+            s,
+            "<line x1=\"{0:.2}\" y1=\"{1}\" x2=\"{0:.2}\" y2=\"{2}\" stroke=\"#333\"/>\
+             <text x=\"{0:.2}\" y=\"{3}\" text-anchor=\"middle\" font-size=\"11\">{4}</text>",
+            xs(*t),
+            mt + ph,
+            mt + ph + 4.0,
+            mt + ph + 16.0,
+            esc(&tick_label(*t, step))
+        );
     }
     let yt = nice_ticks(0.0, ymax, 4);
     let ystep = if yt.len() > 1 { yt[1] - yt[0] } else { ymax };
     for t in &yt {
-        let _ = write!(s, "<line x1=\"{}\" y1=\"{1:.2}\" x2=\"{ml}\" y2=\"{1:.2}\" stroke=\"#333\"/><text x=\"{2}\" y=\"{3:.2}\" text-anchor=\"end\" font-size=\"11\">{4}</text>", ml - 4.0, ys(*t), ml - 6.0, ys(*t) + 4.0, esc(&tick_label(*t, ystep)));
+        let _ = write!(
+            s,
+            "<line x1=\"{}\" y1=\"{1:.2}\" x2=\"{ml}\" y2=\"{1:.2}\" stroke=\"#333\"/>\
+             <text x=\"{2}\" y=\"{3:.2}\" text-anchor=\"end\" font-size=\"11\">{4}</text>",
+            ml - 4.0,
+            ys(*t),
+            ml - 6.0,
+            ys(*t) + 4.0,
+            esc(&tick_label(*t, ystep))
+        );
     }
     let _ = write!(
         s,
