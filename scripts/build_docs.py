@@ -16,9 +16,8 @@ import markdown
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 PAGES = [("docs/validation.md", "www/validation.html"), ("docs/validation-notes.md", "www/validation-notes.html")]
-STYLE = """body{font:16px/1.5 system-ui,sans-serif;max-width:980px;margin:2rem auto;padding:0 1rem;color:#111}
-table{border-collapse:collapse;font-size:.9rem}th,td{border:1px solid #bbb;padding:.2rem .45rem}
-code,pre{background:#f3f3f3}pre{padding:.6rem;overflow:auto}h1,h2{border-bottom:2px solid #0072B2}"""
+# The pages' stylesheet; its final line break is not part of the <style> element.
+STYLE = (ROOT / "scripts/docs.css").read_text(encoding="utf-8").removesuffix("\n")
 
 
 def render(src: pathlib.Path) -> str:
