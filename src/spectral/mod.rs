@@ -1,0 +1,232 @@
+//! Random response to the road: response PSDs (eqs. 16–17) and mean squares
+//! over a band (eqs. 18–21), by two methods.
+//!
+//! - [`Method::Modal`]: the paper's modal superposition, receptance
+//!   `Σ_j φ_j φ_jᵀ H_j(ω)` with `H_j = 1/(ω_j² − ω² + 2iζ_jω_jω)` (eq. 17)
+//!   and the decoupled modal damping of eq. (14).
+//! - [`Method::Exact`]: the direct receptance `(K − ω²M + iωC)⁻¹`, no
+//!   damping approximation.
+//!
+//! Both transfer functions are rational in ω. Written in pole–residue form
+//! `T(ω) = d + Σ_k r_k/(ω − q_k)` (eight poles q_k in the upper half plane),
+//! the band integral of `|T(ω)|² S(ω)` has a closed form in complex
+//! logarithms (partial fractions), exact up to rounding. Where two poles
+//! nearly coincide (critical damping, repeated modes) the partial fractions
+//! lose accuracy and an adaptive Gauss–Kronrod quadrature of the directly
+//! evaluated PSD is used instead.
+
+mod integrals; // the closed-form band integrals, one form per kind of residues
+mod kernel; // the band kernel of a pole set
+mod pole_residue; // the pole–residue form of either method
+mod quadrature; // the fallback: adaptive quadrature of the PSD
+mod response; // the outputs, as maps of z and the road
+mod transfer; // transfer functions and PSDs evaluated directly
+
+pub use pole_residue::PoleResidue;
+pub use quadrature::mean_squares_by_quadrature;
+pub use response::{Response, ResponseInfo, N_RESPONSES};
+pub use transfer::{direct_transfer, response_psd};
+
+use crate::error::{Error, Result};
+use crate::modal::{DampedModes, ModalAnalysis};
+use crate::model::SystemMatrices;
+use crate::numerics::Complex;
+use crate::params::ParamValues;
+use crate::road::{Band, Road};
+use integrals::{modal_basis_integrals, pole_basis_integrals, rank_one_integrals};
+use kernel::BandKernel;
+use nalgebra::Vector4;
+use pole_residue::Residues;
+use quadrature::quadrature_mean_squares;
+use response::fill_derived;
+use serde::{Deserialize, Serialize};
+
+/// How the response is computed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum Method {
+    /// Modal superposition with decoupled modal damping (the paper).
+    #[default]
+    Modal,
+    /// Direct frequency response, exact damping.
+    Exact,
+}
+
+impl Method {
+    /// Config name (`"modal"`, `"exact"`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Modal => "modal",
+            Method::Exact => "exact",
+        }
+    }
+
+    /// Parse a config name.
+    pub fn from_name(s: &str) -> Option<Method> {
+        match s {
+            "modal" => Some(Method::Modal),
+            "exact" => Some(Method::Exact),
+            _ => None,
+        }
+    }
+}
+
+type CVec4 = Vector4<Complex>;
+
+const I: Complex = Complex::new(0.0, 1.0);
+
+/// `c·z` for real `c` and complex `z`.
+#[inline]
+fn rdot(c: &Vector4<f64>, z: &CVec4) -> Complex {
+    Complex::new(
+        c[0] * z[0].re + c[1] * z[1].re + c[2] * z[2].re + c[3] * z[3].re,
+        c[0] * z[0].im + c[1] * z[1].im + c[2] * z[2].im + c[3] * z[3].im,
+    )
+}
+
+/// Pole separation below which the partial fractions are not trusted.
+const MIN_POLE_SEPARATION: f64 = 1e-4;
+/// Largest accepted ratio of the terms' norm bound to the closed-form result
+/// (rounding amplification); beyond it the quadrature is used. With ε ≈ 1e-16
+/// this keeps the closed form's rounding error near 1e-10 relative.
+const MAX_CANCELLATION: f64 = 1e5;
+/// Smallest modal damping ratio accepted for response analysis: an undamped
+/// mode's resonance makes the mean squares diverge (∝ 1/ζ).
+pub const MIN_MODAL_ZETA: f64 = 1e-4;
+/// Largest modal damping ratio accepted: beyond it (a damper locking the
+/// suspension) the two poles of a mode differ by 4ζ² and the partial
+/// fractions lose accuracy; no road vehicle comes near.
+pub const MAX_MODAL_ZETA: f64 = 50.0;
+
+/// Everything computed for one vehicle.
+#[derive(Debug, Clone)]
+pub struct ResponseAnalysis {
+    /// Undamped modes and modal damping (eqs. 12–14).
+    pub modal: ModalAnalysis,
+    /// Exact damped modes (computed for [`Method::Exact`], or on request).
+    pub damped: Option<DampedModes>,
+    /// Mean squares in [`Response::ALL`] order (eqs. 18–21 and beyond).
+    pub mean_square: [f64; N_RESPONSES],
+    /// True when the band integrals fell back to adaptive quadrature.
+    pub used_quadrature: bool,
+}
+
+impl ResponseAnalysis {
+    /// Modal analysis and mean-square responses of one vehicle.
+    pub fn new(p: &ParamValues, road: &Road, band: &Band, method: Method) -> Result<Self> {
+        Self::with_options(p, road, band, method, method == Method::Exact)
+    }
+
+    /// As [`ResponseAnalysis::new`], optionally computing the exact damped
+    /// modes for the modal method too.
+    pub fn with_options(p: &ParamValues, road: &Road, band: &Band, method: Method, damped_modes: bool) -> Result<Self> {
+        let sys = SystemMatrices::new(p);
+        let modal = ModalAnalysis::new(&sys)?;
+        if let Some(j) = modal.zeta.iter().position(|z| !(*z >= MIN_MODAL_ZETA)) {
+            return Err(Error::numerical(
+                "mean squares",
+                format!("mode {} is practically undamped (ζ = {:.1e} < {MIN_MODAL_ZETA:e}): its resonance makes the mean squares arbitrarily large", j + 1, modal.zeta[j]),
+            ));
+        }
+        if let Some(j) = modal.zeta.iter().position(|z| *z > MAX_MODAL_ZETA) {
+            return Err(Error::numerical(
+                "mean squares",
+                format!("mode {} is overdamped {:.1e}-fold (ζ > {MAX_MODAL_ZETA}): its poles spread too far apart to be resolved accurately", j + 1, modal.zeta[j]),
+            ));
+        }
+        let damped =
+            if damped_modes || method == Method::Exact { Some(DampedModes::from_modal(&sys, &modal)?) } else { None };
+        let pr = match method {
+            Method::Modal => PoleResidue::modal(&sys, &modal)?,
+            Method::Exact => PoleResidue::exact(&sys, damped.as_ref().expect("computed above"))?,
+        };
+        let maps = Response::ALL.map(|r| r.map(p));
+        let scale = 2.0 * road.velocity_psd();
+        let mut mean_square = [0.0; N_RESPONSES];
+        let mut ok = pr.min_relative_separation() >= MIN_POLE_SEPARATION;
+        if ok {
+            let kernel = BandKernel::new(&pr.poles, band);
+            // The integral form follows the form the residues came in.
+            let (ms, worst) = match &pr.residues {
+                Residues::Modal(m) => modal_basis_integrals(&pr, m, &kernel, &maps),
+                Residues::RankOne(r) => rank_one_integrals(&pr, r, &kernel, &maps),
+                Residues::Full(_) => pole_basis_integrals(&pr, &kernel, &maps),
+            };
+            mean_square = ms.map(|x| scale * x);
+            fill_derived(&mut mean_square, &maps);
+            ok = mean_square.iter().all(|x| x.is_finite() && *x > 0.0) && worst <= MAX_CANCELLATION;
+        }
+        let used_quadrature = !ok;
+        if !ok {
+            mean_square = quadrature_mean_squares(&sys, &modal, &pr, &maps, band, method);
+            for (x, r) in mean_square.iter_mut().zip(Response::ALL) {
+                *x *= scale;
+                if !(x.is_finite() && *x >= 0.0) {
+                    return Err(Error::numerical(
+                        format!("mean square of {}", r.info().key),
+                        "the band integral is not finite",
+                    ));
+                }
+            }
+        }
+        Ok(ResponseAnalysis { modal, damped, mean_square, used_quadrature })
+    }
+}
+
+#[cfg(all(test, not(target_arch = "wasm32")))]
+mod tests {
+    use super::*;
+    use crate::params::Param;
+
+    fn mean() -> ParamValues {
+        ParamValues::table1()
+    }
+
+    #[test]
+    fn closed_form_matches_quadrature_for_the_mean_vehicle() {
+        for method in [Method::Modal, Method::Exact] {
+            for band in [Band::iso2631(), Band::new(0.1, 1000.0).unwrap(), Band::new(5.0, 7.0).unwrap()] {
+                let a = ResponseAnalysis::new(&mean(), &Road::default(), &band, method).unwrap();
+                assert!(!a.used_quadrature);
+                let q = mean_squares_by_quadrature(&mean(), &Road::default(), &band, method).unwrap();
+                for (r, (x, y)) in Response::ALL.iter().zip(a.mean_square.iter().zip(q)) {
+                    assert!((x - y).abs() < 1e-9 * y, "{method:?} {band:?} {}: {x} vs {y}", r.info().key);
+                }
+            }
+        }
+    }
+
+    /// A symmetric vehicle with I_s = m_s l² has bounce and pitch at one
+    /// frequency (and equal wheel hops): two modes share their poles exactly.
+    /// The modal closed form only divides by each mode's own pole split, so it
+    /// stays in use and agrees with the quadrature; the exact method, whose
+    /// residues divide by every pole difference, falls back to the quadrature.
+    #[test]
+    fn coincident_modes_keep_the_modal_closed_form() {
+        let m = mean();
+        let l = 1.5;
+        let mut p = m;
+        for (param, v) in [
+            (Param::L1, l),
+            (Param::L2, l),
+            (Param::Is, m.get(Param::Ms) * l * l),
+            (Param::Mu2, m.get(Param::Mu1)),
+            (Param::Ks2, m.get(Param::Ks1)),
+            (Param::Cs2, m.get(Param::Cs1)),
+            (Param::Kt2, m.get(Param::Kt1)),
+        ] {
+            p = p.with(param, v).unwrap();
+        }
+        let modal = ModalAnalysis::new(&SystemMatrices::new(&p)).unwrap();
+        let w = modal.omega_rad_s;
+        assert!((w[1] - w[0]).abs() < 1e-12 * w[1] && (w[3] - w[2]).abs() < 1e-12 * w[3], "{w:?}");
+        let band = Band::iso2631();
+        let a = ResponseAnalysis::new(&p, &Road::default(), &band, Method::Modal).unwrap();
+        assert!(!a.used_quadrature);
+        let q = mean_squares_by_quadrature(&p, &Road::default(), &band, Method::Modal).unwrap();
+        for (r, (x, y)) in Response::ALL.iter().zip(a.mean_square.iter().zip(q)) {
+            assert!((x - y).abs() < 1e-9 * y, "{}: {x} vs {y}", r.info().key);
+        }
+        assert!(ResponseAnalysis::new(&p, &Road::default(), &band, Method::Exact).unwrap().used_quadrature);
+    }
+}
