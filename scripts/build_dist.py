@@ -66,6 +66,7 @@ ROOT = Path(__file__).resolve().parent.parent
 WWW = ROOT / "www"
 CONFIG = ROOT / "wasm-pack.toml"
 EMBED_JS = ROOT / "scripts" / "dist-embed.js"
+EMBED_CSS = ROOT / "scripts" / "dist-embed.css"  # the embedded pages' <details> (embed_site_pages)
 DEFAULT_OUT = ROOT / "dist" / "halfcar.html"
 WORKER_ENTRY = WWW / "js" / "worker.js"
 # The wasm-bindgen module the sources import (the web build's output path).
@@ -419,30 +420,28 @@ def local_ref(value: str) -> bool:
     return value.startswith(("#", "data:", "blob:")) or value == ""
 
 
+def stylesheet(path: Path) -> str:
+    """A stylesheet's text, to be inlined in <style>: it may reference no other file."""
+    css = path.read_text(encoding="utf-8").replace("\r\n", "\n")
+    if re.search(r"@import|url\(\s*['\"]?(?!data:|#)", css, re.I):
+        fail(f"{rel(path)} imports or references other files (url()/@import): cannot inline it")
+    if re.search(r"</style", css, re.I):
+        fail(f"{rel(path)} contains '</style'")
+    return f"/* ---- {rel(path)} */\n{css.strip()}\n"
+
+
 def inline_stylesheets(page: str) -> tuple[str, list[str]]:
+    """Every <link rel="stylesheet"> of the page removed, and its text."""
     styles: list[str] = []
 
     def repl(m: re.Match) -> str:
         href = attr(m[0], "href")
         if not href or local_ref(href):
             fail(f"www/index.html: unexpected stylesheet link {m[0]!r}")
-        css = (WWW / href).read_text(encoding="utf-8").replace("\r\n", "\n")
-        if re.search(r"@import|url\(\s*['\"]?(?!data:|#)", css, re.I):
-            fail(f"www/{href} imports or references other files (url()/@import): cannot inline it")
-        if re.search(r"</style", css, re.I):
-            fail(f"www/{href} contains '</style'")
-        styles.append(f"/* ---- www/{href} */\n{css.strip()}\n")
+        styles.append(stylesheet(WWW / href))
         return ""
 
     return STYLESHEET_RE.sub(repl, page), styles
-
-
-DOC_CSS = """/* ---- pages of the site embedded by scripts/build_dist.py */
-.offline-doc{margin:1rem 0;border:1px solid #bbb;border-radius:4px;padding:.4rem .9rem;background:#fff}
-.offline-doc>summary{cursor:pointer;font-weight:600}
-.offline-doc table{border-collapse:collapse;font-size:.9rem}.offline-doc th,.offline-doc td{border:1px solid #bbb;padding:.2rem .45rem}
-.offline-doc pre{background:#f3f3f3;padding:.6rem;overflow:auto}
-"""
 
 
 def embed_site_pages(page: str) -> str:
@@ -588,7 +587,7 @@ def build(out: Path, check: bool) -> None:
         "form-action 'none'",
     ])
     head_extra = (f"<meta http-equiv=\"Content-Security-Policy\" content=\"{csp}\">\n"
-                  f"  <style>\n{''.join(styles)}{DOC_CSS}</style>\n")
+                  f"  <style>\n{''.join(styles)}{stylesheet(EMBED_CSS)}</style>\n")
     m = re.search(r"<meta charset=\"utf-8\">\n", page, re.I)
     if not m:
         fail("www/index.html: no <meta charset=\"utf-8\"> to put the policy after")
