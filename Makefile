@@ -21,7 +21,7 @@ E2E_DIR := tests/e2e
 # The e2e test files, if any (node_modules excluded).
 E2E_TESTS = $(shell find $(E2E_DIR) -name node_modules -prune -o -name '*.test.mjs' -print 2>/dev/null | sort)
 
-.PHONY: audit help setup setup-wasm setup-lint lint build dist serve test test-native test-wasm test-e2e bench clean distclean
+.PHONY: audit help setup setup-wasm setup-npm setup-lint lint build dist serve test test-native test-wasm test-e2e bench clean distclean
 
 help:
 	@sed -n '3,7p' Makefile | sed 's/^# \{0,1\}//'
@@ -33,6 +33,9 @@ setup:            # everything: wasm tool chain, Chromium, npm packages
 
 setup-wasm:       # only what the wasm build needs
 	bash scripts/setup.sh wasm
+
+setup-npm:        # only the npm packages (`make dist` bundles the page with Rollup)
+	bash scripts/setup.sh npm
 
 setup-lint:       # only what `make lint` needs (the wasm target, the npm packages)
 	bash scripts/setup.sh lint
@@ -53,7 +56,7 @@ build: setup-wasm # wasm-pack builds from wasm-pack.toml -> www/ is the whole si
 	$(PYTHON) scripts/build.py
 	$(PYTHON) scripts/build_docs.py
 
-dist: build       # dist/halfcar.html: the whole calculator in one file (opens from file://, offline)
+dist: setup-npm build  # dist/halfcar.html: the whole calculator in one file (opens from file://, offline)
 	$(PYTHON) scripts/build_dist.py
 
 serve: build

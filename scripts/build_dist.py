@@ -27,22 +27,42 @@ and a Content-Security-Policy <meta> that allows exactly these scripts (by
 their SHA-256), WebAssembly compilation, Blob workers and inline styles, and
 no request of any kind (default-src 'none', connect-src 'none').
 
-How the bundling works, and why this way: a small dependency-ordered bundler
-below, in the standard library, instead of esbuild or rollup. The app's
-modules are plain ES modules with static `import ... from './x.js'` lines and
-`export` declarations at the start of a line, no cycles, no dynamic import,
-no top-level await. Each module becomes a function scope that returns its
-exports; its imports become `const` bindings of the modules before it (in
-dependency order, each module evaluated once); `../pkg/halfcar.js` maps to
-the no-modules glue's `wasm_bindgen` (which is both the init function and the
-namespace of the exports); `import.meta.url` (only in app.js's served-page
-path, which HALFCAR_EMBED bypasses) becomes `location.href`. Anything else of
-module syntax is an error here, not a silent mis-bundle, and `node --check`
-parses the result as a classic script. This keeps the tool chain without npm
-build dependencies (nothing to pin, audit or download beyond the tests'
-playwright-core) and the output readable: the bundle is the sources, in order.
+The bundles are made by scripts/dist-bundle.mjs with Rollup (npm
+@rollup/wasm-node, pinned in package-lock.json; its parser is WebAssembly,
+no native binary): any well-formed graph of ES modules, each evaluated once
+in dependency order, comments kept and nothing tree-shaken, so the bundle
+reads as the sources. `../pkg/halfcar.js` becomes the no-modules glue's
+global `wasm_bindgen` (the init function, with the exports as properties;
+an import of a name the web glue does not export fails the build), and
+`import.meta.url` (only on app.js's served-page path, which HALFCAR_EMBED
+bypasses) becomes `location.href`. A vendored library's LICENSE goes at the
+top of the bundle that contains it. What no bundler does stays here: the
+page's stylesheets and scripts inlined, the CSP hashes, the embedded site
+pages, the syntax check of each inlined script (as a classic script, in one
+Node.js process) and the check that nothing outside the file is referenced.
 
-Standard library only (Python >= 3.11 for tomllib).
+Why Rollup, measured on this project (2 shared cores, alternating runs,
+medians; `node --test tests/e2e/dist.test.mjs` passes with each):
+
+                                 build_dist.py   make dist   dist/halfcar.html
+  a lexer of our own (Python)       0.95 s        2.06 s       1 367 859 B
+  Rollup 4.68.4                     1.03 s        2.17 s       1 381 272 B
+  esbuild-wasm 0.28.2             3.9 x lexer   2.1 x lexer    1 341 888 B
+
+(7 rounds at load 2.2-2.9; esbuild's ratios from 5 rounds of all three at
+load 5-9, where Rollup was 1.6 x and 1.15 x.) esbuild-wasm compiles its
+11 MB Go-built WebAssembly in every run (1.7 s to bundle, Rollup 0.8 s, the
+lexer 0.55 s); Rollup is also the smaller install (3.6 MB against 14 MB)
+and maps the glue to its global without a plugin. The lexer is 0.1 s faster
+but fails on valid modules: of 17 module forms tried one at a time (all in
+the corpus of tests/e2e/dist-bundle.test.mjs) it bundled 8 correctly,
+refused 8 (a regular expression holding a quote after `)`, `i++ / 2`,
+`export let`, `export default <expression>`, re-exports, destructuring
+exports, cycles) and mis-bundled one silently (`export const a = 1, b = 2`
+exported only `a`); Rollup and esbuild bundled all 17 as Node runs them.
+
+Standard library only (Python >= 3.11 for tomllib), and Node.js 20+ with the
+npm packages of package.json (`make dist` installs them).
 """
 
 from __future__ import annotations
@@ -51,12 +71,11 @@ import argparse
 import base64
 import hashlib
 import html
-import posixpath
+import json
 import re
 import shutil
 import subprocess
 import sys
-import tempfile
 import tomllib
 from html.parser import HTMLParser
 from pathlib import Path
@@ -67,6 +86,8 @@ WWW = ROOT / "www"
 CONFIG = ROOT / "wasm-pack.toml"
 EMBED_JS = ROOT / "scripts" / "dist-embed.js"
 EMBED_CSS = ROOT / "scripts" / "dist-embed.css"  # the embedded pages' <details> (embed_site_pages)
+BUNDLE_JS = ROOT / "scripts" / "dist-bundle.mjs"
+VENDOR = WWW / "vendor"
 DEFAULT_OUT = ROOT / "dist" / "halfcar.html"
 WORKER_ENTRY = WWW / "js" / "worker.js"
 # The wasm-bindgen module the sources import (the web build's output path).
@@ -117,276 +138,32 @@ def no_modules_package() -> tuple[Path, Path]:
 # --------------------------------------------------------------------------
 # the bundler
 
-IDENT = r"[A-Za-z_$][\w$]*"
-# `import <clause> from '<spec>';` (the clause may span lines: `{ a,\n b }`)
-IMPORT_FROM_RE = re.compile(r"^import\s+(?P<clause>[\w$*{}\s,]+?)\s+from\s*(?P<q>['\"])(?P<spec>[^'\"\n]+)(?P=q)[ \t]*;?", re.M)
-IMPORT_BARE_RE = re.compile(r"^import\s*(?P<q>['\"])(?P<spec>[^'\"\n]+)(?P=q)[ \t]*;?", re.M)
-EXPORT_DECL_RE = re.compile(rf"^export\s+(?P<default>default\s+)?(?P<kind>(?:async\s+)?function\s*\*?|class|const)\s+(?P<name>{IDENT})", re.M)
-EXPORT_LIST_RE = re.compile(r"^export\s*\{(?P<list>[^}]*)\}[ \t]*;?", re.M)
-ANY_EXPORT_RE = re.compile(r"^export\b.*", re.M)
+
+def node_binary() -> str:
+    node = shutil.which("node")
+    if not node:
+        fail("node is not on PATH: the single-file build bundles the page's modules with Node.js (20+)")
+    return node
 
 
-# Words after which a `/` starts a regular expression, not a division.
-REGEX_AFTER_WORDS = {"return", "typeof", "instanceof", "in", "of", "new", "delete", "void", "throw",
-                     "case", "do", "else", "yield", "await", "export", "default"}
-
-
-def code_line_starts(src: str, where: str) -> set[int]:
-    """Offsets of the lines that start in code, not inside a comment, string,
-    template literal or regular expression: only there can an `import` or
-    `export` statement begin. A small lexer; `/` after `)` is taken as a
-    division (the usual heuristic), and `node --check` of the result catches
-    what a mistake here would break."""
-    starts = {0}
-    n = len(src)
-    i = 0
-    depth = 0
-    templates: list[int] = []  # brace depth at each open `${`
-    last = ""  # "id", "kw", "num", "str" or the last punctuator
-
-    def skip_template(i: int) -> int:
-        """From inside a template's text to its end (after '`') or into a `${` (after it)."""
-        nonlocal depth
-        while i < n:
-            ch = src[i]
-            if ch == "\\":
-                i += 2
-            elif ch == "`":
-                return i + 1
-            elif src.startswith("${", i):
-                templates.append(depth)
-                depth += 1
-                return i + 2
-            else:
-                i += 1
-        fail(f"{where}: unterminated template literal")
-
-    while i < n:
-        c = src[i]
-        if c == "\n":
-            starts.add(i + 1)
-            i += 1
-        elif c in " \t\r\f\v\ufeff":
-            i += 1
-        elif src.startswith("//", i):
-            j = src.find("\n", i)
-            i = n if j < 0 else j
-        elif src.startswith("/*", i):
-            j = src.find("*/", i + 2)
-            if j < 0:
-                fail(f"{where}: unterminated comment")
-            i = j + 2
-        elif c in "'\"":
-            j = i + 1
-            while j < n and src[j] != c:
-                if src[j] == "\n":
-                    fail(f"{where}: unterminated string at offset {i}")
-                j += 2 if src[j] == "\\" else 1
-            i = j + 1
-            last = "str"
-        elif c == "`":
-            i = skip_template(i + 1)
-            last = "str"
-        elif c == "/":
-            if last in ("id", "num", "str") or last in (")", "]"):
-                i += 1
-                last = "/"
-                continue
-            j = i + 1
-            in_class = False
-            while j < n and src[j] != "\n":
-                ch = src[j]
-                if ch == "\\":
-                    j += 2
-                    continue
-                if ch == "[":
-                    in_class = True
-                elif ch == "]":
-                    in_class = False
-                elif ch == "/" and not in_class:
-                    break
-                j += 1
-            if j >= n or src[j] != "/":
-                fail(f"{where}: cannot read the regular expression at offset {i}")
-            j += 1
-            while j < n and (src[j].isalnum() or src[j] in "_$"):
-                j += 1
-            i = j
-            last = "str"
-        elif c.isalpha() or c in "_$" or ord(c) > 127:
-            m = re.compile(r"[\w$]+").match(src, i)
-            word = m[0]
-            i = m.end()
-            last = "kw" if word in REGEX_AFTER_WORDS else "id"
-        elif c.isdigit() or (c == "." and i + 1 < n and src[i + 1].isdigit()):
-            m = re.compile(r"[\w.]+(?:[eE][+-]\d+)?").match(src, i)
-            i = m.end()
-            last = "num"
-        else:
-            if c == "{":
-                depth += 1
-            elif c == "}":
-                depth -= 1
-                if templates and depth == templates[-1]:
-                    templates.pop()
-                    i = skip_template(i + 1)
-                    last = "str"
-                    continue
-            i += 1
-            last = c
-    if depth != 0 or templates:
-        fail(f"{where}: the bundler's lexer lost track of the braces (depth {depth} at the end)")
-    return starts
-
-
-def sub_in_code(pattern: re.Pattern, repl, src: str, where: str) -> str:
-    """pattern.sub(repl, src), only for matches that start a line of code."""
-    starts = code_line_starts(src, where)
-    return pattern.sub(lambda m: repl(m) if m.start() in starts else m[0], src)
-
-
-def search_in_code(pattern: re.Pattern, src: str, where: str) -> re.Match | None:
-    starts = code_line_starts(src, where)
-    return next((m for m in pattern.finditer(src) if m.start() in starts), None)
-
-
-class Bundler:
-    """Bundles ES modules into one classic script (see the module docstring)."""
-
-    def __init__(self, externals: dict[Path, str]):
-        self.externals = {p.resolve(): expr for p, expr in externals.items()}
-        self.var: dict[Path, str] = {}
-        self.order: list[tuple[Path, str]] = []  # (path, wrapped code), dependencies first
-        self.visiting: list[Path] = []
-        self.licences: list[Path] = []  # LICENSE files of the vendored libraries bundled
-
-    def bundle(self, entries: list[Path]) -> str:
-        for e in entries:
-            self._add(e.resolve(), entry=True)
-        names = ", ".join(rel(e) for e in entries)
-        parts = [f"// Bundle of {names} (generated by scripts/build_dist.py from the www/ sources; do not edit).\n"]
-        for lic in self.licences:
-            text = lic.read_text(encoding="utf-8").strip()
-            if "*/" in text:
-                fail(f"{rel(lic)} contains '*/'")
-            parts.append(f"/* {rel(lic)} (bundled below):\n\n{text}\n*/\n")
-        parts.append("(function () {\n'use strict';\n")
-        parts += [code for _, code in self.order]
-        parts.append("})();\n")
-        return "".join(parts)
-
-    def _add(self, path: Path, entry: bool = False) -> str:
-        if path in self.externals:
-            return self.externals[path]
-        if path in self.visiting:
-            cycle = " -> ".join(rel(p) for p in self.visiting[self.visiting.index(path):] + [path])
-            fail(f"import cycle (not supported by the bundler): {cycle}")
-        if path in self.var:
-            return self.var[path]
-        if not path.is_file():
-            fail(f"{rel(path)}: no such module")
-        self.visiting.append(path)
-        src = path.read_text(encoding="utf-8").replace("\r\n", "\n")
-        lic = path.parent / "LICENSE"
-        if (WWW / "vendor") in path.parents and lic.is_file() and lic not in self.licences:
-            self.licences.append(lic)
-        where = rel(path)
-
-        def resolve(spec: str) -> Path:
-            if not spec.startswith(("./", "../")):
-                fail(f"{where}: import of '{spec}': only relative imports can be bundled")
-            return Path(posixpath.normpath(posixpath.join(path.parent.as_posix(), spec))).resolve()
-
-        def import_from(m: re.Match) -> str:
-            dep = resolve(m["spec"])
-            ns = self._add(dep)
-            default = ns if dep in self.externals else f"{ns}.default"
-            return "; ".join(import_bindings(m["clause"], ns, default, where)) + ";"
-
-        def import_bare(m: re.Match) -> str:
-            self._add(resolve(m["spec"]))
-            return f"/* import '{m['spec']}' */"
-
-        code = sub_in_code(IMPORT_FROM_RE, import_from, src, where)
-        code = sub_in_code(IMPORT_BARE_RE, import_bare, code, where)
-        leftover = search_in_code(re.compile(r"^import\s*[\w$*{'\"]", re.M), code, where)
-        if leftover:
-            fail(f"{where}: cannot bundle this import: {code[leftover.start():].splitlines()[0]!r}")
-
-        exports: dict[str, str] = {}
-
-        def export_decl(m: re.Match) -> str:
-            if m["default"]:
-                if m["kind"] == "const":
-                    fail(f"{where}: 'export default const' is not JavaScript")
-                exports["default"] = m["name"]
-            else:
-                exports[m["name"]] = m["name"]
-            return f"{m['kind']} {m['name']}"
-
-        def export_list(m: re.Match) -> str:
-            for part in m["list"].split(","):
-                part = part.strip()
-                if not part:
-                    continue
-                pm = re.fullmatch(rf"({IDENT})(?:\s+as\s+({IDENT}))?", part)
-                if not pm:
-                    fail(f"{where}: cannot bundle the export {part!r}")
-                exports[pm[2] or pm[1]] = pm[1]
-            return ""
-
-        code = sub_in_code(EXPORT_DECL_RE, export_decl, code, where)
-        code = sub_in_code(EXPORT_LIST_RE, export_list, code, where)
-        leftover = search_in_code(ANY_EXPORT_RE, code, where)
-        if leftover:
-            fail(f"{where}: cannot bundle this export (supported: export function/class/const NAME, "
-                 f"export default function/class NAME, export {{ a as b }}): {leftover[0]!r}")
-        code = code.replace("import.meta.url", "location.href")
-
-        self.visiting.pop()
-        if entry:
-            wrapped = f"// ---- {where} (entry)\n(function () {{\n{code.rstrip()}\n}})();\n"
-            self.var[path] = "undefined"
-        else:
-            var = f"__halfcar_m{len(self.var) + 1}"
-            self.var[path] = var
-            members = ", ".join(f"{k}: {v}" if k.isidentifier() else f"'{k}': {v}" for k, v in exports.items())
-            wrapped = (f"// ---- {where}\nconst {var} = (function () {{\n{code.rstrip()}\n"
-                       f"return Object.freeze({{ __proto__: null{', ' if members else ''}{members} }});\n}})();\n")
-        self.order.append((path, wrapped))
-        return self.var[path]
-
-
-def import_bindings(clause: str, ns: str, default: str, where: str) -> list[str]:
-    """`X, * as Y` / `{ a, b as c }` / ... -> const declarations."""
-    c = " ".join(clause.split())
-    out = []
-    m = re.match(rf"^({IDENT})\s*(?:,\s*(.*))?$", c)
-    if m and not c.startswith(("{", "*")):
-        out.append(f"const {m[1]} = {default}")
-        c = (m[2] or "").strip()
-    if c.startswith("*"):
-        m = re.fullmatch(rf"\*\s*as\s+({IDENT})", c)
-        if not m:
-            fail(f"{where}: cannot bundle the import clause {clause!r}")
-        out.append(f"const {m[1]} = {ns}")
-    elif c.startswith("{"):
-        m = re.fullmatch(r"\{(.*)\}", c)
-        if not m:
-            fail(f"{where}: cannot bundle the import clause {clause!r}")
-        names = []
-        for part in m[1].split(","):
-            part = part.strip()
-            if not part:
-                continue
-            pm = re.fullmatch(rf"({IDENT})(?:\s+as\s+({IDENT}))?", part)
-            if not pm:
-                fail(f"{where}: cannot bundle the import {part!r}")
-            names.append(f"{pm[1]}: {pm[2]}" if pm[2] else pm[1])
-        out.append(f"const {{ {', '.join(names)} }} = {ns}")
-    elif c:
-        fail(f"{where}: cannot bundle the import clause {clause!r}")
-    return out
+def bundle(scripts: list[list[Path]]) -> list[str]:
+    """One classic script per list of entry modules (evaluated in that order),
+    by scripts/dist-bundle.mjs (Rollup): the glue import becomes the
+    no-modules glue's global, a vendored library's LICENSE goes with it."""
+    cmd = [node_binary(), str(BUNDLE_JS), "--global", f"{GLUE_IMPORT}={GLUE_GLOBAL}", "--licences", str(VENDOR),
+           *("+".join(str(e) for e in entries) for entries in scripts)]
+    r = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
+    for line in r.stderr.splitlines():
+        print(f"build_dist: {line}", file=sys.stderr, flush=True)
+    if r.returncode != 0:
+        fail(f"bundling failed ({rel(BUNDLE_JS)})")
+    try:
+        bundles = json.loads(r.stdout)["bundles"]
+    except (ValueError, KeyError) as e:
+        fail(f"{rel(BUNDLE_JS)} printed no bundles: {e}")
+    if len(bundles) != len(scripts):
+        fail(f"{rel(BUNDLE_JS)} returned {len(bundles)} bundles for {len(scripts)} scripts")
+    return [b["code"].replace("\r\n", "\n") for b in bundles]
 
 
 # --------------------------------------------------------------------------
@@ -442,6 +219,8 @@ def inline_stylesheets(page: str) -> tuple[str, list[str]]:
         return ""
 
     return STYLESHEET_RE.sub(repl, page), styles
+
+
 
 
 def embed_site_pages(page: str) -> str:
@@ -524,18 +303,27 @@ def external_refs(doc: str) -> list[str]:
     return bad
 
 
-def node_check(code: str, what: str) -> None:
-    """Parse `code` as a classic script with Node.js (when it is on PATH)."""
-    node = shutil.which("node")
-    if not node:
-        say(f"node is not on PATH: {what} not syntax-checked")
-        return
-    with tempfile.TemporaryDirectory() as d:
-        f = Path(d) / "bundle.cjs"
-        f.write_text(code, encoding="utf-8")
-        r = subprocess.run([node, "--check", str(f)], capture_output=True, text=True)
+# Compiles each text as a classic script (vm.Script: the goal of an inline
+# <script>), runs none of them.
+CHECK_JS = r"""
+const vm = require('node:vm');
+const scripts = JSON.parse(require('node:fs').readFileSync(0, 'utf8'));
+for (const [name, text] of Object.entries(scripts)) {
+  try {
+    new vm.Script(text, { filename: name });
+  } catch (e) {
+    console.error(`${name}: ${String(e.stack).split('\n').slice(0, 6).join('\n')}`);
+    process.exitCode = 1;
+  }
+}
+"""
+
+
+def check_scripts(scripts: dict[str, str]) -> None:
+    """Each of `scripts` (name -> text) parses as a classic script (Node.js, one process)."""
+    r = subprocess.run([node_binary(), "-e", CHECK_JS], input=json.dumps(scripts), capture_output=True, text=True)
     if r.returncode != 0:
-        fail(f"{what} is not a valid classic script:\n{r.stderr.strip()}")
+        fail(f"not a valid classic script:\n{r.stderr.strip()}")
 
 
 def build(out: Path, check: bool) -> None:
@@ -563,17 +351,14 @@ def build(out: Path, check: bool) -> None:
     page, styles = inline_stylesheets(page)
     page = embed_site_pages(page)
 
-    externals = {GLUE_IMPORT: GLUE_GLOBAL}
-    app = Bundler(externals).bundle(entries)
-    worker = Bundler(externals).bundle([WORKER_ENTRY])
+    app, worker = bundle([entries, [WORKER_ENTRY]])
     embed = EMBED_JS.read_text(encoding="utf-8").replace("\r\n", "\n")
     main_script = inline_script_text(f"{embed}\n{app}", "the app bundle")
     glue_script = inline_script_text(glue, rel(glue_path))
     worker_script = inline_script_text(worker, "the worker bundle")
     if check:
-        node_check(main_script, "the app bundle")
-        node_check(f"{glue}\n;\n{worker}", "the worker script")
-        node_check(glue, rel(glue_path))
+        check_scripts({"the app bundle": main_script, "the worker script (glue + worker bundle)": f"{glue}\n;\n{worker}",
+                       rel(glue_path): glue})
 
     csp = "; ".join([
         "default-src 'none'",
@@ -622,7 +407,7 @@ def build(out: Path, check: bool) -> None:
 def main() -> None:
     ap = argparse.ArgumentParser(description="Assemble dist/halfcar.html, the single-file calculator.")
     ap.add_argument("--out", type=Path, default=DEFAULT_OUT, help="output file (default: %(default)s)")
-    ap.add_argument("--no-check", action="store_true", help="skip the `node --check` of the bundles")
+    ap.add_argument("--no-check", action="store_true", help="skip the syntax check of the inlined scripts")
     args = ap.parse_args()
     build(args.out.resolve(), check=not args.no_check)
 

@@ -2,14 +2,16 @@
 # Install what halfcar's build and tests need; skip what is already there.
 #
 #   scripts/setup.sh            everything (what `make setup` / `make test` run)
-#   scripts/setup.sh wasm       only the Rust -> wasm tool chain (`make build`)
+#   scripts/setup.sh wasm       only the Rust -> wasm tool chain (`make build`, `make serve`)
+#   scripts/setup.sh npm        only the npm packages (`make dist` bundles with Rollup)
 #   scripts/setup.sh lint       only what `make lint` needs (wasm target, npm packages)
 #   scripts/setup.sh --dry-run  say what would be installed, install nothing
 #
 # Idempotent: on a machine where everything is present it only checks and
 # takes a few seconds. It never downloads prebuilt binaries from outside the
 # package registries: wasm-pack and wasm-bindgen-cli come from crates.io
-# (`cargo install`), Chromium from Debian, ESLint and playwright-core from npm.
+# (`cargo install`), Chromium from Debian, ESLint, Rollup and playwright-core
+# from npm.
 set -euo pipefail
 
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -23,9 +25,9 @@ what=all
 dry=0
 for arg in "$@"; do
   case "$arg" in
-    all | wasm | lint) what="$arg" ;;
+    all | wasm | npm | lint) what="$arg" ;;
     --dry-run | -n) dry=1 ;;
-    -h | --help) sed -n '2,12p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h | --help) sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "setup: unknown argument '$arg' (try --help)" >&2; exit 2 ;;
   esac
 done
@@ -38,10 +40,11 @@ run() {
   if [ "$dry" = 0 ]; then "$@"; fi
 }
 
-# --- npm packages (package.json at the root: ESLint, playwright-core; no
-# native binaries, no browser download) --------------------------------------
+# --- npm packages (package.json at the root: ESLint, Rollup as
+# @rollup/wasm-node, playwright-core; no native binaries, no browser
+# download) --------------------------------------------------------------------
 npm_packages() {
-  command -v node >/dev/null || die "'node' is not on PATH (Node.js 20+ is needed for the lint and the tests)"
+  command -v node >/dev/null || die "'node' is not on PATH (Node.js 20+ is needed for make dist, the lint and the tests)"
   command -v npm >/dev/null || die "'npm' is not on PATH"
   local stamp=node_modules/.package-lock.json   # npm's own record of node_modules
   if [ -f "$stamp" ] && [ "$stamp" -nt package.json ] && [ "$stamp" -nt package-lock.json ]; then
@@ -51,6 +54,12 @@ npm_packages() {
     if [ "$dry" = 0 ]; then touch "$stamp"; fi
   fi
 }
+
+if [ "$what" = npm ]; then
+  npm_packages
+  log "done (npm packages)"
+  exit 0
+fi
 
 for tool in cargo rustup python3; do
   command -v "$tool" >/dev/null || die "'$tool' is not on PATH (install Rust with rustup, and Python 3.11+)"
