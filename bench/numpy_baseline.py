@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The NumPy/SciPy baseline of the performance issue: what a user would write
+"""The NumPy/SciPy baseline of the performance targets: what a user would write
 instead of halfcar, vectorised over samples and frequencies.
 
 Same model and outputs as halfcar's modal method (README "How it computes"):

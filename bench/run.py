@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""`make bench`: every benchmark of the performance issue in one run, one table.
+"""`make bench`: every benchmark of halfcar's performance targets in one run, one table.
 
     python3 bench/run.py [--quick] [--skip criterion,cli,node,browser,numpy] [--out bench/results.md]
 
