@@ -7,8 +7,9 @@ For every [[build]] entry this runs
         --no-opt --mode no-install <repo root>
 
 (--out-dir is relative to the crate, which is the repository root), then,
-if [wasm_opt] is enabled and a recent enough wasm-opt is on PATH, runs
-wasm-opt over the produced <out_name>_bg.wasm with the configured flags.
+if [wasm_opt] is enabled and a recent enough wasm-opt is found (the npm
+package binaryen's node_modules/.bin/wasm-opt, else one on PATH), runs it
+over the produced <out_name>_bg.wasm with the configured flags.
 
 wasm-pack's own tool downloads are off (--mode no-install, --no-opt): the
 matching wasm-bindgen CLI must already be on PATH, which scripts/setup.sh
@@ -140,23 +141,35 @@ def check_tools(dry_run: bool) -> None:
             fail(f"{p}; run `make setup` (scripts/setup.sh) first")
 
 
-def wasm_opt_binary(opt: dict) -> str | None:
-    """Path of a usable wasm-opt, or None (with a notice saying why)."""
-    path = shutil.which("wasm-opt")
-    if path is None:
-        say("wasm_opt.enabled but no wasm-opt on PATH: skipping wasm-opt")
-        return None
+def wasm_opt_version(path: str) -> int | None:
+    """The version number that `wasm-opt --version` prints ('wasm-opt version 132 (...)')."""
     try:
-        out = subprocess.run([path, "--version"], capture_output=True, text=True, timeout=30).stdout
-    except (OSError, subprocess.SubprocessError) as e:
-        say(f"cannot run {path} ({e}): skipping wasm-opt")
+        out = subprocess.run([path, "--version"], capture_output=True, text=True, timeout=60).stdout
+    except (OSError, subprocess.SubprocessError):
         return None
     m = re.search(r"version\s+(\d+)", out)
-    version = int(m.group(1)) if m else 0
-    if version < int(opt["min_version"]):
-        say(f"{path} is version {version or '?'} < {opt['min_version']}: skipping wasm-opt")
+    return int(m.group(1)) if m else None
+
+
+def wasm_opt_binary(opt: dict) -> str | None:
+    """Path of a usable wasm-opt, or None (with a notice saying why).
+
+    The npm package `binaryen` (node_modules/.bin/wasm-opt: binaryen built to
+    WebAssembly, run by Node.js; no native binary) comes first, then a
+    wasm-opt on PATH; the first at least min_version is used."""
+    candidates = [str(p) for p in [ROOT / "node_modules" / ".bin" / "wasm-opt"] if p.exists()]
+    if shutil.which("wasm-opt"):
+        candidates.append(shutil.which("wasm-opt"))
+    if not candidates:
+        say("wasm_opt.enabled but no wasm-opt (npm install --save-dev --save-exact binaryen, or on PATH): skipping wasm-opt")
         return None
-    return path
+    for path in candidates:
+        version = wasm_opt_version(path)
+        if version is not None and version >= int(opt["min_version"]):
+            return path
+        say(f"{path} is version {version or '?'} < {opt['min_version']}: not used")
+    say("no recent enough wasm-opt: skipping wasm-opt")
+    return None
 
 
 # --------------------------------------------------------------------------
