@@ -55,7 +55,7 @@ load 5-9, where Rollup was 1.6 x and 1.15 x.) esbuild-wasm compiles its
 lexer 0.55 s); Rollup is also the smaller install (3.6 MB against 14 MB)
 and maps the glue to its global without a plugin. The lexer is 0.1 s faster
 but fails on valid modules: of 17 module forms tried one at a time (all in
-the corpus of tests/e2e/dist-bundle.test.mjs) it bundled 8 correctly,
+the corpus of tests/js/dist-bundle.test.mjs) it bundled 8 correctly,
 refused 8 (a regular expression holding a quote after `)`, `i++ / 2`,
 `export let`, `export default <expression>`, re-exports, destructuring
 exports, cycles) and mis-bundled one silently (`export const a = 1, b = 2`

@@ -6,19 +6,20 @@
 // module syntax inside strings), every form of import and export, cycles,
 // dynamic import, import.meta.url, the wasm-bindgen glue read from its
 // global, several entries in one script, vendored licences, and the errors.
-// No browser: Node only.
+// No browser: Node and the npm packages (Rollup) only.
 //
-//   node --test tests/e2e/dist-bundle.test.mjs     (`make test` runs it with the other e2e tests)
+//   node --test tests/js/dist-bundle.test.mjs     (`make test-js`, part of `make test`)
 
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { spawnSync } from 'node:child_process';
 import { mkdirSync, mkdtempSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
-import { dirname, join } from 'node:path';
-import { pathToFileURL } from 'node:url';
+import { dirname, join, resolve } from 'node:path';
+import { fileURLToPath, pathToFileURL } from 'node:url';
 import vm from 'node:vm';
-import { ROOT } from './helpers.mjs';
+
+const ROOT = resolve(dirname(fileURLToPath(import.meta.url)), '..', '..');
 
 const BUNDLER = join(ROOT, 'scripts', 'dist-bundle.mjs');
 
