@@ -80,8 +80,28 @@ function fakeWorker(bindings, { crashOn = () => false, maxDelay = 3, yields = fa
     terminate() { dead = true; },
   };
   const hooks = yields ? { pause: () => new Promise((r) => setTimeout(() => r(dead), 0)) } : {};
-  const server = createBatchServer(bindings, (data) => setTimeout(() => !dead && w.onmessage && w.onmessage({ data }), Math.random() * maxDelay), hooks);
+  const reply = fifo(maxDelay);
+  const server = createBatchServer(bindings, (data) => reply(() => !dead && w.onmessage && w.onmessage({ data })), hooks);
   return w;
+}
+
+/**
+ * Deliveries after random delays of up to `maxDelay` ms each, in the order
+ * they were sent, as a worker's messages reach the page. Timers alone would
+ * reorder them: those set during one long synchronous task (a study row on
+ * this shared thread) all start at the event loop's cached time, so their
+ * random delays, not their order, would decide which fires first.
+ */
+function fifo(maxDelay) {
+  const queue = [];
+  return (deliver) => {
+    const item = { deliver, ready: false };
+    queue.push(item);
+    setTimeout(() => {
+      item.ready = true;
+      while (queue.length && queue[0].ready) queue.shift().deliver();
+    }, Math.random() * maxDelay);
+  };
 }
 
 function collector(tag) {
