@@ -7,6 +7,7 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { createPool, createMainThreadExecutor, errorOf } from '../../www/js/pool.js';
 import { createBatchServer } from '../../www/js/batch-loop.js';
+import { fakeWorker } from './fake-worker.mjs';
 
 /** A core error as src/wasm.rs throws it. */
 function coreError(message, parts) {
@@ -29,18 +30,6 @@ function fakeBindings() {
     },
     intervalBounds() { throw coreError('k = 11: must be a number from 0 to 10', INVALID); },
   };
-}
-
-/** A Worker-like object running the real batch server on the test's thread. */
-function fakeWorker(bindings) {
-  const w = {
-    onmessage: null,
-    onerror: null,
-    postMessage(msg) { setTimeout(() => server.handle(msg), 0); },
-    terminate() {},
-  };
-  const server = createBatchServer(bindings, (data) => setTimeout(() => w.onmessage && w.onmessage({ data }), 0));
-  return w;
 }
 
 const sameParts = (e, parts) => Object.entries(parts).every(([k, v]) => e[k] === v);

@@ -6,6 +6,7 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { createPool, createMainThreadExecutor } from '../../www/js/pool.js';
 import { createBatchServer, studyUnit } from '../../www/js/batch-loop.js';
+import { fakeWorker, sleep } from './fake-worker.mjs';
 
 /** Bindings whose Runner makes a batch [runTag, index] per sample. */
 function fakeBindings() {
@@ -49,59 +50,6 @@ function fakeBindings() {
   };
   const bindings = b;
   return b;
-}
-
-const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
-
-/**
- * A Worker-like object: messages handled after a random delay; `crashOn(msg)` decides to die instead.
- * `yields`: a study row gives the thread back between its batches (these fake workers share the
- * test's thread, where real ones run beside it).
- */
-function fakeWorker(bindings, { crashOn = () => false, maxDelay = 3, yields = false } = {}) {
-  let dead = false;
-  let queue = Promise.resolve(); // messages wait for a study row, as in a worker
-  const w = {
-    onmessage: null,
-    onerror: null,
-    postMessage(msg) {
-      setTimeout(() => {
-        queue = queue.then(() => {
-          if (dead) return undefined;
-          if (crashOn(msg)) {
-            dead = true;
-            if (w.onerror) w.onerror({ message: `crash on batch ${msg.index}` });
-            return undefined;
-          }
-          return server.handle(msg);
-        });
-      }, Math.random() * maxDelay);
-    },
-    terminate() { dead = true; },
-  };
-  const hooks = yields ? { pause: () => new Promise((r) => setTimeout(() => r(dead), 0)) } : {};
-  const reply = fifo(maxDelay);
-  const server = createBatchServer(bindings, (data) => reply(() => !dead && w.onmessage && w.onmessage({ data })), hooks);
-  return w;
-}
-
-/**
- * Deliveries after random delays of up to `maxDelay` ms each, in the order
- * they were sent, as a worker's messages reach the page. Timers alone would
- * reorder them: those set during one long synchronous task (a study row on
- * this shared thread) all start at the event loop's cached time, so their
- * random delays, not their order, would decide which fires first.
- */
-function fifo(maxDelay) {
-  const queue = [];
-  return (deliver) => {
-    const item = { deliver, ready: false };
-    queue.push(item);
-    setTimeout(() => {
-      item.ready = true;
-      while (queue.length && queue[0].ready) queue.shift().deliver();
-    }, Math.random() * maxDelay);
-  };
 }
 
 function collector(tag) {

@@ -1,11 +1,10 @@
 // The pool's 'sobol' job kind without a browser: SobolRunner batches for
-// kind 'sobol', Runner batches otherwise (moved from
-// tests/e2e/sensitivity.test.mjs, which tests the Sensitivity view).
+// kind 'sobol', Runner batches otherwise.
 
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { createPool } from '../../www/js/pool.js';
-import { createBatchServer } from '../../www/js/batch-loop.js';
+import { fakeWorker } from './fake-worker.mjs';
 
 test('the pool runs SobolRunner batches for kind "sobol" and Runner batches otherwise', async () => {
   const made = [];
@@ -15,12 +14,7 @@ test('the pool runs SobolRunner batches for kind "sobol" and Runner batches othe
     Runner: class { constructor() { made.push('mc'); } runBatch(i) { return { index: i, count: 1, values: new Float64Array([0, i]), redraws: new Float64Array(12), quadratureFallbacks: 0, free() {} }; } free() {} },
     SobolRunner: class { constructor() { made.push('sobol'); } runBatch(i) { return { index: i, count: 2, values: new Float64Array([1, i]), free() {} }; } free() {} },
   };
-  const worker = () => {
-    const w = { onmessage: null, onerror: null, terminate() {} };
-    const server = createBatchServer(bindings, (data) => setTimeout(() => w.onmessage && w.onmessage({ data }), Math.random() * 2));
-    w.postMessage = (msg) => setTimeout(() => server.handle(msg), Math.random() * 2);
-    return w;
-  };
+  const worker = () => fakeWorker(bindings, { maxDelay: 2 });
   const pool = createPool({ createWorker: worker, createFallback: worker, module: null });
   for (const kind of ['sobol', undefined]) {
     const seen = new Map();

@@ -9,7 +9,8 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { accumulateStudy } from '../../www/js/study-scheduler.js';
 import { createPool, CancelledError } from '../../www/js/pool.js';
-import { createBatchServer, studyUnit } from '../../www/js/batch-loop.js';
+import { studyUnit } from '../../www/js/batch-loop.js';
+import { fakeWorker, sleep } from './fake-worker.mjs';
 
 const PER_BATCH = 10; // samples of every fake batch
 
@@ -80,37 +81,10 @@ function fakeBindings() {
   return b;
 }
 
-const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
-
-/**
- * A Worker-like object around the real batch loop: messages both ways after
- * a random delay, in order (as a worker's are); a message waits while a study
- * row runs, and the row yields between its batches (these workers share the
- * test's thread).
- */
-function fakeWorker(bindings, maxDelay = 3) {
-  let dead = false;
-  let inbox = Promise.resolve();
-  let outbox = Promise.resolve();
-  const w = {
-    onmessage: null,
-    onerror: null,
-    postMessage(msg) {
-      inbox = inbox.then(() => sleep(Math.random() * maxDelay)).then(() => (dead ? undefined : server.handle(msg)));
-    },
-    terminate() { dead = true; },
-  };
-  const post = (data) => {
-    outbox = outbox.then(() => sleep(Math.random() * maxDelay)).then(() => { if (!dead && w.onmessage) w.onmessage({ data }); });
-  };
-  const server = createBatchServer(bindings, post, { pause: () => sleep(0).then(() => dead) });
-  return w;
-}
-
 /** A pool over fake workers and the bindings those use. */
 function fakePool() {
   const inWorkers = fakeBindings();
-  const pool = createPool({ module: {}, createWorker: () => fakeWorker(inWorkers), createFallback: () => assert.fail('no fallback') });
+  const pool = createPool({ module: {}, createWorker: () => fakeWorker(inWorkers, { yields: true }), createFallback: () => assert.fail('no fallback') });
   return { pool, inWorkers };
 }
 
