@@ -309,10 +309,21 @@ pub fn outputs(method: Method) -> Vec<OutputInfo> {
         .collect()
 }
 
+/// What the evaluation of one vehicle reports besides its outputs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct SampleNotes {
+    /// The band integrals fell back to adaptive quadrature.
+    pub quadrature: bool,
+    /// The modal analysis coupled a cluster of close modes
+    /// ([`crate::modal::Coupling`]): the ζ outputs, and with the modal method
+    /// the mean squares, are then not eq. (14)'s decoupled ones.
+    pub modal_coupled: bool,
+}
+
 /// Evaluate one vehicle: write its outputs (in [`outputs`] order) into `out`,
 /// which holds [`n_outputs`] values. Returns whether the band integrals fell
-/// back to quadrature.
-pub fn evaluate(p: &ParamValues, road: &Road, band: &Band, method: Method, out: &mut [f64]) -> Result<bool> {
+/// back to quadrature and whether a cluster of close modes was coupled.
+pub fn evaluate(p: &ParamValues, road: &Road, band: &Band, method: Method, out: &mut [f64]) -> Result<SampleNotes> {
     let a = ResponseAnalysis::new(p, road, band, method)?;
     out[Quantity::Omega.columns()].copy_from_slice(&a.modal.omega_rad_s);
     out[Quantity::Zeta.columns()].copy_from_slice(&a.modal.zeta);
@@ -328,7 +339,7 @@ pub fn evaluate(p: &ParamValues, road: &Road, band: &Band, method: Method, out: 
     if let Some(bad) = out.iter().position(|x| !x.is_finite()) {
         return Err(Error::numerical(format!("output {}", outputs(method)[bad].key), "result is not finite"));
     }
-    Ok(a.used_quadrature)
+    Ok(SampleNotes { quadrature: a.used_quadrature, modal_coupled: a.modal_coupled() })
 }
 
 /// Outputs of one batch of samples.
@@ -346,6 +357,8 @@ pub struct BatchResult {
     pub redraws: [u64; N_PARAMS],
     /// Samples whose band integrals used the quadrature fallback.
     pub quadrature_fallbacks: u64,
+    /// Samples whose modal analysis coupled a cluster of close modes.
+    pub modal_coupled: u64,
 }
 
 impl RunSpec {
@@ -371,6 +384,7 @@ impl RunSpec {
         let mut row = vec![0.0; n_out];
         let mut redraws = [0u64; N_PARAMS];
         let mut fallbacks = 0;
+        let mut coupled = 0;
         let streams = SampleStreams::new(self.seed);
         for k in 0..count {
             let i = (start + k) as u64;
@@ -378,14 +392,15 @@ impl RunSpec {
             for (t, x) in redraws.iter_mut().zip(r) {
                 *t += u64::from(x);
             }
-            let fell_back =
+            let notes =
                 evaluate(&p, &self.road, &self.band, self.method, &mut row).map_err(|e| annotate_sample(e, i, &p))?;
-            fallbacks += u64::from(fell_back);
+            fallbacks += u64::from(notes.quadrature);
+            coupled += u64::from(notes.modal_coupled);
             for (c, &x) in row.iter().enumerate() {
                 values[c * count + k] = x;
             }
         }
-        Ok(BatchResult { index, count, values, redraws, quadrature_fallbacks: fallbacks })
+        Ok(BatchResult { index, count, values, redraws, quadrature_fallbacks: fallbacks, modal_coupled: coupled })
     }
 
     /// Run every batch on `threads` native threads and accumulate in batch
@@ -458,6 +473,7 @@ pub struct Accumulator {
     kept: Vec<Vec<f64>>,
     redraws: [u64; N_PARAMS],
     fallbacks: u64,
+    coupled: u64,
     merged_samples: u64,
     /// Quantiles and histogram counts of the kept samples, with the number
     /// of kept samples they were computed from. Once the keep cap is reached
@@ -485,6 +501,10 @@ pub struct RunSummary {
     pub redraws: BTreeMap<String, u64>,
     /// Samples whose band integrals used the adaptive-quadrature fallback.
     pub quadrature_fallbacks: u64,
+    /// Samples whose modal analysis coupled a cluster of close modes
+    /// (ε_g above [`crate::modal::cluster::COUPLING_ONSET`]): their ζ, and
+    /// with the modal method their mean squares, are not eq. (14)'s decoupled ones.
+    pub modal_coupled: u64,
     /// Samples used for quantiles (at most [`KEEP_CAP`]).
     pub quantile_samples: u64,
 }
@@ -505,6 +525,7 @@ impl Accumulator {
             kept: (0..n).map(|_| Vec::with_capacity((spec.samples as usize).min(KEEP_CAP))).collect(),
             redraws: [0; N_PARAMS],
             fallbacks: 0,
+            coupled: 0,
             merged_samples: 0,
             cache: RefCell::default(),
         }
@@ -540,6 +561,7 @@ impl Accumulator {
             *t += r;
         }
         self.fallbacks += b.quadrature_fallbacks;
+        self.coupled += b.modal_coupled;
         self.merged_samples += b.count as u64;
     }
 
@@ -600,6 +622,7 @@ impl Accumulator {
             outputs,
             redraws: Param::ALL.iter().map(|p| (p.key().to_string(), self.redraws[p.index()])).collect(),
             quadrature_fallbacks: self.fallbacks,
+            modal_coupled: self.coupled,
             quantile_samples: self.kept.first().map_or(0, |k| k.len() as u64),
         }
     }

@@ -188,6 +188,9 @@ pub struct Batch {
     /// Samples that used the quadrature fallback.
     #[wasm_bindgen(js_name = quadratureFallbacks)]
     pub quadrature_fallbacks: f64,
+    /// Samples whose modal analysis coupled a cluster of close modes.
+    #[wasm_bindgen(js_name = modalCoupled)]
+    pub modal_coupled: f64,
 }
 
 #[wasm_bindgen]
@@ -220,6 +223,7 @@ impl Runner {
             values: Float64Array::from(b.values.as_slice()),
             redraws: Float64Array::from(b.redraws.map(|r| r as f64).as_slice()),
             quadrature_fallbacks: b.quadrature_fallbacks as f64,
+            modal_coupled: b.modal_coupled as f64,
         })
     }
 }
@@ -251,6 +255,7 @@ impl Accumulator {
         values: Vec<f64>,
         redraws: Vec<f64>,
         quadrature_fallbacks: f64,
+        modal_coupled: f64,
     ) -> Result<(), JsValue> {
         let mut r = [0u64; N_PARAMS];
         if redraws.len() != N_PARAMS {
@@ -260,7 +265,14 @@ impl Accumulator {
             *t = *x as u64;
         }
         self.acc
-            .add(BatchResult { index, count, values, redraws: r, quadrature_fallbacks: quadrature_fallbacks as u64 })
+            .add(BatchResult {
+                index,
+                count,
+                values,
+                redraws: r,
+                quadrature_fallbacks: quadrature_fallbacks as u64,
+                modal_coupled: modal_coupled as u64,
+            })
             .map_err(js_err)
     }
 

@@ -108,7 +108,13 @@ fn mass_scaled(sys: &SystemMatrices) -> (Matrix4<f64>, Matrix4<f64>) {
 /// Group eight eigenvalues into four modes: complex-conjugate pairs, then the
 /// real eigenvalues two by two in order of magnitude (overdamped modes).
 fn pair_modes(ev: &[Complex; 8]) -> Result<[DampedMode; 4]> {
-    let mut modes = Vec::with_capacity(4);
+    group_modes(ev).try_into().map_err(|_| Error::numerical("damped modes", "eigenvalues do not form four modes"))
+}
+
+/// The modes of any set of eigenvalues closed under conjugation, as
+/// [`pair_modes`] groups them, sorted by `omega_n_rad_s`.
+pub(super) fn group_modes(ev: &[Complex]) -> Vec<DampedMode> {
+    let mut modes = Vec::with_capacity(ev.len() / 2);
     let mut reals = Vec::new();
     for l in ev {
         let tol = 1e-9 * cabs(*l);
@@ -127,7 +133,7 @@ fn pair_modes(ev: &[Complex; 8]) -> Result<[DampedMode; 4]> {
         }
     }
     modes.sort_by(|a, b| a.omega_n_rad_s.total_cmp(&b.omega_n_rad_s));
-    modes.try_into().map_err(|_| Error::numerical("damped modes", "eigenvalues do not form four modes"))
+    modes
 }
 
 #[cfg(all(test, not(target_arch = "wasm32")))]

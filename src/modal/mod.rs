@@ -7,14 +7,20 @@
 //! paper's decoupling assumption. The exact damped modes are the eigenvalues
 //! of the first-order (state-space) form, without that assumption.
 //!
+//! Where natural frequencies come close, eq. (14)'s decoupling depends on
+//! the arbitrary basis inside their eigenspace; [`cluster`] decides which
+//! modes are kept coupled there and what ζ_j then means.
+//!
 //! The quadratic matrix `Q(λ) = K + λC + λ²M`, whose eigenvalues the damped
 //! modes are, is formed here too, for them and for the exact method's
 //! residues and receptance in [`crate::spectral`].
 
+pub mod cluster; // close modes: the coupling measure ε, the clusters kept coupled, their ζ
 mod damped; // the exact damped modes: Schur, or Rayleigh iteration from the modes
 mod quadratic; // Q(λ) and its products with complex vectors, Newton refinement
 mod rayleigh; // the Rayleigh-functional iteration for the damped modes
 
+pub use cluster::{Coupling, Level};
 pub use damped::{DampedMode, DampedModes};
 pub(crate) use quadratic::{mass_mul, quadratic_matrix, rmul};
 
@@ -35,8 +41,18 @@ pub struct ModalAnalysis {
     /// one per column, `Φᵀ M Φ = I`; sign chosen so the largest-magnitude
     /// entry of each column is positive.
     pub shapes: Matrix4<f64>,
-    /// Modal damping ratios ζ_j = φ_jᵀ C φ_j / (2 ω_j) (eq. 14, φᵀMφ = 1).
+    /// Modal damping ratios: eq. (14)'s ζ_j = φ_jᵀ C φ_j / (2 ω_j) (φᵀMφ = 1)
+    /// wherever no cluster is coupled (then equal to `zeta_diagonal` bit for
+    /// bit); with a coupled cluster the share-weighted ratios of
+    /// [`Coupling::zeta`], which do not depend on the basis inside it.
     pub zeta: [f64; 4],
+    /// Eq. (14) for the computed shapes, φ_jᵀ C φ_j / (2 ω_j): the ratios of
+    /// the decoupled superposition (eq. 17). Inside a cluster of coincident
+    /// frequencies they depend on the basis the eigen-solver returned.
+    pub zeta_diagonal: [f64; 4],
+    /// The coupled clusters of close modes, `None` when every gap's ε is
+    /// below [`cluster::COUPLING_ONSET`] (the paper's decoupled method).
+    pub coupling: Option<Coupling>,
 }
 
 impl ModalAnalysis {
@@ -60,6 +76,7 @@ impl ModalAnalysis {
         order.sort_by(|&a, &b| eig.eigenvalues[a].total_cmp(&eig.eigenvalues[b]));
         let mut omega = [0.0; 4];
         let mut zeta = [0.0; 4];
+        let mut c_diagonal = [0.0; 4];
         let mut shapes = Matrix4::zeros();
         for (j, &k) in order.iter().enumerate() {
             let lambda = eig.eigenvalues[k];
@@ -75,10 +92,23 @@ impl ModalAnalysis {
                 phi = -phi;
             }
             omega[j] = lambda.sqrt();
-            zeta[j] = phi.dot(&(sys.damping * phi)) / (2.0 * omega[j]);
+            c_diagonal[j] = phi.dot(&(sys.damping * phi));
+            zeta[j] = c_diagonal[j] / (2.0 * omega[j]);
             shapes.set_column(j, &phi);
         }
-        Ok(ModalAnalysis { omega_rad_s: omega, shapes, zeta })
+        let coupling = if cluster::may_couple(&c_diagonal, &omega.map(|w| w * w)) {
+            Coupling::new(sys, &shapes, &omega, &zeta)?
+        } else {
+            None
+        };
+        let reported = coupling.as_ref().map_or(zeta, Coupling::zeta);
+        Ok(ModalAnalysis { omega_rad_s: omega, shapes, zeta: reported, zeta_diagonal: zeta, coupling })
+    }
+
+    /// ε_g of the gaps between modes (1, 2), (2, 3), (3, 4)
+    /// ([`cluster::gap_epsilon`]), computed whether or not any is coupled.
+    pub fn gap_epsilon(&self, sys: &SystemMatrices) -> [f64; 3] {
+        cluster::gap_epsilon(&(self.shapes.transpose() * sys.damping * self.shapes), &self.omega_rad_s)
     }
 
     /// Recompose the stiffness from the modes: `K = M Φ Ω² Φᵀ M`

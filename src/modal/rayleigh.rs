@@ -29,7 +29,7 @@ pub(super) fn rayleigh_eigenpairs(
     let ct = modal.shapes.transpose() * sys.damping * modal.shapes;
     let mut pairs: Vec<(Complex, Vector4<Complex>)> = Vec::with_capacity(8);
     for j in 0..4 {
-        let (w, z) = (modal.omega_rad_s[j], modal.zeta[j]);
+        let (w, z) = (modal.omega_rad_s[j], modal.zeta_diagonal[j]);
         if z < 1.0 {
             let (l0, u0) = perturbed_start(modal, &ct, j, Complex::new(-z * w, w * (1.0 - z * z).sqrt()));
             let (l, u) = rayleigh_iteration(sys, l0, u0)?;
@@ -155,7 +155,7 @@ mod tests {
         let exact = DampedModes::new(&sys).unwrap();
         let ct = modal.shapes.transpose() * sys.damping * modal.shapes;
         for j in 0..4 {
-            let (w, z) = (modal.omega_rad_s[j], modal.zeta[j]);
+            let (w, z) = (modal.omega_rad_s[j], modal.zeta_diagonal[j]);
             let l0 = Complex::new(-z * w, w * (1.0 - z * z).sqrt());
             let nearest = |l: Complex| exact.eigenvalues.iter().map(|e| (e - l).norm()).fold(f64::INFINITY, f64::min);
             let (l1, _) = perturbed_start(&modal, &ct, j, l0);

@@ -25,10 +25,11 @@ mod transfer; // transfer functions and PSDs evaluated directly
 pub use pole_residue::PoleResidue;
 pub use quadrature::mean_squares_by_quadrature;
 pub use response::{Response, ResponseInfo, N_RESPONSES};
+use transfer::Receptance;
 pub use transfer::{direct_transfer, response_psd};
 
 use crate::error::{Error, Result};
-use crate::modal::{DampedModes, ModalAnalysis};
+use crate::modal::{Coupling, DampedModes, ModalAnalysis};
 use crate::model::SystemMatrices;
 use crate::numerics::Complex;
 use crate::params::ParamValues;
@@ -119,58 +120,125 @@ impl ResponseAnalysis {
 
     /// As [`ResponseAnalysis::new`], optionally computing the exact damped
     /// modes for the modal method too.
+    ///
+    /// The modal method with coupled clusters of close modes
+    /// ([`ModalAnalysis::coupling`]) is the share-weighted sum over its
+    /// partitions ([`Level`]): the decoupled partition by eq. (17) as without
+    /// coupling, each other one as the exact receptance of the vehicle with
+    /// that partition's damping `M Φ C̃_P Φᵀ M` (C̃ kept within clusters).
+    ///
+    /// [`Level`]: crate::modal::Level
     pub fn with_options(p: &ParamValues, road: &Road, band: &Band, method: Method, damped_modes: bool) -> Result<Self> {
         let sys = SystemMatrices::new(p);
         let modal = ModalAnalysis::new(&sys)?;
-        if let Some(j) = modal.zeta.iter().position(|z| !(*z >= MIN_MODAL_ZETA)) {
-            return Err(Error::numerical(
-                "mean squares",
-                format!("mode {} is practically undamped (ζ = {:.1e} < {MIN_MODAL_ZETA:e}): its resonance makes the mean squares arbitrarily large", j + 1, modal.zeta[j]),
-            ));
-        }
-        if let Some(j) = modal.zeta.iter().position(|z| *z > MAX_MODAL_ZETA) {
-            return Err(Error::numerical(
-                "mean squares",
-                format!("mode {} is overdamped {:.1e}-fold (ζ > {MAX_MODAL_ZETA}): its poles spread too far apart to be resolved accurately", j + 1, modal.zeta[j]),
-            ));
+        check_damping(&modal.zeta)?;
+        if let Some(c) = &modal.coupling {
+            // Eq. (14)'s own ratios enter wherever a mode is decoupled in some partition.
+            let used: [f64; 4] =
+                std::array::from_fn(|j| if c.single_share(j) > 0.0 { modal.zeta_diagonal[j] } else { 1.0 });
+            check_damping(&used)?;
         }
         let damped =
             if damped_modes || method == Method::Exact { Some(DampedModes::from_modal(&sys, &modal)?) } else { None };
-        let pr = match method {
-            Method::Modal => PoleResidue::modal(&sys, &modal)?,
-            Method::Exact => PoleResidue::exact(&sys, damped.as_ref().expect("computed above"))?,
-        };
         let maps = Response::ALL.map(|r| r.map(p));
         let scale = 2.0 * road.velocity_psd();
-        let mut mean_square = [0.0; N_RESPONSES];
-        let mut ok = pr.min_relative_separation() >= MIN_POLE_SEPARATION;
-        if ok {
-            let kernel = BandKernel::new(&pr.poles, band);
-            // The integral form follows the form the residues came in.
-            let (ms, worst) = match &pr.residues {
-                Residues::Modal(m) => modal_basis_integrals(&pr, m, &kernel, &maps),
-                Residues::RankOne(r) => rank_one_integrals(&pr, r, &kernel, &maps),
-                Residues::Full(_) => pole_basis_integrals(&pr, &kernel, &maps),
-            };
-            mean_square = ms.map(|x| scale * x);
-            fill_derived(&mut mean_square, &maps);
-            ok = mean_square.iter().all(|x| x.is_finite() && *x > 0.0) && worst <= MAX_CANCELLATION;
-        }
-        let used_quadrature = !ok;
-        if !ok {
-            mean_square = quadrature_mean_squares(&sys, &modal, &pr, &maps, band, method);
-            for (x, r) in mean_square.iter_mut().zip(Response::ALL) {
-                *x *= scale;
-                if !(x.is_finite() && *x >= 0.0) {
-                    return Err(Error::numerical(
-                        format!("mean square of {}", r.info().key),
-                        "the band integral is not finite",
-                    ));
-                }
+        let (mean_square, used_quadrature) = match (method, &modal.coupling) {
+            (Method::Modal, None) => {
+                let pr = PoleResidue::modal(&sys, &modal)?;
+                band_mean_squares(&sys, &modal, &pr, &maps, band, Receptance::Decoupled, scale)?
             }
-        }
+            (Method::Modal, Some(c)) => {
+                let mut sum = [0.0; N_RESPONSES];
+                let mut any_quadrature = false;
+                for level in c.levels() {
+                    let (ms, quadrature) = if level.joined == 0 {
+                        let pr = PoleResidue::modal(&sys, &modal)?;
+                        band_mean_squares(&sys, &modal, &pr, &maps, band, Receptance::Decoupled, scale)?
+                    } else {
+                        let sys_p = Coupling::system(&sys, level);
+                        let pr = PoleResidue::exact(&sys_p, &DampedModes::from_modal(&sys_p, &modal)?)?;
+                        band_mean_squares(&sys_p, &modal, &pr, &maps, band, Receptance::Exact, scale)?
+                    };
+                    for (s, x) in sum.iter_mut().zip(ms) {
+                        *s += level.weight * x;
+                    }
+                    any_quadrature |= quadrature;
+                }
+                (sum, any_quadrature)
+            }
+            (Method::Exact, _) => {
+                let pr = PoleResidue::exact(&sys, damped.as_ref().expect("computed above"))?;
+                band_mean_squares(&sys, &modal, &pr, &maps, band, Receptance::Exact, scale)?
+            }
+        };
         Ok(ResponseAnalysis { modal, damped, mean_square, used_quadrature })
     }
+
+    /// True when the modal analysis coupled a cluster of close modes: the
+    /// ζ outputs, and for the modal method the mean squares, are then those of
+    /// [`Coupling`].
+    pub fn modal_coupled(&self) -> bool {
+        self.modal.coupling.is_some()
+    }
+}
+
+/// Refuse damping ratios outside [[`MIN_MODAL_ZETA`], [`MAX_MODAL_ZETA`]].
+fn check_damping(zeta: &[f64; 4]) -> Result<()> {
+    if let Some(j) = zeta.iter().position(|z| !(*z >= MIN_MODAL_ZETA)) {
+        return Err(Error::numerical(
+            "mean squares",
+            format!("mode {} is practically undamped (ζ = {:.1e} < {MIN_MODAL_ZETA:e}): its resonance makes the mean squares arbitrarily large", j + 1, zeta[j]),
+        ));
+    }
+    if let Some(j) = zeta.iter().position(|z| *z > MAX_MODAL_ZETA) {
+        return Err(Error::numerical(
+            "mean squares",
+            format!("mode {} is overdamped {:.1e}-fold (ζ > {MAX_MODAL_ZETA}): its poles spread too far apart to be resolved accurately", j + 1, zeta[j]),
+        ));
+    }
+    Ok(())
+}
+
+/// The mean squares of one receptance (eqs. 18–21) times `scale` = 2·A_b·v:
+/// closed form from its pole–residue form `pr`, or adaptive quadrature of its
+/// PSD when the poles nearly coincide or the partial fractions cancel too
+/// much; and whether the quadrature was used.
+fn band_mean_squares(
+    sys: &SystemMatrices,
+    modal: &ModalAnalysis,
+    pr: &PoleResidue,
+    maps: &[response::OutputMap; N_RESPONSES],
+    band: &Band,
+    kind: Receptance,
+    scale: f64,
+) -> Result<([f64; N_RESPONSES], bool)> {
+    let mut mean_square = [0.0; N_RESPONSES];
+    let mut ok = pr.min_relative_separation() >= MIN_POLE_SEPARATION;
+    if ok {
+        let kernel = BandKernel::new(&pr.poles, band);
+        // The integral form follows the form the residues came in.
+        let (ms, worst) = match &pr.residues {
+            Residues::Modal(m) => modal_basis_integrals(pr, m, &kernel, maps),
+            Residues::RankOne(r) => rank_one_integrals(pr, r, &kernel, maps),
+            Residues::Full(_) => pole_basis_integrals(pr, &kernel, maps),
+        };
+        mean_square = ms.map(|x| scale * x);
+        fill_derived(&mut mean_square, maps);
+        ok = mean_square.iter().all(|x| x.is_finite() && *x > 0.0) && worst <= MAX_CANCELLATION;
+    }
+    if !ok {
+        mean_square = quadrature_mean_squares(sys, modal, pr, maps, band, kind);
+        for (x, r) in mean_square.iter_mut().zip(Response::ALL) {
+            *x *= scale;
+            if !(x.is_finite() && *x >= 0.0) {
+                return Err(Error::numerical(
+                    format!("mean square of {}", r.info().key),
+                    "the band integral is not finite",
+                ));
+            }
+        }
+    }
+    Ok((mean_square, !ok))
 }
 
 #[cfg(all(test, not(target_arch = "wasm32")))]
@@ -196,13 +264,15 @@ mod tests {
         }
     }
 
-    /// A symmetric vehicle with I_s = m_s l² has bounce and pitch at one
-    /// frequency (and equal wheel hops): two modes share their poles exactly.
-    /// The modal closed form only divides by each mode's own pole split, so it
-    /// stays in use and agrees with the quadrature; the exact method, whose
-    /// residues divide by every pole difference, falls back to the quadrature.
+    /// A symmetric vehicle with I_s = m_s l² and equal axles (dampers too)
+    /// has bounce and pitch at one frequency, and equal wheel hops: both pairs
+    /// coincide and are coupled. Their damping blocks are multiples of the
+    /// identity, so the clusters' damped poles coincide too and the band
+    /// integrals fall back to the quadrature; the result is the quadrature's
+    /// and, since such a block is the same in every basis, eq. (17)'s
+    /// decoupled superposition of the computed shapes too.
     #[test]
-    fn coincident_modes_keep_the_modal_closed_form() {
+    fn coincident_modes_with_equal_dampers_are_coupled() {
         let m = mean();
         let l = 1.5;
         let mut p = m;
@@ -217,15 +287,35 @@ mod tests {
         ] {
             p = p.with(param, v).unwrap();
         }
-        let modal = ModalAnalysis::new(&SystemMatrices::new(&p)).unwrap();
+        let sys = SystemMatrices::new(&p);
+        let modal = ModalAnalysis::new(&sys).unwrap();
         let w = modal.omega_rad_s;
         assert!((w[1] - w[0]).abs() < 1e-12 * w[1] && (w[3] - w[2]).abs() < 1e-12 * w[3], "{w:?}");
+        let c = modal.coupling.as_ref().expect("coincident pairs are coupled");
+        assert_eq!((c.levels().len(), c.levels()[0].joined), (1, 0b101), "{c:?}");
+        for (a, b) in [(0, 1), (2, 3)] {
+            assert!((modal.zeta[a] - modal.zeta[b]).abs() < 1e-9 * modal.zeta[a], "{:?}", modal.zeta);
+            assert!((modal.zeta[a] - modal.zeta_diagonal[a]).abs() < 1e-9 * modal.zeta[a]);
+        }
         let band = Band::iso2631();
         let a = ResponseAnalysis::new(&p, &Road::default(), &band, Method::Modal).unwrap();
-        assert!(!a.used_quadrature);
+        assert!(a.used_quadrature && a.modal_coupled());
         let q = mean_squares_by_quadrature(&p, &Road::default(), &band, Method::Modal).unwrap();
-        for (r, (x, y)) in Response::ALL.iter().zip(a.mean_square.iter().zip(q)) {
-            assert!((x - y).abs() < 1e-9 * y, "{}: {x} vs {y}", r.info().key);
+        let pr = PoleResidue::modal(&sys, &modal).unwrap();
+        let maps = Response::ALL.map(|r| r.map(&p));
+        let (decoupled, _) = band_mean_squares(
+            &sys,
+            &modal,
+            &pr,
+            &maps,
+            &band,
+            Receptance::Decoupled,
+            2.0 * Road::default().velocity_psd(),
+        )
+        .unwrap();
+        for (k, r) in Response::ALL.iter().enumerate() {
+            let (x, y, z) = (a.mean_square[k], q[k], decoupled[k]);
+            assert!((x - y).abs() < 1e-9 * y && (x - z).abs() < 1e-9 * y, "{}: {x} vs {y}, {z}", r.info().key);
         }
         assert!(ResponseAnalysis::new(&p, &Road::default(), &band, Method::Exact).unwrap().used_quadrature);
     }

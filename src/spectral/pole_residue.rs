@@ -74,7 +74,7 @@ impl PoleResidue {
         let mut poles = [Complex::new(0.0, 0.0); 8];
         let mut inv_split = [Complex::new(0.0, 0.0); 4];
         for j in 0..4 {
-            let (w, z) = (modal.omega_rad_s[j], modal.zeta[j]);
+            let (w, z) = (modal.omega_rad_s[j], modal.zeta_diagonal[j]);
             let (qp, qm) = if z < 1.0 {
                 let wd = w * (1.0 - z * z).sqrt();
                 (Complex::new(wd, z * w), Complex::new(-wd, z * w))

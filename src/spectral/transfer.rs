@@ -2,20 +2,35 @@
 //! pole–residue form: the exact receptance `(K − ω²M + iωC)⁻¹` or the modal
 //! superposition of eq. (17), and from them the response PSDs of eq. (16).
 //! The closed forms are checked against these, and the quadrature fallback
-//! integrates them.
+//! integrates them. With coupled clusters of close modes the modal method's
+//! PSD is the share-weighted sum of its partitions' PSDs ([`Coupling`]), each
+//! the exact PSD of the vehicle with that partition's damping.
+//!
+//! [`Coupling`]: crate::modal::Coupling
 
 use super::response::{OutputMap, Response, N_RESPONSES};
 use super::{rdot, CVec4, Method};
 use crate::error::Result;
-use crate::modal::ModalAnalysis;
+use crate::modal::{Coupling, ModalAnalysis};
 use crate::model::SystemMatrices;
 use crate::numerics::Complex;
 use crate::params::ParamValues;
 use crate::road::Road;
 
+/// Which receptance a transfer function uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum Receptance {
+    /// Eq. (17): `Σ_j φ_j φ_jᵀ H_j(ω)` with eq. (14)'s diagonal damping.
+    Decoupled,
+    /// `(K − ω²M + iωC)⁻¹` of the given system.
+    Exact,
+}
+
 /// Response transfer `z(ω)` per unit road displacement under wheel `i`,
 /// evaluated directly (no pole–residue form): exact `(K − ω²M + iωC)⁻¹ f_i`, or
-/// modal `Σ_j φ_j (φ_j·f_i) H_j(ω)` (eq. 17).
+/// for [`Method::Modal`] the decoupled superposition `Σ_j φ_j (φ_j·f_i) H_j(ω)`
+/// of eq. (17) with eq. (14)'s ratios of the computed shapes (the modal
+/// method's transfer wherever no cluster is coupled).
 pub fn direct_transfer(
     sys: &SystemMatrices,
     modal: &ModalAnalysis,
@@ -23,7 +38,11 @@ pub fn direct_transfer(
     i: usize,
     omega_rad_s: f64,
 ) -> CVec4 {
-    direct_transfers(sys, modal, method, omega_rad_s)[i]
+    let kind = match method {
+        Method::Modal => Receptance::Decoupled,
+        Method::Exact => Receptance::Exact,
+    };
+    direct_transfers(sys, modal, kind, omega_rad_s)[i]
 }
 
 /// [`direct_transfer`] for both wheels at once, per frequency: one
@@ -31,18 +50,18 @@ pub fn direct_transfer(
 /// exact) or one set of modal receptances `H_j(ω)` (modal).
 ///
 /// [`solve4_many`]: crate::numerics::solve4_many
-fn direct_transfers(sys: &SystemMatrices, modal: &ModalAnalysis, method: Method, omega_rad_s: f64) -> [CVec4; 2] {
+fn direct_transfers(sys: &SystemMatrices, modal: &ModalAnalysis, kind: Receptance, omega_rad_s: f64) -> [CVec4; 2] {
     let f = &sys.road_force;
-    match method {
-        Method::Exact => {
+    match kind {
+        Receptance::Exact => {
             let q = crate::modal::quadratic_matrix(sys, Complex::new(0.0, omega_rad_s));
             let rhs = f.map(|fi| fi.map(|x| Complex::new(x, 0.0)));
             crate::numerics::solve4_many(&q, rhs).unwrap_or([CVec4::repeat(Complex::new(f64::NAN, f64::NAN)); 2])
         }
-        Method::Modal => {
+        Receptance::Decoupled => {
             let mut z = [CVec4::zeros(); 2];
             for j in 0..4 {
-                let (w, zeta) = (modal.omega_rad_s[j], modal.zeta[j]);
+                let (w, zeta) = (modal.omega_rad_s[j], modal.zeta_diagonal[j]);
                 let h = Complex::new(1.0, 0.0)
                     / Complex::new(w * w - omega_rad_s * omega_rad_s, 2.0 * zeta * w * omega_rad_s);
                 let phi = modal.shapes.column(j);
@@ -56,8 +75,10 @@ fn direct_transfers(sys: &SystemMatrices, modal: &ModalAnalysis, method: Method,
     }
 }
 
-/// `Σ_i |G_i(ω)|²` for every response at one frequency, from [`direct_transfer`];
-/// times `A_b·v` this is the two-sided response PSD `S_y(ω)` (eq. 16).
+/// `Σ_i |G_i(ω)|²` for every response at one frequency by `method`; times
+/// `A_b·v` this is the two-sided response PSD `S_y(ω)` (eq. 16). For the
+/// modal method with coupled clusters, the partitions' PSDs weighted by
+/// their shares.
 pub(super) fn psd_unit(
     sys: &SystemMatrices,
     modal: &ModalAnalysis,
@@ -65,7 +86,35 @@ pub(super) fn psd_unit(
     maps: &[OutputMap; N_RESPONSES],
     omega: f64,
 ) -> [f64; N_RESPONSES] {
-    let z = direct_transfers(sys, modal, method, omega);
+    match (method, &modal.coupling) {
+        (Method::Exact, _) => psd_of(sys, modal, Receptance::Exact, maps, omega),
+        (Method::Modal, None) => psd_of(sys, modal, Receptance::Decoupled, maps, omega),
+        (Method::Modal, Some(c)) => {
+            let mut out = [0.0; N_RESPONSES];
+            for level in c.levels() {
+                let part = if level.joined == 0 {
+                    psd_of(sys, modal, Receptance::Decoupled, maps, omega)
+                } else {
+                    psd_of(&Coupling::system(sys, level), modal, Receptance::Exact, maps, omega)
+                };
+                for (o, x) in out.iter_mut().zip(part) {
+                    *o += level.weight * x;
+                }
+            }
+            out
+        }
+    }
+}
+
+/// `Σ_i |G_i(ω)|²` for every response at one frequency, from one receptance.
+pub(super) fn psd_of(
+    sys: &SystemMatrices,
+    modal: &ModalAnalysis,
+    kind: Receptance,
+    maps: &[OutputMap; N_RESPONSES],
+    omega: f64,
+) -> [f64; N_RESPONSES] {
+    let z = direct_transfers(sys, modal, kind, omega);
     // |T/(iω)|² = |T|²/ω² (displacement type), |iωT|² = ω²|T|² (acceleration type).
     let (disp, accel) = (1.0 / (omega * omega), omega * omega);
     let mut out = [0.0; N_RESPONSES];
