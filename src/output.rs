@@ -122,8 +122,10 @@ pub struct MeanVehicle {
     pub omega_rad_s: [f64; 4],
     /// Undamped natural frequencies, Hz.
     pub frequency_hz: [f64; 4],
-    /// Modal damping ratios (eq. 14).
+    /// Modal damping ratios (eq. 14; a coupled cluster's true ratios, ascending).
     pub zeta: [f64; 4],
+    /// How close the modes are, and which the modal method keeps coupled.
+    pub modal_coupling: ModalCouplingOut,
     /// Mass-normalised mode shapes in z (one array per mode).
     pub shapes_z: [[f64; 4]; 4],
     /// The same shapes in the paper's X coordinates.
@@ -140,6 +142,51 @@ pub struct MeanVehicle {
     pub eigen_residual: f64,
     /// Largest |ΦᵀMΦ − I| entry.
     pub orthonormality_error: f64,
+}
+
+/// The neglected modal coupling across each gap between adjacent modes
+/// ([`crate::modal::cluster`]).
+#[derive(Debug, Clone, Serialize)]
+pub struct ModalCouplingOut {
+    /// True when some gap's weight is positive: the modal method then keeps
+    /// those modes coupled, and ζ of a coupled cluster are its true ratios.
+    pub coupled: bool,
+    /// ε below which a gap is decoupled (eq. 14 exactly).
+    pub onset: f64,
+    /// ε from which a gap is fully coupled.
+    pub full: f64,
+    /// The gaps between modes (1, 2), (2, 3), (3, 4).
+    pub gaps: [GapCouplingOut; 3],
+}
+
+/// One gap between adjacent modes.
+#[derive(Debug, Clone, Serialize)]
+pub struct GapCouplingOut {
+    /// The two modes, 1-based, ascending.
+    pub modes: [usize; 2],
+    /// ε_g, the neglected damping coupling relative to the frequency spacing
+    /// (null when the frequencies coincide exactly: ε is infinite).
+    pub epsilon: f64,
+    /// w_g in [0, 1]: 0 decoupled, 1 fully coupled.
+    pub weight: f64,
+}
+
+impl ModalCouplingOut {
+    /// The mean vehicle's gaps.
+    pub fn new(sys: &SystemMatrices, m: &crate::modal::ModalAnalysis) -> Self {
+        use crate::modal::cluster::{weight, COUPLING_FULL, COUPLING_ONSET};
+        let eps = m.gap_epsilon(sys);
+        ModalCouplingOut {
+            coupled: m.coupling.is_some(),
+            onset: COUPLING_ONSET,
+            full: COUPLING_FULL,
+            gaps: std::array::from_fn(|g| GapCouplingOut {
+                modes: [g + 1, g + 2],
+                epsilon: eps[g],
+                weight: weight(eps[g]),
+            }),
+        }
+    }
 }
 
 /// Three 4×4 matrices, row by row.
@@ -196,6 +243,7 @@ impl MeanVehicle {
             omega_rad_s: m.omega_rad_s,
             frequency_hz: m.omega_rad_s.map(|w| w / (2.0 * std::f64::consts::PI)),
             zeta: m.zeta,
+            modal_coupling: ModalCouplingOut::new(&sys, m),
             shapes_z: std::array::from_fn(|j| shape(j).into()),
             shapes_paper: std::array::from_fn(|j| z_to_paper(&shape(j), l1, l2).into()),
             damped_modes: exact

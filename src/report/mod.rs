@@ -156,7 +156,8 @@ pub fn render(input: &ReportInput) -> Result<String> {
         "</tbody></table><p>Road: two-sided displacement PSD S(ω) = A<sub>b</sub>·v/ω² with A<sub>b</sub> = {} m, \
          v = {} m/s; front and rear tracks independent. Band of integration {}–{} rad/s. Method: {}. N = {}, \
          seed {}. Redraws from truncation at zero: {}. Samples whose band integrals used the quadrature \
-         fallback: {}.</p></section>",
+         fallback: {}. Samples whose modal analysis kept a cluster of close modes coupled (see the notes): \
+         {}.</p></section>",
         num(spec.road.a_b),
         num(spec.road.speed),
         num(spec.band.lo_rad_s()),
@@ -169,7 +170,8 @@ pub fn render(input: &ReportInput) -> Result<String> {
         spec.samples,
         spec.seed,
         summary.redraws.values().sum::<u64>(),
-        summary.quadrature_fallbacks
+        summary.quadrature_fallbacks,
+        summary.modal_coupled
     );
 
     // Mean vehicle.
@@ -191,7 +193,26 @@ pub fn render(input: &ReportInput) -> Result<String> {
             opt(d.map(|x| x.zeta))
         );
     }
-    h.push_str("</tbody></table></section>");
+    h.push_str("</tbody></table>");
+    let coupled: Vec<String> = mean
+        .modal_coupling
+        .gaps
+        .iter()
+        .filter(|g| g.weight > 0.0)
+        .map(|g| {
+            let eps = if g.epsilon.is_infinite() { "∞".to_string() } else { num(g.epsilon) };
+            format!("modes {} and {} (ε = {eps}, weight {})", g.modes[0], g.modes[1], num(g.weight))
+        })
+        .collect();
+    if !coupled.is_empty() {
+        let _ = write!(
+            h,
+            "<p>Close modes: the modal method keeps {} coupled; their ζ are the cluster's true damping ratios, \
+             ascending.</p>",
+            esc(&coupled.join(", "))
+        );
+    }
+    h.push_str("</section>");
 
     // Results.
     h.push_str(
@@ -572,6 +593,37 @@ mod tests {
         let end = html[start..].find("</script>").unwrap() + start;
         let v: serde_json::Value = serde_json::from_str(&html[start..end]).unwrap();
         assert_eq!(v["interval"]["result"], serde_json::to_value(&threaded).unwrap());
+    }
+
+    /// A vehicle with coincident modes: the report counts the coupled
+    /// samples, names the coupled pairs of the mean vehicle, and its notes
+    /// give the thresholds the code uses.
+    #[test]
+    fn coupled_clusters_are_stated() {
+        use crate::modal::cluster::{COUPLING_FULL, COUPLING_ONSET};
+        let spec = Config::from_json(
+            r#"{"parameters":{"l1":{"mean":1.5},"l2":{"mean":1.5},"ms":{"mean":1500},"Is":{"mean":3375},
+                "mu1":{"mean":100},"mu2":{"mean":100},"ks1":{"mean":30000},"ks2":{"mean":30000},
+                "kt1":{"mean":200000},"kt2":{"mean":200000},"cs1":{"mean":500},"cs2":{"mean":3000}},"samples":20}"#,
+        )
+        .unwrap()
+        .to_spec()
+        .unwrap();
+        let acc = spec.run(1).unwrap();
+        assert_eq!(acc.summary(spec.seed).modal_coupled, 20);
+        let html =
+            render(&ReportInput { spec: &spec, acc: &acc, generated: "g", study: None, interval: None }).unwrap();
+        assert!(html.contains("kept a cluster of close modes coupled (see the notes): 20."));
+        // ε is ~1e13 or infinite: the frequencies coincide to rounding.
+        let close = html.split("Close modes: the modal method keeps ").nth(1).unwrap();
+        let close = &close[..close.find("coupled").unwrap()];
+        assert!(
+            close.starts_with("modes 1 and 2 (ε = ") && close.contains("weight 1.0000), modes 3 and 4 (ε = "),
+            "{close}"
+        );
+        assert!(
+            html.contains(&format!("exceeds {COUPLING_ONSET}")) && html.contains(&format!("from ε = {COUPLING_FULL}"))
+        );
     }
 
     #[test]
