@@ -118,7 +118,7 @@ async function pageMainThread({ samples, method }) {
       const a = performance.now();
       const b = runner.runBatch(i);
       compute += performance.now() - a;
-      acc.addBatch(b.index, b.count, b.values, b.redraws, b.quadratureFallbacks);
+      acc.addBatch(b.index, b.count, b.values, b.redraws, b.quadratureFallbacks, b.modalCoupled);
       b.free();
     }
     acc.summary();

@@ -99,6 +99,26 @@ test('a run through the form shows the CLI numbers (within display rounding)', a
   await page.close();
 });
 
+test('close modes: a nearly symmetric car counts its coupled samples as the CLI does, and the page says so', async () => {
+  // Two identical quarter cars (I_s = m_s l1 l2, equal axles but for the dampers): bounce and
+  // pitch share one frequency, and so do the wheel hops; l1 and m_u2 vary, so some samples
+  // are coupled, some blended, some not.
+  const mean = { l1: 1.5, l2: 1.5, ms: 1500, Is: 3375, mu1: 100, mu2: 100, ks1: 30000, ks2: 30000, kt1: 200000, kt2: 200000, cs1: 500, cs2: 3000 };
+  const cov = { l1: 0.05, mu2: 0.05 };
+  const cfg = { parameters: Object.fromEntries(Object.entries(mean).map(([k, v]) => [k, { mean: v, cov: cov[k] || 0 }])), samples: 1200, seed: 5 };
+  const cli = cliRun(cfg);
+  assert.ok(cli.modal_coupled > 0 && cli.modal_coupled < Math.min(cfg.samples, 1000), `coupled ${cli.modal_coupled}`);
+  const { page, errors } = await openPage(browser.context, `${server.url}#config=${encodeURIComponent(JSON.stringify(cfg))}`);
+  assert.deepStrictEqual(await page.evaluate((c) => window.halfcar.run(c, { workers: 2 }), cfg), cli);
+  await page.waitForFunction(() => /Close modes: the modal method keeps modes 1 and 2/.test(document.querySelector('#mean-tables').textContent));
+  await page.click('#run');
+  await page.waitForFunction(() => /^Done/.test(document.querySelector('#progress-text').textContent), null, { timeout: 60000 });
+  const notes = await page.textContent('#run-notes');
+  assert.ok(notes.includes(`${cli.modal_coupled} samples had natural frequencies so close that the modal method kept them coupled`), notes);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
 test('the paper study: 14 rows equal `halfcar paper`, Tables 2 and 3 rendered', async () => {
   const { page, errors } = await openPage(browser.context, server.url);
   await page.click('#tab-study');

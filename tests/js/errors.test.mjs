@@ -24,7 +24,7 @@ function fakeBindings() {
     Runner: class {
       runBatch(index) {
         if (index === 2) throw coreError('sample 3 (output body): result is not finite (outside the supported range)', NUMERICAL);
-        return { index, count: 1, values: new Float64Array([index]), redraws: new Float64Array(12), quadratureFallbacks: 0, free() {} };
+        return { index, count: 1, values: new Float64Array([index]), redraws: new Float64Array(12), quadratureFallbacks: 0, modalCoupled: 0, free() {} };
       }
       free() {}
     },

@@ -21,7 +21,7 @@ function fakeBindings() {
       }
       runBatch(index) {
         if (index === this.failAt) throw new Error(`sample ${index * 10} (eigen): not finite (outside the supported range)`);
-        return { index, count: 1, values: new Float64Array([this.tag, index]), redraws: new Float64Array(12), quadratureFallbacks: 0, free() {} };
+        return { index, count: 1, values: new Float64Array([this.tag, index]), redraws: new Float64Array(12), quadratureFallbacks: 0, modalCoupled: 0, free() {} };
       }
       free() {}
     },

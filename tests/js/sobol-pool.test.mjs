@@ -11,7 +11,7 @@ test('the pool runs SobolRunner batches for kind "sobol" and Runner batches othe
   const bindings = {
     initSync() {},
     version: () => 'fake',
-    Runner: class { constructor() { made.push('mc'); } runBatch(i) { return { index: i, count: 1, values: new Float64Array([0, i]), redraws: new Float64Array(12), quadratureFallbacks: 0, free() {} }; } free() {} },
+    Runner: class { constructor() { made.push('mc'); } runBatch(i) { return { index: i, count: 1, values: new Float64Array([0, i]), redraws: new Float64Array(12), quadratureFallbacks: 0, modalCoupled: 0, free() {} }; } free() {} },
     SobolRunner: class { constructor() { made.push('sobol'); } runBatch(i) { return { index: i, count: 2, values: new Float64Array([1, i]), free() {} }; } free() {} },
   };
   const worker = () => fakeWorker(bindings, { maxDelay: 2 });

@@ -32,7 +32,7 @@ function fakeBindings() {
       runBatch(batch) {
         b.computed += 1;
         if (batch === this.config.failAt) throw new Error(`sample ${batch * PER_BATCH} (eigen): not finite`);
-        return { index: batch, count: PER_BATCH, values: new Float64Array([this.config.tag, batch]), redraws: new Float64Array(12), quadratureFallbacks: 0, free() {} };
+        return { index: batch, count: PER_BATCH, values: new Float64Array([this.config.tag, batch]), redraws: new Float64Array(12), quadratureFallbacks: 0, modalCoupled: 0, free() {} };
       }
       free() {}
     },
@@ -160,7 +160,7 @@ test('the rows handed out batch by batch merge in batch order whatever the order
           const tag = config.rows[row].tag;
           const msg = batch === undefined
             ? { index: u, count: config.rows[row].batches * PER_BATCH, row: { comparison: { varied: config.varied[row] }, summary: expected(rows[row]) } }
-            : { index: u, count: PER_BATCH, values: new Float64Array([tag, batch]), redraws: new Float64Array(12), quadratureFallbacks: 0 };
+            : { index: u, count: PER_BATCH, values: new Float64Array([tag, batch]), redraws: new Float64Array(12), quadratureFallbacks: 0, modalCoupled: 0 };
           try {
             onBatch(msg);
           } catch (e) {

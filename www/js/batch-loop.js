@@ -20,7 +20,7 @@
 //                                         (Accumulator.computeBatch, studyRow); the units after them
 //                                         are the batches of the other rows (studyUnit)
 //   in  {type:'batch', runId, index}      compute one batch of that run
-//   out {type:'batch', runId, index, count, values, redraws, quadratureFallbacks}
+//   out {type:'batch', runId, index, count, values, redraws, quadratureFallbacks, modalCoupled}
 //       (values and redraws are Float64Arrays whose buffers are transferred)
 //   out {type:'batch', runId, index, count, row}   (kind 'study', a whole row: row = studyRow's
 //       {comparison, summary}, count = the row's samples)
@@ -113,7 +113,8 @@ function studyRunner(bindings, config, post, hooks) {
       const b = runners.get(row).runBatch(batch);
       // The same fields, with the unit as the index.
       return {
-        index: unit, count: b.count, values: b.values, redraws: b.redraws, quadratureFallbacks: b.quadratureFallbacks,
+        index: unit, count: b.count, values: b.values, redraws: b.redraws,
+        quadratureFallbacks: b.quadratureFallbacks, modalCoupled: b.modalCoupled,
         free: () => b.free(),
       };
     },
@@ -199,7 +200,10 @@ export function createBatchServer(bindings, post, hooks = {}) {
           b = runner.runBatch(msg.index);
           const values = b.values;
           const redraws = b.redraws;
-          const out = { type: 'batch', runId, index: b.index, count: b.count, values, redraws, quadratureFallbacks: b.quadratureFallbacks };
+          const out = {
+            type: 'batch', runId, index: b.index, count: b.count, values, redraws,
+            quadratureFallbacks: b.quadratureFallbacks, modalCoupled: b.modalCoupled,
+          };
           post(out, redraws ? [values.buffer, redraws.buffer] : [values.buffer]);
         } catch (e) {
           post({ type: 'error', kind: kindOf(e), runId: msg.runId, index: msg.index, message: text(e), detail: detail(e) });

@@ -74,7 +74,7 @@ export function shortLabel(o) {
   return o.label.replace(/^(mean square of |natural frequency |modal damping ratio )/, '');
 }
 
-/** The line under the table: samples, kept samples, redraws, fallbacks. */
+/** The line under the table: samples, kept samples, redraws, fallbacks, coupled close modes. */
 export function runNotes(summary, keepCap) {
   const parts = [`${int(summary.samples)} samples, seed ${summary.seed}`];
   if (summary.quantile_samples < summary.samples) {
@@ -85,6 +85,10 @@ export function runNotes(summary, keepCap) {
     ? `normal draws ≤ 0 redrawn: ${redrawn.map(([k, n]) => `${k} ${int(n)}`).join(', ')}`
     : 'no normal draw needed redrawing (all > 0)');
   if (summary.quadrature_fallbacks > 0) parts.push(`${int(summary.quadrature_fallbacks)} samples used the quadrature fallback`);
+  if (summary.modal_coupled > 0) {
+    parts.push(`${int(summary.modal_coupled)} samples had natural frequencies so close that the modal method kept them coupled `
+      + '(their ζ are the cluster\'s true damping ratios, ascending; see Validation)');
+  }
   return `${parts.join(' · ')}.`;
 }
 
@@ -104,6 +108,19 @@ export function renderMatrices(container, mv) {
     matrix('[M] (kg)', m.mass, labels),
     matrix('[C] (N s/m)', m.damping, labels),
     matrix('[K] (N/m)', m.stiffness, labels));
+}
+
+/** What the modal method does with the mean vehicle's closest modes. */
+export function closeModes(c) {
+  const eps = (g) => (g.epsilon === null ? '∞' : sig(g.epsilon, 3));
+  const coupled = c.gaps.filter((g) => g.weight > 0);
+  if (coupled.length) {
+    return `Close modes: the modal method keeps ${coupled.map((g) => `modes ${g.modes[0]} and ${g.modes[1]} `
+      + `(ε = ${eps(g)}, weight ${sig(g.weight, 3)})`).join(', ')} coupled; their ζ are the cluster's true damping ratios, ascending.`;
+  }
+  const top = c.gaps.reduce((a, g) => (g.epsilon > a.epsilon ? g : a));
+  return `Largest neglected modal coupling ε = ${eps(top)} (modes ${top.modes[0]} and ${top.modes[1]}); `
+    + `modes are kept coupled from ε = ${c.onset}.`;
 }
 
 /** Modal table and the mean squares by both methods. */
@@ -127,7 +144,8 @@ export function renderMeanTables(container, mv, responses) {
       h('td', { class: 'num' }, sig(mv.mean_square_modal[r.key], 5)),
       h('td', { class: 'num' }, sig(mv.mean_square_exact[r.key], 5))))));
   const checks = h('p', { class: 'help' },
-    `Eigen residual ${sig(mv.eigen_residual, 2)}, mass-orthonormality error ${sig(mv.orthonormality_error, 2)}.`);
+    `Eigen residual ${sig(mv.eigen_residual, 2)}, mass-orthonormality error ${sig(mv.orthonormality_error, 2)}. `
+    + closeModes(mv.modal_coupling));
   // Each in its own scroll box: the modal table is wider than the results column on a laptop.
   replace(container, h('div', { class: 'two-tables' }, h('div', { class: 'table-scroll' }, modes), h('div', { class: 'table-scroll' }, ms)), checks);
 }

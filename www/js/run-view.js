@@ -58,7 +58,7 @@ export function createRunView({ bindings, pool, notice, boundsFor }) {
       nBatches,
       size: workers,
       onBatch: (b) => {
-        acc.addBatch(b.index, b.count, b.values, b.redraws, b.quadratureFallbacks);
+        acc.addBatch(b.index, b.count, b.values, b.redraws, b.quadratureFallbacks, b.modalCoupled);
         if (onProgress) onProgress(acc);
       },
     });

@@ -77,7 +77,7 @@ export async function accumulateStudy(rows, { pool, bindings, workers, onMerged,
           const u = studyUnit(config, b.index);
           row = u.row;
           const acc = accs.get(row);
-          acc.addBatch(u.batch, b.count, b.values, b.redraws, b.quadratureFallbacks);
+          acc.addBatch(u.batch, b.count, b.values, b.redraws, b.quadratureFallbacks, b.modalCoupled);
           partial[row] += b.count;
           if (acc.isComplete) done[row] = acc.studyRow(rows[row].varied);
         }
