@@ -52,7 +52,9 @@ pub struct ModalAnalysis {
     pub zeta_diagonal: [f64; 4],
     /// The coupled clusters of close modes, `None` when every gap's ε is
     /// below [`cluster::COUPLING_ONSET`] (the paper's decoupled method).
-    pub coupling: Option<Coupling>,
+    /// Boxed: it is rare, and inline it would make every copy of the
+    /// analysis five times larger.
+    pub coupling: Option<Box<Coupling>>,
 }
 
 impl ModalAnalysis {
@@ -77,6 +79,7 @@ impl ModalAnalysis {
         let mut omega = [0.0; 4];
         let mut zeta = [0.0; 4];
         let mut c_diagonal = [0.0; 4];
+        let mut omega2 = [0.0; 4];
         let mut shapes = Matrix4::zeros();
         for (j, &k) in order.iter().enumerate() {
             let lambda = eig.eigenvalues[k];
@@ -92,16 +95,17 @@ impl ModalAnalysis {
                 phi = -phi;
             }
             omega[j] = lambda.sqrt();
+            omega2[j] = lambda;
             c_diagonal[j] = phi.dot(&(sys.damping * phi));
             zeta[j] = c_diagonal[j] / (2.0 * omega[j]);
             shapes.set_column(j, &phi);
         }
-        let coupling = if cluster::may_couple(&c_diagonal, &omega.map(|w| w * w)) {
-            Coupling::new(sys, &shapes, &omega, &zeta)?
+        let coupling = if cluster::may_couple(&c_diagonal, &omega2) {
+            Coupling::new(sys, &shapes, &omega, &zeta)?.map(Box::new)
         } else {
             None
         };
-        let reported = coupling.as_ref().map_or(zeta, Coupling::zeta);
+        let reported = coupling.as_ref().map_or(zeta, |c| c.zeta());
         Ok(ModalAnalysis { omega_rad_s: omega, shapes, zeta: reported, zeta_diagonal: zeta, coupling })
     }
 

@@ -147,25 +147,7 @@ impl ResponseAnalysis {
                 let pr = PoleResidue::modal(&sys, &modal)?;
                 band_mean_squares(&sys, &modal, &pr, &maps, band, Receptance::Decoupled, scale)?
             }
-            (Method::Modal, Some(c)) => {
-                let mut sum = [0.0; N_RESPONSES];
-                let mut any_quadrature = false;
-                for level in c.levels() {
-                    let (ms, quadrature) = if level.joined == 0 {
-                        let pr = PoleResidue::modal(&sys, &modal)?;
-                        band_mean_squares(&sys, &modal, &pr, &maps, band, Receptance::Decoupled, scale)?
-                    } else {
-                        let sys_p = Coupling::system(&sys, level);
-                        let pr = PoleResidue::exact(&sys_p, &DampedModes::from_modal(&sys_p, &modal)?)?;
-                        band_mean_squares(&sys_p, &modal, &pr, &maps, band, Receptance::Exact, scale)?
-                    };
-                    for (s, x) in sum.iter_mut().zip(ms) {
-                        *s += level.weight * x;
-                    }
-                    any_quadrature |= quadrature;
-                }
-                (sum, any_quadrature)
-            }
+            (Method::Modal, Some(c)) => coupled_mean_squares(&sys, &modal, c, &maps, band, scale)?,
             (Method::Exact, _) => {
                 let pr = PoleResidue::exact(&sys, damped.as_ref().expect("computed above"))?;
                 band_mean_squares(&sys, &modal, &pr, &maps, band, Receptance::Exact, scale)?
@@ -180,6 +162,38 @@ impl ResponseAnalysis {
     pub fn modal_coupled(&self) -> bool {
         self.modal.coupling.is_some()
     }
+}
+
+/// The modal method's mean squares with coupled clusters: the partitions'
+/// share-weighted sum (see [`ResponseAnalysis::with_options`]), and whether
+/// any partition used the quadrature. Kept out of line: it is the rare path.
+#[cold]
+#[inline(never)]
+fn coupled_mean_squares(
+    sys: &SystemMatrices,
+    modal: &ModalAnalysis,
+    coupling: &Coupling,
+    maps: &[response::OutputMap; N_RESPONSES],
+    band: &Band,
+    scale: f64,
+) -> Result<([f64; N_RESPONSES], bool)> {
+    let mut sum = [0.0; N_RESPONSES];
+    let mut any_quadrature = false;
+    for level in coupling.levels() {
+        let (ms, quadrature) = if level.joined == 0 {
+            let pr = PoleResidue::modal(sys, modal)?;
+            band_mean_squares(sys, modal, &pr, maps, band, Receptance::Decoupled, scale)?
+        } else {
+            let sys_p = Coupling::system(sys, level);
+            let pr = PoleResidue::exact(&sys_p, &DampedModes::from_modal(&sys_p, modal)?)?;
+            band_mean_squares(&sys_p, modal, &pr, maps, band, Receptance::Exact, scale)?
+        };
+        for (s, x) in sum.iter_mut().zip(ms) {
+            *s += level.weight * x;
+        }
+        any_quadrature |= quadrature;
+    }
+    Ok((sum, any_quadrature))
 }
 
 /// Refuse damping ratios outside [[`MIN_MODAL_ZETA`], [`MAX_MODAL_ZETA`]].
