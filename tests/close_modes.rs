@@ -193,6 +193,7 @@ fn the_symmetric_vehicle_is_continuous_across_its_coincidence() {
     let (reference, coupled) = modal_outputs(&p0);
     assert!(coupled, "both pairs of the symmetric vehicle coincide");
     let mut diagonal_spread = 0.0f64;
+    let mut largest = 0.0f64;
     let z0 = ModalAnalysis::new(&SystemMatrices::new(&p0)).unwrap().zeta_diagonal;
     for d in [1e-14, -1e-14, 1e-9, -1e-9] {
         let p = scaled(&p0, Param::L1, 1.0 + d);
@@ -200,17 +201,19 @@ fn the_symmetric_vehicle_is_continuous_across_its_coincidence() {
         assert!(coupled);
         let (err, i) = max_rel(&got, &reference);
         assert!(err < 1e-6, "l1 × (1 + {d:e}): {} differs by {err:e}", outputs(Method::Modal)[i].key);
+        largest = largest.max(err);
         let z = ModalAnalysis::new(&SystemMatrices::new(&p)).unwrap().zeta_diagonal;
         diagonal_spread = diagonal_spread.max(max_rel(&z, &z0).0);
     }
     // What the decoupled method would have reported: the test above could fail.
     assert!(diagonal_spread > 0.1, "eq. (14)'s diagonal moved only {diagonal_spread:e}");
+    eprintln!("largest relative change of a modal output {largest:.1e}; of eq. (14)'s diagonal {diagonal_spread:.2}");
 }
 
 /// Sweeps through the coincidence in fine steps (l1 across l2, I_s across
 /// m_s l1 l2), through the fully coupled, blended and decoupled ranges of
 /// ε: no step of any modal output jumps. A jump shows as a step much larger
-/// than both neighbouring steps; a smooth output's steps change slowly.
+/// than the steps a little further away; a smooth output's steps change slowly.
 #[test]
 fn sweeps_through_the_coincidence_have_no_jump() {
     let p0 = symmetric();
@@ -232,22 +235,30 @@ fn sweeps_through_the_coincidence_have_no_jump() {
             }] += 1;
             rows.push(modal_outputs(&p).0);
         }
-        assert!(regimes.iter().all(|&r| r >= 20), "{param:?}: decoupled, blended, coupled steps {regimes:?}");
+        let mut worst = 0.0f64;
         for c in 0..rows[0].len() {
             let steps: Vec<f64> = rows.windows(2).map(|w| w[1][c] - w[0][c]).collect();
             let size = rows.iter().map(|r| r[c].abs()).fold(0.0, f64::max);
-            for i in 1..steps.len() - 1 {
-                let neighbours = steps[i - 1].abs().max(steps[i + 1].abs());
+            // Steps 2 to 4 away on either side: a jump spread over up to three
+            // steps (an odd point in the middle) still stands out.
+            for i in 4..steps.len() - 4 {
+                let around =
+                    [i - 4, i - 3, i - 2, i + 2, i + 3, i + 4].map(|j| steps[j].abs()).into_iter().fold(0.0, f64::max);
+                if steps[i].abs() > 1e-9 * size {
+                    worst = worst.max(steps[i].abs() / around);
+                }
                 assert!(
-                    steps[i].abs() <= 3.0 * neighbours + 1e-9 * size,
-                    "{param:?} step {i} of {}: {:e} between neighbours {:e}, {:e}",
+                    steps[i].abs() <= 4.0 * around + 1e-9 * size,
+                    "{param:?} step {i} of {}: {:e}, the steps 2 to 4 away at most {around:e}",
                     outputs(Method::Modal)[c].key,
                     steps[i],
-                    steps[i - 1],
-                    steps[i + 1]
                 );
             }
         }
+        assert!(regimes.iter().all(|&r| r >= 20), "{param:?}: decoupled, blended, coupled steps {regimes:?}");
+        eprintln!(
+            "{param:?}: steps decoupled/blended/coupled {regimes:?}, largest step / the largest 2 to 4 away {worst:.2}"
+        );
     }
 }
 
@@ -263,6 +274,7 @@ fn coupled_clusters_match_an_independent_block_receptance() {
         let want = partition_mean_squares(&p, &[(0, 1), (2, 3)]);
         let (err, i) = max_rel(&a.mean_square, &want);
         assert!(err < 1e-8, "{}: {err:e}", Response::ALL[i].info().key);
+        eprintln!("coupled: largest relative difference to the block receptance {err:.1e}");
     }
     // l1 1.8 % off: ε of the body pair ≈ 6, inside the blend.
     let p = scaled(&p0, Param::L1, 1.018);
@@ -276,6 +288,7 @@ fn coupled_clusters_match_an_independent_block_receptance() {
     let a = ResponseAnalysis::new(&p, &Road::default(), &Band::iso2631(), Method::Modal).unwrap();
     let (err, i) = max_rel(&a.mean_square, &want);
     assert!(err < 1e-8, "blend w = {w_body}: {} off by {err:e}", Response::ALL[i].info().key);
+    eprintln!("blend w = {w_body:.3}: largest relative difference {err:.1e}");
     // The blend is not trivially one end: the two partitions differ.
     assert!(max_rel(&coupled, &decoupled_body).0 > 1e-3);
     // The decoupled reference is eq. (17) itself where nothing is coupled.
@@ -315,6 +328,7 @@ fn modal_tends_to_exact_as_damping_vanishes_at_a_coincidence() {
             max_rel(&m.mean_square, &e.mean_square).0
         };
         let d: Vec<f64> = [1.0, 0.1, 0.01].iter().map(|&s| diff(s)).collect();
+        eprintln!("modal − exact at dampers ×1, ×0.1, ×0.01: {:.1e}, {:.1e}, {:.1e}", d[0], d[1], d[2]);
         assert!(d[1] < 0.3 * d[0] && d[2] < 0.3 * d[1], "modal − exact: {d:?}");
     }
 }
@@ -336,24 +350,5 @@ fn the_paper_study_couples_no_sample() {
         }
     }
     assert!(largest < 0.75 * COUPLING_ONSET, "largest ε {largest}");
-}
-
-#[test]
-#[ignore]
-fn measure_sweep() {
-    let p0 = symmetric();
-    for d in [0.002, 0.005, 0.008, 0.0107, 0.013, 0.016, 0.019, 0.0214, 0.025, 0.03, 0.04, 0.06, 0.1, 0.2] {
-        let p = scaled(&p0, Param::L1, 1.0 + d);
-        let sys = SystemMatrices::new(&p);
-        let m = ModalAnalysis::new(&sys).unwrap();
-        let eps = gap_epsilon(&sys, &m);
-        let c = partition_mean_squares(&p, &[(0, 1), (2, 3)]);
-        let dd = partition_mean_squares(&p, &[(0, 0), (1, 1), (2, 3)]);
-        let a = ResponseAnalysis::new(&p, &Road::default(), &Band::iso2631(), Method::Modal).unwrap();
-        let e = ResponseAnalysis::new(&p, &Road::default(), &Band::iso2631(), Method::Exact).unwrap();
-        let rel = |x: &[f64], y: &[f64]| max_rel(x, y).0;
-        println!("d {d:.4} eps1 {:.3} w {:.3} | dec-coup {:.3} dec-exact {:.3} coup-exact {:.3} out-exact {:.3} | body dec {:.4e} coup {:.4e} out {:.4e} ex {:.4e} | zdiag {:.4?} z {:.4?}",
-            eps[0], weight(eps[0]), rel(&dd, &c), rel(&dd, &e.mean_square), rel(&c, &e.mean_square), rel(&a.mean_square, &e.mean_square),
-            dd[0], c[0], a.mean_square[0], e.mean_square[0], &m.zeta_diagonal[..2], &m.zeta[..2]);
-    }
+    eprintln!("the paper study's largest ε: {largest:.3}");
 }
