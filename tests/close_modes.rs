@@ -298,6 +298,82 @@ fn coupled_clusters_match_an_independent_block_receptance() {
     assert!(max_rel(&a.mean_square, &partition_mean_squares(&t, &DECOUPLED)).0 < 1e-8);
 }
 
+/// The runs of modes that the gaps in `joined` put together (test-side).
+fn runs(joined: [bool; 3]) -> Vec<(usize, usize)> {
+    let mut out = Vec::new();
+    let mut start = 0;
+    for j in 0..4 {
+        if j == 3 || !joined[j] {
+            out.push((start, j));
+            start = j + 1;
+        }
+    }
+    out
+}
+
+/// Clusters of three and four modes (body and wheel modes close: extreme
+/// vehicles of the accepted range, heavily damped), several partitions at
+/// once: the closed form against the share-weighted independent reference,
+/// the shares worked out here from ε.
+#[test]
+fn clusters_of_three_and_four_modes_match_the_reference() {
+    let vehicles = [
+        [
+            89.33830165093363,
+            6645.604930820143,
+            194.06072297974606,
+            15.134382271843236,
+            1069.9962232385906,
+            16977.997331275954,
+            45748.02448126207,
+            995.588395529525,
+            19298.07782121721,
+            1554821.4974353334,
+            0.25358662368706375,
+            3.5701355135957917,
+        ],
+        [
+            185.10044947052467,
+            10690.260279548615,
+            5.294999851215517,
+            126.07498179130697,
+            10993.529679160352,
+            19500.52105323664,
+            4223.307619063192,
+            39894.45026528242,
+            8643.859197599873,
+            244389.79808504073,
+            11.077969553354434,
+            0.9873482441654178,
+        ],
+    ];
+    let mut largest = 0;
+    for v in vehicles {
+        let p = ParamValues::new(v).unwrap();
+        let sys = SystemMatrices::new(&p);
+        let w = gap_epsilon(&sys, &ModalAnalysis::new(&sys).unwrap()).map(weight);
+        let mut levels: Vec<f64> = w.iter().copied().filter(|&x| x > 0.0).collect();
+        levels.sort_by(f64::total_cmp);
+        levels.dedup();
+        let mut want = [0.0; N_RESPONSES];
+        let mut below = 0.0;
+        for &s in levels.iter().chain(std::iter::once(&1.0)) {
+            let clusters = runs(std::array::from_fn(|g| w[g] >= s));
+            largest = largest.max(clusters.iter().map(|(a, b)| b - a + 1).max().unwrap());
+            let ms = partition_mean_squares(&p, &clusters);
+            for (x, m) in want.iter_mut().zip(ms) {
+                *x += (s - below) * m;
+            }
+            below = s;
+        }
+        let a = ResponseAnalysis::new(&p, &Road::default(), &Band::iso2631(), Method::Modal).unwrap();
+        let (err, i) = max_rel(&a.mean_square, &want);
+        assert!(err < 1e-8, "weights {w:?}: {} off by {err:e}", Response::ALL[i].info().key);
+        eprintln!("weights {w:.3?}: largest relative difference {err:.1e}");
+    }
+    assert_eq!(largest, 4, "a cluster of all four modes was exercised");
+}
+
 /// The quadrature of the directly evaluated, share-weighted PSD
 /// (`mean_squares_by_quadrature`) agrees with the closed form for coupled
 /// and blended vehicles.
