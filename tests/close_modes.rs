@@ -302,8 +302,9 @@ fn coupled_clusters_match_an_independent_block_receptance() {
 fn runs(joined: [bool; 3]) -> Vec<(usize, usize)> {
     let mut out = Vec::new();
     let mut start = 0;
-    for j in 0..4 {
-        if j == 3 || !joined[j] {
+    // Mode 4 ends the last run: no gap after it.
+    for (j, &next) in joined.iter().chain(&[false]).enumerate() {
+        if !next {
             out.push((start, j));
             start = j + 1;
         }
