@@ -1,5 +1,9 @@
 //! Typed errors of the core. Every variant names the offending field so that
 //! the CLI, the wasm bindings and the page can show one clear message.
+//!
+//! Messages stay short whatever the input: text echoed from the user (a
+//! value, an unknown key, a field path) is cut to [`MAX_ECHO_CHARS`] with its
+//! length stated ([`clip`]), and numbers print in short form ([`Num`]).
 
 use serde::Serialize;
 use std::fmt;
@@ -45,10 +49,68 @@ pub enum Error {
     },
 }
 
+/// Longest piece of user text a message repeats, in characters.
+pub const MAX_ECHO_CHARS: usize = 64;
+
+/// `text` as a message repeats it: whole when at most [`MAX_ECHO_CHARS`]
+/// characters, else its beginning and its length (`abc… (900000 characters)`).
+pub fn clip(text: &str) -> String {
+    let n = text.chars().count();
+    if n <= MAX_ECHO_CHARS {
+        return text.to_string();
+    }
+    let head: String = text.chars().take(MAX_ECHO_CHARS - 16).collect();
+    format!("{head}… ({n} characters)")
+}
+
+/// [`clip`] of every span between backticks (where serde quotes the
+/// offending key or value), then of the message itself at 16 times the echo
+/// length: a parser's message, with the user's text in it kept short.
+fn clip_message(message: &str) -> String {
+    let mut out = String::new();
+    let mut parts = message.split('`');
+    if let Some(first) = parts.next() {
+        out.push_str(first);
+    }
+    for (i, part) in parts.enumerate() {
+        out.push('`');
+        // Odd pieces lie between a pair of backticks.
+        out.push_str(&if i % 2 == 0 { clip(part) } else { part.to_string() });
+    }
+    let n = out.chars().count();
+    if n > 16 * MAX_ECHO_CHARS {
+        let head: String = out.chars().take(16 * MAX_ECHO_CHARS).collect();
+        out = format!("{head}… ({n} characters)");
+    }
+    out
+}
+
+/// A number as messages print it: the shortest digits that read back to the
+/// same `f64`, in scientific form outside [10⁻⁴, 10¹⁵) (`1e-320`, not 320 zeros).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Num(pub f64);
+
+impl fmt::Display for Num {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let a = self.0.abs();
+        if a == 0.0 || !a.is_finite() || (1e-4..1e15).contains(&a) {
+            write!(f, "{}", self.0)
+        } else {
+            write!(f, "{:e}", self.0)
+        }
+    }
+}
+
 impl Error {
-    /// Shorthand for [`Error::Invalid`].
+    /// Shorthand for [`Error::Invalid`]; the field and the value are [`clip`]ped.
     pub fn invalid(field: impl Into<String>, value: impl fmt::Display, rule: impl Into<String>) -> Self {
-        Error::Invalid { field: field.into(), value: value.to_string(), rule: rule.into() }
+        Error::Invalid { field: clip(&field.into()), value: clip(&value.to_string()), rule: rule.into() }
+    }
+
+    /// Shorthand for [`Error::Parse`]; the field and the user's text quoted in
+    /// the message are [`clip`]ped.
+    pub fn parse(field: impl Into<String>, message: impl AsRef<str>) -> Self {
+        Error::Parse { field: clip(&field.into()), message: clip_message(message.as_ref()) }
     }
 
     /// Shorthand for [`Error::Numerical`].
@@ -167,5 +229,37 @@ mod tests {
         let b = ErrorInfo::from(&Error::internal("Monte Carlo", "accumulator poisoned"));
         assert_eq!(b.kind, "internal");
         assert!(!b.message.contains("outside the supported range") && b.message.contains("please report it"));
+    }
+
+    #[test]
+    fn echoed_text_is_clipped_with_its_length() {
+        assert_eq!(clip("short"), "short");
+        let long = "k".repeat(900_000);
+        let c = clip(&long);
+        assert!(c.ends_with("… (900000 characters)") && c.chars().count() <= MAX_ECHO_CHARS + 8, "{c}");
+        let e = Error::parse(".", format!("unknown field `{long}`, expected one of `samples`, `seed`"));
+        let text = e.to_string();
+        assert!(text.len() < 300 && text.contains("(900000 characters)`, expected one of `samples`"), "{text}");
+        let v = Error::invalid("method", "é".repeat(100_000), "must be modal or exact").to_string();
+        assert!(v.chars().count() < 200 && v.contains("(100000 characters)"), "{v}");
+        // A long message without quotes is cut too.
+        assert!(Error::parse(".", "x".repeat(1 << 20)).to_string().len() < 4 * 16 * MAX_ECHO_CHARS);
+    }
+
+    #[test]
+    fn numbers_print_short() {
+        for (x, want) in [
+            (1e-320, "1e-320"),
+            (1e308, "1e308"),
+            (1794.4, "1794.4"),
+            (0.1, "0.1"),
+            (1.4e-5, "1.4e-5"),
+            (0.0, "0"),
+            (-2.5e20, "-2.5e20"),
+            (f64::NAN, "NaN"),
+            (f64::INFINITY, "inf"),
+        ] {
+            assert_eq!(Num(x).to_string(), want);
+        }
     }
 }

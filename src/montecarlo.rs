@@ -10,7 +10,7 @@
 //! of threads or web workers, and between native and wasm builds (all
 //! transcendental functions come from the `libm` crate).
 
-use crate::error::{Error, Result};
+use crate::error::{Error, Num, Result};
 use crate::params::{Param, ParamValues, N_PARAMS};
 use crate::road::{Band, Road};
 use crate::spectral::{Method, Response, ResponseAnalysis, N_RESPONSES};
@@ -82,16 +82,16 @@ impl Uncertainty {
             let info = p.info();
             let field = format!("parameters.{}.mean", info.key);
             if !(s.mean.is_finite() && s.mean > 0.0) {
-                errors.push(Error::invalid(field, s.mean, "must be finite and > 0"));
+                errors.push(Error::invalid(field, Num(s.mean), "must be finite and > 0"));
             } else if s.mean < info.min || s.mean > info.max {
                 errors.push(Error::invalid(
                     field,
-                    s.mean,
+                    Num(s.mean),
                     format!("must lie within [{:e}, {:e}] {} (supported range)", info.min, info.max, info.unit),
                 ));
             }
             if !(s.cov.is_finite() && (0.0..1.0).contains(&s.cov)) {
-                errors.push(Error::invalid(format!("parameters.{}.cov", info.key), s.cov, "must be in [0, 1)"));
+                errors.push(Error::invalid(format!("parameters.{}.cov", info.key), Num(s.cov), "must be in [0, 1)"));
             }
         }
         errors
@@ -139,7 +139,7 @@ impl Uncertainty {
                 if redraws[p.index()] > MAX_REDRAWS {
                     return Err(Error::invalid(
                         format!("parameters.{}.cov", p.key()),
-                        s.cov,
+                        Num(s.cov),
                         "too large: positive values cannot be drawn",
                     ));
                 }

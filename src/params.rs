@@ -1,7 +1,7 @@
 //! The twelve vehicle parameters of the paper (section 2, Table 1), with
 //! their SI units and the validation every value passes once, at construction.
 
-use crate::error::{Error, Result};
+use crate::error::{Error, Num, Result};
 use serde::{Deserialize, Serialize};
 
 /// Number of vehicle parameters.
@@ -153,7 +153,7 @@ impl ParamValues {
         for p in Param::ALL {
             let v = values[p.index()];
             if !(v.is_finite() && v > 0.0) {
-                return Err(Error::invalid(format!("parameters.{}", p.key()), v, "must be finite and > 0"));
+                return Err(Error::invalid(format!("parameters.{}", p.key()), Num(v), "must be finite and > 0"));
             }
         }
         Ok(ParamValues(values))

@@ -1,6 +1,6 @@
 //! The random road of the paper (eq. 9) and the frequency band of integration.
 
-use crate::error::{Error, Result};
+use crate::error::{Error, Num, Result};
 use serde::{Deserialize, Serialize};
 
 /// Road roughness: two-sided displacement PSD `S(ω) = A_b·v/ω²` (eq. 9), the
@@ -39,9 +39,9 @@ impl Road {
             [("road.a_b", self.a_b, 1e-12, 1.0, "m"), ("road.speed", self.speed, 1e-3, 1e3, "m/s")]
         {
             if !(v.is_finite() && v > 0.0) {
-                errors.push(Error::invalid(name, v, "must be finite and > 0"));
+                errors.push(Error::invalid(name, Num(v), "must be finite and > 0"));
             } else if v < lo || v > hi {
-                errors.push(Error::invalid(name, v, format!("must lie within [{lo:e}, {hi:e}] {unit}")));
+                errors.push(Error::invalid(name, Num(v), format!("must lie within [{lo:e}, {hi:e}] {unit}")));
             }
         }
         errors
@@ -79,7 +79,7 @@ pub const BAND_MIN_RAD_S: f64 = 1.0e-6;
 impl Band {
     /// Validated band: `BAND_MIN_RAD_S ≤ lo < hi ≤ BAND_MAX_RAD_S`, both finite.
     pub fn new(lo_rad_s: f64, hi_rad_s: f64) -> Result<Self> {
-        let shown = format!("[{lo_rad_s}, {hi_rad_s}]");
+        let shown = format!("[{}, {}]", Num(lo_rad_s), Num(hi_rad_s));
         if !(lo_rad_s.is_finite() && hi_rad_s.is_finite()) {
             return Err(Error::invalid("band_rad_s", shown, "both edges must be finite numbers"));
         }

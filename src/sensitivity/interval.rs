@@ -3,7 +3,7 @@
 
 #[cfg(not(target_arch = "wasm32"))]
 use super::threads::map_on_threads;
-use crate::error::{Error, Result};
+use crate::error::{Error, Num, Result};
 use crate::montecarlo::{evaluate, outputs, RunSpec};
 use crate::params::{Param, ParamValues, N_PARAMS};
 use rand::RngExt;
@@ -23,7 +23,7 @@ impl IntervalBox {
     /// `mean ± k·σ` for each parameter (σ = CoV·mean); every lower edge must stay > 0.
     pub fn from_sigma(spec: &RunSpec, k: f64) -> Result<Self> {
         if !(k.is_finite() && (0.0..=10.0).contains(&k)) {
-            return Err(Error::invalid("k", k, "must be a number from 0 to 10"));
+            return Err(Error::invalid("k", Num(k), "must be a number from 0 to 10"));
         }
         let mut lo = [0.0; N_PARAMS];
         let mut hi = [0.0; N_PARAMS];
@@ -43,7 +43,7 @@ impl IntervalBox {
             if !(a.is_finite() && b.is_finite() && a > 0.0 && a <= b) {
                 return Err(Error::invalid(
                     format!("interval.{}", p.key()),
-                    format!("[{a}, {b}]"),
+                    format!("[{}, {}]", Num(a), Num(b)),
                     "needs 0 < lower ≤ upper (reduce k or the CoV)",
                 ));
             }
