@@ -6,7 +6,7 @@
 //! ([`ErrorInfo`]), so the page never parses a message.
 //! No maths here.
 
-use crate::config::Config;
+use crate::config::{self, Config};
 use crate::error::ErrorInfo;
 use crate::montecarlo::{self, Accumulator as CoreAccumulator, BatchResult, RunSpec};
 use crate::output::{self, MeanVehicle, RunOutput};
@@ -17,6 +17,7 @@ use crate::Error;
 use js_sys::{Array, Float64Array, Reflect};
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
+use wasm_bindgen::JsCast;
 
 /// What every binding throws: a JS `Error` whose message is the CLI's, with
 /// the parts of [`ErrorInfo`] as properties.
@@ -47,33 +48,164 @@ fn to_js<T: Serialize + ?Sized>(v: &T) -> Result<JsValue, JsValue> {
         .map_err(|e| internal("bindings", format!("cannot convert the result: {e}")))
 }
 
-/// Objects are required where the schema has objects (serde would accept
-/// an array as a positional struct).
-fn require_object(v: &JsValue, field: &str) -> Result<(), Error> {
-    if v.is_undefined() || v.is_null() && field != "." {
-        return Ok(());
-    }
-    if !v.is_object() || Array::is_array(v) {
-        return Err(Error::Parse { field: field.into(), message: "expected an object".into() });
-    }
-    Ok(())
+/// A JS value as the JSON document `JSON.stringify` would make of it, read
+/// strictly, so that every entry point accepts exactly what `halfcar run
+/// --config` accepts, with the same messages: plain objects (prototype
+/// `Object.prototype` or `null`) and arrays only, their own enumerable
+/// string keys only (nothing inherited), properties that are `undefined`
+/// left out and array elements that are `undefined` read as `null` (as
+/// `JSON.stringify` does), integral numbers as integers; the same size and
+/// depth limits as a document. Refused where `JSON.stringify` would quietly
+/// drop or change something: functions and symbols, `NaN` and infinities,
+/// Maps, Dates and other objects. A `BigInt` is read as the integer it is
+/// (the form passes whole numbers typed beyond 2⁵³ that way, so a message
+/// shows what was typed).
+struct JsonReader {
+    /// Bytes of JSON text still allowed (an estimate of what `JSON.stringify` would write).
+    budget: usize,
+    object_prototype: JsValue,
 }
 
-fn get(v: &JsValue, key: &str) -> JsValue {
-    Reflect::get(v, &JsValue::from_str(key)).unwrap_or(JsValue::UNDEFINED)
-}
+impl JsonReader {
+    fn new() -> Self {
+        let object_prototype = js_sys::Object::get_prototype_of(&js_sys::Object::new().into()).into();
+        JsonReader { budget: config::MAX_JSON_BYTES, object_prototype }
+    }
 
-fn parse_config(v: JsValue) -> Result<Config, Error> {
-    require_object(&v, ".")?;
-    let params = get(&v, "parameters");
-    require_object(&params, "parameters")?;
-    if params.is_object() {
-        for p in Param::ALL {
-            require_object(&get(&params, p.key()), &format!("parameters.{}", p.key()))?;
+    fn spend(&mut self, bytes: usize) -> Result<(), Error> {
+        self.budget = self
+            .budget
+            .checked_sub(bytes)
+            .ok_or_else(|| Error::parse(".", format!("document larger than {} bytes", config::MAX_JSON_BYTES)))?;
+        Ok(())
+    }
+
+    fn read(&mut self, v: &JsValue, path: &str, depth: usize) -> Result<serde_json::Value, Error> {
+        use serde_json::Value;
+        let at = |p: &str| if p.is_empty() { ".".to_string() } else { p.to_string() };
+        if v.is_null() {
+            self.spend(4)?;
+            return Ok(Value::Null);
         }
+        if let Some(b) = v.as_bool() {
+            self.spend(5)?;
+            return Ok(Value::Bool(b));
+        }
+        if let Some(x) = v.as_f64() {
+            self.spend(24)?;
+            if !x.is_finite() {
+                return Err(Error::invalid(at(path), crate::error::Num(x), "must be a finite number"));
+            }
+            // Whole numbers as integers, as JSON.stringify writes them (below 1e21).
+            if x.fract() == 0.0 && x.abs() < 1e21 {
+                if x >= 0.0 && x <= u64::MAX as f64 {
+                    return Ok(Value::Number((x as u64).into()));
+                }
+                if x >= i64::MIN as f64 {
+                    return Ok(Value::Number((x as i64).into()));
+                }
+            }
+            return serde_json::Number::from_f64(x)
+                .map(Value::Number)
+                .ok_or_else(|| Error::internal("bindings", "a finite number has no JSON form"));
+        }
+        if let Some(text) = v.as_string() {
+            self.spend(text.len() + 2)?;
+            return Ok(Value::String(text));
+        }
+        if v.is_bigint() {
+            let digits: String = js_sys::BigInt::from(v.clone())
+                .to_string(10)
+                .map_err(|_| Error::internal("bindings", "a BigInt has no decimal form"))?
+                .into();
+            self.spend(digits.len())?;
+            return digits
+                .parse::<u64>()
+                .map(Into::into)
+                .or_else(|_| digits.parse::<i64>().map(Into::into))
+                .map(Value::Number)
+                .map_err(|_| Error::invalid(at(path), digits, "is out of range"));
+        }
+        if v.is_undefined() || v.is_function() || v.is_symbol() || !v.is_object() {
+            let what = if v.is_undefined() {
+                "undefined"
+            } else if v.is_function() {
+                "a function"
+            } else if v.is_symbol() {
+                "a symbol"
+            } else {
+                "a value JSON cannot hold"
+            };
+            return Err(Error::parse(at(path), format!("expected a JSON value, found {what}")));
+        }
+        if depth >= config::MAX_JSON_DEPTH {
+            return Err(Error::parse(".", format!("nested deeper than {} levels", config::MAX_JSON_DEPTH)));
+        }
+        let get =
+            |key: &JsValue| Reflect::get(v, key).map_err(|_| Error::parse(at(path), "a property could not be read"));
+        if Array::is_array(v) {
+            let len = Array::from(v).length();
+            self.spend(2)?;
+            let mut items = Vec::new();
+            for i in 0..len {
+                let item = get(&JsValue::from(i))?;
+                let child = format!("{path}[{i}]");
+                items.push(if item.is_undefined() { Value::Null } else { self.read(&item, &child, depth + 1)? });
+                self.spend(1)?;
+            }
+            return Ok(Value::Array(items));
+        }
+        let proto: JsValue = js_sys::Object::get_prototype_of(v).into();
+        if !(proto.is_null() || js_sys::Object::is(&proto, &self.object_prototype)) {
+            let name = Reflect::get(&proto, &"constructor".into())
+                .ok()
+                .and_then(|c| Reflect::get(&c, &"name".into()).ok())
+                .and_then(|n| n.as_string())
+                .filter(|n| !n.is_empty())
+                .map_or_else(|| "an object with another prototype".to_string(), |n| format!("a {n}"));
+            return Err(Error::parse(at(path), format!("expected a plain object, found {name}")));
+        }
+        self.spend(2)?;
+        let mut out = serde_json::Map::new();
+        for key in js_sys::Object::keys(v.unchecked_ref::<js_sys::Object>()).iter() {
+            let name = key.as_string().unwrap_or_default();
+            let value = get(&key)?;
+            if value.is_undefined() {
+                continue;
+            }
+            self.spend(name.len() + 4)?;
+            let child = if path.is_empty() { name.clone() } else { format!("{path}.{name}") };
+            let value = self.read(&value, &child, depth + 1)?;
+            out.insert(name, value);
+        }
+        Ok(Value::Object(out))
     }
-    require_object(&get(&v, "road"), "road")?;
-    Config::deserialize_named(serde_wasm_bindgen::Deserializer::from(v))
+}
+
+/// A number argument: a JS number only. A string, `null` or a boolean is an
+/// error, not converted (wasm-bindgen's `f64` parameters would convert `"2"`
+/// to 2 and `null` to 0).
+fn number_arg(name: &str, v: &JsValue) -> Result<f64, JsValue> {
+    v.as_f64().ok_or_else(|| {
+        let shown = if let Some(s) = v.as_string() {
+            format!("\"{s}\" (text)")
+        } else if v.is_null() {
+            "null".into()
+        } else if v.is_undefined() {
+            "undefined".into()
+        } else if let Some(b) = v.as_bool() {
+            b.to_string()
+        } else {
+            "an object".into()
+        };
+        js_err(Error::invalid(name, shown, "must be a number"))
+    })
+}
+
+/// A config given as a JS object, read as [`JsonReader`] does and then as the
+/// CLI reads a document ([`Config::from_value`]).
+fn parse_config(v: JsValue) -> Result<Config, Error> {
+    Config::from_value(JsonReader::new().read(&v, "", 0)?)
 }
 
 fn parse_spec(v: JsValue) -> Result<RunSpec, JsValue> {
@@ -121,7 +253,35 @@ pub fn normalize_config(config: JsValue) -> Result<JsValue, JsValue> {
     to_js(&Config::from_spec(&parse_spec(config)?))
 }
 
-/// Parse and validate a config given as JSON text (import, URL hash).
+/// Largest document the page imports (a config, a results file, a report), bytes.
+#[wasm_bindgen(js_name = maxImportBytes)]
+pub fn max_import_bytes() -> usize {
+    crate::report::MAX_IMPORT_BYTES
+}
+
+/// The text of a file's bytes, decoded as every entry point decodes a
+/// document: UTF-8 (a byte-order mark allowed) or UTF-16 with its byte-order mark.
+#[wasm_bindgen(js_name = decodeDocument)]
+pub fn decode_document(bytes: &[u8]) -> Result<String, JsValue> {
+    config::text::decode_text(bytes).map_err(js_err)
+}
+
+/// The config of an imported document, validated and complete:
+/// `{config, source}` with `source` `config`, `results` (a results file's
+/// config) or `report` (a report's embedded config).
+#[wasm_bindgen(js_name = importDocument)]
+pub fn import_document(text: &str) -> Result<JsValue, JsValue> {
+    #[derive(Serialize)]
+    struct Imported {
+        config: Config,
+        source: crate::report::Source,
+    }
+    let (config, source) = crate::report::import_document(text).map_err(js_err)?;
+    let spec = config.to_spec().map_err(js_err)?;
+    to_js(&Imported { config: Config::from_spec(&spec), source })
+}
+
+/// Parse and validate a config given as JSON text (the URL hash).
 #[wasm_bindgen(js_name = parseConfigJson)]
 pub fn parse_config_json(text: &str) -> Result<JsValue, JsValue> {
     let spec = Config::from_json(text).and_then(|c| c.to_spec()).map_err(js_err)?;
@@ -323,10 +483,7 @@ impl Accumulator {
         let rows: Option<Vec<study::RowComparison>> = if study.is_undefined() || study.is_null() {
             None
         } else {
-            Some(
-                serde_wasm_bindgen::from_value(study)
-                    .map_err(|e| js_err(Error::Parse { field: "study".into(), message: e.to_string() }))?,
-            )
+            Some(serde_wasm_bindgen::from_value(study).map_err(|e| js_err(Error::parse("study", e.to_string())))?)
         };
         let bounds = match interval_k {
             None => None,
@@ -393,14 +550,6 @@ pub fn paper_study_rows(config: JsValue) -> Result<JsValue, JsValue> {
         out.push(&o);
     }
     Ok(out.into())
-}
-
-/// The config embedded in a halfcar report (HTML text), completed and
-/// validated, so that importing a report reproduces its run.
-#[wasm_bindgen(js_name = importReport)]
-pub fn import_report(html: &str) -> Result<JsValue, JsValue> {
-    let spec = crate::report::extract_config(html).and_then(|c| c.to_spec()).map_err(js_err)?;
-    to_js(&Config::from_spec(&spec))
 }
 
 /// Keys, labels and units of the mean-square responses.
@@ -539,8 +688,9 @@ pub fn fosm(config: JsValue) -> Result<JsValue, JsValue> {
 /// Interval bounds over mean ± k·σ by the vertex method (4096 corners and
 /// 4096 interior checks; run it in a worker).
 #[wasm_bindgen(js_name = intervalBounds)]
-pub fn interval_bounds(config: JsValue, k: f64) -> Result<JsValue, JsValue> {
+pub fn interval_bounds(config: JsValue, k: JsValue) -> Result<JsValue, JsValue> {
     use crate::sensitivity::{interval_sequential, IntervalBox};
+    let k = number_arg("k", &k)?;
     let spec = parse_spec(config)?;
     let bx = IntervalBox::from_sigma(&spec, k).map_err(js_err)?;
     to_js(&interval_sequential(&spec, &bx).map_err(js_err)?)

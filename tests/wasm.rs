@@ -110,3 +110,99 @@ fn validate_config_returns_every_field_error_at_once() {
     assert_eq!(js_sys::Array::from(&prop(&good, "errors")).length(), 0);
     assert_eq!(prop(&prop(&good, "config"), "samples").as_f64(), Some(10_000.0));
 }
+
+/// The message the CLI gives for the same document (`halfcar run --config`).
+fn cli_message(json: &str) -> String {
+    Config::from_json(json).and_then(|c| c.to_spec()).map(|_| String::new()).unwrap_or_else(|e| e.to_string())
+}
+
+fn js_message(v: wasm_bindgen::JsValue) -> String {
+    match halfcar::wasm::Runner::new(v) {
+        Ok(_) => String::new(),
+        Err(e) => js_sys::Error::from(e).message().into(),
+    }
+}
+
+/// A JS object is read as strictly as the CLI reads the JSON document
+/// `JSON.stringify` makes of it, with the same message: unknown fields at any
+/// level, `null` where an object belongs, a wrong-length band.
+#[wasm_bindgen_test]
+fn js_objects_are_read_as_strictly_as_the_cli_reads_json() {
+    for json in [
+        r#"{"method": "modal", "smaples": 5}"#,
+        r#"{"samplez": 5}"#,
+        r#"{"parameters": {"mz": {"mean": 1}}}"#,
+        r#"{"parameters": {"ms": {"sd": 0.1}}}"#,
+        r#"{"road": {"spd": 3}}"#,
+        r#"{"band_rad_s": [1, 2, 3]}"#,
+        r#"{"parameters": {"ms": null}}"#,
+        r#"{"road": null}"#,
+        r#"{"__proto__": {"samples": 5}}"#,
+        r#"{"constructor": 1}"#,
+        r#"{"samples": 2.5}"#,
+    ] {
+        let want = cli_message(json);
+        assert!(!want.is_empty(), "the CLI refuses {json}");
+        assert_eq!(js_message(js_sys::JSON::parse(json).unwrap()), want, "{json}");
+    }
+    // What the CLI accepts, a JS object gives the same run.
+    let ok = r#"{"parameters": {"ms": {"mean": 1500, "cov": 0.1}}, "samples": 5, "seed": 7}"#;
+    assert_eq!(js_message(js_sys::JSON::parse(ok).unwrap()), "");
+}
+
+/// Only own properties of plain objects count: nothing inherited is read,
+/// and a Map, a Date, a function or NaN is refused rather than dropped.
+#[wasm_bindgen_test]
+fn inherited_properties_and_other_objects_are_refused() {
+    let proto = js_sys::JSON::parse(r#"{"samples": 1234}"#).unwrap();
+    let child = js_sys::Object::create(proto.unchecked_ref::<js_sys::Object>());
+    let msg = js_message(child.into());
+    assert!(msg.contains("expected a plain object"), "{msg}");
+    for (v, want) in [
+        (js_sys::Map::new().into(), "found a Map"),
+        (js_sys::Date::new_0().into(), "found a Date"),
+        (js_sys::Array::new().into(), "expected an object, found an array"),
+    ] {
+        let msg = js_message(v);
+        assert!(msg.contains(want), "{msg}");
+    }
+    let with_fn = js_sys::Object::new();
+    js_sys::Reflect::set(&with_fn, &"samples".into(), &js_sys::Function::new_no_args("return 5")).unwrap();
+    assert!(js_message(with_fn.into()).contains("samples: expected a JSON value, found a function"));
+    let nan = js_sys::JSON::parse(r#"{"road": {}}"#).unwrap();
+    js_sys::Reflect::set(&prop(&nan, "road"), &"a_b".into(), &f64::NAN.into()).unwrap();
+    assert_eq!(js_message(nan), "road.a_b = NaN: must be a finite number");
+    // Undefined properties are left out, as JSON.stringify leaves them out.
+    let undef = js_sys::JSON::parse(r#"{"samples": 5}"#).unwrap();
+    js_sys::Reflect::set(&undef, &"seed".into(), &wasm_bindgen::JsValue::UNDEFINED).unwrap();
+    assert_eq!(js_message(undef), "");
+}
+
+/// Size and depth are bounded before anything is converted, and a whole
+/// number passed as a BigInt keeps every digit in the message.
+#[wasm_bindgen_test]
+fn limits_and_bigints() {
+    let big = js_sys::Object::new();
+    js_sys::Reflect::set(&big, &"k".repeat(2 << 20).into(), &1.into()).unwrap();
+    assert_eq!(js_message(big.into()), "invalid input: document larger than 1048576 bytes");
+    let deep = js_sys::JSON::parse(&format!("{}1{}", "[".repeat(40), "]".repeat(40))).unwrap();
+    let outer = js_sys::Object::new();
+    js_sys::Reflect::set(&outer, &"band_rad_s".into(), &deep).unwrap();
+    assert!(js_message(outer.into()).contains("nested deeper than 32 levels"));
+    let seed = js_sys::Object::new();
+    js_sys::Reflect::set(&seed, &"seed".into(), &js_sys::BigInt::from(9007199254740993u64).into()).unwrap();
+    assert_eq!(js_message(seed.into()), cli_message(r#"{"seed": 9007199254740993}"#));
+}
+
+/// `k` of the interval bounds must be a number: no "2" → 2, no null → 0.
+#[wasm_bindgen_test]
+fn interval_k_is_not_coerced() {
+    let cfg = || js_sys::JSON::parse(r#"{"samples": 10}"#).unwrap();
+    for (k, shown) in [
+        ("2".into(), "k = \"2\" (text): must be a number"),
+        (wasm_bindgen::JsValue::NULL, "k = null: must be a number"),
+    ] {
+        let e = halfcar::wasm::interval_bounds(cfg(), k).expect_err("refused");
+        assert_eq!(String::from(js_sys::Error::from(e).message()), shown);
+    }
+}

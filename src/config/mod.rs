@@ -18,6 +18,9 @@ use crate::spectral::Method;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
+pub mod text;
+pub use text::{MAX_JSON_BYTES, MAX_JSON_DEPTH};
+
 /// One parameter's entry.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -79,53 +82,26 @@ pub fn validate_config(config: &Config) -> Vec<Error> {
     config.validate().err().unwrap_or_default()
 }
 
-/// Deepest nesting accepted in a configuration document.
-const MAX_JSON_DEPTH: usize = 32;
-/// Largest configuration document accepted, bytes.
-pub const MAX_JSON_BYTES: usize = 1 << 20;
-
 impl Config {
-    /// Parse JSON text; errors name the field (`parameters.ms.cov: invalid type …`).
+    /// Parse JSON text ([`text::parse_json`]: bounded, duplicate keys refused);
+    /// errors name the field (`parameters.ms.cov: invalid type …`).
     pub fn from_json(text: &str) -> Result<Self> {
-        if text.len() > MAX_JSON_BYTES {
-            return Err(Error::Parse {
-                field: ".".into(),
-                message: format!("document larger than {MAX_JSON_BYTES} bytes"),
-            });
-        }
-        if json_depth(text) > MAX_JSON_DEPTH {
-            return Err(Error::Parse {
-                field: ".".into(),
-                message: format!("nested deeper than {MAX_JSON_DEPTH} levels"),
-            });
-        }
-        let value: serde_json::Value = serde_json::from_str(text)
-            .map_err(|e| Error::Parse { field: ".".into(), message: strip_position(&e.to_string()) })?;
-        Self::from_value(value)
+        Self::from_value(text::parse_json(text)?)
+    }
+
+    /// Parse a document's bytes: [`text::decode_text`], then [`Config::from_json`].
+    pub fn from_bytes(bytes: &[u8]) -> Result<Self> {
+        Self::from_json(&text::decode_text(bytes)?)
     }
 
     /// Build from a JSON value (the wasm bindings convert the JS object to
-    /// one). Objects are required where the schema has objects: serde would
-    /// otherwise accept an array as a positional struct.
+    /// one, as `JSON.stringify` would). Objects are required where the schema
+    /// has objects: serde would otherwise accept an array as a positional struct.
     pub fn from_value(value: serde_json::Value) -> Result<Self> {
         require_objects(&value)?;
         serde_path_to_error::deserialize(value).map_err(|e| {
             let field = e.path().to_string();
-            Error::Parse { field, message: strip_position(&e.into_inner().to_string()) }
-        })
-    }
-
-    /// Deserialize from any serde deserializer (the wasm bindings pass a JS
-    /// object), with the failing field named.
-    pub fn deserialize_named<'de, D: serde::Deserializer<'de>>(de: D) -> Result<Self>
-    where
-        D::Error: std::fmt::Display,
-    {
-        serde_path_to_error::deserialize(de).map_err(|e| {
-            let field = e.path().to_string();
-            // serde-wasm-bindgen's errors print as JS errors ("Error: …").
-            let inner = e.into_inner().to_string();
-            Error::Parse { field, message: strip_position(inner.strip_prefix("Error: ").unwrap_or(&inner)) }
+            Error::parse(field, e.into_inner().to_string().replace('\n', " "))
         })
     }
 
@@ -197,7 +173,7 @@ fn require_objects(v: &serde_json::Value) -> Result<()> {
         if v.is_object() {
             Ok(())
         } else {
-            Err(Error::Parse { field: field.into(), message: format!("expected an object, found {}", kind(v)) })
+            Err(Error::parse(field, format!("expected an object, found {}", kind(v))))
         }
     };
     need(".", v)?;
@@ -222,39 +198,6 @@ fn kind(v: &serde_json::Value) -> &'static str {
         serde_json::Value::Array(_) => "an array",
         serde_json::Value::Object(_) => "an object",
     }
-}
-
-/// Nesting depth of a JSON text (brackets outside strings), checked before
-/// parsing so that hostile input cannot exhaust the stack.
-fn json_depth(text: &str) -> usize {
-    let (mut depth, mut max, mut in_str, mut esc) = (0usize, 0usize, false, false);
-    for c in text.chars() {
-        if in_str {
-            match (esc, c) {
-                (true, _) => esc = false,
-                (false, '\\') => esc = true,
-                (false, '"') => in_str = false,
-                _ => {}
-            }
-            continue;
-        }
-        match c {
-            '"' => in_str = true,
-            '{' | '[' => {
-                depth += 1;
-                max = max.max(depth);
-            }
-            '}' | ']' => depth = depth.saturating_sub(1),
-            _ => {}
-        }
-    }
-    max
-}
-
-/// serde_json appends " at line L column C"; keep it (it helps) but make sure
-/// the message is one line.
-fn strip_position(msg: &str) -> String {
-    msg.replace('\n', " ")
 }
 
 #[cfg(all(test, not(target_arch = "wasm32")))]

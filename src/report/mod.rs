@@ -269,14 +269,63 @@ pub fn render(input: &ReportInput) -> Result<String> {
     Ok(h)
 }
 
+/// Largest document the page imports (a report, a results file), bytes.
+pub const MAX_IMPORT_BYTES: usize = 16 << 20;
+
+/// Where an imported config came from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Source {
+    /// A config document.
+    Config,
+    /// A results document of `halfcar run` or the page (`{version, config, …}`): its config.
+    Results,
+    /// A halfcar report: its embedded config.
+    Report,
+}
+
+/// The config of a document the page imports, read as strictly as `halfcar
+/// run --config` reads one: a config, a results document (its `config`), or a
+/// halfcar report (the config embedded in it, [`extract_config`]).
+pub fn import_document(text: &str) -> Result<(Config, Source)> {
+    let body = text.trim_start_matches(['\u{feff}', ' ', '\t', '\r', '\n']);
+    if body.starts_with('<') {
+        return Ok((extract_config(body)?, Source::Report));
+    }
+    let v = crate::config::text::parse_json_limited(body, MAX_IMPORT_BYTES)?;
+    match v.get("version") {
+        Some(_) => {
+            let cfg = v
+                .get("config")
+                .cloned()
+                .ok_or_else(|| Error::parse(".", "a results document (it has a `version`) without its `config`"))?;
+            Ok((Config::from_value(cfg).map_err(|e| prefixed("config", e))?, Source::Results))
+        }
+        None if body.len() > crate::config::MAX_JSON_BYTES => {
+            Err(Error::parse(".", format!("document larger than {} bytes", crate::config::MAX_JSON_BYTES)))
+        }
+        None => Ok((Config::from_value(v)?, Source::Config)),
+    }
+}
+
+/// `e` with its field under `prefix` (`config.parameters.ms.cov`).
+fn prefixed(prefix: &str, e: Error) -> Error {
+    let under = |f: &str| if f.is_empty() || f == "." { prefix.to_string() } else { format!("{prefix}.{f}") };
+    match e {
+        Error::Invalid { field, value, rule } => Error::Invalid { field: under(&field), value, rule },
+        Error::Parse { field, message } => Error::Parse { field: under(&field), message },
+        other => other,
+    }
+}
+
 /// Read the embedded config back out of a report (for "import report").
 pub fn extract_config(html: &str) -> Result<Config> {
     let marker = format!("<script type=\"application/json\" id=\"{DATA_ID}\">");
-    let bad = |m: &str| Error::Parse { field: "report".into(), message: m.into() };
+    let bad = |m: &str| Error::parse("report", m);
     let start = html.find(&marker).ok_or_else(|| bad("no embedded halfcar data: not a halfcar report"))? + marker.len();
     let end = html[start..].find("</script>").ok_or_else(|| bad("the embedded data is not terminated"))? + start;
-    let v: serde_json::Value =
-        serde_json::from_str(&html[start..end]).map_err(|e| bad(&format!("embedded data is not JSON: {e}")))?;
+    let v = crate::config::text::parse_json_limited(&html[start..end], MAX_IMPORT_BYTES)
+        .map_err(|e| bad(&format!("embedded data: {e}")))?;
     if v.get("format").and_then(|f| f.as_str()) != Some("halfcar-report-1") {
         return Err(bad("unknown report format"));
     }

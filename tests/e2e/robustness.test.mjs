@@ -266,3 +266,64 @@ test('the skip link moves focus to the calculator without being taken for a conf
   assert.deepEqual(errors, []);
   await page.close();
 });
+
+test('the page API, links and files are as strict as the CLI: unknown fields, duplicates, coercions, encodings', async () => {
+  const { page, errors } = await openPage(browser.context, server.url);
+  const refusal = (fn, ...args) => page.evaluate(async ([name, a]) => {
+    try {
+      await window.halfcar[name](...a);
+      return null;
+    } catch (e) {
+      return { message: e.message, kind: e.kind, field: e.field };
+    }
+  }, [fn, args]);
+  // Unknown fields and inherited properties are not ignored.
+  const typo = await refusal('run', { method: 'modal', smaples: 5 });
+  assert.match(typo.message, /unknown field `smaples`/);
+  assert.equal(typo.kind, 'parse');
+  const inherited = await page.evaluate(async () => {
+    try { await window.halfcar.run(Object.create({ samples: 1234 })); return 'ran'; } catch (e) { return e.message; }
+  });
+  assert.match(inherited, /expected a plain object/);
+  assert.match((await refusal('run', { parameters: { ms: null } })).message, /parameters\.ms: expected an object, found null/);
+  // Options are checked, not coerced.
+  const small = smallConfig({ samples: 100 });
+  for (const w of [0, -1, 1e6, 2.5, 'abc']) {
+    const r = await refusal('run', small, { workers: w });
+    assert.match(r.message, /^workers = .*: must be a whole number from 1 to 8$/, String(w));
+    assert.equal(r.field, 'workers');
+  }
+  assert.match((await refusal('interval', small, '2')).message, /^k = "2" \(text\): must be a number$/);
+  assert.match((await refusal('interval', small, null)).message, /^k = null: must be a number$/);
+
+  // A link or a file with a key given twice is refused, naming the key.
+  await page.setInputFiles('#import-file', { name: 'dup.json', mimeType: 'application/json', buffer: Buffer.from('{"samples": 0, "samples": 1000}') });
+  await page.waitForSelector('#import-err:not([hidden])');
+  assert.match(await page.textContent('#import-err'), /dup\.json: samples: duplicate key/);
+  // UTF-8 with a byte-order mark and UTF-16 are read as the CLI reads them.
+  const doc = '{"samples": 432, "seed": 8}';
+  const utf16 = Buffer.concat([Buffer.from([0xff, 0xfe]), Buffer.from(doc, 'utf16le')]);
+  await page.setInputFiles('#import-file', { name: 'utf16.json', mimeType: 'application/json', buffer: utf16 });
+  await page.waitForFunction(() => document.querySelector('#samples').value === '432');
+  await page.setInputFiles('#import-file', { name: 'bom.json', mimeType: 'application/json', buffer: Buffer.concat([Buffer.from([0xef, 0xbb, 0xbf]), Buffer.from(doc.replace('432', '433'))]) });
+  await page.waitForFunction(() => document.querySelector('#samples').value === '433');
+  await page.setInputFiles('#import-file', { name: 'latin1.json', mimeType: 'application/json', buffer: Buffer.from('{"method": "mod\xe9l"}', 'latin1') });
+  await page.waitForSelector('#import-err:not([hidden])');
+  assert.match(await page.textContent('#import-err'), /latin1\.json: .*not UTF-8 text/);
+  // A long unknown key is echoed as a short prefix with its length.
+  await page.setInputFiles('#import-file', { name: 'long.json', mimeType: 'application/json', buffer: Buffer.from(`{"${'k'.repeat(900000)}": 1}`) });
+  await page.waitForFunction(() => /900000 characters/.test(document.querySelector('#import-err').textContent));
+  assert.ok((await page.textContent('#import-err')).length < 2048);
+
+  // A seed typed beyond 2^53 − 1 is shown digit for digit in its message.
+  await page.fill('#seed', '9007199254740993');
+  assert.match(await page.textContent('#seed-err'), /seed = 9007199254740993: must be an integer from 0 to 9007199254740991/);
+  await page.fill('#seed', '1');
+  // "abc" in the interval's k box is reported as typed, not as NaN.
+  await page.click('#tab-sens');
+  await page.fill('#interval-k', 'abc');
+  await page.click('#interval-run');
+  assert.match(await page.textContent('#interval-k-err'), /k: “abc” is not a number/);
+  assert.deepEqual(errors, []);
+  await page.close();
+});

@@ -14,7 +14,7 @@ import { createSensitivityView } from './sensitivity.js';
 import { createTabs } from './tabs.js';
 import { wireImportExport } from './import-export.js';
 import { createNotices } from './notices.js';
-import { workerCount } from './workers.js';
+import { checkedWorkers, workerCount } from './workers.js';
 import { byId } from './dom.js';
 import { message as messageOf } from './format.js';
 
@@ -129,8 +129,8 @@ async function boot() {
       sensView.showSettings(config);
     },
   });
-  /** Workers of a run: `requested` (window.halfcar's {workers}) if given, else the form's choice. */
-  const workersFor = (requested) => workerCount(requested, form.workers());
+  /** Workers of a run: `requested` (window.halfcar's {workers}, checked) if given, else the form's choice. */
+  const workersFor = (requested) => workerCount(checkedWorkers(requested), form.workers());
   /** The config of an API call: the one given, else the form's (if valid), else the defaults. */
   const configOr = (config) => config || form.current.config || form.defaults;
   const baseConfig = () => form.current.config;

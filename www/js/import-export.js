@@ -4,12 +4,9 @@
 // exports' enabled state is the run view's.
 
 import { byId } from './dom.js';
-import { message as messageOf } from './format.js';
+import { int, message as messageOf } from './format.js';
 import { configFromText } from './state.js';
 import { exportSamplesCsv, exportResultsJson, exportConfigJson, reportAvailable, exportReport } from './report.js';
-
-/** Largest file the import reads. */
-const MAX_IMPORT_BYTES = 16 << 20;
 
 /**
  * @param o.bindings     the wasm bindings
@@ -61,8 +58,16 @@ export function wireImportExport({ bindings, form, notice, completed, boundsFor,
     importErr.textContent = '';
     if (!file) return;
     let result;
-    if (file.size > MAX_IMPORT_BYTES) result = { error: 'the file is larger than 16 MiB' };
-    else result = configFromText(await file.text(), bindings);
+    if (file.size > bindings.maxImportBytes()) {
+      result = { error: `the file is larger than ${int(bindings.maxImportBytes())} bytes` };
+    } else {
+      try {
+        // The core decodes the bytes (UTF-8, or UTF-16 with its byte-order mark), as the CLI does.
+        result = configFromText(bindings.decodeDocument(new Uint8Array(await file.arrayBuffer())), bindings);
+      } catch (err) {
+        result = { error: messageOf(err) };
+      }
+    }
     ev.target.value = '';
     if (result.error) {
       importErr.textContent = `${file.name}: ${result.error}`;

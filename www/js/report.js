@@ -29,7 +29,7 @@ export function exportConfigJson(config) {
 // `halfcar report`); `study` is optionally the array of studyRow().comparison
 // results of a paper-study run, to include Tables 2 and 3. The button is
 // shown only when the loaded wasm has the method (feature detection), so
-// the page also works with an older build. `importReport(html)` reads the
+// the page also works with an older build. `importDocument(text)` reads the
 // config back from a report (used by the import in state.js).
 // ---------------------------------------------------------------------------
 

@@ -152,7 +152,8 @@ export function createRunView({ bindings, pool, notice, boundsFor }) {
     try {
       launched = launch(config, { workers, onProgress: scheduleFrame });
     } catch (e) {
-      throw new Error(messageOf(e), { cause: e });
+      // The core's Error as it is: its kind, field, value and rule stay on it.
+      throw e instanceof Error ? e : new Error(messageOf(e));
     }
     // lastDraw = t0: the first partial draw comes PLOT_INTERVAL_MS into the run,
     // so a run shorter than that is drawn once, when it completes.

@@ -17,6 +17,7 @@ import { CancelledError } from './pool.js';
 import { shortLabel as outputName } from './results.js';
 import { createRunControls, USER_CANCEL } from './run-controls.js';
 import { workersText } from './workers.js';
+import { numberOf } from './state.js';
 
 /** ColorBrewer "Blues" (sequential, colour-blind safe, prints in grey). */
 const BLUES = ['#f7fbff', '#deebf7', '#c6dbef', '#9ecae1', '#6baed6', '#4292c6', '#2171b5', '#08519c', '#08306b'];
@@ -419,7 +420,14 @@ export function createSensitivityView({ bindings, pool, baseConfig, workers, onB
       return;
     }
     const t = kInput.value.trim();
-    const k = t === '' ? NaN : Number(t);
+    const k = numberOf(t);
+    if (k === undefined) {
+      // What was typed, not NaN.
+      kErr.textContent = t === '' ? 'k is empty — enter a number' : `k: “${t.length > 40 ? `${t.slice(0, 40)}…` : t}” is not a number`;
+      kErr.hidden = false;
+      kInput.setAttribute('aria-invalid', 'true');
+      return;
+    }
     interval(base, k).catch((e) => {
       // The core names the field (k, or the parameter whose lower edge is ≤ 0).
       kErr.textContent = messageOf(e);

@@ -13,6 +13,12 @@ export const HASH_PREFIX = '#config=';
 /** Largest config document accepted from a link or a file (the core's own limit is 1 MiB). */
 export const MAX_CONFIG_CHARS = 1 << 20;
 
+/** The number a text field holds (any JS number syntax but hex, Infinity and NaN), or undefined. */
+export function numberOf(text) {
+  const t = String(text).trim();
+  return NUMBER_RE.test(t) ? Number(t) : undefined;
+}
+
 /** The page's default: the core's default config (Table 1, 0.5–80 Hz, modal, N = 10 000, seed 1) with CoV 0.1 for all. */
 export function pageDefaultConfig(bindings) {
   const cfg = bindings.defaultConfig();
@@ -103,11 +109,15 @@ export function createForm(bindings, { onChange = () => {} } = {}) {
       return undefined;
     }
     // Any number syntax; whether it must be a whole number is the core's rule.
-    if (!NUMBER_RE.test(t)) {
+    const x = numberOf(t);
+    if (x === undefined) {
       errors.push({ field, message: `${shown}: “${t.length > 40 ? `${t.slice(0, 40)}…` : t}” is not ${integer ? 'a whole number' : 'a number'}` });
       return undefined;
     }
-    return Number(t);
+    // A whole number as typed, digit for digit (a JS number would round one beyond 2^53,
+    // and the core's message would show the rounded value).
+    if (integer && /^[+-]?\d+$/.test(t)) return BigInt(t);
+    return x;
   }
 
   function bandEdge(which, label, errors) {
@@ -299,33 +309,18 @@ export function configFromHash(hash, bindings) {
 }
 
 /**
- * Parse a config document (a file or a link). A results file of `halfcar run`
- * or of this page ({version, config, …}) is accepted too: its `config` is
- * used; so is a halfcar HTML report (through the core's importReport).
+ * Parse a config document (a file or a link), as strictly as `halfcar run
+ * --config` reads one (the core's importDocument / parseConfigJson). A file
+ * may also be a results file of `halfcar run` or of this page ({version,
+ * config, …}: its `config` is used) or a halfcar HTML report (its embedded
+ * config). Returns {config, fromResults?, fromReport?} or {error}.
  */
 export function configFromText(text, bindings, { allowReport = true } = {}) {
-  if (allowReport && /^\s*</.test(text) && typeof bindings.importReport === 'function') {
-    // A halfcar HTML report: the core reads the config embedded in it.
-    try {
-      return { config: bindings.importReport(text), fromReport: true };
-    } catch (err) {
-      return { error: messageOf(err) };
-    }
-  }
-  if (text.length > MAX_CONFIG_CHARS) return { error: `the document is larger than ${int(MAX_CONFIG_CHARS)} characters` };
   try {
-    return { config: bindings.parseConfigJson(text) };
+    if (!allowReport) return { config: bindings.parseConfigJson(text) };
+    const r = bindings.importDocument(text);
+    return { config: r.config, fromResults: r.source === 'results', fromReport: r.source === 'report' };
   } catch (err) {
-    let doc = null;
-    try { doc = JSON.parse(text); } catch (_) { /* not JSON: report the core's message */ }
-    if (doc && typeof doc === 'object' && !Array.isArray(doc) && 'version' in doc && doc.config && typeof doc.config === 'object') {
-      try {
-        return { config: bindings.parseConfigJson(JSON.stringify(doc.config)), fromResults: true };
-      } catch (err2) {
-        return { error: `config: ${messageOf(err2)}` };
-      }
-    }
     return { error: messageOf(err) };
   }
 }
-

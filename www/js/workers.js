@@ -13,6 +13,20 @@ export function workerCount(requested, fallback = 1) {
   return Math.max(1, Math.min(MAX_WORKERS, Math.trunc(Number(requested) || Number(fallback) || 1)));
 }
 
+/**
+ * The `workers` option of a window.halfcar call, checked, not coerced (as
+ * the CLI's --threads): undefined (the form's choice) or a whole number from
+ * 1 to MAX_WORKERS; anything else throws an Error naming it, with the parts
+ * a core error carries.
+ */
+export function checkedWorkers(requested) {
+  if (requested === undefined) return undefined;
+  if (Number.isInteger(requested) && requested >= 1 && requested <= MAX_WORKERS) return requested;
+  const value = typeof requested === 'string' ? `"${requested.slice(0, 40)}" (text)` : String(requested);
+  const rule = `must be a whole number from 1 to ${MAX_WORKERS}`;
+  throw Object.assign(new Error(`workers = ${value}: ${rule}`), { kind: 'invalid', field: 'workers', value, rule, context: null });
+}
+
 /** "1 worker", "4 workers". */
 export function workersText(n) {
   return `${n} worker${n > 1 ? 's' : ''}`;
