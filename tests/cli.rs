@@ -113,3 +113,150 @@ fn mean_prints_matrices_and_both_methods() {
     assert_eq!(v["paper_matrices"]["mass"][1][0].as_f64().unwrap(), 3443.05 / (1.271 + 1.716));
     assert!(v["mean_square_exact"]["body"].as_f64().unwrap() > 0.0);
 }
+
+/// halfcar with its stdout set up by `setup`, the child's exit code and stderr.
+fn halfcar_with(args: &[&str], stdout: std::process::Stdio) -> (i32, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_halfcar"))
+        .args(args)
+        .stdout(stdout)
+        .stderr(std::process::Stdio::piped())
+        .output()
+        .expect("run halfcar");
+    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stderr).into())
+}
+
+/// A config file larger than the limit is refused after reading at most the
+/// limit + 1 bytes: `/dev/zero` (endless) ends at once with the limit named.
+#[test]
+fn config_files_are_read_only_up_to_the_limit() {
+    let t0 = std::time::Instant::now();
+    let (code, _, err) = halfcar(&["run", "--config", "/dev/zero"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("larger than 1048576 bytes"), "{err}");
+    assert!(t0.elapsed().as_secs_f64() < 10.0, "read /dev/zero for {:?}", t0.elapsed());
+    let big = write_config("big.json", &format!("{{\"samples\": 5{}}}", " ".repeat(3 << 20)));
+    let (code, _, err) = halfcar(&["run", "--config", &big]);
+    assert_eq!(code, 2);
+    assert!(err.contains("larger than 1048576 bytes"), "{err}");
+}
+
+/// Text echoed from the input is cut to a short prefix with its length.
+#[test]
+fn messages_stay_short_whatever_the_input() {
+    let key = "k".repeat(900_000);
+    let cfg = write_config("longkey.json", &format!("{{\"{key}\": 1}}"));
+    let (code, _, err) = halfcar(&["run", "--config", &cfg]);
+    assert_eq!(code, 2);
+    assert!(
+        err.len() < 2048 && err.contains("(900000 characters)"),
+        "{} bytes: {}",
+        err.len(),
+        &err[..err.len().min(300)]
+    );
+    let method = write_config("longmethod.json", &format!("{{\"method\": \"{}\"}}", "m".repeat(100_000)));
+    let (code, _, err) = halfcar(&["run", "--config", &method]);
+    assert_eq!(code, 2);
+    assert!(err.len() < 2048, "{} bytes", err.len());
+    let (code, _, err) = halfcar(&["run", "--config", &write_config("tiny.json", "{}"), &"x".repeat(50_000)]);
+    assert_eq!(code, 2);
+    assert!(err.len() < 4096, "{} bytes", err.len());
+}
+
+/// Numbers in messages print in short scientific form.
+#[test]
+fn numbers_in_messages_are_short() {
+    let cfg = write_config("tinyab.json", r#"{"road": {"a_b": 1e-320}}"#);
+    let (code, _, err) = halfcar(&["run", "--config", &cfg]);
+    assert_eq!(code, 2);
+    assert!(err.contains("road.a_b = 1e-320: must lie within"), "{err}");
+    let (code, _, err) =
+        halfcar(&["interval", "--config", &write_config("k.json", r#"{"samples": 10}"#), "--k", "1e308"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("k = 1e308: must be a number from 0 to 10"), "{err}");
+}
+
+/// `halfcar … | head`: a closed pipe ends quietly with 141 (as a Unix tool
+/// stopped by SIGPIPE); a full disk or a closed stdout is an error with a message.
+#[test]
+fn output_failures_are_reported_and_never_panic() {
+    use std::io::Read;
+    // The study's JSON (~200 kB) does not fit a pipe's buffer: the reader closes early.
+    let mut child = Command::new(env!("CARGO_BIN_EXE_halfcar"))
+        .args(["paper", "--samples", "200", "--json", "--threads", "1"])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut head = [0u8; 100];
+    child.stdout.take().unwrap().read_exact(&mut head).unwrap(); // then dropped: the pipe closes
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(out.status.code(), Some(141), "stderr: {}", String::from_utf8_lossy(&out.stderr));
+    assert!(out.stderr.is_empty(), "quiet: {}", String::from_utf8_lossy(&out.stderr));
+
+    let full = std::fs::OpenOptions::new().write(true).open("/dev/full").unwrap();
+    let (code, err) = halfcar_with(&["paper", "--samples", "50", "--json"], full.into());
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("cannot write the output") && !err.contains("panicked"), "{err}");
+
+    // A closed stdout (`>&-`): refused before any work, never a silent exit 0.
+    let out = Command::new("sh")
+        .args(["-c", "exec \"$0\" paper --samples 50 --json >&-", env!("CARGO_BIN_EXE_halfcar")])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(err.contains("the standard output is closed"), "{err}");
+}
+
+/// Arguments need not be UTF-8: a path is taken as it is, other values are
+/// refused with exit 2.
+#[test]
+fn non_utf8_arguments_are_accepted_as_paths_and_refused_as_values() {
+    use std::ffi::OsStr;
+    use std::os::unix::ffi::OsStrExt;
+    let dir = std::env::temp_dir().join(format!("halfcar-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(OsStr::from_bytes(b"caf\xe9.json"));
+    std::fs::write(&path, r#"{"samples": 20}"#).unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_halfcar")).arg("run").arg("--config").arg(&path).output().unwrap();
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = Command::new(env!("CARGO_BIN_EXE_halfcar"))
+        .args([OsStr::new("paper"), OsStr::new("--seed"), OsStr::from_bytes(b"1\xff")])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("--seed") && err.contains("must be UTF-8 text"), "{err}");
+}
+
+/// A key given twice is refused (not the last one quietly winning); a byte
+/// order mark and UTF-16 are read as the page reads them; other encodings
+/// are refused naming the byte.
+#[test]
+fn duplicate_keys_and_encodings() {
+    for (text, field) in [
+        (r#"{"samples": 0, "samples": 1000}"#, "samples: duplicate key"),
+        (r#"{"parameters": {"ms": {"mean": -5}, "ms": {"mean": 1500}}}"#, "parameters.ms: duplicate key"),
+    ] {
+        let (code, _, err) = halfcar(&["run", "--config", &write_config("dup.json", text)]);
+        assert_eq!(code, 2, "{text}");
+        assert!(err.contains(field), "{err}");
+    }
+    let doc = r#"{"samples": 20, "seed": 3}"#;
+    let dir = std::env::temp_dir().join(format!("halfcar-cli-{}", std::process::id()));
+    let plain = halfcar(&["run", "--config", &write_config("plain.json", doc)]);
+    assert_eq!(plain.0, 0);
+    let le: Vec<u8> = [0xFF, 0xFE].into_iter().chain(doc.encode_utf16().flat_map(u16::to_le_bytes)).collect();
+    for (name, bytes) in [("bom.json", [&[0xEF, 0xBB, 0xBF][..], doc.as_bytes()].concat()), ("utf16.json", le)] {
+        let p = dir.join(name);
+        std::fs::write(&p, bytes).unwrap();
+        let (code, out, err) = halfcar(&["run", "--config", p.to_str().unwrap()]);
+        assert_eq!(code, 0, "{name}: {err}");
+        assert_eq!(out, plain.1, "{name} gives the same run");
+    }
+    let p = dir.join("latin1.json");
+    std::fs::write(&p, b"{\"method\": \"mod\xe9l\"}").unwrap();
+    let (code, _, err) = halfcar(&["run", "--config", p.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(err.contains("not UTF-8 text"), "{err}");
+}

@@ -1,10 +1,14 @@
 //! The command-line interface (native only).
 
-use halfcar::config::Config;
+use halfcar::config::{Config, MAX_JSON_BYTES};
+use halfcar::error::clip;
 use halfcar::output::{IntervalOutput, MeanVehicle, PaperOutput, RunOutput, SensitivityOutput};
 use halfcar::road::Band;
 use halfcar::spectral::Method;
 use halfcar::{sensitivity, study, Error};
+use std::ffi::{OsStr, OsString};
+use std::io::{Read, Write};
+use std::path::Path;
 use std::process::ExitCode;
 
 const USAGE: &str = "\
@@ -39,29 +43,89 @@ USAGE:
 Band edges are in rad/s (default 0.5–80 Hz = [3.1416, 502.65] rad/s).";
 
 pub fn main() -> ExitCode {
-    let args: Vec<String> = std::env::args().skip(1).collect();
+    // Before anything opens a file: with the standard output closed, the
+    // next file opened would take its descriptor, and Rust's stdout drops
+    // writes to a closed descriptor silently.
+    let out = match Output::open() {
+        Ok(out) => out,
+        Err(e) => return fail(1, &format!("cannot write the output: {e}")),
+    };
+    let args: Vec<OsString> = std::env::args_os().skip(1).collect();
     match dispatch(&args) {
-        Ok(text) => {
-            println!("{text}");
-            ExitCode::SUCCESS
-        }
+        Ok(text) => out.print(&text),
         Err(CliError::Usage(msg)) => {
-            eprintln!("halfcar: {msg}\n\n{USAGE}");
+            let _ = writeln!(std::io::stderr(), "halfcar: {msg}\n\n{USAGE}");
             ExitCode::from(2)
         }
-        Err(CliError::Input(e)) => {
-            eprintln!("halfcar: error: {e}");
-            ExitCode::from(2)
+        Err(CliError::Input(e)) => fail(2, &e),
+        Err(CliError::Numerical(e)) => fail(3, &e),
+        Err(CliError::Internal(e)) => fail(4, &e),
+    }
+}
+
+/// `halfcar: error: MESSAGE` on stderr, and the exit status.
+fn fail(status: u8, message: &str) -> ExitCode {
+    let _ = writeln!(std::io::stderr(), "halfcar: error: {message}");
+    ExitCode::from(status)
+}
+
+/// The standard output, written through a duplicate of its descriptor so
+/// that every failure to write is seen (Rust's `Stdout` ignores a closed one).
+struct Output(Box<dyn Write>);
+
+impl Output {
+    #[cfg(unix)]
+    fn open() -> std::io::Result<Self> {
+        use std::os::fd::AsFd;
+        let closed = || std::io::Error::other("the standard output is closed");
+        if stdout_was_closed() {
+            return Err(closed());
         }
-        Err(CliError::Numerical(e)) => {
-            eprintln!("halfcar: error: {e}");
-            ExitCode::from(3)
-        }
-        Err(CliError::Internal(e)) => {
-            eprintln!("halfcar: error: {e}");
-            ExitCode::from(4)
+        let fd = std::io::stdout().as_fd().try_clone_to_owned().map_err(|e| {
+            if e.raw_os_error() == Some(9) {
+                closed()
+            } else {
+                e
+            }
+        })?;
+        Ok(Output(Box::new(std::fs::File::from(fd))))
+    }
+
+    #[cfg(not(unix))]
+    fn open() -> std::io::Result<Self> {
+        Ok(Output(Box::new(std::io::stdout())))
+    }
+
+    /// Print `text` and a newline. A closed pipe (`halfcar … | head`) ends
+    /// quietly with status 141, as a Unix tool stopped by SIGPIPE does; any
+    /// other failure (a full disk) is an error with status 1.
+    fn print(mut self, text: &str) -> ExitCode {
+        match writeln!(self.0, "{text}").and_then(|()| self.0.flush()) {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::from(141),
+            Err(e) => fail(1, &format!("cannot write the output: {e}")),
         }
     }
+}
+
+/// Whether the standard output was closed when the program started. Rust's
+/// runtime reopens a closed standard descriptor on `/dev/null` (read-write)
+/// before `main`, so writes would vanish with status 0; a shell's
+/// `> /dev/null` opens it write-only. Linux tells the two apart in /proc.
+#[cfg(target_os = "linux")]
+fn stdout_was_closed() -> bool {
+    let is_null = std::fs::read_link("/proc/self/fd/1").is_ok_and(|p| p == Path::new("/dev/null"));
+    let read_write = || {
+        let info = std::fs::read_to_string("/proc/self/fdinfo/1").unwrap_or_default();
+        let flags = info.lines().find_map(|l| l.strip_prefix("flags:")).map(str::trim);
+        flags.and_then(|f| u32::from_str_radix(f, 8).ok()).is_some_and(|f| f & 0o3 == 0o2)
+    };
+    is_null && read_write()
+}
+
+#[cfg(all(unix, not(target_os = "linux")))]
+fn stdout_was_closed() -> bool {
+    false
 }
 
 enum CliError {
@@ -82,13 +146,15 @@ impl From<Error> for CliError {
 }
 
 /// Parsed `--flag value` options; positional arguments are not accepted.
+/// Arguments need not be UTF-8: paths are taken as the system gives them,
+/// other values must be text.
 struct Options<'a> {
-    args: &'a [String],
+    args: &'a [OsString],
     used: Vec<bool>,
 }
 
 impl<'a> Options<'a> {
-    fn new(args: &'a [String]) -> Self {
+    fn new(args: &'a [OsString]) -> Self {
         Options { args, used: vec![false; args.len()] }
     }
 
@@ -103,34 +169,57 @@ impl<'a> Options<'a> {
         found
     }
 
-    fn values(&mut self, name: &str, count: usize) -> Result<Option<Vec<&'a str>>, CliError> {
+    fn values(&mut self, name: &str, count: usize) -> Result<Option<Vec<&'a OsStr>>, CliError> {
         let Some(i) = self.args.iter().position(|a| a == name) else { return Ok(None) };
-        if i + count >= self.args.len() || self.args[i + 1..=i + count].iter().any(|a| a.starts_with("--")) {
+        let is_flag = |a: &OsString| a.as_encoded_bytes().starts_with(b"--");
+        if i + count >= self.args.len() || self.args[i + 1..=i + count].iter().any(is_flag) {
             return Err(CliError::Usage(format!("{name} needs {count} value(s)")));
         }
         for u in &mut self.used[i..=i + count] {
             *u = true;
         }
-        Ok(Some(self.args[i + 1..=i + count].iter().map(String::as_str).collect()))
+        Ok(Some(self.args[i + 1..=i + count].iter().map(OsString::as_os_str).collect()))
     }
 
+    /// The value of `name` as a path (any bytes the system accepts).
+    fn path(&mut self, name: &str) -> Result<Option<&'a Path>, CliError> {
+        Ok(self.values(name, 1)?.map(|v| Path::new(v[0])))
+    }
+
+    /// The value of `name` as text.
     fn value(&mut self, name: &str) -> Result<Option<&'a str>, CliError> {
-        Ok(self.values(name, 1)?.map(|v| v[0]))
+        match self.values(name, 1)? {
+            None => Ok(None),
+            Some(v) => text_of(name, v[0]).map(Some),
+        }
+    }
+
+    fn texts(&mut self, name: &str, count: usize) -> Result<Option<Vec<&'a str>>, CliError> {
+        match self.values(name, count)? {
+            None => Ok(None),
+            Some(v) => v.into_iter().map(|x| text_of(name, x)).collect::<Result<Vec<_>, _>>().map(Some),
+        }
     }
 
     fn number<T: std::str::FromStr>(&mut self, name: &str, what: &str) -> Result<Option<T>, CliError> {
         match self.value(name)? {
             None => Ok(None),
-            Some(v) => v.parse().map(Some).map_err(|_| CliError::Input(format!("{name} = {v}: must be {what}"))),
+            Some(v) => {
+                v.parse().map(Some).map_err(|_| CliError::Input(format!("{name} = {}: must be {what}", clip(v))))
+            }
         }
     }
 
     fn finish(&self) -> Result<(), CliError> {
         match self.args.iter().zip(&self.used).find(|(_, u)| !**u) {
-            Some((a, _)) => Err(CliError::Usage(format!("unexpected argument '{a}'"))),
+            Some((a, _)) => Err(CliError::Usage(format!("unexpected argument '{}'", clip(&a.to_string_lossy())))),
             None => Ok(()),
         }
     }
+}
+
+fn text_of<'a>(name: &str, v: &'a OsStr) -> Result<&'a str, CliError> {
+    v.to_str().ok_or_else(|| CliError::Input(format!("{name} = {}: must be UTF-8 text", clip(&v.to_string_lossy()))))
 }
 
 fn threads(o: &mut Options) -> Result<usize, CliError> {
@@ -142,21 +231,31 @@ fn threads(o: &mut Options) -> Result<usize, CliError> {
     Ok(t)
 }
 
-fn read_config(path: Option<&str>) -> Result<Config, CliError> {
+/// Read a config file: at most [`MAX_JSON_BYTES`] bytes are read (a larger
+/// file, `/dev/zero` included, is refused without being read whole), then
+/// decoded and parsed as every entry point does ([`Config::from_bytes`]).
+fn read_config(path: Option<&Path>) -> Result<Config, CliError> {
     let Some(path) = path else { return Ok(Config::default()) };
-    let text =
-        std::fs::read_to_string(path).map_err(|e| CliError::Input(format!("cannot read config file '{path}': {e}")))?;
-    Config::from_json(&text).map_err(|e| CliError::Input(format!("config file '{path}': {e}")))
+    let shown = path.display();
+    let cannot = |e: std::io::Error| CliError::Input(format!("cannot read config file '{shown}': {e}"));
+    let mut bytes = Vec::new();
+    std::fs::File::open(path)
+        .and_then(|f| f.take(MAX_JSON_BYTES as u64 + 1).read_to_end(&mut bytes))
+        .map_err(cannot)?;
+    if bytes.len() > MAX_JSON_BYTES {
+        return Err(CliError::Input(format!("config file '{shown}': larger than {MAX_JSON_BYTES} bytes")));
+    }
+    Config::from_bytes(&bytes).map_err(|e| CliError::Input(format!("config file '{shown}': {e}")))
 }
 
 fn to_json<T: serde::Serialize>(v: &T) -> Result<String, CliError> {
     serde_json::to_string_pretty(v).map_err(|e| CliError::Internal(format!("cannot write JSON: {e}")))
 }
 
-fn dispatch(args: &[String]) -> Result<String, CliError> {
+fn dispatch(args: &[OsString]) -> Result<String, CliError> {
     let Some((cmd, rest)) = args.split_first() else { return Err(CliError::Usage("missing command".into())) };
     let mut o = Options::new(rest);
-    match cmd.as_str() {
+    match cmd.to_str().unwrap_or("") {
         "--help" | "-h" | "help" => Ok(USAGE.to_string()),
         "--version" | "-V" => Ok(format!("halfcar {}", halfcar::VERSION)),
         "run" => run(&mut o)?.print(),
@@ -165,7 +264,7 @@ fn dispatch(args: &[String]) -> Result<String, CliError> {
         "sensitivity" => sensitivity(&mut o)?.print(),
         "interval" => interval(&mut o)?.print(),
         "mean" => mean(&mut o)?.print(),
-        other => Err(CliError::Usage(format!("unknown command '{other}'"))),
+        _ => Err(CliError::Usage(format!("unknown command '{}'", clip(&cmd.to_string_lossy())))),
     }
 }
 
@@ -197,7 +296,7 @@ impl<T: serde::Serialize> Printed<T> {
 
 /// `halfcar run --config FILE [--threads N]`.
 fn run(o: &mut Options) -> Result<Printed<RunOutput>, CliError> {
-    let path = o.value("--config")?.ok_or_else(|| CliError::Usage("run needs --config FILE".into()))?;
+    let path = o.path("--config")?.ok_or_else(|| CliError::Usage("run needs --config FILE".into()))?;
     let t = threads(o)?;
     o.finish()?;
     let spec = read_config(Some(path))?.to_spec()?;
@@ -215,7 +314,7 @@ fn paper(o: &mut Options) -> Result<Printed<PaperOutput>, CliError> {
             Method::from_name(m).ok_or_else(|| CliError::Input(format!("--method = {m}: must be modal or exact")))?
         }
     };
-    let band = match o.values("--band", 2)? {
+    let band = match o.texts("--band", 2)? {
         None => Band::iso2631(),
         Some(v) => {
             let p = |s: &str| {
@@ -237,8 +336,8 @@ fn paper(o: &mut Options) -> Result<Printed<PaperOutput>, CliError> {
 /// `halfcar report --config FILE --out FILE.html [--study] [--interval K] [--date TEXT] [--threads N]`:
 /// writes the file and says so.
 fn report(o: &mut Options) -> Result<String, CliError> {
-    let path = o.value("--config")?.ok_or_else(|| CliError::Usage("report needs --config FILE".into()))?;
-    let out = o.value("--out")?.ok_or_else(|| CliError::Usage("report needs --out FILE.html".into()))?;
+    let path = o.path("--config")?.ok_or_else(|| CliError::Usage("report needs --config FILE".into()))?;
+    let out = o.path("--out")?.ok_or_else(|| CliError::Usage("report needs --out FILE.html".into()))?;
     let with_study = o.flag("--study");
     let interval_k: Option<f64> = o.number("--interval", "a number (k of mean ± k·σ)")?;
     let date = o.value("--date")?.map(str::to_string).unwrap_or_else(now_utc);
@@ -264,13 +363,14 @@ fn report(o: &mut Options) -> Result<String, CliError> {
         study: study_rows.as_deref(),
         interval,
     })?;
-    std::fs::write(out, html.as_bytes()).map_err(|e| CliError::Input(format!("cannot write '{out}': {e}")))?;
-    Ok(format!("halfcar: wrote {out} ({} bytes)", html.len()))
+    let shown = out.display();
+    std::fs::write(out, html.as_bytes()).map_err(|e| CliError::Input(format!("cannot write '{shown}': {e}")))?;
+    Ok(format!("halfcar: wrote {shown} ({} bytes)", html.len()))
 }
 
 /// `halfcar sensitivity --config FILE [--json] [--threads N]`.
 fn sensitivity(o: &mut Options) -> Result<Printed<SensitivityOutput>, CliError> {
-    let path = o.value("--config")?.ok_or_else(|| CliError::Usage("sensitivity needs --config FILE".into()))?;
+    let path = o.path("--config")?.ok_or_else(|| CliError::Usage("sensitivity needs --config FILE".into()))?;
     let json = o.flag("--json");
     let t = threads(o)?;
     o.finish()?;
@@ -282,7 +382,7 @@ fn sensitivity(o: &mut Options) -> Result<Printed<SensitivityOutput>, CliError> 
 
 /// `halfcar interval --config FILE [--k K] [--json] [--threads N]`.
 fn interval(o: &mut Options) -> Result<Printed<IntervalOutput>, CliError> {
-    let path = o.value("--config")?.ok_or_else(|| CliError::Usage("interval needs --config FILE".into()))?;
+    let path = o.path("--config")?.ok_or_else(|| CliError::Usage("interval needs --config FILE".into()))?;
     let k: f64 = o.number("--k", "a number")?.unwrap_or(1.0);
     let json = o.flag("--json");
     let t = threads(o)?;
@@ -295,7 +395,7 @@ fn interval(o: &mut Options) -> Result<Printed<IntervalOutput>, CliError> {
 
 /// `halfcar mean [--config FILE]`.
 fn mean(o: &mut Options) -> Result<Printed<MeanVehicle>, CliError> {
-    let path = o.value("--config")?;
+    let path = o.path("--config")?;
     o.finish()?;
     let spec = read_config(path)?.to_spec()?;
     Ok(Printed::json(MeanVehicle::new(&spec)?))
