@@ -53,6 +53,11 @@ class Handler(SimpleHTTPRequestHandler):
         self.send_header("Expires", "0")
         super().end_headers()
 
+    def list_directory(self, path):  # noqa: ARG002 (the stdlib's signature)
+        """No directory listings: a folder without index.html is a 404."""
+        self.send_error(404, "Not found")
+        return None
+
     def log_message(self, format: str, *args) -> None:  # noqa: A002 (stdlib name)
         if not self.quiet:
             super().log_message(format, *args)
