@@ -326,4 +326,8 @@ test('the page API, links and files are as strict as the CLI: unknown fields, du
   assert.match(await page.textContent('#interval-k-err'), /k: “abc” is not a number/);
   assert.deepEqual(errors, []);
   await page.close();
+  // The static server lists no directory.
+  for (const dir of ['js/', 'pkg/', 'vendor/']) {
+    assert.equal((await fetch(new URL(dir, server.url))).status, 404, dir);
+  }
 });
