@@ -363,7 +363,8 @@ def targets(R, rows):
         target(f"{b['samples']:,} samples in the browser without freezing",
                f"{fmt(b['seconds'])} s; longest frame gap {b['max_frame_gap_ms']:.0f} ms, {b['long_tasks']} long tasks (≤ {b['longest_task_ms']:.0f} ms)"
                f"; main wasm memory {b['main_wasm_memory_start_mb']:.0f}→{b['main_wasm_memory_end_mb']:.0f} MB{heap}; browser RSS +{b['browser_rss_max_mb'] - b['browser_rss_start_mb']:.0f} MB",
-               b["max_frame_gap_ms"] < 200, "completes; no frame gap ≥ 200 ms (threshold chosen here); memory bounded", "rAF gaps, longtask observer, /proc RSS")
+               b["max_frame_gap_ms"] < 200 and b["longest_task_ms"] < 100,
+               "completes; no main-thread task > 100 ms, no frame gap ≥ 200 ms; memory bounded", "rAF gaps, longtask observer, /proc RSS")
     for key, label in (("random_vehicles", "every random vehicle ≤ 1e-6"), ("mean_vehicle", "mean vehicle ≤ 1e-6 only")):
         ch = R.get("numpy", {}).get("choices", {}).get(key)
         if not ch or "study" not in ch:

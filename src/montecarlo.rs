@@ -466,6 +466,14 @@ pub struct Accumulator {
     cache: RefCell<KeptCache>,
 }
 
+/// Whether a summary of the kept samples must describe all of them now or
+/// may be the one last computed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Fresh {
+    Now,
+    AsRefreshed,
+}
+
 #[derive(Debug, Clone, Default)]
 struct KeptCache {
     quantiles: BTreeMap<usize, (usize, [f64; 3])>,
@@ -571,28 +579,60 @@ impl Accumulator {
     /// Histogram of one output's kept samples with a fitted normal curve.
     /// The fitted normal uses the mean and standard deviation of all samples.
     pub fn histogram(&self, key: &str, bins: usize) -> Option<Histogram> {
-        let c = self.keys.iter().position(|k| k == key)?;
-        let m = &self.moments[c];
-        let kept = &self.kept[c];
-        let mut cache = self.cache.borrow_mut();
-        let h = match cache.histograms.get(&(c, bins)) {
-            Some((len, h)) if *len == kept.len() => h.clone(),
-            _ => {
-                let h = histogram(kept, bins);
-                cache.histograms.insert((c, bins), (kept.len(), h.clone()));
-                h
-            }
-        };
-        Some(h.with_normal_fit(kept.len() as u64, m.mean(), m.std()))
+        let c = self.column(key)?;
+        Some(self.histogram_of(c, bins, Fresh::Now))
     }
 
     /// Summary of everything merged so far.
     pub fn summary(&self, seed: u64) -> RunSummary {
+        self.summary_with(seed, Fresh::Now)
+    }
+
+    /// Bring output `key`'s quantiles and `bins`-bin histogram up to date with
+    /// the samples merged so far. A page refreshes its outputs one at a time
+    /// between frames while a run goes on, so that no single task works
+    /// through every output's kept samples; [`Accumulator::progress_summary`]
+    /// and [`Accumulator::progress_histogram`] then show what was refreshed,
+    /// and [`Accumulator::summary`] after refreshing every output costs only
+    /// the moments. Returns false for an unknown key.
+    pub fn refresh(&self, key: &str, bins: usize) -> bool {
+        let Some(c) = self.column(key) else { return false };
+        self.quantiles(c, Fresh::Now);
+        self.histogram_of(c, bins, Fresh::Now);
+        true
+    }
+
+    /// [`Accumulator::summary`] for showing a run's progress: the moments of
+    /// everything merged, the quantiles as last computed for each output
+    /// (computed now only for an output that has none yet).
+    /// `quantile_samples` is then the fewest samples any output's quantiles used.
+    pub fn progress_summary(&self, seed: u64) -> RunSummary {
+        self.summary_with(seed, Fresh::AsRefreshed)
+    }
+
+    /// [`Accumulator::histogram`] as last computed for these bins (computed now
+    /// only when there is none yet); the normal curve uses the moments of
+    /// everything merged.
+    pub fn progress_histogram(&self, key: &str, bins: usize) -> Option<Histogram> {
+        let c = self.column(key)?;
+        Some(self.histogram_of(c, bins, Fresh::AsRefreshed))
+    }
+
+    fn column(&self, key: &str) -> Option<usize> {
+        self.keys.iter().position(|k| k == key)
+    }
+
+    fn summary_with(&self, seed: u64, fresh: Fresh) -> RunSummary {
+        let mut quantile_samples = self.kept.first().map_or(0, |k| k.len() as u64);
         let outputs = self
             .keys
             .iter()
             .enumerate()
-            .map(|(c, k)| (k.clone(), Summary::with_quantiles(&self.moments[c], self.quantiles(c))))
+            .map(|(c, k)| {
+                let (used, q) = self.quantiles(c, fresh);
+                quantile_samples = quantile_samples.min(used as u64);
+                (k.clone(), Summary::with_quantiles(&self.moments[c], q))
+            })
             .collect();
         RunSummary {
             samples: self.merged_samples,
@@ -600,22 +640,39 @@ impl Accumulator {
             outputs,
             redraws: Param::ALL.iter().map(|p| (p.key().to_string(), self.redraws[p.index()])).collect(),
             quadrature_fallbacks: self.fallbacks,
-            quantile_samples: self.kept.first().map_or(0, |k| k.len() as u64),
+            quantile_samples,
         }
     }
 
-    /// Quantiles of output `c`'s kept samples, recomputed only when they changed.
-    fn quantiles(&self, c: usize) -> [f64; 3] {
+    /// Quantiles of output `c`'s kept samples and how many samples they used:
+    /// recomputed only when the kept samples changed (or, `AsRefreshed`, only
+    /// when there are none yet).
+    fn quantiles(&self, c: usize, fresh: Fresh) -> (usize, [f64; 3]) {
         let len = self.kept[c].len();
         let mut cache = self.cache.borrow_mut();
         match cache.quantiles.get(&c) {
-            Some((n, q)) if *n == len => *q,
+            Some(&(n, q)) if n == len || fresh == Fresh::AsRefreshed => (n, q),
             _ => {
                 let q = Summary::quantiles(&self.kept[c]);
                 cache.quantiles.insert(c, (len, q));
-                q
+                (len, q)
             }
         }
+    }
+
+    fn histogram_of(&self, c: usize, bins: usize, fresh: Fresh) -> Histogram {
+        let m = &self.moments[c];
+        let kept = &self.kept[c];
+        let mut cache = self.cache.borrow_mut();
+        let (used, h) = match cache.histograms.get(&(c, bins)) {
+            Some((len, h)) if *len == kept.len() || fresh == Fresh::AsRefreshed => (*len, h.clone()),
+            _ => {
+                let h = histogram(kept, bins);
+                cache.histograms.insert((c, bins), (kept.len(), h.clone()));
+                (kept.len(), h)
+            }
+        };
+        h.with_normal_fit(used as u64, m.mean(), m.std())
     }
 
     /// Kept samples as CSV: a header of output keys, one row per sample.
@@ -753,6 +810,41 @@ mod tests {
             let c = acc.keys.iter().position(|k| k == "body").unwrap();
             assert_eq!(cached.0.outputs["body"], Summary::new(&acc.moments[c], &acc.kept[c]));
         }
+    }
+
+    /// Refreshing output by output, then summarising, gives the summary's
+    /// bits; between refreshes the progress summary keeps the quantiles last
+    /// computed and recomputes nothing.
+    #[test]
+    fn refreshed_outputs_give_the_summary_and_progress_reads_them() {
+        let s = spec(0.1, 4 * BATCH_SIZE as u64);
+        let mut acc = Accumulator::new(&s);
+        acc.add(s.run_batch(0).unwrap()).unwrap();
+        let first = acc.progress_summary(7);
+        assert_eq!(first, acc.summary(7), "nothing cached yet: computed now");
+        let h0 = acc.progress_histogram("body", 30).unwrap();
+        for b in 1..s.n_batches() {
+            acc.add(s.run_batch(b).unwrap()).unwrap();
+        }
+        // Not refreshed: the quantiles of the first batch, with their sample count.
+        let stale = acc.progress_summary(7);
+        assert_eq!(stale.outputs["body"].p50, first.outputs["body"].p50);
+        assert_eq!(stale.quantile_samples, BATCH_SIZE as u64);
+        assert_eq!(stale.samples, 4 * BATCH_SIZE as u64);
+        assert_eq!(stale.outputs["body"].mean, acc.moments("body").unwrap().mean(), "moments are current");
+        let h = acc.progress_histogram("body", 30).unwrap();
+        assert_eq!(h.counts, h0.counts, "the histogram last computed, of the first batch");
+        assert_eq!(h.counts.iter().sum::<u64>(), BATCH_SIZE as u64);
+        let keys = acc.keys().to_vec();
+        for k in &keys {
+            assert!(acc.refresh(k, 30));
+        }
+        assert!(!acc.refresh("nope", 30));
+        let fresh = Accumulator { cache: RefCell::default(), ..acc.clone() };
+        assert_eq!(acc.progress_summary(7), fresh.summary(7));
+        assert_eq!(acc.summary(7), fresh.summary(7));
+        assert_eq!(acc.progress_histogram("body", 30).unwrap(), fresh.histogram("body", 30).unwrap());
+        assert_ne!(h, fresh.histogram("body", 30).unwrap(), "the earlier histogram was of fewer samples");
     }
 
     #[test]

@@ -38,6 +38,10 @@ fn js_err(e: Error) -> JsValue {
     err.into()
 }
 
+fn unknown_output(key: &str) -> JsValue {
+    js_err(Error::invalid("output", key, "is not an output of this run"))
+}
+
 /// A fault of the bindings themselves (a bug, not the input).
 fn internal(context: &str, message: impl std::fmt::Display) -> JsValue {
     js_err(Error::internal(context, message.to_string()))
@@ -459,10 +463,32 @@ impl Accumulator {
 
     /// Histogram `{edges, counts}` of one output over the kept samples.
     pub fn histogram(&self, key: &str, bins: usize) -> Result<JsValue, JsValue> {
-        let h = self
-            .acc
-            .histogram(key, bins.clamp(1, 1000))
-            .ok_or_else(|| js_err(Error::invalid("output", key, "is not an output of this run")))?;
+        let h = self.acc.histogram(key, bins.clamp(1, 1000)).ok_or_else(|| unknown_output(key))?;
+        to_js(&h)
+    }
+
+    /// Bring one output's quantiles and `bins`-bin histogram up to date
+    /// (`Accumulator::refresh` of the core): the page refreshes its outputs a
+    /// few at a time between frames, so no task works through all of them.
+    pub fn refresh(&self, key: &str, bins: usize) -> Result<(), JsValue> {
+        if self.acc.refresh(key, bins.clamp(1, 1000)) {
+            Ok(())
+        } else {
+            Err(unknown_output(key))
+        }
+    }
+
+    /// [`Accumulator::summary`] while a run goes on: current moments, each
+    /// output's quantiles as last refreshed.
+    #[wasm_bindgen(js_name = progressSummary)]
+    pub fn progress_summary(&self) -> Result<JsValue, JsValue> {
+        to_js(&RunOutput::new(&self.spec, self.acc.progress_summary(self.spec.seed)))
+    }
+
+    /// [`Accumulator::histogram`] as last refreshed.
+    #[wasm_bindgen(js_name = progressHistogram)]
+    pub fn progress_histogram(&self, key: &str, bins: usize) -> Result<JsValue, JsValue> {
+        let h = self.acc.progress_histogram(key, bins.clamp(1, 1000)).ok_or_else(|| unknown_output(key))?;
         to_js(&h)
     }
 

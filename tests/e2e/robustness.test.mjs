@@ -3,7 +3,8 @@
 
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { useServerAndBrowser, openPage, cliRun, cliPaper, smallConfig } from './helpers.mjs';
+import { writeFileSync } from 'node:fs';
+import { useServerAndBrowser, openPage, cliRun, cliPaper, smallConfig, artifact } from './helpers.mjs';
 
 let server;
 let browser;
@@ -330,4 +331,44 @@ test('the page API, links and files are as strict as the CLI: unknown fields, du
   for (const dir of ['js/', 'pkg/', 'vendor/']) {
     assert.equal((await fetch(new URL(dir, server.url))).status, 404, dir);
   }
+});
+
+test('a 10^6-sample run: no main-thread task over 100 ms, a tab switch answered within 100 ms', async () => {
+  const { page, errors } = await openPage(browser.context, server.url);
+  await page.evaluate(() => {
+    window.__long = [];
+    window.__events = [];
+    new PerformanceObserver((l) => { for (const e of l.getEntries()) window.__long.push(e.duration); }).observe({ type: 'longtask', buffered: false });
+    new PerformanceObserver((l) => {
+      // The tab buttons' clicks (from input to the next paint), not the Run button's.
+      for (const e of l.getEntries()) {
+        if (['click', 'pointerdown', 'pointerup'].includes(e.name) && e.target && e.target.getAttribute('role') === 'tab') window.__events.push([e.name, e.duration]);
+      }
+    }).observe({ type: 'event', durationThreshold: 16 });
+  });
+  await page.fill('#samples', '1000000');
+  const t0 = Date.now();
+  await page.click('#run');
+  await page.waitForFunction(() => Number(document.querySelector('#progress').value) >= 100000, null, { timeout: 60000 });
+  // Tab switches while the workers are busy; the click's handler runs and paints in the same task.
+  const clicks = [];
+  for (const id of ['#tab-sens', '#tab-study', '#tab-calc']) {
+    const c0 = Date.now();
+    await page.click(id);
+    await page.waitForFunction((t) => document.querySelector(t).getAttribute('aria-selected') === 'true', id);
+    clicks.push(Date.now() - c0);
+  }
+  await page.waitForFunction(() => /^Done/.test(document.querySelector('#progress-text').textContent), null, { timeout: 180000 });
+  const runSeconds = (Date.now() - t0) / 1000;
+  await page.waitForSelector('#psd-section:not([hidden]) canvas', { timeout: 60000 });
+  await page.waitForTimeout(500);
+  const { long, events } = await page.evaluate(() => ({ long: window.__long, events: window.__events }));
+  const longest = long.length ? Math.max(...long) : 0;
+  const slowestEvent = events.length ? Math.max(...events.map((e) => e[1])) : 0;
+  const figures = { samples: 1e6, run_seconds: runSeconds, long_tasks: long.length, longest_task_ms: longest, slowest_tab_click_event_ms: slowestEvent, tab_click_to_selected_ms: clicks };
+  writeFileSync(artifact('long-tasks-1e6.json'), `${JSON.stringify(figures, null, 2)}\n`);
+  assert.ok(longest < 100, `longest main-thread task ${longest} ms (${long.length} over 50 ms): ${JSON.stringify(figures)}`);
+  assert.ok(slowestEvent < 100, `a tab click took ${slowestEvent} ms to be answered: ${JSON.stringify(events)}`);
+  assert.deepEqual(errors, []);
+  await page.close();
 });

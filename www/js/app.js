@@ -127,8 +127,12 @@ async function boot() {
       meanVehicle.show(config);
       studyView.showSettings(config);
       sensView.showSettings(config);
+      // What a run of these inputs shows at its start, computed in a quiet moment.
+      clearTimeout(prefetchTimer);
+      prefetchTimer = setTimeout(() => runView.prefetch(config), 300);
     },
   });
+  let prefetchTimer = null;
   /** Workers of a run: `requested` (window.halfcar's {workers}, checked) if given, else the form's choice. */
   const workersFor = (requested) => workerCount(checkedWorkers(requested), form.workers());
   /** The config of an API call: the one given, else the form's (if valid), else the defaults. */

@@ -115,3 +115,8 @@ export function framePainter(paint, intervalMs = PROGRESS_INTERVAL_MS) {
     else requestAnimationFrame(onFrame);
   };
 }
+
+/** Set `el`'s text only if it differs: an element whose text is unchanged is not laid out again. */
+export function setText(el, text) {
+  if (el.textContent !== text) el.textContent = text;
+}

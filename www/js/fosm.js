@@ -10,7 +10,7 @@
 // mean_second_order, std; data-mc-key / data-mc-stat for the Monte-Carlo
 // cells), never data-key, which the summary table's cells use.
 
-import { h, replace, rich } from './dom.js';
+import { h, replace, rich, setText } from './dom.js';
 import { sig } from './format.js';
 import { GROUPS, shortLabel } from './results.js';
 
@@ -84,20 +84,20 @@ export function createFosmTable(container, outputs) {
   function render() {
     for (const m of mcCells) {
       const v = last && last.outputs[m.key] ? last.outputs[m.key][m.stat] : undefined;
-      m.td.textContent = v === undefined ? '—' : sig(v, 5);
+      setText(m.td, v === undefined ? '—' : sig(v, 5));
     }
     let flagged = 0;
     for (const c of cells) {
       const fv = fosm && fosm[c.key] ? fosm[c.key][c.stat] : undefined;
-      c.value.textContent = fv === undefined ? '—' : sig(fv, 5);
+      setText(c.value, fv === undefined ? '—' : sig(fv, 5));
       const mc = last && last.outputs[c.key] ? last.outputs[c.key][c.mcStat] : undefined;
       let flag = false;
       if (typeof fv === 'number' && typeof mc === 'number' && mc !== 0 && Number.isFinite(fv)) {
         const r = (fv - mc) / Math.abs(mc); // display ratio
         flag = Math.abs(r) > FLAG;
-        c.diff.textContent = `Δ ${percent(r)}${flag ? ' ⚠' : ''}`;
+        setText(c.diff, `Δ ${percent(r)}${flag ? ' ⚠' : ''}`);
       } else {
-        c.diff.textContent = typeof fv === 'number' && mc === 0 && fv === 0 ? 'equal' : '';
+        setText(c.diff, typeof fv === 'number' && mc === 0 && fv === 0 ? 'equal' : '');
       }
       if (flag) flagged += 1;
       c.td.classList.toggle('fosm-off', flag);

@@ -83,8 +83,19 @@ function observeWidth(container, getCharts, height) {
 
 // ---- histograms -------------------------------------------------------------------
 
+/** Main-thread time a background pass of chart drawing may take before it yields, ms. */
+const DRAW_SLICE_MS = 8;
+
+/** Give the main thread back (input, paint) before going on. */
+export const yieldToPage = () => (globalThis.scheduler && typeof globalThis.scheduler.yield === 'function'
+  ? globalThis.scheduler.yield()
+  : new Promise((resolve) => setTimeout(resolve, 0)));
+
 /**
- * A grid of histograms, one per output.
+ * A grid of histograms, one per output. Only the charts on screen are
+ * redrawn when new data comes; the others are redrawn when they scroll into
+ * view or, after a complete run (`update(…, {all: true})`), in slices of at
+ * most DRAW_SLICE_MS between which the page stays responsive.
  * @param container   element to fill
  * @param outputs     outputInfo(method) entries to show
  */
@@ -93,6 +104,25 @@ export function createHistogramGrid(container, outputs) {
   const isFrequency = (info) => info.unit === 'rad/s';
   let freqUnit = 'rad';
   let lastData = null;
+  const onScreen = new Set(); // keys of the cards in (or near) the viewport
+  const dirty = new Set(); // keys whose chart does not show lastData yet
+  let drainAll = false; // the background pass draws the cards off screen too
+  let draining = null; // the background pass drawing the dirty cards, while it runs
+  const io = typeof IntersectionObserver === 'undefined' ? null : new IntersectionObserver((entries) => {
+    let shown = false;
+    for (const e of entries) {
+      const key = e.target.dataset.key;
+      if (!e.isIntersecting) {
+        onScreen.delete(key);
+      } else {
+        onScreen.add(key);
+        shown = shown || dirty.has(key);
+      }
+    }
+    // Cards coming into view (a scroll, the Calculator tab shown again) are
+    // drawn in slices, not all in this callback.
+    if (shown) drain();
+  }, { rootMargin: '300px' });
   let bounds = null; // {KEY: {bound_lower, bound_upper, vertex_exact}} from intervalBounds, or null
   replace(container);
   for (const o of outputs) {
@@ -102,6 +132,7 @@ export function createHistogramGrid(container, outputs) {
     const el = h('figure', { class: 'plot-card', 'data-key': o.key }, title, plotEl, note);
     container.append(el);
     cards.set(o.key, { el, plotEl, note, u: null, info: o, title });
+    if (io) io.observe(el);
   }
   const captions = () => {
     for (const c of cards.values()) {
@@ -159,6 +190,55 @@ export function createHistogramGrid(container, outputs) {
     }
   }
 
+  /** Draw output `key` from lastData. */
+  function drawKey(key) {
+    dirty.delete(key);
+    const card = cards.get(key);
+    if (!card || !lastData) return;
+    let hist;
+    try {
+      hist = lastData.acc.histogram(key, lastData.bins);
+    } catch (_) {
+      return;
+    }
+    const stats = lastData.summary.outputs[key];
+    // The core fits the normal (mean and std of all samples) in counts per bin.
+    const curve = stats && stats.std > 0 ? hist.normal || null : null;
+    draw(card, hist, curve);
+  }
+
+  /** The dirty cards the background pass draws next: those on screen first, then (drainAll) the rest. */
+  function pending() {
+    const near = [...dirty].filter((key) => !io || onScreen.has(key));
+    return near.length || !drainAll ? near : [...dirty];
+  }
+
+  /** Draw the pending cards, a slice at a time; resolves when none is left. */
+  function drain() {
+    if (!draining) {
+      draining = (async () => {
+        for (let next = pending(); next.length; next = pending()) {
+          const t0 = performance.now();
+          for (const key of next) {
+            drawKey(key);
+            if (performance.now() - t0 >= DRAW_SLICE_MS) break;
+          }
+          await yieldToPage();
+        }
+        drainAll = false;
+        draining = null;
+      })();
+    }
+    return draining;
+  }
+
+  /** Redraw with `lastData`: the cards on screen first, the others (all) later or when they come into view. */
+  function redraw({ all = false } = {}) {
+    for (const key of cards.keys()) dirty.add(key);
+    drainAll = drainAll || all;
+    drain();
+  }
+
   return {
     /**
      * Keep the plots for a new run instead of rebuilding them (20 uPlot
@@ -167,37 +247,38 @@ export function createHistogramGrid(container, outputs) {
      */
     reset() {
       lastData = null;
+      dirty.clear();
       container.classList.add('stale');
     },
-    /** Redraw from the accumulator (histogram per output) and the summary. */
-    update(acc, summary, bins = 40) {
+    /**
+     * Redraw from `acc` (anything with `histogram(key, bins)`) and the
+     * summary: the charts on screen at once; with `all`, the others too, in
+     * slices (`settled()` says when they are done).
+     */
+    update(acc, summary, bins = 40, { all = false } = {}) {
       lastData = { acc, summary, bins };
       container.classList.remove('stale');
-      for (const [key, card] of cards) {
-        let hist;
-        try {
-          hist = acc.histogram(key, bins);
-        } catch (_) {
-          continue;
-        }
-        const stats = summary.outputs[key];
-        // The core fits the normal (mean and std of all samples) in counts per bin.
-        const curve = stats && stats.std > 0 ? hist.normal || null : null;
-        draw(card, hist, curve);
-      }
+      redraw({ all });
+    },
+    /** Resolves when every chart shows the last data drawn with `all`. */
+    settled() {
+      return draining || Promise.resolve();
     },
     /** Interval bounds to draw as a whisker on each histogram (null: none). */
     setBounds(b) {
       bounds = b || null;
-      if (lastData) this.update(lastData.acc, lastData.summary, lastData.bins);
+      if (lastData) redraw({ all: true });
     },
     setFreqUnit(unit) {
       freqUnit = unit;
       captions();
-      if (lastData) this.update(lastData.acc, lastData.summary, lastData.bins);
+      if (lastData) redraw({ all: true });
     },
     destroy() {
       container.classList.remove('stale');
+      if (io) io.disconnect();
+      dirty.clear();
+      lastData = null;
       if (ro) ro.disconnect();
       for (const c of cards.values()) if (c.u) c.u.destroy();
       cards.clear();

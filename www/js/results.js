@@ -2,7 +2,7 @@
 // mean squares and the matrices of eq. (8). Every number is the core's, only
 // formatted here.
 
-import { h, replace, symbol, rich } from './dom.js';
+import { h, replace, symbol, rich, setText } from './dom.js';
 import { sig, int } from './format.js';
 
 export const GROUPS = [
@@ -62,7 +62,7 @@ export function createSummaryTable(container, outputs) {
       for (const [key, stats] of Object.entries(summary.outputs)) {
         for (const [stat] of COLUMNS) {
           const td = cells.get(`${key}/${stat}`);
-          if (td) td.textContent = sig(stats[stat], 5);
+          if (td) setText(td, sig(stats[stat], 5));
         }
       }
     },

@@ -25,7 +25,8 @@ export function progressLine(done, total, seconds, { unit = 'samples', perSecond
  */
 export function createRunControls({ runBtn = null, cancelBtn, progress, text, onCancel }) {
   let busy = false;
-  let t0 = 0;
+  let t0 = 0; // when the job started
+  let phaseT0 = 0; // when its current phase started (the bar and the time left are the phase's)
 
   function setBusy(on) {
     busy = on;
@@ -58,10 +59,20 @@ export function createRunControls({ runBtn = null, cancelBtn, progress, text, on
     },
     /** Seconds since the job of `run` started. */
     seconds,
-    /** The bar at `done` and the progress line (`label: ` first, if given). */
+    /**
+     * A new phase of the job (a job with several counts its work phase by
+     * phase, so the bar and the time left never claim an end that is not
+     * there): the bar at 0 of `max`, the rate measured from now.
+     */
+    phase(max) {
+      progress.max = max;
+      progress.value = 0;
+      phaseT0 = performance.now();
+    },
+    /** The bar at `done` and the progress line of the current phase (`label: ` first, if given). */
     show(done, total, { label, ...units } = {}) {
       progress.value = done;
-      const line = progressLine(done, total, seconds(), units);
+      const line = progressLine(done, total, (performance.now() - phaseT0) / 1000, units);
       text.textContent = label ? `${label}: ${line}` : line;
     },
     /** A frame painter (dom.js) of `paint` that paints only while busy. */
@@ -77,6 +88,7 @@ export function createRunControls({ runBtn = null, cancelBtn, progress, text, on
     async run(max, body, { cancelled = (e) => `Cancelled (${e.message}).` } = {}) {
       setBusy(true);
       t0 = performance.now();
+      phaseT0 = t0;
       progress.max = max;
       progress.value = 0;
       try {

@@ -3,16 +3,26 @@
 // PLOT_INTERVAL_MS), then finished, cancelled or failed; the PSDs of a
 // finished run, the interval-bound whiskers on the histograms, and the
 // enabled state of the exports of the last complete run.
+//
+// The main thread never works through every output's kept samples in one
+// task: while a run goes on, each frame brings a few outputs' quantiles and
+// histograms up to date (Accumulator.refresh, REFRESH_SLICE_MS), and the
+// tables and charts show them as last refreshed (progressSummary,
+// progressHistogram); when the run ends, the outputs are refreshed one per
+// task before the exact summary is read, which then costs only the moments.
 
 import { byId, h, framePainter } from './dom.js';
 import { int, duration, message as messageOf } from './format.js';
-import { createHistogramGrid, createPsdPlot } from './plots.js';
+import { createHistogramGrid, createPsdPlot, yieldToPage } from './plots.js';
 import { createSummaryTable, runNotes } from './results.js';
 import { createFosmTable, fosmContainer } from './fosm.js';
 import { createRunControls, progressLine } from './run-controls.js';
 import { workersText } from './workers.js';
 
-const PLOT_INTERVAL_MS = 200; // redraw tables and plots at most this often during a run
+const PLOT_INTERVAL_MS = 200; // redraw the plots at most this often during a run
+const TABLE_INTERVAL_MS = 1000; // and the tables (their layout is the costlier part of a frame)
+const REFRESH_SLICE_MS = 4; // main-thread time per frame for bringing outputs' quantiles and histograms up to date
+const BINS = 40; // histogram bins (the grid's default)
 const PSD_POINTS = 160;
 const PSD_SAMPLES = 500;
 
@@ -49,6 +59,29 @@ export function createRunView({ bindings, pool, notice, boundsFor }) {
   const psdSelect = byId('psd-response');
   for (const r of responses) psdSelect.append(h('option', { value: r.key }, r.label));
 
+  /**
+   * The FOSM estimates of a config (they depend on the model, not on N or
+   * the seed), computed on a worker and kept for the last few models;
+   * resolves to {value} or {value: null, error}. The form's edits ask for
+   * them ahead (prefetch), so a run usually finds them ready.
+   */
+  const fosmCache = new Map(); // model key -> {value, error} once known
+  const fosmPending = new Map(); // model key -> Promise of it
+  const modelKey = (cfg) => JSON.stringify([cfg.parameters, cfg.road, cfg.band_rad_s, cfg.method]);
+  function fosmFor(cfg) {
+    const key = modelKey(cfg);
+    if (fosmCache.has(key)) return Promise.resolve(fosmCache.get(key));
+    if (!fosmPending.has(key)) {
+      fosmPending.set(key, pool.call('fosm', cfg).then((value) => ({ value }), (e) => ({ value: null, error: messageOf(e) })).then((f) => {
+        fosmPending.delete(key);
+        fosmCache.set(key, f);
+        while (fosmCache.size > 4) fosmCache.delete(fosmCache.keys().next().value);
+        return f;
+      }));
+    }
+    return fosmPending.get(key);
+  }
+
   /** Start a run on the pool; the caller owns (and frees) the returned accumulator. */
   function launch(config, { workers, onProgress }) {
     const cfg = bindings.normalizeConfig(config);
@@ -84,7 +117,7 @@ export function createRunView({ bindings, pool, notice, boundsFor }) {
     if (shown) {
       if (kept) kept.grid.reset(); // before the old accumulator is freed: the grid must not redraw from it
       else shown.grid.destroy();
-      if (shown.acc && shown !== lastComplete) shown.acc.free();
+      if (shown !== lastComplete) release(shown);
     }
     shown = job;
     if (kept) {
@@ -98,11 +131,12 @@ export function createRunView({ bindings, pool, notice, boundsFor }) {
       job.fosm = createFosmTable(fosmContainer(byId('run-notes')), job.outputs);
       job.grid = newGrid(job);
     }
-    try {
-      job.fosm.setFosm(bindings.fosm(job.cfg)); // instant: there while the Monte Carlo runs
-    } catch (e) {
-      job.fosm.setFosm(null, messageOf(e));
-    }
+    // There while the Monte Carlo runs: at once when known, else when the worker answers.
+    const known = fosmCache.get(modelKey(job.cfg));
+    if (known) job.fosm.setFosm(known.value, known.error);
+    job.fosmReady = fosmFor(job.cfg).then((f) => {
+      if (shown === job && !known) job.fosm.setFosm(f.value, f.error);
+    });
     byId('hist-section').hidden = false;
     byId('hist-note').textContent = 'Bars: counts per bin over the kept samples; curve: the fitted normal distribution (mean and std of all samples).';
     applyBounds(job);
@@ -116,14 +150,55 @@ export function createRunView({ bindings, pool, notice, boundsFor }) {
     resultsStatus.textContent = `Running: N = ${int(job.cfg.samples)}, seed ${job.cfg.seed}, ${job.cfg.method} method, ${workersText(job.size)}${pool.info.mainThread ? ' (main thread)' : ''}…`;
   }
 
-  function drawJob(job) {
-    if (job !== shown || job.acc.mergedSamples === 0) return;
-    const summary = job.acc.summary();
-    job.table.update(summary);
-    if (job.fosm) job.fosm.update(summary);
-    job.grid.update(job.acc, summary);
+  /**
+   * Draw what `job` has merged: as last refreshed while it runs, exactly
+   * (`final`, after refreshAll) when it has ended. Returns the summary drawn.
+   */
+  function drawJob(job, { final = false } = {}) {
+    if (job !== shown || job.acc.mergedSamples === 0) return undefined;
+    const acc = job.acc;
+    const summary = final ? acc.summary() : acc.progressSummary();
+    const now = performance.now();
+    if (final || now - (job.lastTables || 0) >= TABLE_INTERVAL_MS) {
+      job.lastTables = now;
+      job.table.update(summary);
+      if (job.fosm) job.fosm.update(summary);
+    }
+    const histograms = { histogram: (key, bins) => (final ? acc.histogram(key, bins) : acc.progressHistogram(key, bins)) };
+    job.grid.update(histograms, summary, BINS, { all: final });
     byId('run-notes').textContent = runNotes(summary, keepCap);
     return summary;
+  }
+
+  /** Refresh `job`'s outputs in turn for about REFRESH_SLICE_MS (at least one). */
+  function refreshSome(job) {
+    const t0 = performance.now();
+    const n = job.outputs.length;
+    for (let i = 0; i < n; i += 1) {
+      job.acc.refresh(job.outputs[job.nextRefresh].key, BINS);
+      job.nextRefresh = (job.nextRefresh + 1) % n;
+      if (performance.now() - t0 >= REFRESH_SLICE_MS) break;
+    }
+  }
+
+  /** Every output of `job` refreshed, one per task; stops early if the job is released. */
+  async function refreshAll(job) {
+    for (const o of job.outputs) {
+      if (job.released) return;
+      job.acc.refresh(o.key, BINS);
+      await yieldToPage();
+    }
+  }
+
+  /** Free `job`'s accumulator, or, while it is being finished, once that is done. */
+  function release(job) {
+    if (!job || !job.acc || job.released) return;
+    if (job.finishing) {
+      job.releaseLater = true;
+      return;
+    }
+    job.released = true;
+    job.acc.free();
   }
 
   function onFrame() {
@@ -135,6 +210,7 @@ export function createRunView({ bindings, pool, notice, boundsFor }) {
     controls.say(progressLine(job.acc.mergedSamples, job.cfg.samples, (now - job.t0) / 1000));
     // Tables and plots: at most every PLOT_INTERVAL_MS, and less often if drawing is slow.
     if (now - job.lastDraw >= Math.max(PLOT_INTERVAL_MS, 4 * job.drawCost)) {
+      refreshSome(job);
       drawJob(job);
       job.lastDraw = performance.now();
       job.drawCost = job.lastDraw - now;
@@ -158,7 +234,7 @@ export function createRunView({ bindings, pool, notice, boundsFor }) {
     // lastDraw = t0: the first partial draw comes PLOT_INTERVAL_MS into the run,
     // so a run shorter than that is drawn once, when it completes.
     const t0 = performance.now();
-    const job = { id: ++jobSeq, ...launched, t0, lastDraw: t0, drawCost: 0, finished: false };
+    const job = { id: ++jobSeq, ...launched, t0, lastDraw: t0, drawCost: 0, finished: false, nextRefresh: 0 };
     showJob(job);
     controls.setBusy(true);
     setExports(false);
@@ -168,10 +244,23 @@ export function createRunView({ bindings, pool, notice, boundsFor }) {
     try {
       await job.promise;
       job.finished = true;
-      const summary = drawJob(job) || job.acc.summary();
+      // The exact summary, read after every output is refreshed (one per task),
+      // with the FOSM estimates beside it.
+      job.finishing = true;
+      try {
+        await refreshAll(job);
+        await job.fosmReady;
+      } finally {
+        job.finishing = false;
+      }
+      const summary = drawJob(job, { final: true }) || job.acc.summary();
       job.summary = summary;
-      if (lastComplete && lastComplete !== job) lastComplete.acc.free();
+      // Complete: it is the run the exports use (even if a new run started
+      // while it was finished, as if it had ended a moment earlier).
+      job.releaseLater = false;
+      if (lastComplete && lastComplete !== job) release(lastComplete);
       lastComplete = job;
+      if (shown !== job) return summary;
       const secs = (performance.now() - job.t0) / 1000;
       controls.finish(`Done: ${int(job.cfg.samples)} samples in ${duration(secs)} (${int(job.cfg.samples / Math.max(secs, 1e-3))} samples/s).`);
       resultsStatus.textContent = `N = ${int(job.cfg.samples)}, seed ${job.cfg.seed}, ${job.cfg.method} method, band ${job.cfg.band_rad_s.map((x) => Number(x.toPrecision(6))).join('–')} rad/s.`;
@@ -184,7 +273,18 @@ export function createRunView({ bindings, pool, notice, boundsFor }) {
       if (shown === job) {
         controls.setBusy(false);
         hidePsd();
-        drawJob(job);
+        // The partial results exactly (quantiles of every sample merged).
+        job.finishing = true;
+        try {
+          await refreshAll(job);
+        } finally {
+          job.finishing = false;
+        }
+        if (job.releaseLater) {
+          release(job);
+          throw e instanceof Error ? e : new Error(String(e));
+        }
+        drawJob(job, { final: true });
         const done = job.acc.mergedSamples;
         if (!done && job.grid) {
           // Nothing of this run to show: no dimmed plots of the previous one either.
@@ -206,6 +306,8 @@ export function createRunView({ bindings, pool, notice, boundsFor }) {
   async function computePsd(job) {
     try {
       const psd = await pool.call('psdBand', job.cfg, PSD_POINTS, Math.min(PSD_SAMPLES, job.cfg.samples));
+      // After the histograms: when the PSDs appear, every chart of the run is drawn.
+      await job.grid.settled();
       if (shown !== job) return;
       psdData = psd;
       byId('psd-section').hidden = false;
@@ -238,9 +340,33 @@ export function createRunView({ bindings, pool, notice, boundsFor }) {
     r.addEventListener('change', () => shown && shown.grid && shown.grid.setFreqUnit(freqUnit()));
   }
 
+  /**
+   * The results area before any run: the tables and the histogram cards of
+   * `method`'s outputs, empty. Built at start-up, so that the first run only
+   * fills in numbers (building and first laying out these elements is the
+   * costliest single step of a run's start).
+   */
+  function showEmpty(method) {
+    const outputs = bindings.outputInfo(method);
+    shown = {
+      id: ++jobSeq,
+      outputs,
+      cfg: null,
+      acc: null,
+      table: createSummaryTable(byId('summary-wrap'), outputs),
+      fosm: createFosmTable(fosmContainer(byId('run-notes')), outputs),
+      grid: createHistogramGrid(byId('histograms'), outputs),
+      finished: true,
+    };
+    shown.grid.setFreqUnit(freqUnit());
+    byId('hist-section').hidden = false;
+    byId('hist-note').textContent = 'No run yet: press Run to fill the tables and histograms.';
+  }
+  showEmpty('modal');
+
   /** Whiskers on the histograms of `job` when bounds were computed for its inputs. */
   function applyBounds(job) {
-    if (!job || !job.grid) return;
+    if (!job || !job.grid || !job.cfg) return;
     const b = boundsFor(job.cfg);
     job.grid.setBounds(b ? b.result.outputs : null);
     let note = document.getElementById('hist-bounds-note');
@@ -253,6 +379,8 @@ export function createRunView({ bindings, pool, notice, boundsFor }) {
 
   return {
     run,
+    /** Compute ahead what a run of `config` shows at its start (the FOSM estimates). */
+    prefetch: (config) => { fosmFor(config); },
     /** Redraw the whiskers of what is shown (new interval bounds). */
     showBounds: () => applyBounds(shown),
     /** The last complete run: {cfg, acc, summary}, or null. */

@@ -300,7 +300,11 @@ export function createSensitivityView({ bindings, pool, baseConfig, workers, onB
     clearSobol('Running…');
     return controls.run(evaluations, async () => {
       controls.say(`Starting ${int(evaluations)} model runs on ${workersText(size)}…`);
-      const requestPaint = controls.painter(() => controls.show(rows * perRow, evaluations, { unit: 'model runs', perSecond: 'runs/s' }));
+      let bootstrapping = false;
+      const requestPaint = controls.painter(() => {
+        // A frame requested by the last batch must not paint over the second phase.
+        if (!bootstrapping) controls.show(rows * perRow, evaluations, { label: 'Model runs (1 of 2)', unit: 'model runs', perSecond: 'runs/s' });
+      });
       try {
         await pool.run(cfg, {
           kind: 'sobol',
@@ -312,12 +316,16 @@ export function createSensitivityView({ bindings, pool, baseConfig, workers, onB
             requestPaint();
           },
         });
+        // The second phase, counted on its own: the bar restarts, the time left is its own.
         const keys = collector.outputKeys().length;
         let estimated = 0;
-        controls.say(`${int(evaluations)} model runs done; bootstrap intervals of ${keys} outputs…`);
+        const label = `${int(evaluations)} model runs done; bootstrap intervals (2 of 2)`;
+        bootstrapping = true;
+        controls.phase(keys);
+        controls.say(`${label}: 0 / ${int(keys)} outputs…`);
         const result = await bootstrap(cfg, collector, size, () => {
           estimated += 1;
-          controls.say(`${int(evaluations)} model runs done; bootstrap intervals: ${estimated} of ${keys} outputs…`);
+          controls.show(estimated, keys, { label, unit: 'outputs', perSecond: 'outputs/s' });
         });
         controls.finish(`Done: ${int(evaluations)} model runs (N = ${int(cfg.samples)}) in ${duration(controls.seconds())}.`);
         renderHeatmap(result, cfg);
