@@ -309,6 +309,24 @@ pub fn outputs(method: Method) -> Vec<OutputInfo> {
         .collect()
 }
 
+/// The r.m.s. √(mean square) of each mean-square output, as
+/// [`RunSummary::rms`] gives them: keyed like the mean square (`body`, …),
+/// group `rms`, in m, rad, N, m/s², rad/s².
+pub fn rms_outputs() -> Vec<OutputInfo> {
+    Response::ALL
+        .iter()
+        .map(|r| {
+            let i = r.info();
+            OutputInfo {
+                key: i.key.into(),
+                label: format!("r.m.s. of {}", i.label),
+                unit: i.rms_unit.into(),
+                group: "rms",
+            }
+        })
+        .collect()
+}
+
 /// Evaluate one vehicle: write its outputs (in [`outputs`] order) into `out`,
 /// which holds [`n_outputs`] values. Returns whether the band integrals fell
 /// back to quadrature.
@@ -455,6 +473,9 @@ pub struct Accumulator {
     next: usize,
     pending: BTreeMap<usize, BatchResult>,
     moments: Vec<Moments>,
+    /// Moments of the r.m.s. √(mean square) of each mean-square column, in
+    /// [`Response::ALL`] order, over every sample.
+    rms_moments: Vec<Moments>,
     kept: Vec<Vec<f64>>,
     redraws: [u64; N_PARAMS],
     fallbacks: u64,
@@ -489,6 +510,12 @@ pub struct RunSummary {
     pub seed: u64,
     /// Per-output statistics.
     pub outputs: BTreeMap<String, Summary>,
+    /// The r.m.s. √(mean square) of each mean-square output (`body`, …), in
+    /// m, rad, m/s², rad/s², N: mean, std, min, max and their errors of the
+    /// r.m.s. over every sample (its own statistics, not the square roots of
+    /// the mean square's), and quantiles that are the square roots of the
+    /// mean square's (√ is increasing, so P(r.m.s. ≤ √q) = P(mean square ≤ q)).
+    pub rms: BTreeMap<String, Summary>,
     /// Redraws per parameter caused by truncating normal draws at zero.
     pub redraws: BTreeMap<String, u64>,
     /// Samples whose band integrals used the adaptive-quadrature fallback.
@@ -509,6 +536,7 @@ impl Accumulator {
             next: 0,
             pending: BTreeMap::new(),
             moments: vec![Moments::default(); n],
+            rms_moments: vec![Moments::default(); N_RESPONSES],
             // Reserved once: growing by doubling would copy every kept value again.
             kept: (0..n).map(|_| Vec::with_capacity((spec.samples as usize).min(KEEP_CAP))).collect(),
             redraws: [0; N_PARAMS],
@@ -539,8 +567,14 @@ impl Accumulator {
 
     fn merge(&mut self, b: BatchResult) {
         let n_out = self.keys.len();
+        let mean_squares = Quantity::MeanSquare.columns();
         for (c, column) in b.values.chunks_exact(b.count.max(1)).take(n_out).enumerate() {
             self.moments[c].merge(&Moments::of_values(column.iter().copied()));
+            if mean_squares.contains(&c) {
+                // A mean square is ≥ 0; max(0) keeps a rounding −0 from becoming NaN.
+                let rms = column.iter().map(|&x| x.max(0.0).sqrt());
+                self.rms_moments[c - mean_squares.start].merge(&Moments::of_values(rms));
+            }
             let room = KEEP_CAP.saturating_sub(self.kept[c].len());
             self.kept[c].extend_from_slice(&column[..room.min(column.len())]);
         }
@@ -634,10 +668,20 @@ impl Accumulator {
                 (k.clone(), Summary::with_quantiles(&self.moments[c], q))
             })
             .collect();
+        let start = Quantity::MeanSquare.columns().start;
+        let rms = Response::ALL
+            .iter()
+            .enumerate()
+            .map(|(r, resp)| {
+                let (_, q) = self.quantiles(start + r, fresh);
+                (resp.info().key.to_string(), Summary::with_quantiles(&self.rms_moments[r], q.map(f64::sqrt)))
+            })
+            .collect();
         RunSummary {
             samples: self.merged_samples,
             seed,
             outputs,
+            rms,
             redraws: Param::ALL.iter().map(|p| (p.key().to_string(), self.redraws[p.index()])).collect(),
             quadrature_fallbacks: self.fallbacks,
             quantile_samples,
@@ -845,6 +889,33 @@ mod tests {
         assert_eq!(acc.summary(7), fresh.summary(7));
         assert_eq!(acc.progress_histogram("body", 30).unwrap(), fresh.histogram("body", 30).unwrap());
         assert_ne!(h, fresh.histogram("body", 30).unwrap(), "the earlier histogram was of fewer samples");
+    }
+
+    /// The r.m.s. statistics against a direct two-pass computation over the
+    /// square roots of the kept samples (every sample is kept here).
+    #[test]
+    fn rms_statistics_are_those_of_the_square_roots() {
+        let s = spec(0.1, 2 * BATCH_SIZE as u64 + 300);
+        let acc = s.run(2).unwrap();
+        let sum = acc.summary(s.seed);
+        assert_eq!(sum.rms.len(), N_RESPONSES);
+        for r in Response::ALL {
+            let key = r.info().key;
+            let x: Vec<f64> = acc.kept(key).unwrap().iter().map(|v| v.sqrt()).collect();
+            let n = x.len() as f64;
+            let mean = x.iter().sum::<f64>() / n;
+            let std = (x.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>() / (n - 1.0)).sqrt();
+            let got = &sum.rms[key];
+            assert!((got.mean - mean).abs() <= 1e-13 * mean, "{key}: mean {} vs {mean}", got.mean);
+            assert!((got.std - std).abs() <= 1e-9 * std, "{key}: std {} vs {std}", got.std);
+            let lo = x.iter().copied().fold(f64::INFINITY, f64::min);
+            let hi = x.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            assert_eq!((got.min, got.max), (lo, hi), "{key}");
+            let ms = &sum.outputs[key];
+            assert_eq!([got.p05, got.p50, got.p95], [ms.p05.sqrt(), ms.p50.sqrt(), ms.p95.sqrt()], "{key}");
+            // Jensen: (E√X)² ≤ E X.
+            assert!(got.mean * got.mean <= ms.mean * (1.0 + 1e-12), "{key}");
+        }
     }
 
     #[test]

@@ -140,6 +140,39 @@ pub struct MeanVehicle {
     pub eigen_residual: f64,
     /// Largest |ΦᵀMΦ − I| entry.
     pub orthonormality_error: f64,
+    /// What halving the band's lower edge does to each mean square (the
+    /// config's method), or none when half the edge is below the accepted band.
+    pub band_effect: Option<BandEffect>,
+}
+
+/// Each mean square of the mean vehicle with the band's lower edge halved,
+/// over its value with the band as given: > 1 for the displacements, which
+/// grow without limit as the edge goes to 0 (S ∝ 1/ω²), ≈ 1 for the outputs
+/// that converge (deflections, tyre loads, accelerations).
+#[derive(Debug, Clone, Serialize)]
+pub struct BandEffect {
+    /// The lower edge as given, rad/s.
+    pub lo_rad_s: f64,
+    /// Half of it, rad/s.
+    pub halved_lo_rad_s: f64,
+    /// Mean square with the halved edge / mean square as given, per output.
+    pub ratio: BTreeMap<&'static str, f64>,
+}
+
+impl BandEffect {
+    /// For the mean vehicle `p` of `spec`, whose mean squares over the
+    /// band are `as_given` (in [`Response::ALL`] order).
+    fn new(spec: &RunSpec, p: &crate::params::ParamValues, as_given: &[f64]) -> Result<Option<Self>> {
+        let (lo, hi) = (spec.band.lo_rad_s(), spec.band.hi_rad_s());
+        let Ok(halved) = Band::new(lo / 2.0, hi) else { return Ok(None) };
+        let wider = ResponseAnalysis::new(p, &spec.road, &halved, spec.method)?;
+        let ratio = Response::ALL
+            .iter()
+            .zip(wider.mean_square.iter().zip(as_given))
+            .map(|(r, (w, g))| (r.info().key, w / g))
+            .collect();
+        Ok(Some(BandEffect { lo_rad_s: lo, halved_lo_rad_s: lo / 2.0, ratio }))
+    }
 }
 
 /// Three 4×4 matrices, row by row.
@@ -217,6 +250,11 @@ impl MeanVehicle {
             mean_square_exact: ms(&exact),
             eigen_residual: m.residual(&sys),
             orthonormality_error: m.orthonormality_error(&sys),
+            band_effect: BandEffect::new(
+                spec,
+                &p,
+                if spec.method == Method::Modal { &modal.mean_square } else { &exact.mean_square },
+            )?,
         })
     }
 }
@@ -300,5 +338,56 @@ impl IntervalOutput {
     /// Bundle interval bounds with their configuration and k.
     pub fn new(spec: &RunSpec, k: f64, result: IntervalResult) -> Self {
         IntervalOutput { version: crate::VERSION, config: Config::from_spec(spec), k, result }
+    }
+}
+
+#[cfg(all(test, not(target_arch = "wasm32")))]
+mod tests {
+    use super::*;
+    use crate::config::Config;
+
+    /// What halving the lower edge adds, against Simpson's rule on the
+    /// directly evaluated PSD over [lo/2, lo] (independent of the closed forms).
+    #[test]
+    fn band_effect_is_the_integral_over_the_added_band() {
+        for method in [Method::Modal, Method::Exact] {
+            let spec = Config { method: Some(method), ..Config::default() }.to_spec().unwrap();
+            let mv = MeanVehicle::new(&spec).unwrap();
+            let effect = mv.band_effect.as_ref().expect("half of 0.5 Hz is within the accepted band");
+            let given = if method == Method::Modal { &mv.mean_square_modal } else { &mv.mean_square_exact };
+            let p = spec.uncertainty.mean_vehicle();
+            let (a, b) = (effect.halved_lo_rad_s, effect.lo_rad_s);
+            // Simpson on a log grid: ∫ f dω = ∫ f(e^u) e^u du.
+            let n = 2000;
+            let h = (b.ln() - a.ln()) / n as f64;
+            let omegas: Vec<f64> = (0..=n).map(|i| (a.ln() + h * i as f64).exp()).collect();
+            let psd = crate::spectral::response_psd(&p, &spec.road, method, &omegas).unwrap();
+            for (k, r) in Response::ALL.iter().enumerate() {
+                let key = r.info().key;
+                let added: f64 = (0..=n)
+                    .map(|i| {
+                        let wgt = if i == 0 || i == n {
+                            1.0
+                        } else if i % 2 == 1 {
+                            4.0
+                        } else {
+                            2.0
+                        };
+                        wgt * psd[i][k] * omegas[i]
+                    })
+                    .sum::<f64>()
+                    * h
+                    / 3.0
+                    * 2.0; // two-sided: both signs of ω
+                let want = (given[key] + added) / given[key];
+                let got = effect.ratio[key];
+                assert!((got - want).abs() <= 1e-8 * want, "{method:?} {key}: {got} vs {want}");
+            }
+            assert!(effect.ratio["body"] > 1.1, "the body's displacement grows: {}", effect.ratio["body"]);
+            assert!((effect.ratio["front_tyre_load"] - 1.0).abs() < 0.01, "a tyre load converges");
+        }
+        // Half of the smallest accepted edge is not a band: no effect given.
+        let tiny = Config { band_rad_s: Some([crate::road::BAND_MIN_RAD_S, 10.0]), ..Config::default() };
+        assert!(MeanVehicle::new(&tiny.to_spec().unwrap()).unwrap().band_effect.is_none());
     }
 }

@@ -306,6 +306,13 @@ pub fn output_info(method: &str) -> Result<JsValue, JsValue> {
     to_js(&montecarlo::outputs(m))
 }
 
+/// The r.m.s. of each mean square (key, label, unit, group `rms`): the
+/// `rms` part of a summary.
+#[wasm_bindgen(js_name = rmsInfo)]
+pub fn rms_info() -> Result<JsValue, JsValue> {
+    to_js(&montecarlo::rms_outputs())
+}
+
 /// Samples per batch.
 #[wasm_bindgen(js_name = batchSize)]
 pub fn batch_size() -> usize {

@@ -48,6 +48,8 @@ pub struct ResponseInfo {
     pub label: &'static str,
     /// Unit of the mean square.
     pub unit: &'static str,
+    /// Unit of the r.m.s. (the square root of the mean square).
+    pub rms_unit: &'static str,
 }
 
 /// How a response is formed from `z`, the road and frequency:
@@ -90,21 +92,21 @@ impl Response {
 
     /// Key, meaning and unit.
     pub fn info(self) -> ResponseInfo {
-        let (key, label, unit) = match self {
-            Response::Body => ("body", "body bounce x_s at the CG", "m²"),
-            Response::Pitch => ("pitch", "body pitch angle θ", "rad²"),
-            Response::FrontWheel => ("front_wheel", "front wheel x_u1", "m²"),
-            Response::RearWheel => ("rear_wheel", "rear wheel x_u2", "m²"),
-            Response::FrontSuspension => ("front_suspension", "front suspension deflection x_s1 − x_u1", "m²"),
-            Response::RearSuspension => ("rear_suspension", "rear suspension deflection x_s2 − x_u2", "m²"),
-            Response::FrontTyre => ("front_tyre", "front tyre deflection x_u1 − x_r1", "m²"),
-            Response::RearTyre => ("rear_tyre", "rear tyre deflection x_u2 − x_r2", "m²"),
-            Response::FrontTyreLoad => ("front_tyre_load", "front dynamic tyre load k_t1(x_u1 − x_r1)", "N²"),
-            Response::RearTyreLoad => ("rear_tyre_load", "rear dynamic tyre load k_t2(x_u2 − x_r2)", "N²"),
-            Response::BodyAccel => ("body_accel", "body vertical acceleration at the CG", "(m/s²)²"),
-            Response::PitchAccel => ("pitch_accel", "body pitch acceleration", "(rad/s²)²"),
+        let (key, label, unit, rms_unit) = match self {
+            Response::Body => ("body", "body bounce x_s at the CG", "m²", "m"),
+            Response::Pitch => ("pitch", "body pitch angle θ", "rad²", "rad"),
+            Response::FrontWheel => ("front_wheel", "front wheel x_u1", "m²", "m"),
+            Response::RearWheel => ("rear_wheel", "rear wheel x_u2", "m²", "m"),
+            Response::FrontSuspension => ("front_suspension", "front suspension deflection x_s1 − x_u1", "m²", "m"),
+            Response::RearSuspension => ("rear_suspension", "rear suspension deflection x_s2 − x_u2", "m²", "m"),
+            Response::FrontTyre => ("front_tyre", "front tyre deflection x_u1 − x_r1", "m²", "m"),
+            Response::RearTyre => ("rear_tyre", "rear tyre deflection x_u2 − x_r2", "m²", "m"),
+            Response::FrontTyreLoad => ("front_tyre_load", "front dynamic tyre load k_t1(x_u1 − x_r1)", "N²", "N"),
+            Response::RearTyreLoad => ("rear_tyre_load", "rear dynamic tyre load k_t2(x_u2 − x_r2)", "N²", "N"),
+            Response::BodyAccel => ("body_accel", "body vertical acceleration at the CG", "(m/s²)²", "m/s²"),
+            Response::PitchAccel => ("pitch_accel", "body pitch acceleration", "(rad/s²)²", "rad/s²"),
         };
-        ResponseInfo { key, label, unit }
+        ResponseInfo { key, label, unit, rms_unit }
     }
 
     pub(super) fn map(self, p: &ParamValues) -> OutputMap {
