@@ -333,7 +333,13 @@ test('the page API, links and files are as strict as the CLI: unknown fields, du
   }
 });
 
-test('a 10^6-sample run: no main-thread task over 100 ms, a tab switch answered within 100 ms', async () => {
+// The target is 100 ms for both (make bench checks it, on its own machine
+// time); this test, which shares the machine with whatever else runs, fails
+// only beyond 150 ms, so that a scheduling hiccup of the OS is not taken for a
+// stall of the page. Its figures are written as an artifact either way.
+const STALL_MS = 150;
+
+test('a 10^6-sample run: no main-thread task stalls the page, a tab switch is answered at once', async () => {
   const { page, errors } = await openPage(browser.context, server.url);
   await page.evaluate(() => {
     window.__long = [];
@@ -367,8 +373,8 @@ test('a 10^6-sample run: no main-thread task over 100 ms, a tab switch answered 
   const slowestEvent = events.length ? Math.max(...events.map((e) => e[1])) : 0;
   const figures = { samples: 1e6, run_seconds: runSeconds, long_tasks: long.length, longest_task_ms: longest, slowest_tab_click_event_ms: slowestEvent, tab_click_to_selected_ms: clicks };
   writeFileSync(artifact('long-tasks-1e6.json'), `${JSON.stringify(figures, null, 2)}\n`);
-  assert.ok(longest < 100, `longest main-thread task ${longest} ms (${long.length} over 50 ms): ${JSON.stringify(figures)}`);
-  assert.ok(slowestEvent < 100, `a tab click took ${slowestEvent} ms to be answered: ${JSON.stringify(events)}`);
+  assert.ok(longest < STALL_MS, `longest main-thread task ${longest} ms (${long.length} over 50 ms): ${JSON.stringify(figures)}`);
+  assert.ok(slowestEvent < STALL_MS, `a tab click took ${slowestEvent} ms to be answered: ${JSON.stringify(events)}`);
   assert.deepEqual(errors, []);
   await page.close();
 });
