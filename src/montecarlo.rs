@@ -10,7 +10,7 @@
 //! of threads or web workers, and between native and wasm builds (all
 //! transcendental functions come from the `libm` crate).
 
-use crate::error::{Error, Result};
+use crate::error::{Error, Num, Result};
 use crate::params::{Param, ParamValues, N_PARAMS};
 use crate::road::{Band, Road};
 use crate::spectral::{Method, Response, ResponseAnalysis, N_RESPONSES};
@@ -82,16 +82,16 @@ impl Uncertainty {
             let info = p.info();
             let field = format!("parameters.{}.mean", info.key);
             if !(s.mean.is_finite() && s.mean > 0.0) {
-                errors.push(Error::invalid(field, s.mean, "must be finite and > 0"));
+                errors.push(Error::invalid(field, Num(s.mean), "must be finite and > 0"));
             } else if s.mean < info.min || s.mean > info.max {
                 errors.push(Error::invalid(
                     field,
-                    s.mean,
+                    Num(s.mean),
                     format!("must lie within [{:e}, {:e}] {} (supported range)", info.min, info.max, info.unit),
                 ));
             }
             if !(s.cov.is_finite() && (0.0..1.0).contains(&s.cov)) {
-                errors.push(Error::invalid(format!("parameters.{}.cov", info.key), s.cov, "must be in [0, 1)"));
+                errors.push(Error::invalid(format!("parameters.{}.cov", info.key), Num(s.cov), "must be in [0, 1)"));
             }
         }
         errors
@@ -139,7 +139,7 @@ impl Uncertainty {
                 if redraws[p.index()] > MAX_REDRAWS {
                     return Err(Error::invalid(
                         format!("parameters.{}.cov", p.key()),
-                        s.cov,
+                        Num(s.cov),
                         "too large: positive values cannot be drawn",
                     ));
                 }
@@ -309,6 +309,24 @@ pub fn outputs(method: Method) -> Vec<OutputInfo> {
         .collect()
 }
 
+/// The r.m.s. √(mean square) of each mean-square output, as
+/// [`RunSummary::rms`] gives them: keyed like the mean square (`body`, …),
+/// group `rms`, in m, rad, N, m/s², rad/s².
+pub fn rms_outputs() -> Vec<OutputInfo> {
+    Response::ALL
+        .iter()
+        .map(|r| {
+            let i = r.info();
+            OutputInfo {
+                key: i.key.into(),
+                label: format!("r.m.s. of {}", i.label),
+                unit: i.rms_unit.into(),
+                group: "rms",
+            }
+        })
+        .collect()
+}
+
 /// What the evaluation of one vehicle reports besides its outputs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct SampleNotes {
@@ -470,6 +488,9 @@ pub struct Accumulator {
     next: usize,
     pending: BTreeMap<usize, BatchResult>,
     moments: Vec<Moments>,
+    /// Moments of the r.m.s. √(mean square) of each mean-square column, in
+    /// [`Response::ALL`] order, over every sample.
+    rms_moments: Vec<Moments>,
     kept: Vec<Vec<f64>>,
     redraws: [u64; N_PARAMS],
     fallbacks: u64,
@@ -480,6 +501,14 @@ pub struct Accumulator {
     /// the kept samples no longer change, so the summaries and histograms a
     /// page redraws during a long run only recompute the moments' parts.
     cache: RefCell<KeptCache>,
+}
+
+/// Whether a summary of the kept samples must describe all of them now or
+/// may be the one last computed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Fresh {
+    Now,
+    AsRefreshed,
 }
 
 #[derive(Debug, Clone, Default)]
@@ -497,6 +526,12 @@ pub struct RunSummary {
     pub seed: u64,
     /// Per-output statistics.
     pub outputs: BTreeMap<String, Summary>,
+    /// The r.m.s. √(mean square) of each mean-square output (`body`, …), in
+    /// m, rad, m/s², rad/s², N: mean, std, min, max and their errors of the
+    /// r.m.s. over every sample (its own statistics, not the square roots of
+    /// the mean square's), and quantiles that are the square roots of the
+    /// mean square's (√ is increasing, so P(r.m.s. ≤ √q) = P(mean square ≤ q)).
+    pub rms: BTreeMap<String, Summary>,
     /// Redraws per parameter caused by truncating normal draws at zero.
     pub redraws: BTreeMap<String, u64>,
     /// Samples whose band integrals used the adaptive-quadrature fallback.
@@ -521,6 +556,7 @@ impl Accumulator {
             next: 0,
             pending: BTreeMap::new(),
             moments: vec![Moments::default(); n],
+            rms_moments: vec![Moments::default(); N_RESPONSES],
             // Reserved once: growing by doubling would copy every kept value again.
             kept: (0..n).map(|_| Vec::with_capacity((spec.samples as usize).min(KEEP_CAP))).collect(),
             redraws: [0; N_PARAMS],
@@ -552,8 +588,14 @@ impl Accumulator {
 
     fn merge(&mut self, b: BatchResult) {
         let n_out = self.keys.len();
+        let mean_squares = Quantity::MeanSquare.columns();
         for (c, column) in b.values.chunks_exact(b.count.max(1)).take(n_out).enumerate() {
             self.moments[c].merge(&Moments::of_values(column.iter().copied()));
+            if mean_squares.contains(&c) {
+                // A mean square is ≥ 0; max(0) keeps a rounding −0 from becoming NaN.
+                let rms = column.iter().map(|&x| x.max(0.0).sqrt());
+                self.rms_moments[c - mean_squares.start].merge(&Moments::of_values(rms));
+            }
             let room = KEEP_CAP.saturating_sub(self.kept[c].len());
             self.kept[c].extend_from_slice(&column[..room.min(column.len())]);
         }
@@ -593,52 +635,111 @@ impl Accumulator {
     /// Histogram of one output's kept samples with a fitted normal curve.
     /// The fitted normal uses the mean and standard deviation of all samples.
     pub fn histogram(&self, key: &str, bins: usize) -> Option<Histogram> {
-        let c = self.keys.iter().position(|k| k == key)?;
-        let m = &self.moments[c];
-        let kept = &self.kept[c];
-        let mut cache = self.cache.borrow_mut();
-        let h = match cache.histograms.get(&(c, bins)) {
-            Some((len, h)) if *len == kept.len() => h.clone(),
-            _ => {
-                let h = histogram(kept, bins);
-                cache.histograms.insert((c, bins), (kept.len(), h.clone()));
-                h
-            }
-        };
-        Some(h.with_normal_fit(kept.len() as u64, m.mean(), m.std()))
+        let c = self.column(key)?;
+        Some(self.histogram_of(c, bins, Fresh::Now))
     }
 
     /// Summary of everything merged so far.
     pub fn summary(&self, seed: u64) -> RunSummary {
+        self.summary_with(seed, Fresh::Now)
+    }
+
+    /// Bring output `key`'s quantiles and `bins`-bin histogram up to date with
+    /// the samples merged so far. A page refreshes its outputs one at a time
+    /// between frames while a run goes on, so that no single task works
+    /// through every output's kept samples; [`Accumulator::progress_summary`]
+    /// and [`Accumulator::progress_histogram`] then show what was refreshed,
+    /// and [`Accumulator::summary`] after refreshing every output costs only
+    /// the moments. Returns false for an unknown key.
+    pub fn refresh(&self, key: &str, bins: usize) -> bool {
+        let Some(c) = self.column(key) else { return false };
+        self.quantiles(c, Fresh::Now);
+        self.histogram_of(c, bins, Fresh::Now);
+        true
+    }
+
+    /// [`Accumulator::summary`] for showing a run's progress: the moments of
+    /// everything merged, the quantiles as last computed for each output
+    /// (computed now only for an output that has none yet).
+    /// `quantile_samples` is then the fewest samples any output's quantiles used.
+    pub fn progress_summary(&self, seed: u64) -> RunSummary {
+        self.summary_with(seed, Fresh::AsRefreshed)
+    }
+
+    /// [`Accumulator::histogram`] as last computed for these bins (computed now
+    /// only when there is none yet); the normal curve uses the moments of
+    /// everything merged.
+    pub fn progress_histogram(&self, key: &str, bins: usize) -> Option<Histogram> {
+        let c = self.column(key)?;
+        Some(self.histogram_of(c, bins, Fresh::AsRefreshed))
+    }
+
+    fn column(&self, key: &str) -> Option<usize> {
+        self.keys.iter().position(|k| k == key)
+    }
+
+    fn summary_with(&self, seed: u64, fresh: Fresh) -> RunSummary {
+        let mut quantile_samples = self.kept.first().map_or(0, |k| k.len() as u64);
         let outputs = self
             .keys
             .iter()
             .enumerate()
-            .map(|(c, k)| (k.clone(), Summary::with_quantiles(&self.moments[c], self.quantiles(c))))
+            .map(|(c, k)| {
+                let (used, q) = self.quantiles(c, fresh);
+                quantile_samples = quantile_samples.min(used as u64);
+                (k.clone(), Summary::with_quantiles(&self.moments[c], q))
+            })
+            .collect();
+        let start = Quantity::MeanSquare.columns().start;
+        let rms = Response::ALL
+            .iter()
+            .enumerate()
+            .map(|(r, resp)| {
+                let (_, q) = self.quantiles(start + r, fresh);
+                (resp.info().key.to_string(), Summary::with_quantiles(&self.rms_moments[r], q.map(f64::sqrt)))
+            })
             .collect();
         RunSummary {
             samples: self.merged_samples,
             seed,
             outputs,
+            rms,
             redraws: Param::ALL.iter().map(|p| (p.key().to_string(), self.redraws[p.index()])).collect(),
             quadrature_fallbacks: self.fallbacks,
             modal_coupled: self.coupled,
-            quantile_samples: self.kept.first().map_or(0, |k| k.len() as u64),
+            quantile_samples,
         }
     }
 
-    /// Quantiles of output `c`'s kept samples, recomputed only when they changed.
-    fn quantiles(&self, c: usize) -> [f64; 3] {
+    /// Quantiles of output `c`'s kept samples and how many samples they used:
+    /// recomputed only when the kept samples changed (or, `AsRefreshed`, only
+    /// when there are none yet).
+    fn quantiles(&self, c: usize, fresh: Fresh) -> (usize, [f64; 3]) {
         let len = self.kept[c].len();
         let mut cache = self.cache.borrow_mut();
         match cache.quantiles.get(&c) {
-            Some((n, q)) if *n == len => *q,
+            Some(&(n, q)) if n == len || fresh == Fresh::AsRefreshed => (n, q),
             _ => {
                 let q = Summary::quantiles(&self.kept[c]);
                 cache.quantiles.insert(c, (len, q));
-                q
+                (len, q)
             }
         }
+    }
+
+    fn histogram_of(&self, c: usize, bins: usize, fresh: Fresh) -> Histogram {
+        let m = &self.moments[c];
+        let kept = &self.kept[c];
+        let mut cache = self.cache.borrow_mut();
+        let (used, h) = match cache.histograms.get(&(c, bins)) {
+            Some((len, h)) if *len == kept.len() || fresh == Fresh::AsRefreshed => (*len, h.clone()),
+            _ => {
+                let h = histogram(kept, bins);
+                cache.histograms.insert((c, bins), (kept.len(), h.clone()));
+                (kept.len(), h)
+            }
+        };
+        h.with_normal_fit(used as u64, m.mean(), m.std())
     }
 
     /// Kept samples as CSV: a header of output keys, one row per sample.
@@ -775,6 +876,68 @@ mod tests {
             assert_eq!(cached.1, fresh.histogram("body", 30).unwrap(), "batch {b}");
             let c = acc.keys.iter().position(|k| k == "body").unwrap();
             assert_eq!(cached.0.outputs["body"], Summary::new(&acc.moments[c], &acc.kept[c]));
+        }
+    }
+
+    /// Refreshing output by output, then summarising, gives the summary's
+    /// bits; between refreshes the progress summary keeps the quantiles last
+    /// computed and recomputes nothing.
+    #[test]
+    fn refreshed_outputs_give_the_summary_and_progress_reads_them() {
+        let s = spec(0.1, 4 * BATCH_SIZE as u64);
+        let mut acc = Accumulator::new(&s);
+        acc.add(s.run_batch(0).unwrap()).unwrap();
+        let first = acc.progress_summary(7);
+        assert_eq!(first, acc.summary(7), "nothing cached yet: computed now");
+        let h0 = acc.progress_histogram("body", 30).unwrap();
+        for b in 1..s.n_batches() {
+            acc.add(s.run_batch(b).unwrap()).unwrap();
+        }
+        // Not refreshed: the quantiles of the first batch, with their sample count.
+        let stale = acc.progress_summary(7);
+        assert_eq!(stale.outputs["body"].p50, first.outputs["body"].p50);
+        assert_eq!(stale.quantile_samples, BATCH_SIZE as u64);
+        assert_eq!(stale.samples, 4 * BATCH_SIZE as u64);
+        assert_eq!(stale.outputs["body"].mean, acc.moments("body").unwrap().mean(), "moments are current");
+        let h = acc.progress_histogram("body", 30).unwrap();
+        assert_eq!(h.counts, h0.counts, "the histogram last computed, of the first batch");
+        assert_eq!(h.counts.iter().sum::<u64>(), BATCH_SIZE as u64);
+        let keys = acc.keys().to_vec();
+        for k in &keys {
+            assert!(acc.refresh(k, 30));
+        }
+        assert!(!acc.refresh("nope", 30));
+        let fresh = Accumulator { cache: RefCell::default(), ..acc.clone() };
+        assert_eq!(acc.progress_summary(7), fresh.summary(7));
+        assert_eq!(acc.summary(7), fresh.summary(7));
+        assert_eq!(acc.progress_histogram("body", 30).unwrap(), fresh.histogram("body", 30).unwrap());
+        assert_ne!(h, fresh.histogram("body", 30).unwrap(), "the earlier histogram was of fewer samples");
+    }
+
+    /// The r.m.s. statistics against a direct two-pass computation over the
+    /// square roots of the kept samples (every sample is kept here).
+    #[test]
+    fn rms_statistics_are_those_of_the_square_roots() {
+        let s = spec(0.1, 2 * BATCH_SIZE as u64 + 300);
+        let acc = s.run(2).unwrap();
+        let sum = acc.summary(s.seed);
+        assert_eq!(sum.rms.len(), N_RESPONSES);
+        for r in Response::ALL {
+            let key = r.info().key;
+            let x: Vec<f64> = acc.kept(key).unwrap().iter().map(|v| v.sqrt()).collect();
+            let n = x.len() as f64;
+            let mean = x.iter().sum::<f64>() / n;
+            let std = (x.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>() / (n - 1.0)).sqrt();
+            let got = &sum.rms[key];
+            assert!((got.mean - mean).abs() <= 1e-13 * mean, "{key}: mean {} vs {mean}", got.mean);
+            assert!((got.std - std).abs() <= 1e-9 * std, "{key}: std {} vs {std}", got.std);
+            let lo = x.iter().copied().fold(f64::INFINITY, f64::min);
+            let hi = x.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            assert_eq!((got.min, got.max), (lo, hi), "{key}");
+            let ms = &sum.outputs[key];
+            assert_eq!([got.p05, got.p50, got.p95], [ms.p05.sqrt(), ms.p50.sqrt(), ms.p95.sqrt()], "{key}");
+            // Jensen: (E√X)² ≤ E X.
+            assert!(got.mean * got.mean <= ms.mean * (1.0 + 1e-12), "{key}");
         }
     }
 

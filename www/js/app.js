@@ -14,7 +14,7 @@ import { createSensitivityView } from './sensitivity.js';
 import { createTabs } from './tabs.js';
 import { wireImportExport } from './import-export.js';
 import { createNotices } from './notices.js';
-import { workerCount } from './workers.js';
+import { checkedWorkers, workerCount } from './workers.js';
 import { byId } from './dom.js';
 import { message as messageOf } from './format.js';
 
@@ -127,10 +127,14 @@ async function boot() {
       meanVehicle.show(config);
       studyView.showSettings(config);
       sensView.showSettings(config);
+      // What a run of these inputs shows at its start, computed in a quiet moment.
+      clearTimeout(prefetchTimer);
+      prefetchTimer = setTimeout(() => runView.prefetch(config), 300);
     },
   });
-  /** Workers of a run: `requested` (window.halfcar's {workers}) if given, else the form's choice. */
-  const workersFor = (requested) => workerCount(requested, form.workers());
+  let prefetchTimer = null;
+  /** Workers of a run: `requested` (window.halfcar's {workers}, checked) if given, else the form's choice. */
+  const workersFor = (requested) => workerCount(checkedWorkers(requested), form.workers());
   /** The config of an API call: the one given, else the form's (if valid), else the defaults. */
   const configOr = (config) => config || form.current.config || form.defaults;
   const baseConfig = () => form.current.config;

@@ -17,6 +17,7 @@ import { CancelledError } from './pool.js';
 import { shortLabel as outputName } from './results.js';
 import { createRunControls, USER_CANCEL } from './run-controls.js';
 import { workersText } from './workers.js';
+import { numberOf } from './state.js';
 
 /** ColorBrewer "Blues" (sequential, colour-blind safe, prints in grey). */
 const BLUES = ['#f7fbff', '#deebf7', '#c6dbef', '#9ecae1', '#6baed6', '#4292c6', '#2171b5', '#08519c', '#08306b'];
@@ -299,7 +300,11 @@ export function createSensitivityView({ bindings, pool, baseConfig, workers, onB
     clearSobol('Running…');
     return controls.run(evaluations, async () => {
       controls.say(`Starting ${int(evaluations)} model runs on ${workersText(size)}…`);
-      const requestPaint = controls.painter(() => controls.show(rows * perRow, evaluations, { unit: 'model runs', perSecond: 'runs/s' }));
+      let bootstrapping = false;
+      const requestPaint = controls.painter(() => {
+        // A frame requested by the last batch must not paint over the second phase.
+        if (!bootstrapping) controls.show(rows * perRow, evaluations, { label: 'Model runs (1 of 2)', unit: 'model runs', perSecond: 'runs/s' });
+      });
       try {
         await pool.run(cfg, {
           kind: 'sobol',
@@ -311,12 +316,16 @@ export function createSensitivityView({ bindings, pool, baseConfig, workers, onB
             requestPaint();
           },
         });
+        // The second phase, counted on its own: the bar restarts, the time left is its own.
         const keys = collector.outputKeys().length;
         let estimated = 0;
-        controls.say(`${int(evaluations)} model runs done; bootstrap intervals of ${keys} outputs…`);
+        const label = `${int(evaluations)} model runs done; bootstrap intervals (2 of 2)`;
+        bootstrapping = true;
+        controls.phase(keys);
+        controls.say(`${label}: 0 / ${int(keys)} outputs…`);
         const result = await bootstrap(cfg, collector, size, () => {
           estimated += 1;
-          controls.say(`${int(evaluations)} model runs done; bootstrap intervals: ${estimated} of ${keys} outputs…`);
+          controls.show(estimated, keys, { label, unit: 'outputs', perSecond: 'outputs/s' });
         });
         controls.finish(`Done: ${int(evaluations)} model runs (N = ${int(cfg.samples)}) in ${duration(controls.seconds())}.`);
         renderHeatmap(result, cfg);
@@ -419,7 +428,14 @@ export function createSensitivityView({ bindings, pool, baseConfig, workers, onB
       return;
     }
     const t = kInput.value.trim();
-    const k = t === '' ? NaN : Number(t);
+    const k = numberOf(t);
+    if (k === undefined) {
+      // What was typed, not NaN.
+      kErr.textContent = t === '' ? 'k is empty — enter a number' : `k: “${t.length > 40 ? `${t.slice(0, 40)}…` : t}” is not a number`;
+      kErr.hidden = false;
+      kInput.setAttribute('aria-invalid', 'true');
+      return;
+    }
     interval(base, k).catch((e) => {
       // The core names the field (k, or the parameter whose lower edge is ≤ 0).
       kErr.textContent = messageOf(e);
