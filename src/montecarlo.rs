@@ -472,8 +472,10 @@ struct KeptCache {
     histograms: BTreeMap<(usize, usize), (usize, Histogram)>,
 }
 
-/// Results of a run, in the shape printed by `halfcar run`.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+/// Results of a run, in the shape printed by `halfcar run` (read back
+/// strictly by [`crate::output::RunOutput::from_document`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct RunSummary {
     /// Samples merged so far (N when the run is complete).
     pub samples: u64,

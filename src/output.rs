@@ -8,7 +8,7 @@
 //! below the bindings, the CLI and the report (which only serialise it).
 
 use crate::config::Config;
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::model::{z_to_paper, PaperMatrices, SystemMatrices};
 use crate::montecarlo::{RunSpec, RunSummary};
 use crate::params::Param;
@@ -18,7 +18,7 @@ use crate::spectral::{response_psd, Method, Response, ResponseAnalysis};
 use crate::stats::Summary;
 use crate::stream::SampleStreams;
 use crate::study::StudyRow;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
 /// Everything `halfcar run` prints: tool version, the complete configuration
@@ -42,18 +42,20 @@ impl RunOutput {
 }
 
 /// Response PSDs of the mean vehicle with the Monte-Carlo spread.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct PsdBand {
     /// Log-spaced circular frequencies across the band, rad/s.
     pub omega_rad_s: Vec<f64>,
     /// Samples used for the quantiles.
     pub samples: usize,
     /// Per response key: the curves.
-    pub responses: BTreeMap<&'static str, PsdCurves>,
+    pub responses: BTreeMap<String, PsdCurves>,
 }
 
 /// Two-sided PSD curves of one response (units of the mean square per rad/s).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct PsdCurves {
     /// Unit of the PSD.
     pub unit: String,
@@ -103,9 +105,39 @@ pub fn psd_band(spec: &RunSpec, points: usize, samples: usize) -> Result<PsdBand
             curves.p50.push(b);
             curves.p95.push(c);
         }
-        responses.insert(info.key, curves);
+        responses.insert(info.key.to_string(), curves);
     }
     Ok(PsdBand { omega_rad_s: omegas, samples: n, responses })
+}
+
+impl PsdBand {
+    /// Whether these are the PSDs `psd_band(spec, points, samples)` gives for
+    /// `spec` in shape: the same frequencies (recomputed, exactly), the same
+    /// samples, every response with curves of that length. (The page hands
+    /// its PSDs to the report rather than computing them again.)
+    pub fn check(&self, spec: &RunSpec, samples: usize) -> Result<()> {
+        let bad = |rule: String| Err(Error::invalid("psd", "the PSDs given", rule));
+        if self.omega_rad_s != log_grid(&spec.band, self.omega_rad_s.len()) {
+            return bad("must be at the log-spaced frequencies of the config's band".into());
+        }
+        if self.samples != samples.min(spec.samples as usize) {
+            return bad(format!("must be over the first {} samples", samples.min(spec.samples as usize)));
+        }
+        let n = self.omega_rad_s.len();
+        let keys: Vec<&str> = Response::ALL.iter().map(|r| r.info().key).collect();
+        if !self
+            .responses
+            .keys()
+            .map(String::as_str)
+            .eq(keys.iter().copied().collect::<std::collections::BTreeSet<_>>())
+        {
+            return bad("must have a curve of every response".into());
+        }
+        if self.responses.values().any(|c| [&c.mean_vehicle, &c.p05, &c.p50, &c.p95].iter().any(|v| v.len() != n)) {
+            return bad(format!("every curve must have {n} points"));
+        }
+        Ok(())
+    }
 }
 
 /// Deterministic analysis of a configuration's mean vehicle, for the page's
@@ -300,5 +332,480 @@ impl IntervalOutput {
     /// Bundle interval bounds with their configuration and k.
     pub fn new(spec: &RunSpec, k: f64, result: IntervalResult) -> Self {
         IntervalOutput { version: crate::VERSION, config: Config::from_spec(spec), k, result }
+    }
+}
+
+// ---- a results document read back, and two runs compared ------------------------------
+
+/// `e` with its field under `prefix` (`config.parameters.ms.cov`; `config` for the document itself).
+pub(crate) fn under(prefix: &str, e: Error) -> Error {
+    let path = |f: &str| if f.is_empty() || f == "." { prefix.to_string() } else { format!("{prefix}.{f}") };
+    match e {
+        Error::Invalid { field, value, rule } => Error::Invalid { field: path(&field), value, rule },
+        Error::Parse { field, message } => Error::Parse { field: path(&field), message },
+        other => other,
+    }
+}
+
+impl RunOutput {
+    /// A results document read back: what `halfcar run` prints, the page's
+    /// "Results JSON", or the run embedded in a report. Read strictly (the
+    /// shape of [`RunOutput`], every field required, no unknown field), then
+    /// checked against its own config, so that numbers which do not belong
+    /// to it do not pass silently:
+    ///
+    /// - `version` is this build's (another version may give other numbers:
+    ///   its config can be re-run, its results are not restored);
+    /// - `config` is a valid config;
+    /// - `samples` and `seed` are the config's (a complete run), and
+    ///   `quantile_samples` is min(N, [`crate::montecarlo::KEEP_CAP`]);
+    /// - `outputs` has exactly the outputs of the config's method, and
+    ///   `redraws` exactly the twelve parameters;
+    /// - every output's statistics are consistent with one another: finite,
+    ///   std ≥ 0, min ≤ 5 % ≤ 50 % ≤ 95 % ≤ max, the mean within [min, max],
+    ///   `cov` = std/|mean| and `se_mean` = std/√N exactly as the core
+    ///   computes them, `se_std` present exactly when N ≥ 4 and std > 0.
+    ///
+    /// What cannot be checked without the samples: that the moments are
+    /// those of this config's draws (only a re-run shows that).
+    pub fn from_document(doc: serde_json::Value) -> Result<RunOutput> {
+        let serde_json::Value::Object(mut map) = doc else {
+            return Err(Error::parse(".", "a results document is a JSON object"));
+        };
+        let version =
+            map.remove("version").ok_or_else(|| Error::parse(".", "not a results document (no `version`)"))?;
+        match version.as_str() {
+            Some(v) if v == crate::VERSION => {}
+            Some(v) => {
+                return Err(Error::invalid(
+                    "version",
+                    v,
+                    format!(
+                        "results written by halfcar {v} are not restored by halfcar {}: re-run its config",
+                        crate::VERSION
+                    ),
+                ))
+            }
+            None => return Err(Error::parse("version", "expected the version as a string")),
+        }
+        let config =
+            map.remove("config").ok_or_else(|| Error::parse(".", "a results document without its `config`"))?;
+        let spec = Config::from_value(config).and_then(|c| c.to_spec()).map_err(|e| under("config", e))?;
+        let summary: RunSummary = serde_path_to_error::deserialize(serde_json::Value::Object(map))
+            .map_err(|e| Error::parse(e.path().to_string(), e.into_inner().to_string().replace('\n', " ")))?;
+        check_summary(&spec, &summary)?;
+        Ok(RunOutput::new(&spec, summary))
+    }
+}
+
+/// The checks of [`RunOutput::from_document`] on a summary and its run.
+fn check_summary(spec: &RunSpec, s: &RunSummary) -> Result<()> {
+    use crate::error::Num;
+    if s.samples != spec.samples {
+        return Err(Error::invalid(
+            "samples",
+            s.samples,
+            format!("must be the config's N = {} (only a complete run's results are restored)", spec.samples),
+        ));
+    }
+    if s.seed != spec.seed {
+        return Err(Error::invalid("seed", s.seed, format!("must be the config's seed {}", spec.seed)));
+    }
+    let kept = (s.samples as usize).min(crate::montecarlo::KEEP_CAP) as u64;
+    if s.quantile_samples != kept {
+        return Err(Error::invalid(
+            "quantile_samples",
+            s.quantile_samples,
+            format!("must be {kept} for N = {}", s.samples),
+        ));
+    }
+    let want: Vec<String> = crate::montecarlo::outputs(spec.method).into_iter().map(|o| o.key).collect();
+    let missing: Vec<&str> = want.iter().filter(|k| !s.outputs.contains_key(*k)).map(String::as_str).collect();
+    if !missing.is_empty() {
+        return Err(Error::invalid(
+            "outputs",
+            missing.join(", "),
+            format!("missing: the {} method has these outputs", spec.method.name()),
+        ));
+    }
+    let extra: Vec<&str> = s.outputs.keys().filter(|k| !want.contains(k)).map(String::as_str).collect();
+    if !extra.is_empty() {
+        return Err(Error::invalid(
+            "outputs",
+            extra.join(", "),
+            format!("not outputs of the {} method", spec.method.name()),
+        ));
+    }
+    if !s
+        .redraws
+        .keys()
+        .map(String::as_str)
+        .eq(Param::ALL.iter().map(|p| p.key()).collect::<std::collections::BTreeSet<_>>())
+    {
+        return Err(Error::invalid(
+            "redraws",
+            s.redraws.keys().cloned().collect::<Vec<_>>().join(", "),
+            "must name the twelve parameters",
+        ));
+    }
+    let n = s.samples;
+    for (key, o) in &s.outputs {
+        let field = |stat: &str| format!("outputs.{key}.{stat}");
+        let values = [
+            ("mean", o.mean),
+            ("std", o.std),
+            ("min", o.min),
+            ("max", o.max),
+            ("p05", o.p05),
+            ("p50", o.p50),
+            ("p95", o.p95),
+        ];
+        if let Some((stat, x)) = values.iter().find(|(_, x)| !x.is_finite()) {
+            return Err(Error::invalid(field(stat), Num(*x), "must be a finite number"));
+        }
+        if o.std < 0.0 || (n < 2 && o.std != 0.0) {
+            return Err(Error::invalid(field("std"), Num(o.std), "must be ≥ 0 (and 0 for N = 1)"));
+        }
+        if !(o.min <= o.p05 && o.p05 <= o.p50 && o.p50 <= o.p95 && o.p95 <= o.max) {
+            return Err(Error::invalid(
+                field("p05"),
+                format!(
+                    "min {}, 5 % {}, 50 % {}, 95 % {}, max {}",
+                    Num(o.min),
+                    Num(o.p05),
+                    Num(o.p50),
+                    Num(o.p95),
+                    Num(o.max)
+                ),
+                "must be in ascending order",
+            ));
+        }
+        // The mean of equal values may differ from them in the last digit.
+        let slack = 1e-12 * o.min.abs().max(o.max.abs());
+        if o.mean < o.min - slack || o.mean > o.max + slack {
+            return Err(Error::invalid(
+                field("mean"),
+                Num(o.mean),
+                format!("must lie within [min, max] = [{}, {}]", Num(o.min), Num(o.max)),
+            ));
+        }
+        let cov = (o.mean != 0.0).then(|| o.std / o.mean.abs());
+        if o.cov != cov {
+            return Err(Error::invalid(field("cov"), opt_num(o.cov), "must be std/|mean| of this output"));
+        }
+        let se_mean = (n >= 2).then(|| o.std / (n as f64).sqrt());
+        if o.se_mean != se_mean {
+            return Err(Error::invalid(field("se_mean"), opt_num(o.se_mean), format!("must be std/√N with N = {n}")));
+        }
+        let se_std_expected = n >= 4 && o.std > 0.0;
+        match o.se_std {
+            Some(x) if se_std_expected && x.is_finite() && x >= 0.0 => {}
+            None if !se_std_expected => {}
+            other => {
+                return Err(Error::invalid(
+                    field("se_std"),
+                    opt_num(other),
+                    "must be a number ≥ 0 exactly when N ≥ 4 and std > 0 (else null)",
+                ))
+            }
+        }
+    }
+    Ok(())
+}
+
+fn opt_num(x: Option<f64>) -> String {
+    x.map_or_else(|| "null".to_string(), |v| crate::error::Num(v).to_string())
+}
+
+/// One input that differs between two runs: its config field path and both values.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ChangedInput {
+    /// Field path, as the config and its errors name it (`parameters.cs2.mean`, `band_rad_s`).
+    pub field: String,
+    /// The value in the first (baseline) config.
+    pub baseline: serde_json::Value,
+    /// The value in the second (current) config.
+    pub current: serde_json::Value,
+}
+
+/// The inputs in which `b` differs from `a`, in config order (parameters in
+/// [`Param::ALL`] order, mean before CoV; road; band; method; N; seed).
+pub fn changed_inputs(a: &RunSpec, b: &RunSpec) -> Vec<ChangedInput> {
+    use serde_json::Value;
+    let mut out = Vec::new();
+    let mut push = |field: String, x: Value, y: Value| {
+        if x != y {
+            out.push(ChangedInput { field, baseline: x, current: y });
+        }
+    };
+    for p in Param::ALL {
+        let (x, y) = (a.uncertainty.spec(p), b.uncertainty.spec(p));
+        push(format!("parameters.{}.mean", p.key()), x.mean.into(), y.mean.into());
+        push(format!("parameters.{}.cov", p.key()), x.cov.into(), y.cov.into());
+        let dist = |d| serde_json::to_value(d).unwrap_or(Value::Null);
+        push(format!("parameters.{}.distribution", p.key()), dist(x.distribution), dist(y.distribution));
+    }
+    push("road.a_b".into(), a.road.a_b.into(), b.road.a_b.into());
+    push("road.speed".into(), a.road.speed.into(), b.road.speed.into());
+    let band = |s: &RunSpec| Value::from(vec![s.band.lo_rad_s(), s.band.hi_rad_s()]);
+    push("band_rad_s".into(), band(a), band(b));
+    push("method".into(), a.method.name().into(), b.method.name().into());
+    push("samples".into(), a.samples.into(), b.samples.into());
+    push("seed".into(), a.seed.into(), b.seed.into());
+    out
+}
+
+/// One statistic of one output in two runs: the difference `current −
+/// baseline`, the same relative to |baseline| in per cent, the ratio, and
+/// where both runs give a standard error for it (mean, std) the standard
+/// error of the difference √(se_b² + se_c²) (independent runs) and the
+/// difference in those standard errors, `z = Δ/√(se_b² + se_c²)`: |z| above
+/// about 2 is unlikely to be sampling noise alone.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct StatComparison {
+    /// The baseline's value.
+    pub baseline: f64,
+    /// The current run's value.
+    pub current: f64,
+    /// `current − baseline`.
+    pub difference: f64,
+    /// `100·(current − baseline)/|baseline|` (None when the baseline is 0).
+    pub percent: Option<f64>,
+    /// `current/baseline` (None when the baseline is 0).
+    pub ratio: Option<f64>,
+    /// √(se_b² + se_c²) (None where either run has no standard error for this statistic).
+    pub se: Option<f64>,
+    /// `difference/se` (None without `se`, or when it is 0).
+    pub z: Option<f64>,
+}
+
+impl StatComparison {
+    /// `baseline` and `current` with their standard errors, if any.
+    pub fn new(baseline: f64, current: f64, se_baseline: Option<f64>, se_current: Option<f64>) -> Self {
+        let difference = current - baseline;
+        let nonzero = baseline != 0.0;
+        let se = se_baseline.zip(se_current).map(|(a, b)| (a * a + b * b).sqrt());
+        StatComparison {
+            baseline,
+            current,
+            difference,
+            percent: nonzero.then(|| 100.0 * difference / baseline.abs()),
+            ratio: nonzero.then(|| current / baseline),
+            se,
+            z: se.filter(|s| *s > 0.0).map(|s| difference / s),
+        }
+    }
+}
+
+/// Statistics compared per output, in the order of a summary's columns.
+pub const COMPARED_STATS: [&str; 6] = ["mean", "std", "cov", "p05", "p50", "p95"];
+
+/// Two runs side by side (`compareRuns` on the page): the inputs that
+/// differ and, for every output both runs have, each statistic of
+/// [`COMPARED_STATS`] compared ([`StatComparison`]; `cov` only where both
+/// runs have one; only the mean and std have standard errors).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Comparison {
+    /// Inputs that differ ([`changed_inputs`]).
+    pub changed: Vec<ChangedInput>,
+    /// Output key → statistic → comparison.
+    pub outputs: BTreeMap<String, BTreeMap<&'static str, StatComparison>>,
+    /// Outputs of the baseline only (e.g. the exact method's damped modes).
+    pub only_baseline: Vec<String>,
+    /// Outputs of the current run only.
+    pub only_current: Vec<String>,
+}
+
+impl Comparison {
+    /// Compare `current` with `baseline`.
+    pub fn new(baseline: &RunOutput, current: &RunOutput) -> Result<Self> {
+        let (a, b) = (baseline.config.to_spec()?, current.config.to_spec()?);
+        let (sa, sb) = (&baseline.summary.outputs, &current.summary.outputs);
+        let mut outputs = BTreeMap::new();
+        for (key, x) in sa {
+            let Some(y) = sb.get(key) else { continue };
+            let mut stats = BTreeMap::new();
+            stats.insert("mean", StatComparison::new(x.mean, y.mean, x.se_mean, y.se_mean));
+            stats.insert("std", StatComparison::new(x.std, y.std, x.se_std, y.se_std));
+            if let (Some(cx), Some(cy)) = (x.cov, y.cov) {
+                stats.insert("cov", StatComparison::new(cx, cy, None, None));
+            }
+            stats.insert("p05", StatComparison::new(x.p05, y.p05, None, None));
+            stats.insert("p50", StatComparison::new(x.p50, y.p50, None, None));
+            stats.insert("p95", StatComparison::new(x.p95, y.p95, None, None));
+            outputs.insert(key.clone(), stats);
+        }
+        Ok(Comparison {
+            changed: changed_inputs(&a, &b),
+            outputs,
+            only_baseline: sa.keys().filter(|k| !sb.contains_key(*k)).cloned().collect(),
+            only_current: sb.keys().filter(|k| !sa.contains_key(*k)).cloned().collect(),
+        })
+    }
+}
+
+#[cfg(all(test, not(target_arch = "wasm32")))]
+mod tests {
+    use super::*;
+    use crate::stats::Summary;
+
+    fn spec(text: &str) -> RunSpec {
+        Config::from_json(text).unwrap().to_spec().unwrap()
+    }
+
+    fn run(text: &str) -> RunOutput {
+        let s = spec(text);
+        let acc = s.run(1).unwrap();
+        RunOutput::new(&s, acc.summary(s.seed))
+    }
+
+    fn doc(r: &RunOutput) -> serde_json::Value {
+        serde_json::to_value(r).unwrap()
+    }
+
+    #[test]
+    fn a_results_document_reads_back_to_the_same_run() {
+        for text in [
+            r#"{"parameters":{"ms":{"cov":0.1},"cs2":{"cov":0.2}},"samples":1500,"seed":4}"#,
+            r#"{"parameters":{"kt1":{"cov":0.1}},"method":"exact","samples":5,"seed":2}"#,
+            r#"{"samples":3}"#,
+            r#"{"samples":1}"#,
+        ] {
+            let r = run(text);
+            let json = serde_json::to_string_pretty(&r).unwrap();
+            let back = RunOutput::from_document(crate::config::text::parse_json(&json).unwrap()).unwrap();
+            assert_eq!(back, r, "{text}");
+        }
+    }
+
+    /// A document with one field changed by `edit`: the error's field and a piece of its rule.
+    fn refused(r: &RunOutput, edit: impl FnOnce(&mut serde_json::Value)) -> Error {
+        let mut v = doc(r);
+        edit(&mut v);
+        RunOutput::from_document(v).unwrap_err()
+    }
+
+    #[test]
+    fn numbers_that_do_not_belong_to_the_config_are_refused() {
+        let r = run(r#"{"parameters":{"ms":{"cov":0.1}},"samples":600,"seed":4}"#);
+        type Edit = Box<dyn FnOnce(&mut serde_json::Value)>;
+        let cases: Vec<(Edit, &str, &str)> = vec![
+            (Box::new(|v| v["version"] = "0.0.1".into()), "version", "not restored"),
+            (Box::new(|v| v["samples"] = 500.into()), "samples", "complete run"),
+            (Box::new(|v| v["seed"] = 5.into()), "seed", "config's seed"),
+            (Box::new(|v| v["config"]["samples"] = 700.into()), "samples", "N = 700"),
+            (Box::new(|v| v["config"]["parameters"]["ms"]["cov"] = 2.0.into()), "config.parameters.ms.cov", "[0, 1)"),
+            (Box::new(|v| v["quantile_samples"] = 10.into()), "quantile_samples", "600"),
+            (
+                Box::new(|v| {
+                    v["outputs"].as_object_mut().unwrap().remove("body");
+                }),
+                "outputs",
+                "missing",
+            ),
+            (
+                Box::new(|v| v["outputs"]["omega_damped_1"] = v["outputs"]["body"].clone()),
+                "outputs",
+                "not outputs of the modal",
+            ),
+            (Box::new(|v| v["config"]["method"] = "exact".into()), "outputs", "missing"),
+            (Box::new(|v| v["outputs"]["body"]["mean"] = (-1.0).into()), "outputs.body.mean", "[min, max]"),
+            (Box::new(|v| v["outputs"]["body"]["p95"] = 1.0.into()), "outputs.body.p05", "ascending"),
+            (Box::new(|v| v["outputs"]["body"]["std"] = 1.0.into()), "outputs.body.cov", "std/|mean|"),
+            (Box::new(|v| v["outputs"]["body"]["se_mean"] = 1.0.into()), "outputs.body.se_mean", "√N"),
+            (Box::new(|v| v["outputs"]["body"]["se_std"] = serde_json::Value::Null), "outputs.body.se_std", "N ≥ 4"),
+            (Box::new(|v| v["outputs"]["body"]["extra"] = 1.into()), "outputs.body.extra", "unknown field"),
+            (Box::new(|v| v["extra"] = 1.into()), "extra", "unknown field"),
+            (
+                Box::new(|v| {
+                    v.as_object_mut().unwrap().remove("redraws");
+                }),
+                ".",
+                "missing field `redraws`",
+            ),
+            (Box::new(|v| v["outputs"]["body"]["mean"] = "abc".into()), "outputs.body.mean", "invalid type"),
+            (
+                Box::new(|v| {
+                    v["redraws"].as_object_mut().unwrap().remove("ms");
+                }),
+                "redraws",
+                "twelve",
+            ),
+        ];
+        for (edit, field, rule) in cases {
+            let e = refused(&r, edit);
+            assert!(e.field() == field && e.to_string().contains(rule), "{field}: {e}");
+        }
+        assert!(RunOutput::from_document(serde_json::json!([1])).is_err());
+        assert!(RunOutput::from_document(serde_json::json!({"config": {}}))
+            .unwrap_err()
+            .to_string()
+            .contains("version"));
+    }
+
+    fn summary(mean: f64, std: f64, se_mean: f64, se_std: f64) -> Summary {
+        Summary {
+            mean,
+            std,
+            min: 0.0,
+            max: 10.0,
+            p05: mean - 1.0,
+            p50: mean,
+            p95: mean + 1.0,
+            cov: Some(std / mean),
+            se_mean: Some(se_mean),
+            se_std: Some(se_std),
+        }
+    }
+
+    #[test]
+    fn differences_ratios_and_differences_in_standard_errors() {
+        let mut a = run(r#"{"samples":2,"seed":1}"#);
+        let mut b = run(r#"{"parameters":{"cs2":{"mean":1500}},"samples":2,"seed":1}"#);
+        a.summary.outputs = [("body".to_string(), summary(2.0, 0.5, 0.03, 0.01))].into();
+        b.summary.outputs = [("body".to_string(), summary(2.5, 0.4, 0.04, 0.02))].into();
+        b.summary.outputs.insert("pitch".into(), summary(1.0, 0.1, 0.01, 0.01));
+        let c = Comparison::new(&a, &b).unwrap();
+        let close = |x: f64, want: f64| assert!((x - want).abs() <= 1e-12 * want.abs().max(1.0), "{x} vs {want}");
+        let m = &c.outputs["body"]["mean"];
+        // By hand: Δ = 0.5, 25 % of 2, ratio 1.25, se √(0.03² + 0.04²) = 0.05, z = 10.
+        close(m.difference, 0.5);
+        close(m.percent.unwrap(), 25.0);
+        close(m.ratio.unwrap(), 1.25);
+        close(m.se.unwrap(), 0.05);
+        close(m.z.unwrap(), 10.0);
+        let s = &c.outputs["body"]["std"];
+        // Δ = −0.1, −20 %, ratio 0.8, se √(0.01² + 0.02²) = √5·0.01, z = −0.1/(√5·0.01) = −2√5.
+        close(s.difference, -0.1);
+        close(s.percent.unwrap(), -20.0);
+        close(s.ratio.unwrap(), 0.8);
+        close(s.se.unwrap(), 5f64.sqrt() * 0.01);
+        close(s.z.unwrap(), -2.0 * 5f64.sqrt());
+        // Quantiles and the CoV have no standard error here.
+        assert_eq!((c.outputs["body"]["p95"].se, c.outputs["body"]["p95"].z), (None, None));
+        close(c.outputs["body"]["cov"].difference, 0.4 / 2.5 - 0.25);
+        assert_eq!(c.only_current, ["pitch"]);
+        assert!(c.only_baseline.is_empty());
+        assert_eq!(
+            c.changed,
+            [ChangedInput { field: "parameters.cs2.mean".into(), baseline: 1000.0.into(), current: 1500.0.into() }]
+        );
+        // A zero baseline has no percentage or ratio; a zero se no z.
+        let z = StatComparison::new(0.0, 1.0, Some(0.0), Some(0.0));
+        assert_eq!((z.percent, z.ratio, z.se, z.z), (None, None, Some(0.0), None));
+    }
+
+    #[test]
+    fn changed_inputs_are_listed_in_config_order() {
+        let a = spec(r#"{"samples":100}"#);
+        let b = spec(
+            r#"{"parameters":{"ms":{"cov":0.1},"l2":{"mean":1.5}},"road":{"speed":40},"band_rad_s":[1,500],"method":"exact","samples":200,"seed":9}"#,
+        );
+        let fields: Vec<String> = changed_inputs(&a, &b).into_iter().map(|c| c.field).collect();
+        assert_eq!(
+            fields,
+            ["parameters.ms.cov", "parameters.l2.mean", "road.speed", "band_rad_s", "method", "samples", "seed"]
+        );
+        assert!(changed_inputs(&a, &a).is_empty());
     }
 }

@@ -339,7 +339,8 @@ impl Histogram {
 }
 
 /// Summary of one output, as printed by `halfcar run` and returned to the page.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Summary {
     /// Sample mean.
     pub mean: f64,
