@@ -494,11 +494,9 @@ impl Accumulator {
         };
         let interval = bounds.as_ref().map(|(k, r)| crate::report::IntervalReport { k: *k, result: r });
         crate::report::render(&crate::report::ReportInput {
-            spec: &self.spec,
-            acc: &self.acc,
-            generated,
             study: rows.as_deref(),
             interval,
+            ..crate::report::ReportInput::new(&self.spec, &self.acc, generated)
         })
         .map_err(js_err)
     }
@@ -694,4 +692,112 @@ pub fn interval_bounds(config: JsValue, k: JsValue) -> Result<JsValue, JsValue> 
     let spec = parse_spec(config)?;
     let bx = IntervalBox::from_sigma(&spec, k).map_err(js_err)?;
     to_js(&interval_sequential(&spec, &bx).map_err(js_err)?)
+}
+
+// ---- the Calculator as a workbench: runs read back and compared, reports with more ----------
+
+/// A run's results given as a JS object (what [`Accumulator::summary`] or
+/// [`import_run`] gave), read back strictly ([`RunOutput::from_document`]);
+/// errors name their field under `field` (`baseline.outputs.body.mean`).
+fn parse_run(v: &JsValue, field: &str) -> Result<RunOutput, JsValue> {
+    JsonReader::new().read(v, "", 0).and_then(RunOutput::from_document).map_err(|e| js_err(output::under(field, e)))
+}
+
+/// Two runs compared ([`output::Comparison`]): `{changed: [{field, baseline,
+/// current}], outputs: {KEY: {STAT: {baseline, current, difference, percent,
+/// ratio, se, z}}}, only_baseline, only_current}` for `current` against
+/// `baseline`, both results as `summary()` gives them.
+#[wasm_bindgen(js_name = compareRuns)]
+pub fn compare_runs(baseline: JsValue, current: JsValue) -> Result<JsValue, JsValue> {
+    let (b, c) = (parse_run(&baseline, "baseline")?, parse_run(&current, "current")?);
+    to_js(&output::Comparison::new(&b, &c).map_err(js_err)?)
+}
+
+/// The inputs in which config `b` differs from config `a`, in config order:
+/// `[{field, baseline, current}]` ([`output::changed_inputs`]).
+#[wasm_bindgen(js_name = configChanges)]
+pub fn config_changes(a: JsValue, b: JsValue) -> Result<JsValue, JsValue> {
+    to_js(&output::changed_inputs(&parse_spec(a)?, &parse_spec(b)?))
+}
+
+/// An imported document with its results: `{config, source, run,
+/// run_error, baseline, baseline_error}`. `config` as [`import_document`]
+/// gives it; `run` the results of a results file or a report, read back and
+/// checked against its config ([`RunOutput::from_document`]), or null with
+/// `run_error` saying why not (`{kind, field, value, rule, context,
+/// message}`); `baseline` likewise for a comparison report.
+#[wasm_bindgen(js_name = importRun)]
+pub fn import_run(text: &str) -> Result<JsValue, JsValue> {
+    #[derive(Serialize)]
+    struct Imported {
+        config: Config,
+        source: crate::report::Source,
+        run: Option<RunOutput>,
+        run_error: Option<ErrorInfo>,
+        baseline: Option<RunOutput>,
+        baseline_error: Option<ErrorInfo>,
+    }
+    let i = crate::report::import_run(text).map_err(js_err)?;
+    let spec = i.config.to_spec().map_err(js_err)?;
+    let split = |r: Option<crate::Result<RunOutput>>| match r {
+        None => (None, None),
+        Some(Ok(run)) => (Some(run), None),
+        Some(Err(e)) => (None, Some(ErrorInfo::from(&e))),
+    };
+    let (run, run_error) = split(i.run);
+    let (baseline, baseline_error) = split(i.baseline);
+    to_js(&Imported { config: Config::from_spec(&spec), source: i.source, run, run_error, baseline, baseline_error })
+}
+
+#[wasm_bindgen]
+impl Accumulator {
+    /// [`Accumulator::render_report`] with everything a report can carry,
+    /// given as one object (every property optional): `study` (as there),
+    /// `intervalK`, `baseline` (a run's results, as `summary()` gives them:
+    /// the report compares this run with it), `psd` (this run's `psdBand`
+    /// with `PSD_POINTS` and `min(PSD_SAMPLES, N)`; computed when absent) and
+    /// `sobol` (the Sobol result of this config: `{base_samples, evaluations,
+    /// outputs}`).
+    #[wasm_bindgen(js_name = renderReportWith)]
+    pub fn render_report_with(&self, generated: &str, options: JsValue) -> Result<String, JsValue> {
+        let get = |key: &str| -> Result<Option<JsValue>, JsValue> {
+            if options.is_undefined() || options.is_null() {
+                return Ok(None);
+            }
+            let v = Reflect::get(&options, &key.into()).map_err(|_| internal("report", "cannot read an option"))?;
+            Ok((!v.is_undefined() && !v.is_null()).then_some(v))
+        };
+        let rows: Option<Vec<study::RowComparison>> = get("study")?
+            .map(|v| serde_wasm_bindgen::from_value(v).map_err(|e| js_err(Error::parse("study", e.to_string()))))
+            .transpose()?;
+        let bounds = match get("intervalK")? {
+            None => None,
+            Some(k) => {
+                let k = number_arg("intervalK", &k)?;
+                let bx = crate::sensitivity::IntervalBox::from_sigma(&self.spec, k).map_err(js_err)?;
+                Some((k, crate::sensitivity::interval_sequential(&self.spec, &bx).map_err(js_err)?))
+            }
+        };
+        let baseline = get("baseline")?.map(|v| parse_run(&v, "baseline")).transpose()?;
+        let read = |v: JsValue, field: &str| JsonReader::new().read(&v, field, 0).map_err(js_err);
+        let psd: Option<output::PsdBand> = get("psd")?
+            .map(|v| {
+                let value = read(v, "psd")?;
+                serde_json::from_value(value).map_err(|e| js_err(Error::parse("psd", e.to_string())))
+            })
+            .transpose()?;
+        let sobol = get("sobol")?
+            .map(|v| crate::report::SobolReport::from_value(read(v, "sobol")?).map_err(js_err))
+            .transpose()?;
+        let interval = bounds.as_ref().map(|(k, r)| crate::report::IntervalReport { k: *k, result: r });
+        crate::report::render(&crate::report::ReportInput {
+            study: rows.as_deref(),
+            interval,
+            baseline: baseline.as_ref(),
+            psd: psd.as_ref(),
+            sobol: sobol.as_ref(),
+            ..crate::report::ReportInput::new(&self.spec, &self.acc, generated)
+        })
+        .map_err(js_err)
+    }
 }

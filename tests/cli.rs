@@ -260,3 +260,40 @@ fn duplicate_keys_and_encodings() {
     assert_eq!(code, 2);
     assert!(err.contains("not UTF-8 text"), "{err}");
 }
+
+/// `halfcar report --baseline RESULTS --sobol`: a comparison report with the
+/// baseline's results embedded, which a results file of another config, a
+/// config or results that do not belong to their config cannot be.
+#[test]
+fn report_with_a_baseline_and_sobol_indices() {
+    let base = write_config("base.json", r#"{"parameters":{"cs2":{"cov":0.1}},"samples":200,"seed":3}"#);
+    let (code, results, err) = halfcar(&["run", "--config", &base, "--threads", "1"]);
+    assert_eq!(code, 0, "{err}");
+    let results_file = write_config("base-results.json", &results);
+    let cfg = write_config("stiffer.json", r#"{"parameters":{"cs2":{"mean":1500,"cov":0.1}},"samples":200,"seed":3}"#);
+    let out = std::env::temp_dir().join(format!("halfcar-cli-{}", std::process::id())).join("cmp.html");
+    let out_s = out.to_string_lossy().into_owned();
+    let (code, _, err) =
+        halfcar(&["report", "--config", &cfg, "--out", &out_s, "--baseline", &results_file, "--sobol", "--date", "d"]);
+    assert_eq!(code, 0, "{err}");
+    let html = std::fs::read_to_string(&out).unwrap();
+    assert!(html.contains("Compared with a baseline") && html.contains("<h2>Sobol indices</h2>"));
+    let imported = halfcar::report::import_run(&html).unwrap();
+    let baseline: serde_json::Value = serde_json::to_value(imported.baseline.unwrap().unwrap()).unwrap();
+    assert_eq!(baseline, serde_json::from_str::<serde_json::Value>(&results).unwrap());
+    // The report itself as a baseline: its run.
+    let (code, _, err) = halfcar(&["report", "--config", &base, "--out", &out_s, "--baseline", &out_s]);
+    assert_eq!(code, 0, "{err}");
+    // A config is not results; results that do not belong to their config are refused, naming the field.
+    let (code, _, err) = halfcar(&["report", "--config", &cfg, "--out", &out_s, "--baseline", &base]);
+    assert_eq!(code, 2);
+    assert!(err.contains("a config, not results"), "{err}");
+    let edited = write_config(
+        "edited.json",
+        &results.replacen("\"samples\": 200,\n  \"seed\"", "\"samples\": 199,\n  \"seed\"", 1),
+    );
+    assert_ne!(std::fs::read_to_string(&edited).unwrap(), results, "the edit applies");
+    let (code, _, err) = halfcar(&["report", "--config", &cfg, "--out", &out_s, "--baseline", &edited]);
+    assert_eq!(code, 2);
+    assert!(err.contains("samples = 199: must be the config's N = 200"), "{err}");
+}

@@ -4,18 +4,29 @@
 //! The report needs no script and no network: tables and inline SVG charts
 //! (vector, so they print sharply), print styles for A4/Letter, a strict
 //! Content-Security-Policy, and the config and summary embedded as JSON so
-//! that the calculator can import the report and reproduce the run.
+//! that the calculator can import the report, restore its results and
+//! reproduce the run. A report may carry a baseline run beside its own (a
+//! comparison of two designs), the mode shapes and PSDs of the mean vehicle,
+//! the FOSM estimates and, when they were computed, the Sobol indices.
 
 use crate::config::Config;
 use crate::error::{Error, Result};
 use crate::montecarlo::{outputs, Accumulator, OutputInfo, RunSpec};
-use crate::output::{MeanVehicle, RunOutput};
+use crate::output::{psd_band, Comparison, MeanVehicle, PsdBand, RunOutput};
 use crate::params::Param;
-use crate::sensitivity::IntervalResult;
+use crate::sensitivity::{FosmOutput, IntervalResult};
 use crate::stats::Histogram;
 use crate::study::RowComparison;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
 use std::fmt::Write;
+
+mod figures;
+
+/// Frequencies of the PSD figures (the page draws the same curves).
+pub const PSD_POINTS: usize = 160;
+/// Samples whose PSDs give the 5–95 % band of the PSD figures (at most N).
+pub const PSD_SAMPLES: usize = 500;
 
 /// Bins of the report's histograms.
 pub const REPORT_BINS: usize = 40;
@@ -35,6 +46,67 @@ pub struct ReportInput<'a> {
     pub study: Option<&'a [RowComparison]>,
     /// Interval bounds, when computed.
     pub interval: Option<IntervalReport<'a>>,
+    /// A baseline run to compare this one with (a comparison report).
+    pub baseline: Option<&'a RunOutput>,
+    /// The PSDs of the figures, when the caller has them (`psd_band(spec,
+    /// PSD_POINTS, min(PSD_SAMPLES, N))`); computed when absent.
+    pub psd: Option<&'a PsdBand>,
+    /// Sobol indices, when they were computed for this config.
+    pub sobol: Option<&'a SobolReport>,
+}
+
+impl<'a> ReportInput<'a> {
+    /// A report of the run `acc` of `spec`, generated at `generated`, with
+    /// nothing else (no study, bounds, baseline or Sobol indices).
+    pub fn new(spec: &'a RunSpec, acc: &'a Accumulator, generated: &'a str) -> Self {
+        ReportInput { spec, acc, generated, study: None, interval: None, baseline: None, psd: None, sobol: None }
+    }
+}
+
+/// Sobol indices as the report shows them: per output, the first-order
+/// and total index of each parameter with their bootstrap intervals
+/// (`halfcar sensitivity --json`'s `outputs`, the page's Sobol result).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SobolReport {
+    /// Base sample size N.
+    pub base_samples: u64,
+    /// Model evaluations, N·14.
+    pub evaluations: u64,
+    /// Output key → its indices.
+    pub outputs: BTreeMap<String, SobolIndices>,
+}
+
+/// One output's Sobol indices, keyed by parameter.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SobolIndices {
+    /// First-order indices S_i.
+    pub first_order: BTreeMap<String, f64>,
+    /// Total indices S_Ti.
+    pub total: BTreeMap<String, f64>,
+    /// Bootstrap 95 % intervals of S_i.
+    pub first_order_ci: BTreeMap<String, [f64; 2]>,
+    /// Bootstrap 95 % intervals of S_Ti.
+    pub total_ci: BTreeMap<String, [f64; 2]>,
+    /// Variance of the output.
+    pub variance: f64,
+}
+
+impl SobolReport {
+    /// The report's form of a Sobol result.
+    pub fn from_result(r: &crate::sensitivity::SobolResult) -> Result<Self> {
+        let v = serde_json::to_value(r).map_err(|e| Error::internal("report", format!("Sobol indices: {e}")))?;
+        Self::from_value(v)
+    }
+
+    /// Read Sobol indices given as JSON (the page passes its result).
+    pub fn from_value(v: serde_json::Value) -> Result<Self> {
+        serde_path_to_error::deserialize(v).map_err(|e| {
+            let at = e.path().to_string();
+            crate::output::under("sobol", Error::parse(at, e.into_inner().to_string()))
+        })
+    }
 }
 
 /// Interval bounds over mean ± k·σ for the report.
@@ -57,6 +129,45 @@ struct Embedded<'a> {
     study: Option<&'a [RowComparison]>,
     #[serde(skip_serializing_if = "Option::is_none")]
     interval: Option<IntervalReport<'a>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    baseline: Option<&'a RunOutput>,
+}
+
+/// Keys of the embedded data that are the report's, not the run's.
+const REPORT_KEYS: [&str; 5] = ["format", "generated", "study", "interval", "baseline"];
+
+/// Text in which identifiers such as x_s1, k_t1 or ω_d get their subscript,
+/// escaped: `x<sub>s1</sub>`.
+pub fn rich(text: &str) -> String {
+    let chars: Vec<char> = text.chars().collect();
+    let mut out = String::new();
+    let mut i = 0;
+    while i < chars.len() {
+        let c = chars[i];
+        let sub_start = i + 2;
+        let starts = i + 1 < chars.len() && chars[i + 1] == '_' && (c.is_ascii_alphabetic() || "ωζθλ".contains(c));
+        let mut j = sub_start;
+        while starts && j < chars.len() && chars[j].is_ascii_alphanumeric() {
+            j += 1;
+        }
+        if starts && j > sub_start {
+            out.push_str(&esc(&c.to_string()));
+            out.push_str("<sub>");
+            out.push_str(&esc(&chars[sub_start..j].iter().collect::<String>()));
+            out.push_str("</sub>");
+            i = j;
+        } else {
+            out.push_str(&esc(&c.to_string()));
+            i += 1;
+        }
+    }
+    out
+}
+
+/// An output's name as the report shows it: its label (with subscripts)
+/// and, small beside it, its key.
+fn output_name(o: &OutputInfo) -> String {
+    format!("{} <small class=\"key\">{}</small>", rich(&o.label), esc(&o.key))
 }
 
 /// Escape text for HTML element content and attribute values.
@@ -101,8 +212,27 @@ pub fn render(input: &ReportInput) -> Result<String> {
     let run = RunOutput::new(spec, summary.clone());
     let mean = MeanVehicle::new(spec)?;
     let infos = outputs(spec.method);
+    let computed_psd;
+    let psd = match input.psd {
+        Some(p) => {
+            p.check(spec, PSD_SAMPLES)?;
+            p
+        }
+        None => {
+            computed_psd = psd_band(spec, PSD_POINTS, PSD_SAMPLES.min(spec.samples as usize))?;
+            &computed_psd
+        }
+    };
+    let fosm = crate::sensitivity::fosm(spec)?;
+    let comparison = input.baseline.map(|b| Comparison::new(b, &run)).transpose()?;
     let mut h = String::with_capacity(256 * 1024);
-    let title = format!("halfcar report — N = {}, seed {}, {} method", spec.samples, spec.seed, spec.method.name());
+    let title = format!(
+        "halfcar report — N = {}, seed {}, {} method{}",
+        spec.samples,
+        spec.seed,
+        spec.method.name(),
+        if input.baseline.is_some() { ", compared with a baseline" } else { "" }
+    );
     let _ = write!(
         h,
         "<!doctype html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\
@@ -132,6 +262,10 @@ pub fn render(input: &ReportInput) -> Result<String> {
         let _ = write!(h, "<p class=\"warn\">Partial run: {} of {} samples merged.</p>", summary.samples, spec.samples);
     }
 
+    if let (Some(c), Some(b)) = (&comparison, input.baseline) {
+        h.push_str(&comparison_intro(c, b));
+    }
+
     // Inputs.
     h.push_str(
         "<section><h2>Inputs</h2><table><thead><tr><th>parameter</th><th>meaning</th><th>mean</th><th>CoV σ/μ</th>\
@@ -144,7 +278,7 @@ pub fn render(input: &ReportInput) -> Result<String> {
             h,
             "<tr><td>{}</td><td>{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td><td>{}</td>\
              <td>normal, truncated &gt; 0</td></tr>",
-            esc(i.symbol),
+            rich(i.symbol),
             esc(i.label),
             num(s.mean),
             num(s.cov),
@@ -191,22 +325,24 @@ pub fn render(input: &ReportInput) -> Result<String> {
             opt(d.map(|x| x.zeta))
         );
     }
-    h.push_str("</tbody></table></section>");
+    h.push_str("</tbody></table>");
+    h.push_str("<h3>Mode shapes</h3><p class=\"note\">Undeformed (dashed) and displaced by each mass-normalised mode shape, scaled to be visible; front on the right.</p>");
+    h.push_str(&figures::mode_shapes(&mean));
+    h.push_str("</section>");
 
     // Results.
     h.push_str(
-        "<section><h2>Results</h2><table><thead><tr><th>output</th><th>unit</th><th>mean</th><th>std (N−1)</th>\
+        "<section><h2>Results</h2><table class=\"results\"><thead><tr><th>output</th><th>unit</th><th>mean</th><th>std (N−1)</th>\
          <th>CoV</th><th>5 %</th><th>50 %</th><th>95 %</th><th>s.e. of mean</th></tr></thead><tbody>",
     );
     for o in &infos {
         if let Some(s) = summary.outputs.get(&o.key) {
             let _ = write!(
                 h,
-                "<tr><td title=\"{}\">{}</td><td>{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td>\
+                "<tr><td>{}</td><td class=\"u\">{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td>\
                  <td class=\"n\">{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td>\
                  <td class=\"n\">{}</td></tr>",
-                esc(&o.label),
-                esc(&o.key),
+                output_name(o),
                 esc(&o.unit),
                 num(s.mean),
                 num(s.std),
@@ -220,9 +356,14 @@ pub fn render(input: &ReportInput) -> Result<String> {
     }
     let _ = write!(
         h,
-        "</tbody></table><p class=\"note\">Quantiles and histograms use the first {} samples.</p></section>",
+        "</tbody></table><p class=\"note\">CoV = std/|mean|; 5 %, 50 %, 95 %: the values below which 5 %, half and \
+         95 % of the sampled vehicles lie. Quantiles and histograms use the first {} samples.</p></section>",
         summary.quantile_samples
     );
+
+    if let (Some(c), Some(b)) = (&comparison, input.baseline) {
+        h.push_str(&comparison_tables(c, b.summary.seed == spec.seed, &infos));
+    }
 
     // Histograms.
     h.push_str("<section><h2>Distributions</h2><div class=\"grid\">");
@@ -234,14 +375,41 @@ pub fn render(input: &ReportInput) -> Result<String> {
                 .map(|b| (b.bound_lower, b.bound_upper, b.vertex_exact));
             let _ = write!(
                 h,
-                "<figure>{}<figcaption>{} — {}</figcaption></figure>",
+                "<figure>{}<figcaption>{}</figcaption></figure>",
                 histogram_svg(&hist, o, bounds),
-                esc(&o.key),
-                esc(&o.label)
+                output_name(o)
             );
         }
     }
     h.push_str("</div></section>");
+
+    // PSDs.
+    let _ = write!(
+        h,
+        "<section><h2>Response PSDs of the mean vehicle</h2><p class=\"note\">Two-sided PSDs per rad/s at {} \
+         log-spaced frequencies across the band; shaded: 5–95 % over the first {} samples, dashed: their median, \
+         black: the mean vehicle.</p><div class=\"grid\">",
+        psd.omega_rad_s.len(),
+        psd.samples
+    );
+    for r in crate::spectral::Response::ALL {
+        let info = r.info();
+        if let Some(c) = psd.responses.get(info.key) {
+            let _ = write!(
+                h,
+                "<figure>{}<figcaption>{} <small class=\"key\">{}</small></figcaption></figure>",
+                figures::psd_figure(psd, c, info.key),
+                rich(info.label),
+                esc(info.key)
+            );
+        }
+    }
+    h.push_str("</div></section>");
+
+    h.push_str(&fosm_table(&fosm, &summary, &infos));
+    if let Some(sobol) = input.sobol {
+        h.push_str(&sobol_table(sobol, &infos));
+    }
 
     if let Some(iv) = input.interval {
         h.push_str(&interval_table(iv, &infos));
@@ -257,6 +425,7 @@ pub fn render(input: &ReportInput) -> Result<String> {
         run,
         study: input.study,
         interval: input.interval,
+        baseline: input.baseline,
     };
     let json = serde_json::to_string(&data)
         .map_err(|e| Error::internal("report", format!("cannot serialise the embedded data: {e}")))?;
@@ -284,13 +453,42 @@ pub enum Source {
     Report,
 }
 
-/// The config of a document the page imports, read as strictly as `halfcar
-/// run --config` reads one: a config, a results document (its `config`), or a
-/// halfcar report (the config embedded in it, [`extract_config`]).
-pub fn import_document(text: &str) -> Result<(Config, Source)> {
+/// A document the page imports: its config and, for a results document or
+/// a report, its results read back ([`RunOutput::from_document`]) or why
+/// they were not (the config is still loaded: it reproduces the run).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Imported {
+    /// The config, as strictly read as `halfcar run --config` reads one.
+    pub config: Config,
+    /// What the document was.
+    pub source: Source,
+    /// The run's results (results documents and reports; None for a config).
+    pub run: Option<Result<RunOutput>>,
+    /// A comparison report's baseline run.
+    pub baseline: Option<Result<RunOutput>>,
+}
+
+/// Read a document the page imports: a config, a results document (`halfcar
+/// run`'s output or the page's "Results JSON") or a halfcar report (its
+/// embedded data), with the results they carry.
+pub fn import_run(text: &str) -> Result<Imported> {
     let body = text.trim_start_matches(['\u{feff}', ' ', '\t', '\r', '\n']);
     if body.starts_with('<') {
-        return Ok((extract_config(body)?, Source::Report));
+        let data = embedded_data(body)?;
+        let cfg =
+            data.get("config").cloned().ok_or_else(|| Error::parse("report", "the embedded data has no config"))?;
+        let config = Config::from_value(cfg)?;
+        let mut run = data.as_object().cloned().unwrap_or_default();
+        run.retain(|k, _| !REPORT_KEYS.contains(&k.as_str()));
+        let baseline = data
+            .get("baseline")
+            .map(|b| RunOutput::from_document(b.clone()).map_err(|e| crate::output::under("baseline", e)));
+        return Ok(Imported {
+            config,
+            source: Source::Report,
+            run: Some(RunOutput::from_document(serde_json::Value::Object(run))),
+            baseline,
+        });
     }
     let v = crate::config::text::parse_json_limited(body, MAX_IMPORT_BYTES)?;
     match v.get("version") {
@@ -299,27 +497,25 @@ pub fn import_document(text: &str) -> Result<(Config, Source)> {
                 .get("config")
                 .cloned()
                 .ok_or_else(|| Error::parse(".", "a results document (it has a `version`) without its `config`"))?;
-            Ok((Config::from_value(cfg).map_err(|e| prefixed("config", e))?, Source::Results))
+            let config = Config::from_value(cfg).map_err(|e| crate::output::under("config", e))?;
+            Ok(Imported { config, source: Source::Results, run: Some(RunOutput::from_document(v)), baseline: None })
         }
         None if body.len() > crate::config::MAX_JSON_BYTES => {
             Err(Error::parse(".", format!("document larger than {} bytes", crate::config::MAX_JSON_BYTES)))
         }
-        None => Ok((Config::from_value(v)?, Source::Config)),
+        None => Ok(Imported { config: Config::from_value(v)?, source: Source::Config, run: None, baseline: None }),
     }
 }
 
-/// `e` with its field under `prefix` (`config.parameters.ms.cov`).
-fn prefixed(prefix: &str, e: Error) -> Error {
-    let under = |f: &str| if f.is_empty() || f == "." { prefix.to_string() } else { format!("{prefix}.{f}") };
-    match e {
-        Error::Invalid { field, value, rule } => Error::Invalid { field: under(&field), value, rule },
-        Error::Parse { field, message } => Error::Parse { field: under(&field), message },
-        other => other,
-    }
+/// The config of a document the page imports, read as strictly as `halfcar
+/// run --config` reads one: a config, a results document (its `config`), or a
+/// halfcar report (the config embedded in it, [`extract_config`]).
+pub fn import_document(text: &str) -> Result<(Config, Source)> {
+    import_run(text).map(|i| (i.config, i.source))
 }
 
-/// Read the embedded config back out of a report (for "import report").
-pub fn extract_config(html: &str) -> Result<Config> {
+/// The JSON embedded in a report, its format checked.
+fn embedded_data(html: &str) -> Result<serde_json::Value> {
     let marker = format!("<script type=\"application/json\" id=\"{DATA_ID}\">");
     let bad = |m: &str| Error::parse("report", m);
     let start = html.find(&marker).ok_or_else(|| bad("no embedded halfcar data: not a halfcar report"))? + marker.len();
@@ -329,8 +525,215 @@ pub fn extract_config(html: &str) -> Result<Config> {
     if v.get("format").and_then(|f| f.as_str()) != Some("halfcar-report-1") {
         return Err(bad("unknown report format"));
     }
-    let cfg = v.get("config").cloned().ok_or_else(|| bad("the embedded data has no config"))?;
+    Ok(v)
+}
+
+/// Read the embedded config back out of a report (for "import report").
+pub fn extract_config(html: &str) -> Result<Config> {
+    let v = embedded_data(html)?;
+    let cfg = v.get("config").cloned().ok_or_else(|| Error::parse("report", "the embedded data has no config"))?;
     Config::from_value(cfg)
+}
+
+/// A signed number for a difference: `+1.2345e-4`, `−0.5`.
+fn signed(x: f64) -> String {
+    let t = num(x.abs());
+    if x < 0.0 {
+        format!("−{t}")
+    } else {
+        format!("+{t}")
+    }
+}
+
+/// A field path of a config in words (`parameters.cs2.mean` → `mean of c_s2`).
+fn field_words(field: &str) -> String {
+    if let Some(rest) = field.strip_prefix("parameters.") {
+        let (key, what) = rest.split_once('.').unwrap_or((rest, ""));
+        let sym = Param::ALL.iter().find(|p| p.key() == key).map_or_else(|| esc(key), |p| rich(p.info().symbol));
+        let what = match what {
+            "cov" => "CoV of",
+            "mean" => "mean of",
+            _ => "distribution of",
+        };
+        return format!("{what} {sym}");
+    }
+    esc(match field {
+        "road.a_b" => "road roughness A_b (m)",
+        "road.speed" => "speed v (m/s)",
+        "band_rad_s" => "band (rad/s)",
+        "method" => "method",
+        "samples" => "N",
+        "seed" => "seed",
+        other => other,
+    })
+}
+
+fn value_text(v: &serde_json::Value) -> String {
+    match v {
+        serde_json::Value::Number(n) => n.as_f64().map_or_else(|| n.to_string(), num),
+        serde_json::Value::String(s) => esc(s),
+        serde_json::Value::Array(a) => a.iter().map(value_text).collect::<Vec<_>>().join("–"),
+        other => esc(&other.to_string()),
+    }
+}
+
+/// The comparison's opening: what the baseline is and which inputs differ.
+fn comparison_intro(c: &Comparison, b: &RunOutput) -> String {
+    let mut h = format!(
+        "<section class=\"compare\"><h2>Compared with a baseline</h2><p>Baseline: N = {}, seed {}, {} method. \
+         Inputs that differ from it:</p>",
+        b.summary.samples,
+        b.summary.seed,
+        b.config.method.map_or("modal", |m| m.name())
+    );
+    if c.changed.is_empty() {
+        h.push_str("<p>none (the same inputs).</p>");
+    } else {
+        h.push_str("<table><thead><tr><th>input</th><th>baseline</th><th>this run</th></tr></thead><tbody>");
+        for ch in &c.changed {
+            let _ = write!(
+                h,
+                "<tr><td>{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td></tr>",
+                field_words(&ch.field),
+                value_text(&ch.baseline),
+                value_text(&ch.current)
+            );
+        }
+        h.push_str("</tbody></table>");
+    }
+    h.push_str("</section>");
+    h
+}
+
+/// The baseline and this run side by side, for the mean and the standard
+/// deviation of every output both have.
+fn comparison_tables(c: &Comparison, same_seed: bool, infos: &[OutputInfo]) -> String {
+    let mut h = String::from(
+        "<section class=\"compare\"><h2>Results beside the baseline</h2><p class=\"note\">Δ = this run − baseline; \
+         % of the baseline; ratio = this run / baseline; Δ/SE: the difference in standard errors \
+         Δ/√(se<sub>b</sub>² + se²), as for two independent runs. |Δ/SE| &gt; 2 is unlikely to be sampling noise \
+         alone; below it the difference may be chance.",
+    );
+    if same_seed {
+        h.push_str(
+            " Both runs have the same seed, so they draw the same random vehicles (common random numbers): the \
+             true standard error of Δ is smaller than √(se<sub>b</sub>² + se²), and Δ/SE understates how \
+             significant a difference is.",
+        );
+    }
+    h.push_str("</p>");
+    for (stat, title) in [("mean", "Means"), ("std", "Standard deviations")] {
+        let _ = write!(
+            h,
+            "<h3>{title}</h3><table class=\"results\"><thead><tr><th>output</th><th>unit</th><th>baseline</th>\
+             <th>this run</th><th>Δ</th><th>Δ %</th><th>ratio</th><th>Δ/SE</th></tr></thead><tbody>"
+        );
+        for o in infos {
+            let Some(s) = c.outputs.get(&o.key).and_then(|m| m.get(stat)) else { continue };
+            let flag = if s.z.is_some_and(|z| z.abs() > 2.0) { " class=\"sig\"" } else { "" };
+            let _ = write!(
+                h,
+                "<tr{flag}><td>{}</td><td class=\"u\">{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td>\
+                 <td class=\"n\">{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td></tr>",
+                output_name(o),
+                esc(&o.unit),
+                num(s.baseline),
+                num(s.current),
+                signed(s.difference),
+                s.percent.map_or("–".into(), |p| format!("{} %", signed(p))),
+                s.ratio.map_or("–".into(), num),
+                s.z.map_or("–".into(), |z| format!("{z:+.1}").replace('-', "−")),
+            );
+        }
+        h.push_str("</tbody></table>");
+    }
+    let only = |keys: &[String], who: &str| {
+        if keys.is_empty() {
+            String::new()
+        } else {
+            format!("<p class=\"note\">Only in {who}: {}.</p>", esc(&keys.join(", ")))
+        }
+    };
+    h.push_str(&only(&c.only_baseline, "the baseline"));
+    h.push_str(&only(&c.only_current, "this run"));
+    h.push_str("</section>");
+    h
+}
+
+/// The FOSM estimates beside the Monte-Carlo mean and std.
+fn fosm_table(
+    fosm: &BTreeMap<String, FosmOutput>,
+    summary: &crate::montecarlo::RunSummary,
+    infos: &[OutputInfo],
+) -> String {
+    let mut h = String::from(
+        "<section><h2>Perturbation (FOSM) beside the Monte Carlo</h2><p class=\"note\">The output and its gradient \
+         at the mean vehicle (no sampling): first-order mean f(μ), with the second-order term \
+         f(μ) + ½ Σ ∂²f/∂x<sub>i</sub>² σ<sub>i</sub>², and first-order std √Σ (∂f/∂x<sub>i</sub> σ<sub>i</sub>)². Where they \
+         differ much from the Monte Carlo, the linearisation at the mean does not hold.</p><table class=\"results\">\
+         <thead><tr><th>output</th><th>unit</th><th>MC mean</th><th>FOSM mean f(μ)</th><th>with 2nd-order term</th>\
+         <th>MC std</th><th>FOSM std</th></tr></thead><tbody>",
+    );
+    for o in infos {
+        let (Some(f), Some(m)) = (fosm.get(&o.key), summary.outputs.get(&o.key)) else { continue };
+        let _ = write!(
+            h,
+            "<tr><td>{}</td><td class=\"u\">{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td>\
+             <td class=\"n\">{}</td><td class=\"n\">{}</td></tr>",
+            output_name(o),
+            esc(&o.unit),
+            num(m.mean),
+            num(f.mean),
+            num(f.mean_second_order),
+            num(m.std),
+            num(f.std)
+        );
+    }
+    h.push_str("</tbody></table></section>");
+    h
+}
+
+/// A Sobol index with two decimals (`0.44`, `−0.01`; never `-0.00`).
+fn index(v: f64) -> String {
+    let t = format!("{v:.2}");
+    if t == "-0.00" {
+        "0.00".into()
+    } else {
+        t.replace('-', "−")
+    }
+}
+
+/// Total Sobol indices (outputs × parameters), shaded, with the first-order index beside each.
+fn sobol_table(r: &SobolReport, infos: &[OutputInfo]) -> String {
+    let mut h = format!(
+        "<section><h2>Sobol indices</h2><p class=\"note\">Total index S<sub>T</sub> (the share of the output's \
+         variance in which the parameter takes part, alone or through interactions) and, small, the first-order \
+         index S (the parameter alone); base sample N = {}, {} model runs (bootstrap intervals: the page's \
+         Sensitivity view and <code>halfcar sensitivity</code>). Estimates: with small N they can be slightly negative or \
+         above 1.</p><table class=\"sobol\"><thead><tr><th>output</th>",
+        r.base_samples, r.evaluations
+    );
+    for p in Param::ALL {
+        let _ = write!(h, "<th>{}</th>", rich(p.info().symbol));
+    }
+    h.push_str("</tr></thead><tbody>");
+    for o in infos {
+        let Some(x) = r.outputs.get(&o.key) else { continue };
+        let _ = write!(h, "<tr><td>{}</td>", output_name(o));
+        for p in Param::ALL {
+            let (t, f) = (x.total.get(p.key()).copied(), x.first_order.get(p.key()).copied());
+            let level = t.map_or(0, |v| (v.clamp(0.0, 0.999) * 5.0) as usize);
+            let _ = write!(
+                h,
+                "<td class=\"n s{level}\">{}<br><small>{}</small></td>",
+                t.map_or("–".into(), index),
+                f.map_or("–".into(), index)
+            );
+        }
+        h.push_str("</tr>");
+    }
+    h.push_str("</tbody></table></section>");
+    h
 }
 
 fn interval_table(iv: IntervalReport, infos: &[OutputInfo]) -> String {
@@ -510,15 +913,21 @@ pub fn histogram_svg(hist: &Histogram, info: &OutputInfo, bounds: Option<(f64, f
     let xt = nice_ticks(lo, hi, 5);
     let step = if xt.len() > 1 { xt[1] - xt[0] } else { hi - lo };
     for t in &xt {
+        let label = tick_label(*t, step);
+        // A label is about 6.2 px per character at 11 px: the last ones end at the axis's end, not beyond the figure.
+        let half = 3.1 * label.chars().count() as f64;
+        let x = xs(*t);
+        let anchor = if x + half > w - 2.0 { "end" } else { "middle" };
         let _ = write!(
             s,
             "<line x1=\"{0:.2}\" y1=\"{1}\" x2=\"{0:.2}\" y2=\"{2}\" stroke=\"#333\"/>\
-             <text x=\"{0:.2}\" y=\"{3}\" text-anchor=\"middle\" font-size=\"11\">{4}</text>",
-            xs(*t),
+             <text x=\"{0:.2}\" y=\"{3}\" text-anchor=\"{5}\" font-size=\"11\">{4}</text>",
+            x,
             mt + ph,
             mt + ph + 4.0,
             mt + ph + 16.0,
-            esc(&tick_label(*t, step))
+            esc(&label),
+            anchor
         );
     }
     let yt = nice_ticks(0.0, ymax, 4);
@@ -584,19 +993,75 @@ mod tests {
     #[test]
     fn report_round_trips_its_config_and_has_no_external_references() {
         let (spec, acc) = small();
-        let html = render(&ReportInput {
-            spec: &spec,
-            acc: &acc,
-            generated: "2026-01-01T00:00:00Z",
-            study: None,
-            interval: None,
-        })
-        .unwrap();
+        let html = render(&ReportInput::new(&spec, &acc, "2026-01-01T00:00:00Z")).unwrap();
         assert_eq!(extract_config(&html).unwrap().to_spec().unwrap(), spec);
         for bad in ["http://", "https://", "src=", "<script src", "@import", "url("] {
             assert!(!html.contains(bad), "report references {bad}");
         }
-        assert_eq!(html.matches("<svg").count(), outputs(spec.method).len());
+        assert_eq!(html.matches("aria-label=\"histogram of").count(), outputs(spec.method).len());
+        assert_eq!(html.matches("aria-label=\"Mode ").count(), 4, "the mode shapes");
+        assert_eq!(html.matches("aria-label=\"power spectral density of").count(), 12, "a PSD per response");
+        assert!(html.contains("Perturbation (FOSM)") && !html.contains("<h2>Sobol indices"));
+        // Names with their symbols, the code name small beside them.
+        assert!(html.contains("mean square of body bounce x<sub>s</sub> at the CG <small class=\"key\">body</small>"));
+    }
+
+    #[test]
+    fn a_report_restores_its_run_and_a_comparison_report_its_baseline() {
+        let (spec, acc) = small();
+        let plain = render(&ReportInput::new(&spec, &acc, "g")).unwrap();
+        let i = import_run(&plain).unwrap();
+        let run = RunOutput::new(&spec, acc.summary(spec.seed));
+        assert_eq!(
+            (i.source, i.run.clone().unwrap().unwrap(), i.baseline.is_none()),
+            (Source::Report, run.clone(), true)
+        );
+        // A baseline with a stiffer rear damper.
+        let other = Config::from_json(
+            r#"{"parameters":{"ms":{"cov":0.1},"l1":{"cov":0.1},"cs2":{"mean":1500}},"samples":300,"seed":3}"#,
+        )
+        .unwrap()
+        .to_spec()
+        .unwrap();
+        let base = RunOutput::new(&other, other.run(1).unwrap().summary(other.seed));
+        let html = render(&ReportInput { baseline: Some(&base), ..ReportInput::new(&spec, &acc, "g") }).unwrap();
+        assert!(html.contains("Compared with a baseline") && html.contains("Results beside the baseline"));
+        assert!(
+            html.contains("<td>mean of c<sub>s2</sub></td><td class=\"n\">1500.0</td><td class=\"n\">1000.0</td>"),
+            "the changed input"
+        );
+        assert!(html.contains("Δ/SE"));
+        let back = import_run(&html).unwrap();
+        assert_eq!(back.run.unwrap().unwrap(), run);
+        assert_eq!(back.baseline.unwrap().unwrap(), base);
+        // A results document restores its run; a config has none.
+        let json = serde_json::to_string(&run).unwrap();
+        assert_eq!(import_run(&json).unwrap().run.unwrap().unwrap(), run);
+        assert_eq!(import_run(r#"{"samples": 5}"#).unwrap().run, None);
+        // Results that do not belong to their config: the config still loads, the run says why not.
+        let mut bad = serde_json::to_value(&run).unwrap();
+        bad["samples"] = 299.into();
+        let i = import_run(&bad.to_string()).unwrap();
+        assert_eq!(i.config.samples, Some(300));
+        assert_eq!(i.run.unwrap().unwrap_err().field(), "samples");
+    }
+
+    #[test]
+    fn numbers_do_not_wrap_and_the_last_tick_label_ends_inside_the_chart() {
+        let (spec, acc) = small();
+        let html = render(&ReportInput::new(&spec, &acc, "g")).unwrap();
+        assert!(STYLE.contains("td.n{text-align:right;font-variant-numeric:tabular-nums;white-space:nowrap}"));
+        let hist = acc.histogram("body", REPORT_BINS).unwrap();
+        let info = outputs(spec.method).into_iter().find(|o| o.key == "body").unwrap();
+        let svg = histogram_svg(&hist, &info, None);
+        // Every x tick label's right end (middle-anchored: x + half its width) is within the 360-wide box.
+        for m in svg.match_indices("text-anchor=\"middle\" font-size=\"11\">") {
+            let before = &svg[..m.0];
+            let x: f64 = before[before.rfind("<text x=\"").unwrap() + 9..].split('"').next().unwrap().parse().unwrap();
+            let label = svg[m.0 + m.1.len()..].split('<').next().unwrap();
+            assert!(x + 3.1 * label.chars().count() as f64 <= 360.0, "{label} at {x}");
+        }
+        assert!(html.contains("text-anchor=\"end\" font-size=\"11\""));
     }
 
     #[test]
@@ -608,11 +1073,8 @@ mod tests {
         // The page (one thread, wasm) and the CLI (threads) compute the same bounds.
         assert_eq!(interval_sequential(&spec, &bx).unwrap(), threaded);
         let html = render(&ReportInput {
-            spec: &spec,
-            acc: &acc,
-            generated: "g",
-            study: None,
             interval: Some(IntervalReport { k: 1.0, result: &threaded }),
+            ..ReportInput::new(&spec, &acc, "g")
         })
         .unwrap();
         assert!(html.contains("Interval bounds (mean ± 1.0000·σ)"));
@@ -627,14 +1089,7 @@ mod tests {
     fn text_is_escaped() {
         assert_eq!(esc("<img src=x onerror=alert(1)>&\""), "&lt;img src=x onerror=alert(1)&gt;&amp;&quot;");
         let (spec, acc) = small();
-        let html = render(&ReportInput {
-            spec: &spec,
-            acc: &acc,
-            generated: "<script>alert(1)</script>",
-            study: None,
-            interval: None,
-        })
-        .unwrap();
+        let html = render(&ReportInput::new(&spec, &acc, "<script>alert(1)</script>")).unwrap();
         assert!(!html.contains("<script>alert"));
         assert!(html.contains("\\u003cscript>alert(1)\\u003c/script>"), "embedded JSON must not close its element");
     }

@@ -22,11 +22,14 @@ USAGE:
                 [--band LO HI] [--json]
       Run the paper's study (Tables 2 and 3: n = 0, each parameter alone with
       n = 0.1, all with n = 0.1) and print it beside the paper's values.
-  halfcar report --config FILE --out FILE.html [--threads N] [--study] [--interval K] [--date TEXT]
+  halfcar report --config FILE --out FILE.html [--threads N] [--study] [--interval K] [--sobol]
+                 [--baseline RESULTS] [--date TEXT]
       Run a configuration and write a self-contained HTML report (inline SVG,
       no scripts; the same renderer as the page's \"Download report\").
       --study adds the paper's Tables 2 and 3 (run with the config's band,
-      method, N and seed); --interval K adds bounds over mean ± K·σ.
+      method, N and seed); --interval K adds bounds over mean ± K·σ; --sobol
+      the Sobol indices (N·14 model runs); --baseline compares the run with
+      the results of another (a results JSON of `halfcar run` or a report).
   halfcar sensitivity --config FILE [--threads N] [--json]
       Sobol first-order and total indices of every output (Saltelli sampling,
       base size N = the config's samples, N·14 model runs) with bootstrap
@@ -333,17 +336,20 @@ fn paper(o: &mut Options) -> Result<Printed<PaperOutput>, CliError> {
     Ok(Printed::either(doc, json, |d| study::render_text(&d.rows, band, method, samples, seed)))
 }
 
-/// `halfcar report --config FILE --out FILE.html [--study] [--interval K] [--date TEXT] [--threads N]`:
+/// `halfcar report --config FILE --out FILE.html [--study] [--interval K] [--sobol] [--baseline FILE] [--date TEXT] [--threads N]`:
 /// writes the file and says so.
 fn report(o: &mut Options) -> Result<String, CliError> {
     let path = o.path("--config")?.ok_or_else(|| CliError::Usage("report needs --config FILE".into()))?;
     let out = o.path("--out")?.ok_or_else(|| CliError::Usage("report needs --out FILE.html".into()))?;
     let with_study = o.flag("--study");
+    let with_sobol = o.flag("--sobol");
     let interval_k: Option<f64> = o.number("--interval", "a number (k of mean ± k·σ)")?;
+    let baseline_path = o.path("--baseline")?;
     let date = o.value("--date")?.map(str::to_string).unwrap_or_else(now_utc);
     let t = threads(o)?;
     o.finish()?;
     let spec = read_config(Some(path))?.to_spec()?;
+    let baseline = baseline_path.map(read_baseline).transpose()?;
     let acc = spec.run(t)?;
     let study_rows = if with_study {
         let rows = study::run(spec.band, spec.method, spec.samples, spec.seed, t)?;
@@ -356,16 +362,45 @@ fn report(o: &mut Options) -> Result<String, CliError> {
         Some(k) => Some((k, sensitivity::interval(&spec, &sensitivity::IntervalBox::from_sigma(&spec, k)?, t)?)),
     };
     let interval = bounds.as_ref().map(|(k, r)| halfcar::report::IntervalReport { k: *k, result: r });
+    let sobol = if with_sobol {
+        Some(halfcar::report::SobolReport::from_result(&sensitivity::SobolPlan::new(&spec, spec.samples)?.run(t)?)?)
+    } else {
+        None
+    };
     let html = halfcar::report::render(&halfcar::report::ReportInput {
-        spec: &spec,
-        acc: &acc,
-        generated: &date,
         study: study_rows.as_deref(),
         interval,
+        baseline: baseline.as_ref(),
+        sobol: sobol.as_ref(),
+        ..halfcar::report::ReportInput::new(&spec, &acc, &date)
     })?;
     let shown = out.display();
     std::fs::write(out, html.as_bytes()).map_err(|e| CliError::Input(format!("cannot write '{shown}': {e}")))?;
     Ok(format!("halfcar: wrote {shown} ({} bytes)", html.len()))
+}
+
+/// The run of `--baseline FILE`: a results file of `halfcar run` (or the
+/// page's "Results JSON") or a halfcar report, read back strictly
+/// ([`RunOutput::from_document`]).
+fn read_baseline(path: &Path) -> Result<RunOutput, CliError> {
+    let shown = path.display();
+    let cannot = |e: std::io::Error| CliError::Input(format!("cannot read baseline file '{shown}': {e}"));
+    let limit = halfcar::report::MAX_IMPORT_BYTES;
+    let mut bytes = Vec::new();
+    std::fs::File::open(path).and_then(|f| f.take(limit as u64 + 1).read_to_end(&mut bytes)).map_err(cannot)?;
+    if bytes.len() > limit {
+        return Err(CliError::Input(format!("baseline file '{shown}': larger than {limit} bytes")));
+    }
+    let text = halfcar::config::text::decode_text(&bytes)
+        .map_err(|e| CliError::Input(format!("baseline file '{shown}': {e}")))?;
+    let imported =
+        halfcar::report::import_run(&text).map_err(|e| CliError::Input(format!("baseline file '{shown}': {e}")))?;
+    match imported.run {
+        Some(run) => run.map_err(|e| CliError::Input(format!("baseline file '{shown}': {e}"))),
+        None => Err(CliError::Input(format!(
+            "baseline file '{shown}': a config, not results (give the results of `halfcar run` or a report)"
+        ))),
+    }
 }
 
 /// `halfcar sensitivity --config FILE [--json] [--threads N]`.
