@@ -92,7 +92,7 @@ test('a run through the form shows the CLI numbers (within display rounding)', a
   assert.equal(cells.length, Object.keys(cli.outputs).length * 7, 'every output of the exact method is in the table');
   for (const [key, stat, text] of cells) {
     const want = cli.outputs[key][stat];
-    assert.ok(matchesDisplay(text, want), `${key}.${stat}: shown ${text}, CLI ${want}`);
+    assert.ok(matchesDisplay(text, want, 4), `${key}.${stat}: shown ${text}, CLI ${want}`);
   }
   assert.equal(await page.locator('#summary-table tbody[data-group="damped_mode"]').count(), 1);
   assert.deepEqual(errors, []);
@@ -205,7 +205,7 @@ test('consecutive runs reuse the histogram plots and tables (same outputs) and s
   assert.deepEqual(await page.evaluate(([s, f]) => [s.isConnected, f.isConnected], firstTables), [true, true], 'the same tables');
   const cells = await page.$$eval('#summary-table td[data-key]', (tds) => tds.map((td) => [td.dataset.key, td.dataset.stat, td.textContent]));
   assert.equal(cells.length, Object.keys(cli.outputs).length * 7);
-  for (const [key, stat, text] of cells) assert.ok(matchesDisplay(text, cli.outputs[key][stat]), `${key}.${stat}: shown ${text}, CLI ${cli.outputs[key][stat]}`);
+  for (const [key, stat, text] of cells) assert.ok(matchesDisplay(text, cli.outputs[key][stat], 4), `${key}.${stat}: shown ${text}, CLI ${cli.outputs[key][stat]}`);
   const mc = await page.$$eval('#fosm-table td[data-mc-key]', (tds) => tds.map((td) => [td.dataset.mcKey, td.dataset.mcStat, td.textContent]));
   for (const [key, stat, text] of mc) assert.ok(matchesDisplay(text, cli.outputs[key][stat]), `FOSM table, MC ${key}.${stat}: shown ${text}`);
   assert.equal(await page.locator('#histograms canvas').count(), 20);

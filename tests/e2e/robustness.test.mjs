@@ -60,12 +60,13 @@ test('bad input: the message is at the field, Run is disabled, the text stays', 
   await page.fill('#p-Is-mean', '');
   await page.fill('#samples', '12abc');
 
+  // In the form's words: the field's label, the value as typed, the rule (the core's message is the CLI's).
   assert.equal(await page.getAttribute('#p-ms-cov', 'aria-invalid'), 'true');
-  assert.match(await page.textContent('#p-ms-cov-err'), /parameters\.ms\.cov = 1\.5: must be in \[0, 1\)/);
+  assert.equal(await page.textContent('#p-ms-cov-err'), 'Body mass, CoV n: 1.5 — must be at least 0 and below 1 (0.1 is 10 %)');
   assert.equal(await page.isVisible('#p-ms-cov-err'), true);
   assert.equal(await page.getAttribute('#p-Is-mean', 'aria-invalid'), 'true');
-  assert.match(await page.textContent('#p-Is-mean-err'), /parameters\.Is\.mean: .*empty/);
-  assert.match(await page.textContent('#samples-err'), /samples: .*12abc.* not a whole number/);
+  assert.equal(await page.textContent('#p-Is-mean-err'), 'Body pitch inertia, mean: empty — enter a number');
+  assert.equal(await page.textContent('#samples-err'), 'Samples N: “12abc” is not a whole number');
   assert.equal(await page.locator('#run').isDisabled(), true);
   // The error is tied to its input for assistive technology.
   assert.match(await page.getAttribute('#p-ms-cov', 'aria-describedby'), /p-ms-cov-err/);
@@ -76,9 +77,10 @@ test('bad input: the message is at the field, Run is disabled, the text stays', 
 
   // Errors the core finds beyond the first (range checks) are shown too.
   await page.fill('#road-speed', '0');
-  assert.match(await page.textContent('#road-speed-err'), /road\.speed = 0: must be finite and > 0/);
+  assert.equal(await page.textContent('#road-speed-err'), 'Speed v: 0 m/s — must be a number above 0');
   await page.fill('#band-lo', '90');
-  assert.match(await page.textContent('#band-err'), /band_rad_s .*lower edge must be below the upper edge/);
+  // The band in Hz, as typed, not the rad/s the core checks.
+  assert.equal(await page.textContent('#band-err'), 'Band: from 90 Hz to 80 Hz — the lower edge must be below the upper edge');
   assert.equal(await page.isVisible('#p-ms-cov-err'), true, 'earlier errors stay');
 
   // Fixing every field enables Run again.
@@ -317,7 +319,7 @@ test('the page API, links and files are as strict as the CLI: unknown fields, du
 
   // A seed typed beyond 2^53 − 1 is shown digit for digit in its message.
   await page.fill('#seed', '9007199254740993');
-  assert.match(await page.textContent('#seed-err'), /seed = 9007199254740993: must be an integer from 0 to 9007199254740991/);
+  assert.equal(await page.textContent('#seed-err'), 'Seed: 9007199254740993 — must be a whole number from 0 to 9\u202f007\u202f199\u202f254\u202f740\u202f991');
   await page.fill('#seed', '1');
   // "abc" in the interval's k box is reported as typed, not as NaN.
   await page.click('#tab-sens');

@@ -17,6 +17,10 @@ import { createNotices } from './notices.js';
 import { checkedWorkers, workerCount } from './workers.js';
 import { byId } from './dom.js';
 import { message as messageOf } from './format.js';
+import { createCompareView } from './compare.js';
+import { createDock } from './dock.js';
+import { renderPrintInputs } from './print-inputs.js';
+import { wireColumnToggles, watchOverflow } from './results.js';
 
 // window.halfcar exists from the start, so tests can wait for `ready`.
 let resolveReady;
@@ -68,8 +72,11 @@ async function compileWasm() {
 
 // ---- the form's own controls ------------------------------------------------------------------
 
-/** Validate on every edit, submit runs `onSubmit(config)`, and the buttons beside the inputs. */
-function wireFormEvents(form, onSubmit) {
+/**
+ * Validate on every edit, submit runs `onSubmit(config)` (or `onRefused(errors)`
+ * when the inputs have errors), and the buttons beside the inputs.
+ */
+function wireFormEvents(form, onSubmit, onRefused) {
   const formEl = byId('config-form');
   formEl.addEventListener('input', (ev) => {
     if (ev.target && ev.target.id === 'n-all') return;
@@ -82,8 +89,9 @@ function wireFormEvents(form, onSubmit) {
   });
   formEl.addEventListener('submit', (ev) => {
     ev.preventDefault();
-    const { config } = form.validate();
+    const { config, errors } = form.validate();
     if (config) onSubmit(config);
+    else onRefused(errors);
   });
   byId('new-seed').addEventListener('click', () => {
     byId('seed').value = String(wasm.newSeed());
@@ -113,12 +121,12 @@ async function boot() {
     onNotice: ({ level, text }) => notice(level, text, { sticky: /main thread/.test(text) }),
   });
 
-  // Every validation of the inputs updates the Run and Config buttons, the link and the views
-  // (the first is link.start's form.write below, once they all exist).
+  // Every validation of the inputs updates Run and the errors beside it, the stale banner, the
+  // link and the views (the first is link.start's form.write below, once they all exist).
   const form = createForm(wasm, {
-    onChange: ({ config }) => {
-      byId('run').disabled = !config;
-      byId('export-config').disabled = !config;
+    onChange: ({ config, errors }) => {
+      dock.show(errors);
+      markStale();
       if (!config) {
         meanVehicle.invalid();
         return;
@@ -129,6 +137,23 @@ async function boot() {
       sensView.showSettings(config);
     },
   });
+  const params = form.params;
+  const dock = createDock({ params, isCalc: () => !byId('view-calc').hidden });
+
+  /**
+   * The results describe the inputs shown, or say they do not: after an edit
+   * (or a link, or a file) the results dim, with the banner; Copy link and
+   * the exports keep carrying the run's inputs.
+   */
+  function markStale() {
+    const s = runView && runView.shown;
+    const formCfg = form.current.config;
+    const stale = Boolean(s && (!formCfg || JSON.stringify(formCfg) !== JSON.stringify(s.cfg)));
+    byId('results').classList.toggle('outdated', stale);
+    byId('stale-banner').hidden = !stale;
+    byId('export-config').disabled = !(s || formCfg);
+    meanVehicle.note(stale ? 'It follows the inputs as you type (it is instant): these are the edited inputs, not those of the Monte-Carlo results above.' : '');
+  }
   /** Workers of a run: `requested` (window.halfcar's {workers}, checked) if given, else the form's choice. */
   const workersFor = (requested) => workerCount(checkedWorkers(requested), form.workers());
   /** The config of an API call: the one given, else the form's (if valid), else the defaults. */
@@ -139,7 +164,29 @@ async function boot() {
 
   const link = createHashLink({ bindings: wasm, form, notice });
   const meanVehicle = createMeanVehicleView(wasm);
-  const runView = createRunView({ bindings: wasm, pool, notice, boundsFor });
+  let compare = null;
+  const runView = createRunView({
+    bindings: wasm,
+    pool,
+    notice,
+    boundsFor,
+    onBusy: (busy) => {
+      form.lock(busy);
+      byId('lock-note').hidden = !busy;
+    },
+    onShown: (state) => {
+      markStale();
+      renderPrintInputs(byId('print-inputs'), state.cfg, params);
+      if (compare) compare.update(state);
+    },
+  });
+  compare = createCompareView({ bindings: wasm, pool, runView, notice });
+  byId('restore-run-inputs').addEventListener('click', () => {
+    const s = runView.shown;
+    if (s) form.write(s.cfg);
+  });
+  wireColumnToggles(document.querySelector('.column-toggles'), () => [document.getElementById('summary-table'), document.getElementById('compare-table')]);
+  watchOverflow(byId('summary-wrap'), byId('summary-scroll-hint'));
   const studyView = createStudyView({ bindings: wasm, pool, baseConfig, workers: workersFor });
   const tabs = createTabs(['tab-calc', 'tab-study', 'tab-sens']);
   const sensView = createSensitivityView({
@@ -155,19 +202,28 @@ async function boot() {
     form,
     notice,
     completed: () => runView.completed,
+    shownConfig: () => (runView.shown ? runView.shown.cfg : null),
     boundsFor,
+    sobolFor: (cfg) => sensView.sobolFor(cfg),
     comparisons: () => studyView.comparisons,
+    compare,
+    runView,
   });
   wireFormEvents(form, (config) => {
     runView.run(config, { workers: workersFor() }).catch(() => { /* shown in the page */ });
-  });
+  }, (errors) => dock.refuse(errors));
 
   link.start();
   pool.prepare(form.workers());
 
   return {
     pool,
-    runAndShow: (config, { workers } = {}) => runView.run(config, { workers: workersFor(workers) }),
+    // The form shows the inputs of what runs (the results always describe the inputs shown).
+    runAndShow: (config, { workers } = {}) => {
+      const w = workersFor(workers);
+      form.write(wasm.normalizeConfig(config));
+      return runView.run(config, { workers: w });
+    },
     study: async (config, { workers } = {}) => studyView.run(wasm.normalizeConfig(configOr(config)), { workers: workersFor(workers) }),
     sensitivity: (config, { workers } = {}) => sensView.runSobol(configOr(config), { workers: workersFor(workers) }),
     interval: (config, k = 1) => sensView.interval(configOr(config), k),

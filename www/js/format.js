@@ -64,3 +64,34 @@ export function message(e) {
 export function settingsText(cfg) {
   return `N = ${int(cfg.samples)}, seed ${cfg.seed}, ${cfg.method}, band ${sig(cfg.band_rad_s[0], 5)}–${sig(cfg.band_rad_s[1], 5)} rad/s`;
 }
+
+/**
+ * A number for the results tables: four significant digits, exponent form
+ * outside [0.01, 1e5) ("1.842e-3", "8.652e6", "0.07807", "4.643"), so that
+ * seven statistics fit beside an output's name on a laptop.
+ */
+export function compact(x) {
+  if (x === null || x === undefined) return '—';
+  if (typeof x !== 'number' || Number.isNaN(x)) return String(x);
+  if (!Number.isFinite(x)) return x > 0 ? '∞' : '−∞';
+  if (x === 0) return '0';
+  const a = Math.abs(x);
+  if (a >= 1e-2 && a < 1e5) return x.toPrecision(4);
+  return expo(x, 4);
+}
+
+/** "+1.23", "−0.5": a signed compact number (a difference). */
+export function signedCompact(x) {
+  if (x === null || x === undefined) return '—';
+  if (x === 0) return '0';
+  return (x > 0 ? '+' : '−') + compact(Math.abs(x));
+}
+
+/** A per-cent figure the core computed: "+25.0 %", "−3.04 %", "+0.0014 %". */
+export function percentText(p) {
+  if (p === null || p === undefined) return '—';
+  if (p === 0) return '0 %';
+  const a = Math.abs(p);
+  const t = a >= 100 ? a.toFixed(0) : a >= 1 ? a.toPrecision(3) : a.toPrecision(2);
+  return `${p > 0 ? '+' : '−'}${t} %`;
+}

@@ -12,7 +12,7 @@
 
 import { h, replace, rich } from './dom.js';
 import { sig } from './format.js';
-import { GROUPS, shortLabel } from './results.js';
+import { groupedOutputs, shortLabel } from './results.js';
 
 /** |FOSM − MC|/|MC| above which a cell is flagged (a presentation threshold). */
 export const FLAG = 0.1;
@@ -52,9 +52,7 @@ export function createFosmTable(container, outputs) {
       h('th', { scope: 'col', class: 'num', title: 'f(μ) + ½ Σ ∂²f/∂x_i² σ_i²' }, 'with 2nd-order term'),
       h('th', { scope: 'col', class: 'num' }, 'MC std'),
       h('th', { scope: 'col', class: 'num', title: '√Σ (∂f/∂x_i · σ_i)², independent parameters' }, 'FOSM std'))));
-  for (const [group, title] of GROUPS) {
-    const rows = outputs.filter((o) => o.group === group);
-    if (!rows.length) continue;
+  for (const [group, title, rows] of groupedOutputs(outputs)) {
     const tb = h('tbody', { 'data-group': group }, h('tr', { class: 'group' }, h('th', { scope: 'rowgroup', colspan: 6 }, title)));
     for (const o of rows) {
       const mc = (stat) => {

@@ -14,6 +14,12 @@ export function createMeanVehicleView(bindings) {
   const responses = bindings.responseInfo();
   const status = byId('mean-status');
   let timer = null;
+  let said = 'Deterministic analysis of the mean values (no sampling).';
+  let extra = '';
+  const say = (text) => {
+    said = text;
+    status.textContent = extra ? `${text} ${extra}` : text;
+  };
 
   function draw(config) {
     try {
@@ -21,9 +27,9 @@ export function createMeanVehicleView(bindings) {
       drawModeShapes(byId('mode-shapes'), mv);
       renderMeanTables(byId('mean-tables'), mv, responses);
       renderMatrices(byId('matrices'), mv);
-      status.textContent = 'Deterministic analysis of the mean values (no sampling).';
+      say('Deterministic analysis of the mean values (no sampling).');
     } catch (e) {
-      status.textContent = `Mean vehicle: ${messageOf(e)}`;
+      say(`Mean vehicle: ${messageOf(e)}`);
     }
   }
 
@@ -35,7 +41,12 @@ export function createMeanVehicleView(bindings) {
     },
     /** The inputs have errors: say so (the last drawing stays). */
     invalid() {
-      status.textContent = 'The inputs have errors: fix them to see the mean vehicle.';
+      say('The inputs have errors: fix them to see the mean vehicle.');
+    },
+    /** A second sentence after the status (how the section relates to the Monte-Carlo results), or ''. */
+    note(text) {
+      extra = text;
+      say(said);
     },
   };
 }

@@ -94,6 +94,8 @@ export function createHistogramGrid(container, outputs) {
   let freqUnit = 'rad';
   let lastData = null;
   let bounds = null; // {KEY: {bound_lower, bound_upper, vertex_exact}} from intervalBounds, or null
+  const drawn = new Map(); // key -> {edges, counts}: the last histogram drawn (rad/s), for a baseline
+  let baseline = null; // Map key -> {edges, counts} of a pinned run, drawn dashed; or null
   replace(container);
   for (const o of outputs) {
     const title = h('figcaption', {});
@@ -122,6 +124,8 @@ export function createHistogramGrid(container, outputs) {
     const scale = isFrequency(info) && freqUnit === 'hz' ? 1 / TWO_PI : 1;
     const edges = Array.from(hist.edges, (e) => e * scale);
     const counts = Array.from(hist.counts);
+    drawn.set(info.key, { edges: Array.from(hist.edges), counts: Array.from(hist.counts) });
+    const base = baseline && baseline.get(info.key);
     if (edges.length === 2 && edges[0] === edges[1]) {
       // No spread (CoV 0 for everything this output depends on).
       if (card.u) { card.u.destroy(); card.u = null; }
@@ -130,9 +134,13 @@ export function createHistogramGrid(container, outputs) {
       return;
     }
     const stepY = [...counts, counts[counts.length - 1]];
-    let data = [edges, stepY];
-    if (curve) data = uPlot.join([[edges, stepY], [Array.from(curve.x, (x) => x * scale), Array.from(curve.y)]]);
-    const wantSeries = curve ? 3 : 2;
+    const tables = [[edges, stepY]];
+    // The baseline's histogram, dashed (its own bins; a zero-width one is not drawn).
+    const baseEdges = base && base.edges.length > 2 ? base.edges.map((e) => e * scale) : null;
+    if (baseEdges) tables.push([baseEdges, [...base.counts, base.counts[base.counts.length - 1]]]);
+    if (curve) tables.push([Array.from(curve.x, (x) => x * scale), Array.from(curve.y)]);
+    const data = tables.length > 1 ? uPlot.join(tables) : tables[0];
+    const wantSeries = 1 + tables.length;
     if (card.u && (card.u.series.length !== wantSeries || card.u.axes[0].label !== xLabel(info))) {
       card.u.destroy();
       card.u = null;
@@ -141,8 +149,9 @@ export function createHistogramGrid(container, outputs) {
       if (card.plotEl.dataset.degenerate) { replace(card.plotEl); delete card.plotEl.dataset.degenerate; }
       const series = [
         { label: xLabel(info) },
-        { label: 'count', stroke: OKABE_ITO.blue, fill: 'rgba(0,114,178,0.28)', width: 1.5, paths: uPlot.paths.stepped({ align: 1 }), points: { show: false } },
+        { label: 'count', stroke: OKABE_ITO.blue, fill: 'rgba(0,114,178,0.28)', width: 1.5, paths: uPlot.paths.stepped({ align: 1 }), points: { show: false }, spanGaps: true },
       ];
+      if (baseEdges) series.push({ label: 'baseline', stroke: '#333', width: 2, dash: [6, 4], paths: uPlot.paths.stepped({ align: 1 }), points: { show: false }, spanGaps: true });
       if (curve) series.push({ label: 'normal fit', stroke: OKABE_ITO.vermillion, width: 2.5, spanGaps: true, points: { show: false } });
       card.u = new uPlot({
         width: Math.max(200, Math.floor(card.plotEl.clientWidth) || 320),
@@ -185,6 +194,15 @@ export function createHistogramGrid(container, outputs) {
         const curve = stats && stats.std > 0 ? hist.normal || null : null;
         draw(card, hist, curve);
       }
+    },
+    /** The histograms last drawn, {edges, counts} per output (rad/s): what a pinned baseline keeps. */
+    snapshot() {
+      return new Map([...drawn].map(([k, v]) => [k, { edges: [...v.edges], counts: [...v.counts] }]));
+    },
+    /** A baseline's histograms (snapshot() of its run) drawn dashed on each plot; null: none. */
+    setBaseline(hists) {
+      baseline = hists || null;
+      if (lastData) this.update(lastData.acc, lastData.summary, lastData.bins);
     },
     /** Interval bounds to draw as a whisker on each histogram (null: none). */
     setBounds(b) {
@@ -248,18 +266,27 @@ function drawBounds(u, b, scale) {
 export function createPsdPlot(container) {
   let u = null;
   let key = null;
+  let withBase = false;
+  let base = null; // a baseline's psdBand result: its mean vehicle drawn dashed
   const ro = observeWidth(container, () => (u ? [[container, u]] : []), 380);
   return {
+    /** The PSDs of a pinned baseline (psdBand of its config), or null. Takes effect at the next show(). */
+    setBaseline(psd) {
+      base = psd || null;
+    },
     show(psd, responseKey, info) {
       const r = psd.responses[responseKey];
       if (!r) return;
-      const data = [Array.from(psd.omega_rad_s), Array.from(r.p05), Array.from(r.p95), Array.from(r.p50), Array.from(r.mean_vehicle)];
-      if (u && key === responseKey) {
+      const b = base && base.responses[responseKey];
+      let data = [Array.from(psd.omega_rad_s), Array.from(r.p05), Array.from(r.p95), Array.from(r.p50), Array.from(r.mean_vehicle)];
+      if (b) data = uPlot.join([data, [Array.from(base.omega_rad_s), Array.from(b.mean_vehicle)]]);
+      if (u && key === responseKey && withBase === Boolean(b)) {
         u.setData(data);
         return;
       }
       if (u) u.destroy();
       key = responseKey;
+      withBase = Boolean(b);
       const label = info ? info.label : responseKey;
       container.setAttribute('aria-label', `power spectral density of ${label}`);
       u = new uPlot({
@@ -270,10 +297,11 @@ export function createPsdPlot(container) {
         scales: { x: { time: false, distr: 3, log: 10, range: (u2, min, max) => [min, max] }, y: { distr: 3, log: 10 } },
         series: [
           { label: 'ω (rad/s)', value: (u2, v) => (v === null ? '—' : sig(v, 4)) },
-          { label: '5 %', stroke: OKABE_ITO.sky, width: 1, points: { show: false }, value: (u2, v) => (v === null ? '—' : sig(v, 4)) },
-          { label: '95 %', stroke: OKABE_ITO.sky, width: 1, points: { show: false }, value: (u2, v) => (v === null ? '—' : sig(v, 4)) },
-          { label: 'median', stroke: OKABE_ITO.orange, width: 2, dash: [8, 5], points: { show: false }, value: (u2, v) => (v === null ? '—' : sig(v, 4)) },
-          { label: 'mean vehicle', stroke: OKABE_ITO.black, width: 2.5, points: { show: false }, value: (u2, v) => (v === null ? '—' : sig(v, 4)) },
+          { label: '5 %', stroke: OKABE_ITO.sky, width: 1, spanGaps: true, points: { show: false }, value: (u2, v) => (v === null ? '—' : sig(v, 4)) },
+          { label: '95 %', stroke: OKABE_ITO.sky, width: 1, spanGaps: true, points: { show: false }, value: (u2, v) => (v === null ? '—' : sig(v, 4)) },
+          { label: 'median', stroke: OKABE_ITO.orange, width: 2, dash: [8, 5], spanGaps: true, points: { show: false }, value: (u2, v) => (v === null ? '—' : sig(v, 4)) },
+          { label: 'mean vehicle', stroke: OKABE_ITO.black, width: 2.5, spanGaps: true, points: { show: false }, value: (u2, v) => (v === null ? '—' : sig(v, 4)) },
+          ...(b ? [{ label: 'baseline: mean vehicle', stroke: OKABE_ITO.vermillion, width: 2.2, dash: [7, 5], spanGaps: true, points: { show: false }, value: (u2, v) => (v === null || v === undefined ? '—' : sig(v, 4)) }] : []),
         ],
         bands: [{ series: [2, 1], fill: 'rgba(86,180,233,0.30)' }],
         axes: [

@@ -3,7 +3,7 @@
 // formatted here.
 
 import { h, replace, symbol, rich } from './dom.js';
-import { sig, int } from './format.js';
+import { sig, int, compact } from './format.js';
 
 export const GROUPS = [
   ['frequency', 'Natural frequencies (undamped)'],
@@ -12,61 +12,130 @@ export const GROUPS = [
   ['damped_mode', 'Exact damped modes (method = exact)'],
 ];
 
-const COLUMNS = [
-  ['mean', 'mean'],
-  ['std', 'std'],
-  ['cov', 'CoV'],
-  ['p05', '5 %'],
-  ['p50', '50 %'],
-  ['p95', '95 %'],
-  ['se_mean', 'SE of mean'],
+/**
+ * The groups of `outputs` in table order: the known groups first, then any
+ * other group the core lists (its own title, or its name), so that an output
+ * the core adds (a root mean square beside each mean square) gets its row
+ * without a change here. Within a group the rows keep the core's order.
+ * @returns [[group, title, outputs]]
+ */
+export function groupedOutputs(outputs) {
+  const known = new Map(GROUPS);
+  const order = [...GROUPS.map(([g]) => g)];
+  for (const o of outputs) if (!order.includes(o.group)) order.push(o.group);
+  return order
+    .map((g) => [g, known.get(g) || (outputs.find((o) => o.group === g) || {}).group_title || String(g).replace(/_/g, ' '), outputs.filter((o) => o.group === g)])
+    .filter(([, , rows]) => rows.length);
+}
+
+/** The statistics of the summary table: [stat, header, column group (for the column toggles), tooltip]. */
+export const COLUMNS = [
+  ['mean', 'mean', null, 'mean over the samples'],
+  ['std', 'std', null, 'standard deviation (N − 1 divisor)'],
+  ['cov', 'CoV', 'cov', 'coefficient of variation std/|mean|'],
+  ['p05', '5 %', 'quantiles', '5 % quantile: 5 % of the vehicles lie below'],
+  ['p50', '50 %', 'quantiles', 'median'],
+  ['p95', '95 %', 'quantiles', '95 % quantile: 95 % of the vehicles lie below'],
+  ['se_mean', 'SE', 'se_mean', 'SE of mean: the standard error of the mean, its Monte-Carlo error'],
 ];
+
+/** The row header of an output: its name (with subscripts) and, small under it, its code name and unit. */
+export function outputHeader(o) {
+  return h('th', { scope: 'row' }, h('span', { class: 'out-label' }, rich(shortLabel(o))),
+    h('span', { class: 'out-key' }, h('code', {}, o.key), o.unit && o.unit !== '–' ? ` · ${o.unit}` : ' · no unit'));
+}
+
+/** A table body per group of `outputs`, each row from `row(o)` (its cells after the header). */
+export function groupBodies(outputs, columns, row) {
+  return groupedOutputs(outputs).map(([group, title, rows]) => h('tbody', { 'data-group': group },
+    h('tr', { class: 'group' }, h('th', { scope: 'rowgroup', colspan: columns + 1 }, h('span', {}, title))),
+    rows.map((o) => h('tr', { 'data-key': o.key }, outputHeader(o), row(o)))));
+}
 
 /**
  * The summary table: built for a set of outputs, updated in place, and kept
  * for the next run with the same outputs (reset to '—'; rebuilding it and the
  * FOSM table took about 5 ms of a 10 000-sample run's ~65 ms on the page).
- * Cells carry data-key (output) and data-stat (statistic) for the tests.
+ * Numbers in the compact format (four significant digits; the full value in
+ * the cell's tooltip). Cells carry data-key (output) and data-stat
+ * (statistic) for the tests, data-col for the column toggles.
  */
 export function createSummaryTable(container, outputs) {
   const cells = new Map();
   const table = h('table', { class: 'summary', id: 'summary-table' },
-    h('caption', {}, 'Statistics of each output over the samples (quantiles over the kept samples)'),
+    h('caption', { class: 'visually-hidden' }, 'Statistics of each output over the samples (quantiles over the kept samples)'),
     h('thead', {}, h('tr', {},
       h('th', { scope: 'col' }, 'Output (unit)'),
-      COLUMNS.map(([, label]) => h('th', { scope: 'col', class: 'num' }, label)))));
-  for (const [group, title] of GROUPS) {
-    const rows = outputs.filter((o) => o.group === group);
-    if (!rows.length) continue;
-    const tb = h('tbody', { 'data-group': group }, h('tr', { class: 'group' }, h('th', { scope: 'rowgroup', colspan: COLUMNS.length + 1 }, title)));
-    for (const o of rows) {
-      const tds = COLUMNS.map(([stat]) => {
-        const td = h('td', { class: 'num', 'data-key': o.key, 'data-stat': stat }, '—');
-        cells.set(`${o.key}/${stat}`, td);
-        return td;
-      });
-      tb.append(h('tr', { 'data-key': o.key },
-        h('th', { scope: 'row' }, h('span', { class: 'out-label' }, rich(shortLabel(o))),
-          h('span', { class: 'out-key' }, h('code', {}, o.key), o.unit && o.unit !== '–' ? ` · ${o.unit}` : ' · no unit')),
-        tds));
-    }
-    table.append(tb);
-  }
+      COLUMNS.map(([stat, label, col, title]) => h('th', { scope: 'col', class: 'num', 'data-col': col, 'data-stat': stat, title }, label)))),
+    groupBodies(outputs, COLUMNS.length, (o) => COLUMNS.map(([stat, , col]) => {
+      const td = h('td', { class: 'num', 'data-key': o.key, 'data-stat': stat, 'data-col': col }, '—');
+      cells.set(`${o.key}/${stat}`, td);
+      return td;
+    })));
   replace(container, table);
+  applyColumns(table);
   return {
+    table,
     /** Back to '—' everywhere, for a new run. */
     reset() {
-      for (const td of cells.values()) td.textContent = '—';
+      for (const td of cells.values()) {
+        td.textContent = '—';
+        td.removeAttribute('title');
+      }
     },
     update(summary) {
       for (const [key, stats] of Object.entries(summary.outputs)) {
         for (const [stat] of COLUMNS) {
           const td = cells.get(`${key}/${stat}`);
-          if (td) td.textContent = sig(stats[stat], 5);
+          if (!td) continue;
+          td.textContent = compact(stats[stat]);
+          td.title = sig(stats[stat], 9);
         }
       }
     },
   };
+}
+
+// ---- column toggles and the scroll hint ------------------------------------------------------------
+
+const hidden = new Set();
+
+/** The optional columns hidden by the toggles, on `table` (the summary and the comparison tables). */
+export function applyColumns(table) {
+  for (const col of ['cov', 'quantiles', 'se_mean']) table.classList.toggle(`hide-${col}`, hidden.has(col));
+}
+
+/**
+ * The column toggles (checkboxes with data-col) of `group`: they show and
+ * hide the optional columns of the tables `tables()` returns.
+ */
+export function wireColumnToggles(group, tables) {
+  for (const box of group.querySelectorAll('input[data-col]')) {
+    if (!box.checked) hidden.add(box.dataset.col);
+    box.addEventListener('change', () => {
+      if (box.checked) hidden.delete(box.dataset.col);
+      else hidden.add(box.dataset.col);
+      for (const t of tables()) if (t) applyColumns(t);
+    });
+  }
+}
+
+/**
+ * Show `hint` while the content of the scroll box `box` is wider than the
+ * box (the table scrolls sideways), on a phone or with a narrow window.
+ */
+export function watchOverflow(box, hint) {
+  const check = () => { hint.hidden = !(box.scrollWidth > box.clientWidth + 1); };
+  if (typeof ResizeObserver !== 'undefined') {
+    const ro = new ResizeObserver(check);
+    ro.observe(box);
+    new MutationObserver(() => {
+      for (const c of box.children) ro.observe(c);
+      check();
+    }).observe(box, { childList: true });
+  }
+  check();
+  return check;
 }
 
 /** The label without what its group heading already says. */

@@ -24,9 +24,13 @@ const sameOutputs = (a, b) => a.length === b.length && a.every((o, i) => o.key =
  * @param o.pool       the worker pool
  * @param o.notice     (level, text) => void
  * @param o.boundsFor  (cfg) => {k, result} of the interval bounds computed for these inputs, or null
- * @returns {{run(config, {workers}): Promise, showBounds(): void, completed: object|null}}
+ * @param o.onShown    ({cfg, summary, running, complete, restored}) => void: what the results show changed
+ *                     (a run started, completed, ended early, or results were restored)
+ * @param o.onBusy     (busy) => void: a run started (true) or ended (false)
+ * @returns {{run(config, {workers}): Promise, restore(run, {from}): void, showBounds(): void,
+ *            completed: object|null, shown: object|null, histograms(): Map, psd: object|null}}
  */
-export function createRunView({ bindings, pool, notice, boundsFor }) {
+export function createRunView({ bindings, pool, notice, boundsFor, onShown = () => {}, onBusy = () => {} }) {
   const keepCap = bindings.keepCap();
   const responses = bindings.responseInfo();
   const progress = byId('progress');
@@ -46,8 +50,15 @@ export function createRunView({ bindings, pool, notice, boundsFor }) {
   let jobSeq = 0;
   const psdPlot = createPsdPlot(byId('psd-plot'));
   let psdData = null;
+  let baselineShown = null; // the pinned baseline's {hists, psd}, drawn dashed
   const psdSelect = byId('psd-response');
   for (const r of responses) psdSelect.append(h('option', { value: r.key }, r.label));
+  const setBusy = (on) => {
+    controls.setBusy(on);
+    onBusy(on);
+  };
+  /** What the results show, for the listeners (app.js: the stale banner, the comparison, the printed inputs). */
+  const tell = (job, extra) => onShown({ cfg: job.cfg, summary: job.summary || null, running: false, complete: false, restored: false, ...extra });
 
   /** Start a run on the pool; the caller owns (and frees) the returned accumulator. */
   function launch(config, { workers, onProgress }) {
@@ -95,9 +106,10 @@ export function createRunView({ bindings, pool, notice, boundsFor }) {
       job.fosm.reset();
     } else {
       job.table = createSummaryTable(byId('summary-wrap'), job.outputs);
-      job.fosm = createFosmTable(fosmContainer(byId('run-notes')), job.outputs);
+      job.fosm = createFosmTable(fosmContainer(byId('compare-section')), job.outputs);
       job.grid = newGrid(job);
     }
+    if (baselineShown) job.grid.setBaseline(baselineShown.hists);
     try {
       job.fosm.setFosm(bindings.fosm(job.cfg)); // instant: there while the Monte Carlo runs
     } catch (e) {
@@ -160,8 +172,9 @@ export function createRunView({ bindings, pool, notice, boundsFor }) {
     const t0 = performance.now();
     const job = { id: ++jobSeq, ...launched, t0, lastDraw: t0, drawCost: 0, finished: false };
     showJob(job);
-    controls.setBusy(true);
+    setBusy(true);
     setExports(false);
+    tell(job, { running: true });
     progress.max = job.cfg.samples;
     progress.value = 0;
     controls.say(`Starting ${int(job.cfg.samples)} samples…`);
@@ -176,15 +189,16 @@ export function createRunView({ bindings, pool, notice, boundsFor }) {
       controls.finish(`Done: ${int(job.cfg.samples)} samples in ${duration(secs)} (${int(job.cfg.samples / Math.max(secs, 1e-3))} samples/s).`);
       resultsStatus.textContent = `N = ${int(job.cfg.samples)}, seed ${job.cfg.seed}, ${job.cfg.method} method, band ${job.cfg.band_rad_s.map((x) => Number(x.toPrecision(6))).join('–')} rad/s.`;
       setExports(true);
-      if (shown === job) controls.setBusy(false);
+      if (shown === job) setBusy(false);
       computePsd(job);
+      if (shown === job) tell(job, { complete: true });
       return summary;
     } catch (e) {
       job.finished = true;
       if (shown === job) {
-        controls.setBusy(false);
+        setBusy(false);
         hidePsd();
-        drawJob(job);
+        const partial = drawJob(job);
         const done = job.acc.mergedSamples;
         if (!done && job.grid) {
           // Nothing of this run to show: no dimmed plots of the previous one either.
@@ -198,6 +212,7 @@ export function createRunView({ bindings, pool, notice, boundsFor }) {
           resultsStatus.textContent = 'The run failed; see the message above.';
           notice('error', `The run failed: ${messageOf(e)}`);
         }
+        tell(job, { summary: partial || null });
       }
       throw e instanceof Error ? e : new Error(String(e));
     }
@@ -251,11 +266,53 @@ export function createRunView({ bindings, pool, notice, boundsFor }) {
     note.textContent = b ? `Whisker at the top: interval bounds over mean ± ${b.k}·σ (vertex method, Sensitivity view; dashed where the vertex method is not exact).` : '';
   }
 
+  /**
+   * Show results read back from a file (importRun: a results JSON or a
+   * report) without computing them: the tables and the PSDs (computed from
+   * the config); no histograms and no samples (they are not in the file).
+   */
+  function restore(runOutput, { from }) {
+    const cfg = runOutput.config;
+    const job = { id: ++jobSeq, cfg, acc: null, summary: runOutput, restored: true, finished: true, size: 0 };
+    if (shown && shown.finished === false) pool.cancel('replaced by results loaded from a file');
+    showJob(job);
+    job.table.update(runOutput);
+    job.fosm.update(runOutput);
+    byId('hist-section').hidden = true;
+    byId('run-notes').textContent = runNotes(runOutput, keepCap);
+    if (lastComplete && lastComplete !== job && lastComplete.acc) lastComplete.acc.free();
+    lastComplete = job;
+    progress.max = 1;
+    progress.value = 0;
+    controls.say('Ready.');
+    resultsStatus.textContent = `Restored from ${from} (not computed again): N = ${int(cfg.samples)}, seed ${cfg.seed}, ${cfg.method} method, band ${cfg.band_rad_s.map((x) => Number(x.toPrecision(6))).join('–')} rad/s. Histograms and the samples need the samples: Run gives them (the same numbers).`;
+    setExports(false);
+    byId('export-json').disabled = false;
+    computePsd(job);
+    tell(job, { complete: true, restored: true });
+  }
+
   return {
     run,
+    restore,
     /** Redraw the whiskers of what is shown (new interval bounds). */
     showBounds: () => applyBounds(shown),
-    /** The last complete run: {cfg, acc, summary}, or null. */
+    /** The last complete run: {cfg, acc, summary} (acc null for restored results), or null. */
     get completed() { return lastComplete; },
+    /** What the results show: {cfg, summary, complete, restored}, or null before any run. */
+    get shown() {
+      return shown && { cfg: shown.cfg, summary: shown.summary || null, complete: Boolean(shown.finished && shown.summary && shown === lastComplete), restored: Boolean(shown.restored) };
+    },
+    /** The histograms drawn for what is shown ({edges, counts} per output), for a baseline. */
+    histograms: () => (shown && shown.grid && !shown.restored ? shown.grid.snapshot() : null),
+    /** The PSDs of what is shown (psdBand), once computed. */
+    get psd() { return psdData; },
+    /** Draw a baseline's histograms and PSDs dashed beside what is shown (null: none). */
+    setBaseline(base) {
+      psdPlot.setBaseline(base ? base.psd : null);
+      if (shown && shown.grid) shown.grid.setBaseline(base ? base.hists : null);
+      baselineShown = base;
+      drawPsd();
+    },
   };
 }

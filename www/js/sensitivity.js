@@ -92,6 +92,7 @@ export function createSensitivityView({ bindings, pool, baseConfig, workers, onB
   const maxBase = 100000; // SOBOL_MAX_BASE of the core; the core checks it (SobolRunner throws)
   let intervalBusy = false;
   let lastBounds = null; // {cfg, k, result} of the last interval bounds
+  let lastSobol = null; // {cfg, result} of the last Sobol run, for the Calculator's report
 
   function showSettings(cfg) {
     if (!cfg || controls.busy) return;
@@ -322,6 +323,7 @@ export function createSensitivityView({ bindings, pool, baseConfig, workers, onB
         controls.finish(`Done: ${int(evaluations)} model runs (N = ${int(cfg.samples)}) in ${duration(controls.seconds())}.`);
         renderHeatmap(result, cfg);
         renderBars(result, cfg);
+        lastSobol = { cfg, result };
         return result;
       } catch (e) {
         clearSobol(e && e.cancelled ? 'Cancelled: no indices (they need every batch).' : 'The run failed; see the message above.');
@@ -448,6 +450,8 @@ export function createSensitivityView({ bindings, pool, baseConfig, workers, onB
     cancel,
     interval,
     showSettings,
+    /** The last Sobol result when it was computed for exactly the inputs of `cfg` (N and seed too), else null. */
+    sobolFor: (cfg) => (lastSobol && JSON.stringify(lastSobol.cfg) === JSON.stringify(cfg) ? lastSobol.result : null),
     /** The last interval bounds {cfg, k, result} when they were computed for the inputs of `cfg`, else null. */
     boundsFor: (cfg) => (lastBounds && sameModel(cfg, lastBounds.cfg) ? lastBounds : null),
     get running() { return controls.busy; },

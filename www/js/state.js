@@ -1,22 +1,50 @@
 // UI state: the input form <-> the config object, validation through the
 // core (validateConfig: every field's error at once, each with its field
-// path), the errors shown at their fields, and the config in the URL hash. What the user typed is never rewritten here: inputs change
-// only on an explicit load (default, reset, "n for all", import, link).
+// path), the errors shown at their fields in the user's words (words.js),
+// the inputs locked while a run goes on, and the config in the URL hash.
+// What the user typed is never rewritten here: inputs change only on an
+// explicit load (default, reset, "n for all", import, link).
 
 import { h, byId, symbol } from './dom.js';
 import { int, exact, message as messageOf } from './format.js';
 import { workerCount } from './workers.js';
+import { errorText } from './words.js';
 
 const TWO_PI = 2 * Math.PI; // Hz <-> rad/s, a unit conversion for display and input only
 const NUMBER_RE = /^[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$/;
+const COMMA_RE = /^[+-]?(\d+,\d*|,\d+)([eE][+-]?\d+)?$/;
 export const HASH_PREFIX = '#config=';
 /** Largest config document accepted from a link or a file (the core's own limit is 1 MiB). */
 export const MAX_CONFIG_CHARS = 1 << 20;
 
-/** The number a text field holds (any JS number syntax but hex, Infinity and NaN), or undefined. */
-export function numberOf(text) {
+/** Whether the browser's language writes decimals with a comma (de, fr, …): then "1,5" is 1.5. */
+export function localeDecimalComma(language = globalThis.navigator && globalThis.navigator.language) {
+  try {
+    const parts = new Intl.NumberFormat(language || undefined).formatToParts(1.5);
+    return parts.some((p) => p.type === 'decimal' && p.value === ',');
+  } catch (_) {
+    return false;
+  }
+}
+const DECIMAL_COMMA = localeDecimalComma();
+
+/**
+ * What a text field holds: {value} (any JS number syntax but hex, Infinity
+ * and NaN; a decimal comma, "1,5", where the language writes decimals so),
+ * or {error: 'empty' | 'number' | 'comma'} ('comma': a decimal comma where
+ * the language writes a point, which gets a hint).
+ */
+export function parseNumber(text, { comma = DECIMAL_COMMA } = {}) {
   const t = String(text).trim();
-  return NUMBER_RE.test(t) ? Number(t) : undefined;
+  if (t === '') return { error: 'empty' };
+  if (NUMBER_RE.test(t)) return { value: Number(t) };
+  if (COMMA_RE.test(t)) return comma ? { value: Number(t.replace(',', '.')) } : { error: 'comma' };
+  return { error: 'number' };
+}
+
+/** The number a text field holds (parseNumber), or undefined. */
+export function numberOf(text, options) {
+  return parseNumber(text, options).value;
 }
 
 /** The page's default: the core's default config (Table 1, 0.5–80 Hz, modal, N = 10 000, seed 1) with CoV 0.1 for all. */
@@ -40,6 +68,7 @@ export function createForm(bindings, { onChange = () => {} } = {}) {
   const bandWritten = { lo: { text: '', rad: NaN }, hi: { text: '', rad: NaN } };
   let last = { config: null, errors: [] };
   let marked = [];
+  let locked = false;
 
   // ---- build the parameter table -----------------------------------------------
   const tbody = byId('param-rows');
@@ -101,29 +130,46 @@ export function createForm(bindings, { onChange = () => {} } = {}) {
     return validate();
   }
 
-  /** Number from text, or a local error naming the field. */
-  function num(text, field, label, errors, integer = false, shown = field) {
-    const t = String(text).trim();
-    if (t === '') {
-      errors.push({ field, message: `${shown}: ${label} is empty — enter a number` });
-      return undefined;
+  /** What the form shows for a field, with its unit, for a message ("1.5e9 kg", "from 100 Hz to 80 Hz"). */
+  function typed(field) {
+    const m = /^parameters\.(\w+)\.(mean|cov)$/.exec(field);
+    const text = (id) => input(id).value.trim();
+    if (m) {
+      const p = params.find((q) => q.key === m[1]);
+      return m[2] === 'mean' ? `${text(`p-${m[1]}-mean`)} ${p ? p.unit : ''}`.trim() : text(`p-${m[1]}-cov`);
     }
+    if (field === 'road.a_b') return `${text('road-a_b')} m`;
+    if (field === 'road.speed') return `${text('road-speed')} m/s`;
+    if (field.startsWith('band_rad_s')) return `from ${text('band-lo')} Hz to ${text('band-hi')} Hz`;
+    if (field === 'samples' || field === 'seed') return text(field);
+    return undefined;
+  }
+
+  /** An error as the form shows it: its text in the user's words, and the input to focus. */
+  function shown(e) {
+    const t = targets(e.field || '.');
+    return { ...e, message: errorText(e, { params, typed }), input: t.inputs[0] || null };
+  }
+
+  /** Number from text, or a local error naming the field. */
+  function num(text, field, errors, integer = false) {
+    const t = String(text).trim();
     // Any number syntax; whether it must be a whole number is the core's rule.
-    const x = numberOf(t);
-    if (x === undefined) {
-      errors.push({ field, message: `${shown}: “${t.length > 40 ? `${t.slice(0, 40)}…` : t}” is not ${integer ? 'a whole number' : 'a number'}` });
+    const r = parseNumber(t);
+    if (r.error) {
+      errors.push(shown({ field, local: r.error === 'number' && integer ? 'whole' : r.error, text: t }));
       return undefined;
     }
     // A whole number as typed, digit for digit (a JS number would round one beyond 2^53,
     // and the core's message would show the rounded value).
     if (integer && /^[+-]?\d+$/.test(t)) return BigInt(t);
-    return x;
+    return r.value;
   }
 
-  function bandEdge(which, label, errors) {
+  function bandEdge(which, errors) {
     const text = input(`band-${which}`).value;
     if (text === bandWritten[which].text) return bandWritten[which].rad;
-    const hz = num(text, 'band_rad_s', `the ${label} edge`, errors, false, 'band (Hz)');
+    const hz = num(text, 'band_rad_s', errors);
     return hz === undefined ? undefined : hz * TWO_PI;
   }
 
@@ -133,24 +179,24 @@ export function createForm(bindings, { onChange = () => {} } = {}) {
     const parameters = {};
     for (const p of params) {
       parameters[p.key] = {
-        mean: num(input(`p-${p.key}-mean`).value, `parameters.${p.key}.mean`, `the mean of ${p.symbol}`, errors),
-        cov: num(input(`p-${p.key}-cov`).value, `parameters.${p.key}.cov`, `the CoV of ${p.symbol}`, errors),
+        mean: num(input(`p-${p.key}-mean`).value, `parameters.${p.key}.mean`, errors),
+        cov: num(input(`p-${p.key}-cov`).value, `parameters.${p.key}.cov`, errors),
         distribution: 'normal',
       };
     }
     const road = {
-      a_b: num(input('road-a_b').value, 'road.a_b', 'A_b', errors),
-      speed: num(input('road-speed').value, 'road.speed', 'the speed', errors),
+      a_b: num(input('road-a_b').value, 'road.a_b', errors),
+      speed: num(input('road-speed').value, 'road.speed', errors),
     };
-    const band = [bandEdge('lo', 'lower', errors), bandEdge('hi', 'upper', errors)];
+    const band = [bandEdge('lo', errors), bandEdge('hi', errors)];
     const checked = document.querySelector('input[name="method"]:checked');
     const config = {
       parameters,
       road,
       band_rad_s: band,
       method: checked ? checked.value : undefined,
-      samples: num(input('samples').value, 'samples', 'N', errors, true),
-      seed: num(input('seed').value, 'seed', 'the seed', errors, true),
+      samples: num(input('samples').value, 'samples', errors, true),
+      seed: num(input('seed').value, 'seed', errors, true),
     };
     return { config, errors };
   }
@@ -167,10 +213,10 @@ export function createForm(bindings, { onChange = () => {} } = {}) {
     let normalized = null;
     try {
       const v = bindings.validateConfig(config);
-      for (const e of v.errors) errors.push({ field: e.field, message: e.message });
+      for (const e of v.errors) errors.push(shown(e));
       normalized = v.config;
     } catch (err) {
-      errors.push({ field: (err && err.field) || '.', message: messageOf(err) });
+      errors.push(shown({ kind: err && err.kind, field: (err && err.field) || '.', value: err && err.value, rule: err && err.rule, message: messageOf(err) }));
     }
     last = { config: errors.length ? null : normalized, errors };
     show(errors);
@@ -228,7 +274,8 @@ export function createForm(bindings, { onChange = () => {} } = {}) {
     // The rad/s equivalents of the band, for display.
     for (const which of ['lo', 'hi']) {
       const text = input(`band-${which}`).value.trim();
-      const rad = text === bandWritten[which].text ? bandWritten[which].rad : NUMBER_RE.test(text) ? Number(text) * TWO_PI : NaN;
+      const hz = numberOf(text);
+      const rad = text === bandWritten[which].text ? bandWritten[which].rad : hz !== undefined ? hz * TWO_PI : NaN;
       byId(`band-${which}-rad`).textContent = Number.isFinite(rad) ? `= ${Number(rad.toPrecision(6))} rad/s` : '';
     }
   }
@@ -248,7 +295,7 @@ export function createForm(bindings, { onChange = () => {} } = {}) {
   function applyCovToAll() {
     const text = input('n-all').value;
     const errors = [];
-    num(text, 'n for all', 'n', errors);
+    num(text, 'n for all', errors);
     const err = byId('n-all-err');
     if (errors.length) {
       input('n-all').setAttribute('aria-invalid', 'true');
@@ -263,6 +310,23 @@ export function createForm(bindings, { onChange = () => {} } = {}) {
     return validate();
   }
 
+  /**
+   * Lock the inputs while a run goes on (text read-only, choices and the
+   * loading buttons disabled), so that they cannot diverge from the run
+   * shown; unlock when it ends. The worker count stays free (results do not
+   * depend on it).
+   */
+  function lock(on) {
+    locked = Boolean(on);
+    const form = byId('config-form');
+    form.classList.toggle('locked', locked);
+    for (const el of form.querySelectorAll('.lockable input, .io input[type="file"], #n-all')) {
+      if (el.type === 'text') el.readOnly = locked;
+      else el.disabled = locked;
+    }
+    for (const id of ['n-all-apply', 'reset-params', 'new-seed']) byId(id).disabled = locked;
+  }
+
   return {
     params,
     defaults,
@@ -270,6 +334,8 @@ export function createForm(bindings, { onChange = () => {} } = {}) {
     validate,
     resetParameters,
     applyCovToAll,
+    lock,
+    get locked() { return locked; },
     /** The last validation: {config (normalised) | null, errors}. */
     get current() { return last; },
     /** Workers chosen: a number. */

@@ -16,6 +16,49 @@ export function deviationClass(d) {
 
 const MARK = { ok: '✓', warn: '!', bad: '✗', unknown: '?' };
 
+/** Where the validation notes say why (the paragraph's anchor in validation.html). */
+const NOTES_PAGE = 'validation.html';
+
+/**
+ * The entries of Table 2 that do not reproduce, and why (docs/validation.md §3):
+ * [rows, output, statistics, short note, longer reason, anchor].
+ */
+const KNOWN_GAPS = [
+  [['ms', 'Is', 'l1', 'l2', 'all'], 'omega_1', ['mean', 'std'], 'the paper\'s ω₁ is not reproducible',
+    'The paper\'s ω₁ in this row cannot come from the model as printed: its standard deviation is 7–58 times the one a normal CoV of 0.1 gives, and an independent NumPy Monte Carlo agrees with halfcar. Seven other readings of the model were tried; none reproduces it.',
+    'v-table2-omega1'],
+  [['all'], 'omega_3', ['std'], 'marginal: the paper\'s value is 3 % high',
+    'The paper\'s std of ω₃ with all twelve parameters varied is 3.2 % above the converged value (4 of its own standard errors): whether it passes 3 combined standard errors depends on the random stream.',
+    'v-table2-omega3'],
+];
+
+/** The known gap of a cell, or null. */
+export function knownGap(varied, output, statistic) {
+  const g = KNOWN_GAPS.find(([rows, o, stats]) => rows.includes(varied) && o === output && stats.includes(statistic));
+  return g ? { note: g[3], reason: g[4], anchor: g[5] } : null;
+}
+
+/**
+ * A link to a paragraph of the validation notes that keeps this page (and
+ * its study and run): a new tab on the served page; in the single file, the
+ * notes are embedded below the study's introduction: opened and scrolled to.
+ */
+export function notesLink(anchor, text) {
+  const embedded = document.querySelector(`details.offline-doc[data-page="${NOTES_PAGE}"]`);
+  if (embedded) {
+    return h('button', {
+      type: 'button',
+      class: 'link',
+      onclick: () => {
+        embedded.open = true;
+        const target = document.getElementById(anchor) || embedded;
+        target.scrollIntoView({ block: 'start' });
+      },
+    }, text);
+  }
+  return h('a', { href: `${NOTES_PAGE}#${anchor}`, target: '_blank', rel: 'noopener' }, text);
+}
+
 /**
  * @param o.bindings    wasm bindings
  * @param o.pool        the worker pool (the rows run on it as one job, study-scheduler.js)
@@ -40,7 +83,10 @@ export function createStudyView({ bindings, pool, baseConfig, workers }) {
   let lastComparisons = null; // of the last complete study, for the report
 
   function rowTitle(varied) {
-    if (varied === 'none') return ['n = 0 ', h('span', { class: 'help' }, '(mean vehicle)')];
+    if (varied === 'none') {
+      return ['n = 0 ', h('span', { class: 'help' }, '(mean vehicle)'),
+        h('span', { class: 'row-note' }, 'no sampling: Δ counts only the paper\'s rounding (|Δ| ≤ 1.7: the same printed digits)')];
+    }
     if (varied === 'all') return ['n = 0.1 ', h('span', { class: 'help' }, '(all twelve)')];
     const p = params.get(varied);
     return ['n', h('sub', {}, p ? symbol(p.symbol) : varied), ' = 0.1'];
@@ -68,22 +114,36 @@ export function createStudyView({ bindings, pool, baseConfig, workers }) {
     return { body, counts: { ok: 0, warn: 0, bad: 0, unknown: 0 } };
   }
 
-  function cell(c) {
+  /** Why a red cell is red: a known gap of the paper (with its note), or not one. */
+  function why(varied, c) {
+    const gap = knownGap(varied, c.output, c.statistic);
+    if (gap) {
+      return h('span', { class: 'why', title: gap.reason, 'data-gap': gap.anchor }, `${gap.note} · `, notesLink(gap.anchor, 'why'));
+    }
+    return h('span', { class: 'why', 'data-gap': 'none' },
+      'not a known gap: |Δ| > 3 by chance is rare (about 1 cell in 370); try another seed or a larger N · ', notesLink('v-table2', 'notes'));
+  }
+
+  function cell(c, varied) {
     const cls = deviationClass(c.deviation);
+    const title = varied === 'none'
+      ? 'no sampling in this row: Δ = (computed − printed)/u, u the paper\'s rounding; |Δ| ≤ 1.7 means the computed value has the printed digits'
+      : 'Δ = (computed − printed)/√(2·SE² + u²): the deviation in combined standard uncertainties';
     const td = h('td', { class: `cell ${cls}`, 'data-output': c.output, 'data-stat': c.statistic },
       h('span', { class: 'computed' }, sig(c.computed, 5)),
       h('span', { class: 'se' }, c.se === null || c.se === undefined ? '' : `± ${sig(c.se, 2)}`),
       h('span', { class: 'paper' }, `paper ${paperStyle(c.printed)}`),
       c.deviation === null || c.deviation === undefined
         ? h('span', { class: 'badge unknown', title: 'the paper\'s units for this column are garbled; no deviation is computed' }, 'units unknown')
-        : h('span', { class: `badge ${cls}`, title: 'deviation in combined standard uncertainties' }, `${MARK[cls]} Δ ${signed(c.deviation)}`));
+        : h('span', { class: `badge ${cls}`, title }, `${MARK[cls]} Δ ${signed(c.deviation)}`),
+      cls === 'bad' ? why(varied, c) : null);
     return { td, cls };
   }
 
   function addRow(table, cmp, cells) {
     const tr = h('tr', { 'data-varied': cmp.varied }, h('th', { scope: 'row' }, rowTitle(cmp.varied)));
     for (const c of cells) {
-      const { td, cls } = cell(c);
+      const { td, cls } = cell(c, cmp.varied);
       table.counts[cls] += 1;
       tr.append(td);
     }

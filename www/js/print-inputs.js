@@ -1,0 +1,35 @@
+// The inputs of the run shown, for the printed Calculator (hidden on
+// screen): a printout of the results carries what they were computed from.
+
+import { h, replace, symbol } from './dom.js';
+import { exact, int } from './format.js';
+
+const TWO_PI = 2 * Math.PI; // rad/s -> Hz, a unit conversion for display
+
+/**
+ * Fill `container` with the inputs of `cfg` (a complete config), or empty it.
+ * @param params  parameterInfo()
+ */
+export function renderPrintInputs(container, cfg, params, { title = 'Inputs of the results shown' } = {}) {
+  if (!cfg) {
+    replace(container);
+    return;
+  }
+  const hz = (rad) => Number((rad / TWO_PI).toPrecision(12));
+  const rows = params.map((p) => {
+    const e = cfg.parameters[p.key];
+    return h('tr', {}, h('th', { scope: 'row' }, symbol(p.symbol)), h('td', {}, p.label), h('td', { class: 'num' }, exact(e.mean)), h('td', { class: 'num' }, exact(e.cov)), h('td', {}, p.unit));
+  });
+  const [lo, hi] = cfg.band_rad_s;
+  replace(container,
+    h('h3', {}, title),
+    h('div', { class: 'print-columns' },
+      h('table', { class: 'summary compact' },
+        h('thead', {}, h('tr', {}, ['', 'parameter', 'mean', 'CoV n', 'unit'].map((t) => h('th', { scope: 'col' }, t)))),
+        h('tbody', {}, rows)),
+      h('table', { class: 'summary compact' }, h('tbody', {},
+        [['Roughness A_b', `${exact(cfg.road.a_b)} m`], ['Speed v', `${exact(cfg.road.speed)} m/s`],
+          ['Band', `${hz(lo)}–${hz(hi)} Hz (${Number(lo.toPrecision(6))}–${Number(hi.toPrecision(6))} rad/s)`],
+          ['Method', cfg.method], ['Samples N', int(cfg.samples)], ['Seed', String(cfg.seed)], ['Distribution', 'normal, redrawn when ≤ 0']]
+          .map(([k, v]) => h('tr', {}, h('th', { scope: 'row' }, k), h('td', {}, v)))))));
+}

@@ -1,0 +1,88 @@
+// Errors in the user's words: the field's label as the form shows it, the
+// value as it was typed (in Hz where the form asks for Hz), and the core's
+// rule in plain words. The core's own message stays the CLI's; the page
+// composes its text from the error's parts ({kind, field, value, rule}),
+// never by reading the message back.
+
+import { int } from './format.js';
+
+const TWO_PI = 2 * Math.PI; // rad/s -> Hz, a unit conversion for display
+
+const capital = (t) => t.charAt(0).toUpperCase() + t.slice(1);
+
+/**
+ * The label of a config field path, as the form names it: "Body mass, mean",
+ * "Rear suspension damping, CoV n", "Speed v", "Band", "Samples N".
+ * @param params  parameterInfo() of the core
+ */
+export function fieldLabel(field, params) {
+  const m = /^parameters\.(\w+)(?:\.(mean|cov|distribution))?$/.exec(field);
+  if (m) {
+    const p = params.find((q) => q.key === m[1]);
+    const name = p ? capital(p.label) : m[1];
+    return m[2] === 'cov' ? `${name}, CoV n` : m[2] === 'mean' ? `${name}, mean` : name;
+  }
+  if (field === 'road.a_b') return 'Roughness A_b';
+  if (field === 'road.speed') return 'Speed v';
+  if (field === 'road') return 'Road';
+  if (field.startsWith('band_rad_s')) return 'Band';
+  if (field === 'samples') return 'Samples N';
+  if (field === 'seed') return 'Seed';
+  if (field === 'method') return 'Response method';
+  if (field === 'n for all') return 'n for all';
+  return 'Inputs';
+}
+
+/** A number of a core rule ("1e2", "1.0e-12") as the page writes numbers: 100, 1e-12. */
+function plain(text) {
+  const x = Number(text);
+  if (!Number.isFinite(x)) return text;
+  if (Number.isInteger(x) && Math.abs(x) >= 1000 && Math.abs(x) < 1e15) return int(x);
+  return String(x);
+}
+
+/** A rad/s figure of a rule in Hz, for the band (two significant digits). */
+const hz = (rad) => String(Number((Number(rad) / TWO_PI).toPrecision(2)));
+
+/** The core's rule for `field`, in plain words (the rules the core states; any other as it is). */
+export function ruleWords(field, rule) {
+  const r = String(rule || '');
+  if (r === 'must be in [0, 1)') return 'must be at least 0 and below 1 (0.1 is 10 %)';
+  if (r === 'must be finite and > 0') return 'must be a number above 0';
+  let m = /^must lie within \[(\S+), (\S+)\] (.+?)( \(supported range\))?$/.exec(r);
+  if (m) return `must be between ${plain(m[1])} and ${plain(m[2])} ${m[3]}${m[4] ? ' (the range halfcar supports)' : ''}`;
+  m = /^must be an integer from (\d+) to (\d+)/.exec(r);
+  if (m) return `must be a whole number from ${int(Number(m[1]))} to ${int(Number(m[2]))}`;
+  if (field.startsWith('band_rad_s')) {
+    if (/^the lower edge must be > 0/.test(r)) return 'the lower edge must be above 0 Hz (the displacement mean squares grow without limit towards 0)';
+    if (r === 'both edges must be finite numbers') return 'both edges must be numbers';
+    m = /^edges must lie within \[(\S+), (\S+)\] rad\/s$/.exec(r);
+    if (m) return `the edges must lie between ${hz(m[1])} and ${hz(m[2])} Hz`;
+  }
+  return r;
+}
+
+/**
+ * The text of an error at its field.
+ * @param e       {kind, field, value, rule, message} (a core error's parts), or a form error
+ *                {field, local: 'empty' | 'number' | 'whole' | 'comma', text}
+ * @param o.params  parameterInfo()
+ * @param o.typed   (field) => what the form shows for it ("100 Hz to 80 Hz", "1.5", "12abc"), or undefined
+ */
+export function errorText(e, { params, typed = () => undefined }) {
+  const label = fieldLabel(e.field || '', params);
+  if (e.local) {
+    const t = String(e.text);
+    const shown = t.length > 40 ? `${t.slice(0, 40)}…` : t;
+    if (e.local === 'empty') return `${label}: empty — enter a number`;
+    if (e.local === 'comma') return `${label}: “${shown}” is not a number — write decimals with a point (${t.replace(',', '.')})`;
+    return `${label}: “${shown}” is not ${e.local === 'whole' ? 'a whole number' : 'a number'}`;
+  }
+  if (e.kind === 'invalid') {
+    const value = typed(e.field);
+    const v = value === undefined ? e.value : value;
+    return `${label}${v === undefined || v === null || v === '' ? '' : `: ${v}`} — ${ruleWords(e.field || '', e.rule)}`;
+  }
+  // A parse error of the form's own document, a numerical or an internal failure: the core's words.
+  return e.message || String(e.rule || '');
+}
