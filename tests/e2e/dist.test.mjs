@@ -293,7 +293,8 @@ function checkPdf(pdf, { format, charts }) {
   assert.ok(withCharts >= 2, `${format}: the histograms are drawn on ${withCharts} pages (${ink.map((p) => p.bars)})`);
   const text = execFileSync('pdftotext', ['-layout', pdf, '-'], { encoding: 'utf8' });
   assert.match(text, /Distributions/);
-  for (const key of charts) assert.ok(text.includes(`${key} —`), `${format}: the caption of ${key}`);
+  // Captions give the output's name with its code name small beside it.
+  for (const key of charts) assert.ok(text.includes(key), `${format}: the caption of ${key}`);
   return pages;
 }
 
@@ -380,7 +381,9 @@ test('single-file reports: page = CLI numbers, import reproduces, renders withou
       p.on('requestfailed', (r) => failed.push(r.url()));
       p.on('console', (m) => { if (m.type() === 'error') failed.push(m.text()); });
       await p.goto(pathToFileURL(path).href);
-      assert.equal(await p.locator('svg').count(), charts.length, 'a histogram per output');
+      assert.equal(await p.locator('svg[aria-label^="histogram of"]').count(), charts.length, 'a histogram per output');
+      assert.equal(await p.locator('svg[aria-label^="Mode "]').count(), 4, 'the mode shapes');
+      assert.equal(await p.locator('svg[aria-label^="power spectral density of"]').count(), 12, 'a PSD per response');
       assert.equal(await p.locator('figure svg rect').count() > charts.length * 10, true, 'the bars are drawn');
       assert.match(await p.textContent('h1'), /Monte-Carlo report/);
       assert.equal(await p.locator('section h2', { hasText: 'Inputs' }).count(), 1);
@@ -410,6 +413,36 @@ test('single-file reports: page = CLI numbers, import reproduces, renders withou
     const scripts = [...html.matchAll(/<script\b[^>]*>/gi)].map((m) => m[0]);
     assert.deepEqual(scripts, ['<script type="application/json" id="halfcar-data">']);
   }
+});
+
+test('the single file as a workbench: two designs compared, results restored from a file, the validation notes opened in place', async () => {
+  const { page, errors } = await openDist();
+  const a = smallConfig({ samples: 1500, seed: 3 });
+  const runA = await page.evaluate((c) => window.halfcar.run(c, { workers: 2 }), a);
+  await page.click('#pin-baseline');
+  const b = { ...a, parameters: { ...a.parameters, cs2: { mean: 1500, cov: 0.1 } } };
+  const runB = await page.evaluate((c) => window.halfcar.run(c, { workers: 2 }), b);
+  assert.deepStrictEqual(runB, cliRun(b));
+  await page.waitForSelector('#compare-table');
+  assert.match(await page.textContent('#compare-changed-list'), /Rear suspension damping, mean: 1000 N s\/m → 1500 N s\/m/);
+  const diff = await page.textContent('#compare-table td[data-key="rear_wheel"][data-cmp="difference"]');
+  assert.ok(Math.abs(Number(diff.replace('−', '-')) - (runB.outputs.rear_wheel.mean - runA.outputs.rear_wheel.mean)) <= 1e-3 * Math.abs(runA.outputs.rear_wheel.mean), diff);
+  // A results file restores its results in the single file too.
+  await page.click('#drop-baseline');
+  await page.setInputFiles('#import-file', { name: 'a.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(runA)) });
+  await page.waitForFunction(() => /Restored from a\.json/.test(document.querySelector('#results-status').textContent));
+  assert.deepStrictEqual(JSON.parse(decodeURIComponent(await page.evaluate(() => location.hash.slice('#config='.length)))), runA.config);
+  // The study's reasons link into the notes embedded in the file: opened, no navigation.
+  await page.click('#tab-study');
+  await page.evaluate(() => window.halfcar.study({ samples: 1000, seed: 1 }, { workers: 2 }));
+  const url = page.url();
+  await page.click('#table2-table tr[data-varied="ms"] td[data-output="omega_1"][data-stat="std"] .why button');
+  assert.equal(await page.evaluate(() => document.querySelector('details.offline-doc[data-page="validation.html"]').open), true);
+  assert.equal(page.url(), url, 'the page stays (its study and run with it)');
+  assert.equal(await page.locator('#v-table2-omega1').count(), 1);
+  assert.deepStrictEqual(await cspViolations(page), []);
+  assert.deepEqual(errors, []);
+  await page.close();
 });
 
 // ---- nothing outside the files ---------------------------------------------------------------

@@ -1,7 +1,7 @@
 // The inputs of the run shown, for the printed Calculator (hidden on
 // screen): a printout of the results carries what they were computed from.
 
-import { h, replace, symbol } from './dom.js';
+import { h, replace, symbol, rich } from './dom.js';
 import { exact, int } from './format.js';
 
 const TWO_PI = 2 * Math.PI; // rad/s -> Hz, a unit conversion for display
@@ -31,5 +31,5 @@ export function renderPrintInputs(container, cfg, params, { title = 'Inputs of t
         [['Roughness A_b', `${exact(cfg.road.a_b)} m`], ['Speed v', `${exact(cfg.road.speed)} m/s`],
           ['Band', `${hz(lo)}–${hz(hi)} Hz (${Number(lo.toPrecision(6))}–${Number(hi.toPrecision(6))} rad/s)`],
           ['Method', cfg.method], ['Samples N', int(cfg.samples)], ['Seed', String(cfg.seed)], ['Distribution', 'normal, redrawn when ≤ 0']]
-          .map(([k, v]) => h('tr', {}, h('th', { scope: 'row' }, k), h('td', {}, v)))))));
+          .map(([k, v]) => h('tr', {}, h('th', { scope: 'row' }, rich(k)), h('td', {}, v)))))));
 }

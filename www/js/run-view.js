@@ -183,7 +183,7 @@ export function createRunView({ bindings, pool, notice, boundsFor, onShown = () 
       job.finished = true;
       const summary = drawJob(job) || job.acc.summary();
       job.summary = summary;
-      if (lastComplete && lastComplete !== job) lastComplete.acc.free();
+      if (lastComplete && lastComplete !== job && lastComplete.acc) lastComplete.acc.free();
       lastComplete = job;
       const secs = (performance.now() - job.t0) / 1000;
       controls.finish(`Done: ${int(job.cfg.samples)} samples in ${duration(secs)} (${int(job.cfg.samples / Math.max(secs, 1e-3))} samples/s).`);

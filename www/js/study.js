@@ -85,7 +85,7 @@ export function createStudyView({ bindings, pool, baseConfig, workers }) {
   function rowTitle(varied) {
     if (varied === 'none') {
       return ['n = 0 ', h('span', { class: 'help' }, '(mean vehicle)'),
-        h('span', { class: 'row-note' }, 'no sampling: Δ counts only the paper\'s rounding (|Δ| ≤ 1.7: the same printed digits)')];
+        h('span', { class: 'row-note' }, 'no sampling: Δ counts only the paper\'s rounding (|Δ| ≤ 1.7: its printed digits)')];
     }
     if (varied === 'all') return ['n = 0.1 ', h('span', { class: 'help' }, '(all twelve)')];
     const p = params.get(varied);
