@@ -206,3 +206,56 @@ fn interval_k_is_not_coerced() {
         assert_eq!(String::from(js_sys::Error::from(e).message()), shown);
     }
 }
+
+/// The workbench's bindings: a run's summary read back and compared
+/// (compareRuns), the changed inputs (configChanges), a results document's
+/// results restored or refused with the field named (importRun).
+#[wasm_bindgen_test]
+fn runs_are_compared_and_results_restored_through_the_bindings() {
+    let run = |text: &str| {
+        let mut acc = halfcar::wasm::Accumulator::new(js_sys::JSON::parse(text).unwrap()).unwrap();
+        for b in 0..acc.n_batches() {
+            acc.compute_batch(b).unwrap();
+        }
+        acc.summary().unwrap()
+    };
+    let a = run(r#"{"parameters":{"cs2":{"cov":0.1}},"samples":1200,"seed":3}"#);
+    let b = run(r#"{"parameters":{"cs2":{"mean":1500,"cov":0.1}},"samples":1200,"seed":3}"#);
+    let c = halfcar::wasm::compare_runs(a.clone(), b.clone()).unwrap();
+    let c: serde_json::Value = serde_wasm_bindgen::from_value(c).unwrap();
+    assert_eq!(c["changed"][0]["field"], "parameters.cs2.mean");
+    assert_eq!(
+        (c["changed"][0]["baseline"].as_f64(), c["changed"][0]["current"].as_f64()),
+        (Some(1000.0), Some(1500.0))
+    );
+    let (x, y): (serde_json::Value, serde_json::Value) =
+        (serde_wasm_bindgen::from_value(a.clone()).unwrap(), serde_wasm_bindgen::from_value(b.clone()).unwrap());
+    let m = &c["outputs"]["rear_wheel"]["mean"];
+    let (xm, ym) =
+        (x["outputs"]["rear_wheel"]["mean"].as_f64().unwrap(), y["outputs"]["rear_wheel"]["mean"].as_f64().unwrap());
+    assert_eq!(m["difference"].as_f64().unwrap(), ym - xm);
+    let se = (x["outputs"]["rear_wheel"]["se_mean"].as_f64().unwrap().powi(2)
+        + y["outputs"]["rear_wheel"]["se_mean"].as_f64().unwrap().powi(2))
+    .sqrt();
+    assert_eq!(m["z"].as_f64().unwrap(), (ym - xm) / se);
+    // A results document: restored as it was written; altered numbers are refused naming the field.
+    let text: String = js_sys::JSON::stringify(&a).unwrap().into();
+    let r: serde_json::Value = serde_wasm_bindgen::from_value(halfcar::wasm::import_run(&text).unwrap()).unwrap();
+    assert_eq!((r["source"].as_str(), &r["run"], &r["run_error"]), (Some("results"), &x, &serde_json::Value::Null));
+    let bad = text.replacen("\"se_mean\":", "\"se_mean\":1e-9,\"x\":", 1);
+    let r: serde_json::Value = serde_wasm_bindgen::from_value(halfcar::wasm::import_run(&bad).unwrap()).unwrap();
+    assert!(r["run"].is_null() && r["run_error"]["message"].as_str().unwrap().contains("unknown field `x`"), "{r}");
+    let err = halfcar::wasm::compare_runs(a, js_sys::JSON::parse(r#"{"version":"0"}"#).unwrap()).err().unwrap();
+    assert_eq!(prop(&err, "field").as_string().as_deref(), Some("current.version"));
+    let ch = halfcar::wasm::config_changes(
+        js_sys::JSON::parse("{}").unwrap(),
+        js_sys::JSON::parse(r#"{"seed":5}"#).unwrap(),
+    )
+    .unwrap();
+    let ch: serde_json::Value = serde_wasm_bindgen::from_value(ch).unwrap();
+    assert_eq!(ch.as_array().map(Vec::len), Some(1));
+    assert_eq!(
+        (ch[0]["field"].as_str(), ch[0]["baseline"].as_f64(), ch[0]["current"].as_f64()),
+        (Some("seed"), Some(1.0), Some(5.0))
+    );
+}

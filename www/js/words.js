@@ -41,8 +41,15 @@ function plain(text) {
   return String(x);
 }
 
-/** A rad/s figure of a rule in Hz, for the band (two significant digits). */
-const hz = (rad) => String(Number((Number(rad) / TWO_PI).toPrecision(2)));
+/** A rad/s figure of a rule in Hz, for the band (two significant digits: 1.6e-7, 0.5, 1.6e6). */
+function hz(rad) {
+  const x = Number((Number(rad) / TWO_PI).toPrecision(2));
+  if (x !== 0 && (Math.abs(x) >= 1e4 || Math.abs(x) < 1e-3)) {
+    const [m, e] = x.toExponential().split('e');
+    return `${m}e${Number(e)}`;
+  }
+  return String(x);
+}
 
 /** The core's rule for `field`, in plain words (the rules the core states; any other as it is). */
 export function ruleWords(field, rule) {

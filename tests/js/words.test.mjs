@@ -1,0 +1,74 @@
+// The form's words without a browser: errors composed from a core error's
+// parts (the field's label, the value as typed, the rule in plain words),
+// numbers typed with a decimal point or, where the language writes one, a
+// decimal comma, and the compact numbers of the results tables.
+
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { errorText, fieldLabel, ruleWords } from '../../www/js/words.js';
+import { parseNumber, localeDecimalComma } from '../../www/js/state.js';
+import { compact, percentText, signedCompact } from '../../www/js/format.js';
+
+const params = [
+  { key: 'ms', label: 'body mass', unit: 'kg' },
+  { key: 'cs2', label: 'rear suspension damping', unit: 'N s/m' },
+];
+
+test('labels are the form\'s, not field paths', () => {
+  assert.equal(fieldLabel('parameters.cs2.mean', params), 'Rear suspension damping, mean');
+  assert.equal(fieldLabel('parameters.ms.cov', params), 'Body mass, CoV n');
+  assert.equal(fieldLabel('band_rad_s', params), 'Band');
+  assert.equal(fieldLabel('samples', params), 'Samples N');
+  assert.equal(fieldLabel('road.speed', params), 'Speed v');
+});
+
+test('an error of the core in the user\'s words and units', () => {
+  const band = { kind: 'invalid', field: 'band_rad_s', value: '[628.3185307179587, 502.6548245743669]', rule: 'the lower edge must be below the upper edge' };
+  assert.equal(errorText(band, { params, typed: () => 'from 100 Hz to 80 Hz' }), 'Band: from 100 Hz to 80 Hz — the lower edge must be below the upper edge');
+  const range = { kind: 'invalid', field: 'parameters.cs2.mean', value: '1e9', rule: 'must lie within [1e1, 1e6] N s/m (supported range)' };
+  assert.equal(errorText(range, { params, typed: () => '1e9 N s/m' }), 'Rear suspension damping, mean: 1e9 N s/m — must be between 10 and 1\u202f000\u202f000 N s/m (the range halfcar supports)');
+  // Without the typed text, the core's value.
+  assert.equal(errorText({ kind: 'invalid', field: 'parameters.ms.cov', value: '1.5', rule: 'must be in [0, 1)' }, { params }), 'Body mass, CoV n: 1.5 — must be at least 0 and below 1 (0.1 is 10 %)');
+  assert.equal(ruleWords('band_rad_s', 'edges must lie within [1e-6, 1e7] rad/s'), 'the edges must lie between 1.6e-7 and 1.6e6 Hz');
+  assert.equal(ruleWords('samples', 'must be an integer from 1 to 10000000'), 'must be a whole number from 1 to 10\u202f000\u202f000');
+  // A numerical failure keeps the core's message.
+  assert.equal(errorText({ kind: 'numerical', field: '', rule: 'r', message: 'mean vehicle: r (outside the supported range)' }, { params }), 'mean vehicle: r (outside the supported range)');
+});
+
+test('the form\'s own errors: empty, not a number, a decimal comma', () => {
+  assert.equal(errorText({ field: 'parameters.ms.mean', local: 'empty', text: '' }, { params }), 'Body mass, mean: empty — enter a number');
+  assert.equal(errorText({ field: 'parameters.cs2.mean', local: 'number', text: 'abc' }, { params }), 'Rear suspension damping, mean: “abc” is not a number');
+  assert.equal(errorText({ field: 'samples', local: 'whole', text: '12abc' }, { params }), 'Samples N: “12abc” is not a whole number');
+  assert.equal(errorText({ field: 'parameters.ms.cov', local: 'comma', text: '0,2' }, { params }), 'Body mass, CoV n: “0,2” is not a number — write decimals with a point (0.2)');
+  const long = 'x'.repeat(100);
+  assert.ok(errorText({ field: 'seed', local: 'number', text: long }, { params }).length < 80);
+});
+
+test('numbers typed: a point always; a comma where the language writes decimals with one', () => {
+  assert.deepEqual(parseNumber(' 1.5 ', { comma: false }), { value: 1.5 });
+  assert.deepEqual(parseNumber('1,5', { comma: false }), { error: 'comma' });
+  assert.deepEqual(parseNumber('1,5', { comma: true }), { value: 1.5 });
+  assert.deepEqual(parseNumber('-2,5e-3', { comma: true }), { value: -0.0025 });
+  assert.deepEqual(parseNumber('1,5', { comma: true }).value, parseNumber('1.5', { comma: true }).value);
+  for (const bad of ['1,2,3', '1.2,3', '0x10', 'Infinity', 'NaN', '1e', ',', 'abc']) {
+    assert.equal(parseNumber(bad, { comma: true }).value, undefined, bad);
+  }
+  assert.deepEqual(parseNumber('', { comma: true }), { error: 'empty' });
+  assert.equal(localeDecimalComma('de-DE'), true);
+  assert.equal(localeDecimalComma('fr-FR'), true);
+  assert.equal(localeDecimalComma('en-US'), false);
+});
+
+test('compact numbers: four significant digits, exponent form outside [0.01, 1e5)', () => {
+  assert.equal(compact(0.0017107), '1.711e-3');
+  assert.equal(compact(4.6434), '4.643');
+  assert.equal(compact(0.078069), '0.07807');
+  assert.equal(compact(8652000), '8.652e6');
+  assert.equal(compact(0), '0');
+  assert.equal(compact(null), '—');
+  assert.equal(signedCompact(-2.3349e-4), '−2.335e-4');
+  assert.equal(signedCompact(0.5), '+0.5000');
+  assert.equal(percentText(25.000000000001), '+25.0 %');
+  assert.equal(percentText(-0.0013888), '−0.0014 %');
+  assert.equal(percentText(null), '—');
+});
