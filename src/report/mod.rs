@@ -611,8 +611,8 @@ fn comparison_tables(c: &Comparison, same_seed: bool, infos: &[OutputInfo]) -> S
     let mut h = String::from(
         "<section class=\"compare\"><h2>Results beside the baseline</h2><p class=\"note\">Δ = this run − baseline; \
          % of the baseline; ratio = this run / baseline; Δ/SE: the difference in standard errors \
-         Δ/√(se<sub>b</sub>² + se²), as for two independent runs. |Δ/SE| &gt; 2 is unlikely to be sampling noise \
-         alone; below it the difference may be chance.",
+         Δ/√(se<sub>b</sub>² + se²), as for two independent runs. |Δ/SE| &gt; 2 (the shaded rows) is unlikely to be \
+         sampling noise alone; below it the difference may be chance.",
     );
     if same_seed {
         h.push_str(

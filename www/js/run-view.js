@@ -285,7 +285,7 @@ export function createRunView({ bindings, pool, notice, boundsFor, onShown = () 
     progress.max = 1;
     progress.value = 0;
     controls.say('Ready.');
-    resultsStatus.textContent = `Restored from ${from} (not computed again): N = ${int(cfg.samples)}, seed ${cfg.seed}, ${cfg.method} method, band ${cfg.band_rad_s.map((x) => Number(x.toPrecision(6))).join('–')} rad/s. Histograms and the samples need the samples: Run gives them (the same numbers).`;
+    resultsStatus.textContent = `Restored from ${from} (not computed again): N = ${int(cfg.samples)}, seed ${cfg.seed}, ${cfg.method} method, band ${cfg.band_rad_s.map((x) => Number(x.toPrecision(6))).join('–')} rad/s. Histograms and the samples CSV need the samples: Run computes them (the same numbers, same seed).`;
     setExports(false);
     byId('export-json').disabled = false;
     computePsd(job);
