@@ -267,7 +267,7 @@ impl Quantity {
                 (format!("zeta_exact_{n}"), format!("true damping ratio ζ{n} (exact)"), "–".into(), "damped_mode")
             }
         };
-        OutputInfo { key, label, unit, group }
+        OutputInfo { key, label, unit, group, of: None }
     }
 }
 
@@ -294,8 +294,12 @@ pub struct OutputInfo {
     pub label: String,
     /// Unit.
     pub unit: String,
-    /// `frequency`, `damping`, `mean_square` or `damped_mode`.
+    /// `frequency`, `damping`, `mean_square`, `damped_mode`, or `rms`.
     pub group: &'static str,
+    /// For an r.m.s.: the mean-square output it is the root of (its key in
+    /// [`RunSummary::rms`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub of: Option<String>,
 }
 
 /// Output columns of a run with `method`, in column order: ω₁…ω₄ (rad/s),
@@ -310,18 +314,19 @@ pub fn outputs(method: Method) -> Vec<OutputInfo> {
 }
 
 /// The r.m.s. √(mean square) of each mean-square output, as
-/// [`RunSummary::rms`] gives them: keyed like the mean square (`body`, …),
-/// group `rms`, in m, rad, N, m/s², rad/s².
+/// [`RunSummary::rms`] gives them (under the mean square's key, `of`):
+/// keys `body_rms`, …, group `rms`, in m, rad, N, m/s², rad/s².
 pub fn rms_outputs() -> Vec<OutputInfo> {
     Response::ALL
         .iter()
         .map(|r| {
             let i = r.info();
             OutputInfo {
-                key: i.key.into(),
+                key: format!("{}_rms", i.key),
                 label: format!("r.m.s. of {}", i.label),
                 unit: i.rms_unit.into(),
                 group: "rms",
+                of: Some(i.key.into()),
             }
         })
         .collect()
@@ -517,8 +522,10 @@ struct KeptCache {
     histograms: BTreeMap<(usize, usize), (usize, Histogram)>,
 }
 
-/// Results of a run, in the shape printed by `halfcar run`.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+/// Results of a run, in the shape printed by `halfcar run` (read back
+/// strictly by [`crate::output::RunOutput::from_document`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct RunSummary {
     /// Samples merged so far (N when the run is complete).
     pub samples: u64,

@@ -6,7 +6,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFile } from 'node:fs/promises';
-import { useServerAndBrowser, openPage, cliRun, cliPaper, artifact, matchesDisplay, smallConfig } from './helpers.mjs';
+import { useServerAndBrowser, openPage, cliRun, cliMean, cliPaper, artifact, matchesDisplay, smallConfig } from './helpers.mjs';
 
 let server;
 let browser;
@@ -88,11 +88,11 @@ test('a run through the form shows the CLI numbers (within display rounding)', a
   await page.click('#run');
   await page.waitForFunction(() => /^Done/.test(document.querySelector('#progress-text').textContent), null, { timeout: 60000 });
   const cli = cliRun(shown);
-  const cells = await page.$$eval('#summary-table td[data-key]', (tds) => tds.map((td) => [td.dataset.key, td.dataset.stat, td.textContent]));
+  const cells = await page.$$eval('#summary-table tbody:not([data-group="rms"]) td[data-key]', (tds) => tds.map((td) => [td.dataset.key, td.dataset.stat, td.textContent]));
   assert.equal(cells.length, Object.keys(cli.outputs).length * 7, 'every output of the exact method is in the table');
   for (const [key, stat, text] of cells) {
     const want = cli.outputs[key][stat];
-    assert.ok(matchesDisplay(text, want), `${key}.${stat}: shown ${text}, CLI ${want}`);
+    assert.ok(matchesDisplay(text, want, 4), `${key}.${stat}: shown ${text}, CLI ${want}`);
   }
   assert.equal(await page.locator('#summary-table tbody[data-group="damped_mode"]').count(), 1);
   assert.deepEqual(errors, []);
@@ -223,9 +223,9 @@ test('consecutive runs reuse the histogram plots and tables (same outputs) and s
   assert.match(await page.textContent('#psd-note'), /over the first 500 samples/, 'this run\'s PSDs');
   assert.equal(await page.evaluate((el) => el.isConnected, firstCanvas), true, 'the same plot instances, not rebuilt');
   assert.deepEqual(await page.evaluate(([s, f]) => [s.isConnected, f.isConnected], firstTables), [true, true], 'the same tables');
-  const cells = await page.$$eval('#summary-table td[data-key]', (tds) => tds.map((td) => [td.dataset.key, td.dataset.stat, td.textContent]));
+  const cells = await page.$$eval('#summary-table tbody:not([data-group="rms"]) td[data-key]', (tds) => tds.map((td) => [td.dataset.key, td.dataset.stat, td.textContent]));
   assert.equal(cells.length, Object.keys(cli.outputs).length * 7);
-  for (const [key, stat, text] of cells) assert.ok(matchesDisplay(text, cli.outputs[key][stat]), `${key}.${stat}: shown ${text}, CLI ${cli.outputs[key][stat]}`);
+  for (const [key, stat, text] of cells) assert.ok(matchesDisplay(text, cli.outputs[key][stat], 4), `${key}.${stat}: shown ${text}, CLI ${cli.outputs[key][stat]}`);
   const mc = await page.$$eval('#fosm-table td[data-mc-key]', (tds) => tds.map((td) => [td.dataset.mcKey, td.dataset.mcStat, td.textContent]));
   for (const [key, stat, text] of mc) assert.ok(matchesDisplay(text, cli.outputs[key][stat]), `FOSM table, MC ${key}.${stat}: shown ${text}`);
   assert.equal(await page.locator('#histograms canvas').count(), 20);
@@ -272,6 +272,31 @@ test('a screenshot of the results', async () => {
     await page.waitForFunction(() => document.querySelector('#samples').value === '10000');
     assert.match(await page.textContent('#notices'), /the config of a report/);
   }
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test('every mean square also as r.m.s. (the CLI\'s rms), and the band\'s effect in numbers', async () => {
+  const { page, errors } = await openPage(browser.context, server.url);
+  const cfg = smallConfig({ samples: 800, seed: 11 });
+  const got = await page.evaluate((c) => window.halfcar.run(c, { workers: 2 }), cfg);
+  const cli = cliRun(cfg);
+  assert.deepStrictEqual(got.rms, cli.rms);
+  assert.equal(await page.locator('#summary-table tbody[data-group="rms"] tr[data-key]').count(), 12);
+  for (const [key, stats] of Object.entries(cli.rms)) {
+    for (const stat of ['mean', 'std', 'p50']) {
+      const shown = await page.textContent(`#summary-table td[data-key="${key}_rms"][data-stat="${stat}"]`);
+      assert.ok(matchesDisplay(shown, stats[stat], 4), `${key} r.m.s. ${stat}: ${shown} vs ${stats[stat]}`);
+    }
+  }
+  // The band's effect, from the core's mean vehicle of this run.
+  await page.waitForSelector('#band-effect:not([hidden])');
+  const text = await page.textContent('#band-effect');
+  const mean = cliMean(cfg);
+  const ratio = (key) => Number(mean.band_effect.ratio[key].toPrecision(4));
+  assert.match(text, /lower edge halved \(0\.500 → 0\.250 Hz\)/);
+  assert.ok(text.includes(`×${ratio('body').toPrecision(4)} (body bounce)`), text);
+  assert.ok(mean.band_effect.ratio.body > 1.1 && Math.abs(mean.band_effect.ratio.front_tyre_load - 1) < 0.01);
   assert.deepEqual(errors, []);
   await page.close();
 });

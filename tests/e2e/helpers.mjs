@@ -122,6 +122,19 @@ export function cliRun(config) {
   }
 }
 
+/** `halfcar mean --config FILE` for `config`. */
+export function cliMean(config) {
+  const cli = ensureCli();
+  const dir = mkdtempSync(join(tmpdir(), 'halfcar-cfg-'));
+  const file = join(dir, 'config.json');
+  writeFileSync(file, JSON.stringify(config));
+  try {
+    return JSON.parse(execFileSync(cli, ['mean', '--config', file], { encoding: 'utf8', maxBuffer: 64 << 20 }));
+  } finally {
+    rmSync(dir, { recursive: true, force: true });
+  }
+}
+
 /** `halfcar paper --json …`. */
 export function cliPaper(args) {
   const cli = ensureCli();

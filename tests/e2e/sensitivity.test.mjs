@@ -95,7 +95,7 @@ test('the FOSM table of the Calculator equals the core\'s fosm, beside the Monte
   assert.equal(mcCells.length, 20 * 2);
   for (const [key, stat, text] of mcCells) assert.ok(matchesDisplay(text, summary.outputs[key][stat]), `MC ${key}.${stat}`);
   // The summary table is unchanged (7 cells per output).
-  assert.equal(await page.locator('#summary-table td[data-key]').count(), 20 * 7);
+  assert.equal(await page.locator('#summary-table tbody:not([data-group="rms"]) td[data-key]').count(), 20 * 7);
   assert.deepEqual(errors, []);
   await page.close();
 });

@@ -12,7 +12,7 @@
 // task before the exact summary is read, which then costs only the moments.
 
 import { byId, h, framePainter } from './dom.js';
-import { int, duration, message as messageOf } from './format.js';
+import { int, sig, duration, message as messageOf } from './format.js';
 import { createHistogramGrid, createPsdPlot, yieldToPage } from './plots.js';
 import { createSummaryTable, runNotes } from './results.js';
 import { createFosmTable, fosmContainer } from './fosm.js';
@@ -34,9 +34,17 @@ const sameOutputs = (a, b) => a.length === b.length && a.every((o, i) => o.key =
  * @param o.pool       the worker pool
  * @param o.notice     (level, text) => void
  * @param o.boundsFor  (cfg) => {k, result} of the interval bounds computed for these inputs, or null
- * @returns {{run(config, {workers}): Promise, showBounds(): void, completed: object|null}}
+ * @param o.onShown    ({cfg, summary, running, complete, restored}) => void: what the results show changed
+ *                     (a run started, completed, ended early, or results were restored)
+ * @param o.onBusy     (busy) => void: a run started (true) or ended (false)
+ * @returns {{run(config, {workers}): Promise, restore(run, {from}): void, showBounds(): void,
+ *            completed: object|null, shown: object|null, histograms(): Map, psd: object|null}}
  */
-export function createRunView({ bindings, pool, notice, boundsFor }) {
+export function createRunView({ bindings, pool, notice, boundsFor, onShown = () => {}, onBusy = () => {} }) {
+  /** The r.m.s. of the mean squares (rows of the summary table, not columns of a run). */
+  const rmsInfo = bindings.rmsInfo();
+  /** The summary table's rows for a run's outputs: with each mean square's r.m.s. */
+  const tableOutputs = (outputs) => (outputs.some((o) => o.group === 'mean_square') ? [...outputs, ...rmsInfo] : outputs);
   const keepCap = bindings.keepCap();
   const responses = bindings.responseInfo();
   const progress = byId('progress');
@@ -56,8 +64,15 @@ export function createRunView({ bindings, pool, notice, boundsFor }) {
   let jobSeq = 0;
   const psdPlot = createPsdPlot(byId('psd-plot'));
   let psdData = null;
+  let baselineShown = null; // the pinned baseline's {hists, psd}, drawn dashed
   const psdSelect = byId('psd-response');
   for (const r of responses) psdSelect.append(h('option', { value: r.key }, r.label));
+  const setBusy = (on) => {
+    controls.setBusy(on);
+    onBusy(on);
+  };
+  /** What the results show, for the listeners (app.js: the stale banner, the comparison, the printed inputs). */
+  const tell = (job, extra) => onShown({ cfg: job.cfg, summary: job.summary || null, running: false, complete: false, restored: false, ...extra });
 
   /**
    * The FOSM estimates of a config (they depend on the model, not on N or
@@ -127,10 +142,11 @@ export function createRunView({ bindings, pool, notice, boundsFor }) {
       job.table.reset();
       job.fosm.reset();
     } else {
-      job.table = createSummaryTable(byId('summary-wrap'), job.outputs);
-      job.fosm = createFosmTable(fosmContainer(byId('run-notes')), job.outputs);
+      job.table = createSummaryTable(byId('summary-wrap'), tableOutputs(job.outputs));
+      job.fosm = createFosmTable(fosmContainer(byId('compare-section')), job.outputs);
       job.grid = newGrid(job);
     }
+    if (baselineShown) job.grid.setBaseline(baselineShown.hists);
     // There while the Monte Carlo runs: at once when known, else when the worker answers.
     const known = fosmCache.get(modelKey(job.cfg));
     if (known) job.fosm.setFosm(known.value, known.error);
@@ -236,8 +252,9 @@ export function createRunView({ bindings, pool, notice, boundsFor }) {
     const t0 = performance.now();
     const job = { id: ++jobSeq, ...launched, t0, lastDraw: t0, drawCost: 0, finished: false, nextRefresh: 0 };
     showJob(job);
-    controls.setBusy(true);
+    setBusy(true);
     setExports(false);
+    tell(job, { running: true });
     progress.max = job.cfg.samples;
     progress.value = 0;
     controls.say(`Starting ${int(job.cfg.samples)} samples…`);
@@ -265,13 +282,15 @@ export function createRunView({ bindings, pool, notice, boundsFor }) {
       controls.finish(`Done: ${int(job.cfg.samples)} samples in ${duration(secs)} (${int(job.cfg.samples / Math.max(secs, 1e-3))} samples/s).`);
       resultsStatus.textContent = `N = ${int(job.cfg.samples)}, seed ${job.cfg.seed}, ${job.cfg.method} method, band ${job.cfg.band_rad_s.map((x) => Number(x.toPrecision(6))).join('–')} rad/s.`;
       setExports(true);
-      if (shown === job) controls.setBusy(false);
+      if (shown === job) setBusy(false);
       computePsd(job);
+      showBandEffect(job);
+      if (shown === job) tell(job, { complete: true });
       return summary;
     } catch (e) {
       job.finished = true;
       if (shown === job) {
-        controls.setBusy(false);
+        setBusy(false);
         hidePsd();
         // The partial results exactly (quantiles of every sample merged).
         job.finishing = true;
@@ -284,7 +303,7 @@ export function createRunView({ bindings, pool, notice, boundsFor }) {
           release(job);
           throw e instanceof Error ? e : new Error(String(e));
         }
-        drawJob(job, { final: true });
+        const partial = drawJob(job, { final: true });
         const done = job.acc.mergedSamples;
         if (!done && job.grid) {
           // Nothing of this run to show: no dimmed plots of the previous one either.
@@ -298,6 +317,7 @@ export function createRunView({ bindings, pool, notice, boundsFor }) {
           resultsStatus.textContent = 'The run failed; see the message above.';
           notice('error', `The run failed: ${messageOf(e)}`);
         }
+        tell(job, { summary: partial || null });
       }
       throw e instanceof Error ? e : new Error(String(e));
     }
@@ -322,6 +342,32 @@ export function createRunView({ bindings, pool, notice, boundsFor }) {
       byId('psd-note').textContent = `PSDs: ${messageOf(e)}`;
     }
   }
+  /**
+   * Why the band matters, in numbers of the run's own mean vehicle: each
+   * mean square with the band's lower edge halved, over its value (the
+   * core's meanVehicle band_effect, computed on a worker).
+   */
+  async function showBandEffect(job) {
+    const el = byId('band-effect');
+    let mv;
+    try {
+      mv = await pool.call('meanVehicle', job.cfg);
+    } catch (_) {
+      mv = null;
+    }
+    if (shown !== job) return;
+    const b = mv && mv.band_effect;
+    el.hidden = !b;
+    if (!b) return;
+    const hz = (rad) => sig(rad / (2 * Math.PI), 3); // a unit conversion for display
+    const x = (key) => `×${sig(b.ratio[key], 4)}`;
+    el.textContent = `Why the band matters: with its lower edge halved (${hz(b.lo_rad_s)} → ${hz(b.halved_lo_rad_s)} Hz), `
+      + `the mean vehicle's mean squares become ${x('body')} (body bounce), ${x('pitch')} (pitch) and ${x('front_wheel')} (front wheel), `
+      + `but ${x('front_suspension')} (front suspension deflection), ${x('front_tyre_load')} (front tyre load) and ${x('body_accel')} (body acceleration): `
+      + 'with S ∝ 1/ω² the displacements grow without limit as the edge goes to 0, while deflections, tyre loads and accelerations converge. '
+      + 'State the band with the numbers.';
+  }
+
   /** No PSDs for what is shown (a run cancelled or failed, or their computation failed). */
   function hidePsd() {
     psdData = null;
@@ -353,7 +399,7 @@ export function createRunView({ bindings, pool, notice, boundsFor }) {
       outputs,
       cfg: null,
       acc: null,
-      table: createSummaryTable(byId('summary-wrap'), outputs),
+      table: createSummaryTable(byId('summary-wrap'), tableOutputs(outputs)),
       fosm: createFosmTable(fosmContainer(byId('run-notes')), outputs),
       grid: createHistogramGrid(byId('histograms'), outputs),
       finished: true,
@@ -377,13 +423,56 @@ export function createRunView({ bindings, pool, notice, boundsFor }) {
     note.textContent = b ? `Whisker at the top: interval bounds over mean ± ${b.k}·σ (vertex method, Sensitivity view; dashed where the vertex method is not exact).` : '';
   }
 
+  /**
+   * Show results read back from a file (importRun: a results JSON or a
+   * report) without computing them: the tables and the PSDs (computed from
+   * the config); no histograms and no samples (they are not in the file).
+   */
+  function restore(runOutput, { from }) {
+    const cfg = runOutput.config;
+    const job = { id: ++jobSeq, cfg, acc: null, summary: runOutput, restored: true, finished: true, size: 0 };
+    if (shown && shown.finished === false) pool.cancel('replaced by results loaded from a file');
+    showJob(job);
+    job.table.update(runOutput);
+    job.fosm.update(runOutput);
+    byId('hist-section').hidden = true;
+    byId('run-notes').textContent = runNotes(runOutput, keepCap);
+    if (lastComplete && lastComplete !== job && lastComplete.acc) lastComplete.acc.free();
+    lastComplete = job;
+    progress.max = 1;
+    progress.value = 0;
+    controls.say('Ready.');
+    resultsStatus.textContent = `Restored from ${from} (not computed again): N = ${int(cfg.samples)}, seed ${cfg.seed}, ${cfg.method} method, band ${cfg.band_rad_s.map((x) => Number(x.toPrecision(6))).join('–')} rad/s. Histograms and the samples CSV need the samples: Run computes them (the same numbers, same seed).`;
+    setExports(false);
+    byId('export-json').disabled = false;
+    computePsd(job);
+    showBandEffect(job);
+    tell(job, { complete: true, restored: true });
+  }
+
   return {
     run,
+    restore,
     /** Compute ahead what a run of `config` shows at its start (the FOSM estimates). */
     prefetch: (config) => { fosmFor(config); },
     /** Redraw the whiskers of what is shown (new interval bounds). */
     showBounds: () => applyBounds(shown),
-    /** The last complete run: {cfg, acc, summary}, or null. */
+    /** The last complete run: {cfg, acc, summary} (acc null for restored results), or null. */
     get completed() { return lastComplete; },
+    /** What the results show: {cfg, summary, complete, restored}, or null before any run. */
+    get shown() {
+      return shown && { cfg: shown.cfg, summary: shown.summary || null, complete: Boolean(shown.finished && shown.summary && shown === lastComplete), restored: Boolean(shown.restored) };
+    },
+    /** The histograms drawn for what is shown ({edges, counts} per output), for a baseline. */
+    histograms: () => (shown && shown.grid && !shown.restored ? shown.grid.snapshot() : null),
+    /** The PSDs of what is shown (psdBand), once computed. */
+    get psd() { return psdData; },
+    /** Draw a baseline's histograms and PSDs dashed beside what is shown (null: none). */
+    setBaseline(base) {
+      psdPlot.setBaseline(base ? base.psd : null);
+      if (shown && shown.grid) shown.grid.setBaseline(base ? base.hists : null);
+      baselineShown = base;
+      drawPsd();
+    },
   };
 }
