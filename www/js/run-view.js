@@ -365,7 +365,7 @@ export function createRunView({ bindings, pool, notice, boundsFor, onShown = () 
       + `the mean vehicle's mean squares become ${x('body')} (body bounce), ${x('pitch')} (pitch) and ${x('front_wheel')} (front wheel), `
       + `but ${x('front_suspension')} (front suspension deflection), ${x('front_tyre_load')} (front tyre load) and ${x('body_accel')} (body acceleration): `
       + 'with S ∝ 1/ω² the displacements grow without limit as the edge goes to 0, while deflections, tyre loads and accelerations converge. '
-      + 'State the band with the numbers.';
+      + 'A mean square means little without its band.';
   }
 
   /** No PSDs for what is shown (a run cancelled or failed, or their computation failed). */
