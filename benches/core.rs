@@ -16,8 +16,9 @@ criterion::criterion_main!(native::benches);
 #[cfg(not(target_arch = "wasm32"))]
 mod native {
     use criterion::{criterion_group, Criterion};
+    use halfcar::config::Config;
     use halfcar::montecarlo::{evaluate, outputs, Uncertainty};
-    use halfcar::road::{Band, Road};
+    use halfcar::road::Band;
     use halfcar::spectral::Method;
     use halfcar::study;
     use std::hint::black_box;
@@ -25,11 +26,11 @@ mod native {
     fn one_sample(c: &mut Criterion) {
         let u = Uncertainty::table1_with_cov(0.1).unwrap();
         let (p, _) = u.draw(1, 0).unwrap();
-        let (road, band) = (Road::default(), Band::iso2631());
         for method in [Method::Modal, Method::Exact] {
+            let spec = Config { method: Some(method), ..Config::default() }.to_spec().unwrap();
             let mut out = vec![0.0; outputs(method).len()];
             c.bench_function(&format!("sample/{}", method.name()), |b| {
-                b.iter(|| evaluate(black_box(&p), &road, &band, method, &mut out).unwrap())
+                b.iter(|| evaluate(black_box(&p), &spec, &mut out).unwrap())
             });
         }
         c.bench_function("sample/draw", |b| b.iter(|| u.draw(black_box(1), black_box(12345)).unwrap()));

@@ -9,7 +9,7 @@
 //!
 //! Modules follow the paper:
 //! [`params`] (Table 1), [`model`] (eqs. 1–8), [`modal`] (eqs. 12–14),
-//! [`road`] (eq. 9, band), [`spectral`] (eqs. 16–21), [`montecarlo`]
+//! [`road`] (eq. 9, ISO 8608 classes, band), [`ride`] (the seat), [`spectral`] (eqs. 16–21), [`montecarlo`]
 //! (section 3, with [`stream`], the per-sample random streams), [`stats`],
 //! [`study`] (section 4, Tables 2–3), [`config`] (the JSON input shared by
 //! the CLI and the page), [`output`] (the JSON documents it prints).
@@ -23,6 +23,7 @@ pub mod numerics;
 pub mod output;
 pub mod params;
 pub mod report;
+pub mod ride;
 pub mod road;
 pub mod sensitivity;
 pub mod spectral;

@@ -12,7 +12,9 @@
 
 use crate::error::{Error, Num, Result};
 use crate::params::{Param, ParamValues, N_PARAMS};
+use crate::ride::Seat;
 use crate::road::{Band, Road};
+use crate::spectral::Options;
 use crate::spectral::{Method, Response, ResponseAnalysis, N_RESPONSES};
 use crate::stats::{histogram, Histogram, Moments, Summary};
 use crate::stream::{SampleStream, SampleStreams};
@@ -188,8 +190,10 @@ impl<'a> PolarNormal<'a> {
 pub struct RunSpec {
     /// Parameter means, CoVs and distributions.
     pub uncertainty: Uncertainty,
-    /// Road roughness and speed.
+    /// Road roughness, speed and rear input.
     pub road: Road,
+    /// Seat position (the seat-acceleration outputs).
+    pub seat: Seat,
     /// Integration band.
     pub band: Band,
     /// Response method.
@@ -322,7 +326,7 @@ pub fn rms_outputs() -> Vec<OutputInfo> {
         .map(|r| {
             let i = r.info();
             OutputInfo {
-                key: format!("{}_rms", i.key),
+                key: i.rms_key.into(),
                 label: format!("r.m.s. of {}", i.label),
                 unit: i.rms_unit.into(),
                 group: "rms",
@@ -346,8 +350,10 @@ pub struct SampleNotes {
 /// Evaluate one vehicle: write its outputs (in [`outputs`] order) into `out`,
 /// which holds [`n_outputs`] values. Returns whether the band integrals fell
 /// back to quadrature and whether a cluster of close modes was coupled.
-pub fn evaluate(p: &ParamValues, road: &Road, band: &Band, method: Method, out: &mut [f64]) -> Result<SampleNotes> {
-    let a = ResponseAnalysis::new(p, road, band, method)?;
+pub fn evaluate(p: &ParamValues, spec: &RunSpec, out: &mut [f64]) -> Result<SampleNotes> {
+    let method = spec.method;
+    let options = Options { damped_modes: method == Method::Exact, seat: spec.seat };
+    let a = ResponseAnalysis::with_options(p, &spec.road, &spec.band, method, &options)?;
     out[Quantity::Omega.columns()].copy_from_slice(&a.modal.omega_rad_s);
     out[Quantity::Zeta.columns()].copy_from_slice(&a.modal.zeta);
     out[Quantity::MeanSquare.columns()].copy_from_slice(&a.mean_square);
@@ -415,8 +421,7 @@ impl RunSpec {
             for (t, x) in redraws.iter_mut().zip(r) {
                 *t += u64::from(x);
             }
-            let notes =
-                evaluate(&p, &self.road, &self.band, self.method, &mut row).map_err(|e| annotate_sample(e, i, &p))?;
+            let notes = evaluate(&p, self, &mut row).map_err(|e| annotate_sample(e, i, &p))?;
             fallbacks += u64::from(notes.quadrature);
             coupled += u64::from(notes.modal_coupled);
             for (c, &x) in row.iter().enumerate() {
@@ -775,6 +780,7 @@ mod tests {
         RunSpec {
             uncertainty: Uncertainty::table1_with_cov(n).unwrap(),
             road: Road::default(),
+            seat: Seat::default(),
             band: Band::iso2631(),
             method: Method::Modal,
             samples,
@@ -822,7 +828,7 @@ mod tests {
         for k in 0..b.count {
             let (p, _) = s.uncertainty.draw(s.seed, (BATCH_SIZE + k) as u64).unwrap();
             let mut row = vec![0.0; n_out];
-            evaluate(&p, &s.road, &s.band, s.method, &mut row).unwrap();
+            evaluate(&p, &s, &mut row).unwrap();
             for (c, x) in row.iter().enumerate() {
                 assert_eq!(b.values[c * b.count + k].to_bits(), x.to_bits(), "sample {k} output {c}");
             }

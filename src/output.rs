@@ -14,7 +14,7 @@ use crate::montecarlo::{RunSpec, RunSummary};
 use crate::params::Param;
 use crate::road::Band;
 use crate::sensitivity::{FosmOutput, IntervalResult, OutputIndices, SobolResult};
-use crate::spectral::{response_psd, Method, Response, ResponseAnalysis};
+use crate::spectral::{response_psd, Method, Options, Response, ResponseAnalysis};
 use crate::stats::Summary;
 use crate::stream::SampleStreams;
 use crate::study::StudyRow;
@@ -80,13 +80,13 @@ pub fn log_grid(band: &Band, points: usize) -> Vec<f64> {
 /// `samples` Monte-Carlo samples of `spec` (same draws as the run).
 pub fn psd_band(spec: &RunSpec, points: usize, samples: usize) -> Result<PsdBand> {
     let omegas = log_grid(&spec.band, points);
-    let mean = response_psd(&spec.uncertainty.mean_vehicle(), &spec.road, spec.method, &omegas)?;
+    let mean = response_psd(&spec.uncertainty.mean_vehicle(), &spec.road, spec.method, &spec.seat, &omegas)?;
     let n = samples.min(spec.samples as usize);
     let mut per_sample = Vec::with_capacity(n);
     let streams = SampleStreams::new(spec.seed);
     for i in 0..n as u64 {
         let (p, _) = spec.uncertainty.draw_from(&streams, i)?;
-        per_sample.push(response_psd(&p, &spec.road, spec.method, &omegas)?);
+        per_sample.push(response_psd(&p, &spec.road, spec.method, &spec.seat, &omegas)?);
     }
     let mut responses = BTreeMap::new();
     for (r_idx, r) in Response::ALL.iter().enumerate() {
@@ -199,7 +199,8 @@ impl BandEffect {
     fn new(spec: &RunSpec, p: &crate::params::ParamValues, as_given: &[f64]) -> Result<Option<Self>> {
         let (lo, hi) = (spec.band.lo_rad_s(), spec.band.hi_rad_s());
         let Ok(halved) = Band::new(lo / 2.0, hi) else { return Ok(None) };
-        let wider = ResponseAnalysis::new(p, &spec.road, &halved, spec.method)?;
+        let options = Options { damped_modes: false, seat: spec.seat };
+        let wider = ResponseAnalysis::with_options(p, &spec.road, &halved, spec.method, &options)?;
         let ratio = Response::ALL
             .iter()
             .zip(wider.mean_square.iter().zip(as_given))
@@ -286,7 +287,13 @@ impl MeanVehicle {
         let p = spec.uncertainty.mean_vehicle();
         let sys = SystemMatrices::new(&p);
         let pm = PaperMatrices::new(&p);
-        let modal = ResponseAnalysis::with_options(&p, &spec.road, &spec.band, Method::Modal, true)?;
+        let modal = ResponseAnalysis::with_options(
+            &p,
+            &spec.road,
+            &spec.band,
+            Method::Modal,
+            &Options { damped_modes: true, seat: spec.seat },
+        )?;
         let exact = ResponseAnalysis::new(&p, &spec.road, &spec.band, Method::Exact)?;
         let m = &modal.modal;
         let shape = |j: usize| -> nalgebra::Vector4<f64> { m.shapes.column(j).into_owned() };
@@ -962,7 +969,7 @@ mod tests {
             let n = 2000;
             let h = (b.ln() - a.ln()) / n as f64;
             let omegas: Vec<f64> = (0..=n).map(|i| (a.ln() + h * i as f64).exp()).collect();
-            let psd = crate::spectral::response_psd(&p, &spec.road, method, &omegas).unwrap();
+            let psd = crate::spectral::response_psd(&p, &spec.road, method, &Default::default(), &omegas).unwrap();
             for (k, r) in Response::ALL.iter().enumerate() {
                 let key = r.info().key;
                 let added: f64 = (0..=n)

@@ -1,27 +1,155 @@
-//! The random road of the paper (eq. 9) and the frequency band of integration.
+//! The random road of the paper (eq. 9), its ISO 8608 classes, how the rear
+//! wheel's input relates to the front's, and the frequency band of integration.
 
 use crate::error::{Error, Num, Result};
 use serde::{Deserialize, Serialize};
 
+/// How the rear wheel's road input relates to the front wheel's.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum RearInput {
+    /// Independent random inputs with the same PSD under each wheel (the
+    /// paper's eq. 10, no cross-spectrum).
+    #[default]
+    Independent,
+    /// The rear wheel runs on the front wheel's track, delayed by the
+    /// wheelbase: `x_r2(t) = x_r1(t − τ)`, `τ = (l1 + l2)/v` (per sample).
+    Delayed,
+}
+
+impl RearInput {
+    /// Config name (`"independent"`, `"delayed"`).
+    pub fn name(self) -> &'static str {
+        match self {
+            RearInput::Independent => "independent",
+            RearInput::Delayed => "delayed",
+        }
+    }
+}
+
+/// ISO 8608 spatial frequency of reference n₀, cycles/m.
+pub const ISO8608_N0_CYCLES_M: f64 = 0.1;
+
+/// An ISO 8608 road class, A (very good) … H (very poor), with waviness w = 2.
+///
+/// A class is named by the geometric mean of its displacement PSD at n₀,
+/// `Gd(n₀) = 16·4^k · 10⁻⁶ m³` (k = 0 for A); its limits are half and twice
+/// that (A has no lower limit, H no upper one).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+pub enum RoadClass {
+    /// Gd(n₀) = 16·10⁻⁶ m³.
+    A,
+    /// 64·10⁻⁶ m³.
+    B,
+    /// 256·10⁻⁶ m³.
+    C,
+    /// 1024·10⁻⁶ m³.
+    D,
+    /// 4096·10⁻⁶ m³.
+    E,
+    /// 16384·10⁻⁶ m³.
+    F,
+    /// 65536·10⁻⁶ m³.
+    G,
+    /// 262144·10⁻⁶ m³.
+    H,
+}
+
+impl RoadClass {
+    /// All classes, A first.
+    pub const ALL: [RoadClass; 8] = [
+        RoadClass::A,
+        RoadClass::B,
+        RoadClass::C,
+        RoadClass::D,
+        RoadClass::E,
+        RoadClass::F,
+        RoadClass::G,
+        RoadClass::H,
+    ];
+
+    /// The class letter.
+    pub fn name(self) -> &'static str {
+        ["A", "B", "C", "D", "E", "F", "G", "H"][self as usize]
+    }
+
+    /// Parse a class letter (`"A"` … `"H"`).
+    pub fn from_name(s: &str) -> Option<RoadClass> {
+        RoadClass::ALL.into_iter().find(|c| c.name() == s)
+    }
+
+    /// Geometric mean `Gd(n₀)` of the class, m³ (ISO 8608, w = 2).
+    pub fn gd_n0_m3(self) -> f64 {
+        16e-6 * f64::from(1u32 << (2 * self as u32))
+    }
+
+    /// Lower and upper class limits of `Gd(n₀)`, m³ (0 and ∞ at the ends).
+    pub fn limits_m3(self) -> [f64; 2] {
+        let g = self.gd_n0_m3();
+        let lo = if self == RoadClass::A { 0.0 } else { 0.5 * g };
+        let hi = if self == RoadClass::H { f64::INFINITY } else { 2.0 * g };
+        [lo, hi]
+    }
+
+    /// The A_b of the class's geometric mean, m: with w = 2 the one-sided
+    /// spatial PSD `Gd(n) = Gd(n₀)(n/n₀)⁻²` at speed v is the two-sided
+    /// temporal PSD `S(ω) = π n₀² Gd(n₀) v/ω²`, so `A_b = π n₀² Gd(n₀)`.
+    pub fn a_b_m(self) -> f64 {
+        std::f64::consts::PI * ISO8608_N0_CYCLES_M * ISO8608_N0_CYCLES_M * self.gd_n0_m3()
+    }
+
+    /// `Gd(n₀) = A_b/(π n₀²)`, m³, of a roughness A_b in m.
+    pub fn gd_n0_of_a_b(a_b_m: f64) -> f64 {
+        a_b_m / (std::f64::consts::PI * ISO8608_N0_CYCLES_M * ISO8608_N0_CYCLES_M)
+    }
+
+    /// The class whose limits hold the roughness `a_b_m` (lower limit
+    /// inclusive): the paper's 1.4·10⁻⁵ m (Gd = 446·10⁻⁶ m³) is class C.
+    pub fn of_a_b(a_b_m: f64) -> RoadClass {
+        let gd = Self::gd_n0_of_a_b(a_b_m);
+        RoadClass::ALL.into_iter().find(|c| gd < c.limits_m3()[1]).unwrap_or(RoadClass::H)
+    }
+}
+
 /// Road roughness: two-sided displacement PSD `S(ω) = A_b·v/ω²` (eq. 9), the
-/// same for the front and rear tracks, which are taken as independent
-/// (the paper's eq. 10 has no cross-spectrum).
+/// same for the front and rear tracks; the rear track independent of the
+/// front (the paper's eq. 10) or the front's, delayed ([`RearInput`]).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Road {
-    /// Roughness coefficient A_b, m (paper: 1.4e-5 m).
+    /// Roughness coefficient A_b, m (paper: 1.4e-5 m; of a class: [`RoadClass::a_b_m`]).
     pub a_b: f64,
     /// Vehicle speed v, m/s (paper: 50 m/s).
     pub speed: f64,
+    /// The rear wheel's input (paper: independent).
+    #[serde(default)]
+    pub rear_input: RearInput,
+    /// The ISO 8608 class A_b was given by, if it was.
+    #[serde(default)]
+    pub class: Option<RoadClass>,
 }
 
 impl Default for Road {
     fn default() -> Self {
-        Road { a_b: 1.4e-5, speed: 50.0 }
+        Road { a_b: 1.4e-5, speed: 50.0, rear_input: RearInput::Independent, class: None }
     }
 }
 
 impl Road {
+    /// The paper's road with roughness `a_b` and speed `speed` (independent inputs, no class).
+    pub fn paper(a_b: f64, speed: f64) -> Self {
+        Road { a_b, speed, ..Road::default() }
+    }
+
+    /// Wheelbase delay τ = L/v, s, for a vehicle of wheelbase `wheelbase_m`
+    /// when the rear input is delayed; `None` for independent inputs.
+    pub fn delay_s(&self, wheelbase_m: f64) -> Option<f64> {
+        match self.rear_input {
+            RearInput::Independent => None,
+            RearInput::Delayed => Some(wheelbase_m / self.speed),
+        }
+    }
+
     /// Validate: A_b within [1e-12, 1] m and v within [1e-3, 1000] m/s
     /// (finite, positive, and far beyond any real road or speed at both ends).
     /// The first of [`Road::errors`].
@@ -149,11 +277,42 @@ mod tests {
         assert!((lo - 0.5).abs() < 1e-15 && (hi - 80.0).abs() < 1e-12);
     }
 
+    /// ISO 8608 (w = 2): class C's geometric mean 256·10⁻⁶ m³ is A_b = π·0.01·256e-6
+    /// = 8.04e-6 m; limits are half and twice the mean; the paper's A_b is class C.
+    #[test]
+    fn road_classes() {
+        assert!((RoadClass::C.a_b_m() - 8.0425e-6).abs() < 1e-9);
+        assert_eq!(RoadClass::C.gd_n0_m3(), 256e-6);
+        assert_eq!(RoadClass::H.gd_n0_m3(), 262144e-6);
+        assert_eq!(RoadClass::of_a_b(1.4e-5), RoadClass::C);
+        for c in RoadClass::ALL {
+            assert_eq!(RoadClass::of_a_b(c.a_b_m()), c);
+            assert_eq!(RoadClass::from_name(c.name()), Some(c));
+            let [lo, hi] = c.limits_m3();
+            if lo > 0.0 {
+                // The lower limit belongs to the class, just below it to the one before.
+                let a_b = c.a_b_m() / 2.0;
+                assert_eq!(RoadClass::of_a_b(a_b), c);
+                assert_eq!(RoadClass::of_a_b(a_b * (1.0 - 1e-12)) as usize, c as usize - 1);
+            }
+            assert!(hi > lo);
+        }
+        assert_eq!(RoadClass::of_a_b(1.0), RoadClass::H);
+        assert_eq!(RoadClass::from_name("I"), None);
+    }
+
+    #[test]
+    fn delay() {
+        let r = Road { rear_input: RearInput::Delayed, speed: 20.0, ..Road::default() };
+        assert_eq!(r.delay_s(3.0), Some(0.15));
+        assert_eq!(Road::default().delay_s(3.0), None);
+    }
+
     #[test]
     fn road_rules() {
         assert!(Road::default().validated().is_ok());
-        assert_eq!(Road { a_b: -1.0, speed: 50.0 }.validated().unwrap_err().field(), "road.a_b");
-        assert_eq!(Road { a_b: 1e-5, speed: f64::NAN }.validated().unwrap_err().field(), "road.speed");
+        assert_eq!(Road::paper(-1.0, 50.0).validated().unwrap_err().field(), "road.a_b");
+        assert_eq!(Road::paper(1e-5, f64::NAN).validated().unwrap_err().field(), "road.speed");
         assert!((Road::default().psd(2.0) - 1.4e-5 * 50.0 / 4.0).abs() < 1e-20);
     }
 }

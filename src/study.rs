@@ -5,6 +5,7 @@
 use crate::error::{Error, Result};
 use crate::montecarlo::{Distribution, ParamSpec, RunSpec, RunSummary, Uncertainty};
 use crate::params::Param;
+use crate::ride::Seat;
 use crate::road::{Band, Road};
 use crate::spectral::Method;
 use serde::Serialize;
@@ -75,7 +76,15 @@ pub fn row_spec(varied: Varied, band: Band, method: Method, samples: u64, seed: 
             distribution: Distribution::Normal,
         }
     });
-    Ok(RunSpec { uncertainty: Uncertainty::new(specs)?, road: Road::default(), band, method, samples, seed })
+    Ok(RunSpec {
+        uncertainty: Uncertainty::new(specs)?,
+        road: Road::default(),
+        seat: Seat::default(),
+        band,
+        method,
+        samples,
+        seed,
+    })
 }
 
 /// A printed (mean, standard deviation) pair.

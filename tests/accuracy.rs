@@ -32,7 +32,7 @@ fn simpson_log(p: &ParamValues, band: &Band, method: Method) -> Vec<f64> {
     let (ua, ub) = (band.lo_rad_s().ln(), band.hi_rad_s().ln());
     let h = (ub - ua) / n as f64;
     let omegas: Vec<f64> = (0..=n).map(|i| (ua + h * i as f64).exp()).collect();
-    let psd = response_psd(p, &Road::default(), method, &omegas).unwrap();
+    let psd = response_psd(p, &Road::default(), method, &Default::default(), &omegas).unwrap();
     let mut sum = [0.0; 12];
     for (i, (w, row)) in omegas.iter().zip(&psd).enumerate() {
         let wt = if i == 0 || i == n {
@@ -172,7 +172,7 @@ proptest! {
         let method = if exact { Method::Exact } else { Method::Modal };
         let band = Band::iso2631();
         let a = ResponseAnalysis::new(&p, &Road::default(), &band, method).unwrap();
-        let q = mean_squares_by_quadrature(&p, &Road::default(), &band, method).unwrap();
+        let q = mean_squares_by_quadrature(&p, &Road::default(), &band, method, &Default::default()).unwrap();
         let (err, i) = max_rel(&a.mean_square, &q);
         prop_assert!(err < 1e-7, "{:?} {}: {err:e}", method, Response::ALL[i].info().key);
         prop_assert!(a.mean_square.iter().all(|x| x.is_finite() && *x > 0.0));
@@ -235,7 +235,8 @@ fn heavy_damping_stays_accurate() {
         let p = p.with(Param::Cs2, p.get(Param::Cs2) * scale).unwrap();
         for method in [Method::Modal, Method::Exact] {
             let a = ResponseAnalysis::new(&p, &Road::default(), &Band::iso2631(), method).unwrap();
-            let q = mean_squares_by_quadrature(&p, &Road::default(), &Band::iso2631(), method).unwrap();
+            let q = mean_squares_by_quadrature(&p, &Road::default(), &Band::iso2631(), method, &Default::default())
+                .unwrap();
             let (err, i) = max_rel(&a.mean_square, &q);
             assert!(err < 1e-7, "scale {scale} {method:?} {}: {err:e}", Response::ALL[i].info().key);
         }

@@ -155,7 +155,8 @@ fn extreme_vehicles_are_accurate_or_refused() {
                 assert!(m.residual(&sys) < 1e-10, "{v:?}: residual {}", m.residual(&sys));
                 assert!(a.mean_square.iter().all(|x| x.is_finite() && *x > 0.0));
                 assert!(a.modal.omega_rad_s.iter().chain(&a.modal.zeta).all(|x| x.is_finite() && *x > 0.0));
-                let q = mean_squares_by_quadrature(&p, &Road::default(), &band, Method::Exact).unwrap();
+                let q = mean_squares_by_quadrature(&p, &Road::default(), &band, Method::Exact, &Default::default())
+                    .unwrap();
                 for (x, y) in a.mean_square.iter().zip(q) {
                     assert!((x - y).abs() <= 1e-6 * y, "{v:?}: closed form {x:e} vs quadrature {y:e}");
                 }

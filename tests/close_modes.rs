@@ -19,7 +19,7 @@ use halfcar::montecarlo::{evaluate, outputs};
 use halfcar::numerics::Complex;
 use halfcar::params::{Param, ParamValues};
 use halfcar::road::{Band, Road};
-use halfcar::spectral::{mean_squares_by_quadrature, Method, Response, ResponseAnalysis, N_RESPONSES};
+use halfcar::spectral::{mean_squares_by_quadrature, Method, Response, ResponseAnalysis, Weighting, N_RESPONSES};
 use nalgebra::{DMatrix, DVector};
 
 /// The symmetric vehicle: l1 = l2 = 1.5 m, I_s = m_s l1 l2, equal axles but
@@ -52,7 +52,8 @@ fn scaled(p: &ParamValues, q: Param, factor: f64) -> ParamValues {
 /// All modal outputs of one vehicle (ω, ζ, mean squares), as a run has them.
 fn modal_outputs(p: &ParamValues) -> (Vec<f64>, bool) {
     let mut out = vec![0.0; outputs(Method::Modal).len()];
-    let notes = evaluate(p, &Road::default(), &Band::iso2631(), Method::Modal, &mut out).unwrap();
+    let spec = halfcar::config::Config::default().to_spec().unwrap();
+    let notes = evaluate(p, &spec, &mut out).unwrap();
     (out, notes.modal_coupled)
 }
 
@@ -150,6 +151,11 @@ fn psd(p: &ParamValues, z: &[DVector<Complex>; 2], w: f64) -> [f64; N_RESPONSES]
         out[10] += zi[0].norm_sqr() * w * w;
         out[11] += zi[1].norm_sqr() * w * w;
     }
+    // The seat at the CG; the weighted accelerations and a_v² = a_wz² + 0.4²·a_wθ².
+    out[12] = out[10];
+    out[13] = Weighting::Wk.at(w).norm_sqr() * out[10];
+    out[14] = Weighting::We.at(w).norm_sqr() * out[11];
+    out[15] = out[13] + 0.16 * out[14];
     out
 }
 
@@ -383,7 +389,8 @@ fn coupled_closed_form_matches_quadrature() {
     let p0 = symmetric();
     for p in [p0, scaled(&p0, Param::L1, 1.0 + 1e-9), scaled(&p0, Param::L1, 1.018)] {
         let a = ResponseAnalysis::new(&p, &Road::default(), &Band::iso2631(), Method::Modal).unwrap();
-        let q = mean_squares_by_quadrature(&p, &Road::default(), &Band::iso2631(), Method::Modal).unwrap();
+        let q = mean_squares_by_quadrature(&p, &Road::default(), &Band::iso2631(), Method::Modal, &Default::default())
+            .unwrap();
         let (err, i) = max_rel(&a.mean_square, &q);
         assert!(err < 1e-8, "{}: {err:e}", Response::ALL[i].info().key);
     }

@@ -109,7 +109,7 @@ fn interval_bounds_contain_the_monte_carlo_samples_inside_the_box() {
             continue;
         }
         inside += 1;
-        evaluate(&p, &spec.road, &spec.band, spec.method, &mut row).unwrap();
+        evaluate(&p, &spec, &mut row).unwrap();
         for (c, key) in keys.iter().enumerate() {
             let b = &r.outputs[key];
             let tol = 1e-12 * b.bound_upper.abs();

@@ -3,17 +3,21 @@
 //!
 //! ```json
 //! {"parameters": {"ms": {"mean": 1794.4, "cov": 0.1}},
-//!  "road": {"a_b": 1.4e-5, "speed": 50.0},
+//!  "road": {"a_b": 1.4e-5, "speed": 50.0, "rear_input": "independent"},
+//!  "seat": {"x": 0.0},
 //!  "band_rad_s": [3.14159, 502.65], "method": "modal", "samples": 10000, "seed": 1}
 //! ```
 //! Every field is optional: means default to Table 1, CoVs to 0, the road to
-//! the paper's, the band to 0.5–80 Hz, the method to `modal`, 10 000 samples,
-//! seed 1. Unknown fields are errors, so that a typo is never ignored.
+//! the paper's (`road.class`, an ISO 8608 class "A" … "H", instead of
+//! `road.a_b`), the seat to the centre of gravity, the band to 0.5–80 Hz, the
+//! method to `modal`, 10 000 samples, seed 1. Unknown fields are errors, so
+//! that a typo is never ignored.
 
-use crate::error::{Error, Result};
+use crate::error::{Error, Num, Result};
 use crate::montecarlo::{Distribution, ParamSpec, RunSpec, Uncertainty, MAX_SAMPLES, MAX_SEED};
 use crate::params::Param;
-use crate::road::{Band, Road};
+use crate::ride::Seat;
+use crate::road::{Band, RearInput, Road, RoadClass};
 use crate::spectral::Method;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -50,6 +54,21 @@ pub struct RoadEntry {
     /// Speed v, m/s.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub speed: Option<f64>,
+    /// ISO 8608 class, instead of `a_b` (giving both is an error).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub class: Option<RoadClass>,
+    /// `independent` (the paper) or `delayed` (the rear wheel on the front's track).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rear_input: Option<RearInput>,
+}
+
+/// Seat entry.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SeatEntry {
+    /// x, m from the centre of gravity, positive forward (default 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub x: Option<f64>,
 }
 
 /// The configuration document as written by users.
@@ -62,6 +81,9 @@ pub struct Config {
     /// Road.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub road: Option<RoadEntry>,
+    /// Seat position.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seat: Option<SeatEntry>,
     /// Integration band [lo, hi], rad/s.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub band_rad_s: Option<[f64; 2]>,
@@ -112,7 +134,7 @@ impl Config {
 
     /// Validate the whole config and complete it with defaults, or return
     /// every field error, in field order (parameters in [`Param::ALL`] order,
-    /// mean before CoV; road; band; samples; seed), at most one per field.
+    /// mean before CoV; road; seat; band; samples; seed), at most one per field.
     pub fn validate(&self) -> std::result::Result<RunSpec, Vec<Error>> {
         let specs = Param::ALL.map(|p| {
             let e = self.parameters.get(&p).copied().unwrap_or_default();
@@ -125,8 +147,27 @@ impl Config {
         let mut errors = Uncertainty::errors(&specs);
         let r = self.road.unwrap_or_default();
         let d = Road::default();
-        let road = Road { a_b: r.a_b.unwrap_or(d.a_b), speed: r.speed.unwrap_or(d.speed) };
+        if let (Some(a_b), Some(class)) = (r.a_b, r.class) {
+            errors.push(Error::invalid(
+                "road.class",
+                format!("{} with road.a_b = {}", class.name(), Num(a_b)),
+                "give either road.a_b or road.class, not both",
+            ));
+        }
+        let road = Road {
+            a_b: r.class.map_or(r.a_b.unwrap_or(d.a_b), RoadClass::a_b_m),
+            speed: r.speed.unwrap_or(d.speed),
+            rear_input: r.rear_input.unwrap_or_default(),
+            class: r.class,
+        };
         errors.extend(road.errors());
+        let seat = Seat { x_m: self.seat.and_then(|s| s.x).unwrap_or(0.0) };
+        // The wheelbase the seat must lie within is the mean vehicle's, if its means are valid.
+        if let Ok(mean) = crate::params::ParamValues::new(specs.map(|s| s.mean)) {
+            errors.extend(seat.errors(&mean));
+        } else if !seat.x_m.is_finite() {
+            errors.extend(seat.errors(&crate::params::ParamValues::table1()));
+        }
         let band = match self.band_rad_s {
             Some([lo, hi]) => Band::new(lo, hi).map_err(|e| errors.push(e)).ok(),
             None => Some(Band::iso2631()),
@@ -142,7 +183,7 @@ impl Config {
         match (band, errors.is_empty()) {
             (Some(band), true) => {
                 let uncertainty = Uncertainty::new(specs).map_err(|e| vec![e])?;
-                Ok(RunSpec { uncertainty, road, band, method: self.method.unwrap_or_default(), samples, seed })
+                Ok(RunSpec { uncertainty, road, seat, band, method: self.method.unwrap_or_default(), samples, seed })
             }
             _ => Err(errors),
         }
@@ -159,7 +200,14 @@ impl Config {
             .collect();
         Config {
             parameters,
-            road: Some(RoadEntry { a_b: Some(spec.road.a_b), speed: Some(spec.road.speed) }),
+            road: Some(RoadEntry {
+                // A class is echoed as the class (the A_b it means is not a second input).
+                a_b: if spec.road.class.is_some() { None } else { Some(spec.road.a_b) },
+                speed: Some(spec.road.speed),
+                class: spec.road.class,
+                rear_input: Some(spec.road.rear_input),
+            }),
+            seat: Some(SeatEntry { x: Some(spec.seat.x_m) }),
             band_rad_s: Some([spec.band.lo_rad_s(), spec.band.hi_rad_s()]),
             method: Some(spec.method),
             samples: Some(spec.samples),
@@ -183,8 +231,10 @@ fn require_objects(v: &serde_json::Value) -> Result<()> {
             need(&format!("parameters.{k}"), e)?;
         }
     }
-    if let Some(r) = v.get("road") {
-        need("road", r)?;
+    for key in ["road", "seat"] {
+        if let Some(r) = v.get(key) {
+            need(key, r)?;
+        }
     }
     Ok(())
 }

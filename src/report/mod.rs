@@ -1020,7 +1020,11 @@ mod tests {
         }
         assert_eq!(html.matches("aria-label=\"histogram of").count(), outputs(spec.method).len());
         assert_eq!(html.matches("aria-label=\"Mode ").count(), 4, "the mode shapes");
-        assert_eq!(html.matches("aria-label=\"power spectral density of").count(), 12, "a PSD per response");
+        assert_eq!(
+            html.matches("aria-label=\"power spectral density of").count(),
+            crate::spectral::N_RESPONSES,
+            "a PSD per response"
+        );
         assert!(html.contains("Perturbation (FOSM)") && !html.contains("<h2>Sobol indices"));
         // Names with their symbols, the code name small beside them.
         assert!(html.contains("mean square of body bounce x<sub>s</sub> at the CG <small class=\"key\">body</small>"));

@@ -30,7 +30,7 @@ pub fn fosm(spec: &RunSpec) -> Result<BTreeMap<String, FosmOutput>> {
     let mu = spec.uncertainty.mean_vehicle();
     let eval = |p: &ParamValues| -> Result<Vec<f64>> {
         let mut o = vec![0.0; n_out];
-        evaluate(p, &spec.road, &spec.band, spec.method, &mut o)?;
+        evaluate(p, spec, &mut o)?;
         Ok(o)
     };
     let f0 = eval(&mu)?;

@@ -108,7 +108,7 @@ pub fn interval(spec: &RunSpec, bx: &IntervalBox, threads: usize) -> Result<Inte
     let total = (1usize << N_PARAMS) + INTERVAL_INTERIOR as usize;
     let rows = map_on_threads(total, threads, "interval", |m| {
         let mut row = vec![0.0; n_out];
-        evaluate(&interval_point(spec, bx, m as u32)?, &spec.road, &spec.band, spec.method, &mut row)?;
+        evaluate(&interval_point(spec, bx, m as u32)?, spec, &mut row)?;
         Ok(row)
     })?;
     Ok(interval_result(spec, &rows.concat()))
@@ -121,7 +121,7 @@ pub fn interval_sequential(spec: &RunSpec, bx: &IntervalBox) -> Result<IntervalR
     let mut values = vec![0.0; total as usize * n_out];
     for (m, row) in values.chunks_mut(n_out).enumerate() {
         let p = interval_point(spec, bx, m as u32)?;
-        evaluate(&p, &spec.road, &spec.band, spec.method, row)?;
+        evaluate(&p, spec, row)?;
     }
     Ok(interval_result(spec, &values))
 }

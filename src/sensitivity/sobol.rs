@@ -88,11 +88,11 @@ impl SobolPlan {
             let a = u.draw_from(&streams_a, j)?.0;
             let b = u.draw_from(&streams_b, j)?.0;
             let mut rows = chunk.chunks_mut(n_out);
-            evaluate(&a, &s.road, &s.band, s.method, rows.next().expect("row"))?;
-            evaluate(&b, &s.road, &s.band, s.method, rows.next().expect("row"))?;
+            evaluate(&a, s, rows.next().expect("row"))?;
+            evaluate(&b, s, rows.next().expect("row"))?;
             for (p, row) in Param::ALL.iter().zip(rows) {
                 let ab = a.with(*p, b.get(*p))?;
-                evaluate(&ab, &s.road, &s.band, s.method, row)?;
+                evaluate(&ab, s, row)?;
             }
         }
         Ok(SobolBatch { index, count, values })

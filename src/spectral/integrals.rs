@@ -81,7 +81,7 @@ fn each_output(
     let mut out = [0.0; N_RESPONSES];
     let mut worst = 0.0f64;
     for (o, map) in out.iter_mut().zip(maps) {
-        if map.derived_from.is_some() {
+        if map.derived_from.is_some() || map.weighting.is_some() {
             continue;
         }
         let (value, bound) = integral(map);
@@ -371,7 +371,7 @@ mod tests {
             let sys = SystemMatrices::new(&p);
             let modal = ModalAnalysis::new(&sys).unwrap();
             let pr = PoleResidue::modal(&sys, &modal).unwrap();
-            let maps = Response::ALL.map(|r| r.map(&p));
+            let maps = Response::ALL.map(|r| r.map(&p, &crate::ride::Seat::default()));
             for band in [Band::iso2631(), Band::new(0.1, 1000.0).unwrap()] {
                 let kernel = BandKernel::new(&pr.poles, &band);
                 let Residues::Modal(mr) = &pr.residues else { panic!("PoleResidue::modal gives modal residues") };
@@ -412,7 +412,7 @@ mod tests {
             let modal = ModalAnalysis::new(&sys).unwrap();
             let pr = PoleResidue::exact(&sys, &DampedModes::from_modal(&sys, &modal).unwrap()).unwrap();
             let adj = PoleResidue::exact(&sys, &DampedModes::new(&sys).unwrap()).unwrap();
-            let maps = Response::ALL.map(|r| r.map(&p));
+            let maps = Response::ALL.map(|r| r.map(&p, &crate::ride::Seat::default()));
             for band in [Band::iso2631(), Band::new(0.1, 1000.0).unwrap()] {
                 let kernel = BandKernel::new(&pr.poles, &band);
                 let Residues::RankOne(r) = &pr.residues else { panic!("the damped modes came with vectors") };

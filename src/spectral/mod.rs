@@ -21,18 +21,21 @@ mod pole_residue; // the pole–residue form of either method
 mod quadrature; // the fallback: adaptive quadrature of the PSD
 mod response; // the outputs, as maps of z and the road
 mod transfer; // transfer functions and PSDs evaluated directly
+mod weighting; // ISO 2631-1 frequency weightings
 
 pub use pole_residue::PoleResidue;
 pub use quadrature::mean_squares_by_quadrature;
 pub use response::{Response, ResponseInfo, N_RESPONSES};
 use transfer::Receptance;
 pub use transfer::{direct_transfer, response_psd};
+pub use weighting::Weighting;
 
 use crate::error::{Error, Result};
 use crate::modal::{Coupling, DampedModes, ModalAnalysis};
 use crate::model::SystemMatrices;
 use crate::numerics::Complex;
 use crate::params::ParamValues;
+use crate::ride::Seat;
 use crate::road::{Band, Road};
 use integrals::{modal_basis_integrals, pole_basis_integrals, rank_one_integrals};
 use kernel::BandKernel;
@@ -99,6 +102,15 @@ pub const MIN_MODAL_ZETA: f64 = 1e-4;
 /// fractions lose accuracy; no road vehicle comes near.
 pub const MAX_MODAL_ZETA: f64 = 50.0;
 
+/// What [`ResponseAnalysis::with_options`] computes besides the defaults.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Options {
+    /// Compute the exact damped modes for the modal method too.
+    pub damped_modes: bool,
+    /// Where the seat-acceleration outputs are read.
+    pub seat: Seat,
+}
+
 /// Everything computed for one vehicle.
 #[derive(Debug, Clone)]
 pub struct ResponseAnalysis {
@@ -115,11 +127,17 @@ pub struct ResponseAnalysis {
 impl ResponseAnalysis {
     /// Modal analysis and mean-square responses of one vehicle.
     pub fn new(p: &ParamValues, road: &Road, band: &Band, method: Method) -> Result<Self> {
-        Self::with_options(p, road, band, method, method == Method::Exact)
+        Self::with_options(
+            p,
+            road,
+            band,
+            method,
+            &Options { damped_modes: method == Method::Exact, ..Options::default() },
+        )
     }
 
-    /// As [`ResponseAnalysis::new`], optionally computing the exact damped
-    /// modes for the modal method too.
+    /// As [`ResponseAnalysis::new`], with the seat where `options` puts it,
+    /// and optionally the exact damped modes for the modal method too.
     ///
     /// The modal method with coupled clusters of close modes
     /// ([`ModalAnalysis::coupling`]) is the share-weighted sum over its
@@ -128,7 +146,8 @@ impl ResponseAnalysis {
     /// that partition's damping `M Φ C̃_P Φᵀ M` (C̃ kept within clusters).
     ///
     /// [`Level`]: crate::modal::Level
-    pub fn with_options(p: &ParamValues, road: &Road, band: &Band, method: Method, damped_modes: bool) -> Result<Self> {
+    pub fn with_options(p: &ParamValues, road: &Road, band: &Band, method: Method, options: &Options) -> Result<Self> {
+        let damped_modes = options.damped_modes;
         let sys = SystemMatrices::new(p);
         let modal = ModalAnalysis::new(&sys)?;
         check_damping(&modal.zeta)?;
@@ -140,7 +159,7 @@ impl ResponseAnalysis {
         }
         let damped =
             if damped_modes || method == Method::Exact { Some(DampedModes::from_modal(&sys, &modal)?) } else { None };
-        let maps = Response::ALL.map(|r| r.map(p));
+        let maps = Response::ALL.map(|r| r.map(p, &options.seat));
         let scale = 2.0 * road.velocity_psd();
         let (mean_square, used_quadrature) = match (method, &modal.coupling) {
             (Method::Modal, None) => {
@@ -237,6 +256,7 @@ fn band_mean_squares(
             Residues::Full(_) => pole_basis_integrals(pr, &kernel, maps),
         };
         mean_square = ms.map(|x| scale * x);
+        weighted_by_quadrature(sys, modal, pr, maps, band, kind, scale, &mut mean_square);
         fill_derived(&mut mean_square, maps);
         ok = mean_square.iter().all(|x| x.is_finite() && *x > 0.0) && worst <= MAX_CANCELLATION;
     }
@@ -255,6 +275,26 @@ fn band_mean_squares(
     Ok((mean_square, !ok))
 }
 
+/// The frequency-weighted outputs by adaptive quadrature of their PSDs.
+#[allow(clippy::too_many_arguments)]
+fn weighted_by_quadrature(
+    sys: &SystemMatrices,
+    modal: &ModalAnalysis,
+    pr: &PoleResidue,
+    maps: &[response::OutputMap; N_RESPONSES],
+    band: &Band,
+    kind: Receptance,
+    scale: f64,
+    mean_square: &mut [f64; N_RESPONSES],
+) {
+    let q = quadrature_mean_squares(sys, modal, pr, maps, band, kind);
+    for ((x, m), y) in mean_square.iter_mut().zip(maps).zip(q) {
+        if m.weighting.is_some() {
+            *x = scale * y;
+        }
+    }
+}
+
 #[cfg(all(test, not(target_arch = "wasm32")))]
 mod tests {
     use super::*;
@@ -270,7 +310,8 @@ mod tests {
             for band in [Band::iso2631(), Band::new(0.1, 1000.0).unwrap(), Band::new(5.0, 7.0).unwrap()] {
                 let a = ResponseAnalysis::new(&mean(), &Road::default(), &band, method).unwrap();
                 assert!(!a.used_quadrature);
-                let q = mean_squares_by_quadrature(&mean(), &Road::default(), &band, method).unwrap();
+                let q =
+                    mean_squares_by_quadrature(&mean(), &Road::default(), &band, method, &Default::default()).unwrap();
                 for (r, (x, y)) in Response::ALL.iter().zip(a.mean_square.iter().zip(q)) {
                     assert!((x - y).abs() < 1e-9 * y, "{method:?} {band:?} {}: {x} vs {y}", r.info().key);
                 }
@@ -314,9 +355,9 @@ mod tests {
         let band = Band::iso2631();
         let a = ResponseAnalysis::new(&p, &Road::default(), &band, Method::Modal).unwrap();
         assert!(a.used_quadrature && a.modal_coupled());
-        let q = mean_squares_by_quadrature(&p, &Road::default(), &band, Method::Modal).unwrap();
+        let q = mean_squares_by_quadrature(&p, &Road::default(), &band, Method::Modal, &Default::default()).unwrap();
         let pr = PoleResidue::modal(&sys, &modal).unwrap();
-        let maps = Response::ALL.map(|r| r.map(&p));
+        let maps = Response::ALL.map(|r| r.map(&p, &Seat::default()));
         let (decoupled, _) = band_mean_squares(
             &sys,
             &modal,

@@ -11,6 +11,7 @@ use crate::modal::{Coupling, DampedModes, ModalAnalysis};
 use crate::model::SystemMatrices;
 use crate::numerics::{adaptive_gk15, Complex};
 use crate::params::ParamValues;
+use crate::ride::Seat;
 use crate::road::{Band, Road};
 
 /// Relative tolerance of the fallback quadrature.
@@ -60,6 +61,7 @@ pub fn mean_squares_by_quadrature(
     road: &Road,
     band: &Band,
     method: Method,
+    seat: &Seat,
 ) -> Result<[f64; N_RESPONSES]> {
     let sys = SystemMatrices::new(p);
     let modal = ModalAnalysis::new(&sys)?;
@@ -73,7 +75,7 @@ pub fn mean_squares_by_quadrature(
             poles.extend(PoleResidue::exact(&sys_p, &DampedModes::new(&sys_p)?)?.poles);
         }
     }
-    let maps = Response::ALL.map(|r| r.map(p));
+    let maps = Response::ALL.map(|r| r.map(p, seat));
     let ms = integrate(&mut |w| psd_unit(&sys, &modal, method, &maps, w), &poles, band);
     Ok(ms.map(|x| x * 2.0 * road.velocity_psd()))
 }

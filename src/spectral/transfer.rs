@@ -15,6 +15,7 @@ use crate::modal::{Coupling, ModalAnalysis};
 use crate::model::SystemMatrices;
 use crate::numerics::Complex;
 use crate::params::ParamValues;
+use crate::ride::Seat;
 use crate::road::Road;
 
 /// Which receptance a transfer function uses.
@@ -120,8 +121,11 @@ pub(super) fn psd_of(
     let mut out = [0.0; N_RESPONSES];
     for (o, map) in out.iter_mut().zip(maps) {
         let t2: f64 = (0..2).map(|i| (rdot(&map.c, &z[i]) + map.d[i]).norm_sqr()).sum();
-        *o = t2 * if map.acceleration { accel } else { disp };
+        let w2 = map.weighting.map_or(1.0, |w| w.at(omega).norm_sqr());
+        *o = w2 * t2 * if map.acceleration { accel } else { disp };
     }
+    // A derived response's PSD is the same combination of its bases' PSDs.
+    super::response::fill_derived(&mut out, maps);
     out
 }
 
@@ -131,11 +135,12 @@ pub fn response_psd(
     p: &ParamValues,
     road: &Road,
     method: Method,
+    seat: &Seat,
     omegas_rad_s: &[f64],
 ) -> Result<Vec<[f64; N_RESPONSES]>> {
     let sys = SystemMatrices::new(p);
     let modal = ModalAnalysis::new(&sys)?;
-    let maps = Response::ALL.map(|r| r.map(p));
+    let maps = Response::ALL.map(|r| r.map(p, seat));
     Ok(omegas_rad_s
         .iter()
         .map(|&w| psd_unit(&sys, &modal, method, &maps, w).map(|x| x * road.velocity_psd()))

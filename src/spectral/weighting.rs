@@ -1,0 +1,146 @@
+//! ISO 2631-1 frequency weightings as ISO 8041-1 realises them (formulae
+//! 1–5): band limiting (high-pass f₁, low-pass f₂, both Butterworth Q = 1/√2),
+//! the acceleration–velocity transition and, for Wk, the upward step.
+//!
+//! With `s = iω` and `ω_k = 2π f_k`:
+//! - high-pass `H_h = 1/(1 + √2 ω₁/s + (ω₁/s)²)`
+//! - low-pass `H_l = 1/(1 + √2 s/ω₂ + (s/ω₂)²)`
+//! - transition `H_t = K (1 + s/ω₃)/(1 + s/(Q₄ω₄) + (s/ω₄)²)`
+//! - upward step `H_s = (ω₅/ω₆)² (1 + s/(Q₅ω₅) + (s/ω₅)²)/(1 + s/(Q₆ω₆) + (s/ω₆)²)`
+//! - `W = H_h H_l H_t H_s` (no step for Wd and We).
+//!
+//! Each factor is rational in ω, so a weighted mean square is again the
+//! band integral of a rational function.
+
+use crate::numerics::Complex;
+use std::f64::consts::{PI, SQRT_2};
+
+/// A frequency weighting of ISO 2631-1.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Weighting {
+    /// Vertical (z) acceleration at the seat, for comfort and health.
+    Wk,
+    /// Horizontal (x, y) acceleration.
+    Wd,
+    /// Rotational (roll, pitch, yaw) acceleration, for comfort.
+    We,
+}
+
+/// The constants of ISO 8041-1 Table 2 (frequencies in Hz).
+#[derive(Debug, Clone, Copy)]
+struct Constants {
+    f1: f64,
+    f2: f64,
+    f3: f64,
+    f4: f64,
+    q4: f64,
+    /// Upward step `(f₅, Q₅, f₆, Q₆)`, Wk only.
+    step: Option<(f64, f64, f64, f64)>,
+    k: f64,
+}
+
+impl Weighting {
+    fn constants(self) -> Constants {
+        match self {
+            Weighting::Wk => Constants {
+                f1: 0.4,
+                f2: 100.0,
+                f3: 12.5,
+                f4: 12.5,
+                q4: 0.63,
+                step: Some((2.37, 0.91, 3.35, 0.91)),
+                k: 1.0,
+            },
+            Weighting::Wd => Constants { f1: 0.4, f2: 100.0, f3: 2.0, f4: 2.0, q4: 0.63, step: None, k: 1.0 },
+            Weighting::We => Constants { f1: 0.4, f2: 100.0, f3: 1.0, f4: 1.0, q4: 0.63, step: None, k: 1.0 },
+        }
+    }
+
+    /// Name as ISO 2631-1 writes it (`Wk`, `Wd`, `We`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Weighting::Wk => "Wk",
+            Weighting::Wd => "Wd",
+            Weighting::We => "We",
+        }
+    }
+
+    /// `W(iω)` at circular frequency `omega_rad_s` (> 0), complex (gain and phase).
+    pub fn at(self, omega_rad_s: f64) -> Complex {
+        let c = self.constants();
+        let s = Complex::new(0.0, omega_rad_s);
+        let one = Complex::new(1.0, 0.0);
+        let w = |f: f64| 2.0 * PI * f;
+        let (w1, w2, w3, w4) = (w(c.f1), w(c.f2), w(c.f3), w(c.f4));
+        let r1 = Complex::new(w1, 0.0) / s;
+        let h_h = one / (one + r1 * SQRT_2 + r1 * r1);
+        let r2 = s / w2;
+        let h_l = one / (one + r2 * SQRT_2 + r2 * r2);
+        let r4 = s / w4;
+        let h_t = (one + s / w3) * c.k / (one + r4 / c.q4 + r4 * r4);
+        let h_s = match c.step {
+            Some((f5, q5, f6, q6)) => {
+                let (w5, w6) = (w(f5), w(f6));
+                let (r5, r6) = (s / w5, s / w6);
+                (one + r5 / q5 + r5 * r5) / (one + r6 / q6 + r6 * r6) * ((w5 / w6) * (w5 / w6))
+            }
+            None => one,
+        };
+        h_h * h_l * h_t * h_s
+    }
+
+    /// `|W(i 2π f)|` at `f_hz`.
+    pub fn gain(self, f_hz: f64) -> f64 {
+        self.at(2.0 * PI * f_hz).norm()
+    }
+}
+
+#[cfg(all(test, not(target_arch = "wasm32")))]
+mod tests {
+    use super::*;
+
+    /// ISO 8041-1 Annex B: |W| at the exact one-third-octave band centres
+    /// 10^(k/10) Hz (values of the shared standards note), within ±0.5 %.
+    #[test]
+    fn gains_match_iso_8041_annex_b() {
+        let cases: [(Weighting, &[(f64, f64)]); 3] = [
+            (
+                Weighting::Wk,
+                &[
+                    (-10.0, 0.03121),
+                    (-3.0, 0.4188),
+                    (0.0, 0.4825),
+                    (3.0, 0.5308),
+                    (6.0, 0.9648),
+                    (8.0, 1.054),
+                    (10.0, 0.9884),
+                    (12.0, 0.7743),
+                    (15.0, 0.4031),
+                    (19.0, 0.1339),
+                ],
+            ),
+            (Weighting::Wd, &[(0.0, 1.011), (6.0, 0.5143), (12.0, 0.1266)]),
+            (Weighting::We, &[(-1.0, 0.9423), (0.0, 0.8798), (9.0, 0.1263)]),
+        ];
+        for (w, values) in cases {
+            for &(k, expected) in values {
+                let f = libm::pow(10.0, k / 10.0);
+                let g = w.gain(f);
+                assert!((g / expected - 1.0).abs() < 5e-3, "{} at {f} Hz: {g} vs {expected}", w.name());
+            }
+        }
+    }
+
+    /// The upward step's low-frequency gain is (f₅/f₆)² ≈ 0.5005 (the trap
+    /// of an inverted factor would make Wk 4× too large); Wk peaks near 1.054
+    /// at about 6.2 Hz.
+    #[test]
+    fn wk_shape() {
+        let (peak_f, peak) = (200..1500)
+            .map(|i| f64::from(i) * 0.01)
+            .map(|f| (f, Weighting::Wk.gain(f)))
+            .fold((0.0, 0.0), |m, x| if x.1 > m.1 { x } else { m });
+        assert!((peak - 1.054).abs() < 0.005 && (peak_f - 6.2).abs() < 0.5, "{peak} at {peak_f} Hz");
+        assert!(Weighting::Wk.gain(2.0) < 0.6);
+    }
+}
