@@ -35,6 +35,20 @@ test('an error of the core in the user\'s words and units', () => {
   assert.equal(errorText({ kind: 'numerical', field: '', rule: 'r', message: 'mean vehicle: r (outside the supported range)' }, { params }), 'mean vehicle: r (outside the supported range)');
 });
 
+test('the ride fields: road class, rear input and seat in the form\'s words', () => {
+  assert.equal(fieldLabel('road.class', params), 'Road class');
+  assert.equal(fieldLabel('road.rear_input', params), 'Rear wheel input');
+  assert.equal(fieldLabel('seat.x', params), 'Seat position x');
+  const seat = { kind: 'invalid', field: 'seat.x', value: '5', rule: 'must lie within the mean vehicle\'s wheelbase, [−l2, l1] = [-1.716, 1.271] m' };
+  assert.equal(errorText(seat, { params, typed: () => '5 m' }),
+    'Seat position x: 5 m — must lie on the mean vehicle\'s wheelbase, from −1.716 m (the rear axle, −l2) to 1.271 m (the front axle, l1)');
+  // An unknown class (a parse error of the core, no value): the choice as the form holds it.
+  const cls = { kind: 'parse', field: 'road.class', value: null, rule: 'unknown variant `Z`, expected one of `A`, `B`, `C`, `D`, `E`, `F`, `G`, `H`' };
+  assert.equal(errorText(cls, { params, typed: () => '“Z”' }), 'Road class: “Z” — must be one of A, B, C, D, E, F, G, H');
+  const rear = { kind: 'parse', field: 'road.rear_input', value: null, rule: 'unknown variant `both`, expected `independent` or `delayed`' };
+  assert.equal(errorText(rear, { params }), 'Rear wheel input — must be independent or delayed');
+});
+
 test('the form\'s own errors: empty, not a number, a decimal comma', () => {
   assert.equal(errorText({ field: 'parameters.ms.mean', local: 'empty', text: '' }, { params }), 'Body mass, mean: empty — enter a number');
   assert.equal(errorText({ field: 'parameters.cs2.mean', local: 'number', text: 'abc' }, { params }), 'Rear suspension damping, mean: “abc” is not a number');

@@ -85,7 +85,7 @@ function wireFormEvents(form, onSubmit, onRefused) {
     form.validate();
   });
   formEl.addEventListener('change', (ev) => {
-    if (ev.target && ev.target.name === 'method') form.validate();
+    if (ev.target && (ev.target.name === 'method' || ev.target.name === 'rear_input' || ev.target.id === 'road-class')) form.validate();
   });
   formEl.addEventListener('submit', (ev) => {
     ev.preventDefault();
@@ -152,7 +152,8 @@ async function boot() {
   function markStale() {
     const s = runView && runView.shown;
     const formCfg = form.current.config;
-    const stale = Boolean(s && (!formCfg || JSON.stringify(formCfg) !== JSON.stringify(s.cfg)));
+    // Before any run (the empty tables, cfg null) nothing is stale.
+    const stale = Boolean(s && s.cfg && (!formCfg || JSON.stringify(formCfg) !== JSON.stringify(s.cfg)));
     byId('results').classList.toggle('outdated', stale);
     byId('stale-banner').hidden = !stale;
     byId('export-config').disabled = !(s || formCfg);

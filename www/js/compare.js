@@ -21,6 +21,7 @@ const STAT_WORDS = { mean: 'mean', std: 'standard deviation', cov: 'CoV', p05: '
 
 /** A config value of field `field` as the form writes it: 1500 N s/m, 0.5–80 Hz, exact. */
 export function inputValue(field, v, params) {
+  if (v === null || v === undefined) return '—'; // not given (road.a_b where the other run names a class)
   if (field === 'band_rad_s' && Array.isArray(v)) return `${v.map((x) => Number((x / TWO_PI).toPrecision(12))).join('–')} Hz`;
   if (typeof v !== 'number') return String(v);
   const m = /^parameters\.(\w+)\.mean$/.exec(field);
@@ -28,6 +29,7 @@ export function inputValue(field, v, params) {
   if (p) return `${exact(v)} ${p.unit}`;
   if (field === 'road.a_b') return `${exact(v)} m`;
   if (field === 'road.speed') return `${exact(v)} m/s`;
+  if (field === 'seat.x') return `${exact(v)} m`;
   if (field === 'samples') return int(v);
   return exact(v);
 }

@@ -3,7 +3,7 @@
 // form, at start and when the hash changes. Reading and writing the hash
 // itself is state.js's (hashOf, configFromHash).
 
-import { configFromHash, hashOf, HASH_PREFIX } from './state.js';
+import { configFromHash, hashOf, recoverLink, HASH_PREFIX } from './state.js';
 
 /**
  * @param o.bindings  the wasm bindings (configFromHash validates through the core)
@@ -19,6 +19,13 @@ export function createHashLink({ bindings, form, notice }) {
     const r = configFromHash(location.hash, bindings);
     if (!r) return false;
     if (r.error) {
+      const back = recoverLink(r, bindings);
+      if (back) {
+        form.write(back.config);
+        form.putInvalid(back.invalid);
+        notice('warn', 'Inputs loaded from the link, with an error: see the message at its field.');
+        return true;
+      }
       notice('error', `The link was not loaded: ${r.error}. The inputs keep their values.`);
       return false;
     }

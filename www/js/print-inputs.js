@@ -28,7 +28,9 @@ export function renderPrintInputs(container, cfg, params, { title = 'Inputs of t
         h('thead', {}, h('tr', {}, ['', 'parameter', 'mean', 'CoV n', 'unit'].map((t) => h('th', { scope: 'col' }, t)))),
         h('tbody', {}, rows)),
       h('table', { class: 'summary compact' }, h('tbody', {},
-        [['Roughness A_b', `${exact(cfg.road.a_b)} m`], ['Speed v', `${exact(cfg.road.speed)} m/s`],
+        [cfg.road.class ? ['Road class', `ISO 8608 class ${cfg.road.class}`] : ['Roughness A_b', `${exact(cfg.road.a_b)} m`], ['Speed v', `${exact(cfg.road.speed)} m/s`],
+          ['Rear wheel input', cfg.road.rear_input === 'delayed' ? 'delayed: on the front wheel\'s track' : 'independent (the paper)'],
+          ['Seat position x', `${exact(cfg.seat ? cfg.seat.x : 0)} m from the CG`],
           ['Band', `${hz(lo)}–${hz(hi)} Hz (${Number(lo.toPrecision(6))}–${Number(hi.toPrecision(6))} rad/s)`],
           ['Method', cfg.method], ['Samples N', int(cfg.samples)], ['Seed', String(cfg.seed)], ['Distribution', 'normal, redrawn when ≤ 0']]
           .map(([k, v]) => h('tr', {}, h('th', { scope: 'row' }, rich(k)), h('td', {}, v)))))));

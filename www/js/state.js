@@ -5,8 +5,8 @@
 // What the user typed is never rewritten here: inputs change only on an
 // explicit load (default, reset, "n for all", import, link).
 
-import { h, byId, symbol } from './dom.js';
-import { int, exact, message as messageOf } from './format.js';
+import { h, byId, symbol, replace, rich } from './dom.js';
+import { int, exact, sig, message as messageOf } from './format.js';
 import { workerCount } from './workers.js';
 import { errorText } from './words.js';
 
@@ -54,6 +54,16 @@ export function pageDefaultConfig(bindings) {
   return bindings.normalizeConfig(cfg);
 }
 
+/** G_d(n0) in the page's words: "256·10⁻⁶ m³" (m³ scaled by 10⁶ for display, as ISO 8608 tabulates it). */
+export function gdText(gdM3) {
+  return `${sig(gdM3 * 1e6, 3)}·10⁻⁶ m³`;
+}
+
+/** A class as its option and its info line say it: "class C (Gd(n₀) = 256·10⁻⁶ m³)". */
+export function classText(c) {
+  return `class ${c.class} (Gd(n₀) = ${gdText(c.gd_n0_m3)})`;
+}
+
 /**
  * The form controller.
  * @param bindings the wasm bindings
@@ -63,6 +73,8 @@ export function createForm(bindings, { onChange = () => {} } = {}) {
   const params = bindings.parameterInfo();
   const defaults = pageDefaultConfig(bindings);
   const maxSamples = bindings.maxSamples();
+  /** ISO 8608 classes A … H: {class, gd_n0_m3, lower_m3, upper_m3, a_b_m} (the core's). */
+  const roadClasses = bindings.roadClasses();
   // The band as last written to the form: its exact rad/s values are kept
   // while the Hz text is untouched, so no Hz -> rad/s round trip alters them.
   const bandWritten = { lo: { text: '', rad: NaN }, hi: { text: '', rad: NaN } };
@@ -94,6 +106,23 @@ export function createForm(bindings, { onChange = () => {} } = {}) {
   byId('samples-help').textContent =
     `1 to ${int(maxSamples)}. Means and standard deviations use all samples; quantiles, histograms and the CSV use the first ${int(bindings.keepCap())}.`;
 
+  // ---- road classes ---------------------------------------------------------------
+  const classSel = byId('road-class');
+  for (const c of roadClasses) classSel.append(h('option', { value: c.class }, `${c.class} · Gd(n₀) = ${gdText(c.gd_n0_m3)}`));
+  /**
+   * Put `value` (a class from a config) into the select; one that is not a
+   * class (from a link) gets an option of its own, marked, so that the core's
+   * message is shown at the field and nothing of the link is lost.
+   */
+  function selectClass(value) {
+    for (const o of classSel.querySelectorAll('option[data-unknown]')) o.remove();
+    const v = value === undefined || value === null ? '' : String(value);
+    if (v !== '' && !roadClasses.some((c) => c.class === v)) {
+      classSel.append(h('option', { value: v, 'data-unknown': true }, `“${v.length > 20 ? `${v.slice(0, 20)}…` : v}” (not a class)`));
+    }
+    classSel.value = v;
+  }
+
   // ---- workers --------------------------------------------------------------------
   const hc = workerCount(navigator.hardwareConcurrency);
   const sel = byId('workers');
@@ -120,8 +149,14 @@ export function createForm(bindings, { onChange = () => {} } = {}) {
       input(`p-${p.key}-mean`).value = exact(e.mean);
       input(`p-${p.key}-cov`).value = exact(e.cov);
     }
-    input('road-a_b').value = exact(config.road.a_b);
+    const cls = roadClasses.find((c) => c.class === config.road.class);
+    // With a class, the free field starts from the class's A_b (if the user switches to free).
+    const aB = config.road.a_b !== undefined ? config.road.a_b : cls ? cls.a_b_m : undefined;
+    if (aB !== undefined) input('road-a_b').value = exact(aB);
+    selectClass(config.road.class);
     input('road-speed').value = exact(config.road.speed);
+    for (const r of document.querySelectorAll('input[name="rear_input"]')) r.checked = r.value === (config.road.rear_input || 'independent');
+    input('seat-x').value = exact(config.seat ? config.seat.x : 0);
     setBand('lo', config.band_rad_s[0]);
     setBand('hi', config.band_rad_s[1]);
     for (const r of document.querySelectorAll('input[name="method"]')) r.checked = r.value === config.method;
@@ -140,6 +175,8 @@ export function createForm(bindings, { onChange = () => {} } = {}) {
     }
     if (field === 'road.a_b') return `${text('road-a_b')} m`;
     if (field === 'road.speed') return `${text('road-speed')} m/s`;
+    if (field === 'road.class') return classSel.value ? `“${classSel.value}”` : undefined;
+    if (field === 'seat.x') return `${text('seat-x')} m`;
     if (field.startsWith('band_rad_s')) return `from ${text('band-lo')} Hz to ${text('band-hi')} Hz`;
     if (field === 'samples' || field === 'seed') return text(field);
     return undefined;
@@ -184,10 +221,13 @@ export function createForm(bindings, { onChange = () => {} } = {}) {
         distribution: 'normal',
       };
     }
-    const road = {
-      a_b: num(input('road-a_b').value, 'road.a_b', errors),
-      speed: num(input('road-speed').value, 'road.speed', errors),
-    };
+    // A class (road.class) or a free A_b (road.a_b), never both.
+    const road = classSel.value
+      ? { class: classSel.value, speed: num(input('road-speed').value, 'road.speed', errors) }
+      : { a_b: num(input('road-a_b').value, 'road.a_b', errors), speed: num(input('road-speed').value, 'road.speed', errors) };
+    const rear = document.querySelector('input[name="rear_input"]:checked');
+    road.rear_input = rear ? rear.value : undefined;
+    const seatX = num(input('seat-x').value, 'seat.x', errors);
     const band = [bandEdge('lo', errors), bandEdge('hi', errors)];
     const checked = document.querySelector('input[name="method"]:checked');
     const config = {
@@ -198,6 +238,7 @@ export function createForm(bindings, { onChange = () => {} } = {}) {
       samples: num(input('samples').value, 'samples', errors, true),
       seed: num(input('seed').value, 'seed', errors, true),
     };
+    if (seatX !== undefined) config.seat = { x: seatX };
     return { config, errors };
   }
 
@@ -234,6 +275,9 @@ export function createForm(bindings, { onChange = () => {} } = {}) {
       return { inputs: [id], err: `${id}-err`, row: `p-${m[1]}-err-row` };
     }
     if (field === 'road.a_b' || field === 'road.speed') return { inputs: [`road-${field.slice(5)}`], err: `road-${field.slice(5)}-err` };
+    if (field === 'road.class') return { inputs: ['road-class'], err: 'road-class-err' };
+    if (field === 'road.rear_input') return { inputs: [], err: 'rear-input-err' };
+    if (field === 'seat.x' || field === 'seat') return { inputs: ['seat-x'], err: 'seat-x-err' };
     if (field === 'road') return { inputs: ['road-a_b', 'road-speed'], err: 'road-err' };
     if (field.startsWith('band_rad_s')) return { inputs: ['band-lo', 'band-hi'], err: 'band-err' };
     if (field === 'samples' || field === 'seed') return { inputs: [field], err: `${field}-err` };
@@ -245,7 +289,7 @@ export function createForm(bindings, { onChange = () => {} } = {}) {
     for (const id of marked) {
       const el = document.getElementById(id);
       if (!el) continue;
-      if (el.tagName === 'INPUT') el.removeAttribute('aria-invalid');
+      if (el.tagName === 'INPUT' || el.tagName === 'SELECT') el.removeAttribute('aria-invalid');
       else if (el.tagName === 'TR') el.hidden = true;
       else { el.textContent = ''; el.hidden = true; }
     }
@@ -271,6 +315,7 @@ export function createForm(bindings, { onChange = () => {} } = {}) {
       el.hidden = false;
       marked.push(id);
     }
+    showRoadClass();
     // The rad/s equivalents of the band, for display.
     for (const which of ['lo', 'hi']) {
       const text = input(`band-${which}`).value.trim();
@@ -278,6 +323,42 @@ export function createForm(bindings, { onChange = () => {} } = {}) {
       const rad = text === bandWritten[which].text ? bandWritten[which].rad : hz !== undefined ? hz * TWO_PI : NaN;
       byId(`band-${which}-rad`).textContent = Number.isFinite(rad) ? `= ${Number(rad.toPrecision(6))} rad/s` : '';
     }
+  }
+
+  /**
+   * The road's ISO 8608 class beside its A_b: with a class chosen, the A_b
+   * it means (the free field hidden); with a free A_b, the class it falls in.
+   */
+  function showRoadClass() {
+    const info = byId('road-class-info');
+    const out = byId('road-a_b-class');
+    const aB = input('road-a_b');
+    const cls = roadClasses.find((c) => c.class === classSel.value);
+    aB.hidden = Boolean(classSel.value);
+    out.hidden = !classSel.value;
+    byId('road-a_b-label').setAttribute('for', classSel.value ? 'road-class' : 'road-a_b');
+    if (cls) {
+      out.textContent = sig(cls.a_b_m, 4);
+      out.title = `${exact(cls.a_b_m)} m`;
+      const range = cls.upper_m3 === null ? `from ${gdText(cls.lower_m3)} up` : cls.lower_m3 === null ? `up to ${gdText(cls.upper_m3)}` : `${gdText(cls.lower_m3)} to ${gdText(cls.upper_m3)}`;
+      replace(info, rich(`ISO 8608 ${classText(cls)}: the class's geometric mean (w = 2; the class spans ${range}), so A_b = π·n₀²·Gd(n₀) = ${sig(cls.a_b_m, 4)} m.`));
+      return;
+    }
+    if (classSel.value) {
+      out.textContent = '—';
+      replace(info);
+      return;
+    }
+    const v = numberOf(aB.value);
+    let text = '';
+    if (v !== undefined && v > 0 && Number.isFinite(v)) {
+      try {
+        text = `A_b = ${aB.value.trim()} m lies in ISO 8608 ${classText(bindings.roadClassOf(v))}.`;
+      } catch (_) {
+        text = '';
+      }
+    }
+    replace(info, rich(text));
   }
 
   // ---- explicit loads ---------------------------------------------------------------
@@ -320,7 +401,7 @@ export function createForm(bindings, { onChange = () => {} } = {}) {
     locked = Boolean(on);
     const form = byId('config-form');
     form.classList.toggle('locked', locked);
-    for (const el of form.querySelectorAll('.lockable input, .io input[type="file"], #n-all')) {
+    for (const el of form.querySelectorAll('.lockable input, .lockable select, .io input[type="file"], #n-all')) {
       if (el.type === 'text') el.readOnly = locked;
       else el.disabled = locked;
     }
@@ -338,6 +419,20 @@ export function createForm(bindings, { onChange = () => {} } = {}) {
     get locked() { return locked; },
     /** The last validation: {config (normalised) | null, errors}. */
     get current() { return last; },
+    /**
+     * Put values a link gave but the core refused back at their fields ({'road.class': 'Z', 'seat.x': 5}),
+     * and validate: their errors show there.
+     */
+    putInvalid(values) {
+      if ('road.class' in values) selectClass(values['road.class']);
+      if ('seat.x' in values) {
+        const v = values['seat.x'];
+        input('seat-x').value = typeof v === 'number' ? exact(v) : String(v);
+      }
+      return validate();
+    },
+    /** The ISO 8608 classes (roadClasses()). */
+    roadClasses,
     /** Workers chosen: a number. */
     workers() {
       return sel.value === 'auto' ? hc : Number(sel.value);
@@ -387,6 +482,37 @@ export function configFromText(text, bindings, { allowReport = true } = {}) {
     const r = bindings.importDocument(text);
     return { config: r.config, fromResults: r.source === 'results', fromReport: r.source === 'report' };
   } catch (err) {
-    return { error: messageOf(err) };
+    return { error: messageOf(err), field: err && err.field, kind: err && err.kind, text };
+  }
+}
+
+/**
+ * A link refused only for a ride choice the form can hold as typed (a road
+ * class that is not one, a seat position off the wheelbase or not a number):
+ * the rest of it, and the values to put back at their fields, so that the
+ * core's message is shown there and nothing of the link is lost. Returns
+ * {config, invalid: {'road.class'?, 'seat.x'?}} or null (the link is refused
+ * as a whole).
+ */
+export function recoverLink(refused, bindings) {
+  const f = refused && refused.field;
+  const which = (f === 'road.class' && refused.kind === 'parse') ? 'road.class' : f === 'seat.x' ? 'seat.x' : null;
+  if (!which || typeof refused.text !== 'string') return null;
+  let doc;
+  try {
+    doc = JSON.parse(refused.text);
+  } catch (_) {
+    return null;
+  }
+  const holder = which === 'road.class' ? doc && doc.road : doc && doc.seat;
+  const key = which === 'road.class' ? 'class' : 'x';
+  if (!holder || typeof holder !== 'object' || !(key in holder)) return null;
+  const value = holder[key];
+  if (typeof value !== 'string' && typeof value !== 'number') return null;
+  delete holder[key];
+  try {
+    return { config: bindings.parseConfigJson(JSON.stringify(doc)), invalid: { [which]: value } };
+  } catch (_) {
+    return null;
   }
 }

@@ -24,7 +24,10 @@ export function fieldLabel(field, params) {
   }
   if (field === 'road.a_b') return 'Roughness A_b';
   if (field === 'road.speed') return 'Speed v';
+  if (field === 'road.class') return 'Road class';
+  if (field === 'road.rear_input') return 'Rear wheel input';
   if (field === 'road') return 'Road';
+  if (field === 'seat.x' || field === 'seat') return 'Seat position x';
   if (field.startsWith('band_rad_s')) return 'Band';
   if (field === 'samples') return 'Samples N';
   if (field === 'seed') return 'Seed';
@@ -60,6 +63,10 @@ export function ruleWords(field, rule) {
   if (m) return `must be between ${plain(m[1])} and ${plain(m[2])} ${m[3]}${m[4] ? ' (the range halfcar supports)' : ''}`;
   m = /^must be an integer from (\d+) to (\d+)/.exec(r);
   if (m) return `must be a whole number from ${int(Number(m[1]))} to ${int(Number(m[2]))}`;
+  m = /^must lie within the mean vehicle's wheelbase, \[−l2, l1\] = \[(\S+), (\S+)\] m$/.exec(r);
+  if (m) return `must lie on the mean vehicle's wheelbase, from ${m[1].replace('-', '−')} m (the rear axle, −l2) to ${m[2]} m (the front axle, l1)`;
+  m = /^unknown variant `([^`]*)`, expected (.+)$/.exec(r);
+  if (m) return `must be ${m[2].replace(/`/g, '')}`;
   if (field.startsWith('band_rad_s')) {
     if (/^the lower edge must be > 0/.test(r)) return 'the lower edge must be above 0 Hz (the displacement mean squares grow without limit towards 0)';
     if (r === 'both edges must be finite numbers') return 'both edges must be numbers';
@@ -89,6 +96,11 @@ export function errorText(e, { params, typed = () => undefined }) {
     const value = typed(e.field);
     const v = value === undefined ? e.value : value;
     return `${label}${v === undefined || v === null || v === '' ? '' : `: ${v}`} — ${ruleWords(e.field || '', e.rule)}`;
+  }
+  if (e.kind === 'parse' && /^(road\.class|road\.rear_input)$/.test(e.field || '')) {
+    // A value that is not one of the choices (from a link): the choice as typed, the choices there are.
+    const value = typed(e.field);
+    return `${label}${value ? `: ${value}` : ''} — ${ruleWords(e.field, e.rule)}`;
   }
   // A parse error of the form's own document, a numerical or an internal failure: the core's words.
   return e.message || String(e.rule || '');
