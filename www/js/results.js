@@ -5,6 +5,8 @@
 import { h, replace, symbol, rich, setText } from './dom.js';
 import { sig, int, compact } from './format.js';
 
+const TWO_PI = 2 * Math.PI; // rad/s -> Hz, a unit conversion for display
+
 export const GROUPS = [
   ['frequency', 'Natural frequencies (undamped)'],
   ['damping', 'Modal damping ratios (eq. 14)'],
@@ -150,7 +152,7 @@ export function watchOverflow(box, hint) {
 
 /** The label without what its group heading already says. */
 export function shortLabel(o) {
-  return o.label.replace(/^(mean square of |natural frequency |modal damping ratio )/, '');
+  return o.label.replace(/^(mean square of |natural frequency |modal damping ratio |r\.m\.s\. of )/, '');
 }
 
 /** The line under the table: samples, kept samples, redraws, fallbacks, coupled close modes. */
@@ -227,4 +229,66 @@ export function renderMeanTables(container, mv, responses) {
     + closeModes(mv.modal_coupling));
   // Each in its own scroll box: the modal table is wider than the results column on a laptop.
   replace(container, h('div', { class: 'two-tables' }, h('div', { class: 'table-scroll' }, modes), h('div', { class: 'table-scroll' }, ms)), checks);
+}
+
+// ---- ride comfort ---------------------------------------------------------------------------
+
+/** Output keys of the frequency-weighted results (ISO 2631-1 Wk, We and a_v), mean squares and r.m.s. */
+export const WEIGHTED = ['seat_accel_wk', 'pitch_accel_we', 'ride_av_sq', 'seat_accel_wk_rms', 'pitch_accel_we_rms', 'ride_av'];
+
+/** The sentence near the weighted rows: they are integrated over the run's band, which it states. */
+export function rideNote(cfg) {
+  const hz = (rad) => Number((rad / TWO_PI).toPrecision(6));
+  const [lo, hi] = cfg.band_rad_s;
+  const x = cfg.seat ? cfg.seat.x : 0;
+  return `Seat and comfort rows: the seat is ${x === 0 ? 'at the CG' : `${Math.abs(x)} m ${x > 0 ? 'ahead of' : 'behind'} the CG`}; `
+    + `Wk (vertical) and We (pitch) are the ISO 2631-1 frequency weightings, and the weighted values and a_v are integrated over this run's band, ${hz(lo)}–${hz(hi)} Hz `
+    + '(ISO 2631-1 evaluates comfort over 0.5–80 Hz, the default band). '
+    + 'a_v = √(a_wz² + (0.40 m/rad · a_wθ)²): the seat\'s Wk-weighted vertical r.m.s. and the We-weighted pitch r.m.s. with the comfort factor 0.40 m/rad.';
+}
+
+/** A band's a_v range as the standard writes it: "< 0.315", "0.315–0.63", "> 2" (m/s²). */
+function bandRange(b) {
+  if (b.hi === null || b.hi === undefined) return `> ${b.lo}`;
+  if (!b.lo) return `< ${b.hi}`;
+  return `${b.lo}–${b.hi}`;
+}
+
+/** A share (0…1) as a per cent for display: "42 %", "0.3 %", "0 %". */
+export function shareText(share) {
+  if (share === null || share === undefined) return '—';
+  const p = share * 100; // a fraction shown in per cent
+  if (p === 0) return '0 %';
+  if (p === 100) return '100 %';
+  return `${p >= 10 ? p.toFixed(0) : p >= 1 ? p.toFixed(1) : p < 0.1 ? '< 0.1' : p.toFixed(1)} %`;
+}
+
+/**
+ * The comfort verdict of a summary (its `comfort.ride_av`: the bands with
+ * their shares and the verdict sentence, both the core's) as a table of
+ * horizontal bars, into `container`; the sentence into `verdictEl`.
+ * Returns whether there was one to show.
+ */
+export function renderComfort(container, verdictEl, comfort) {
+  const c = comfort && comfort.ride_av;
+  if (!c || !Array.isArray(c.bands)) {
+    replace(container);
+    verdictEl.textContent = '';
+    return false;
+  }
+  verdictEl.textContent = c.verdict || '';
+  const table = h('table', { class: 'summary comfort-table', id: 'comfort-table' },
+    h('caption', { class: 'visually-hidden' }, 'Share of the vehicles in each comfort band of ISO 2631-1 Annex C'),
+    h('thead', {}, h('tr', {},
+      h('th', { scope: 'col' }, 'reaction (ISO 2631-1 Annex C)'),
+      h('th', { scope: 'col', class: 'num' }, 'a', h('sub', {}, 'v'), ' (m/s²)'),
+      h('th', { scope: 'col' }, 'share of the vehicles'))),
+    h('tbody', {}, c.bands.map((b, i) => h('tr', { 'data-band': String(i) },
+      h('th', { scope: 'row' }, b.reaction),
+      h('td', { class: 'num' }, bandRange(b)),
+      h('td', { class: 'share' },
+        h('span', { class: 'share-bar', 'aria-hidden': 'true' }, h('span', { class: `share-fill band-${i}`, style: `width: ${Math.max(0, Math.min(1, b.share)) * 100}%` })),
+        h('span', { class: 'share-text', 'data-share': String(b.share) }, shareText(b.share)))))));
+  replace(container, table);
+  return true;
 }

@@ -14,7 +14,7 @@
 import { byId, h, framePainter } from './dom.js';
 import { int, sig, duration, message as messageOf } from './format.js';
 import { createHistogramGrid, createPsdPlot, yieldToPage } from './plots.js';
-import { createSummaryTable, runNotes } from './results.js';
+import { createSummaryTable, runNotes, renderComfort, rideNote } from './results.js';
 import { createFosmTable, fosmContainer } from './fosm.js';
 import { createRunControls, progressLine } from './run-controls.js';
 import { workersText } from './workers.js';
@@ -163,6 +163,7 @@ export function createRunView({ bindings, pool, notice, boundsFor, onShown = () 
       byId('psd-note').textContent = 'PSDs of the previous run (dimmed) until this run is done.';
     }
     byId('run-notes').textContent = '';
+    showRide(job.cfg, null);
     resultsStatus.textContent = `Running: N = ${int(job.cfg.samples)}, seed ${job.cfg.seed}, ${job.cfg.method} method, ${workersText(job.size)}${pool.info.mainThread ? ' (main thread)' : ''}…`;
   }
 
@@ -184,6 +185,18 @@ export function createRunView({ bindings, pool, notice, boundsFor, onShown = () 
     job.grid.update(histograms, summary, BINS, { all: final });
     byId('run-notes').textContent = runNotes(summary, keepCap);
     return summary;
+  }
+
+  /**
+   * The ride-comfort parts of what is shown: the note on the weighted rows
+   * (their band) and the ISO 2631-1 verdict of a complete summary; hidden
+   * while a run goes on and when there is none.
+   */
+  function showRide(cfg, summary) {
+    const note = byId('ride-note');
+    note.hidden = !cfg;
+    note.textContent = cfg ? rideNote(cfg) : '';
+    byId('comfort-section').hidden = !renderComfort(byId('comfort-scale'), byId('comfort-verdict'), summary && summary.comfort);
   }
 
   /** Refresh `job`'s outputs in turn for about REFRESH_SLICE_MS (at least one). */
@@ -282,6 +295,7 @@ export function createRunView({ bindings, pool, notice, boundsFor, onShown = () 
       controls.finish(`Done: ${int(job.cfg.samples)} samples in ${duration(secs)} (${int(job.cfg.samples / Math.max(secs, 1e-3))} samples/s).`);
       resultsStatus.textContent = `N = ${int(job.cfg.samples)}, seed ${job.cfg.seed}, ${job.cfg.method} method, band ${job.cfg.band_rad_s.map((x) => Number(x.toPrecision(6))).join('–')} rad/s.`;
       setExports(true);
+      showRide(job.cfg, summary);
       if (shown === job) setBusy(false);
       computePsd(job);
       showBandEffect(job);
@@ -333,7 +347,10 @@ export function createRunView({ bindings, pool, notice, boundsFor, onShown = () 
       byId('psd-section').hidden = false;
       byId('psd-plot').hidden = false;
       byId('psd-plot').classList.remove('stale');
-      byId('psd-note').textContent = `Two-sided PSDs per rad/s at ${psd.omega_rad_s.length} log-spaced frequencies; shaded: 5–95 % over the first ${int(psd.samples)} samples, dashed: their median, black: the mean vehicle.`;
+      byId('psd-note').textContent = `Two-sided PSDs per rad/s at ${psd.omega_rad_s.length} log-spaced frequencies; shaded: 5–95 % over the first ${int(psd.samples)} samples, dashed: their median, black: the mean vehicle.`
+        + (job.cfg.road.rear_input === 'delayed'
+          ? ' Rear input delayed: the notches are the wheelbase filter — the rear wheel repeats the front\'s input τ = L/v later, so bounce gets no road input where ωτ is an odd multiple of π, pitch none where it is an even one.'
+          : '');
       drawPsd();
     } catch (e) {
       if (shown !== job) return;
@@ -437,6 +454,7 @@ export function createRunView({ bindings, pool, notice, boundsFor, onShown = () 
     job.fosm.update(runOutput);
     byId('hist-section').hidden = true;
     byId('run-notes').textContent = runNotes(runOutput, keepCap);
+    showRide(cfg, runOutput);
     if (lastComplete && lastComplete !== job && lastComplete.acc) lastComplete.acc.free();
     lastComplete = job;
     progress.max = 1;
