@@ -11,6 +11,7 @@ import { createMeanVehicleView } from './mean-vehicle.js';
 import { createRunView } from './run-view.js';
 import { createStudyView } from './study.js';
 import { createSensitivityView } from './sensitivity.js';
+import { createSweepView } from './sweep.js';
 import { createTabs } from './tabs.js';
 import { wireImportExport } from './import-export.js';
 import { createNotices } from './notices.js';
@@ -34,6 +35,11 @@ const api = {
   study: (config, opts) => ready.then(() => app.study(config, opts || {})),
   /** Sobol indices of a config on the pool; resolves to SobolCollector.finish() (= `halfcar sensitivity --json` outputs). */
   sensitivity: (config, opts) => ready.then(() => app.sensitivity(config, opts || {})),
+  /**
+   * A speed sweep: `config` (or the form's) at the speeds {lo, hi, n} (m/s); resolves to exactly what
+   * `halfcar sweep --config FILE --speeds LO:HI:N --json` prints.
+   */
+  sweep: (config, opts) => ready.then(() => app.sweep(config, opts || {})),
   /** Interval bounds over mean ± k·σ; resolves to intervalBounds(config, k) (= `halfcar interval --json` result). */
   interval: (config, k) => ready.then(() => app.interval(config, k)),
   /** Cancel whatever runs. */
@@ -135,6 +141,7 @@ async function boot() {
       meanVehicle.show(config);
       studyView.showSettings(config);
       sensView.showSettings(config);
+      sweepView.showSettings(config);
       // What a run of these inputs shows at its start, computed in a quiet moment.
       clearTimeout(prefetchTimer);
       prefetchTimer = setTimeout(() => runView.prefetch(config), 300);
@@ -193,7 +200,8 @@ async function boot() {
   wireColumnToggles(document.querySelector('.column-toggles'), () => [document.getElementById('summary-table'), document.getElementById('compare-table')]);
   watchOverflow(byId('summary-wrap'), byId('summary-scroll-hint'));
   const studyView = createStudyView({ bindings: wasm, pool, baseConfig, workers: workersFor });
-  const tabs = createTabs(['tab-calc', 'tab-study', 'tab-sens']);
+  const tabs = createTabs(['tab-calc', 'tab-study', 'tab-sens', 'tab-sweep']);
+  const sweepView = createSweepView({ bindings: wasm, pool, baseConfig, workers: workersFor, notice });
   const sensView = createSensitivityView({
     bindings: wasm,
     pool,
@@ -232,6 +240,7 @@ async function boot() {
     study: async (config, { workers } = {}) => studyView.run(wasm.normalizeConfig(configOr(config)), { workers: workersFor(workers) }),
     sensitivity: (config, { workers } = {}) => sensView.runSobol(configOr(config), { workers: workersFor(workers) }),
     interval: (config, k = 1) => sensView.interval(configOr(config), k),
+    sweep: (config, { speeds, workers } = {}) => sweepView.run(configOr(config), { speeds, workers: workersFor(workers) }),
     cancel: () => {
       sensView.cancel('cancelled');
       pool.cancel('cancelled');

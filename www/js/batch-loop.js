@@ -18,7 +18,10 @@
 //                                         tailStarts}, the paper study's rows: units below `head` are
 //                                         whole rows, computed and summarised here
 //                                         (Accumulator.computeBatch, studyRow); the units after them
-//                                         are the batches of the other rows (studyUnit)
+//                                         are the batches of the other rows (studyUnit);
+//                                         kind 'sweep': config {rows: [config], starts}, a speed sweep's
+//                                         runs as one job: unit u is batch u − starts[k] of row k, the
+//                                         last k with starts[k] ≤ u (sweepUnit)
 //   in  {type:'batch', runId, index}      compute one batch of that run
 //   out {type:'batch', runId, index, count, values, redraws, quadratureFallbacks, modalCoupled}
 //       (values and redraws are Float64Arrays whose buffers are transferred)
@@ -70,6 +73,53 @@ export function studyUnit({ head, tailStarts }, unit) {
   const t = unit - head;
   const k = rangeOf(tailStarts, t);
   return { row: head + k, batch: t - tailStarts[k] };
+}
+
+/**
+ * Which run (row) and batch a unit of a sweep is: the rows' batches one row
+ * after another, `starts[k]` the first unit of row k.
+ * @returns {{row: number, batch: number}}
+ */
+export function sweepUnit({ starts }, unit) {
+  const row = rangeOf(starts, unit);
+  return { row, batch: unit - starts[row] };
+}
+
+/** Runners a worker keeps for a sweep: its units come in row order, so only the last rows' are needed again. */
+const SWEEP_RUNNERS = 3;
+
+/**
+ * A speed sweep's runs (kind 'sweep'): every unit is one batch of one row's
+ * Runner, so the sweep flows through the workers as one run does, with no
+ * pause between speeds; the main thread merges each row in its own
+ * Accumulator (sweep-scheduler.js).
+ */
+function sweepRunner(bindings, config) {
+  const runners = new Map(); // row -> Runner, the most recently used last
+  return {
+    runBatch(unit) {
+      const { row, batch } = sweepUnit(config, unit);
+      let runner = runners.get(row);
+      if (runner) {
+        runners.delete(row);
+      } else {
+        while (runners.size >= SWEEP_RUNNERS) {
+          const [oldest, r] = runners.entries().next().value;
+          runners.delete(oldest);
+          r.free();
+        }
+        runner = new bindings.Runner(config.rows[row]);
+      }
+      runners.set(row, runner);
+      const b = runner.runBatch(batch);
+      return {
+        index: unit, count: b.count, values: b.values, redraws: b.redraws,
+        quadratureFallbacks: b.quadratureFallbacks, modalCoupled: b.modalCoupled,
+        free: () => b.free(),
+      };
+    },
+    free() { for (const r of runners.values()) r.free(); },
+  };
 }
 
 /**
@@ -171,6 +221,7 @@ export function createBatchServer(bindings, post, hooks = {}) {
         try {
           runner = msg.kind === 'sobol' ? new bindings.SobolRunner(msg.config)
             : msg.kind === 'study' ? studyRunner(bindings, msg.config, post, hooks)
+              : msg.kind === 'sweep' ? sweepRunner(bindings, msg.config)
               : new bindings.Runner(msg.config);
           runId = msg.runId;
         } catch (e) {

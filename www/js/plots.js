@@ -481,3 +481,111 @@ export function drawModeShapes(container, mv) {
 }
 
 
+
+// ---- speed sweep --------------------------------------------------------------------
+
+/** The comfort bands' colours (as .band-0 … .band-5 in style.css), translucent behind the curves. */
+const BAND_FILL = ['rgba(0,158,115,0.16)', 'rgba(86,180,233,0.18)', 'rgba(240,228,66,0.24)', 'rgba(230,159,0,0.18)', 'rgba(213,94,0,0.16)', 'rgba(204,121,167,0.18)'];
+
+/** The ISO 2631-1 bands behind the curves: each from its lo to its hi (the top for the last), named at the left. */
+function drawComfortBands(u, bands) {
+  if (!bands) return;
+  const { ctx } = u;
+  const { left, top, width, height } = u.bbox;
+  ctx.save();
+  ctx.beginPath();
+  ctx.rect(left, top, width, height);
+  ctx.clip();
+  ctx.font = `${Math.round(12 * devicePixelRatio)}px system-ui, sans-serif`;
+  ctx.textBaseline = 'bottom';
+  ctx.textAlign = 'left';
+  bands.forEach((b, i) => {
+    const y0 = u.valToPos(b.lo, 'y', true);
+    const y1 = b.hi === null || b.hi === undefined ? top : u.valToPos(b.hi, 'y', true);
+    ctx.fillStyle = BAND_FILL[i % BAND_FILL.length];
+    ctx.fillRect(left, y1, width, y0 - y1);
+    const yText = Math.min(y0, top + height) - 2 * devicePixelRatio;
+    if (yText > top + 12 * devicePixelRatio && yText <= top + height) {
+      ctx.fillStyle = '#444';
+      ctx.fillText(b.reaction, left + 4 * devicePixelRatio, yText);
+    }
+  });
+  ctx.restore();
+}
+
+/**
+ * One chart per output of a speed sweep: its mean against speed with the
+ * 5–95 % band of the vehicles, for `ride_av` the ISO 2631-1 comfort bands
+ * behind. Charts are kept (setData) while their outputs stay.
+ */
+export function createSweepPlots(container) {
+  const charts = new Map(); // key -> {el, plotEl, u, withBands}
+  const ro = observeWidth(container, () => [...charts.values()].filter((c) => c.u).map((c) => [c.plotEl, c.u]), 260);
+  const valueOf = (u, v) => (v === null || v === undefined ? '—' : sig(v, 4));
+  return {
+    /**
+     * @param items [{key, label, unit, speeds, mean, p05, p95, bands}] in display order (bands: the
+     *              comfort bands [{reaction, lo, hi}] of ride_av, or null)
+     */
+    show(items) {
+      const keys = new Set(items.map((it) => it.key));
+      for (const [key, c] of charts) {
+        if (!keys.has(key)) {
+          if (c.u) c.u.destroy();
+          c.el.remove();
+          charts.delete(key);
+        }
+      }
+      for (const it of items) {
+        let c = charts.get(it.key);
+        const data = [it.speeds, it.p05, it.p95, it.mean];
+        if (!c) {
+          const plotEl = h('div', { class: 'plot', role: 'img', 'aria-label': `${it.label} against speed: mean and 5–95 % band` });
+          const el = h('figure', { class: 'plot-card sweep-card', 'data-key': it.key },
+            h('figcaption', {}, rich(it.label), it.unit && it.unit !== '–' ? `, ${it.unit}` : ''), plotEl);
+          c = { el, plotEl, u: null, withBands: false };
+          charts.set(it.key, c);
+        }
+        container.append(c.el); // in the order of `items`
+        const withBands = Boolean(it.bands);
+        if (c.u && c.withBands !== withBands) {
+          c.u.destroy();
+          c.u = null;
+        }
+        c.bands = it.bands;
+        if (c.u) {
+          c.u.setData(data);
+          continue;
+        }
+        c.withBands = withBands;
+        // The caption names the output; the axis gives its unit.
+        const yLabel = it.unit && it.unit !== '–' ? it.unit : 'no unit';
+        c.u = new uPlot({
+          width: Math.max(260, Math.floor(c.plotEl.clientWidth) || 420),
+          height: 260,
+          legend: { show: true, live: true },
+          cursor: { drag: { x: false, y: false } },
+          scales: { x: { time: false }, y: { range: (u, min, max) => uPlot.rangeNum(min, max, 0.1, true) } },
+          hooks: { drawClear: [(u) => drawComfortBands(u, c.bands)] },
+          series: [
+            { label: 'v (m/s)', value: valueOf },
+            { label: '5 %', stroke: OKABE_ITO.sky, width: 1, points: { show: false }, value: valueOf },
+            { label: '95 %', stroke: OKABE_ITO.sky, width: 1, points: { show: false }, value: valueOf },
+            { label: 'mean', stroke: OKABE_ITO.black, width: 2.5, points: { show: true, size: 5 }, value: valueOf },
+          ],
+          bands: [{ series: [2, 1], fill: 'rgba(86,180,233,0.30)' }],
+          axes: [axis('speed v (m/s)', { values: tickValues, space: 60 }), axis(yLabel, { size: 64, values: tickValues })],
+        }, data, c.plotEl);
+      }
+    },
+    clear() {
+      for (const c of charts.values()) if (c.u) c.u.destroy();
+      charts.clear();
+      replace(container);
+    },
+    destroy() {
+      if (ro) ro.disconnect();
+      this.clear();
+    },
+  };
+}
