@@ -30,6 +30,7 @@ pub mod spectral;
 pub mod stats;
 pub mod stream;
 pub mod study;
+pub mod sweep;
 
 #[cfg(target_arch = "wasm32")]
 pub mod wasm;

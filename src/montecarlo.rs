@@ -12,7 +12,7 @@
 
 use crate::error::{Error, Num, Result};
 use crate::params::{Param, ParamValues, N_PARAMS};
-use crate::ride::Seat;
+use crate::ride::{road_words, Comfort, Seat};
 use crate::road::{Band, Road};
 use crate::spectral::Options;
 use crate::spectral::{Method, Response, ResponseAnalysis, N_RESPONSES};
@@ -511,6 +511,8 @@ pub struct Accumulator {
     /// the kept samples no longer change, so the summaries and histograms a
     /// page redraws during a long run only recompute the moments' parts.
     cache: RefCell<KeptCache>,
+    /// The road in a comfort verdict's words ([`crate::ride::road_words`]).
+    road_words: String,
 }
 
 /// Whether a summary of the kept samples must describe all of them now or
@@ -524,6 +526,7 @@ enum Fresh {
 #[derive(Debug, Clone, Default)]
 struct KeptCache {
     quantiles: BTreeMap<usize, (usize, [f64; 3])>,
+    comfort: Option<(usize, Option<Comfort>)>,
     histograms: BTreeMap<(usize, usize), (usize, Histogram)>,
 }
 
@@ -554,6 +557,11 @@ pub struct RunSummary {
     pub modal_coupled: u64,
     /// Samples used for quantiles (at most [`KEEP_CAP`]).
     pub quantile_samples: u64,
+    /// ISO 2631-1 comfort of the point vibration total value (`ride_av`):
+    /// the share of the kept samples in each reaction band and the verdict
+    /// (empty before any sample is merged).
+    #[serde(default)]
+    pub comfort: BTreeMap<String, Comfort>,
 }
 
 impl Accumulator {
@@ -576,6 +584,7 @@ impl Accumulator {
             coupled: 0,
             merged_samples: 0,
             cache: RefCell::default(),
+            road_words: road_words(&spec.road),
         }
     }
 
@@ -667,6 +676,9 @@ impl Accumulator {
         let Some(c) = self.column(key) else { return false };
         self.quantiles(c, Fresh::Now);
         self.histogram_of(c, bins, Fresh::Now);
+        if c == Quantity::MeanSquare.columns().start + Response::RideAvSq as usize {
+            self.comfort(Fresh::Now);
+        }
         true
     }
 
@@ -718,6 +730,7 @@ impl Accumulator {
             rms,
             redraws: Param::ALL.iter().map(|p| (p.key().to_string(), self.redraws[p.index()])).collect(),
             quadrature_fallbacks: self.fallbacks,
+            comfort: self.comfort(fresh).map(|c| ("ride_av".to_string(), c)).into_iter().collect(),
             modal_coupled: self.coupled,
             quantile_samples,
         }
@@ -735,6 +748,21 @@ impl Accumulator {
                 let q = Summary::quantiles(&self.kept[c]);
                 cache.quantiles.insert(c, (len, q));
                 (len, q)
+            }
+        }
+    }
+
+    /// The comfort shares of the kept a_v² samples, recomputed as the quantiles are.
+    fn comfort(&self, fresh: Fresh) -> Option<Comfort> {
+        let c = Quantity::MeanSquare.columns().start + Response::RideAvSq as usize;
+        let kept = &self.kept[c];
+        let mut cache = self.cache.borrow_mut();
+        match &cache.comfort {
+            Some((n, comfort)) if *n == kept.len() || fresh == Fresh::AsRefreshed => comfort.clone(),
+            _ => {
+                let comfort = Comfort::from_squares(kept, &self.road_words);
+                cache.comfort = Some((kept.len(), comfort.clone()));
+                comfort
             }
         }
     }

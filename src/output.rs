@@ -41,6 +41,118 @@ impl RunOutput {
     }
 }
 
+/// A speed sweep, as `halfcar sweep --json` prints it: the run of `config`
+/// repeated at each speed with the same seed (so the same sampled vehicles).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SweepOutput {
+    /// Tool version.
+    pub version: String,
+    /// The configuration of every run but its `road.speed` (left out).
+    pub config: Config,
+    /// The speeds, m/s, ascending.
+    pub speeds: Vec<f64>,
+    /// One run per speed, in the order of `speeds`.
+    pub runs: Vec<SweepRun>,
+}
+
+/// One speed of a [`SweepOutput`]: the statistics of [`RunSummary`] that vary with speed.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SweepRun {
+    /// Speed v, m/s.
+    pub speed: f64,
+    /// Per-output statistics (as [`RunSummary::outputs`]).
+    pub outputs: BTreeMap<String, Summary>,
+    /// The r.m.s. of each mean square (as [`RunSummary::rms`]).
+    pub rms: BTreeMap<String, Summary>,
+    /// ISO 2631-1 comfort (as [`RunSummary::comfort`]).
+    pub comfort: BTreeMap<String, crate::ride::Comfort>,
+    /// Samples whose band integrals used the quadrature fallback.
+    pub quadrature_fallbacks: u64,
+    /// Samples whose modal analysis coupled close modes.
+    pub modal_coupled: u64,
+}
+
+impl SweepOutput {
+    /// Assemble a sweep from its complete runs, one per speed in ascending
+    /// order (the CLI's and the page's runs alike, so both print the same
+    /// document). Every run must have the same configuration but its speed.
+    pub fn from_runs(runs: Vec<RunOutput>) -> Result<Self> {
+        if !crate::sweep::SPEEDS_RANGE.contains(&runs.len()) {
+            return Err(Error::invalid(
+                "runs",
+                runs.len(),
+                format!(
+                    "a sweep has {} to {} runs",
+                    crate::sweep::SPEEDS_RANGE.start(),
+                    crate::sweep::SPEEDS_RANGE.end()
+                ),
+            ));
+        }
+        let without_speed = |c: &Config| {
+            let mut c = c.clone();
+            if let Some(r) = c.road.as_mut() {
+                r.speed = None;
+            }
+            c
+        };
+        let config = without_speed(&runs[0].config);
+        let mut speeds = Vec::with_capacity(runs.len());
+        let mut out = Vec::with_capacity(runs.len());
+        for (i, r) in runs.into_iter().enumerate() {
+            let speed = r
+                .config
+                .road
+                .and_then(|road| road.speed)
+                .ok_or_else(|| Error::internal("sweep", format!("run {i} has no speed in its config")))?;
+            if without_speed(&r.config) != config {
+                return Err(Error::invalid(
+                    format!("runs[{i}].config"),
+                    "(differs)",
+                    "every run of a sweep has the same configuration but its speed",
+                ));
+            }
+            if speeds.last().is_some_and(|&last| speed <= last) {
+                return Err(Error::invalid(format!("runs[{i}].speed"), crate::error::Num(speed), "speeds must ascend"));
+            }
+            speeds.push(speed);
+            let s = r.summary;
+            out.push(SweepRun {
+                speed,
+                outputs: s.outputs,
+                rms: s.rms,
+                comfort: s.comfort,
+                quadrature_fallbacks: s.quadrature_fallbacks,
+                modal_coupled: s.modal_coupled,
+            });
+        }
+        Ok(SweepOutput { version: crate::VERSION.to_string(), config, speeds, runs: out })
+    }
+
+    /// Run `spec` at each of `speeds` on `threads` native threads.
+    #[cfg(not(target_arch = "wasm32"))]
+    pub fn run(spec: &RunSpec, speeds: &crate::sweep::Speeds, threads: usize) -> Result<Self> {
+        let runs = speeds
+            .values()
+            .into_iter()
+            .map(|v| {
+                let s = crate::sweep::at_speed(spec, v)?;
+                let acc = s.run(threads)?;
+                Ok(RunOutput::new(&s, acc.summary(s.seed)))
+            })
+            .collect::<Result<Vec<_>>>()?;
+        Self::from_runs(runs)
+    }
+
+    /// The configuration at the first speed (to describe the vehicle and road).
+    pub fn spec_at(&self, speed_m_s: f64) -> Result<RunSpec> {
+        let mut c = self.config.clone();
+        c.road.get_or_insert_with(Default::default).speed = Some(speed_m_s);
+        c.to_spec()
+    }
+}
+
 /// Response PSDs of the mean vehicle with the Monte-Carlo spread.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]

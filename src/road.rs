@@ -4,6 +4,11 @@
 use crate::error::{Error, Num, Result};
 use serde::{Deserialize, Serialize};
 
+/// Slowest accepted speed, m/s.
+pub const MIN_SPEED_M_S: f64 = 1e-3;
+/// Fastest accepted speed, m/s.
+pub const MAX_SPEED_M_S: f64 = 1e3;
+
 /// How the rear wheel's road input relates to the front wheel's.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "lowercase")]
@@ -164,7 +169,7 @@ impl Road {
     pub fn errors(&self) -> Vec<Error> {
         let mut errors = Vec::new();
         for (name, v, lo, hi, unit) in
-            [("road.a_b", self.a_b, 1e-12, 1.0, "m"), ("road.speed", self.speed, 1e-3, 1e3, "m/s")]
+            [("road.a_b", self.a_b, 1e-12, 1.0, "m"), ("road.speed", self.speed, MIN_SPEED_M_S, MAX_SPEED_M_S, "m/s")]
         {
             if !(v.is_finite() && v > 0.0) {
                 errors.push(Error::invalid(name, Num(v), "must be finite and > 0"));

@@ -846,3 +846,84 @@ impl Accumulator {
         .map_err(js_err)
     }
 }
+
+/// The ISO 8608 road classes (w = 2): `[{class, gd_n0_m3, lower_m3, upper_m3, a_b_m}]`,
+/// A first; `lower_m3` is 0 for A, `upper_m3` null for H ([`crate::road::RoadClass`]).
+#[wasm_bindgen(js_name = roadClasses)]
+pub fn road_classes() -> Result<JsValue, JsValue> {
+    #[derive(Serialize)]
+    struct ClassOut {
+        class: &'static str,
+        gd_n0_m3: f64,
+        lower_m3: f64,
+        upper_m3: Option<f64>,
+        a_b_m: f64,
+    }
+    let out: Vec<ClassOut> = crate::road::RoadClass::ALL
+        .iter()
+        .map(|c| {
+            let [lower_m3, upper] = c.limits_m3();
+            ClassOut {
+                class: c.name(),
+                gd_n0_m3: c.gd_n0_m3(),
+                lower_m3,
+                upper_m3: upper.is_finite().then_some(upper),
+                a_b_m: c.a_b_m(),
+            }
+        })
+        .collect();
+    to_js(&out)
+}
+
+/// The ISO 8608 class a roughness A_b (m) falls in: `{class, gd_n0_m3}`;
+/// throws for an A_b that `road.a_b` does not accept.
+#[wasm_bindgen(js_name = roadClassOf)]
+pub fn road_class_of(a_b_m: f64) -> Result<JsValue, JsValue> {
+    use crate::road::{Road, RoadClass};
+    #[derive(Serialize)]
+    struct Of {
+        class: &'static str,
+        gd_n0_m3: f64,
+    }
+    let road = Road { a_b: a_b_m, ..Road::default() };
+    if let Some(e) = road.errors().into_iter().next() {
+        return Err(js_err(e));
+    }
+    to_js(&Of { class: RoadClass::of_a_b(a_b_m).name(), gd_n0_m3: RoadClass::gd_n0_of_a_b(a_b_m) })
+}
+
+/// The speeds of a sweep, m/s, as `halfcar sweep --speeds LO:HI:N` makes them
+/// ([`crate::sweep::Speeds`]); throws its errors (field `speeds`).
+#[wasm_bindgen(js_name = sweepSpeeds)]
+pub fn sweep_speeds(lo_m_s: f64, hi_m_s: f64, n: f64) -> Result<Vec<f64>, JsValue> {
+    let count = if n.fract() == 0.0 && (0.0..=1e6).contains(&n) { n as usize } else { usize::MAX };
+    Ok(crate::sweep::Speeds::new(lo_m_s, hi_m_s, count).map_err(js_err)?.values())
+}
+
+/// The sweep document `halfcar sweep --json` prints, from the complete runs
+/// of its speeds in ascending order (each an `Accumulator.summary()`), read
+/// back strictly ([`output::SweepOutput::from_runs`]).
+#[wasm_bindgen(js_name = sweepDocument)]
+pub fn sweep_document(summaries: JsValue) -> Result<JsValue, JsValue> {
+    let array: Array = summaries.dyn_into().map_err(|_| js_err(Error::parse("runs", "expected an array of runs")))?;
+    let runs =
+        array.iter().enumerate().map(|(i, s)| parse_run(&s, &format!("runs[{i}]"))).collect::<Result<Vec<_>, _>>()?;
+    to_js(&output::SweepOutput::from_runs(runs).map_err(js_err)?)
+}
+
+/// Most runs in a sweep.
+const SWEEP_RUNS_MAX: usize = *crate::sweep::SPEEDS_RANGE.end();
+
+/// The HTML report of a sweep document (as `halfcar report --speeds`), read back strictly.
+#[wasm_bindgen(js_name = renderSweepReport)]
+pub fn render_sweep_report(document: JsValue, generated: &str) -> Result<String, JsValue> {
+    // A sweep holds up to 200 runs' statistics: a larger budget than one document's.
+    let mut reader = JsonReader { budget: SWEEP_RUNS_MAX * config::MAX_JSON_BYTES / 16, ..JsonReader::new() };
+    let value = reader.read(&document, "", 0).map_err(js_err)?;
+    let doc: output::SweepOutput = serde_path_to_error::deserialize(value)
+        .map_err(|e| js_err(Error::parse(e.path().to_string(), e.into_inner().to_string().replace('\n', " "))))?;
+    if doc.version != crate::VERSION {
+        return Err(js_err(Error::invalid("version", doc.version, "a sweep of another halfcar version")));
+    }
+    crate::report::render_sweep(&doc, generated).map_err(js_err)
+}

@@ -22,6 +22,8 @@ use std::collections::BTreeMap;
 use std::fmt::Write;
 
 mod figures;
+mod sweep;
+pub use sweep::render_sweep;
 
 /// Frequencies of the PSD figures (the page draws the same curves).
 pub const PSD_POINTS: usize = 160;
@@ -287,13 +289,11 @@ pub fn render(input: &ReportInput) -> Result<String> {
     }
     let _ = write!(
         h,
-        "</tbody></table><p>Road: two-sided displacement PSD S(ω) = A<sub>b</sub>·v/ω² with A<sub>b</sub> = {} m, \
-         v = {} m/s; front and rear tracks independent. Band of integration {}–{} rad/s. Method: {}. N = {}, \
+        "</tbody></table><p>{} Band of integration {}–{} rad/s. Method: {}. N = {}, \
          seed {}. Redraws from truncation at zero: {}. Samples whose band integrals used the quadrature \
          fallback: {}. Samples whose modal analysis kept a cluster of close modes coupled (see the notes): \
          {}.</p></section>",
-        num(spec.road.a_b),
-        num(spec.road.speed),
+        road_sentence(spec),
         num(spec.band.lo_rad_s()),
         num(spec.band.hi_rad_s()),
         if spec.method == crate::spectral::Method::Modal {
@@ -307,6 +307,10 @@ pub fn render(input: &ReportInput) -> Result<String> {
         summary.quadrature_fallbacks,
         summary.modal_coupled
     );
+
+    if let Some(c) = summary.comfort.get("ride_av") {
+        h.push_str(&comfort_section(c, spec));
+    }
 
     // Mean vehicle.
     h.push_str(
@@ -553,6 +557,75 @@ pub fn extract_config(html: &str) -> Result<Config> {
     let v = embedded_data(html)?;
     let cfg = v.get("config").cloned().ok_or_else(|| Error::parse("report", "the embedded data has no config"))?;
     Config::from_value(cfg)
+}
+
+/// The road, the rear input and the seat in words (HTML), for the inputs of a report.
+pub fn road_sentence(spec: &RunSpec) -> String {
+    use crate::road::{RearInput, RoadClass};
+    let r = &spec.road;
+    let class = RoadClass::of_a_b(r.a_b);
+    let roughness = match r.class {
+        Some(c) => format!(
+            "ISO 8608 class {} (its geometric mean G<sub>d</sub>(n<sub>0</sub>) = {}·10⁻⁶ m³, w = 2), \
+             so A<sub>b</sub> = π n<sub>0</sub>² G<sub>d</sub>(n<sub>0</sub>) = {} m",
+            c.name(),
+            num(c.gd_n0_m3() * 1e6),
+            num(r.a_b)
+        ),
+        None => format!(
+            "A<sub>b</sub> = {} m (G<sub>d</sub>(n<sub>0</sub>) = {}·10⁻⁶ m³: ISO 8608 class {})",
+            num(r.a_b),
+            num(RoadClass::gd_n0_of_a_b(r.a_b) * 1e6),
+            class.name()
+        ),
+    };
+    let rear = match r.rear_input {
+        RearInput::Independent => "front and rear tracks independent (the paper)".to_string(),
+        RearInput::Delayed => format!(
+            "the rear wheel on the front wheel's track, τ = (l1 + l2)/v later ({} s for the mean vehicle)",
+            num((spec.uncertainty.mean_vehicle().get(Param::L1) + spec.uncertainty.mean_vehicle().get(Param::L2))
+                / r.speed)
+        ),
+    };
+    format!(
+        "Road: two-sided displacement PSD S(ω) = A<sub>b</sub>·v/ω² with {roughness}, v = {} m/s; {rear}. \
+         Seat {} m {} of the centre of gravity (its acceleration ẍ<sub>s</sub> + x·θ̈).",
+        num(r.speed),
+        num(spec.seat.x_m.abs()),
+        if spec.seat.x_m < 0.0 { "behind" } else { "ahead" }
+    )
+}
+
+/// ISO 2631-1 Annex C: each reaction band's share of the vehicles, and the verdict.
+fn comfort_section(c: &crate::ride::Comfort, spec: &RunSpec) -> String {
+    let mut h = String::from(
+        "<section><h2>Ride comfort (ISO 2631-1)</h2><p>Point vibration total value \
+         a<sub>v</sub> = √(a<sub>wz</sub>² + (0.40 m/rad · a<sub>wθ</sub>)²) at the seat: the vertical \
+         acceleration weighted by W<sub>k</sub>, the pitch acceleration by W<sub>e</sub>",
+    );
+    let [lo, hi] = spec.band.hz();
+    let _ = write!(
+        h,
+        ", integrated over the run's band {}–{} Hz (ISO 2631-1's comfort range is 0.5–80 Hz). The reaction \
+         bands overlap as the standard publishes them.</p><table><thead><tr><th>reaction</th>\
+         <th>a<sub>v</sub> (m/s²)</th><th>share of the vehicles</th></tr></thead><tbody>",
+        num(lo),
+        num(hi)
+    );
+    for b in &c.bands {
+        let range = match b.hi {
+            Some(hi) => format!("{} – {}", num(b.lo), num(hi)),
+            None => format!("&gt; {}", num(b.lo)),
+        };
+        let _ = write!(
+            h,
+            "<tr><td>{}</td><td class=\"n\">{range}</td><td class=\"n\">{} %</td></tr>",
+            esc(&b.reaction),
+            num(100.0 * b.share)
+        );
+    }
+    let _ = write!(h, "</tbody></table><p><b>{}.</b></p></section>", esc(&c.verdict));
+    h
 }
 
 /// A signed number for a difference: `+1.2345e-4`, `−0.5`.

@@ -2,9 +2,10 @@
 
 use halfcar::config::{Config, MAX_JSON_BYTES};
 use halfcar::error::clip;
-use halfcar::output::{IntervalOutput, MeanVehicle, PaperOutput, RunOutput, SensitivityOutput};
+use halfcar::output::{IntervalOutput, MeanVehicle, PaperOutput, RunOutput, SensitivityOutput, SweepOutput};
 use halfcar::road::Band;
 use halfcar::spectral::Method;
+use halfcar::sweep::Speeds;
 use halfcar::{sensitivity, study, Error};
 use std::ffi::{OsStr, OsString};
 use std::io::{Read, Write};
@@ -15,7 +16,7 @@ const USAGE: &str = "\
 halfcar — Monte-Carlo stochastic half-car model
 
 USAGE:
-  halfcar run --config FILE [--threads N]
+  halfcar run --config FILE [--threads N] [--json]
       Run a configuration (JSON, see README) and print one JSON object:
       {\"samples\", \"seed\", \"outputs\": {NAME: {\"mean\", \"std\", \"min\", \"max\", \"p05\", \"p50\", \"p95\", ...}}, ...}
   halfcar paper [--samples N] [--seed S] [--threads N] [--method modal|exact]
@@ -23,13 +24,14 @@ USAGE:
       Run the paper's study (Tables 2 and 3: n = 0, each parameter alone with
       n = 0.1, all with n = 0.1) and print it beside the paper's values.
   halfcar report --config FILE --out FILE.html [--threads N] [--study] [--interval K] [--sobol]
-                 [--baseline RESULTS] [--date TEXT]
+                 [--baseline RESULTS] [--speeds LO:HI:N] [--date TEXT]
       Run a configuration and write a self-contained HTML report (inline SVG,
       no scripts; the same renderer as the page's \"Download report\").
       --study adds the paper's Tables 2 and 3 (run with the config's band,
       method, N and seed); --interval K adds bounds over mean ± K·σ; --sobol
       the Sobol indices (N·14 model runs); --baseline compares the run with
-      the results of another (a results JSON of `halfcar run` or a report).
+      the results of another (a results JSON of `halfcar run` or a report);
+      --speeds writes the report of a speed sweep instead (see sweep).
   halfcar sensitivity --config FILE [--threads N] [--json]
       Sobol first-order and total indices of every output (Saltelli sampling,
       base size N = the config's samples, N·14 model runs) with bootstrap
@@ -37,6 +39,11 @@ USAGE:
   halfcar interval --config FILE [--k K] [--threads N] [--json]
       Bounds of every output over the box mean ± K·σ (default K = 1) by the
       vertex method (all 4096 corners), checked by interior sampling.
+  halfcar sweep --config FILE --speeds LO:HI:N [--threads N] [--json]
+      The run repeated at N equally spaced speeds from LO to HI m/s (N from 2
+      to 200), with the same seed, so the same vehicles at every speed: a table
+      of the ride outputs against speed, or with --json one object
+      {\"speeds\": [...], \"runs\": [{\"speed\", \"outputs\", \"rms\", \"comfort\", ...}]}.
   halfcar mean [--config FILE]
       Deterministic analysis of the mean vehicle (matrices of eq. 8, modes,
       damped modes, mean squares by both methods) as JSON.
@@ -267,6 +274,7 @@ fn dispatch(args: &[OsString]) -> Result<String, CliError> {
         "sensitivity" => sensitivity(&mut o)?.print(),
         "interval" => interval(&mut o)?.print(),
         "mean" => mean(&mut o)?.print(),
+        "sweep" => sweep(&mut o)?.print(),
         _ => Err(CliError::Usage(format!("unknown command '{}'", clip(&cmd.to_string_lossy())))),
     }
 }
@@ -300,6 +308,7 @@ impl<T: serde::Serialize> Printed<T> {
 /// `halfcar run --config FILE [--threads N]`.
 fn run(o: &mut Options) -> Result<Printed<RunOutput>, CliError> {
     let path = o.path("--config")?.ok_or_else(|| CliError::Usage("run needs --config FILE".into()))?;
+    o.flag("--json"); // the document is JSON either way; accepted as the other commands take it
     let t = threads(o)?;
     o.finish()?;
     let spec = read_config(Some(path))?.to_spec()?;
@@ -346,9 +355,21 @@ fn report(o: &mut Options) -> Result<String, CliError> {
     let interval_k: Option<f64> = o.number("--interval", "a number (k of mean ± k·σ)")?;
     let baseline_path = o.path("--baseline")?;
     let date = o.value("--date")?.map(str::to_string).unwrap_or_else(now_utc);
+    let speeds = o.value("--speeds")?.map(Speeds::parse).transpose()?;
     let t = threads(o)?;
     o.finish()?;
     let spec = read_config(Some(path))?.to_spec()?;
+    if let Some(speeds) = speeds {
+        if with_study || with_sobol || interval_k.is_some() || baseline_path.is_some() {
+            return Err(CliError::Usage(
+                "a sweep report (--speeds) takes none of --study, --sobol, --interval, --baseline".into(),
+            ));
+        }
+        let html = halfcar::report::render_sweep(&SweepOutput::run(&spec, &speeds, t)?, &date)?;
+        let shown = out.display();
+        std::fs::write(out, html.as_bytes()).map_err(|e| CliError::Input(format!("cannot write '{shown}': {e}")))?;
+        return Ok(format!("halfcar: wrote {shown} ({} bytes)", html.len()));
+    }
     let baseline = baseline_path.map(read_baseline).transpose()?;
     let acc = spec.run(t)?;
     let study_rows = if with_study {
@@ -426,6 +447,45 @@ fn interval(o: &mut Options) -> Result<Printed<IntervalOutput>, CliError> {
     let bx = sensitivity::IntervalBox::from_sigma(&spec, k)?;
     let r = sensitivity::interval(&spec, &bx, t)?;
     Ok(Printed::either(IntervalOutput::new(&spec, k, r), json, render_interval))
+}
+
+/// `halfcar sweep --config FILE --speeds LO:HI:N [--threads N] [--json]`.
+fn sweep(o: &mut Options) -> Result<Printed<SweepOutput>, CliError> {
+    let path = o.path("--config")?.ok_or_else(|| CliError::Usage("sweep needs --config FILE".into()))?;
+    let speeds = o.value("--speeds")?.ok_or_else(|| CliError::Usage("sweep needs --speeds LO:HI:N".into()))?;
+    let speeds = Speeds::parse(speeds)?;
+    let json = o.flag("--json");
+    let t = threads(o)?;
+    o.finish()?;
+    let spec = read_config(Some(path))?.to_spec()?;
+    Ok(Printed::either(SweepOutput::run(&spec, &speeds, t)?, json, render_sweep))
+}
+
+/// The sweep as a table: per speed the ride outputs' mean and 5–95 % range, and the verdict.
+fn render_sweep(d: &SweepOutput) -> String {
+    let keys = [("seat_accel_wk", "a_wz seat (Wk)"), ("pitch_accel_we", "a_wθ (We)"), ("ride_av_sq", "a_v")];
+    let mut s = String::from("Speed sweep: r.m.s. values, mean [5 %, 95 %] over the sampled vehicles\n");
+    s.push_str(&format!("{:>9}", "v (m/s)"));
+    for (_, label) in keys {
+        s.push_str(&format!("  {label:>28}"));
+    }
+    s.push('\n');
+    for r in &d.runs {
+        s.push_str(&format!("{:>9.4}", r.speed));
+        for (key, _) in keys {
+            let cell =
+                r.rms.get(key).map_or("–".to_string(), |m| format!("{:.4} [{:.4}, {:.4}]", m.mean, m.p05, m.p95));
+            s.push_str(&format!("  {cell:>28}"));
+        }
+        s.push('\n');
+    }
+    s.push_str("a_wz, a_v in m/s², a_wθ in rad/s²; ISO 2631-1 comfort at each speed:\n");
+    for r in &d.runs {
+        if let Some(c) = r.comfort.get("ride_av") {
+            s.push_str(&format!("  {:>9.4} m/s: {}\n", r.speed, c.verdict));
+        }
+    }
+    s
 }
 
 /// `halfcar mean [--config FILE]`.
