@@ -56,7 +56,9 @@ export function pageDefaultConfig(bindings) {
 
 /** G_d(n0) in the page's words: "256·10⁻⁶ m³" (m³ scaled by 10⁶ for display, as ISO 8608 tabulates it). */
 export function gdText(gdM3) {
-  return `${sig(gdM3 * 1e6, 3)}·10⁻⁶ m³`;
+  const v = gdM3 * 1e6;
+  // Whole numbers from 100 on (ISO 8608 tabulates 131072), else three significant digits.
+  return `${v >= 100 ? String(Math.round(v)) : String(Number(v.toPrecision(3)))}·10⁻⁶ m³`;
 }
 
 /** A class as its option and its info line say it: "class C (Gd(n₀) = 256·10⁻⁶ m³)". */
@@ -340,7 +342,7 @@ export function createForm(bindings, { onChange = () => {} } = {}) {
     if (cls) {
       out.textContent = sig(cls.a_b_m, 4);
       out.title = `${exact(cls.a_b_m)} m`;
-      const range = cls.upper_m3 === null ? `from ${gdText(cls.lower_m3)} up` : cls.lower_m3 === null ? `up to ${gdText(cls.upper_m3)}` : `${gdText(cls.lower_m3)} to ${gdText(cls.upper_m3)}`;
+      const range = cls.upper_m3 === null ? `from ${gdText(cls.lower_m3)} up` : !cls.lower_m3 ? `up to ${gdText(cls.upper_m3)}` : `${gdText(cls.lower_m3)} to ${gdText(cls.upper_m3)}`;
       replace(info, rich(`ISO 8608 ${classText(cls)}: the class's geometric mean (w = 2; the class spans ${range}), so A_b = π·n₀²·Gd(n₀) = ${sig(cls.a_b_m, 4)} m.`));
       return;
     }

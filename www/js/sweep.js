@@ -102,7 +102,8 @@ export function createSweepView({ bindings, pool, baseConfig, workers, notice = 
       try {
         speeds = Array.from(bindings.sweepSpeeds(lo.value, hi.value, n.value));
       } catch (e) {
-        error = messageOf(e);
+        // The core's rule, in the form's words (the inputs are named, not LO:HI:N).
+        error = e && e.rule ? `Speeds ${lo.value} to ${hi.value} m/s, N = ${n.value}: ${e.rule.replace(/ (LO|HI|N)\b/g, '')}` : messageOf(e);
         bad.fill(true);
       }
     }
@@ -173,9 +174,8 @@ export function createSweepView({ bindings, pool, baseConfig, workers, notice = 
    */
   async function run(config, { speeds: spec, workers: size = workers() } = {}) {
     if (!spec || typeof spec !== 'object') throw new TypeError('sweep: give {speeds: {lo, hi, n}}');
-    // Nothing is coerced (as window.halfcar.run's workers): numbers, and a whole number of speeds.
-    for (const k of ['lo', 'hi']) if (typeof spec[k] !== 'number') throw new TypeError(`sweep: speeds.${k} must be a number (m/s), not ${JSON.stringify(spec[k])}`);
-    if (!Number.isInteger(spec.n)) throw new TypeError(`sweep: speeds.n must be a whole number from 2 to 200, not ${JSON.stringify(spec.n)}`);
+    // Nothing is coerced (as window.halfcar.run's workers): numbers; their rules are the core's (sweepSpeeds).
+    for (const k of ['lo', 'hi', 'n']) if (typeof spec[k] !== 'number') throw new TypeError(`sweep: speeds.${k} must be a number, not ${JSON.stringify(spec[k])}`);
     const speeds = Array.from(bindings.sweepSpeeds(spec.lo, spec.hi, spec.n));
     const cfg = bindings.normalizeConfig(config);
     const configs = speeds.map((v) => bindings.normalizeConfig({ ...cfg, road: { ...cfg.road, speed: v } }));
@@ -207,7 +207,7 @@ export function createSweepView({ bindings, pool, baseConfig, workers, notice = 
             drawSoon();
           },
         });
-        const doc = bindings.sweepDocument(speeds, summaries);
+        const doc = bindings.sweepDocument(summaries);
         lastDocument = doc;
         draw();
         jsonBtn.disabled = false;
