@@ -286,9 +286,9 @@ export function renderComfort(container, verdictEl, comfort) {
     h('tbody', {}, c.bands.map((b, i) => h('tr', { 'data-band': String(i) },
       h('th', { scope: 'row' }, b.reaction),
       h('td', { class: 'num' }, bandRange(b)),
-      h('td', { class: 'share' },
+      h('td', { class: 'share' }, h('div', { class: 'share-wrap' },
         h('span', { class: 'share-bar', 'aria-hidden': 'true' }, h('span', { class: `share-fill band-${i}`, style: `width: ${Math.max(0, Math.min(1, b.share)) * 100}%` })),
-        h('span', { class: 'share-text', 'data-share': String(b.share) }, shareText(b.share)))))));
+        h('span', { class: 'share-text', 'data-share': String(b.share) }, shareText(b.share))))))));
   replace(container, table);
   return true;
 }

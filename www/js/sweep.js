@@ -182,6 +182,7 @@ export function createSweepView({ bindings, pool, baseConfig, workers, notice = 
     // The inputs show the speeds of the sweep shown.
     [inputs[0].value, inputs[1].value, inputs[2].value] = [String(spec.lo), String(spec.hi), String(spec.n)];
     readSpeeds();
+    showCost(cfg);
     buildChoices(cfg.method);
     shown = { cfg, speeds, summaries: [] };
     lastDocument = null;
