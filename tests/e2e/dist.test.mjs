@@ -383,7 +383,7 @@ test('single-file reports: page = CLI numbers, import reproduces, renders withou
       await p.goto(pathToFileURL(path).href);
       assert.equal(await p.locator('svg[aria-label^="histogram of"]').count(), charts.length, 'a histogram per output');
       assert.equal(await p.locator('svg[aria-label^="Mode "]').count(), 4, 'the mode shapes');
-      assert.equal(await p.locator('svg[aria-label^="power spectral density of"]').count(), 12, 'a PSD per response');
+      assert.equal(await p.locator('svg[aria-label^="power spectral density of"]').count(), Object.keys(run.rms).length, 'a PSD per response (each mean square)');
       assert.equal(await p.locator('figure svg rect').count() > charts.length * 10, true, 'the bars are drawn');
       assert.match(await p.textContent('h1'), /Monte-Carlo report/);
       assert.equal(await p.locator('section h2', { hasText: 'Inputs' }).count(), 1);

@@ -284,8 +284,10 @@ test('the single file (dist/halfcar.html) from file://: the ride run and the swe
   const info = await page.evaluate(() => window.halfcar._test.poolInfo());
   assert.equal(info.mainThread, false, 'on its Blob workers');
   await page.click('#tab-sweep');
+  await page.fill('#sweep-n', '4');
   await page.click('#sweep-run');
-  await page.waitForFunction(() => /^Done/.test(document.querySelector('#sweep-progress-text').textContent), null, { timeout: 120000 });
+  await page.waitForFunction(() => /^Done: 4 speeds/.test(document.querySelector('#sweep-progress-text').textContent), null, { timeout: 120000 });
+  assert.equal(await page.locator('#sweep-table-el tbody tr').count(), 4);
   assert.ok(await page.locator('#sweep-plots canvas').count() >= 2);
   assert.deepEqual(errors, []);
   await page.close();
