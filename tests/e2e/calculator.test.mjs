@@ -228,14 +228,14 @@ test('consecutive runs reuse the histogram plots and tables (same outputs) and s
   for (const [key, stat, text] of cells) assert.ok(matchesDisplay(text, cli.outputs[key][stat], 4), `${key}.${stat}: shown ${text}, CLI ${cli.outputs[key][stat]}`);
   const mc = await page.$$eval('#fosm-table td[data-mc-key]', (tds) => tds.map((td) => [td.dataset.mcKey, td.dataset.mcStat, td.textContent]));
   for (const [key, stat, text] of mc) assert.ok(matchesDisplay(text, cli.outputs[key][stat]), `FOSM table, MC ${key}.${stat}: shown ${text}`);
-  assert.equal(await page.locator('#histograms canvas').count(), 20);
+  assert.equal(await page.locator('#histograms canvas').count(), Object.keys(cli.outputs).length, 'a histogram per output');
   assert.equal(await page.evaluate(() => document.querySelector('#histograms').classList.contains('stale')), false, 'not dimmed once the new data is drawn');
-  // A different method rebuilds the grid (28 outputs with the exact damped modes).
+  // A different method rebuilds the grid (8 more outputs: the exact damped modes).
   await page.evaluate((c) => window.halfcar.run(c, { workers: 2 }), smallConfig({ samples: 1000, seed: 33, method: 'exact' }));
   assert.equal(await page.evaluate((el) => el.isConnected, firstCanvas), false);
   assert.deepEqual(await page.evaluate(([s, f]) => [s.isConnected, f.isConnected], firstTables), [false, false], 'new tables for the new outputs');
   assert.equal(await page.locator('#summary-table tbody[data-group="damped_mode"]').count(), 1);
-  assert.ok(await page.locator('#histograms canvas').count() > 20);
+  assert.ok(await page.locator('#histograms canvas').count() > Object.keys(cli.outputs).length);
   assert.deepEqual(errors, []);
   await page.close();
 });
@@ -245,7 +245,8 @@ test('a screenshot of the results', async () => {
   await page.click('#run'); // the page default: N = 10 000
   await page.waitForFunction(() => /^Done/.test(document.querySelector('#progress-text').textContent), null, { timeout: 90000 });
   await page.waitForSelector('#psd-section:not([hidden]) canvas', { timeout: 30000 });
-  assert.equal(await page.locator('#histograms canvas').count(), 20, 'a histogram per output');
+  const nOutputs = Object.keys(cliRun(smallConfig({ samples: 1, seed: 1 })).outputs).length; // the modal method's outputs
+  assert.equal(await page.locator('#histograms canvas').count(), nOutputs, 'a histogram per output');
   await page.evaluate(() => { document.querySelector('.inputs').scrollTop = 0; window.scrollTo(0, 0); });
   await page.screenshot({ path: artifact('results.png'), fullPage: true });
 
@@ -282,10 +283,12 @@ test('every mean square also as r.m.s. (the CLI\'s rms), and the band\'s effect 
   const got = await page.evaluate((c) => window.halfcar.run(c, { workers: 2 }), cfg);
   const cli = cliRun(cfg);
   assert.deepStrictEqual(got.rms, cli.rms);
-  assert.equal(await page.locator('#summary-table tbody[data-group="rms"] tr[data-key]').count(), 12);
+  assert.equal(await page.locator('#summary-table tbody[data-group="rms"] tr[data-key]').count(), Object.keys(cli.rms).length);
   for (const [key, stats] of Object.entries(cli.rms)) {
+    // The r.m.s. of a_v² is a_v (ride_av); the others are KEY_rms.
+    const row = key === 'ride_av_sq' ? 'ride_av' : `${key}_rms`;
     for (const stat of ['mean', 'std', 'p50']) {
-      const shown = await page.textContent(`#summary-table td[data-key="${key}_rms"][data-stat="${stat}"]`);
+      const shown = await page.textContent(`#summary-table td[data-key="${row}"][data-stat="${stat}"]`);
       assert.ok(matchesDisplay(shown, stats[stat], 4), `${key} r.m.s. ${stat}: ${shown} vs ${stats[stat]}`);
     }
   }

@@ -28,6 +28,9 @@ function cli(cmd, config, args = []) {
   }
 }
 
+/** The modal method's outputs (24 with the ride outputs): a row, a chart or a sentence each. */
+const N_OUTPUTS = Object.keys(cli('run', smallConfig({ samples: 1, seed: 1 })).outputs).length;
+
 let server;
 let browser;
 
@@ -49,18 +52,19 @@ test('Sobol through the pool equals `halfcar sensitivity --json`, for 1 and 2 wo
   assert.equal(one.evaluations, 200 * 14);
   assert.deepStrictEqual(two, one, '1 and 2 workers');
 
-  // The heat-map: 20 outputs × 12 parameters, the numbers in the cells.
-  assert.equal(await page.locator('#sobol-heatmap-table tbody tr').count(), 20);
+  // The heat-map: an output per row (24 with the ride outputs) × 12 parameters, the numbers in the cells.
+  const nOut = Object.keys(want.outputs).length;
+  assert.equal(await page.locator('#sobol-heatmap-table tbody tr').count(), nOut);
   assert.equal(await page.locator('#sobol-heatmap-table thead th').count(), 13);
   const cells = await page.$$eval('#sobol-heatmap-table td.heat', (tds) => tds.map((td) => [td.closest('tr').dataset.key, td.dataset.param, td.textContent]));
-  assert.equal(cells.length, 20 * 12);
+  assert.equal(cells.length, nOut * 12);
   for (const [key, p, text] of cells) {
     assert.equal(text, want.outputs[key].total[p].toFixed(2).replace('-0.00', '0.00').replace('-', '−'), `${key}/${p}`);
   }
   // A bar chart and a sentence per output; the sentence names the parameter with the largest total index.
-  assert.equal(await page.locator('#sobol-bars svg.sobol-bars').count(), 20);
+  assert.equal(await page.locator('#sobol-bars svg.sobol-bars').count(), N_OUTPUTS);
   const sentences = await page.$$eval('.sobol-sentence', (ps) => ps.map((p) => [p.dataset.key, p.textContent]));
-  assert.equal(sentences.length, 20);
+  assert.equal(sentences.length, N_OUTPUTS);
   const info = await page.evaluate(() => import('./pkg/halfcar.js').then((m) => m.parameterInfo()));
   const sym = Object.fromEntries(info.map((p) => [p.key, p.symbol.replace('_', '')]));
   for (const [key, textContent] of sentences) {
@@ -83,7 +87,7 @@ test('the FOSM table of the Calculator equals the core\'s fosm, beside the Monte
   const summary = await page.evaluate((c) => window.halfcar.run(c, { workers: 2 }), config);
   const cells = await page.$$eval('#fosm-table td[data-fosm-key]', (tds) => tds.map((td) => [td.dataset.fosmKey, td.dataset.fosmStat,
     td.querySelector('.fosm-value').textContent, td.querySelector('.fosm-diff').textContent]));
-  assert.equal(cells.length, 20 * 3, 'FOSM mean, second-order mean and std of every output');
+  assert.equal(cells.length, N_OUTPUTS * 3, 'FOSM mean, second-order mean and std of every output');
   for (const [key, stat, value, diff] of cells) {
     assert.ok(matchesDisplay(value, want[key][stat]), `${key}.${stat}: shown ${value}, CLI ${want[key][stat]}`);
     assert.match(diff, /^Δ [+−]\d/, `${key}.${stat} has a difference`);
@@ -92,10 +96,10 @@ test('the FOSM table of the Calculator equals the core\'s fosm, beside the Monte
     assert.equal(diff.endsWith('⚠'), Math.abs(r) > 0.1, `${key}.${stat}: flag for Δ = ${r}`);
   }
   const mcCells = await page.$$eval('#fosm-table td[data-mc-key]', (tds) => tds.map((td) => [td.dataset.mcKey, td.dataset.mcStat, td.textContent]));
-  assert.equal(mcCells.length, 20 * 2);
+  assert.equal(mcCells.length, N_OUTPUTS * 2);
   for (const [key, stat, text] of mcCells) assert.ok(matchesDisplay(text, summary.outputs[key][stat]), `MC ${key}.${stat}`);
   // The summary table is unchanged (7 cells per output).
-  assert.equal(await page.locator('#summary-table tbody:not([data-group="rms"]) td[data-key]').count(), 20 * 7);
+  assert.equal(await page.locator('#summary-table tbody:not([data-group="rms"]) td[data-key]').count(), N_OUTPUTS * 7);
   assert.deepEqual(errors, []);
   await page.close();
 });
@@ -114,7 +118,7 @@ test('the interval table equals `halfcar interval --json`; whiskers on the histo
     exact: tr.querySelector('[data-field="vertex_exact"]').dataset.exact,
     lowerCorner: tr.querySelector('[data-field="lower_corner"]').textContent,
   })));
-  assert.equal(rows.length, 20);
+  assert.equal(rows.length, N_OUTPUTS);
   for (const r of rows) {
     const b = want.outputs[r.key];
     assert.ok(matchesDisplay(r.lower, b.bound_lower), `${r.key} lower ${r.lower} vs ${b.bound_lower}`);
@@ -169,7 +173,7 @@ test('Cancel stops a Sobol run', async () => {
 test('the bootstrap intervals run on the workers: the page keeps drawing frames, and Cancel stops them', async () => {
   const { page, errors } = await openPage(browser.context, server.url);
   await page.click('#tab-sens');
-  // N = 10 000: the 20 outputs' bootstrap (200 resamples each) took 2.4 s on the main thread before.
+  // N = 10 000: the 20 outputs' bootstrap (200 resamples each) took 2.4 s on the main thread before (24 outputs now).
   const r = await page.evaluate(async () => {
     const gaps = [];
     let last = performance.now();
@@ -186,7 +190,7 @@ test('the bootstrap intervals run on the workers: the page keeps drawing frames,
     on = false;
     return { outputs: Object.keys(result.outputs).length, frames: gaps.length, maxGap: Math.max(...gaps) };
   });
-  assert.equal(r.outputs, 20);
+  assert.equal(r.outputs, N_OUTPUTS);
   assert.ok(r.frames >= 5, `frames drawn during the bootstrap: ${r.frames}`);
   assert.ok(r.maxGap < 500, `longest frame gap during the bootstrap: ${r.maxGap} ms`);
   // Cancel once the model runs are done, during the bootstrap.

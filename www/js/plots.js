@@ -226,6 +226,9 @@ export function createHistogramGrid(container, outputs) {
   function drain() {
     if (!draining) {
       draining = (async () => {
+        // Not before `draining` is assigned: with nothing pending the pass would end synchronously,
+        // its `draining = null` overwritten by the assignment, and no later update ever drawn.
+        await null;
         for (let next = pending(); next.length; next = pending()) {
           const t0 = performance.now();
           for (const key of next) {
