@@ -16,7 +16,8 @@ function piece(c) {
   if (m) return `${m[1]}${m[2] === 'mean' ? '' : `.${m[2]}`}=${typeof c.current === 'number' ? exact(c.current) : c.current}`;
   if (c.field === 'band_rad_s') return `band=${c.current.map((x) => Number((x / TWO_PI).toPrecision(6))).join('-')}Hz`;
   if (c.field === 'method') return c.current;
-  return `${c.field.replace(/^road\./, '')}=${exact(c.current)}`;
+  const v = typeof c.current === 'number' ? exact(c.current) : String(c.current); // a class, a rear input, or none (null)
+  return `${c.field.replace(/^road\./, '')}=${v}`;
 }
 
 /** What differs in `config` from `reference`, as a file-name part ("cs2=1500-kt1=2e5-+1"), or ''. */
