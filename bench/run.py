@@ -225,6 +225,10 @@ def build_table(R):
     for m in ("modal", "exact"):
         if f"sample/{m}" in c:
             add(f"criterion sample/{m} (native, 1 sample)", 1, c[f"sample/{m}"]["s"], acc_text[m])
+    for m in ("modal", "exact"):
+        if f"sample/{m}_delayed" in c:
+            add(f"criterion sample/{m}_delayed (native, 1 sample, rear wheel on the front's track)", 1,
+                c[f"sample/{m}_delayed"]["s"], acc_text[m])
     if "sample/draw" in c:
         add("criterion sample/draw (parameter draw only)", 1, c["sample/draw"]["s"])
     for m in ("modal", "exact"):
@@ -306,6 +310,10 @@ def targets(R, rows):
     cm = find("criterion sample/modal")
     target("per-sample work (native modal)", f"{fmt(cm['us'])} µs" if cm else None, cm and cm["us"] <= 1.0, "≈ 1 µs/sample/core",
            "criterion sample/modal")
+    for m in ("modal", "exact"):
+        r = ratio(find(f"criterion sample/{m}_delayed"), find(f"criterion sample/{m} (native"))
+        target(f"delayed / independent rear input ({m}, native sample)", fmt(r), r is not None and r <= 2.5, "≤ 2.5",
+               f"criterion sample/{m}_delayed / sample/{m}")
     st = find("Chromium halfcar.study (page study), modal, 2 workers")
     st1 = find("Chromium halfcar.study (page study), modal, 1 worker")
     rn = find("Chromium halfcar.run × 14 rows, modal, 2 workers")
