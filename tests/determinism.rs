@@ -37,6 +37,19 @@ fn native_matches_the_cross_platform_fixture() {
     assert_same(&got, &want, "");
 }
 
+/// The ride outputs with the rear wheel on the front's track, an ISO class and
+/// a seat ahead of the CG, as tests/wasm.rs checks the wasm build against:
+/// `cargo run --release -- run --config tests/fixtures/ride_config.json > tests/fixtures/ride_run.json`.
+#[test]
+fn native_matches_the_ride_fixture() {
+    let s = Config::from_json(include_str!("fixtures/ride_config.json")).unwrap().to_spec().unwrap();
+    let out = RunOutput::new(&s, s.run(2).unwrap().summary(s.seed));
+    let got: serde_json::Value = serde_json::to_value(&out).unwrap();
+    let mut want: serde_json::Value = serde_json::from_str(include_str!("fixtures/ride_run.json")).unwrap();
+    want["version"] = got["version"].clone();
+    assert_same(&got, &want, "");
+}
+
 #[test]
 fn repeated_runs_are_identical() {
     let s = spec();

@@ -27,6 +27,68 @@ fn wasm_matches_the_native_fixture_bit_for_bit() {
     assert_same(&got, &want, "");
 }
 
+/// The delayed rear input, an ISO class, the seat and the weighted outputs:
+/// the same bits as natively (tests/determinism.rs checks the fixture there).
+#[wasm_bindgen_test]
+fn wasm_matches_the_native_ride_fixture_bit_for_bit() {
+    let s = Config::from_json(include_str!("fixtures/ride_config.json")).unwrap().to_spec().unwrap();
+    let mut acc = Accumulator::new(&s);
+    for b in 0..s.n_batches() {
+        acc.add(s.run_batch(b).unwrap()).unwrap();
+    }
+    let got = serde_json::to_value(RunOutput::new(&s, acc.summary(s.seed))).unwrap();
+    let mut want: serde_json::Value = serde_json::from_str(include_str!("fixtures/ride_run.json")).unwrap();
+    want["version"] = got["version"].clone();
+    assert_same(&got, &want, "");
+}
+
+/// The page's sweep: runs at the speeds of `sweepSpeeds`, assembled by
+/// `sweepDocument`, equal the library's sweep; bad speeds throw naming `speeds`.
+#[wasm_bindgen_test]
+fn the_sweep_bindings_give_the_library_sweep() {
+    let base = r#"{"parameters":{"ms":{"cov":0.1}},"road":{"class":"B","rear_input":"delayed"},"samples":150,"seed":4}"#;
+    let speeds = halfcar::wasm::sweep_speeds(10.0, 30.0, 3.0).unwrap();
+    assert_eq!(speeds, [10.0, 20.0, 30.0]);
+    let runs = js_sys::Array::new();
+    for v in &speeds {
+        let cfg = base.replace(r#""class":"B""#, &format!(r#""class":"B","speed":{v}"#));
+        let mut acc = halfcar::wasm::Accumulator::new(js_sys::JSON::parse(&cfg).unwrap()).unwrap();
+        for b in 0..acc.n_batches() {
+            acc.compute_batch(b).unwrap();
+        }
+        runs.push(&acc.summary().unwrap());
+    }
+    let doc = halfcar::wasm::sweep_document(runs.into()).unwrap();
+    let got: serde_json::Value = serde_json::from_str(&String::from(js_sys::JSON::stringify(&doc).unwrap())).unwrap();
+    let spec = Config::from_json(base).unwrap().to_spec().unwrap();
+    let native_runs = halfcar::sweep::Speeds::new(10.0, 30.0, 3)
+        .unwrap()
+        .values()
+        .into_iter()
+        .map(|v| {
+            let s = halfcar::sweep::at_speed(&spec, v).unwrap();
+            let mut acc = Accumulator::new(&s);
+            for b in 0..s.n_batches() {
+                acc.add(s.run_batch(b).unwrap()).unwrap();
+            }
+            RunOutput::new(&s, acc.summary(s.seed))
+        })
+        .collect();
+    let want = serde_json::to_value(halfcar::output::SweepOutput::from_runs(native_runs).unwrap()).unwrap();
+    assert_same(&got, &want, "");
+    for (lo, hi, n) in [(0.0, 30.0, 3.0), (10.0, 5.0, 3.0), (10.0, 30.0, 1.0), (10.0, 30.0, 2.5), (10.0, 30.0, 201.0)] {
+        let e = halfcar::wasm::sweep_speeds(lo, hi, n).unwrap_err();
+        assert_eq!(prop(&e, "field").as_string().as_deref(), Some("speeds"), "{lo}:{hi}:{n}");
+    }
+    let html = halfcar::wasm::render_sweep_report(doc, "2026-12-17").unwrap();
+    assert_eq!(html.matches("against speed\"").count(), 8);
+    let classes = halfcar::wasm::road_classes().unwrap();
+    assert_eq!(js_sys::Array::from(&classes).length(), 8);
+    let of = halfcar::wasm::road_class_of(1.4e-5).unwrap();
+    assert_eq!(prop(&of, "class").as_string().as_deref(), Some("C"));
+    assert!(halfcar::wasm::road_class_of(-1.0).is_err());
+}
+
 #[wasm_bindgen_test]
 fn bindings_reject_bad_config_with_the_field_named() {
     let cfg = js_sys::JSON::parse(r#"{"parameters":{"ms":{"cov":2}}}"#).unwrap();
