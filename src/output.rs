@@ -771,7 +771,9 @@ pub struct ChangedInput {
 }
 
 /// The inputs in which `b` differs from `a`, in config order (parameters in
-/// [`Param::ALL`] order, mean before CoV; road; band; method; N; seed).
+/// [`Param::ALL`] order, mean before CoV; road; seat; band; method; N; seed).
+/// A road given by its ISO class is compared by class (the A_b it means is
+/// not a second input); between a class and a free A_b both fields change.
 pub fn changed_inputs(a: &RunSpec, b: &RunSpec) -> Vec<ChangedInput> {
     use serde_json::Value;
     let mut out = Vec::new();
@@ -787,8 +789,14 @@ pub fn changed_inputs(a: &RunSpec, b: &RunSpec) -> Vec<ChangedInput> {
         let dist = |d| serde_json::to_value(d).unwrap_or(Value::Null);
         push(format!("parameters.{}.distribution", p.key()), dist(x.distribution), dist(y.distribution));
     }
-    push("road.a_b".into(), a.road.a_b.into(), b.road.a_b.into());
+    let class = |s: &RunSpec| s.road.class.map_or(Value::Null, |c| c.name().into());
+    push("road.class".into(), class(a), class(b));
+    if a.road.class.is_none() || b.road.class.is_none() {
+        push("road.a_b".into(), a.road.a_b.into(), b.road.a_b.into());
+    }
     push("road.speed".into(), a.road.speed.into(), b.road.speed.into());
+    push("road.rear_input".into(), a.road.rear_input.name().into(), b.road.rear_input.name().into());
+    push("seat.x".into(), a.seat.x_m.into(), b.seat.x_m.into());
     let band = |s: &RunSpec| Value::from(vec![s.band.lo_rad_s(), s.band.hi_rad_s()]);
     push("band_rad_s".into(), band(a), band(b));
     push("method".into(), a.method.name().into(), b.method.name().into());
@@ -850,7 +858,8 @@ pub const COMPARED_STATS: [&str; 6] = ["mean", "std", "cov", "p05", "p50", "p95"
 pub struct Comparison {
     /// Inputs that differ ([`changed_inputs`]).
     pub changed: Vec<ChangedInput>,
-    /// Output key → statistic → comparison.
+    /// Output key → statistic → comparison; the r.m.s. of each mean square
+    /// under its r.m.s. key (`body_rms`, …, `ride_av`).
     pub outputs: BTreeMap<String, BTreeMap<&'static str, StatComparison>>,
     /// Outputs of the baseline only (e.g. the exact method's damped modes).
     pub only_baseline: Vec<String>,
@@ -863,9 +872,17 @@ impl Comparison {
     pub fn new(baseline: &RunOutput, current: &RunOutput) -> Result<Self> {
         let (a, b) = (baseline.config.to_spec()?, current.config.to_spec()?);
         let (sa, sb) = (&baseline.summary.outputs, &current.summary.outputs);
+        // The r.m.s. of each mean square beside the outputs, under its r.m.s. key (`body_rms`, `ride_av`).
+        let rms_keyed = |r: &RunOutput| -> BTreeMap<String, Summary> {
+            Response::ALL
+                .iter()
+                .filter_map(|q| r.summary.rms.get(q.info().key).map(|v| (q.info().rms_key.to_string(), v.clone())))
+                .collect()
+        };
+        let (ra, rb) = (rms_keyed(baseline), rms_keyed(current));
         let mut outputs = BTreeMap::new();
-        for (key, x) in sa {
-            let Some(y) = sb.get(key) else { continue };
+        for (key, x) in sa.iter().chain(&ra) {
+            let Some(y) = sb.get(key).or_else(|| rb.get(key)) else { continue };
             let mut stats = BTreeMap::new();
             stats.insert("mean", StatComparison::new(x.mean, y.mean, x.se_mean, y.se_mean));
             stats.insert("std", StatComparison::new(x.std, y.std, x.se_std, y.se_std));
@@ -903,6 +920,29 @@ mod tests {
 
     fn doc(r: &RunOutput) -> serde_json::Value {
         serde_json::to_value(r).unwrap()
+    }
+
+    /// The ride inputs are compared as inputs: a class by its name, the rear
+    /// input and the seat; the r.m.s. values (a_v among them) as outputs.
+    #[test]
+    fn ride_inputs_and_rms_are_compared() {
+        let fields = |a: &str, b: &str| -> Vec<String> {
+            changed_inputs(&spec(a), &spec(b)).into_iter().map(|c| c.field).collect()
+        };
+        assert_eq!(fields(r#"{"road":{"class":"C"}}"#, r#"{"road":{"class":"D"}}"#), ["road.class"]);
+        assert_eq!(fields(r#"{"road":{"class":"C"}}"#, r#"{"road":{"a_b":1e-5}}"#), ["road.class", "road.a_b"]);
+        assert_eq!(
+            fields(r#"{"seat":{"x":0.3}}"#, r#"{"road":{"rear_input":"delayed"}}"#),
+            ["road.rear_input", "seat.x"]
+        );
+        assert!(fields(r#"{"road":{"class":"B"}}"#, r#"{"road":{"class":"B"}}"#).is_empty());
+        let a = run(r#"{"parameters":{"ms":{"cov":0.1}},"samples":40}"#);
+        let b = run(r#"{"parameters":{"ms":{"cov":0.1}},"seat":{"x":1.0},"samples":40}"#);
+        let c = Comparison::new(&a, &b).unwrap();
+        let av = &c.outputs["ride_av"]["mean"];
+        assert_eq!((av.baseline, av.current), (a.summary.rms["ride_av_sq"].mean, b.summary.rms["ride_av_sq"].mean));
+        assert!(c.outputs.contains_key("body_rms") && c.outputs.contains_key("ride_av_sq"));
+        assert_eq!(c.changed.iter().map(|x| x.field.as_str()).collect::<Vec<_>>(), ["seat.x"]);
     }
 
     #[test]

@@ -49,6 +49,22 @@ impl Speeds {
         Ok(Speeds { lo_m_s, hi_m_s, n })
     }
 
+    /// As [`Speeds::new`] with N given as a number (from JavaScript): N must be whole.
+    pub fn from_numbers(lo_m_s: f64, hi_m_s: f64, n: f64) -> Result<Self> {
+        if !(n.fract() == 0.0 && (0.0..=1e6).contains(&n)) {
+            return Err(Error::invalid(
+                "speeds",
+                format!("{}:{}:{}", Num(lo_m_s), Num(hi_m_s), Num(n)),
+                format!(
+                    "the number of speeds N must be a whole number from {} to {}",
+                    SPEEDS_RANGE.start(),
+                    SPEEDS_RANGE.end()
+                ),
+            ));
+        }
+        Speeds::new(lo_m_s, hi_m_s, n as usize)
+    }
+
     /// Parse `LO:HI:N` (as `--speeds` takes it).
     pub fn parse(text: &str) -> Result<Self> {
         let parts: Vec<&str> = text.split(':').collect();
@@ -106,6 +122,9 @@ mod tests {
             let e = Speeds::parse(bad).unwrap_err();
             assert_eq!(e.field(), "speeds", "{bad}: {e}");
         }
+        let e = Speeds::from_numbers(10.0, 30.0, 2.5).unwrap_err();
+        assert!(e.to_string().contains("10:30:2.5") && e.to_string().contains("whole number"), "{e}");
+        assert_eq!(Speeds::from_numbers(10.0, 30.0, 3.0).unwrap(), Speeds::parse("10:30:3").unwrap());
         assert!(Speeds::parse("10:30:200").is_ok() && Speeds::parse(" 10 : 30 : 2 ").is_ok());
     }
 }

@@ -896,8 +896,7 @@ pub fn road_class_of(a_b_m: f64) -> Result<JsValue, JsValue> {
 /// ([`crate::sweep::Speeds`]); throws its errors (field `speeds`).
 #[wasm_bindgen(js_name = sweepSpeeds)]
 pub fn sweep_speeds(lo_m_s: f64, hi_m_s: f64, n: f64) -> Result<Vec<f64>, JsValue> {
-    let count = if n.fract() == 0.0 && (0.0..=1e6).contains(&n) { n as usize } else { usize::MAX };
-    Ok(crate::sweep::Speeds::new(lo_m_s, hi_m_s, count).map_err(js_err)?.values())
+    Ok(crate::sweep::Speeds::from_numbers(lo_m_s, hi_m_s, n).map_err(js_err)?.values())
 }
 
 /// The sweep document `halfcar sweep --json` prints, from the complete runs

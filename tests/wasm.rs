@@ -46,7 +46,8 @@ fn wasm_matches_the_native_ride_fixture_bit_for_bit() {
 /// `sweepDocument`, equal the library's sweep; bad speeds throw naming `speeds`.
 #[wasm_bindgen_test]
 fn the_sweep_bindings_give_the_library_sweep() {
-    let base = r#"{"parameters":{"ms":{"cov":0.1}},"road":{"class":"B","rear_input":"delayed"},"samples":150,"seed":4}"#;
+    let base =
+        r#"{"parameters":{"ms":{"cov":0.1}},"road":{"class":"B","rear_input":"delayed"},"samples":150,"seed":4}"#;
     let speeds = halfcar::wasm::sweep_speeds(10.0, 30.0, 3.0).unwrap();
     assert_eq!(speeds, [10.0, 20.0, 30.0]);
     let runs = js_sys::Array::new();

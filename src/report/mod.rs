@@ -386,7 +386,8 @@ pub fn render(input: &ReportInput) -> Result<String> {
     );
 
     if let (Some(c), Some(b)) = (&comparison, input.baseline) {
-        h.push_str(&comparison_tables(c, b.summary.seed == spec.seed, &infos));
+        let with_rms: Vec<OutputInfo> = infos.iter().cloned().chain(crate::montecarlo::rms_outputs()).collect();
+        h.push_str(&comparison_tables(c, b.summary.seed == spec.seed, &with_rms));
     }
 
     // Histograms.

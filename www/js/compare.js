@@ -77,7 +77,7 @@ export function createCompareView({ bindings, pool, runView, notice, onChange = 
 
   function renderTable(state) {
     const s = stat();
-    const outputs = bindings.outputInfo(state.cfg.method).filter((o) => comparison.outputs[o.key]);
+    const outputs = [...bindings.outputInfo(state.cfg.method), ...bindings.rmsInfo()].filter((o) => comparison.outputs[o.key]);
     const rows = groupedOutputs(outputs);
     const table = h('table', { class: 'summary', id: 'compare-table' },
       h('caption', { class: 'visually-hidden' }, `The ${STAT_WORDS[s]} of each output: baseline, this run and their differences`),
