@@ -15,6 +15,7 @@
 //! lose accuracy and an adaptive Gauss–Kronrod quadrature of the directly
 //! evaluated PSD is used instead.
 
+mod delay; // the wheelbase delay's cross term: its band integrals in closed form
 mod integrals; // the closed-form band integrals, one form per kind of residues
 mod kernel; // the band kernel of a pole set
 mod pole_residue; // the pole–residue form of either method
