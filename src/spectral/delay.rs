@@ -42,9 +42,6 @@
 //! [`exp_e1`]: crate::numerics::exp_e1
 //! [`BandKernel`]: super::kernel::BandKernel
 
-// The kernel is wired into the mean squares in the next commit.
-#![allow(dead_code)]
-
 use crate::numerics::{cis, exp_e1, max_num, Complex};
 use crate::road::Band;
 use std::f64::consts::PI;

@@ -4,7 +4,15 @@
 //! (exact method, damped modes with vectors) and the general pole basis
 //! (exact method after the Schur fallback, and the tests' reference), each
 //! with the bound on how much rounding its cancellation amplifies.
+//!
+//! With the delayed rear input each form takes the cross term's integrals from
+//! the [`DelayKernel`] of the same poles: `2 Re ∫ conj(G₁)G₂e^{−iωτ}` is one
+//! more quadratic form in the same weights (modal: real 4 × 4, added to the
+//! independent one; exact: added to the Hermitian 8 × 8 as its Hermitian
+//! part), so an output costs what it costs without the delay, and the bound
+//! `Σ_i B_i²` becomes `(B₁ + B₂)²`.
 
+use super::delay::DelayKernel;
 use super::kernel::BandKernel;
 use super::pole_residue::{ModalResidues, PoleResidue, RankOne};
 use super::response::{OutputMap, N_RESPONSES};
@@ -29,12 +37,34 @@ struct ModalGram {
     cross: [f64; 4],
     /// `B_j = Σ_{p∈j} |σ_p| ‖1/(ω − q_p)‖`: the norm bound of each basis function, per kind.
     bounds: [[f64; 4]; 2],
+    /// The delayed rear input's cross Gram matrices, if delayed.
+    delayed: Option<ModalCross>,
+}
+
+/// The cross term of the delayed input in the modal basis: with
+/// `G_i = γ_i/(iω) + Σ_j β_ij E_j` (real γ, β),
+/// `2 Re ∫ conj(G₁)G₂e^{−iωτ} = 2 Σ_jl β_1j β_2l R_jl + 2γ₁γ₂ Re D
+/// + 2 Σ_j (γ₁ β_2j y_j + γ₂ β_1j z_j)`.
+struct ModalCross {
+    /// `R_jl = Re ∫ conj(E_j)E_l e^{−iωτ} = Re Σ_{p∈j, q∈l} σ̄_p σ_q X_pq`, per kind (not symmetric).
+    gram: [[[f64; 4]; 4]; 2],
+    /// `y_j = Re ∫ i E_j e^{−iωτ}/ω = −Im Σ_{q∈j} σ_q Y_q` (displacement basis).
+    y: [f64; 4],
+    /// `z_j = Re ∫ −i conj(E_j) e^{−iωτ}/ω = Im Σ_{p∈j} σ̄_p Z_p` (displacement basis).
+    z: [f64; 4],
+    /// `Re D = Re ∫ e^{−iωτ}/ω²`.
+    d: f64,
 }
 
 impl ModalGram {
     /// `poles` and `inv_split` are [`PoleResidue::modal`]'s (mode j's poles
-    /// at 2j and 2j + 1).
-    fn new(poles: &[Complex; 8], inv_split: &[Complex; 4], kernel: &BandKernel) -> Self {
+    /// at 2j and 2j + 1); `delay` the delay kernel of the same poles, if delayed.
+    fn new(
+        poles: &[Complex; 8],
+        inv_split: &[Complex; 4],
+        kernel: &BandKernel,
+        delay: Option<&DelayKernel<8>>,
+    ) -> Self {
         // Partial-fraction coefficients σ_p of E_j: H_j's residues ∓1/(q⁺ − q⁻)
         // times −i/q_p (displacement) or i q_p (acceleration).
         let mut sigma = [[Complex::new(0.0, 0.0); 8]; 2];
@@ -68,7 +98,33 @@ impl ModalGram {
         let cross = std::array::from_fn(|j| {
             (sigma[0][2 * j].conj() * kernel.v[2 * j] + sigma[0][2 * j + 1].conj() * kernel.v[2 * j + 1]).im
         });
-        ModalGram { gram, cross, bounds }
+        let delayed = delay.map(|dk| ModalCross::new(&sigma, dk));
+        ModalGram { gram, cross, bounds, delayed }
+    }
+}
+
+impl ModalCross {
+    /// From the basis functions' partial-fraction coefficients σ (per kind) and the delay kernel.
+    fn new(sigma: &[[Complex; 8]; 2], dk: &DelayKernel<8>) -> Self {
+        let gram = sigma.map(|s| {
+            std::array::from_fn(|j| {
+                std::array::from_fn(|l| {
+                    let mut g = Complex::new(0.0, 0.0);
+                    for p in [2 * j, 2 * j + 1] {
+                        let mut row = Complex::new(0.0, 0.0);
+                        for q in [2 * l, 2 * l + 1] {
+                            row += s[q] * dk.x(p, q);
+                        }
+                        g += s[p].conj() * row;
+                    }
+                    g.re
+                })
+            })
+        });
+        let s = &sigma[0];
+        let y = std::array::from_fn(|j| -(s[2 * j] * dk.y(2 * j) + s[2 * j + 1] * dk.y(2 * j + 1)).im);
+        let z = std::array::from_fn(|j| (s[2 * j].conj() * dk.z(2 * j) + s[2 * j + 1].conj() * dk.z(2 * j + 1)).im);
+        ModalCross { gram, y, z, d: dk.d.re }
     }
 }
 
@@ -106,13 +162,18 @@ fn static_gains(pr: &PoleResidue, map: &OutputMap) -> [f64; 2] {
 /// ratio (bound / value) among them. With `β_ij = (c·φ_j) a_ij`,
 /// `a_ij = φ_j·f_i`, the sum over both wheels is one 4 × 4 form per output:
 /// `Σ_i β_iᵀΓβ_i = Σ_jl (c·φ_j)(c·φ_l) Γ_jl Σ_i a_ij a_il`.
+///
+/// With the delay ([`ModalCross`]) the cross term's `2 Σ_jl β_1j β_2l R_jl` is
+/// `Σ_jl (c·φ_j)(c·φ_l) (T_jl + T_lj)` with `T_jl = a_1j a_2l R_jl`, added to the
+/// same 4 × 4 form.
 pub(super) fn modal_basis_integrals(
     pr: &PoleResidue,
     m: &ModalResidues,
     kernel: &BandKernel,
+    delay: Option<&DelayKernel<8>>,
     maps: &[OutputMap; N_RESPONSES],
 ) -> ([f64; N_RESPONSES], f64) {
-    let gram = ModalGram::new(&pr.poles, &m.inv_split, kernel);
+    let gram = ModalGram::new(&pr.poles, &m.inv_split, kernel, delay);
     let a = &m.a;
     // Γ_jl Σ_i a_ij a_il per kind, upper triangle with the off-diagonal doubled.
     let mut summed = [[[0.0; 4]; 4]; 2];
@@ -121,6 +182,16 @@ pub(super) fn modal_basis_integrals(
             for l in j..4 {
                 let w = if l == j { 1.0 } else { 2.0 };
                 summed[kind][j][l] = w * g[j][l] * (a[0][j] * a[0][l] + a[1][j] * a[1][l]);
+            }
+        }
+    }
+    if let Some(x) = &gram.delayed {
+        for (kind, r) in x.gram.iter().enumerate() {
+            for j in 0..4 {
+                for l in j..4 {
+                    let w = if l == j { 1.0 } else { 2.0 };
+                    summed[kind][j][l] += w * (a[0][j] * a[1][l] * r[j][l] + a[0][l] * a[1][j] * r[l][j]);
+                }
             }
         }
     }
@@ -143,17 +214,34 @@ pub(super) fn modal_basis_integrals(
                 cross += c_phi[j] * gram.cross[j] * (gamma[0] * a[0][j] + gamma[1] * a[1][j]);
             }
             sum += (gamma[0] * gamma[0] + gamma[1] * gamma[1]) * kernel.inv_diff + 2.0 * cross;
+            if let Some(x) = &gram.delayed {
+                let mut delayed = gamma[0] * gamma[1] * x.d;
+                for j in 0..4 {
+                    delayed += c_phi[j] * (gamma[0] * a[1][j] * x.y[j] + gamma[1] * a[0][j] * x.z[j]);
+                }
+                sum += 2.0 * delayed;
+            }
         }
-        let mut bound = 0.0;
-        for i in 0..2 {
+        let b: [f64; 2] = std::array::from_fn(|i| {
             let mut b = gamma[i].abs() * kernel.inv_norm;
             for j in 0..4 {
                 b += (c_phi[j] * a[i][j]).abs() * gram.bounds[kind][j];
             }
-            bound += b * b;
-        }
-        (sum, bound)
+            b
+        });
+        (sum, wheel_bound(b, gram.delayed.is_some()))
     })
+}
+
+/// The cancellation bound from the wheels' norm bounds `B_i`: `B₁² + B₂²`
+/// for independent inputs, `(B₁ + B₂)²` with the delay's cross term.
+#[inline]
+fn wheel_bound(b: [f64; 2], delayed: bool) -> f64 {
+    if delayed {
+        (b[0] + b[1]) * (b[0] + b[1])
+    } else {
+        b[0] * b[0] + b[1] * b[1]
+    }
 }
 
 /// As [`pole_basis_integrals`], with rank-one residues `R_ik = u_k ξ_ik`
@@ -162,10 +250,16 @@ pub(super) fn modal_basis_integrals(
 /// one Hermitian form `Re Σ y_k ȳ_m H_km` with
 /// `H_km = W_km κ_k κ̄_m Σ_i ξ_ik ξ̄_im`, formed once per vehicle: one 8 × 8
 /// form per output instead of one per (output, wheel).
+///
+/// With the delay, the cross term `2 Re Σ_km ȳ_k y_m C_km`,
+/// `C_km = X_km ḡ_1k g_2m` (`g_ik = ξ_ik κ_k`), enters `H` as its Hermitian
+/// part `C_mk + conj C_km`, and the static terms' `e_ik` gain the delayed
+/// wheel's `Y`, `Z` terms.
 pub(super) fn rank_one_integrals(
     pr: &PoleResidue,
     r: &RankOne,
     kernel: &BandKernel,
+    delay: Option<&DelayKernel<8>>,
     maps: &[OutputMap; N_RESPONSES],
 ) -> ([f64; N_RESPONSES], f64) {
     let kappa: [[Complex; 8]; 2] = [pr.poles.map(|q| -I / q), pr.poles.map(|q| I * q)];
@@ -188,9 +282,25 @@ pub(super) fn rank_one_integrals(
                 }
             }
         }
+        if let Some(dk) = delay {
+            let c: [[Complex; 8]; 8] =
+                std::array::from_fn(|k| std::array::from_fn(|m| dk.x(k, m) * g[0][k].conj() * g[1][m]));
+            for k in 0..8 {
+                for m in k..8 {
+                    let x = h[kind][k][m] + c[m][k] + c[k][m].conj();
+                    h[kind][k][m] = x;
+                    h[kind][m][k] = x.conj();
+                }
+                if kind == 0 {
+                    e[0][k] += -I * (g[1][k] * dk.y(k)).conj();
+                    e[1][k] += -I * g[0][k].conj() * dk.z(k);
+                }
+            }
+        }
     }
+    let delay_d = delay.map(|dk| dk.d.re);
     if let Some(pairs) = r.pairs {
-        return paired_integrals(pr, r, &pairs, &h, &t, &e, kernel, maps);
+        return paired_integrals(pr, r, &pairs, &h, &t, &e, kernel, delay_d, maps);
     }
     each_output(maps, |map| {
         let kind = usize::from(map.acceleration);
@@ -213,17 +323,19 @@ pub(super) fn rank_one_integrals(
                 cross += y[k].conj() * (e[0][k] * gamma[0] + e[1][k] * gamma[1]);
             }
             sum += (gamma[0] * gamma[0] + gamma[1] * gamma[1]) * kernel.inv_diff + 2.0 * cross.re;
+            if let Some(d) = delay_d {
+                sum += 2.0 * gamma[0] * gamma[1] * d;
+            }
         }
         let ynorm: [f64; 8] = y.map(|x| x.norm_sqr().sqrt());
-        let mut bound = 0.0;
-        for i in 0..2 {
+        let b: [f64; 2] = std::array::from_fn(|i| {
             let mut b = gamma[i].abs() * kernel.inv_norm;
             for k in 0..8 {
                 b += ynorm[k] * t[kind][i][k];
             }
-            bound += b * b;
-        }
-        (sum, bound)
+            b
+        });
+        (sum, wheel_bound(b, delay_d.is_some()))
     })
 }
 
@@ -242,6 +354,7 @@ fn paired_integrals(
     t: &[[[f64; 8]; 2]; 2],
     e: &[[Complex; 8]; 2],
     kernel: &BandKernel,
+    delay_d: Option<f64>,
     maps: &[OutputMap; N_RESPONSES],
 ) -> ([f64; N_RESPONSES], f64) {
     let zero = Complex::new(0.0, 0.0);
@@ -281,34 +394,43 @@ fn paired_integrals(
                     + y[a] * (e[0][ka2] * gamma[0] + e[1][ka2] * gamma[1]);
             }
             sum += (gamma[0] * gamma[0] + gamma[1] * gamma[1]) * kernel.inv_diff + 2.0 * cross.re;
+            if let Some(d) = delay_d {
+                sum += 2.0 * gamma[0] * gamma[1] * d;
+            }
         }
-        let mut bound = 0.0;
-        for i in 0..2 {
+        let b: [f64; 2] = std::array::from_fn(|i| {
             let mut b = gamma[i].abs() * kernel.inv_norm;
             for a in 0..4 {
                 b += y[a].norm_sqr().sqrt() * tp[kind][i][a];
             }
-            bound += b * b;
-        }
-        (sum, bound)
+            b
+        });
+        (sum, wheel_bound(b, delay_d.is_some()))
     })
 }
 
 /// The band integrals for any pole–residue form: one 8 × 8 Hermitian form per
 /// (output, wheel). Used by the exact method when its residues come from the
 /// adjugate (the Schur fallback), and by the tests as the reference for the
-/// faster forms above.
+/// faster forms above. With the delay, plus each output's cross term from
+/// [`DelayKernel::cross`] (bound `2B₁B₂`).
 pub(super) fn pole_basis_integrals(
     pr: &PoleResidue,
     kernel: &BandKernel,
+    delay: Option<&DelayKernel<8>>,
     maps: &[OutputMap; N_RESPONSES],
 ) -> ([f64; N_RESPONSES], f64) {
     let scaled = ScaledResidues::new(pr);
     each_output(maps, |map| {
         let (mut sum, mut bound) = (0.0, 0.0);
-        for i in 0..2 {
-            let (g0, s) = weights(pr, &scaled, map, i);
-            let (v, b) = kernel.integrate_with_bound(g0, &s);
+        let w = [weights(pr, &scaled, map, 0), weights(pr, &scaled, map, 1)];
+        for (g0, s) in &w {
+            let (v, b) = kernel.integrate_with_bound(*g0, s);
+            sum += v;
+            bound += b;
+        }
+        if let Some(dk) = delay {
+            let (v, b) = dk.cross([w[0].0, w[1].0], [&w[0].1, &w[1].1], &kernel.norms, kernel.inv_norm);
             sum += v;
             bound += b;
         }
@@ -375,8 +497,8 @@ mod tests {
             for band in [Band::iso2631(), Band::new(0.1, 1000.0).unwrap()] {
                 let kernel = BandKernel::new(&pr.poles, &band);
                 let Residues::Modal(mr) = &pr.residues else { panic!("PoleResidue::modal gives modal residues") };
-                let (a, wa) = modal_basis_integrals(&pr, mr, &kernel, &maps);
-                let (b, wb) = pole_basis_integrals(&pr, &kernel, &maps);
+                let (a, wa) = modal_basis_integrals(&pr, mr, &kernel, None, &maps);
+                let (b, wb) = pole_basis_integrals(&pr, &kernel, None, &maps);
                 for k in 0..N_RESPONSES {
                     assert!(
                         (a[k] - b[k]).abs() <= 1e-12 * b[k].abs().max(1e-300),
@@ -417,10 +539,10 @@ mod tests {
                 let kernel = BandKernel::new(&pr.poles, &band);
                 let Residues::RankOne(r) = &pr.residues else { panic!("the damped modes came with vectors") };
                 assert!(r.pairs.is_some(), "scale {damper_scale}: all modes underdamped, so paired");
-                let (a, wa) = rank_one_integrals(&pr, r, &kernel, &maps);
+                let (a, wa) = rank_one_integrals(&pr, r, &kernel, None, &maps);
                 let unpaired = RankOne { pairs: None, ..r.clone() };
-                let (a8, _) = rank_one_integrals(&pr, &unpaired, &kernel, &maps);
-                let (b, wb) = pole_basis_integrals(&pr, &kernel, &maps);
+                let (a8, _) = rank_one_integrals(&pr, &unpaired, &kernel, None, &maps);
+                let (b, wb) = pole_basis_integrals(&pr, &kernel, None, &maps);
                 for k in 0..N_RESPONSES {
                     assert!(
                         (a[k] - a8[k]).abs() <= 1e-12 * a8[k].abs(),
@@ -430,7 +552,7 @@ mod tests {
                         a8[k]
                     );
                 }
-                let (c, _) = pole_basis_integrals(&adj, &BandKernel::new(&adj.poles, &band), &maps);
+                let (c, _) = pole_basis_integrals(&adj, &BandKernel::new(&adj.poles, &band), None, &maps);
                 for k in 0..N_RESPONSES {
                     let key = Response::ALL[k].info().key;
                     assert!(
@@ -449,5 +571,77 @@ mod tests {
                 assert!((wa - wb).abs() <= 1e-9 * wb, "cancellation bound {wa} vs {wb}");
             }
         }
+    }
+
+    /// With the delayed rear input, the modal-basis and rank-one forms (the
+    /// cross term folded into their per-vehicle matrices) equal the general
+    /// pole-basis form with each output's cross term from
+    /// [`DelayKernel::cross`], and the rank-one form the adjugate residues',
+    /// for light, heavy and over-critical damping and delays from 100 m/s to 1 m/s.
+    #[test]
+    fn delayed_forms_equal_the_pole_basis() {
+        let mut worst = 0.0f64;
+        for damper_scale in [0.05, 1.0, 8.0, 40.0] {
+            let m = mean();
+            let p = m.with(Param::Cs1, m.get(Param::Cs1) * damper_scale).unwrap();
+            let p = p.with(Param::Cs2, m.get(Param::Cs2) * damper_scale * 0.7).unwrap();
+            let sys = SystemMatrices::new(&p);
+            let modal = ModalAnalysis::new(&sys).unwrap();
+            let maps = Response::ALL.map(|r| r.map(&p, &crate::ride::Seat { x_m: 0.6 }));
+            let modal_pr = PoleResidue::modal(&sys, &modal).unwrap();
+            let exact = (damper_scale <= 8.0).then(|| {
+                let pr = PoleResidue::exact(&sys, &DampedModes::from_modal(&sys, &modal).unwrap()).unwrap();
+                let adj = PoleResidue::exact(&sys, &DampedModes::new(&sys).unwrap()).unwrap();
+                (pr, adj)
+            });
+            for band in [Band::iso2631(), Band::new(0.1, 1000.0).unwrap()] {
+                for tau in [0.03, 0.3, 3.0] {
+                    let mut compare = |a: &[f64; N_RESPONSES], b: &[f64; N_RESPONSES], tol: f64, what: &str| {
+                        for k in 0..N_RESPONSES {
+                            let err = (a[k] - b[k]).abs() / b[k].abs().max(1e-300);
+                            worst = worst.max(err);
+                            assert!(
+                                err <= tol,
+                                "{what}, scale {damper_scale} τ {tau} {}: {} vs {}",
+                                Response::ALL[k].info().key,
+                                a[k],
+                                b[k]
+                            );
+                        }
+                    };
+                    let kernel = BandKernel::new(&modal_pr.poles, &band);
+                    let dk = DelayKernel::new(&modal_pr.poles, &band, tau);
+                    let Residues::Modal(mr) = &modal_pr.residues else { panic!("modal residues") };
+                    let (a, wa) = modal_basis_integrals(&modal_pr, mr, &kernel, Some(&dk), &maps);
+                    let (b, wb) = pole_basis_integrals(&modal_pr, &kernel, Some(&dk), &maps);
+                    compare(&a, &b, 1e-11, "modal basis");
+                    assert!((wa - wb).abs() <= 1e-9 * wb, "cancellation bound {wa} vs {wb}");
+                    // The delay changes the results (the cross term is there).
+                    let (indep, _) = modal_basis_integrals(&modal_pr, mr, &kernel, None, &maps);
+                    assert!((a[Response::Pitch as usize] - indep[Response::Pitch as usize]).abs() > 1e-6 * indep[1]);
+                    if let Some((pr, adj)) = &exact {
+                        let kernel = BandKernel::new(&pr.poles, &band);
+                        let dk = DelayKernel::new(&pr.poles, &band, tau);
+                        let Residues::RankOne(r) = &pr.residues else { panic!("rank one") };
+                        let (a, wa) = rank_one_integrals(pr, r, &kernel, Some(&dk), &maps);
+                        let unpaired = RankOne { pairs: None, ..r.clone() };
+                        let (a8, _) = rank_one_integrals(pr, &unpaired, &kernel, Some(&dk), &maps);
+                        let (b, wb) = pole_basis_integrals(pr, &kernel, Some(&dk), &maps);
+                        compare(&a, &a8, 1e-11, "paired vs 8 × 8");
+                        compare(&a, &b, 1e-11, "rank one");
+                        assert!((wa - wb).abs() <= 1e-9 * wb, "cancellation bound {wa} vs {wb}");
+                        let adj_kernel = BandKernel::new(&adj.poles, &band);
+                        let (c, _) = pole_basis_integrals(
+                            adj,
+                            &adj_kernel,
+                            Some(&DelayKernel::new(&adj.poles, &band, tau)),
+                            &maps,
+                        );
+                        compare(&a, &c, 1e-8, "adjugate");
+                    }
+                }
+            }
+        }
+        println!("delayed forms: worst relative difference {worst:.1e}");
     }
 }

@@ -14,6 +14,11 @@
 //! nearly coincide (critical damping, repeated modes) the partial fractions
 //! lose accuracy and an adaptive Gauss–Kronrod quadrature of the directly
 //! evaluated PSD is used instead.
+//!
+//! With the delayed rear input (`road.rear_input = "delayed"`, τ = (l1 + l2)/v
+//! per vehicle) every PSD gains the cross term `2 Re{conj(G₁)G₂e^{−iωτ}}`;
+//! its band integral is closed form too, in exponential integrals of complex
+//! argument ([`delay`]), on every path above.
 
 mod delay; // the wheelbase delay's cross term: its band integrals in closed form
 mod integrals; // the closed-form band integrals, one form per kind of residues
@@ -27,7 +32,7 @@ mod weighting; // ISO 2631-1 frequency weightings
 pub use pole_residue::PoleResidue;
 pub use quadrature::mean_squares_by_quadrature;
 pub use response::{Response, ResponseInfo, N_RESPONSES};
-use transfer::Receptance;
+use transfer::{delay_of, Receptance};
 pub use transfer::{direct_transfer, response_psd};
 pub use weighting::Weighting;
 
@@ -38,6 +43,7 @@ use crate::numerics::Complex;
 use crate::params::ParamValues;
 use crate::ride::Seat;
 use crate::road::{Band, Road};
+use delay::DelayKernel;
 use integrals::{modal_basis_integrals, pole_basis_integrals, rank_one_integrals};
 use kernel::BandKernel;
 use nalgebra::Vector4;
@@ -162,15 +168,16 @@ impl ResponseAnalysis {
             if damped_modes || method == Method::Exact { Some(DampedModes::from_modal(&sys, &modal)?) } else { None };
         let maps = Response::ALL.map(|r| r.map(p, &options.seat));
         let scale = 2.0 * road.velocity_psd();
+        let input = Input { scale, tau: delay_of(p, road) };
         let (mean_square, used_quadrature) = match (method, &modal.coupling) {
             (Method::Modal, None) => {
                 let pr = PoleResidue::modal(&sys, &modal)?;
-                band_mean_squares(&sys, &modal, &pr, &maps, band, Receptance::Decoupled, scale)?
+                band_mean_squares(&sys, &modal, &pr, &maps, band, Receptance::Decoupled, input)?
             }
-            (Method::Modal, Some(c)) => coupled_mean_squares(&sys, &modal, c, &maps, band, scale)?,
+            (Method::Modal, Some(c)) => coupled_mean_squares(&sys, &modal, c, &maps, band, input)?,
             (Method::Exact, _) => {
                 let pr = PoleResidue::exact(&sys, damped.as_ref().expect("computed above"))?;
-                band_mean_squares(&sys, &modal, &pr, &maps, band, Receptance::Exact, scale)?
+                band_mean_squares(&sys, &modal, &pr, &maps, band, Receptance::Exact, input)?
             }
         };
         Ok(ResponseAnalysis { modal, damped, mean_square, used_quadrature })
@@ -195,18 +202,18 @@ fn coupled_mean_squares(
     coupling: &Coupling,
     maps: &[response::OutputMap; N_RESPONSES],
     band: &Band,
-    scale: f64,
+    input: Input,
 ) -> Result<([f64; N_RESPONSES], bool)> {
     let mut sum = [0.0; N_RESPONSES];
     let mut any_quadrature = false;
     for level in coupling.levels() {
         let (ms, quadrature) = if level.joined == 0 {
             let pr = PoleResidue::modal(sys, modal)?;
-            band_mean_squares(sys, modal, &pr, maps, band, Receptance::Decoupled, scale)?
+            band_mean_squares(sys, modal, &pr, maps, band, Receptance::Decoupled, input)?
         } else {
             let sys_p = Coupling::system(sys, level);
             let pr = PoleResidue::exact(&sys_p, &DampedModes::from_modal(&sys_p, modal)?)?;
-            band_mean_squares(&sys_p, modal, &pr, maps, band, Receptance::Exact, scale)?
+            band_mean_squares(&sys_p, modal, &pr, maps, band, Receptance::Exact, input)?
         };
         for (s, x) in sum.iter_mut().zip(ms) {
             *s += level.weight * x;
@@ -233,10 +240,20 @@ fn check_damping(zeta: &[f64; 4]) -> Result<()> {
     Ok(())
 }
 
-/// The mean squares of one receptance (eqs. 18–21) times `scale` = 2·A_b·v:
-/// closed form from its pole–residue form `pr`, or adaptive quadrature of its
-/// PSD when the poles nearly coincide or the partial fractions cancel too
-/// much; and whether the quadrature was used.
+/// The road input of one vehicle: `scale` = 2·A_b·v (both signs of ω times
+/// the road velocity's PSD) and the wheelbase delay τ, s, if the rear input
+/// is delayed.
+#[derive(Debug, Clone, Copy)]
+struct Input {
+    scale: f64,
+    tau: Option<f64>,
+}
+
+/// The mean squares of one receptance (eqs. 18–21) times `input.scale` = 2·A_b·v:
+/// closed form from its pole–residue form `pr` (with the delay's cross term
+/// if `input.tau`), or adaptive quadrature of its PSD when the poles nearly
+/// coincide or the partial fractions cancel too much; and whether the
+/// quadrature was used.
 fn band_mean_squares(
     sys: &SystemMatrices,
     modal: &ModalAnalysis,
@@ -244,25 +261,28 @@ fn band_mean_squares(
     maps: &[response::OutputMap; N_RESPONSES],
     band: &Band,
     kind: Receptance,
-    scale: f64,
+    input: Input,
 ) -> Result<([f64; N_RESPONSES], bool)> {
+    let Input { scale, tau } = input;
     let mut mean_square = [0.0; N_RESPONSES];
     let mut ok = pr.min_relative_separation() >= MIN_POLE_SEPARATION;
     if ok {
         let kernel = BandKernel::new(&pr.poles, band);
+        let delay = tau.map(|t| DelayKernel::new(&pr.poles, band, t));
+        let delay = delay.as_ref();
         // The integral form follows the form the residues came in.
         let (ms, worst) = match &pr.residues {
-            Residues::Modal(m) => modal_basis_integrals(pr, m, &kernel, maps),
-            Residues::RankOne(r) => rank_one_integrals(pr, r, &kernel, maps),
-            Residues::Full(_) => pole_basis_integrals(pr, &kernel, maps),
+            Residues::Modal(m) => modal_basis_integrals(pr, m, &kernel, delay, maps),
+            Residues::RankOne(r) => rank_one_integrals(pr, r, &kernel, delay, maps),
+            Residues::Full(_) => pole_basis_integrals(pr, &kernel, delay, maps),
         };
         mean_square = ms.map(|x| scale * x);
-        weighted_by_quadrature(sys, modal, pr, maps, band, kind, scale, &mut mean_square);
+        weighted_by_quadrature(sys, modal, pr, maps, band, kind, input, &mut mean_square);
         fill_derived(&mut mean_square, maps);
         ok = mean_square.iter().all(|x| x.is_finite() && *x > 0.0) && worst <= MAX_CANCELLATION;
     }
     if !ok {
-        mean_square = quadrature_mean_squares(sys, modal, pr, maps, band, kind);
+        mean_square = quadrature_mean_squares(sys, modal, pr, maps, band, kind, tau);
         for (x, r) in mean_square.iter_mut().zip(Response::ALL) {
             *x *= scale;
             if !(x.is_finite() && *x >= 0.0) {
@@ -276,7 +296,8 @@ fn band_mean_squares(
     Ok((mean_square, !ok))
 }
 
-/// The frequency-weighted outputs by adaptive quadrature of their PSDs.
+/// The frequency-weighted outputs by adaptive quadrature of their PSDs
+/// (with the delay's cross term and its break points, if delayed).
 #[allow(clippy::too_many_arguments)]
 fn weighted_by_quadrature(
     sys: &SystemMatrices,
@@ -285,13 +306,13 @@ fn weighted_by_quadrature(
     maps: &[response::OutputMap; N_RESPONSES],
     band: &Band,
     kind: Receptance,
-    scale: f64,
+    input: Input,
     mean_square: &mut [f64; N_RESPONSES],
 ) {
-    let q = quadrature_mean_squares(sys, modal, pr, maps, band, kind);
+    let q = quadrature_mean_squares(sys, modal, pr, maps, band, kind, input.tau);
     for ((x, m), y) in mean_square.iter_mut().zip(maps).zip(q) {
         if m.weighting.is_some() {
-            *x = scale * y;
+            *x = input.scale * y;
         }
     }
 }
@@ -318,6 +339,33 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// The delayed rear input: closed form against the adaptive quadrature of
+    /// the directly evaluated delayed PSD, both methods, speeds 1–100 m/s.
+    #[test]
+    fn delayed_closed_form_matches_quadrature_for_the_mean_vehicle() {
+        let mut worst = 0.0f64;
+        for method in [Method::Modal, Method::Exact] {
+            for band in [Band::iso2631(), Band::new(0.1, 1000.0).unwrap(), Band::new(5.0, 7.0).unwrap()] {
+                for speed in [1.0, 7.0, 50.0, 100.0] {
+                    let road = Road { speed, rear_input: crate::road::RearInput::Delayed, ..Road::default() };
+                    let a = ResponseAnalysis::new(&mean(), &road, &band, method).unwrap();
+                    assert!(!a.used_quadrature);
+                    let q = mean_squares_by_quadrature(&mean(), &road, &band, method, &Default::default()).unwrap();
+                    let indep =
+                        ResponseAnalysis::new(&mean(), &Road { speed, ..Road::default() }, &band, method).unwrap();
+                    for (r, (x, y)) in Response::ALL.iter().zip(a.mean_square.iter().zip(q)) {
+                        let err = (x - y).abs() / y;
+                        worst = worst.max(err);
+                        assert!(err < 1e-9, "{method:?} {band:?} {speed} m/s {}: {x} vs {y}", r.info().key);
+                    }
+                    let pitch = Response::Pitch as usize;
+                    assert!(a.mean_square[pitch] != indep.mean_square[pitch]);
+                }
+            }
+        }
+        println!("delayed closed form vs quadrature: worst {worst:.1e}");
     }
 
     /// A symmetric vehicle with I_s = m_s l² and equal axles (dampers too)
@@ -366,7 +414,7 @@ mod tests {
             &maps,
             &band,
             Receptance::Decoupled,
-            2.0 * Road::default().velocity_psd(),
+            Input { scale: 2.0 * Road::default().velocity_psd(), tau: None },
         )
         .unwrap();
         for (k, r) in Response::ALL.iter().enumerate() {

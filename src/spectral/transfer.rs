@@ -4,7 +4,12 @@
 //! The closed forms are checked against these, and the quadrature fallback
 //! integrates them. With coupled clusters of close modes the modal method's
 //! PSD is the share-weighted sum of its partitions' PSDs ([`Coupling`]), each
-//! the exact PSD of the vehicle with that partition's damping.
+//! the exact PSD of the vehicle with that partition's damping. With the
+//! delayed rear input ([`RearInput::Delayed`]) each PSD is `|G₁ + G₂e^{−iωτ}|²`
+//! instead of `|G₁|² + |G₂|²`: the wheelbase filter, whose notches show in
+//! [`response_psd`].
+//!
+//! [`RearInput::Delayed`]: crate::road::RearInput::Delayed
 //!
 //! [`Coupling`]: crate::modal::Coupling
 
@@ -13,8 +18,8 @@ use super::{rdot, CVec4, Method};
 use crate::error::Result;
 use crate::modal::{Coupling, ModalAnalysis};
 use crate::model::SystemMatrices;
-use crate::numerics::Complex;
-use crate::params::ParamValues;
+use crate::numerics::{cis, Complex};
+use crate::params::{Param, ParamValues};
 use crate::ride::Seat;
 use crate::road::Road;
 
@@ -76,8 +81,15 @@ fn direct_transfers(sys: &SystemMatrices, modal: &ModalAnalysis, kind: Receptanc
     }
 }
 
-/// `Σ_i |G_i(ω)|²` for every response at one frequency by `method`; times
-/// `A_b·v` this is the two-sided response PSD `S_y(ω)` (eq. 16). For the
+/// The wheelbase delay τ = (l1 + l2)/v of vehicle `p` on `road`, s, when
+/// the rear input is delayed; `None` for independent inputs.
+pub(super) fn delay_of(p: &ParamValues, road: &Road) -> Option<f64> {
+    road.delay_s(p.get(Param::L1) + p.get(Param::L2))
+}
+
+/// `Σ_i |G_i(ω)|²` (independent inputs, `tau` None) or `|G₁ + G₂e^{−iωτ}|²`
+/// (delayed rear input) for every response at one frequency by `method`;
+/// times `A_b·v` this is the two-sided response PSD `S_y(ω)` (eq. 16). For the
 /// modal method with coupled clusters, the partitions' PSDs weighted by
 /// their shares.
 pub(super) fn psd_unit(
@@ -86,17 +98,18 @@ pub(super) fn psd_unit(
     method: Method,
     maps: &[OutputMap; N_RESPONSES],
     omega: f64,
+    tau: Option<f64>,
 ) -> [f64; N_RESPONSES] {
     match (method, &modal.coupling) {
-        (Method::Exact, _) => psd_of(sys, modal, Receptance::Exact, maps, omega),
-        (Method::Modal, None) => psd_of(sys, modal, Receptance::Decoupled, maps, omega),
+        (Method::Exact, _) => psd_of(sys, modal, Receptance::Exact, maps, omega, tau),
+        (Method::Modal, None) => psd_of(sys, modal, Receptance::Decoupled, maps, omega, tau),
         (Method::Modal, Some(c)) => {
             let mut out = [0.0; N_RESPONSES];
             for level in c.levels() {
                 let part = if level.joined == 0 {
-                    psd_of(sys, modal, Receptance::Decoupled, maps, omega)
+                    psd_of(sys, modal, Receptance::Decoupled, maps, omega, tau)
                 } else {
-                    psd_of(&Coupling::system(sys, level), modal, Receptance::Exact, maps, omega)
+                    psd_of(&Coupling::system(sys, level), modal, Receptance::Exact, maps, omega, tau)
                 };
                 for (o, x) in out.iter_mut().zip(part) {
                     *o += level.weight * x;
@@ -107,20 +120,27 @@ pub(super) fn psd_unit(
     }
 }
 
-/// `Σ_i |G_i(ω)|²` for every response at one frequency, from one receptance.
+/// `Σ_i |G_i(ω)|²`, or `|G₁ + G₂e^{−iωτ}|²` with the delay `tau`, for every
+/// response at one frequency, from one receptance.
 pub(super) fn psd_of(
     sys: &SystemMatrices,
     modal: &ModalAnalysis,
     kind: Receptance,
     maps: &[OutputMap; N_RESPONSES],
     omega: f64,
+    tau: Option<f64>,
 ) -> [f64; N_RESPONSES] {
     let z = direct_transfers(sys, modal, kind, omega);
     // |T/(iω)|² = |T|²/ω² (displacement type), |iωT|² = ω²|T|² (acceleration type).
     let (disp, accel) = (1.0 / (omega * omega), omega * omega);
+    // The rear input is the front's times e^{−iωτ}.
+    let delay = tau.map(|t| cis(-omega * t));
     let mut out = [0.0; N_RESPONSES];
     for (o, map) in out.iter_mut().zip(maps) {
-        let t2: f64 = (0..2).map(|i| (rdot(&map.c, &z[i]) + map.d[i]).norm_sqr()).sum();
+        let t2: f64 = match delay {
+            None => (0..2).map(|i| (rdot(&map.c, &z[i]) + map.d[i]).norm_sqr()).sum(),
+            Some(e) => ((rdot(&map.c, &z[0]) + map.d[0]) + (rdot(&map.c, &z[1]) + map.d[1]) * e).norm_sqr(),
+        };
         let w2 = map.weighting.map_or(1.0, |w| w.at(omega).norm_sqr());
         *o = w2 * t2 * if map.acceleration { accel } else { disp };
     }
@@ -130,7 +150,9 @@ pub(super) fn psd_of(
 }
 
 /// Two-sided response PSDs `S_y(ω)` (eq. 16; units of the mean square per
-/// rad/s) of every response at each frequency in `omegas_rad_s`.
+/// rad/s) of every response at each frequency in `omegas_rad_s`; with the
+/// delayed rear input, `A_b·v·|G₁ + G₂e^{−iωτ}|²` (the wheelbase filter's
+/// notches included).
 pub fn response_psd(
     p: &ParamValues,
     road: &Road,
@@ -141,8 +163,9 @@ pub fn response_psd(
     let sys = SystemMatrices::new(p);
     let modal = ModalAnalysis::new(&sys)?;
     let maps = Response::ALL.map(|r| r.map(p, seat));
+    let tau = delay_of(p, road);
     Ok(omegas_rad_s
         .iter()
-        .map(|&w| psd_unit(&sys, &modal, method, &maps, w).map(|x| x * road.velocity_psd()))
+        .map(|&w| psd_unit(&sys, &modal, method, &maps, w, tau).map(|x| x * road.velocity_psd()))
         .collect())
 }
