@@ -1,5 +1,7 @@
 //! Criterion benchmarks: one sample's work (modal analysis + all mean
-//! squares) by each method, one batch, and the whole paper study.
+//! squares) by each method, with independent and with delayed rear input
+//! (`sample/<method>_delayed`, the wheelbase delay at the default 50 m/s),
+//! one batch, and the whole paper study.
 //! Run with `cargo bench` (or `make bench`).
 
 // criterion_group! and criterion_main! generate undocumented public functions.
@@ -16,9 +18,9 @@ criterion::criterion_main!(native::benches);
 #[cfg(not(target_arch = "wasm32"))]
 mod native {
     use criterion::{criterion_group, Criterion};
-    use halfcar::config::Config;
+    use halfcar::config::{Config, RoadEntry};
     use halfcar::montecarlo::{evaluate, outputs, Uncertainty};
-    use halfcar::road::Band;
+    use halfcar::road::{Band, RearInput};
     use halfcar::spectral::Method;
     use halfcar::study;
     use std::hint::black_box;
@@ -27,11 +29,15 @@ mod native {
         let u = Uncertainty::table1_with_cov(0.1).unwrap();
         let (p, _) = u.draw(1, 0).unwrap();
         for method in [Method::Modal, Method::Exact] {
-            let spec = Config { method: Some(method), ..Config::default() }.to_spec().unwrap();
-            let mut out = vec![0.0; outputs(method).len()];
-            c.bench_function(&format!("sample/{}", method.name()), |b| {
-                b.iter(|| evaluate(black_box(&p), &spec, &mut out).unwrap())
-            });
+            for (rear, suffix) in [(RearInput::Independent, ""), (RearInput::Delayed, "_delayed")] {
+                let road = (rear == RearInput::Delayed)
+                    .then_some(RoadEntry { rear_input: Some(RearInput::Delayed), ..RoadEntry::default() });
+                let spec = Config { method: Some(method), road, ..Config::default() }.to_spec().unwrap();
+                let mut out = vec![0.0; outputs(method).len()];
+                c.bench_function(&format!("sample/{}{suffix}", method.name()), |b| {
+                    b.iter(|| evaluate(black_box(&p), &spec, &mut out).unwrap())
+                });
+            }
         }
         c.bench_function("sample/draw", |b| b.iter(|| u.draw(black_box(1), black_box(12345)).unwrap()));
     }

@@ -118,6 +118,48 @@ pub fn solve4_many<const N: usize>(
     }))
 }
 
+mod laguerre; // Gauss–Laguerre rules for exp_e1
+
+/// The scaled exponential integral `e^z·E₁(z)` with `E₁(z) = ∫_z^∞ e^{−t}/t dt`
+/// on the principal branch (cut along the negative real axis; a point on the
+/// cut, with either sign of zero, is taken from above: `E₁(−x) = −Ei(x) − iπ`
+/// for x > 0). Scaling by `e^z` keeps it of order `1/z` (or `−ln z` near 0)
+/// everywhere, so no exponential over- or underflows.
+///
+/// By region, with `n = |z|` and `r = |z| + Re z = 2 (Re √z)²` (small near the cut):
+/// - `n ≤ 2`, or `r < 4` and `n < 50`: the power series
+///   `E₁(z) = −γ − Log z − Σ_{k≥1} (−z)^k/(k·k!)`, times `e^z`
+///   ([`e1_series_pair`]). Its terms reach `e^n/n` against a result of
+///   `e^{−Re z}/n`, so rounding is amplified by about `e^r` (≤ e⁴ here);
+/// - otherwise `e^z E₁(z) = ∫_0^∞ e^{−t}/(z + t) dt` by an M-point
+///   Gauss–Laguerre rule, `Σ_i w_i/(z + t_i)` ([`exp_e1_laguerre`]): the M-th
+///   convergent of the continued fraction `1/(z + 1 − 1²/(z + 3 − 2²/(z + 5 −
+///   …)))` (Padé approximants of a Stieltjes function are its Gauss rules),
+///   but with M independent divisions instead of a chain of them. M comes
+///   from a table by (n, r) measured against mpmath: 3–8 nodes for n ≥ 28,
+///   up to 56 just outside the series' region. Far out near the cut (n ≥ 50,
+///   Re z < −46) the rule gives the asymptotic value, which differs from the
+///   principal one by `∓iπe^z` (< 1e-20 relative there).
+///
+/// Accuracy against mpmath: ≤ 1e-14 relative over the plane (the tests).
+pub fn exp_e1(z: Complex) -> Complex {
+    // −0 imaginary part: on the cut, taken from above (principal branch).
+    let z = if z.im == 0.0 { Complex::new(z.re, 0.0) } else { z };
+    let n = cabs(z);
+    let r = n + z.re;
+    if n <= 2.0 || (r < 4.0 && n < 50.0) {
+        cexp(z) * e1_series_pair(z, n).0
+    } else {
+        exp_e1_laguerre(z, n, r)
+    }
+}
+
+/// True where [`exp_e1`] uses the power series (`n = |z|`, `r = |z| + Re z`).
+#[inline]
+pub fn e1_uses_series(n: f64, r: f64) -> bool {
+    n <= 2.0 || (r < 4.0 && n < 50.0)
+}
+
 /// Euler's constant γ.
 #[allow(clippy::excessive_precision)]
 const EULER_GAMMA: f64 = 0.577_215_664_901_532_860_606_512_090_082;
@@ -135,81 +177,132 @@ pub fn cis(phi: f64) -> Complex {
     Complex::new(libm::cos(phi), libm::sin(phi))
 }
 
-/// The scaled exponential integral `e^z·E₁(z)` with `E₁(z) = ∫_z^∞ e^{−t}/t dt` on the principal
-/// branch (cut along the negative real axis; a point on the cut, with either
-/// sign of zero, is taken from above: `E₁(−x) = −Ei(x) − iπ` for x > 0).
-/// Scaling by `e^z` keeps it of order `1/z` (or `−ln z` near 0) everywhere,
-/// so no exponential over- or underflows.
-///
-/// By region, with `r = |z| + Re z = 2 (Re √z)²` (small near the cut):
-/// - `|z| ≤ 2`, or `r < 4` and `|z| < 50`: the power series
-///   `E₁(z) = −γ − Log z − Σ_{n≥1} (−z)ⁿ/(n·n!)`, times `e^z`. Its terms
-///   reach `e^{|z|}/|z|` against a result of `e^{−Re z}/|z|`, so rounding is
-///   amplified by about `e^r` (≤ e⁴ here);
-/// - otherwise the continued fraction `e^z E₁(z) = 1/(z + 1 − 1²/(z + 3 −
-///   2²/(z + 5 − …)))` by the modified Lentz method (Numerical Recipes
-///   §6.3), which converges fast once `r` or `|z|` is large (at most ~60
-///   terms in this region; measured in the tests). Far out near the cut
-///   (`|z| ≥ 50`, `Re z < −46`) it converges to the asymptotic value, which
-///   differs from the principal one by `∓iπe^z` (< 1e-20 relative there).
-///
-/// Accuracy against mpmath: ≤ 2e-14 relative over the plane (the tests).
-pub fn exp_e1(z: Complex) -> Complex {
-    // −0 imaginary part: on the cut, taken from above (principal branch).
-    let z = if z.im == 0.0 { Complex::new(z.re, 0.0) } else { z };
-    let n = cabs(z);
-    if n <= 2.0 || (n + z.re < 4.0 && n < 50.0) {
-        exp_e1_series(z, n)
-    } else {
-        exp_e1_continued_fraction(z).0
-    }
-}
+/// Terms of the power series kept in [`EIN_COEFFICIENTS`]: enough for
+/// |z| < 50 near the cut (about 130 are used there).
+const SERIES_TERMS: usize = 160;
 
-/// [`exp_e1`] by the power series (`n = |z|`).
-fn exp_e1_series(z: Complex, n: f64) -> Complex {
-    // Ein(z) = −Σ_{k≥1} t_k/k with t_k = (−z)^k/k!; stop once the terms have
-    // passed their peak (k > |z|) and fall below 1e-17 of the sum.
-    let mz = -z;
-    let mut t = Complex::new(1.0, 0.0);
-    let mut sum = Complex::new(0.0, 0.0);
-    let mut k = 0.0;
-    while k < 400.0 {
-        k += 1.0;
-        t = (t * mz).unscale(k);
-        let term = t.unscale(k);
-        sum -= term;
-        if k > n && term.norm_sqr() <= 1e-34 * sum.norm_sqr() {
+/// `1/(k·k!)` for k = 1 … [`SERIES_TERMS`] (index k − 1), the coefficients of
+/// `Ein(z) = −Σ_k (−z)^k/(k·k!)`, so the series needs no division.
+static EIN_COEFFICIENTS: [f64; SERIES_TERMS] = {
+    let mut c = [0.0; SERIES_TERMS];
+    let mut inv_factorial = 1.0;
+    let mut k = 1;
+    while k <= SERIES_TERMS {
+        inv_factorial /= k as f64;
+        c[k - 1] = inv_factorial / k as f64;
+        k += 1;
+    }
+    c
+};
+
+/// `(E₁(s), E₁(−s̄))` (unscaled) from one power series, `n = |s|`: with
+/// `P_e`, `P_o` the even and odd parts of `Σ_k s^k/(k·k!)`,
+/// `Ein(s) = P_o − P_e` and `Ein(−s̄) = −conj(P_e + P_o)`, and
+/// `Log(−s̄) = ln n + i(±π − arg s)` (+π for Im s ≥ 0). The mirror point
+/// `−s̄` is what a pole's conjugate gives in the delay kernel
+/// (`s = i(ω − q)τ`, `−s̄ = i(ω − q̄)τ`). Stops once the terms have passed their
+/// peak (k > n) and fall below 1e-17 of the sums.
+pub fn e1_series_pair(s: Complex, n: f64) -> (Complex, Complex) {
+    let s2 = s * s;
+    let zero = Complex::new(0.0, 0.0);
+    let (mut even, mut odd) = (zero, zero);
+    let mut power = s; // s^(2j+1)
+    for (j, c) in EIN_COEFFICIENTS.chunks_exact(2).enumerate() {
+        odd += power * c[0];
+        let term = power * s * c[1];
+        even += term;
+        power *= s2;
+        if (2 * j + 2) as f64 > n && term.norm_sqr() <= 1e-34 * (even.norm_sqr() + odd.norm_sqr()) {
             break;
         }
     }
-    let log_z = Complex::new(libm::log(n), libm::atan2(z.im, z.re));
-    cexp(z) * (sum - log_z - EULER_GAMMA)
+    let ln_n = libm::log(n);
+    let theta = libm::atan2(s.im, s.re);
+    let mirror = if s.im >= 0.0 { std::f64::consts::PI } else { -std::f64::consts::PI } - theta;
+    let e1 = odd - even - Complex::new(ln_n + EULER_GAMMA, theta);
+    let e1_mirror = -(even + odd).conj() - Complex::new(ln_n + EULER_GAMMA, mirror);
+    (e1, e1_mirror)
 }
 
-/// [`exp_e1`] by the continued fraction (modified Lentz), and the number of terms used.
-fn exp_e1_continued_fraction(z: Complex) -> (Complex, u32) {
-    const TINY: f64 = 1e-300;
-    let one = Complex::new(1.0, 0.0);
-    let nonzero = |x: Complex| if x.re == 0.0 && x.im == 0.0 { Complex::new(TINY, 0.0) } else { x };
-    let mut b = z + 1.0;
-    let mut c = Complex::new(1.0 / TINY, 0.0);
-    let mut d = one / nonzero(b);
-    let mut h = d;
-    let mut i = 0;
-    while i < 1000 {
+/// Offsets of each rule in [`laguerre::NODES`].
+const LAGUERRE_OFFSETS: [usize; laguerre::SIZES.len()] = {
+    let mut o = [0; laguerre::SIZES.len()];
+    let mut i = 1;
+    while i < o.len() {
+        o[i] = o[i - 1] + laguerre::SIZES[i - 1];
         i += 1;
-        let an = -f64::from(i * i);
-        b += 2.0;
-        d = one / nonzero(d * an + b);
-        c = nonzero(b + one / c * an);
-        let delta = c * d;
-        h *= delta;
-        if (delta - one).norm_sqr() <= 4.0 * f64::EPSILON * f64::EPSILON {
-            break;
-        }
     }
-    (h, i)
+    o
+};
+
+/// The Gauss–Laguerre rule for [`exp_e1`] at `n = |z|`, `r = |z| + Re z`
+/// outside the series' region: [`LAGUERRE_RULE`] below n = 64, beyond it by
+/// n alone (the need there is independent of the argument; measured need
+/// plus one node: 6 + 1 below 100, 5 + 1 below 181, 4 + 1 below 600, 3 + 1
+/// below 9000, 2 + 1 beyond).
+#[inline]
+fn laguerre_rule(n: f64, r: f64) -> usize {
+    // The quarter-octave bin of x ≥ 1: its exponent and top two mantissa bits.
+    let bin = |x: f64| (x.to_bits() >> 50) as usize;
+    let m = if n < 64.0 {
+        let row = bin(n) - bin(2.0);
+        let col = (bin(max_num(r, 4.0)) - bin(4.0)).min(19);
+        return usize::from(LAGUERRE_RULE[row][col]);
+    } else if n < 100.0 {
+        7
+    } else if n < 181.0 {
+        6
+    } else if n < 600.0 {
+        5
+    } else if n < 9000.0 {
+        4
+    } else {
+        3
+    };
+    laguerre::SIZES.iter().position(|&s| s == m).unwrap_or(0)
 }
+
+/// `e^z E₁(z) = Σ_i w_i/(z + t_i)` by the Gauss–Laguerre rule of [`laguerre_rule`].
+fn exp_e1_laguerre(z: Complex, n: f64, r: f64) -> Complex {
+    let rule = laguerre_rule(n, r);
+    let start = LAGUERRE_OFFSETS[rule];
+    let mut sum = Complex::new(0.0, 0.0);
+    for &(t, w) in &laguerre::NODES[start..start + laguerre::SIZES[rule]] {
+        let d = Complex::new(z.re + t, z.im);
+        let f = w / d.norm_sqr();
+        sum += Complex::new(d.re * f, -d.im * f);
+    }
+    sum
+}
+
+/// Index into [`laguerre::SIZES`] of the Gauss–Laguerre rule for `e^z E₁(z)`
+/// with 2 < |z| < 64, by quarter-octave bins of `n = |z|` (rows, from 2) and of
+/// `r = |z| + Re z` (columns, from 4; smaller r is taken as 4): at each bin's
+/// lower corner (n, r), where the rules converge slowest, the smallest rule
+/// within 1e-15 of mpmath's value, plus one node (measured with mpmath 1.3.0).
+#[rustfmt::skip]
+static LAGUERRE_RULE: [[u8; 20]; 20] = [
+    [14, 14, 14, 14, 14, 14, 14, 14, 14, 14, 14, 14, 14, 14, 14, 14, 14, 14, 14, 14], // n ≥ 2
+    [14, 13, 13, 13, 13, 13, 13, 13, 13, 13, 13, 13, 13, 13, 13, 13, 13, 13, 13, 13], // n ≥ 2.5
+    [14, 13, 12, 12, 12, 12, 12, 12, 12, 12, 12, 12, 12, 12, 12, 12, 12, 12, 12, 12], // n ≥ 3
+    [14, 12, 12, 11, 11, 11, 11, 11, 11, 11, 11, 11, 11, 11, 11, 11, 11, 11, 11, 11], // n ≥ 3.5
+    [14, 12, 12, 11, 11, 11, 11, 11, 11, 11, 11, 11, 11, 11, 11, 11, 11, 11, 11, 11], // n ≥ 4
+    [13, 12, 12, 11, 11, 10, 10, 10, 10, 10, 10, 10, 10, 10, 10, 10, 10, 10, 10, 10], // n ≥ 5
+    [13, 12, 11, 11, 11, 10, 10, 10, 10, 10, 10, 10, 10, 10, 10, 10, 10, 10, 10, 10], // n ≥ 6
+    [13, 12, 11, 11, 11, 10, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9], // n ≥ 7
+    [12, 12, 11, 11, 11, 10, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9, 9], // n ≥ 8
+    [12, 11, 11, 11, 10, 10, 9, 9, 8, 8, 8, 8, 8, 8, 8, 8, 8, 8, 8, 8], // n ≥ 10
+    [12, 11, 11, 10, 10, 9, 9, 9, 8, 8, 8, 8, 8, 8, 8, 8, 8, 8, 8, 8], // n ≥ 12
+    [11, 11, 10, 10, 9, 9, 9, 8, 8, 8, 8, 7, 7, 7, 7, 7, 7, 7, 7, 7], // n ≥ 14
+    [11, 10, 10, 9, 9, 9, 8, 8, 8, 8, 7, 7, 7, 7, 7, 7, 7, 7, 7, 7], // n ≥ 16
+    [10, 9, 9, 9, 8, 8, 8, 8, 8, 7, 7, 7, 7, 6, 6, 6, 6, 6, 6, 6], // n ≥ 20
+    [9, 8, 8, 8, 8, 8, 8, 7, 7, 7, 7, 7, 6, 6, 6, 6, 6, 6, 6, 6], // n ≥ 24
+    [8, 8, 8, 8, 7, 7, 7, 7, 7, 6, 6, 6, 6, 6, 6, 6, 6, 6, 6, 6], // n ≥ 28
+    [7, 7, 7, 7, 7, 7, 7, 6, 6, 6, 6, 6, 6, 6, 6, 6, 6, 6, 6, 6], // n ≥ 32
+    [6, 6, 6, 6, 6, 6, 6, 6, 6, 6, 6, 6, 5, 5, 5, 5, 5, 5, 5, 5], // n ≥ 40
+    [5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 4, 4], // n ≥ 48
+    [5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 5, 4, 4, 4, 4, 4, 4, 4, 4], // n ≥ 56
+];
 
 /// Gauss–Kronrod 7–15 nodes on [−1, 1] (QUADPACK `qk15`): abscissae of the
 /// 15-point Kronrod rule, its weights, and the 7-point Gauss weights at the
@@ -329,6 +422,33 @@ pub(crate) mod tests {
     pub(crate) fn centred_uniform(seed: u64) -> impl FnMut() -> f64 {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
         move || rng.random::<f64>() - 0.5
+    }
+
+    /// `e^z E₁(z)` by the continued fraction run to convergence (modified
+    /// Lentz, Numerical Recipes §6.3), an independent reference for the
+    /// Gauss–Laguerre rules, and the number of terms it took.
+    fn exp_e1_continued_fraction(z: Complex) -> (Complex, u32) {
+        let tiny = 1e-300;
+        let one = Complex::new(1.0, 0.0);
+        let nonzero = |x: Complex| if x.norm_sqr() == 0.0 { Complex::new(tiny, 0.0) } else { x };
+        let mut b = z + 1.0;
+        let mut c = Complex::new(1.0 / tiny, 0.0);
+        let mut d = one / b;
+        let mut h = d;
+        let mut i = 0;
+        while i < 100_000 {
+            i += 1;
+            let an = -f64::from(i * i);
+            b += 2.0;
+            d = one / nonzero(d * an + b);
+            c = nonzero(b + one / c * an);
+            let delta = c * d;
+            h *= delta;
+            if (delta - one).norm() < 1e-16 {
+                break;
+            }
+        }
+        (h, i)
     }
 
     /// `e^z E₁(z)` from mpmath 1.3.0 at 40 digits (`mp.exp(z)*mp.e1(z)`, the
@@ -488,7 +608,7 @@ pub(crate) mod tests {
             let got = exp_e1(Complex::new(re, im));
             let want = Complex::new(want_re, want_im);
             let err = (got - want).norm() / want.norm();
-            assert!(err < 2e-14, "e^z E1(z) at {re} + {im}i: {got} vs {want} ({err:e})");
+            assert!(err < 1e-14, "e^z E1(z) at {re} + {im}i: {got} vs {want} ({err:e})");
             worst = worst.max(err);
         }
         println!("exp_e1: worst relative error against mpmath {worst:.1e}");
@@ -508,25 +628,49 @@ pub(crate) mod tests {
         }
     }
 
-    /// The continued fraction's region (|z| > 2 and |z| + Re z ≥ 4, or |z| ≥ 50)
-    /// needs few terms: the worst of a dense polar grid.
+    /// The Gauss–Laguerre region (|z| > 2 and |z| + Re z ≥ 4, or |z| ≥ 50),
+    /// on a dense polar grid, against the continued fraction run to
+    /// convergence; and the series pair against two single series.
     #[test]
-    fn exp_e1_continued_fraction_converges_fast() {
-        let mut worst = 0;
-        for i in 0..=400 {
-            let radius = 2.0 * 10f64.powf(f64::from(i) / 100.0); // 2 … 2e4
+    fn exp_e1_laguerre_matches_the_continued_fraction() {
+        let mut worst = (0.0f64, Complex::new(0.0, 0.0));
+        let mut most_terms = 0;
+        for i in 0..=500 {
+            let radius = 2.0 * 10f64.powf(f64::from(i) / 100.0); // 2 … 2e5
             for j in 0..=720 {
                 let angle = std::f64::consts::PI * (f64::from(j) / 360.0 - 1.0);
                 let z = Complex::new(radius * angle.cos(), radius * angle.sin());
                 let n = z.norm();
-                if n <= 2.0 || (n + z.re < 4.0 && n < 50.0) {
+                if e1_uses_series(n, n + z.re) {
                     continue;
                 }
-                worst = worst.max(exp_e1_continued_fraction(z).1);
+                let (want, terms) = exp_e1_continued_fraction(z);
+                most_terms = most_terms.max(terms);
+                let err = (exp_e1(z) - want).norm() / want.norm();
+                if err > worst.0 {
+                    worst = (err, z);
+                }
             }
         }
-        println!("exp_e1: at most {worst} continued-fraction terms");
-        assert!(worst <= 100, "{worst} terms");
+        println!(
+            "exp_e1: Gauss–Laguerre within {:.1e} of the continued fraction (at {}; up to {most_terms} terms)",
+            worst.0, worst.1
+        );
+        assert!(worst.0 < 1e-14, "{worst:?}");
+    }
+
+    /// The pair of mirror points from one series equals the series at each.
+    #[test]
+    fn e1_series_pair_is_two_series() {
+        for (re, im) in [(0.3, 0.2), (1.5, -1.2), (0.0, 1.9), (1.9, 0.0), (-1.0, 1.0), (0.5, -0.0)] {
+            let s = Complex::new(re, im);
+            let (a, b) = e1_series_pair(s, s.norm());
+            let mirror = -s.conj();
+            let want_a = exp_e1(s) * cexp(-s);
+            let want_b = exp_e1(mirror) * cexp(-mirror);
+            assert!((a - want_a).norm() <= 1e-14 * want_a.norm(), "{s}: {a} vs {want_a}");
+            assert!((b - want_b).norm() <= 1e-14 * want_b.norm(), "{mirror}: {b} vs {want_b}");
+        }
     }
 
     /// A Lorentzian peak of half-width 1e-4: ∫_0^1 ε/((x−½)²+ε²) dx = 2·atan(½/ε).

@@ -42,7 +42,7 @@
 //! [`exp_e1`]: crate::numerics::exp_e1
 //! [`BandKernel`]: super::kernel::BandKernel
 
-use crate::numerics::{cis, exp_e1, max_num, Complex};
+use crate::numerics::{cabs, cis, e1_series_pair, e1_uses_series, exp_e1, max_num, Complex};
 use crate::road::Band;
 use std::f64::consts::PI;
 
@@ -78,6 +78,48 @@ impl Edges {
         f
     }
 
+    /// `(F(q), F(q̄))` for Im q > 0, as [`Edges::f`] twice but sharing what
+    /// the pair has in common: at an edge ω, `s = i(ω − q)τ` and
+    /// `i(ω − q̄)τ = −s̄` have the same modulus, and where both take the power
+    /// series one series gives both ([`e1_series_pair`]); the edge's
+    /// `e^{−iωτ}·e^{s}` is `e^{−iqτ}` at either edge, so the series'
+    /// `e^{−iqτ}`, `e^{−iq̄τ}` (and the jump's) come from one `cis` and one `exp`.
+    fn f_pair(&self, q: Complex) -> (Complex, Complex) {
+        let Edges { a, b, tau, ea, eb } = *self;
+        let (re, im) = (tau * q.re, tau * q.im);
+        // e^{−iqτ} = cis(−τ Re q)·e^{τ Im q} and e^{−iq̄τ} = cis(−τ Re q)·e^{−τ Im q}, when needed.
+        let mut phases: Option<(Complex, Complex)> = None;
+        let mut phase = || {
+            *phases.get_or_insert_with(|| {
+                let c = cis(-re);
+                let e = libm::exp(im);
+                (c * e, c / e)
+            })
+        };
+        let mut edge = |omega: f64, e_omega: Complex| {
+            let s = Complex::new(im, tau * omega - re);
+            let n = cabs(s);
+            let (up_series, low_series) = (e1_uses_series(n, n + im), e1_uses_series(n, n - im));
+            let pair = if up_series || low_series { Some(e1_series_pair(s, n)) } else { None };
+            let up = match pair {
+                Some((e1, _)) if up_series => phase().0 * e1,
+                _ => e_omega * exp_e1(s),
+            };
+            let low = match pair {
+                Some((_, e1)) if low_series => phase().1 * e1,
+                _ => e_omega * exp_e1(-s.conj()),
+            };
+            (up, low)
+        };
+        let (ua, la) = edge(a, ea);
+        let (ub, lb) = edge(b, eb);
+        let mut low = la - lb;
+        if a < q.re && q.re <= b {
+            low -= Complex::new(0.0, 2.0 * PI) * phase().1;
+        }
+        (ua - ub, low)
+    }
+
     /// `D = ∫_a^b e^{−iωτ}/ω² dω` from `F(0)`.
     fn d(&self, f0: Complex) -> Complex {
         self.ea / self.a - self.eb / self.b - Complex::new(0.0, self.tau) * f0
@@ -91,52 +133,38 @@ fn pole_norm(q: Complex, a: f64, b: f64) -> f64 {
 }
 
 /// The delay kernel of one pole set `q_k` (Im q_k > 0), band and delay: the
-/// values `F(q_k)`, `F(q̄_k)`, `F(0)` and `D` of the module doc, shared by every
-/// output, from which [`DelayKernel::x`], [`DelayKernel::y`],
-/// [`DelayKernel::z`] and [`DelayKernel::cross`] form the cross term's integrals.
+/// integrals `X`, `Y`, `Z` and `D` of the module doc, shared by every output,
+/// from which [`DelayKernel::cross`] and the forms of `integrals.rs` build the
+/// cross term.
 #[derive(Debug, Clone)]
 pub(super) struct DelayKernel<const N: usize> {
-    poles: [Complex; N],
-    /// `F(q_k)`.
-    upper: [Complex; N],
-    /// `F(q̄_k)`.
-    lower: [Complex; N],
-    /// `F(0)`.
-    f0: Complex,
-    /// `D = ∫ e^{−iωτ}/ω² dω`.
+    /// `X_kl = ∫ e^{−iωτ}/((ω − q̄_k)(ω − q_l))` (row k: the conjugated pole).
+    pub(super) x: [[Complex; N]; N],
+    /// `Y_l = ∫ e^{−iωτ}/(ω(ω − q_l))`.
+    pub(super) y: [Complex; N],
+    /// `Z_k = ∫ e^{−iωτ}/(ω(ω − q̄_k))`.
+    pub(super) z: [Complex; N],
+    /// `D = ∫ e^{−iωτ}/ω²`.
     pub(super) d: Complex,
 }
 
 impl<const N: usize> DelayKernel<N> {
-    /// The kernel of `poles` (all with Im q > 0) over `band` for delay `tau_s` > 0.
+    /// The kernel of `poles` (all with Im q > 0) over `band` for delay `tau_s` > 0:
+    /// `2N + 1` values of F (`4N + 2` of [`exp_e1`]), then `N²` divisions.
+    ///
+    /// [`exp_e1`]: crate::numerics::exp_e1
     pub(super) fn new(poles: &[Complex; N], band: &Band, tau_s: f64) -> Self {
         let edges = Edges::new(band, tau_s);
         let f0 = edges.f(Complex::new(0.0, 0.0));
+        let pairs = poles.map(|q| edges.f_pair(q));
+        let upper = pairs.map(|p| p.0);
+        let lower = pairs.map(|p| p.1);
         DelayKernel {
-            poles: *poles,
-            upper: poles.map(|q| edges.f(q)),
-            lower: poles.map(|q| edges.f(q.conj())),
-            f0,
+            x: std::array::from_fn(|k| std::array::from_fn(|l| (lower[k] - upper[l]) / (poles[k].conj() - poles[l]))),
+            y: std::array::from_fn(|l| (upper[l] - f0) / poles[l]),
+            z: std::array::from_fn(|k| (lower[k] - f0) / poles[k].conj()),
             d: edges.d(f0),
         }
-    }
-
-    /// `X_kl = ∫_a^b e^{−iωτ}/((ω − q̄_k)(ω − q_l)) dω`.
-    #[inline]
-    pub(super) fn x(&self, k: usize, l: usize) -> Complex {
-        (self.lower[k] - self.upper[l]) / (self.poles[k].conj() - self.poles[l])
-    }
-
-    /// `Y_l = ∫_a^b e^{−iωτ}/(ω(ω − q_l)) dω`.
-    #[inline]
-    pub(super) fn y(&self, l: usize) -> Complex {
-        (self.upper[l] - self.f0) / self.poles[l]
-    }
-
-    /// `Z_k = ∫_a^b e^{−iωτ}/(ω(ω − q̄_k)) dω`.
-    #[inline]
-    pub(super) fn z(&self, k: usize) -> Complex {
-        (self.lower[k] - self.f0) / self.poles[k].conj()
     }
 
     /// The cross term `∫_a^b 2 Re{conj(G₁)G₂e^{−iωτ}} dω` for
@@ -150,10 +178,10 @@ impl<const N: usize> DelayKernel<N> {
         for k in 0..N {
             let s1k = s[0][k].conj();
             let mut row = Complex::new(0.0, 0.0);
-            for (l, s2l) in s[1].iter().enumerate() {
-                row += s2l * self.x(k, l);
+            for (s2l, xkl) in s[1].iter().zip(&self.x[k]) {
+                row += s2l * xkl;
             }
-            total += s1k * (row + g0[1] * self.z(k)) + g0[0].conj() * s[1][k] * self.y(k);
+            total += s1k * (row + g0[1] * self.z[k]) + g0[0].conj() * s[1][k] * self.y[k];
         }
         let bound = |i: usize| {
             let mut b = g0[i].norm_sqr().sqrt() * inv_norm;
@@ -187,13 +215,14 @@ pub(super) fn cross_integral(poles: &[Complex], s1: &[Complex], s2: &[Complex], 
     const MAX: usize = 64;
     assert!(poles.len() <= MAX, "at most {MAX} poles");
     let mut upper = [Complex::new(0.0, 0.0); MAX];
-    for (u, &q) in upper.iter_mut().zip(poles) {
-        *u = edges.f(q);
+    let mut lower = [Complex::new(0.0, 0.0); MAX];
+    for ((u, l), &q) in upper.iter_mut().zip(lower.iter_mut()).zip(poles) {
+        (*u, *l) = edges.f_pair(q);
     }
     let mut total = Complex::new(0.0, 0.0);
     let (mut b1, mut b2) = (0.0, 0.0);
     for (k, &qk) in poles.iter().enumerate() {
-        let lower = edges.f(qk.conj());
+        let lower = lower[k];
         let mut row = Complex::new(0.0, 0.0);
         for (l, &ql) in poles.iter().enumerate() {
             row += s2[l] * ((lower - upper[l]) / (qk.conj() - ql));
@@ -290,6 +319,12 @@ mod tests {
                 }
             }
             let f0 = edges.f(Complex::new(0.0, 0.0));
+            for q in poles() {
+                let (u, l) = edges.f_pair(q);
+                let (fu, fl) = (edges.f(q), edges.f(q.conj()));
+                assert!((u - fu).norm() <= 1e-14 * (1.0 + fu.norm()), "τ {tau} q {q}: {u} vs {fu}");
+                assert!((l - fl).norm() <= 1e-14 * (1.0 + fl.norm()), "τ {tau} q̄ {q}: {l} vs {fl}");
+            }
             let (want, scale) = quad(|w| (cis(-w * tau) / (w * w), 1.0 / (w * w)), &band, tau, &[]);
             let err = (edges.d(f0) - want).norm() / scale;
             assert!(err < 1e-11, "D, band {band:?} τ {tau}: {err:e}");

@@ -113,7 +113,7 @@ impl ModalCross {
                     for p in [2 * j, 2 * j + 1] {
                         let mut row = Complex::new(0.0, 0.0);
                         for q in [2 * l, 2 * l + 1] {
-                            row += s[q] * dk.x(p, q);
+                            row += s[q] * dk.x[p][q];
                         }
                         g += s[p].conj() * row;
                     }
@@ -122,8 +122,8 @@ impl ModalCross {
             })
         });
         let s = &sigma[0];
-        let y = std::array::from_fn(|j| -(s[2 * j] * dk.y(2 * j) + s[2 * j + 1] * dk.y(2 * j + 1)).im);
-        let z = std::array::from_fn(|j| (s[2 * j].conj() * dk.z(2 * j) + s[2 * j + 1].conj() * dk.z(2 * j + 1)).im);
+        let y = std::array::from_fn(|j| -(s[2 * j] * dk.y[2 * j] + s[2 * j + 1] * dk.y[2 * j + 1]).im);
+        let z = std::array::from_fn(|j| (s[2 * j].conj() * dk.z[2 * j] + s[2 * j + 1].conj() * dk.z[2 * j + 1]).im);
         ModalCross { gram, y, z, d: dk.d.re }
     }
 }
@@ -284,7 +284,7 @@ pub(super) fn rank_one_integrals(
         }
         if let Some(dk) = delay {
             let c: [[Complex; 8]; 8] =
-                std::array::from_fn(|k| std::array::from_fn(|m| dk.x(k, m) * g[0][k].conj() * g[1][m]));
+                std::array::from_fn(|k| std::array::from_fn(|m| dk.x[k][m] * g[0][k].conj() * g[1][m]));
             for k in 0..8 {
                 for m in k..8 {
                     let x = h[kind][k][m] + c[m][k] + c[k][m].conj();
@@ -292,8 +292,8 @@ pub(super) fn rank_one_integrals(
                     h[kind][m][k] = x.conj();
                 }
                 if kind == 0 {
-                    e[0][k] += -I * (g[1][k] * dk.y(k)).conj();
-                    e[1][k] += -I * g[0][k].conj() * dk.z(k);
+                    e[0][k] += -I * (g[1][k] * dk.y[k]).conj();
+                    e[1][k] += -I * g[0][k].conj() * dk.z[k];
                 }
             }
         }
