@@ -23,7 +23,7 @@ const QUADRATURE_TOL: f64 = 1e-10;
 
 /// Most break points placed for the delay's oscillation: beyond it (very
 /// low speeds with wide bands) the adaptive bisection resolves the rest.
-const MAX_OSCILLATION_BREAKS: usize = 20_000;
+const MAX_OSCILLATION_BREAKS: usize = 100_000;
 
 /// The band integrals of one receptance's PSD (the pole–residue form's poles
 /// place the break points), with the rear input delayed by `tau` if given.
