@@ -132,7 +132,7 @@ mod laguerre; // Gauss–Laguerre rules for exp_e1
 ///   ([`e1_series_pair`]). Its terms reach `e^n/n` against a result of
 ///   `e^{−Re z}/n`, so rounding is amplified by about `e^r` (≤ e⁴ here);
 /// - otherwise `e^z E₁(z) = ∫_0^∞ e^{−t}/(z + t) dt` by an M-point
-///   Gauss–Laguerre rule, `Σ_i w_i/(z + t_i)` ([`exp_e1_laguerre`]): the M-th
+///   Gauss–Laguerre rule, `Σ_i w_i/(z + t_i)` (`exp_e1_laguerre`): the M-th
 ///   convergent of the continued fraction `1/(z + 1 − 1²/(z + 3 − 2²/(z + 5 −
 ///   …)))` (Padé approximants of a Stieltjes function are its Gauss rules),
 ///   but with M independent divisions instead of a chain of them. M comes

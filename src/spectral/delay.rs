@@ -150,7 +150,8 @@ pub(super) struct DelayKernel<const N: usize> {
 
 impl<const N: usize> DelayKernel<N> {
     /// The kernel of `poles` (all with Im q > 0) over `band` for delay `tau_s` > 0:
-    /// `2N + 1` values of F (`4N + 2` of [`exp_e1`]), then `N²` divisions.
+    /// `2N + 1` values of F (`Edges::f_pair` per pole: at most `4N + 2` values of
+    /// [`exp_e1`], fewer where one series serves a pole and its conjugate), then `N²` divisions.
     ///
     /// [`exp_e1`]: crate::numerics::exp_e1
     pub(super) fn new(poles: &[Complex; N], band: &Band, tau_s: f64) -> Self {

@@ -18,7 +18,7 @@
 //! With the delayed rear input (`road.rear_input = "delayed"`, τ = (l1 + l2)/v
 //! per vehicle) every PSD gains the cross term `2 Re{conj(G₁)G₂e^{−iωτ}}`;
 //! its band integral is closed form too, in exponential integrals of complex
-//! argument ([`delay`]), on every path above.
+//! argument (`delay.rs`), on every path above.
 
 mod delay; // the wheelbase delay's cross term: its band integrals in closed form
 mod integrals; // the closed-form band integrals, one form per kind of residues
