@@ -10,10 +10,42 @@
 //! - `W = H_h H_l H_t H_s` (no step for Wd and We).
 //!
 //! Each factor is rational in ω, so a weighted mean square is again the
-//! band integral of a rational function.
+//! band integral of a rational function. [`Weighting::pole_form`] gives W in
+//! pole–residue form in ω, which the closed-form band integrals
+//! (`weighted.rs`) use.
 
 use crate::numerics::Complex;
 use std::f64::consts::{PI, SQRT_2};
+use std::sync::OnceLock;
+
+/// Most poles of a weighting: Wk's four quadratic factors.
+pub(super) const MAX_POLES: usize = 8;
+
+/// A weighting in pole–residue form in the ω variable (`s = iω`):
+/// `W(ω) = Σ_j ρ_j/(ω − w_j)`, `Im w_j > 0`. No polynomial part: W is
+/// strictly proper (every W here falls as ω⁻³).
+#[derive(Debug, Clone, Copy)]
+pub(super) struct PoleForm {
+    /// Number of poles (8 for Wk, 6 for Wd and We).
+    pub(super) len: usize,
+    /// Poles `w_j`, rad/s (the first `len`).
+    pub(super) poles: [Complex; MAX_POLES],
+    /// Residues `ρ_j`, rad/s (the first `len`).
+    pub(super) residues: [Complex; MAX_POLES],
+}
+
+impl PoleForm {
+    /// `W(ω) = Σ_j ρ_j/(ω − w_j)` at any complex ω off the poles (the tests'
+    /// check of the form; the integrals sum it themselves).
+    #[cfg(all(test, not(target_arch = "wasm32")))]
+    pub(super) fn eval(&self, omega: Complex) -> Complex {
+        let mut w = Complex::new(0.0, 0.0);
+        for (r, p) in self.residues[..self.len].iter().zip(&self.poles[..self.len]) {
+            w += r / (omega - p);
+        }
+        w
+    }
+}
 
 /// A frequency weighting of ISO 2631-1.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -93,6 +125,64 @@ impl Weighting {
     pub fn gain(self, f_hz: f64) -> f64 {
         self.at(2.0 * PI * f_hz).norm()
     }
+
+    /// W in pole–residue form ([`PoleForm`]), computed once per weighting.
+    pub(super) fn pole_form(self) -> &'static PoleForm {
+        static FORMS: [OnceLock<PoleForm>; 3] = [OnceLock::new(), OnceLock::new(), OnceLock::new()];
+        FORMS[self as usize].get_or_init(|| self.constants().pole_form())
+    }
+}
+
+impl Constants {
+    /// The pole–residue form of [`Weighting::at`]'s product, written over one
+    /// denominator: with `D_{ω,Q}(s) = s² + (ω/Q)s + ω²`,
+    ///
+    /// `W(s) = K ω₂² ω₄² · s² (1 + s/ω₃) · D_{ω₅,Q₅}(s)
+    ///         / (D_{ω₁,1/√2} D_{ω₂,1/√2} D_{ω₄,Q₄} D_{ω₆,Q₆})(s)`
+    ///
+    /// (H_s's gain (ω₅/ω₆)² cancels against its normalised quadratics; no
+    /// D_{ω₅}, D_{ω₆} without the step). Every Q > ½, so each D has the
+    /// complex pair `s = iw`, `w = ±ω√(1 − 1/(4Q²)) + iω/(2Q)`; with the
+    /// denominator `Π_l (iω − iw_l) = iⁿ Π_l (ω − w_l)` the residues are
+    /// `ρ_j = N(iw_j) / (iⁿ Π_{l≠j} (w_j − w_l))`, N the numerator. Only
+    /// `+ − × ÷ √` (no transcendental), so every platform rounds it alike.
+    fn pole_form(&self) -> PoleForm {
+        let w = |f: f64| 2.0 * PI * f;
+        let (w2, w3, w4) = (w(self.f2), w(self.f3), w(self.f4));
+        let mut quads = vec![(w(self.f1), 1.0 / SQRT_2), (w2, 1.0 / SQRT_2), (w4, self.q4)];
+        let mut num_quad = None;
+        if let Some((f5, q5, f6, q6)) = self.step {
+            quads.push((w(f6), q6));
+            num_quad = Some((w(f5), q5));
+        }
+        let zero = Complex::new(0.0, 0.0);
+        let mut poles = [zero; MAX_POLES];
+        let len = 2 * quads.len();
+        for (m, &(om, q)) in quads.iter().enumerate() {
+            let (re, im) = (om * (1.0 - 1.0 / (4.0 * q * q)).sqrt(), om / (2.0 * q));
+            poles[2 * m] = Complex::new(re, im);
+            poles[2 * m + 1] = Complex::new(-re, im);
+        }
+        let gain = self.k * w2 * w2 * w4 * w4;
+        let numerator = |s: Complex| {
+            let mut n = s * s * (Complex::new(1.0, 0.0) + s / w3) * gain;
+            if let Some((om, q)) = num_quad {
+                n *= s * s + s * (om / q) + om * om;
+            }
+            n
+        };
+        let i = Complex::new(0.0, 1.0);
+        let i_n = (0..len).fold(Complex::new(1.0, 0.0), |acc, _| acc * i);
+        let mut residues = [zero; MAX_POLES];
+        for j in 0..len {
+            let mut den = i_n;
+            for l in (0..len).filter(|&l| l != j) {
+                den *= poles[j] - poles[l];
+            }
+            residues[j] = numerator(i * poles[j]) / den;
+        }
+        PoleForm { len, poles, residues }
+    }
 }
 
 #[cfg(all(test, not(target_arch = "wasm32")))]
@@ -128,6 +218,34 @@ mod tests {
                 let g = w.gain(f);
                 assert!((g / expected - 1.0).abs() < 5e-3, "{} at {f} Hz: {g} vs {expected}", w.name());
             }
+        }
+    }
+
+    /// The pole–residue form equals the product form [`Weighting::at`] to
+    /// 1e-12 relative on a log grid over 0.01–1000 Hz, beyond the rounding
+    /// that any sum of the partial fractions carries (4ε·Σ_j |ρ_j/(ω − w_j)|:
+    /// below 0.03 Hz the terms cancel to |W| ≈ 10⁻⁴ Σ|terms|, so that
+    /// rounding alone is 1e-12 of |W| there); its poles lie in the upper half
+    /// plane, and it has no polynomial part (ω·W → 0).
+    #[test]
+    fn pole_form_equals_the_product_form() {
+        for w in [Weighting::Wk, Weighting::Wd, Weighting::We] {
+            let form = w.pole_form();
+            assert_eq!(form.len, if w == Weighting::Wk { 8 } else { 6 });
+            assert!(form.poles[..form.len].iter().all(|p| p.im > 0.0));
+            let (mut worst, mut worst_plain) = (0.0f64, 0.0f64);
+            for k in 0..=500 {
+                let f = libm::pow(10.0, -2.0 + 5.0 * f64::from(k) / 500.0);
+                let omega = Complex::new(2.0 * PI * f, 0.0);
+                let (a, b) = (form.eval(omega), w.at(omega.re));
+                let terms: f64 = (0..form.len).map(|j| (form.residues[j] / (omega - form.poles[j])).norm()).sum();
+                let err = (a - b).norm();
+                worst = worst.max(err / (1e-12 * b.norm() + 4.0 * f64::EPSILON * terms));
+                worst_plain = worst_plain.max(err / b.norm());
+            }
+            assert!(worst <= 1.0, "{}: {worst} of the tolerance (relative {worst_plain:e})", w.name());
+            let big = 1e9;
+            assert!(form.eval(Complex::new(big, 0.0)).norm() * big < 1e-6, "{}: polynomial part", w.name());
         }
     }
 
