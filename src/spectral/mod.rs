@@ -21,6 +21,7 @@ mod pole_residue; // the pole–residue form of either method
 mod quadrature; // the fallback: adaptive quadrature of the PSD
 mod response; // the outputs, as maps of z and the road
 mod transfer; // transfer functions and PSDs evaluated directly
+mod weighted; // the weighted outputs' band integrals in closed form
 mod weighting; // ISO 2631-1 frequency weightings
 
 pub use pole_residue::PoleResidue;
@@ -247,16 +248,22 @@ fn band_mean_squares(
 ) -> Result<([f64; N_RESPONSES], bool)> {
     let mut mean_square = [0.0; N_RESPONSES];
     let mut ok = pr.min_relative_separation() >= MIN_POLE_SEPARATION;
+    let mut weighted_fallback = false;
     if ok {
         let kernel = BandKernel::new(&pr.poles, band);
         // The integral form follows the form the residues came in.
-        let (ms, worst) = match &pr.residues {
+        let (mut ms, worst) = match &pr.residues {
             Residues::Modal(m) => modal_basis_integrals(pr, m, &kernel, maps),
             Residues::RankOne(r) => rank_one_integrals(pr, r, &kernel, maps),
             Residues::Full(_) => pole_basis_integrals(pr, &kernel, maps),
         };
+        // The weighted outputs on the poles of vehicle and weighting together; where
+        // those partial fractions are not trusted, by quadrature of their PSDs.
+        weighted_fallback = !weighted::weighted_integrals(pr, &kernel, maps, band, &mut ms);
         mean_square = ms.map(|x| scale * x);
-        weighted_by_quadrature(sys, modal, pr, maps, band, kind, scale, &mut mean_square);
+        if weighted_fallback {
+            weighted_by_quadrature(sys, modal, pr, maps, band, kind, scale, &mut mean_square);
+        }
         fill_derived(&mut mean_square, maps);
         ok = mean_square.iter().all(|x| x.is_finite() && *x > 0.0) && worst <= MAX_CANCELLATION;
     }
@@ -272,10 +279,11 @@ fn band_mean_squares(
             }
         }
     }
-    Ok((mean_square, !ok))
+    Ok((mean_square, !ok || weighted_fallback))
 }
 
-/// The frequency-weighted outputs by adaptive quadrature of their PSDs.
+/// The frequency-weighted outputs by adaptive quadrature of their PSDs: the
+/// fallback where their closed form ([`weighted::weighted_integrals`]) is not trusted.
 #[allow(clippy::too_many_arguments)]
 fn weighted_by_quadrature(
     sys: &SystemMatrices,
