@@ -15,7 +15,7 @@ use halfcar::model::SystemMatrices;
 use halfcar::numerics::Complex;
 use halfcar::params::{Param, ParamValues};
 use halfcar::ride::Seat;
-use halfcar::road::{Band, Road};
+use halfcar::road::{Band, RearInput, Road};
 use halfcar::spectral::{direct_transfer, response_psd, Method, Options, Response, ResponseAnalysis, Weighting};
 use proptest::prelude::*;
 
@@ -24,8 +24,16 @@ const SEAT_WK: usize = Response::SeatAccelWk as usize;
 const PITCH_WE: usize = Response::PitchAccelWe as usize;
 
 fn analysis(p: &ParamValues, band: &Band, method: Method, x: f64) -> ResponseAnalysis {
+    analysis_on(&Road::default(), p, band, method, x)
+}
+
+fn analysis_on(road: &Road, p: &ParamValues, band: &Band, method: Method, x: f64) -> ResponseAnalysis {
     let options = Options { seat: Seat { x_m: x }, ..Options::default() };
-    ResponseAnalysis::with_options(p, &Road::default(), band, method, &options).unwrap()
+    ResponseAnalysis::with_options(p, road, band, method, &options).unwrap()
+}
+
+fn delayed(speed: f64) -> Road {
+    Road { speed, rear_input: RearInput::Delayed, ..Road::default() }
 }
 
 /// Composite Simpson in u = ln ω (dω = ω du) over the band, `n` panels, of
@@ -183,6 +191,18 @@ fn seat_over_an_axle_is_a_quarter_car_at_dynamic_index_one() {
         let a = analysis(&p, &wide, Method::Exact, x);
         let err = max_rel(a.mean_square[SEAT], closed);
         assert!(err < 1e-9, "x = {x}: seat_accel {:e} vs quarter car {closed:e} ({err:e})", a.mean_square[SEAT]);
+        // Each quarter car sees one track, delayed or not: the same variance.
+        for speed in [3.0, 30.0] {
+            let road = Road { a_b: Road::default().a_b * Road::default().speed / speed, ..delayed(speed) };
+            let a = analysis_on(&road, &p, &wide, Method::Exact, x);
+            let err = max_rel(a.mean_square[SEAT], closed);
+            assert!(err < 1e-9, "x = {x}, delayed at {speed} m/s: {:e} vs {closed:e}", a.mean_square[SEAT]);
+            let band = Band::iso2631();
+            let plain = analysis(&p, &band, Method::Exact, x).mean_square[SEAT_WK];
+            let a = analysis_on(&road, &p, &band, Method::Exact, x);
+            let err = max_rel(a.mean_square[SEAT_WK], plain);
+            assert!(err < 1e-9, "x = {x}, delayed at {speed} m/s: weighted {:e} vs {plain:e}", a.mean_square[SEAT_WK]);
+        }
         eprintln!("index 1, x = {x}: seat_accel vs closed form {err:e} (quadrature used: {})", a.used_quadrature);
         for band in [Band::iso2631(), Band::new(0.05, 5000.0).unwrap()] {
             let a = analysis(&p, &band, Method::Exact, x);
@@ -194,6 +214,46 @@ fn seat_over_an_axle_is_a_quarter_car_at_dynamic_index_one() {
             eprintln!("index 1, x = {x} {:?} Hz: seat_accel_wk vs quarter car {err:e}", band.hz());
         }
     }
+}
+
+/// The delayed rear input: the weighted outputs against Simpson of
+/// `|W|²·|G₁ + G₂e^{−iωτ}|²·S` with `direct_transfer`, both methods, seat off
+/// the CG, speeds 2–50 m/s (τ = 1.5 … 0.06 s), on a grid fine enough for the
+/// oscillation (≥ 80 points per period of e^{−iωτ} at the band's top).
+#[test]
+fn delayed_weighted_outputs_match_the_direct_weighted_psd() {
+    let p = ParamValues::table1();
+    let (x, band) = (0.6, Band::iso2631());
+    let sys = SystemMatrices::new(&p);
+    let modal = ModalAnalysis::new(&sys).unwrap();
+    let mut worst = 0.0f64;
+    for speed in [2.0, 10.0, 50.0] {
+        let road = delayed(speed);
+        let tau = (p.get(Param::L1) + p.get(Param::L2)) / speed;
+        for method in [Method::Modal, Method::Exact] {
+            let a = analysis_on(&road, &p, &band, method, x);
+            let [seat, pitch] = simpson_log(&band, 400_000, |w| {
+                let z: [_; 2] = std::array::from_fn(|i| direct_transfer(&sys, &modal, method, i, w));
+                let delay = Complex::new((w * tau).cos(), -(w * tau).sin());
+                let seat = (z[0][0] + z[0][1] * x) + (z[1][0] + z[1][1] * x) * delay;
+                let pitch = z[0][1] + z[1][1] * delay;
+                let s = road.velocity_psd() * w * w;
+                [
+                    Weighting::Wk.at(w).norm_sqr() * seat.norm_sqr() * s,
+                    Weighting::We.at(w).norm_sqr() * pitch.norm_sqr() * s,
+                ]
+            });
+            for (key, got, want) in
+                [("seat_accel_wk", a.mean_square[SEAT_WK], seat), ("pitch_accel_we", a.mean_square[PITCH_WE], pitch)]
+            {
+                let err = max_rel(got, want);
+                assert!(err < 1e-8, "{method:?} v = {speed} {key}: {got:e} vs {want:e}");
+                worst = worst.max(err);
+            }
+            assert!(!a.used_quadrature, "{method:?} v = {speed}: the closed form should be trusted");
+        }
+    }
+    eprintln!("delayed weighted vs direct Simpson: worst relative difference {worst:e}");
 }
 
 /// (d) `ride_av_sq = seat_accel_wk + 0.40²·pitch_accel_we`, bit for bit, in
@@ -251,9 +311,11 @@ proptest! {
     #![proptest_config(ProptestConfig { cases: 32, ..ProptestConfig::default() })]
 
     /// The weighted outputs for any vehicle, seat within its wheelbase and band
-    /// (0.05–2 Hz to 20–200 Hz), both methods, against Simpson of the weighted
-    /// PSD: the unweighted seat and pitch PSDs of `response_psd` (directly
-    /// evaluated, coupled close modes included) times |W|² of the product form.
+    /// (0.05–2 Hz to 20–200 Hz), both methods, independent or delayed rear
+    /// input at 5–100 m/s, against Simpson of the weighted PSD: the unweighted
+    /// seat and pitch PSDs of `response_psd` (directly evaluated, coupled close
+    /// modes and the delay included) times |W|² of the product form, on a grid
+    /// of ≥ 100 points per period of e^{−iωτ}.
     #[test]
     fn weighted_outputs_match_quadrature(
         p in vehicles(),
@@ -261,15 +323,18 @@ proptest! {
         seat in 0.0f64..1.0,
         lo_hz in 0.05f64..2.0,
         hi_hz in 20.0f64..200.0,
+        delay in any::<bool>(),
+        speed in 5.0f64..100.0,
     ) {
         let method = if exact { Method::Exact } else { Method::Modal };
+        let road = if delay { delayed(speed) } else { Road::default() };
         let x = -p.get(Param::L2) + seat * (p.get(Param::L1) + p.get(Param::L2));
         let band = Band::new(2.0 * std::f64::consts::PI * lo_hz, 2.0 * std::f64::consts::PI * hi_hz).unwrap();
-        let a = analysis(&p, &band, method, x);
-        let n = 100_000;
+        let a = analysis_on(&road, &p, &band, method, x);
+        let n = if delay { 400_000 } else { 100_000 };
         let (ua, ub) = (band.lo_rad_s().ln(), band.hi_rad_s().ln());
-        let omegas: Vec<f64> = (0..=n).map(|i| (ua + (ub - ua) * i as f64 / n as f64).exp()).collect();
-        let psd = response_psd(&p, &Road::default(), method, &Seat { x_m: x }, &omegas).unwrap();
+        let omegas: Vec<f64> = (0..=n).map(|i| (ua + (ub - ua) / n as f64 * i as f64).exp()).collect();
+        let psd = response_psd(&p, &road, method, &Seat { x_m: x }, &omegas).unwrap();
         let mut k = 0;
         let [seat_ref, pitch_ref] = simpson_log(&band, n, |w| {
             let row = psd[k];
@@ -277,7 +342,7 @@ proptest! {
             [Weighting::Wk.at(w).norm_sqr() * row[SEAT], Weighting::We.at(w).norm_sqr() * row[Response::PitchAccel as usize]]
         });
         for (key, got, want) in [("seat_accel_wk", a.mean_square[SEAT_WK], seat_ref), ("pitch_accel_we", a.mean_square[PITCH_WE], pitch_ref)] {
-            prop_assert!(max_rel(got, want) < 1e-7, "{:?} {}: {:e} vs {:e} (quadrature used: {})", method, key, got, want, a.used_quadrature);
+            prop_assert!(max_rel(got, want) < 1e-7, "{:?} delayed {} {}: {:e} vs {:e} (quadrature used: {})", method, delay, key, got, want, a.used_quadrature);
         }
     }
 }

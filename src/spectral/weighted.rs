@@ -24,6 +24,11 @@
 //! ē_k/(w_j − q̄_k))` and `L_p = Log(b − p) − Log(a − p)` (the vehicle's from
 //! [`BandKernel`], the weightings' once per band and thread, [`BandPart`]).
 //!
+//! With the delayed rear input the PSD gains `|W|²·2 Re{conj(G₁)G₂e^{−iωτ}}`;
+//! `P = W W* G₁* G₂` has simple poles at q_k, q̄_k, w_j, w̄_j, so its band
+//! integral against `e^{−iωτ}` is `Σ_p res_p F(p)` with the delay kernel's
+//! `F(p) = ∫_a^b e^{−iωτ}/(ω − p) dω` ([`DelayKernel`]; [`cross_term`]).
+//!
 //! Rounding: every term above carries ~ε of its own size, so the sum carries
 //! ~ε·B with `B = 2 Σ_p |res_p||L_p|`, which is formed beside it; `B/value`
 //! above [`MAX_CANCELLATION`] (or a result not finite and positive) sends the
@@ -32,10 +37,11 @@
 //! among the vehicle's modes): `W(q_k)` and `R(w_j)` grow as the inverse of
 //! the distance and the two residues cancel.
 
+use super::delay::DelayKernel;
 use super::kernel::BandKernel;
 use super::pole_residue::PoleResidue;
 use super::response::{OutputMap, N_RESPONSES};
-use super::weighting::{Weighting, MAX_POLES};
+use super::weighting::{PoleForm, Weighting, MAX_POLES};
 use super::{rdot, CVec4, I, MAX_CANCELLATION};
 use crate::numerics::Complex;
 use crate::road::Band;
@@ -165,6 +171,7 @@ thread_local! {
 pub(super) fn weighted_integrals(
     pr: &PoleResidue,
     kernel: &BandKernel,
+    delay: Option<(&DelayKernel<8>, f64)>,
     maps: &[OutputMap; N_RESPONSES],
     band: &Band,
     out: &mut [f64; N_RESPONSES],
@@ -180,9 +187,13 @@ pub(super) fn weighted_integrals(
             *cell = Some(Box::new(BandPart::new(key, band)));
         }
         let part = cell.as_ref().expect("just filled");
-        match mirror_pairs(&pr.poles) {
-            Some(pairs) => paired_integrals(pr, kernel, part, &pairs, maps, out),
-            None => general_integrals(pr, kernel, part, maps, out),
+        match (delay, mirror_pairs(&pr.poles)) {
+            (Some((vehicle, tau)), _) => {
+                let delay = Delay::new(vehicle, &pr.poles, part, band, tau);
+                general_integrals(pr, kernel, part, Some(&delay), maps, out)
+            }
+            (None, Some(pairs)) => paired_integrals(pr, kernel, part, &pairs, maps, out),
+            (None, None) => general_integrals(pr, kernel, part, None, maps, out),
         }
     })
 }
@@ -298,40 +309,89 @@ fn paired_integrals(
     ok
 }
 
-/// [`weighted_integrals`] once the band's weighting part is at hand, for any pole set.
+/// What [`general_integrals`] forms once per vehicle for every weighted output.
+struct General {
+    /// The vehicle's `L_k`.
+    lv: [Complex; 8],
+    /// `m_kl = 1/(q̄_k − q_l)`, for `G(q̄_k)`.
+    m: [[Complex; 8]; 8],
+    /// `du_ku = 1/(q_k − w_u)`, `dl_ku = 1/(q̄_k − w_u)`: W at q_k, q̄_k and G, R at w_u, w̄_u.
+    du: [[Complex; MAX_UNION]; 8],
+    dl: [[Complex; MAX_UNION]; 8],
+    /// Acceleration residues `i q_k R_ik`.
+    res: [[CVec4; 8]; 2],
+}
+
+impl General {
+    fn new(pr: &PoleResidue, kernel: &BandKernel, part: &BandPart) -> Self {
+        let zero = Complex::new(0.0, 0.0);
+        let q = &pr.poles;
+        // The kernel's L_k from its v_k = (L̄_k − ln(b/a))/q̄_k: L_k = v̄_k q_k + ln(b/a),
+        // without eight more logarithms (absolute rounding ~ε·max(|L_k|, ln(b/a))).
+        let lv = std::array::from_fn(|k| kernel.v[k].conj() * q[k] + part.ln_ba);
+        // Skew-Hermitian: m_lk = −conj m_kl.
+        let mut m = [[zero; 8]; 8];
+        for k in 0..8 {
+            for l in k..8 {
+                let x = recip(q[k].conj() - q[l]);
+                m[k][l] = x;
+                m[l][k] = -x.conj();
+            }
+        }
+        let mut du = [[zero; MAX_UNION]; 8];
+        let mut dl = [[zero; MAX_UNION]; 8];
+        for k in 0..8 {
+            for u in 0..part.n {
+                du[k][u] = recip(q[k] - part.poles[u]);
+                dl[k][u] = recip(q[k].conj() - part.poles[u]);
+            }
+        }
+        let res = std::array::from_fn(|i| std::array::from_fn(|k| pr.residue(i, k) * (I * q[k])));
+        General { lv, m, du, dl, res }
+    }
+
+    /// Per wheel, `s_ik` and `G_i(q̄_k) = Σ_l s_il m_kl` of the output `map`.
+    fn wheels(&self, map: &OutputMap) -> ([[Complex; 8]; 2], [[Complex; 8]; 2]) {
+        let s: [[Complex; 8]; 2] = std::array::from_fn(|i| std::array::from_fn(|k| rdot(&map.c, &self.res[i][k])));
+        let g = std::array::from_fn(|i| {
+            std::array::from_fn(|k| {
+                let mut g = Complex::new(0.0, 0.0);
+                for (sl, ml) in s[i].iter().zip(&self.m[k]) {
+                    g += sl * ml;
+                }
+                g
+            })
+        });
+        (s, g)
+    }
+
+    /// `(W(q_k), W(q̄_k))` for each vehicle pole.
+    fn weights_at_poles(&self, form: &PoleForm, idx: &[usize; MAX_POLES]) -> [(Complex, Complex); 8] {
+        std::array::from_fn(|k| {
+            let (mut wu, mut wl) = (Complex::new(0.0, 0.0), Complex::new(0.0, 0.0));
+            for (rho, &u) in form.residues[..form.len].iter().zip(idx) {
+                wu += rho * self.du[k][u];
+                wl += rho * self.dl[k][u];
+            }
+            (wu, wl)
+        })
+    }
+}
+
+/// [`weighted_integrals`] once the band's weighting part is at hand, for any
+/// pole set, with the delayed rear input's cross term if `delay` is given.
+// A pole index addresses several tables at once: index loops say it plainly.
+#[allow(clippy::needless_range_loop)]
 fn general_integrals(
     pr: &PoleResidue,
     kernel: &BandKernel,
     part: &BandPart,
+    delay: Option<&Delay>,
     maps: &[OutputMap; N_RESPONSES],
     out: &mut [f64; N_RESPONSES],
 ) -> bool {
     let zero = Complex::new(0.0, 0.0);
-    let q = &pr.poles;
-    let n = part.n;
-    // The kernel's L_k from its v_k = (L̄_k − ln(b/a))/q̄_k: L_k = v̄_k q_k + ln(b/a),
-    // without eight more logarithms (absolute rounding ~ε·max(|L_k|, ln(b/a))).
-    let lv: [Complex; 8] = std::array::from_fn(|k| kernel.v[k].conj() * q[k] + part.ln_ba);
-    // m_kl = 1/(q̄_k − q_l) for G(q̄_k); skew-Hermitian, m_lk = −conj m_kl.
-    let mut m = [[zero; 8]; 8];
-    for k in 0..8 {
-        for l in k..8 {
-            let x = recip(q[k].conj() - q[l]);
-            m[k][l] = x;
-            m[l][k] = -x.conj();
-        }
-    }
-    // du_ku = 1/(q_k − w_u) and dl_ku = 1/(q̄_k − w_u): W at q_k, q̄_k and R at w_u.
-    let mut du = [[zero; MAX_UNION]; 8];
-    let mut dl = [[zero; MAX_UNION]; 8];
-    for k in 0..8 {
-        for u in 0..n {
-            du[k][u] = recip(q[k] - part.poles[u]);
-            dl[k][u] = recip(q[k].conj() - part.poles[u]);
-        }
-    }
-    // Acceleration residues i q_k R_ik, once for every weighted output.
-    let res: [[CVec4; 8]; 2] = std::array::from_fn(|i| std::array::from_fn(|k| pr.residue(i, k) * (I * q[k])));
+    let ws = General::new(pr, kernel, part);
     let mut ok = true;
     for (o, map) in out.iter_mut().zip(maps) {
         let Some(weighting) = map.weighting else { continue };
@@ -339,26 +399,13 @@ fn general_integrals(
         let form = weighting.pole_form();
         let (idx, alpha) = (&part.index[weighting as usize], &part.alpha[weighting as usize]);
         let nw = form.len;
-        // e_k = Σ_i s_ik conj G_i(q̄_k), G_i(q̄_k) = Σ_l s_il m_kl.
-        let mut e = [zero; 8];
-        for wheel in &res {
-            let s: [Complex; 8] = std::array::from_fn(|k| rdot(&map.c, &wheel[k]));
-            for k in 0..8 {
-                let mut g = zero;
-                for l in 0..8 {
-                    g += s[l] * m[k][l];
-                }
-                e[k] += s[k] * g.conj();
-            }
-        }
+        let (s, g) = ws.wheels(map);
+        // e_k = Σ_i s_ik conj G_i(q̄_k).
+        let e: [Complex; 8] = std::array::from_fn(|k| s[0][k] * g[0][k].conj() + s[1][k] * g[1][k].conj());
+        let wq = ws.weights_at_poles(form, idx);
         let (mut sum, mut bound) = (zero, 0.0);
         for k in 0..8 {
-            let (mut wu, mut wl) = (zero, zero); // W(q_k), W(q̄_k)
-            for j in 0..nw {
-                wu += form.residues[j] * du[k][idx[j]];
-                wl += form.residues[j] * dl[k][idx[j]];
-            }
-            let t = e[k] * wu * wl.conj() * lv[k];
+            let t = e[k] * wq[k].0 * wq[k].1.conj() * ws.lv[k];
             sum += t;
             bound += abs1(t);
         }
@@ -366,11 +413,16 @@ fn general_integrals(
             let u = idx[j];
             let mut r = zero; // R(w_j) = −Σ_k (e_k du_kj + ē_k dl_kj)
             for k in 0..8 {
-                r -= e[k] * du[k][u] + e[k].conj() * dl[k][u];
+                r -= e[k] * ws.du[k][u] + e[k].conj() * ws.dl[k][u];
             }
             let t = alpha[j] * r * part.l[u];
             sum += t;
             bound += abs1(t);
+        }
+        if let Some(delay) = delay {
+            let (c, b) = cross_term(&ws, delay, form, idx, alpha, &s, &g, &wq);
+            sum += c;
+            bound += b;
         }
         let value = 2.0 * sum.re;
         *o = value;
@@ -378,6 +430,86 @@ fn general_integrals(
         ok &= value.is_finite() && value > 0.0 && 2.0 * bound <= MAX_CANCELLATION * value;
     }
     ok
+}
+
+/// The delay's integrals `F(p) − F(0)`, `F(p) = ∫_a^b e^{−iωτ}/(ω − p) dω`
+/// ([`DelayKernel`]), at every pole of the weighted outputs' integrand and
+/// its conjugate: `(upper, lower)` per vehicle pole and per united weighting pole.
+struct Delay {
+    vehicle: [(Complex, Complex); 8],
+    weighting: [(Complex, Complex); MAX_UNION],
+}
+
+impl Delay {
+    /// From the vehicle's delay kernel (`y_k = (F(q_k) − F(0))/q_k`,
+    /// `z_k = (F(q̄_k) − F(0))/q̄_k`) and one of the united weighting poles
+    /// over the same band and delay `tau_s`.
+    fn new(vehicle: &DelayKernel<8>, q: &[Complex; 8], part: &BandPart, band: &Band, tau_s: f64) -> Self {
+        let zero = Complex::new(0.0, 0.0);
+        let mut weighting = [(zero, zero); MAX_UNION];
+        fn fill<const N: usize>(poles: &[Complex], band: &Band, tau_s: f64, out: &mut [(Complex, Complex)]) {
+            let p: [Complex; N] = std::array::from_fn(|u| poles[u]);
+            let kernel = DelayKernel::new(&p, band, tau_s);
+            for (u, o) in out.iter_mut().take(N).enumerate() {
+                *o = (kernel.y(u) * p[u], kernel.z(u) * p[u].conj());
+            }
+        }
+        // The united poles come in mirror pairs: 6 (one weighting) to 12 (all three).
+        match part.n {
+            6 => fill::<6>(&part.poles, band, tau_s, &mut weighting),
+            8 => fill::<8>(&part.poles, band, tau_s, &mut weighting),
+            10 => fill::<10>(&part.poles, band, tau_s, &mut weighting),
+            _ => fill::<MAX_UNION>(&part.poles, band, tau_s, &mut weighting),
+        }
+        Delay { vehicle: std::array::from_fn(|k| (vehicle.y(k) * q[k], vehicle.z(k) * q[k].conj())), weighting }
+    }
+}
+
+/// The cross term `∫_a^b |W|²·2 Re{conj(G₁)G₂e^{−iωτ}} dω` of one weighted
+/// output, halved (its `Σ res·(F − F(0))`, whose real part doubled is the
+/// term), and the rounding bound of that sum. `P = W W* G₁* G₂ = O(ω⁻⁸)` has the
+/// simple poles q_k (residue `s₂ₖ |W|²(q_k) conj G₁(q̄_k)`), q̄_k
+/// (`s̄₁ₖ conj(|W|²(q_k)) G₂(q̄_k)`), w_j (`α_j conj G₁(w̄_j) G₂(w_j)`) and w̄_j
+/// (`ᾱ_j conj G₁(w_j) G₂(w̄_j)`), so `∫ P e^{−iωτ} = Σ_p res_p F(p)`; the
+/// residues sum to 0, so `F(0)` drops out.
+#[allow(clippy::too_many_arguments, clippy::needless_range_loop)]
+fn cross_term(
+    ws: &General,
+    delay: &Delay,
+    form: &PoleForm,
+    idx: &[usize; MAX_POLES],
+    alpha: &[Complex; MAX_POLES],
+    s: &[[Complex; 8]; 2],
+    g: &[[Complex; 8]; 2],
+    wq: &[(Complex, Complex); 8],
+) -> (Complex, f64) {
+    let zero = Complex::new(0.0, 0.0);
+    let (mut sum, mut bound) = (zero, 0.0);
+    for k in 0..8 {
+        let v = wq[k].0 * wq[k].1.conj();
+        let (fu, fl) = delay.vehicle[k];
+        let ru = s[1][k] * v * g[0][k].conj();
+        let rl = s[0][k].conj() * v.conj() * g[1][k];
+        sum += ru * fu + rl * fl;
+        bound += abs1(ru) * abs1(fu) + abs1(rl) * abs1(fl);
+    }
+    for j in 0..form.len {
+        let u = idx[j];
+        // G_i(w_j) = −Σ_k s_ik du_kj, G_i(w̄_j) = −Σ_k s_ik conj dl_kj.
+        let (mut gu, mut gl) = ([zero; 2], [zero; 2]);
+        for i in 0..2 {
+            for k in 0..8 {
+                gu[i] -= s[i][k] * ws.du[k][u];
+                gl[i] -= s[i][k] * ws.dl[k][u].conj();
+            }
+        }
+        let (fu, fl) = delay.weighting[u];
+        let ru = alpha[j] * gl[0].conj() * gu[1];
+        let rl = alpha[j].conj() * gu[0].conj() * gl[1];
+        sum += ru * fu + rl * fl;
+        bound += abs1(ru) * abs1(fu) + abs1(rl) * abs1(fl);
+    }
+    (sum, bound)
 }
 
 /// The partial-fraction coefficients of `F_i = W·G_i` on the poles
@@ -503,9 +635,12 @@ mod tests {
                     let mask = bit(Weighting::Wk) | bit(Weighting::We);
                     let part = BandPart::new((lo.to_bits(), hi.to_bits(), mask), &band);
                     let mut general = [0.0; N_RESPONSES];
-                    assert!(general_integrals(&pr, &kernel, &part, &maps, &mut general), "scale {scale} {band:?}");
+                    assert!(
+                        general_integrals(&pr, &kernel, &part, None, &maps, &mut general),
+                        "scale {scale} {band:?}"
+                    );
                     let mut dispatched = [0.0; N_RESPONSES];
-                    assert!(weighted_integrals(&pr, &kernel, &maps, &band, &mut dispatched));
+                    assert!(weighted_integrals(&pr, &kernel, None, &maps, &band, &mut dispatched));
                     let pairs = mirror_pairs(&pr.poles);
                     if let Some(pairs) = pairs {
                         let mut paired = [0.0; N_RESPONSES];
@@ -544,8 +679,15 @@ mod tests {
             for (pr, kind) in forms(&p) {
                 for band in [Band::iso2631(), Band::new(0.2, 3000.0).unwrap()] {
                     let mut closed = [0.0; N_RESPONSES];
-                    assert!(weighted_integrals(&pr, &BandKernel::new(&pr.poles, &band), &maps, &band, &mut closed));
-                    let quad = quadrature_mean_squares(&sys, &modal, &pr, &maps, &band, kind);
+                    assert!(weighted_integrals(
+                        &pr,
+                        &BandKernel::new(&pr.poles, &band),
+                        None,
+                        &maps,
+                        &band,
+                        &mut closed
+                    ));
+                    let quad = quadrature_mean_squares(&sys, &modal, &pr, &maps, &band, kind, None);
                     for k in weighted_keys() {
                         let key = Response::ALL[k].info().key;
                         assert!(
@@ -590,7 +732,7 @@ mod tests {
             assert!(gap < 2.0 * offset + 1e-12, "offset {offset}: the pole is {gap:e} from Wk's");
             let maps = Response::ALL.map(|r| r.map(&p, &Seat::default()));
             let mut closed = [0.0; N_RESPONSES];
-            let trusted = weighted_integrals(&pr, &BandKernel::new(&pr.poles, &band), &maps, &band, &mut closed);
+            let trusted = weighted_integrals(&pr, &BandKernel::new(&pr.poles, &band), None, &maps, &band, &mut closed);
             if offset == 0.0 {
                 assert!(!trusted, "a coincident pole must not be trusted: {closed:?}");
             }
@@ -606,5 +748,41 @@ mod tests {
                 );
             }
         }
+    }
+
+    /// The delayed rear input: the weighted outputs with the cross term
+    /// against the adaptive quadrature of the directly evaluated delayed
+    /// weighted PSD `|W|²·|G₁ + G₂e^{−iωτ}|²`, every residue form, speeds
+    /// 1–100 m/s (τ from 0.03 to 3 s), seat at and off the CG.
+    #[test]
+    fn delayed_matches_quadrature_of_the_weighted_psd() {
+        let mut worst = 0.0f64;
+        for (scale, x) in [(1.0, 0.0), (0.3, 1.0), (40.0, -1.0)] {
+            let (p, maps) = vehicle(scale, x);
+            let sys = SystemMatrices::new(&p);
+            let modal = ModalAnalysis::new(&sys).unwrap();
+            let wheelbase = p.get(Param::L1) + p.get(Param::L2);
+            for (pr, kind) in forms(&p) {
+                for band in [Band::iso2631(), Band::new(0.2, 3000.0).unwrap()] {
+                    for speed in [1.0, 5.0, 20.0, 100.0] {
+                        let tau = wheelbase / speed;
+                        let kernel = BandKernel::new(&pr.poles, &band);
+                        let vehicle = DelayKernel::new(&pr.poles, &band, tau);
+                        let mut closed = [0.0; N_RESPONSES];
+                        let trusted =
+                            weighted_integrals(&pr, &kernel, Some((&vehicle, tau)), &maps, &band, &mut closed);
+                        assert!(trusted, "scale {scale} {band:?} v {speed}: {closed:?}");
+                        let quad = quadrature_mean_squares(&sys, &modal, &pr, &maps, &band, kind, Some(tau));
+                        for k in weighted_keys() {
+                            let key = Response::ALL[k].info().key;
+                            let err = (closed[k] - quad[k]).abs() / quad[k];
+                            assert!(err < 1e-8, "{scale} {band:?} v {speed} {key}: {:e} vs {:e}", closed[k], quad[k]);
+                            worst = worst.max(err);
+                        }
+                    }
+                }
+            }
+        }
+        eprintln!("delayed weighted vs quadrature: worst {worst:e}");
     }
 }
