@@ -451,7 +451,7 @@ impl Delay {
             let p: [Complex; N] = std::array::from_fn(|u| poles[u]);
             let kernel = DelayKernel::new(&p, band, tau_s);
             for (u, o) in out.iter_mut().take(N).enumerate() {
-                *o = (kernel.y(u) * p[u], kernel.z(u) * p[u].conj());
+                *o = (kernel.y[u] * p[u], kernel.z[u] * p[u].conj());
             }
         }
         // The united poles come in mirror pairs: 6 (one weighting) to 12 (all three).
@@ -461,7 +461,7 @@ impl Delay {
             10 => fill::<10>(&part.poles, band, tau_s, &mut weighting),
             _ => fill::<MAX_UNION>(&part.poles, band, tau_s, &mut weighting),
         }
-        Delay { vehicle: std::array::from_fn(|k| (vehicle.y(k) * q[k], vehicle.z(k) * q[k].conj())), weighting }
+        Delay { vehicle: std::array::from_fn(|k| (vehicle.y[k] * q[k], vehicle.z[k] * q[k].conj())), weighting }
     }
 }
 
