@@ -187,13 +187,10 @@ pub(super) fn weighted_integrals(
             *cell = Some(Box::new(BandPart::new(key, band)));
         }
         let part = cell.as_ref().expect("just filled");
-        match (delay, mirror_pairs(&pr.poles)) {
-            (Some((vehicle, tau)), _) => {
-                let delay = Delay::new(vehicle, &pr.poles, part, band, tau);
-                general_integrals(pr, kernel, part, Some(&delay), maps, out)
-            }
-            (None, Some(pairs)) => paired_integrals(pr, kernel, part, &pairs, maps, out),
-            (None, None) => general_integrals(pr, kernel, part, None, maps, out),
+        let delay = delay.map(|(vehicle, tau)| Delay::new(vehicle, &pr.poles, part, band, tau));
+        match mirror_pairs(&pr.poles) {
+            Some(pairs) => paired_integrals(pr, kernel, part, &pairs, delay.as_ref(), maps, out),
+            None => general_integrals(pr, kernel, part, delay.as_ref(), maps, out),
         }
     })
 }
@@ -228,12 +225,18 @@ fn paired_integrals(
     kernel: &BandKernel,
     part: &BandPart,
     pairs: &[(usize, usize); 4],
+    delay: Option<&Delay>,
     maps: &[OutputMap; N_RESPONSES],
     out: &mut [f64; N_RESPONSES],
 ) -> bool {
     let zero = Complex::new(0.0, 0.0);
     let n = part.n;
     let q: [Complex; 4] = pairs.map(|(k, _)| pr.poles[k]);
+    // The delay's F − F(0) paired as the logarithms are: Φ_a = F_a − conj F_ã, and its bound.
+    let paired_f = |f: (Complex, Complex), fm: (Complex, Complex)| {
+        ((f.0 - fm.0.conj(), abs1(f.0) + abs1(fm.0)), (f.1 - fm.1.conj(), abs1(f.1) + abs1(fm.1)))
+    };
+    let phi_v = delay.map(|d| pairs.map(|(k, m)| paired_f(d.vehicle[k], d.vehicle[m])));
     // L_k from the kernel (see general_integrals), then Λ_k = L_k − conj L_k̃ and its bound.
     let l_of = |k: usize| kernel.v[k].conj() * pr.poles[k] + part.ln_ba;
     let (mut lam, mut lam_abs) = ([zero; 4], [0.0; 4]);
@@ -270,14 +273,14 @@ fn paired_integrals(
         let (idx, alpha) = (&part.index[weighting as usize], &part.alpha[weighting as usize]);
         let nw = form.len;
         let mut e = [zero; 4];
-        for wheel in &res {
-            let s: [Complex; 4] = std::array::from_fn(|a| rdot(&map.c, &wheel[a]));
+        let (mut s, mut g) = ([[zero; 4]; 2], [[zero; 4]; 2]); // s_ia, G_i(q̄_a)
+        for (i, wheel) in res.iter().enumerate() {
+            s[i] = std::array::from_fn(|a| rdot(&map.c, &wheel[a]));
             for a in 0..4 {
-                let mut g = zero;
                 for b in 0..4 {
-                    g += s[b] * m1[a][b] - s[b].conj() * m2[a][b];
+                    g[i][a] += s[i][b] * m1[a][b] - s[i][b].conj() * m2[a][b];
                 }
-                e[a] += s[a] * g.conj();
+                e[a] += s[i][a] * g[i][a].conj();
             }
         }
         let (mut sum, mut bound) = (zero, 0.0);
@@ -287,9 +290,18 @@ fn paired_integrals(
                 wu += form.residues[j] * du[a][idx[j]];
                 wl += form.residues[j] * dl[a][idx[j]];
             }
-            let t = e[a] * wu * wl.conj();
+            let v = wu * wl.conj();
+            let t = e[a] * v;
             sum += t * lam[a];
             bound += abs1(t) * lam_abs[a];
+            if let Some(phi) = &phi_v {
+                // Residues of W W* G₁* G₂ at q_a and q̄_a (see cross_term).
+                let ((fu, fu_abs), (fl, fl_abs)) = phi[a];
+                let ru = s[1][a] * v * g[0][a].conj();
+                let rl = s[0][a].conj() * v.conj() * g[1][a];
+                sum += ru * fu + rl * fl;
+                bound += abs1(ru) * fu_abs + abs1(rl) * fl_abs;
+            }
         }
         // PoleForm's even poles are the ones with Re w > 0, each followed by its mirror.
         for j in (0..nw).step_by(2) {
@@ -301,6 +313,22 @@ fn paired_integrals(
             let t = -(alpha[j] * r);
             sum += t * part.lam[u];
             bound += abs1(t) * part.lam_abs[u];
+            if let Some(d) = delay {
+                // G_i(w_j) = −Σ_a (s_ia du_aj + conj(s_ia du_aj̃)),
+                // G_i(w̄_j) = −Σ_a (s_ia conj dl_aj + conj(s_ia) dl_aj̃).
+                let (mut gu, mut gl) = ([zero; 2], [zero; 2]);
+                for i in 0..2 {
+                    for a in 0..4 {
+                        gu[i] -= s[i][a] * du[a][u] + (s[i][a] * du[a][um]).conj();
+                        gl[i] -= s[i][a] * dl[a][u].conj() + s[i][a].conj() * dl[a][um];
+                    }
+                }
+                let ((fu, fu_abs), (fl, fl_abs)) = paired_f(d.weighting[u], d.weighting[um]);
+                let ru = alpha[j] * gl[0].conj() * gu[1];
+                let rl = alpha[j].conj() * gu[0].conj() * gl[1];
+                sum += ru * fu + rl * fl;
+                bound += abs1(ru) * fu_abs + abs1(rl) * fl_abs;
+            }
         }
         let value = 2.0 * sum.re;
         *o = value;
@@ -644,7 +672,7 @@ mod tests {
                     let pairs = mirror_pairs(&pr.poles);
                     if let Some(pairs) = pairs {
                         let mut paired = [0.0; N_RESPONSES];
-                        assert!(paired_integrals(&pr, &kernel, &part, &pairs, &maps, &mut paired));
+                        assert!(paired_integrals(&pr, &kernel, &part, &pairs, None, &maps, &mut paired));
                         assert_eq!(paired, dispatched);
                         paired_cases += 1;
                     } else {
@@ -757,6 +785,7 @@ mod tests {
     #[test]
     fn delayed_matches_quadrature_of_the_weighted_psd() {
         let mut worst = 0.0f64;
+        let mut paired_cases = 0;
         for (scale, x) in [(1.0, 0.0), (0.3, 1.0), (40.0, -1.0)] {
             let (p, maps) = vehicle(scale, x);
             let sys = SystemMatrices::new(&p);
@@ -772,10 +801,18 @@ mod tests {
                         let trusted =
                             weighted_integrals(&pr, &kernel, Some((&vehicle, tau)), &maps, &band, &mut closed);
                         assert!(trusted, "scale {scale} {band:?} v {speed}: {closed:?}");
+                        // The general sum on the same vehicle (the paired one ran where the poles pair).
+                        let mask = bit(Weighting::Wk) | bit(Weighting::We);
+                        let part = BandPart::new((band.lo_rad_s().to_bits(), band.hi_rad_s().to_bits(), mask), &band);
+                        let delay = Delay::new(&vehicle, &pr.poles, &part, &band, tau);
+                        let mut general = [0.0; N_RESPONSES];
+                        assert!(general_integrals(&pr, &kernel, &part, Some(&delay), &maps, &mut general));
+                        paired_cases += usize::from(mirror_pairs(&pr.poles).is_some());
                         let quad = quadrature_mean_squares(&sys, &modal, &pr, &maps, &band, kind, Some(tau));
                         for k in weighted_keys() {
                             let key = Response::ALL[k].info().key;
                             let err = (closed[k] - quad[k]).abs() / quad[k];
+                            assert!((closed[k] - general[k]).abs() < 1e-11 * general[k], "{key}: paired vs general");
                             assert!(err < 1e-8, "{scale} {band:?} v {speed} {key}: {:e} vs {:e}", closed[k], quad[k]);
                             worst = worst.max(err);
                         }
@@ -784,5 +821,6 @@ mod tests {
             }
         }
         eprintln!("delayed weighted vs quadrature: worst {worst:e}");
+        assert!(paired_cases >= 20, "the paired delayed sum ran in only {paired_cases} cases");
     }
 }
