@@ -27,6 +27,7 @@ mod pole_residue; // the pole–residue form of either method
 mod quadrature; // the fallback: adaptive quadrature of the PSD
 mod response; // the outputs, as maps of z and the road
 mod transfer; // transfer functions and PSDs evaluated directly
+mod weighted; // the weighted outputs' band integrals in closed form
 mod weighting; // ISO 2631-1 frequency weightings
 
 pub use pole_residue::PoleResidue;
@@ -266,18 +267,25 @@ fn band_mean_squares(
     let Input { scale, tau } = input;
     let mut mean_square = [0.0; N_RESPONSES];
     let mut ok = pr.min_relative_separation() >= MIN_POLE_SEPARATION;
+    let mut weighted_fallback = false;
     if ok {
         let kernel = BandKernel::new(&pr.poles, band);
         let delay = tau.map(|t| DelayKernel::new(&pr.poles, band, t));
         let delay = delay.as_ref();
         // The integral form follows the form the residues came in.
-        let (ms, worst) = match &pr.residues {
+        let (mut ms, worst) = match &pr.residues {
             Residues::Modal(m) => modal_basis_integrals(pr, m, &kernel, delay, maps),
             Residues::RankOne(r) => rank_one_integrals(pr, r, &kernel, delay, maps),
             Residues::Full(_) => pole_basis_integrals(pr, &kernel, delay, maps),
         };
+        // The weighted outputs on the poles of vehicle and weighting together; where
+        // those partial fractions are not trusted, by quadrature of their PSDs.
+        let weighted_delay = delay.zip(tau);
+        weighted_fallback = !weighted::weighted_integrals(pr, &kernel, weighted_delay, maps, band, &mut ms);
         mean_square = ms.map(|x| scale * x);
-        weighted_by_quadrature(sys, modal, pr, maps, band, kind, input, &mut mean_square);
+        if weighted_fallback {
+            weighted_by_quadrature(sys, modal, pr, maps, band, kind, input, &mut mean_square);
+        }
         fill_derived(&mut mean_square, maps);
         ok = mean_square.iter().all(|x| x.is_finite() && *x > 0.0) && worst <= MAX_CANCELLATION;
     }
@@ -293,11 +301,12 @@ fn band_mean_squares(
             }
         }
     }
-    Ok((mean_square, !ok))
+    Ok((mean_square, !ok || weighted_fallback))
 }
 
-/// The frequency-weighted outputs by adaptive quadrature of their PSDs
-/// (with the delay's cross term and its break points, if delayed).
+/// The frequency-weighted outputs by adaptive quadrature of their PSDs (with
+/// the delay's cross term and its break points, if delayed): the fallback
+/// where their closed form ([`weighted::weighted_integrals`]) is not trusted.
 #[allow(clippy::too_many_arguments)]
 fn weighted_by_quadrature(
     sys: &SystemMatrices,
