@@ -204,7 +204,7 @@ test('the bootstrap intervals run on the workers: the page keeps drawing frames,
   assert.match(await page.textContent('#sobol-progress-text'), /during the bootstrap intervals/);
   assert.equal(await page.locator('#sobol-run').isDisabled(), false);
   const again = await page.evaluate(() => window.halfcar.sensitivity({ samples: 100, seed: 4 }, { workers: 2 }));
-  assert.equal(Object.keys(again.outputs).length, 20, 'the next run completes');
+  assert.equal(Object.keys(again.outputs).length, 24, 'the next run completes (4 ω, 4 ζ, 16 mean squares)');
   assert.deepEqual(errors, []);
   await page.close();
 });

@@ -96,10 +96,14 @@ test('keep as baseline, a stiffer rear damper: the comparison is the difference 
     await page.check(`input[name="compare-stat"][value="${stat}"]`);
     const rows = await page.$$eval('#compare-table tr[data-key]', (trs) => trs.map((tr) => [tr.dataset.key,
       Object.fromEntries([...tr.querySelectorAll('td[data-cmp]')].map((td) => [td.dataset.cmp, td.textContent]))]));
-    assert.equal(rows.length, Object.keys(a.outputs).length);
+    // Every output, and the r.m.s. of every mean square under its r.m.s. key (`body_rms`, …, `ride_av`).
+    const rmsOf = (key) => (key === 'ride_av' ? 'ride_av_sq' : key.replace(/_rms$/, ''));
+    const summaryOf = (run, key) => (key in run.outputs ? run.outputs[key] : run.rms[rmsOf(key)]);
+    const value = (run, key) => summaryOf(run, key)[stat];
+    assert.equal(rows.length, Object.keys(a.outputs).length + Object.keys(a.rms).length);
     for (const [key, cells] of rows) {
-      const x = a.outputs[key][stat];
-      const y = b.outputs[key][stat];
+      const x = value(a, key);
+      const y = value(b, key);
       const ok = (text, want, what) => assert.ok(matchesDisplay(text, want, 4), `${stat} ${key} ${what}: shown ${text}, expected ${want}`);
       ok(cells.baseline, x, 'baseline');
       ok(cells.current, y, 'this run');
@@ -112,8 +116,9 @@ test('keep as baseline, a stiffer rear damper: the comparison is the difference 
       }
       if (x !== 0) ok(cells.ratio, y / x, 'ratio');
       const se = stat === 'mean' ? ['se_mean', 'se_mean'] : stat === 'std' ? ['se_std', 'se_std'] : null;
-      if (se && a.outputs[key][se[0]] !== null && b.outputs[key][se[1]] !== null && (a.outputs[key][se[0]] > 0 || b.outputs[key][se[1]] > 0)) {
-        const z = (y - x) / Math.hypot(a.outputs[key][se[0]], b.outputs[key][se[1]]);
+      const [sa, sb] = [summaryOf(a, key), summaryOf(b, key)];
+      if (se && sa[se[0]] !== null && sb[se[1]] !== null && (sa[se[0]] > 0 || sb[se[1]] > 0)) {
+        const z = (y - x) / Math.hypot(sa[se[0]], sb[se[1]]);
         const shown = Number(cells.z.replace('●', '').trim().replace('−', '-'));
         assert.ok(Math.abs(shown - z) <= 0.051, `${stat} ${key} Δ/SE: shown ${cells.z}, expected ${z}`);
         assert.equal(cells.z.includes('●'), Math.abs(z) > 2, `${stat} ${key}: marked when |Δ/SE| > 2`);
