@@ -477,9 +477,8 @@ impl Delay {
         let mut weighting = [(zero, zero); MAX_UNION];
         fn fill<const N: usize>(poles: &[Complex], band: &Band, tau_s: f64, out: &mut [(Complex, Complex)]) {
             let p: [Complex; N] = std::array::from_fn(|u| poles[u]);
-            let kernel = DelayKernel::new(&p, band, tau_s);
-            for (u, o) in out.iter_mut().take(N).enumerate() {
-                *o = (kernel.y[u] * p[u], kernel.z[u] * p[u].conj());
+            for (o, v) in out.iter_mut().zip(DelayKernel::pole_values(&p, band, tau_s)) {
+                *o = v;
             }
         }
         // The united poles come in mirror pairs: 6 (one weighting) to 12 (all three).
