@@ -189,37 +189,7 @@ impl Constants {
 mod tests {
     use super::*;
 
-    /// ISO 8041-1 Annex B: |W| at the exact one-third-octave band centres
-    /// 10^(k/10) Hz (values of the shared standards note), within ±0.5 %.
-    #[test]
-    fn gains_match_iso_8041_annex_b() {
-        let cases: [(Weighting, &[(f64, f64)]); 3] = [
-            (
-                Weighting::Wk,
-                &[
-                    (-10.0, 0.03121),
-                    (-3.0, 0.4188),
-                    (0.0, 0.4825),
-                    (3.0, 0.5308),
-                    (6.0, 0.9648),
-                    (8.0, 1.054),
-                    (10.0, 0.9884),
-                    (12.0, 0.7743),
-                    (15.0, 0.4031),
-                    (19.0, 0.1339),
-                ],
-            ),
-            (Weighting::Wd, &[(0.0, 1.011), (6.0, 0.5143), (12.0, 0.1266)]),
-            (Weighting::We, &[(-1.0, 0.9423), (0.0, 0.8798), (9.0, 0.1263)]),
-        ];
-        for (w, values) in cases {
-            for &(k, expected) in values {
-                let f = libm::pow(10.0, k / 10.0);
-                let g = w.gain(f);
-                assert!((g / expected - 1.0).abs() < 5e-3, "{} at {f} Hz: {g} vs {expected}", w.name());
-            }
-        }
-    }
+    // The Annex B values are checked in tests/ride.rs (with the worst deviation).
 
     /// The pole–residue form equals the product form [`Weighting::at`] to
     /// 1e-12 relative on a log grid over 0.01–1000 Hz, beyond the rounding
