@@ -2,24 +2,10 @@
 //! status 2 with one clear message for every class of bad input.
 #![cfg(not(target_arch = "wasm32"))]
 
+mod common;
+
+use common::{halfcar, temp_dir, write_config};
 use std::process::Command;
-
-fn halfcar(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_halfcar")).args(args).output().expect("run halfcar");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into(),
-        String::from_utf8_lossy(&out.stderr).into(),
-    )
-}
-
-fn write_config(name: &str, text: &str) -> String {
-    let dir = std::env::temp_dir().join(format!("halfcar-cli-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let p = dir.join(name);
-    std::fs::write(&p, text).unwrap();
-    p.to_string_lossy().into_owned()
-}
 
 #[test]
 fn run_prints_the_documented_json_shape() {
@@ -214,7 +200,7 @@ fn output_failures_are_reported_and_never_panic() {
 fn non_utf8_arguments_are_accepted_as_paths_and_refused_as_values() {
     use std::ffi::OsStr;
     use std::os::unix::ffi::OsStrExt;
-    let dir = std::env::temp_dir().join(format!("halfcar-cli-{}", std::process::id()));
+    let dir = temp_dir();
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join(OsStr::from_bytes(b"caf\xe9.json"));
     std::fs::write(&path, r#"{"samples": 20}"#).unwrap();
@@ -243,7 +229,7 @@ fn duplicate_keys_and_encodings() {
         assert!(err.contains(field), "{err}");
     }
     let doc = r#"{"samples": 20, "seed": 3}"#;
-    let dir = std::env::temp_dir().join(format!("halfcar-cli-{}", std::process::id()));
+    let dir = temp_dir();
     let plain = halfcar(&["run", "--config", &write_config("plain.json", doc)]);
     assert_eq!(plain.0, 0);
     let le: Vec<u8> = [0xFF, 0xFE].into_iter().chain(doc.encode_utf16().flat_map(u16::to_le_bytes)).collect();
@@ -271,7 +257,7 @@ fn report_with_a_baseline_and_sobol_indices() {
     assert_eq!(code, 0, "{err}");
     let results_file = write_config("base-results.json", &results);
     let cfg = write_config("stiffer.json", r#"{"parameters":{"cs2":{"mean":1500,"cov":0.1}},"samples":200,"seed":3}"#);
-    let out = std::env::temp_dir().join(format!("halfcar-cli-{}", std::process::id())).join("cmp.html");
+    let out = temp_dir().join("cmp.html");
     let out_s = out.to_string_lossy().into_owned();
     let (code, _, err) =
         halfcar(&["report", "--config", &cfg, "--out", &out_s, "--baseline", &results_file, "--sobol", "--date", "d"]);

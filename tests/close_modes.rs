@@ -12,6 +12,9 @@
 //! out below and a composite Simpson rule in ln ω.
 #![cfg(not(target_arch = "wasm32"))]
 
+mod common;
+
+use common::symmetric;
 use halfcar::modal::cluster::{COUPLING_FULL, COUPLING_ONSET, OVERLAP_FLOOR};
 use halfcar::modal::ModalAnalysis;
 use halfcar::model::SystemMatrices;
@@ -21,29 +24,6 @@ use halfcar::params::{Param, ParamValues};
 use halfcar::road::{Band, Road};
 use halfcar::spectral::{mean_squares_by_quadrature, Method, Response, ResponseAnalysis, Weighting, N_RESPONSES};
 use nalgebra::{DMatrix, DVector};
-
-/// The symmetric vehicle: l1 = l2 = 1.5 m, I_s = m_s l1 l2, equal axles but
-/// for the dampers (cs1 = 500, cs2 = 3000 N s/m).
-fn symmetric() -> ParamValues {
-    let mut p = ParamValues::table1();
-    for (q, v) in [
-        (Param::L1, 1.5),
-        (Param::L2, 1.5),
-        (Param::Ms, 1500.0),
-        (Param::Is, 3375.0),
-        (Param::Mu1, 100.0),
-        (Param::Mu2, 100.0),
-        (Param::Ks1, 30000.0),
-        (Param::Ks2, 30000.0),
-        (Param::Kt1, 200000.0),
-        (Param::Kt2, 200000.0),
-        (Param::Cs1, 500.0),
-        (Param::Cs2, 3000.0),
-    ] {
-        p = p.with(q, v).unwrap();
-    }
-    p
-}
 
 fn scaled(p: &ParamValues, q: Param, factor: f64) -> ParamValues {
     p.with(q, p.get(q) * factor).unwrap()

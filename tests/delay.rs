@@ -23,6 +23,9 @@
 //! Each test prints its worst figure.
 #![cfg(not(target_arch = "wasm32"))]
 
+mod common;
+
+use common::symmetric;
 use halfcar::config::{Config, RoadEntry};
 use halfcar::modal::{DampedModes, ModalAnalysis};
 use halfcar::model::SystemMatrices;
@@ -578,30 +581,6 @@ fn delayed_fixed_cases_match_quadrature() {
     }
     println!("(d) delayed vs adaptive quadrature, fixed cases: worst {worst:.1e}; {fallbacks} fell back to quadrature");
     assert_eq!(fallbacks, 0);
-}
-
-/// The symmetric vehicle of tests/close_modes.rs (l1 = l2 = 1.5 m,
-/// I_s = m_s l1 l2, equal axles but for the dampers): both mode pairs coincide
-/// and the modal method keeps them coupled.
-fn symmetric() -> ParamValues {
-    let mut p = ParamValues::table1();
-    for (q, v) in [
-        (Param::L1, 1.5),
-        (Param::L2, 1.5),
-        (Param::Ms, 1500.0),
-        (Param::Is, 3375.0),
-        (Param::Mu1, 100.0),
-        (Param::Mu2, 100.0),
-        (Param::Ks1, 30000.0),
-        (Param::Ks2, 30000.0),
-        (Param::Kt1, 200000.0),
-        (Param::Kt2, 200000.0),
-        (Param::Cs1, 500.0),
-        (Param::Cs2, 3000.0),
-    ] {
-        p = p.with(q, v).unwrap();
-    }
-    p
 }
 
 /// (d) The modal method with coupled clusters (fully coupled, and in the

@@ -3,29 +3,14 @@
 //! comfort shares against the samples, and exit 2 naming the field for bad input.
 #![cfg(not(target_arch = "wasm32"))]
 
+mod common;
+
+use common::{halfcar, temp_path, write_config};
 use halfcar::config::Config;
 use halfcar::montecarlo::RunSpec;
 use halfcar::output::{RunOutput, SweepOutput};
 use halfcar::ride::COMFORT_SCALE;
 use halfcar::sweep::Speeds;
-use std::process::Command;
-
-fn halfcar(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_halfcar")).args(args).output().expect("run halfcar");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into(),
-        String::from_utf8_lossy(&out.stderr).into(),
-    )
-}
-
-fn write_config(name: &str, text: &str) -> String {
-    let dir = std::env::temp_dir().join(format!("halfcar-sweep-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let p = dir.join(name);
-    std::fs::write(&p, text).unwrap();
-    p.to_string_lossy().into_owned()
-}
 
 const CONFIG: &str = r#"{"parameters":{"ms":{"cov":0.1},"ks2":{"cov":0.1},"l1":{"cov":0.05}},
     "road":{"class":"C","rear_input":"delayed"},"seat":{"x":0.5},"samples":400,"seed":11}"#;
@@ -156,8 +141,7 @@ fn bad_ride_input_exits_2_naming_the_field() {
 #[test]
 fn sweep_report() {
     let cfg = write_config("rep.json", CONFIG);
-    let out = std::env::temp_dir().join(format!("halfcar-sweep-{}/r.html", std::process::id()));
-    let out = out.to_string_lossy().into_owned();
+    let out = temp_path("r.html");
     let (code, _, err) = halfcar(&["report", "--config", &cfg, "--speeds", "10:40:4", "--out", &out, "--date", "x"]);
     assert_eq!(code, 0, "{err}");
     let html = std::fs::read_to_string(&out).unwrap();
