@@ -168,18 +168,6 @@ impl<const N: usize> DelayKernel<N> {
         }
     }
 
-    /// `(F(q) − F(0), F(q̄) − F(0))` for each of `poles` over `band` with delay
-    /// `tau_s`: the values [`DelayKernel::new`] starts from, without its N²
-    /// table (the weighted outputs' weighting poles need only these).
-    pub(super) fn pole_values(poles: &[Complex; N], band: &Band, tau_s: f64) -> [(Complex, Complex); N] {
-        let edges = Edges::new(band, tau_s);
-        let f0 = edges.f(Complex::new(0.0, 0.0));
-        poles.map(|q| {
-            let (upper, lower) = edges.f_pair(q);
-            (upper - f0, lower - f0)
-        })
-    }
-
     /// The cross term `∫_a^b 2 Re{conj(G₁)G₂e^{−iωτ}} dω` for
     /// `G_i = g0[i]/ω + Σ_k s[i][k]/(ω − q_k)`, and its rounding bound `2B₁B₂`
     /// (module doc), given `norms[k] = ‖1/(ω − q_k)‖` and `inv_norm = ‖1/ω‖` on

@@ -26,6 +26,7 @@ mod kernel; // the band kernel of a pole set
 mod pole_residue; // the pole–residue form of either method
 mod quadrature; // the fallback: adaptive quadrature of the PSD
 mod response; // the outputs, as maps of z and the road
+mod tau_table; // fixed poles' delay values as Chebyshev series in τ
 mod transfer; // transfer functions and PSDs evaluated directly
 mod weighted; // the weighted outputs' band integrals in closed form
 mod weighting; // ISO 2631-1 frequency weightings

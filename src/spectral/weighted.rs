@@ -41,6 +41,7 @@ use super::delay::DelayKernel;
 use super::kernel::BandKernel;
 use super::pole_residue::PoleResidue;
 use super::response::{OutputMap, N_RESPONSES};
+use super::tau_table::PoleTable;
 use super::weighting::{PoleForm, Weighting, MAX_POLES};
 use super::{rdot, CVec4, I, MAX_CANCELLATION};
 use crate::numerics::Complex;
@@ -80,6 +81,9 @@ struct BandPart {
     index: [[usize; MAX_POLES]; 3],
     /// Per weighting, `α_j = ρ_j conj W(w̄_j)`: the residues of `|W|²` at its poles.
     alpha: [[Complex; MAX_POLES]; 3],
+    /// The delay values `F(w_u) − F(0)`, `F(w̄_u) − F(0)` of the united poles
+    /// as Chebyshev series in τ (the delayed rear input's weighted outputs).
+    tau_table: PoleTable<{ 4 * MAX_UNION }>,
 }
 
 impl BandPart {
@@ -97,6 +101,7 @@ impl BandPart {
             lam_abs: [0.0; MAX_UNION],
             index: [[0; MAX_POLES]; 3],
             alpha: [[zero; MAX_POLES]; 3],
+            tau_table: PoleTable::new(&[], band),
         };
         for w in ALL_WEIGHTINGS.into_iter().filter(|w| key.2 & bit(*w) != 0) {
             let form = w.pole_form();
@@ -133,6 +138,7 @@ impl BandPart {
             part.lam[u] = part.l[u] - part.l[m].conj();
             part.lam_abs[u] = abs1(part.l[u]) + abs1(part.l[m]);
         }
+        part.tau_table = PoleTable::new(&part.poles[..part.n], band);
         part
     }
 }
@@ -186,8 +192,9 @@ pub(super) fn weighted_integrals(
         if cell.as_ref().is_none_or(|p| p.key != key) {
             *cell = Some(Box::new(BandPart::new(key, band)));
         }
-        let part = cell.as_ref().expect("just filled");
-        let delay = delay.map(|(vehicle, tau)| Delay::new(vehicle, &pr.poles, part, band, tau));
+        let part = cell.as_mut().expect("just filled");
+        let delay = delay.map(|(vehicle, tau)| Delay::new(vehicle, &pr.poles, part, tau));
+        let part = &**part;
         match mirror_pairs(&pr.poles) {
             Some(pairs) => paired_integrals(pr, kernel, part, &pairs, delay.as_ref(), maps, out),
             None => general_integrals(pr, kernel, part, delay.as_ref(), maps, out),
@@ -470,24 +477,12 @@ struct Delay {
 
 impl Delay {
     /// From the vehicle's delay kernel (`y_k = (F(q_k) − F(0))/q_k`,
-    /// `z_k = (F(q̄_k) − F(0))/q̄_k`) and one of the united weighting poles
-    /// over the same band and delay `tau_s`.
-    fn new(vehicle: &DelayKernel<8>, q: &[Complex; 8], part: &BandPart, band: &Band, tau_s: f64) -> Self {
+    /// `z_k = (F(q̄_k) − F(0))/q̄_k`) and the band part's table of the united
+    /// weighting poles' values at delay `tau_s`.
+    fn new(vehicle: &DelayKernel<8>, q: &[Complex; 8], part: &mut BandPart, tau_s: f64) -> Self {
         let zero = Complex::new(0.0, 0.0);
         let mut weighting = [(zero, zero); MAX_UNION];
-        fn fill<const N: usize>(poles: &[Complex], band: &Band, tau_s: f64, out: &mut [(Complex, Complex)]) {
-            let p: [Complex; N] = std::array::from_fn(|u| poles[u]);
-            for (o, v) in out.iter_mut().zip(DelayKernel::pole_values(&p, band, tau_s)) {
-                *o = v;
-            }
-        }
-        // The united poles come in mirror pairs: 6 (one weighting) to 12 (all three).
-        match part.n {
-            6 => fill::<6>(&part.poles, band, tau_s, &mut weighting),
-            8 => fill::<8>(&part.poles, band, tau_s, &mut weighting),
-            10 => fill::<10>(&part.poles, band, tau_s, &mut weighting),
-            _ => fill::<MAX_UNION>(&part.poles, band, tau_s, &mut weighting),
-        }
+        part.tau_table.values(tau_s, &mut weighting[..part.n]);
         Delay { vehicle: std::array::from_fn(|k| (vehicle.y[k] * q[k], vehicle.z[k] * q[k].conj())), weighting }
     }
 }
@@ -802,8 +797,9 @@ mod tests {
                         assert!(trusted, "scale {scale} {band:?} v {speed}: {closed:?}");
                         // The general sum on the same vehicle (the paired one ran where the poles pair).
                         let mask = bit(Weighting::Wk) | bit(Weighting::We);
-                        let part = BandPart::new((band.lo_rad_s().to_bits(), band.hi_rad_s().to_bits(), mask), &band);
-                        let delay = Delay::new(&vehicle, &pr.poles, &part, &band, tau);
+                        let mut part =
+                            BandPart::new((band.lo_rad_s().to_bits(), band.hi_rad_s().to_bits(), mask), &band);
+                        let delay = Delay::new(&vehicle, &pr.poles, &mut part, tau);
                         let mut general = [0.0; N_RESPONSES];
                         assert!(general_integrals(&pr, &kernel, &part, Some(&delay), &maps, &mut general));
                         paired_cases += usize::from(mirror_pairs(&pr.poles).is_some());
