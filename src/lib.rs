@@ -26,6 +26,7 @@ pub mod report;
 pub mod ride;
 pub mod road;
 pub mod sensitivity;
+pub mod simulate;
 pub mod spectral;
 pub mod stats;
 pub mod stream;
