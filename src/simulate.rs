@@ -41,6 +41,7 @@
 
 use crate::error::{Error, Num, Result};
 use crate::model::SystemMatrices;
+use crate::montecarlo::RunSpec;
 use crate::numerics::{cis, solve4, Complex};
 use crate::params::{Param, ParamValues};
 use crate::ride::Seat;
@@ -48,6 +49,7 @@ use crate::road::{Band, RearInput, Road};
 use crate::spectral::{Method, Options, Response, ResponseAnalysis};
 use crate::stream::SampleStreams;
 use nalgebra::{DMatrix, Matrix4, SMatrix, SVector, Vector4};
+use serde::Serialize;
 use std::f64::consts::PI;
 
 /// Stream numbers of the road's phases (front, rear): beyond any sample's index.
@@ -196,15 +198,23 @@ impl Simulation {
 }
 
 impl SimSpec {
-    /// Every rule the spec breaks: duration and step finite and > 0, at most
-    /// [`MAX_DURATION_S`] and [`MAX_STEPS`] steps, and a step that resolves the
-    /// band (Δt ≤ 1/(4 f_hi): four samples per period of the band's top).
+    /// Every rule the spec breaks: a duration of at least four periods of the
+    /// band's bottom (so the road's grid, Δω = 2π/duration, has its bottom
+    /// octave), at most [`MAX_DURATION_S`] and [`MAX_STEPS`] steps, and a step
+    /// that resolves the band (Δt ≤ 1/(4 f_hi): four samples per period of its top).
     pub fn errors(&self) -> Vec<Error> {
         let mut e = Vec::new();
-        if !(self.duration_s.is_finite() && self.duration_s > 0.0 && self.duration_s <= MAX_DURATION_S) {
-            e.push(Error::invalid("duration", Num(self.duration_s), format!("must be in (0, {MAX_DURATION_S}] s")));
+        let [f_lo, f_hi] = self.band.hz();
+        let shortest = 4.0 / f_lo;
+        if !(self.duration_s.is_finite() && self.duration_s >= shortest && self.duration_s <= MAX_DURATION_S) {
+            e.push(Error::invalid(
+                "duration",
+                Num(self.duration_s),
+                format!(
+                    "must be in [{shortest}, {MAX_DURATION_S}] s (at least four periods of the band's bottom, {f_lo} Hz)"
+                ),
+            ));
         }
-        let f_hi = self.band.hz()[1];
         if !(self.dt_s.is_finite() && self.dt_s > 0.0) {
             e.push(Error::invalid("dt", Num(self.dt_s), "must be finite and > 0 s"));
         } else if self.dt_s > 0.25 / f_hi {
@@ -439,6 +449,119 @@ impl Stepper {
     }
 }
 
+/// Which vehicle a simulation drives: the mean vehicle or sample `i` of the run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum VehicleChoice {
+    /// The mean vehicle (the parameters' means).
+    Mean,
+    /// Sample i of the run (its parameters as the run draws them for (seed, i)).
+    Sample(u64),
+}
+
+impl VehicleChoice {
+    /// `"mean"` or a sample index `0 ≤ i < samples`.
+    pub fn parse(text: &str, samples: u64) -> Result<Self> {
+        if text == "mean" {
+            return Ok(VehicleChoice::Mean);
+        }
+        match text.parse::<u64>() {
+            Ok(i) if i < samples => Ok(VehicleChoice::Sample(i)),
+            _ => Err(Error::invalid(
+                "vehicle",
+                crate::error::clip(text),
+                format!("must be \"mean\" or a sample index from 0 to {}", samples.saturating_sub(1)),
+            )),
+        }
+    }
+}
+
+/// The simulation of a run's config: its road, band, seat and seed, one vehicle.
+pub fn of_run(spec: &RunSpec, vehicle: VehicleChoice, duration_s: f64, dt_s: f64) -> Result<SimSpec> {
+    let p = match vehicle {
+        VehicleChoice::Mean => spec.uncertainty.mean_vehicle(),
+        VehicleChoice::Sample(i) => spec.uncertainty.draw(spec.seed, i)?.0,
+    };
+    Ok(SimSpec { vehicle: p, road: spec.road, band: spec.band, seat: spec.seat, seed: spec.seed, duration_s, dt_s })
+}
+
+/// One output's time-domain and spectral r.m.s.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RmsPair {
+    /// Over the simulated ride.
+    pub rms: f64,
+    /// The exact method's band value for the same vehicle and road.
+    pub spectral_rms: f64,
+    /// Unit of both.
+    pub unit: &'static str,
+}
+
+/// The JSON document of `halfcar simulate` (and the page's time-domain view):
+/// `{"duration", "dt", "steps", "seed", "vehicle", "band_hz", "outputs": {NAME: {"rms", "spectral_rms", "unit"}}}`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SimulationOutput {
+    /// Simulated time, s.
+    pub duration: f64,
+    /// Time step used, s (module doc: duration/N with N a power of two).
+    pub dt: f64,
+    /// Steps.
+    pub steps: usize,
+    /// Seed of the road (the run's).
+    pub seed: u64,
+    /// `"mean"` or the sample index.
+    pub vehicle: serde_json::Value,
+    /// The band the road is limited to, Hz.
+    pub band_hz: [f64; 2],
+    /// Per trace (keys of [`Trace::key_unit`]).
+    pub outputs: std::collections::BTreeMap<&'static str, RmsPair>,
+}
+
+impl SimulationOutput {
+    /// The document of a finished simulation.
+    pub fn new(spec: &SimSpec, vehicle: VehicleChoice, sim: &Simulation) -> Self {
+        let outputs = Trace::ALL
+            .iter()
+            .map(|&t| {
+                let (key, unit) = t.key_unit();
+                (key, RmsPair { rms: sim.rms(t), spectral_rms: sim.spectral_rms[t as usize], unit })
+            })
+            .collect();
+        SimulationOutput {
+            duration: sim.dt_s * sim.steps as f64,
+            dt: sim.dt_s,
+            steps: sim.steps,
+            seed: spec.seed,
+            vehicle: match vehicle {
+                VehicleChoice::Mean => serde_json::Value::from("mean"),
+                VehicleChoice::Sample(i) => serde_json::Value::from(i),
+            },
+            band_hz: spec.band.hz(),
+            outputs,
+        }
+    }
+}
+
+impl Simulation {
+    /// The traces as CSV: `t_s`, the road under each wheel, then every trace
+    /// (header names with units), one row per step.
+    pub fn csv(&self) -> String {
+        let mut s = String::from("t_s,road_front_m,road_rear_m");
+        for t in Trace::ALL {
+            let (key, unit) = t.key_unit();
+            let unit = unit.replace('²', "2").replace('/', "_per_");
+            s.push_str(&format!(",{key}_{unit}"));
+        }
+        s.push('\n');
+        for n in 0..self.steps {
+            s.push_str(&format!("{:e},{:e},{:e}", n as f64 * self.dt_s, self.road[0][n], self.road[1][n]));
+            for t in &self.traces {
+                s.push_str(&format!(",{:e}", t[n]));
+            }
+            s.push('\n');
+        }
+        s
+    }
+}
+
 #[cfg(all(test, not(target_arch = "wasm32")))]
 mod tests {
     use super::*;
@@ -539,17 +662,17 @@ mod tests {
 
     /// The integrated ride equals the stationary frequency-domain response
     /// `Re Σ_k R(ω_k)F X_k e^{iω_k t}` at every step, up to the hold's
-    /// `(ωΔt)²/12` (tested at Δt = 0.1 ms, 1.6 s, both rear inputs).
+    /// `(ωΔt)²/12` (tested at Δt = 62.5 µs, 8.192 s, both rear inputs).
     #[test]
     fn ride_matches_the_frequency_domain_response() {
         for rear in [RearInput::Independent, RearInput::Delayed] {
-            let s = spec(rear, 1.6384, 1e-4);
+            let s = spec(rear, 8.192, 1e-4);
             let sim = s.run().unwrap();
             let sys = SystemMatrices::new(&s.vehicle);
             let n = sim.steps;
             let wheelbase = s.vehicle.get(Param::L1) + s.vehicle.get(Param::L2);
             let (x, d_omega) = road_spectra(&s.road, &s.band, s.seed, n, sim.dt_s, wheelbase);
-            assert_eq!((n, sim.dt_s), (16384, 1e-4));
+            assert_eq!((n, sim.dt_s), (131072, 6.25e-5));
             let m = Matrix4::from_diagonal(&sys.mass_diag);
             // z(t_n) for each step, by an inverse FFT of R(ω_k)F X_k per coordinate.
             let mut zk = vec![vec![Complex::new(0.0, 0.0); n]; 4];
@@ -605,6 +728,8 @@ mod tests {
     fn bad_steps_are_refused() {
         assert!(spec(RearInput::Independent, 10.0, 0.01).run().is_err(), "Δt above 1/(4·80 Hz)");
         assert!(spec(RearInput::Independent, -1.0, 1e-3).run().is_err());
+        assert!(spec(RearInput::Independent, 7.9, 1e-3).run().is_err(), "under four periods of 0.5 Hz");
+        assert!(spec(RearInput::Independent, 8.0, 1e-3).run().is_ok());
         assert!(spec(RearInput::Independent, 1e4, 1e-3).run().is_err());
         assert!(spec(RearInput::Independent, 10.0, f64::NAN).run().is_err());
     }

@@ -44,6 +44,16 @@ USAGE:
       to 200), with the same seed, so the same vehicles at every speed: a table
       of the ride outputs against speed, or with --json one object
       {\"speeds\": [...], \"runs\": [{\"speed\", \"outputs\", \"rms\", \"comfort\", ...}]}.
+  halfcar simulate --config FILE [--duration S] [--dt S] [--vehicle mean|INDEX] [--json | --csv]
+      A ride in the time domain: one road realisation from the config's road
+      (class or A_b, speed, rear input; seeded by its seed, limited to its
+      band) and the equations of motion integrated over it (exact steps with
+      the road linear between samples) for the mean vehicle or sample INDEX
+      of the run. Prints each output's r.m.s. beside the exact method's
+      spectral value (--json: {\"duration\", \"dt\", \"steps\", \"seed\", \"vehicle\",
+      \"band_hz\", \"outputs\": {NAME: {\"rms\", \"spectral_rms\", \"unit\"}}}), or
+      with --csv the traces. Defaults: 60 s, 1 ms (the step used is
+      duration/N with N the power of two of steps at or below it).
   halfcar mean [--config FILE]
       Deterministic analysis of the mean vehicle (matrices of eq. 8, modes,
       damped modes, mean squares by both methods) as JSON.
@@ -275,6 +285,7 @@ fn dispatch(args: &[OsString]) -> Result<String, CliError> {
         "interval" => interval(&mut o)?.print(),
         "mean" => mean(&mut o)?.print(),
         "sweep" => sweep(&mut o)?.print(),
+        "simulate" => simulate(&mut o),
         _ => Err(CliError::Usage(format!("unknown command '{}'", clip(&cmd.to_string_lossy())))),
     }
 }
@@ -486,6 +497,48 @@ fn render_sweep(d: &SweepOutput) -> String {
         }
     }
     s
+}
+
+/// `halfcar simulate --config FILE [--duration S] [--dt S] [--vehicle mean|INDEX] [--json | --csv]`.
+fn simulate(o: &mut Options) -> Result<String, CliError> {
+    use halfcar::simulate::{of_run, SimulationOutput, Trace, VehicleChoice};
+    let path = o.path("--config")?.ok_or_else(|| CliError::Usage("simulate needs --config FILE".into()))?;
+    let duration: f64 = o.number("--duration", "a number of seconds")?.unwrap_or(60.0);
+    let dt: f64 = o.number("--dt", "a number of seconds")?.unwrap_or(1e-3);
+    let vehicle = o.value("--vehicle")?.unwrap_or("mean");
+    let (json, csv) = (o.flag("--json"), o.flag("--csv"));
+    o.finish()?;
+    if json && csv {
+        return Err(CliError::Usage("simulate takes --json or --csv, not both".into()));
+    }
+    let spec = read_config(Some(path))?.to_spec()?;
+    let choice = VehicleChoice::parse(vehicle, spec.samples)?;
+    let sim_spec = of_run(&spec, choice, duration, dt)?;
+    let sim = sim_spec.run()?;
+    if csv {
+        return Ok(sim.csv().trim_end().to_string());
+    }
+    let doc = SimulationOutput::new(&sim_spec, choice, &sim);
+    if json {
+        return to_json(&doc);
+    }
+    let mut s = format!(
+        "Time-domain ride: {:.3} s in {} steps of {:.4e} s, road seed {}, vehicle {}, band {:.3}–{:.3} Hz\n",
+        doc.duration, doc.steps, doc.dt, doc.seed, doc.vehicle, doc.band_hz[0], doc.band_hz[1]
+    );
+    s.push_str(&format!("{:<18} {:>14} {:>14} {:>8}\n", "output", "r.m.s.", "spectral", "ratio"));
+    for t in Trace::ALL {
+        let (key, unit) = t.key_unit();
+        let r = &doc.outputs[key];
+        s.push_str(&format!(
+            "{key:<18} {:>14.6e} {:>14.6e} {:>8.4}  {unit}\n",
+            r.rms,
+            r.spectral_rms,
+            r.rms / r.spectral_rms
+        ));
+    }
+    s.push_str("spectral: the exact method's band r.m.s. of the same vehicle and road.");
+    Ok(s)
 }
 
 /// `halfcar mean [--config FILE]`.

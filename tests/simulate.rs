@@ -1,0 +1,82 @@
+//! `halfcar simulate`: the time-domain ride's JSON and CSV, its agreement with
+//! the spectral values the same vehicle gives in `halfcar run`, and its errors.
+#![cfg(not(target_arch = "wasm32"))]
+
+mod common;
+
+use common::{halfcar, write_config};
+
+const RIDE: &str = r#"{"parameters":{"ks1":{"cov":0.1},"l1":{"cov":0.05}},
+ "road":{"class":"C","speed":20,"rear_input":"delayed"},"seat":{"x":0.3},"samples":50,"seed":5}"#;
+
+/// The documented shape, one period of the road (N a power of two), and
+/// every r.m.s. within 1 % of the spectral value (the hold's loss at the band's top).
+#[test]
+fn json_has_the_documented_shape_and_matches_the_spectral_values() {
+    let cfg = write_config("sim_ride.json", RIDE);
+    let (code, out, err) = halfcar(&["simulate", "--config", &cfg, "--duration", "30", "--vehicle", "3", "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["seed"], 5);
+    assert_eq!(v["vehicle"], 3);
+    assert_eq!(v["steps"], 32768);
+    assert_eq!(v["duration"], 30.0);
+    assert_eq!(v["dt"].as_f64().unwrap(), 30.0 / 32768.0);
+    for name in ["seat_accel", "pitch_accel", "front_suspension", "rear_suspension", "front_tyre", "rear_tyre"] {
+        let o = &v["outputs"][name];
+        let (rms, spectral) = (o["rms"].as_f64().unwrap(), o["spectral_rms"].as_f64().unwrap());
+        assert!((rms / spectral - 1.0).abs() < 0.01, "{name}: {rms} vs {spectral}");
+    }
+}
+
+/// The spectral figure is the exact method's band value for that vehicle:
+/// a one-sample run of the same vehicle (cov 0) gives it too.
+#[test]
+fn spectral_rms_is_the_runs_value_for_the_mean_vehicle() {
+    let cfg = write_config(
+        "sim_mean.json",
+        r#"{"road":{"class":"C","speed":20,"rear_input":"delayed"},"seat":{"x":0.3},"method":"exact","samples":1,"seed":5}"#,
+    );
+    let (code, out, err) = halfcar(&["simulate", "--config", &cfg, "--duration", "8", "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let sim: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let (code, out, err) = halfcar(&["run", "--config", &cfg, "--threads", "1"]);
+    assert_eq!(code, 0, "{err}");
+    let run: serde_json::Value = serde_json::from_str(&out).unwrap();
+    for name in ["seat_accel", "pitch_accel", "front_suspension", "rear_tyre"] {
+        let ms = run["outputs"][name]["mean"].as_f64().unwrap();
+        let spectral = sim["outputs"][name]["spectral_rms"].as_f64().unwrap();
+        assert!((spectral - ms.sqrt()).abs() <= 1e-12 * spectral, "{name}: {spectral} vs √{ms}");
+    }
+}
+
+#[test]
+fn csv_has_a_row_per_step() {
+    let cfg = write_config("sim_csv.json", RIDE);
+    let (code, out, err) = halfcar(&["simulate", "--config", &cfg, "--duration", "8", "--dt", "0.002", "--csv"]);
+    assert_eq!(code, 0, "{err}");
+    let lines: Vec<&str> = out.lines().collect();
+    assert!(lines[0].starts_with("t_s,road_front_m,road_rear_m,body_m,pitch_rad"), "{}", lines[0]);
+    assert_eq!(lines.len(), 1 + 4096);
+    assert_eq!(lines[1].split(',').count(), 13);
+}
+
+#[test]
+fn bad_requests_name_the_field() {
+    let cfg = write_config("sim_bad.json", RIDE);
+    for (args, needle) in [
+        (vec!["--vehicle", "50"], "vehicle = 50"),
+        (vec!["--vehicle", "front"], "vehicle = front"),
+        (vec!["--dt", "0.01"], "dt = 0.01"),
+        (vec!["--duration", "2"], "duration = 2"),
+        (vec!["--duration", "x"], "--duration = x"),
+    ] {
+        let mut a = vec!["simulate", "--config", &cfg];
+        a.extend(args);
+        let (code, _, err) = halfcar(&a);
+        assert_eq!(code, 2, "{a:?}: {err}");
+        assert!(err.contains(needle), "{a:?}: {err}");
+    }
+    let (code, _, err) = halfcar(&["simulate", "--config", &cfg, "--json", "--csv"]);
+    assert_eq!(code, 2, "{err}");
+}
