@@ -657,6 +657,7 @@ mod tests {
                 worst = worst.max(err);
             }
         }
+        println!("free response: worst {worst:.1e} of the initial displacement");
         assert!(worst < 1e-12, "worst {worst:e}");
     }
 
@@ -693,6 +694,7 @@ mod tests {
                 let got = &sim.traces[*t as usize];
                 let scale = (want[i].iter().map(|v| v * v).sum::<f64>() / n as f64).sqrt();
                 let worst = got.iter().zip(&want[i]).map(|(g, w)| (g - w).abs()).fold(0.0, f64::max) / scale;
+                println!("ride vs frequency domain, {rear:?} {t:?}: {worst:.1e} of the r.m.s.");
                 assert!(worst < 1e-5, "{rear:?} {t:?}: {worst:e} of the r.m.s.");
             }
         }
@@ -711,6 +713,7 @@ mod tests {
         let delayed = spec(RearInput::Delayed, 60.0, 1e-3).run().unwrap();
         for t in Trace::ALL {
             let (rms, want) = (delayed.rms(t), delayed.spectral_rms[t as usize]);
+            println!("60 s delayed {t:?}: r.m.s. ratio {:.5}", rms / want);
             assert!((rms / want - 1.0).abs() < 0.01, "delayed {t:?}: {rms} vs {want}");
         }
         let runs: Vec<Simulation> =
@@ -720,6 +723,7 @@ mod tests {
             let mean = ms.iter().sum::<f64>() / 16.0;
             let se = (ms.iter().map(|m| (m - mean).powi(2)).sum::<f64>() / 15.0 / 16.0).sqrt();
             let want = runs[0].spectral_rms[t as usize].powi(2);
+            println!("60 s independent {t:?}: mean square {:.4} ± {:.4} of spectral", mean / want, se / want);
             assert!((mean - want).abs() <= 4.0 * se + 0.01 * want, "independent {t:?}: {mean} ± {se} vs {want}");
         }
     }
