@@ -926,3 +926,50 @@ pub fn render_sweep_report(document: JsValue, generated: &str) -> Result<String,
     }
     crate::report::render_sweep(&doc, generated).map_err(js_err)
 }
+
+// ---- the time-domain ride (src/simulate.rs) ----
+
+/// A ride in the time domain, as `halfcar simulate` (same config, duration,
+/// step and vehicle give the same numbers): `{doc, dt, steps, road_front,
+/// road_rear, traces: {KEY: Float64Array}, running: {KEY: {t, rms}}}` with
+/// `doc` the CLI's `--json` document, the traces per step and the running
+/// r.m.s. of each at `points` times (for the convergence plot). `vehicle`
+/// is `"mean"` or a sample index as text.
+#[wasm_bindgen(js_name = simulateRide)]
+pub fn simulate_ride(
+    config: JsValue,
+    duration_s: f64,
+    dt_s: f64,
+    vehicle: &str,
+    points: usize,
+) -> Result<JsValue, JsValue> {
+    use crate::simulate::{of_run, SimulationOutput, Trace, VehicleChoice};
+    let spec = parse_spec(config)?;
+    let choice = VehicleChoice::parse(vehicle, spec.samples).map_err(js_err)?;
+    let sim_spec = of_run(&spec, choice, duration_s, dt_s).map_err(js_err)?;
+    let sim = sim_spec.run().map_err(js_err)?;
+    let fail = || internal("simulateRide", "cannot build the result");
+    let o = js_sys::Object::new();
+    let set = |obj: &js_sys::Object, key: &str, value: &JsValue| {
+        Reflect::set(obj, &key.into(), value).map(|_| ()).map_err(|_| fail())
+    };
+    set(&o, "doc", &to_js(&SimulationOutput::new(&sim_spec, choice, &sim))?)?;
+    set(&o, "dt", &sim.dt_s.into())?;
+    set(&o, "steps", &(sim.steps as f64).into())?;
+    set(&o, "road_front", &Float64Array::from(&sim.road[0][..]).into())?;
+    set(&o, "road_rear", &Float64Array::from(&sim.road[1][..]).into())?;
+    let traces = js_sys::Object::new();
+    let running = js_sys::Object::new();
+    for t in Trace::ALL {
+        let key = t.key_unit().0;
+        set(&traces, key, &Float64Array::from(&sim.traces[t as usize][..]).into())?;
+        let r = sim.running_rms(t, points.clamp(2, 4000));
+        let pair = js_sys::Object::new();
+        set(&pair, "t", &Float64Array::from(&r.iter().map(|p| p.0).collect::<Vec<_>>()[..]).into())?;
+        set(&pair, "rms", &Float64Array::from(&r.iter().map(|p| p.1).collect::<Vec<_>>()[..]).into())?;
+        set(&running, key, &pair.into())?;
+    }
+    set(&o, "traces", &traces.into())?;
+    set(&o, "running", &running.into())?;
+    Ok(o.into())
+}

@@ -80,3 +80,24 @@ fn bad_requests_name_the_field() {
     let (code, _, err) = halfcar(&["simulate", "--config", &cfg, "--json", "--csv"]);
     assert_eq!(code, 2, "{err}");
 }
+
+/// The cross-platform fixture tests/wasm.rs checks the wasm build against:
+/// `cargo run --release -- simulate --config tests/fixtures/ride_config.json --duration 8 --vehicle 3 --json > tests/fixtures/simulate_run.json`.
+/// Not a correctness reference (the tests above are): it pins native = wasm.
+#[test]
+fn native_matches_the_simulate_fixture() {
+    let (code, out, err) = halfcar(&[
+        "simulate",
+        "--config",
+        "tests/fixtures/ride_config.json",
+        "--duration",
+        "8",
+        "--vehicle",
+        "3",
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let got: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let want: serde_json::Value = serde_json::from_str(include_str!("fixtures/simulate_run.json")).unwrap();
+    common::assert_same(&got, &want, "");
+}

@@ -42,6 +42,26 @@ fn wasm_matches_the_native_ride_fixture_bit_for_bit() {
     assert_same(&got, &want, "");
 }
 
+/// The time-domain ride: the same bits as natively (tests/simulate.rs checks
+/// the fixture there), through the page's binding too.
+#[wasm_bindgen_test]
+fn wasm_matches_the_native_simulate_fixture_bit_for_bit() {
+    use halfcar::simulate::{of_run, SimulationOutput, VehicleChoice};
+    let s = Config::from_json(include_str!("fixtures/ride_config.json")).unwrap().to_spec().unwrap();
+    let choice = VehicleChoice::Sample(3);
+    let sim_spec = of_run(&s, choice, 8.0, 1e-3).unwrap();
+    let got = serde_json::to_value(SimulationOutput::new(&sim_spec, choice, &sim_spec.run().unwrap())).unwrap();
+    let want: serde_json::Value = serde_json::from_str(include_str!("fixtures/simulate_run.json")).unwrap();
+    assert_same(&got, &want, "");
+    let config = js_sys::JSON::parse(include_str!("fixtures/ride_config.json")).unwrap();
+    let js = halfcar::wasm::simulate_ride(config, 8.0, 1e-3, "3", 50).unwrap();
+    let doc = js_sys::Reflect::get(&js, &"doc".into()).unwrap();
+    let doc: serde_json::Value = serde_wasm_bindgen::from_value(doc).unwrap();
+    assert_same(&doc, &want, "");
+    let bad = halfcar::wasm::simulate_ride(js_sys::JSON::parse("{}").unwrap(), 8.0, 1e-3, "front", 50);
+    assert!(bad.is_err());
+}
+
 /// The page's sweep: runs at the speeds of `sweepSpeeds`, assembled by
 /// `sweepDocument`, equal the library's sweep; bad speeds throw naming `speeds`.
 #[wasm_bindgen_test]
