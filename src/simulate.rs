@@ -48,7 +48,7 @@ use crate::ride::Seat;
 use crate::road::{Band, RearInput, Road};
 use crate::spectral::{Method, Options, Response, ResponseAnalysis};
 use crate::stream::SampleStreams;
-use nalgebra::{DMatrix, Matrix4, SMatrix, SVector, Vector4};
+use nalgebra::{Matrix4, SMatrix, SVector, Vector4};
 use serde::Serialize;
 use std::f64::consts::PI;
 
@@ -412,7 +412,9 @@ impl Stepper {
         mf: &[Vector4<f64>; 2],
         dt: f64,
     ) -> Result<(SMatrix<f64, 8, 8>, SMatrix<f64, 8, 2>, SMatrix<f64, 8, 2>)> {
-        let mut big = DMatrix::<f64>::zeros(12, 12);
+        // Static, not dynamic: nalgebra multiplies dynamic matrices above 5 × 5 with
+        // matrixmultiply, whose runtime-chosen FMA kernels would break native = wasm.
+        let mut big = SMatrix::<f64, 12, 12>::zeros();
         for i in 0..4 {
             big[(i, 4 + i)] = dt;
             for j in 0..4 {

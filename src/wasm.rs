@@ -930,7 +930,7 @@ pub fn render_sweep_report(document: JsValue, generated: &str) -> Result<String,
 // ---- the time-domain ride (src/simulate.rs) ----
 
 /// A ride in the time domain, as `halfcar simulate` (same config, duration,
-/// step and vehicle give the same numbers): `{doc, dt, steps, road_front,
+/// step and vehicle give the same numbers): `{doc, dt, steps, l1, l2, speed, road_front,
 /// road_rear, traces: {KEY: Float64Array}, running: {KEY: {t, rms}}}` with
 /// `doc` the CLI's `--json` document, the traces per step and the running
 /// r.m.s. of each at `points` times (for the convergence plot). `vehicle`
@@ -956,6 +956,10 @@ pub fn simulate_ride(
     set(&o, "doc", &to_js(&SimulationOutput::new(&sim_spec, choice, &sim))?)?;
     set(&o, "dt", &sim.dt_s.into())?;
     set(&o, "steps", &(sim.steps as f64).into())?;
+    // For the drawing: the vehicle's geometry and the speed.
+    set(&o, "l1", &sim_spec.vehicle.get(Param::L1).into())?;
+    set(&o, "l2", &sim_spec.vehicle.get(Param::L2).into())?;
+    set(&o, "speed", &sim_spec.road.speed.into())?;
     set(&o, "road_front", &Float64Array::from(&sim.road[0][..]).into())?;
     set(&o, "road_rear", &Float64Array::from(&sim.road[1][..]).into())?;
     let traces = js_sys::Object::new();

@@ -12,6 +12,7 @@ import { createRunView } from './run-view.js';
 import { createStudyView } from './study.js';
 import { createSensitivityView } from './sensitivity.js';
 import { createSweepView } from './sweep.js';
+import { createRideView } from './ride.js';
 import { createTabs } from './tabs.js';
 import { wireImportExport } from './import-export.js';
 import { createNotices } from './notices.js';
@@ -40,6 +41,11 @@ const api = {
    * `halfcar sweep --config FILE --speeds LO:HI:N --json` prints.
    */
   sweep: (config, opts) => ready.then(() => app.sweep(config, opts || {})),
+  /**
+   * A ride in the time domain of `config` (or the form's), {duration (s), vehicle ("mean" or a sample index)};
+   * resolves to exactly what `halfcar simulate --config FILE --duration S --vehicle V --json` prints.
+   */
+  simulate: (config, opts) => ready.then(() => app.simulate(config, opts || {})),
   /** Interval bounds over mean ± k·σ; resolves to intervalBounds(config, k) (= `halfcar interval --json` result). */
   interval: (config, k) => ready.then(() => app.interval(config, k)),
   /** Cancel whatever runs. */
@@ -47,6 +53,8 @@ const api = {
   _test: {
     crashNextBatch: () => app.pool.crashNextBatch(),
     poolInfo: () => app.pool.info,
+    rideFrames: () => app.rideView.frameStats(),
+    ridePlay: (on) => app.rideView.setPlaying(on),
   },
 };
 window.halfcar = api;
@@ -142,6 +150,7 @@ async function boot() {
       studyView.showSettings(config);
       sensView.showSettings(config);
       sweepView.showSettings(config);
+      rideView.showSettings(config);
       // What a run of these inputs shows at its start, computed in a quiet moment.
       clearTimeout(prefetchTimer);
       prefetchTimer = setTimeout(() => runView.prefetch(config), 300);
@@ -200,8 +209,9 @@ async function boot() {
   wireColumnToggles(document.querySelector('.column-toggles'), () => [document.getElementById('summary-table'), document.getElementById('compare-table')]);
   watchOverflow(byId('summary-wrap'), byId('summary-scroll-hint'));
   const studyView = createStudyView({ bindings: wasm, pool, baseConfig, workers: workersFor });
-  const tabs = createTabs(['tab-calc', 'tab-study', 'tab-sens', 'tab-sweep']);
+  const tabs = createTabs(['tab-calc', 'tab-study', 'tab-sens', 'tab-sweep', 'tab-ride']);
   const sweepView = createSweepView({ bindings: wasm, pool, baseConfig, workers: workersFor, notice });
+  const rideView = createRideView({ bindings: wasm, baseConfig });
   const sensView = createSensitivityView({
     bindings: wasm,
     pool,
@@ -241,6 +251,8 @@ async function boot() {
     sensitivity: (config, { workers } = {}) => sensView.runSobol(configOr(config), { workers: workersFor(workers) }),
     interval: (config, k = 1) => sensView.interval(configOr(config), k),
     sweep: (config, { speeds, workers } = {}) => sweepView.run(configOr(config), { speeds, workers: workersFor(workers) }),
+    rideView,
+    simulate: (config, { duration, vehicle } = {}) => rideView.run(wasm.normalizeConfig(configOr(config)), { duration, vehicle }),
     cancel: () => {
       sensView.cancel('cancelled');
       pool.cancel('cancelled');

@@ -1,0 +1,114 @@
+// The time-domain ride (issue 19): window.halfcar.simulate gives exactly
+// `halfcar simulate --json` for the same config, duration and vehicle; the
+// Ride view runs it from its button, fills the r.m.s. table (ride against
+// spectral), draws the charts and animates the car; the animation's frames
+// are timed (dropped = an interval above 25 ms, 1.5 frames at 60 Hz); bad
+// input is refused at its field; and the view holds still under
+// prefers-reduced-motion.
+//
+//   make build && cargo build --release && node --test tests/e2e/simulate.test.mjs
+
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { execFileSync } from 'node:child_process';
+import { mkdtempSync, rmSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import { useServerAndBrowser, openPage, ensureCli, artifact, smallConfig } from './helpers.mjs';
+
+let server;
+let browser;
+
+useServerAndBrowser((s, b) => {
+  server = s;
+  browser = b;
+});
+
+const rideConfig = () => ({ ...smallConfig({ samples: 40, seed: 19 }), road: { class: 'C', rear_input: 'delayed', speed: 20 }, seat: { x: 0.3 } });
+
+function cliSimulate(config, args) {
+  const dir = mkdtempSync(join(tmpdir(), 'halfcar-sim-'));
+  const file = join(dir, 'config.json');
+  writeFileSync(file, JSON.stringify(config));
+  try {
+    return JSON.parse(execFileSync(ensureCli(), ['simulate', '--config', file, ...args, '--json'], { encoding: 'utf8' }));
+  } finally {
+    rmSync(dir, { recursive: true, force: true });
+  }
+}
+
+test('window.halfcar.simulate is `halfcar simulate --json` bit for bit (mean vehicle and a sample)', async () => {
+  const { page, errors } = await openPage(browser.context, server.url);
+  const cfg = rideConfig();
+  for (const vehicle of ['mean', '7']) {
+    const want = cliSimulate(cfg, ['--duration', '20', '--vehicle', vehicle]);
+    const got = await page.evaluate(([c, v]) => window.halfcar.simulate(c, { duration: 20, vehicle: v }), [cfg, vehicle]);
+    assert.deepStrictEqual(got, want, `vehicle ${vehicle}`);
+  }
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test('the Ride view: Run fills the table and charts, the car moves at 60 frames/s, Pause holds it', async () => {
+  const { page, errors } = await openPage(browser.context, server.url);
+  await page.evaluate((c) => window.halfcar.run(c, { workers: 1 }), rideConfig());
+  await page.click('#tab-ride');
+  await page.fill('#ride-duration', '60');
+  const t0 = Date.now();
+  await page.click('#ride-run');
+  await page.waitForSelector('#ride-rms-table');
+  const elapsed = Date.now() - t0;
+  const rows = await page.$$eval('#ride-rms-table tbody tr', (trs) => trs.map((tr) => [...tr.querySelectorAll('th,td')].map((c) => c.textContent)));
+  assert.equal(rows.length, 10);
+  for (const r of rows) {
+    const ratio = Number(r[3]);
+    assert.ok(Math.abs(ratio - 1) < 0.01, `${r[0]}: ratio ${ratio}`);
+  }
+  assert.equal(await page.locator('#ride-plots .plot-card').count(), 5);
+  // Let it play two seconds, then read the frame intervals.
+  await page.waitForTimeout(2000);
+  const stats = await page.evaluate(() => window.halfcar._test.rideFrames());
+  assert.ok(stats.frames >= 60, `${stats.frames} frames in 2 s`);
+  const share = stats.dropped / stats.frames;
+  console.log(`ride animation: ${stats.frames} frames, ${stats.dropped} over 25 ms (${(100 * share).toFixed(1)} %); run ${elapsed} ms (click to table)`);
+  assert.ok(share < 0.05, `${stats.dropped} of ${stats.frames} frames dropped`);
+  await page.click('#ride-play');
+  assert.equal(await page.getAttribute('#ride-play', 'aria-pressed'), 'false');
+  const before = await page.evaluate(() => document.getElementById('ride-canvas').toDataURL());
+  await page.waitForTimeout(300);
+  assert.equal(await page.evaluate(() => document.getElementById('ride-canvas').toDataURL()), before, 'paused: the picture holds');
+  await page.click('#ride-step');
+  assert.notEqual(await page.evaluate(() => document.getElementById('ride-canvas').toDataURL()), before, 'Step moves it on');
+  await page.screenshot({ path: artifact('ride-view.png'), fullPage: false });
+
+  // Bad input: at its field, nothing else lost.
+  await page.fill('#ride-duration', '2');
+  await page.click('#ride-run');
+  await page.waitForSelector('#ride-err:not([hidden])');
+  assert.match(await page.textContent('#ride-err'), /duration/);
+  assert.equal(await page.locator('#ride-rms-table').count(), 1, 'the last ride stays shown');
+  await page.fill('#ride-duration', '20');
+  await page.fill('#ride-vehicle', 'front');
+  await page.click('#ride-run');
+  assert.match(await page.textContent('#ride-err'), /vehicle/);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test('under prefers-reduced-motion the ride does not start by itself', async () => {
+  const page = await browser.context.newPage();
+  const errors = [];
+  page.on('pageerror', (e) => errors.push(`pageerror: ${e.message}`));
+  await page.emulateMedia({ reducedMotion: 'reduce' });
+  await page.goto(server.url);
+  await page.waitForFunction(() => window.halfcar && window.halfcar.ready);
+  await page.evaluate(() => window.halfcar.ready);
+  await page.click('#tab-ride');
+  await page.fill('#ride-duration', '10');
+  await page.click('#ride-run');
+  await page.waitForSelector('#ride-rms-table');
+  assert.equal(await page.getAttribute('#ride-play', 'aria-pressed'), 'false');
+  assert.match(await page.textContent('#ride-caption'), /reduced motion/);
+  assert.deepEqual(errors, []);
+  await page.close();
+});

@@ -1,0 +1,292 @@
+// The "Ride" view: one road realisation and the half car driving over it
+// (simulateRide: the same numbers as `halfcar simulate`), drawn to scale in
+// a side view with the vertical displacements enlarged, the traces against
+// time, and the running r.m.s. converging to the spectral value. Every
+// number is the core's; this file maps them to pixels and runs the clock.
+
+import uPlot from '../vendor/uplot/uPlot.esm.js';
+import { h, byId, replace, download, rich } from './dom.js';
+import { sig, settingsText, message as messageOf } from './format.js';
+import { OKABE_ITO } from './plots.js';
+import { parseNumber } from './state.js';
+
+/** The time step asked of the core, s (it uses duration/N, N a power of two, at or below it). */
+const DT_S = 1e-3;
+/** Points of each running r.m.s. curve. */
+const RUNNING_POINTS = 400;
+/** The traces plotted, by chart: [title, unit, [[key, label, colour]]]. */
+const CHARTS = [
+  ['Body and wheels', 'm', [['body', 'body x_s', OKABE_ITO.blue], ['front_wheel', 'front wheel x_u1', OKABE_ITO.orange], ['rear_wheel', 'rear wheel x_u2', OKABE_ITO.green]]],
+  ['Seat acceleration', 'm/s²', [['seat_accel', 'seat ẍ_s + x·θ̈', OKABE_ITO.vermillion]]],
+];
+/** Outputs whose running r.m.s. is drawn against its spectral value. */
+const RUNNING = [['seat_accel', 'seat acceleration', 'm/s²'], ['front_suspension', 'front suspension deflection', 'm'], ['rear_tyre', 'rear tyre deflection', 'm']];
+/** The table's rows: the outputs `halfcar simulate` reports, in its order. */
+const TABLE = [['seat_accel', 'seat acceleration'], ['pitch_accel', 'pitch acceleration'], ['front_suspension', 'front suspension deflection'],
+  ['rear_suspension', 'rear suspension deflection'], ['front_tyre', 'front tyre deflection'], ['rear_tyre', 'rear tyre deflection'],
+  ['body', 'body bounce'], ['pitch', 'pitch'], ['front_wheel', 'front wheel'], ['rear_wheel', 'rear wheel']];
+
+/** The config's road in words: "ISO 8608 class C at 20 m/s, rear wheel on the front's track". */
+function roadWords(cfg) {
+  const road = cfg.road.class ? `ISO 8608 class ${cfg.road.class}` : `A_b = ${cfg.road.a_b} m`;
+  const rear = cfg.road.rear_input === 'delayed' ? 'rear wheel on the front\'s track' : 'independent wheel inputs';
+  return `${road} at ${cfg.road.speed} m/s, ${rear}`;
+}
+
+/** A time chart of `series` ([[label, colour, values]]) against `t` (s). */
+function timeChart(container, title, unit, t, series) {
+  const el = h('div', { class: 'plot-card', role: 'img', 'aria-label': `${title} against time` }, h('h3', {}, title));
+  container.append(el);
+  const width = Math.max(300, Math.floor(container.clientWidth / 2) - 24 || 480);
+  return new uPlot({
+    width,
+    height: 240,
+    legend: { show: true, live: false },
+    cursor: { drag: { x: true, y: false } },
+    scales: { x: { time: false } },
+    series: [{ label: 't (s)' }, ...series.map(([label, stroke, dash]) => ({ label, stroke, width: 1.5, dash, points: { show: false } }))],
+    axes: [{ label: 't (s)' }, { label: unit, size: 70, values: (u, v) => v.map((x) => sig(x, 3)) }],
+  }, [t, ...series.map((s) => s[2])], el);
+}
+
+/**
+ * @param o.bindings    wasm bindings (simulateRide)
+ * @param o.baseConfig  () => the Calculator's valid config, or null
+ */
+export function createRideView({ bindings, baseConfig }) {
+  const canvas = byId('ride-canvas');
+  const ctx = canvas.getContext('2d');
+  const playBtn = byId('ride-play');
+  const stepBtn = byId('ride-step');
+  const csvBtn = byId('ride-csv');
+  const status = byId('ride-status');
+  const errEl = byId('ride-err');
+  const reduced = typeof matchMedia === 'function' && matchMedia('(prefers-reduced-motion: reduce)').matches;
+  let ride = null; // {r: simulateRide result, cfg}
+  let charts = [];
+  let clock = 0; // simulated time shown, s
+  let playing = false;
+  let lastFrame = null;
+  let frames = []; // intervals between animation frames while playing, ms
+
+  function showSettings(cfg) {
+    replace(byId('ride-settings'), rich(cfg ? `${settingsText(cfg)}; ${roadWords(cfg)}` : 'the inputs are not valid yet'));
+  }
+
+  function fail(text) {
+    errEl.textContent = text;
+    errEl.hidden = false;
+  }
+
+  /** Run the ride of `cfg`; resolves to the document `halfcar simulate --json` prints. */
+  function run(cfg, { duration, vehicle } = {}) {
+    errEl.hidden = true;
+    const d = duration ?? parseNumber(byId('ride-duration').value);
+    const v = String(vehicle ?? (byId('ride-vehicle').value.trim() || 'mean'));
+    if (!cfg) {
+      fail('The Calculator\'s inputs are not valid: mend them there first.');
+      return Promise.reject(new Error('invalid inputs'));
+    }
+    if (!Number.isFinite(d)) {
+      fail('Duration: type a number of seconds, e.g. 60.');
+      return Promise.reject(new Error('bad duration'));
+    }
+    status.textContent = 'Simulating…';
+    let r;
+    try {
+      r = bindings.simulateRide(cfg, d, DT_S, v, RUNNING_POINTS);
+    } catch (e) {
+      const text = messageOf(e);
+      fail(text);
+      status.textContent = 'Not run.';
+      return Promise.reject(e);
+    }
+    ride = { r, cfg };
+    clock = 0;
+    showTable(r);
+    showCharts(r);
+    [playBtn, stepBtn, csvBtn].forEach((b) => { b.disabled = false; });
+    status.textContent = `${sig(r.doc.duration, 4)} s in ${r.steps} steps of ${sig(r.dt * 1000, 4)} ms, road seed ${r.doc.seed}, vehicle ${r.doc.vehicle}.`;
+    byId('ride-caption').textContent = `Side view to scale along the road; vertical displacements ×${exaggeration()}. `
+      + `Wheelbase ${sig(r.l1 + r.l2, 3)} m, CG ${sig(r.l1, 3)} m behind the front axle; the road moves past at ${sig(r.speed, 4)} m/s`
+      + `${playing || !reduced ? '' : ' (paused: your system asks for reduced motion; Play starts it)'}.`;
+    draw();
+    if (!reduced) setPlaying(true);
+    return Promise.resolve(r.doc);
+  }
+
+  function showTable(r) {
+    const rows = TABLE.map(([key, label]) => {
+      const o = r.doc.outputs[key];
+      return h('tr', {},
+        h('th', { scope: 'row' }, label),
+        h('td', {}, sig(o.rms, 4)),
+        h('td', {}, sig(o.spectral_rms, 4)),
+        h('td', {}, sig(o.rms / o.spectral_rms, 4)),
+        h('td', {}, o.unit));
+    });
+    replace(byId('ride-table'), h('table', { id: 'ride-rms-table', class: 'data-table' },
+      h('caption', {}, `r.m.s. over the ride and the spectral value of the same vehicle (exact method, band ${sig(r.doc.band_hz[0], 3)}–${sig(r.doc.band_hz[1], 3)} Hz)`),
+      h('thead', {}, h('tr', {}, ['output', 'ride r.m.s.', 'spectral r.m.s.', 'ratio', 'unit'].map((c) => h('th', { scope: 'col' }, c)))),
+      h('tbody', {}, rows)));
+  }
+
+  function showCharts(r) {
+    charts.forEach((c) => c.destroy());
+    const container = byId('ride-plots');
+    replace(container);
+    const n = r.steps;
+    const t = new Float64Array(n);
+    for (let i = 0; i < n; i += 1) t[i] = i * r.dt;
+    charts = CHARTS.map(([title, unit, keys]) => timeChart(container, title, unit, t,
+      keys.map(([key, label, colour]) => [label, colour, r.traces[key]])));
+    for (const [key, label, unit] of RUNNING) {
+      const run = r.running[key];
+      const spectral = new Float64Array(run.t.length).fill(r.doc.outputs[key].spectral_rms);
+      charts.push(timeChart(container, `Running r.m.s.: ${label}`, unit, run.t,
+        [['over the ride so far', OKABE_ITO.blue, run.rms], ['spectral value', OKABE_ITO.black, spectral, [6, 4]]]));
+    }
+  }
+
+  const exaggeration = () => Number(byId('ride-exag').value) || 10;
+
+  /** The side view at the current clock: the road under and around the car, the car on it. */
+  function draw() {
+    const W = canvas.width;
+    const H = canvas.height;
+    ctx.clearRect(0, 0, W, H);
+    if (!ride) return;
+    const { r } = ride;
+    const L = r.l1 + r.l2;
+    const ppm = (W * 0.45) / L; // pixels per metre along the road
+    const k = exaggeration() * ppm; // pixels per metre of displacement
+    const xFront = W * 0.68;
+    const xRear = xFront - L * ppm;
+    const ground = H * 0.78;
+    const n = Math.floor(clock / r.dt) % r.steps;
+    const step = r.speed * r.dt; // metres of road per sample
+    const roadAt = (track, metresAhead) => {
+      // The front wheel is at road sample n; a point d metres ahead reaches it d/v later.
+      const i = Math.round(n + metresAhead / step);
+      return track[((i % r.steps) + r.steps) % r.steps];
+    };
+    // The road: the front wheel's track (the rear's too when delayed), the rear's own dashed.
+    const delayed = ride.cfg.road.rear_input === 'delayed';
+    const tracks = delayed ? [[r.road_front, OKABE_ITO.black, []]] : [[r.road_front, OKABE_ITO.black, []], [r.road_rear, '#888', [5, 4]]];
+    for (const [track, colour, dash] of tracks) {
+      ctx.beginPath();
+      ctx.setLineDash(dash);
+      ctx.strokeStyle = colour;
+      ctx.lineWidth = 2;
+      for (let x = 0; x <= W; x += 2) {
+        const y = ground - k * (track === r.road_rear ? roadAt(track, (x - xRear) / ppm) : roadAt(track, (x - xFront) / ppm));
+        if (x === 0) ctx.moveTo(x, y); else ctx.lineTo(x, y);
+      }
+      ctx.stroke();
+    }
+    ctx.setLineDash([]);
+    const tr = r.traces;
+    const wheelR = 0.32 * ppm;
+    const wheelY = (xu) => ground - wheelR - k * xu;
+    const yf = wheelY(tr.front_wheel[n]);
+    const yr = wheelY(tr.rear_wheel[n]);
+    // Body: x_s at the CG, pitch θ (nose up positive): the ends at x_s + l1θ (front), x_s − l2θ (rear).
+    const bodyY = ground - 1.25 * ppm;
+    const xs = tr.body[n];
+    const th = tr.pitch[n];
+    const yBodyF = bodyY - k * (xs + r.l1 * th);
+    const yBodyR = bodyY - k * (xs - r.l2 * th);
+    ctx.lineCap = 'round';
+    // Suspension springs (zigzag) and dampers between the body's ends and the wheels.
+    for (const [x, yTop, yBottom] of [[xFront, yBodyF, yf], [xRear, yBodyR, yr]]) {
+      ctx.strokeStyle = '#555';
+      ctx.lineWidth = 2;
+      ctx.beginPath();
+      const zig = 8;
+      for (let i = 0; i <= zig; i += 1) {
+        const y = yTop + ((yBottom - yTop) * i) / zig;
+        const dx = i === 0 || i === zig ? 0 : (i % 2 ? 8 : -8);
+        if (i === 0) ctx.moveTo(x - 14 + dx, y); else ctx.lineTo(x - 14 + dx, y);
+      }
+      ctx.stroke();
+      ctx.fillStyle = '#999';
+      const mid = (yTop + yBottom) / 2;
+      ctx.fillRect(x + 8, Math.min(yTop, mid) , 8, Math.abs(mid - yTop));
+      ctx.fillRect(x + 6, mid, 12, Math.max(2, Math.abs(yBottom - mid) - 4));
+    }
+    // Wheels.
+    for (const [x, y] of [[xFront, yf], [xRear, yr]]) {
+      ctx.beginPath();
+      ctx.fillStyle = '#333';
+      ctx.arc(x, y, wheelR, 0, 2 * Math.PI);
+      ctx.fill();
+    }
+    // Body.
+    ctx.strokeStyle = OKABE_ITO.blue;
+    ctx.lineWidth = 14;
+    ctx.beginPath();
+    ctx.moveTo(xRear - 0.3 * ppm, yBodyR - (yBodyF - yBodyR) * (0.3 / L));
+    ctx.lineTo(xFront + 0.3 * ppm, yBodyF + (yBodyF - yBodyR) * (0.3 / L));
+    ctx.stroke();
+    // Seat marker at x (positive forward of the CG).
+    const xCg = xFront - r.l1 * ppm;
+    const xSeat = xCg + (ride.cfg.seat ? ride.cfg.seat.x : 0) * ppm;
+    const ySeat = yBodyR + (yBodyF - yBodyR) * ((xSeat - xRear) / (xFront - xRear));
+    ctx.fillStyle = OKABE_ITO.vermillion;
+    ctx.beginPath();
+    ctx.arc(xSeat, ySeat - 12, 6, 0, 2 * Math.PI);
+    ctx.fill();
+    ctx.fillStyle = '#222';
+    ctx.font = '15px system-ui, sans-serif';
+    ctx.fillText(`t = ${clock.toFixed(2)} s   seat ${sig(tr.seat_accel[n], 3)} m/s²`, 12, 22);
+  }
+
+  function frame(now) {
+    if (!playing) return;
+    if (lastFrame !== null) {
+      const dtMs = now - lastFrame;
+      frames.push(dtMs);
+      if (frames.length > 2000) frames = frames.slice(-1000);
+      clock = (clock + (dtMs / 1000) * Number(byId('ride-slow').value)) % (ride.r.steps * ride.r.dt);
+    }
+    lastFrame = now;
+    draw();
+    requestAnimationFrame(frame);
+  }
+
+  function setPlaying(on) {
+    playing = Boolean(on && ride);
+    playBtn.textContent = playing ? 'Pause' : 'Play';
+    playBtn.setAttribute('aria-pressed', String(playing));
+    lastFrame = null;
+    if (playing) requestAnimationFrame(frame);
+  }
+
+  byId('ride-run').addEventListener('click', () => run(baseConfig()).catch(() => { /* shown beside the inputs */ }));
+  playBtn.addEventListener('click', () => setPlaying(!playing));
+  stepBtn.addEventListener('click', () => {
+    setPlaying(false);
+    clock += 0.1;
+    draw();
+  });
+  byId('ride-exag').addEventListener('change', draw);
+  csvBtn.addEventListener('click', () => {
+    if (!ride) return;
+    const { r } = ride;
+    const keys = Object.keys(r.traces);
+    const lines = [['t_s', 'road_front_m', 'road_rear_m', ...keys].join(',')];
+    for (let i = 0; i < r.steps; i += 1) {
+      lines.push([i * r.dt, r.road_front[i], r.road_rear[i], ...keys.map((key) => r.traces[key][i])].join(','));
+    }
+    download('halfcar-ride.csv', lines.join('\n'), 'text/csv');
+  });
+
+  return {
+    showSettings,
+    run,
+    /** Intervals between the frames drawn while playing (ms), and how many exceeded 1.5 frames of 60 Hz. */
+    frameStats: () => ({ frames: frames.length, dropped: frames.filter((f) => f > 25).length, intervals: frames.slice() }),
+    setPlaying,
+    get playing() { return playing; },
+  };
+}
