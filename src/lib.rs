@@ -16,6 +16,7 @@
 
 pub mod config;
 pub mod error;
+pub mod inputs;
 pub mod modal;
 pub mod model;
 pub mod montecarlo;
@@ -25,6 +26,7 @@ pub mod params;
 pub mod report;
 pub mod ride;
 pub mod road;
+pub mod sampling;
 pub mod sensitivity;
 pub mod spectral;
 pub mod stats;

@@ -11,9 +11,11 @@
 //! transcendental functions come from the `libm` crate).
 
 use crate::error::{Error, Num, Result};
+use crate::inputs::{Copula, Correlation, Marginal, Wheelbase};
 use crate::params::{Param, ParamValues, N_PARAMS};
 use crate::ride::{road_words, Comfort, Seat};
 use crate::road::{Band, Road};
+use crate::sampling::{Design, Scheme};
 use crate::spectral::Options;
 use crate::spectral::{Method, Response, ResponseAnalysis, N_RESPONSES};
 use crate::stats::{histogram, Histogram, Moments, Summary};
@@ -36,15 +38,7 @@ pub const KEEP_CAP: usize = 200_000;
 /// Redraws allowed for one parameter of one sample before giving up.
 const MAX_REDRAWS: u32 = 10_000;
 
-/// Distribution of a random parameter.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "lowercase")]
-pub enum Distribution {
-    /// Normal with the given mean and σ = CoV·mean, truncated to > 0 by
-    /// redrawing (the paper's reading; it states only mean and σ).
-    #[default]
-    Normal,
-}
+pub use crate::inputs::Distribution;
 
 /// Mean, coefficient of variation and distribution of one parameter.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -57,22 +51,65 @@ pub struct ParamSpec {
     pub distribution: Distribution,
 }
 
-/// The uncertain vehicle: a validated [`ParamSpec`] for each parameter.
+/// The uncertain vehicle: a validated [`ParamSpec`] for each parameter, the
+/// Gaussian copula of their correlations and the wheelbase constraint.
+///
+/// How sample i is drawn (every path a pure function of the seed, i and N):
+/// - **the paper's draw** (random sampling, every parameter `normal` or
+///   `fixed`, no correlation; the wheelbase either way): the numbers of the
+///   releases before these input models, bit for bit. Parameter k takes the
+///   k-th polar-method normal of sample i's stream, x = μ + σz, redrawn
+///   (from the next normal) while x ≤ 0.
+/// - **every other random-sampling run** (another family, or a correlation):
+///   the twelve z_k are the first twelve polar-method normals of the stream
+///   (the paper's draw's, without redraws, so runs that differ only in a
+///   family or a correlation share their random numbers), z' = L z, and
+///   x_k = F_k⁻¹(Φ(z'_k)) ([`Marginal::from_normal`]). A normal marginal
+///   there is its truncated normal's exact inverse (the distribution the
+///   redraw samples), which equals μ + σz' bit for bit wherever the mass cut
+///   off is below the doubles' resolution; no redraws are counted.
+/// - **LHS and Sobol'** ([`crate::sampling::Design`]): the design's point
+///   u ∈ (0, 1)¹² (coordinate k for parameter k); without a correlation
+///   x_k = F_k⁻¹(u_k), with one z = Φ⁻¹(u), z' = L z, x_k = F_k⁻¹(Φ(z'_k)).
+///
+/// With `geometry.wheelbase = "fixed"`, l2 = L − l1 replaces the drawn l2
+/// (whose CoV is 0), L = mean(l1) + mean(l2).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Uncertainty {
     specs: [ParamSpec; N_PARAMS],
     mean: ParamValues,
+    marginals: [Marginal; N_PARAMS],
+    correlation: Vec<Correlation>,
+    copula: Option<Copula>,
+    wheelbase: Wheelbase,
+    /// Whether the paper's draw (the first path above) applies to random sampling.
+    paper_draw: bool,
 }
 
 impl Uncertainty {
     /// Validate: each mean finite, > 0 and within the parameter's accepted
-    /// range; each CoV finite and in [0, 1). The first of [`Uncertainty::errors`].
+    /// range; each CoV finite, in [0, 1) and one its family can take. The
+    /// first of [`Uncertainty::errors`]. No correlation, free wheelbase.
     pub fn new(specs: [ParamSpec; N_PARAMS]) -> Result<Self> {
-        if let Some(e) = Self::errors(&specs).into_iter().next() {
+        Self::with_model(specs, &[], Wheelbase::Free)
+    }
+
+    /// [`Uncertainty::new`] with correlated inputs and a wheelbase
+    /// constraint: the first of [`Uncertainty::model_errors`].
+    pub fn with_model(specs: [ParamSpec; N_PARAMS], correlation: &[Correlation], wheelbase: Wheelbase) -> Result<Self> {
+        if let Some(e) = Self::model_errors(&specs, correlation, wheelbase).into_iter().next() {
             return Err(e);
         }
         let mean = ParamValues::new(specs.map(|s| s.mean))?;
-        Ok(Uncertainty { specs, mean })
+        let mut marginals = [Marginal::Fixed { x: 0.0 }; N_PARAMS];
+        for p in Param::ALL {
+            let s = specs[p.index()];
+            marginals[p.index()] = Marginal::new(p, s.distribution, s.mean, s.cov)?;
+        }
+        let copula = Copula::new(correlation)?;
+        let paper_draw = copula.is_none()
+            && specs.iter().all(|s| matches!(s.distribution, Distribution::Normal | Distribution::Fixed));
+        Ok(Uncertainty { specs, mean, marginals, correlation: correlation.to_vec(), copula, wheelbase, paper_draw })
     }
 
     /// Every rule the specs break, in [`Param::ALL`] order, at most one error
@@ -83,6 +120,7 @@ impl Uncertainty {
             let s = specs[p.index()];
             let info = p.info();
             let field = format!("parameters.{}.mean", info.key);
+            let mut mean_ok = false;
             if !(s.mean.is_finite() && s.mean > 0.0) {
                 errors.push(Error::invalid(field, Num(s.mean), "must be finite and > 0"));
             } else if s.mean < info.min || s.mean > info.max {
@@ -91,11 +129,62 @@ impl Uncertainty {
                     Num(s.mean),
                     format!("must lie within [{:e}, {:e}] {} (supported range)", info.min, info.max, info.unit),
                 ));
+            } else {
+                mean_ok = true;
             }
             if !(s.cov.is_finite() && (0.0..1.0).contains(&s.cov)) {
                 errors.push(Error::invalid(format!("parameters.{}.cov", info.key), Num(s.cov), "must be in [0, 1)"));
+            } else if mean_ok {
+                if let Err(e) = Marginal::new(p, s.distribution, s.mean, s.cov) {
+                    errors.push(e);
+                }
             }
         }
+        errors
+    }
+
+    /// [`Uncertainty::errors`], then the wheelbase's (`parameters.l2.cov`
+    /// must be 0 when it is fixed; a bounded l1 must stay below L) and the
+    /// correlation's ([`Copula::errors`]).
+    pub fn model_errors(
+        specs: &[ParamSpec; N_PARAMS],
+        correlation: &[Correlation],
+        wheelbase: Wheelbase,
+    ) -> Vec<Error> {
+        let mut errors = Self::errors(specs);
+        if wheelbase == Wheelbase::Fixed {
+            let (l1, l2) = (specs[Param::L1.index()], specs[Param::L2.index()]);
+            let field_l2 = "parameters.l2.cov";
+            if l2.cov != 0.0 && !errors.iter().any(|e| e.field() == field_l2) {
+                errors.push(Error::invalid(
+                    field_l2,
+                    Num(l2.cov),
+                    "with geometry.wheelbase = \"fixed\", l2 = L − l1 is not drawn: its cov must be 0 (or left out)",
+                ));
+            }
+            let wheelbase_m = l1.mean + l2.mean;
+            if let Ok(m) = Marginal::new(Param::L1, l1.distribution, l1.mean, l1.cov) {
+                if m.upper_bound() >= wheelbase_m && !errors.iter().any(|e| e.field().starts_with("parameters.l")) {
+                    errors.push(Error::invalid(
+                        "parameters.l1.cov",
+                        Num(l1.cov),
+                        format!(
+                            "with geometry.wheelbase = \"fixed\", l1 reaches {} m ≥ L = {} m, where l2 = L − l1 ≤ 0",
+                            Num(m.upper_bound()),
+                            Num(wheelbase_m)
+                        ),
+                    ));
+                }
+            }
+            if correlation.iter().any(|c| c.a == Param::L2 || c.b == Param::L2) {
+                errors.push(Error::invalid(
+                    "correlation",
+                    "l2",
+                    "with geometry.wheelbase = \"fixed\", l2 = L − l1 is not drawn: it takes no correlation",
+                ));
+            }
+        }
+        errors.extend(Copula::errors(correlation));
         errors
     }
 
@@ -114,13 +203,39 @@ impl Uncertainty {
         &self.specs
     }
 
+    /// The marginal distribution of one parameter.
+    pub fn marginal(&self, p: Param) -> &Marginal {
+        &self.marginals[p.index()]
+    }
+
+    /// The correlation pairs, as given.
+    pub fn correlation(&self) -> &[Correlation] {
+        &self.correlation
+    }
+
+    /// The wheelbase constraint.
+    pub fn wheelbase(&self) -> Wheelbase {
+        self.wheelbase
+    }
+
+    /// Whether every parameter is independent (no correlation, free wheelbase).
+    pub fn independent(&self) -> bool {
+        self.copula.is_none() && self.wheelbase == Wheelbase::Free
+    }
+
+    /// Whether every parameter is `normal` or `fixed`.
+    pub fn all_normal(&self) -> bool {
+        self.specs.iter().all(|s| matches!(s.distribution, Distribution::Normal | Distribution::Fixed))
+    }
+
     /// The mean vehicle.
     pub fn mean_vehicle(&self) -> ParamValues {
         self.mean
     }
 
-    /// Draw sample `index` of the run seeded `seed`: its parameters and the
-    /// number of redraws per parameter caused by truncation at zero.
+    /// Draw sample `index` of the run seeded `seed` with random sampling:
+    /// its parameters and the number of redraws per parameter caused by
+    /// truncation at zero (the paper's draw only).
     pub fn draw(&self, seed: u64, index: u64) -> Result<(ParamValues, [u32; N_PARAMS])> {
         self.draw_from(&SampleStreams::new(seed), index)
     }
@@ -132,24 +247,102 @@ impl Uncertainty {
         let mut normal = PolarNormal::new(&mut rng);
         let mut values = [0.0; N_PARAMS];
         let mut redraws = [0u32; N_PARAMS];
-        for p in Param::ALL {
-            let s = self.specs[p.index()];
-            let sigma = s.cov * s.mean;
-            let mut x = s.mean + sigma * normal.next();
-            while x <= 0.0 {
-                redraws[p.index()] += 1;
-                if redraws[p.index()] > MAX_REDRAWS {
-                    return Err(Error::invalid(
-                        format!("parameters.{}.cov", p.key()),
-                        Num(s.cov),
-                        "too large: positive values cannot be drawn",
-                    ));
+        if self.paper_draw {
+            for p in Param::ALL {
+                let s = self.specs[p.index()];
+                let sigma = s.cov * s.mean;
+                let mut x = s.mean + sigma * normal.next();
+                while x <= 0.0 {
+                    redraws[p.index()] += 1;
+                    if redraws[p.index()] > MAX_REDRAWS {
+                        return Err(Error::invalid(
+                            format!("parameters.{}.cov", p.key()),
+                            Num(s.cov),
+                            "too large: positive values cannot be drawn",
+                        ));
+                    }
+                    x = s.mean + sigma * normal.next();
                 }
-                x = s.mean + sigma * normal.next();
+                values[p.index()] = x;
             }
-            values[p.index()] = x;
+        } else {
+            let mut z: [f64; N_PARAMS] = std::array::from_fn(|_| normal.next());
+            if let Some(c) = &self.copula {
+                c.correlate(&mut z);
+            }
+            for (x, (m, z)) in values.iter_mut().zip(self.marginals.iter().zip(z)) {
+                *x = m.from_normal(z);
+            }
         }
-        Ok((ParamValues::new(values)?, redraws))
+        Ok((self.finish(values, index)?, redraws))
+    }
+
+    /// The vehicle at a design point u ∈ (0, 1)¹² (coordinate k for
+    /// parameter k in [`Param::ALL`] order): x_k = F_k⁻¹(u_k), or through
+    /// the copula z = Φ⁻¹(u), z' = L z, x_k = F_k⁻¹(Φ(z'_k)).
+    pub fn draw_point(&self, u: &[f64; N_PARAMS], index: u64) -> Result<ParamValues> {
+        let mut values = [0.0; N_PARAMS];
+        match &self.copula {
+            None => {
+                for (x, (m, &u)) in values.iter_mut().zip(self.marginals.iter().zip(u)) {
+                    *x = m.inverse_cdf(u);
+                }
+            }
+            Some(c) => {
+                let mut z = u.map(crate::inputs::normal::inverse);
+                c.correlate(&mut z);
+                for (x, (m, z)) in values.iter_mut().zip(self.marginals.iter().zip(z)) {
+                    *x = m.from_normal(z);
+                }
+            }
+        }
+        self.finish(values, index)
+    }
+
+    /// The wheelbase constraint, then the checks of [`ParamValues::new`].
+    fn finish(&self, mut values: [f64; N_PARAMS], index: u64) -> Result<ParamValues> {
+        if self.wheelbase == Wheelbase::Fixed {
+            let (l1, l2) = (Param::L1.index(), Param::L2.index());
+            let wheelbase_m = self.mean.get(Param::L1) + self.mean.get(Param::L2);
+            let rest = wheelbase_m - values[l1];
+            if !(rest > 0.0) {
+                return Err(Error::invalid(
+                    "geometry.wheelbase",
+                    "fixed",
+                    format!(
+                        "sample {index} draws l1 = {} m ≥ L = {} m, so l2 = L − l1 ≤ 0: reduce l1's cov or \
+                         bound it (uniform, triangular)",
+                        Num(values[l1]),
+                        Num(wheelbase_m)
+                    ),
+                ));
+            }
+            values[l2] = rest;
+        }
+        ParamValues::new(values)
+    }
+}
+
+/// Where a run's samples come from: the per-sample streams (random
+/// sampling) or an LHS / Sobol' design. Made once per batch.
+pub struct Sampler<'a> {
+    uncertainty: &'a Uncertainty,
+    streams: SampleStreams,
+    design: Option<Design>,
+}
+
+impl<'a> Sampler<'a> {
+    /// The sampler of a run of `samples` samples seeded `seed`.
+    pub fn new(uncertainty: &'a Uncertainty, scheme: Scheme, seed: u64, samples: u64) -> Self {
+        Sampler { uncertainty, streams: SampleStreams::new(seed), design: Design::new(scheme, seed, samples) }
+    }
+
+    /// Sample `index`: its parameters and its redraws per parameter.
+    pub fn draw(&self, index: u64) -> Result<(ParamValues, [u32; N_PARAMS])> {
+        match &self.design {
+            None => self.uncertainty.draw_from(&self.streams, index),
+            Some(d) => Ok((self.uncertainty.draw_point(&d.point(index), index)?, [0; N_PARAMS])),
+        }
     }
 }
 
@@ -202,6 +395,8 @@ pub struct RunSpec {
     pub samples: u64,
     /// Seed, 0 ≤ seed ≤ [`MAX_SEED`].
     pub seed: u64,
+    /// Sampling scheme (config key `sampling`): random, LHS or Sobol'.
+    pub sampling: Scheme,
 }
 
 /// The quantities a run outputs, each a block of consecutive columns.
@@ -401,6 +596,29 @@ impl RunSpec {
         (self.samples as usize).div_ceil(BATCH_SIZE)
     }
 
+    /// The source of this run's samples ([`Sampler`]).
+    pub fn sampler(&self) -> Sampler<'_> {
+        Sampler::new(&self.uncertainty, self.sampling, self.seed, self.samples)
+    }
+
+    /// Notes on this run's settings that its results should carry: a Sobol'
+    /// design whose N is not a power of two (its balance, and so its
+    /// convergence benefit, holds only at powers of two).
+    pub fn warnings(&self) -> Vec<String> {
+        let mut w = Vec::new();
+        if self.sampling == Scheme::Sobol && !self.samples.is_power_of_two() {
+            let lo = 1u64 << (63 - self.samples.leading_zeros());
+            w.push(format!(
+                "sampling = \"sobol\" with N = {} (not a power of two): the Sobol' points are balanced only at \
+                 powers of two; use N = {} or {}",
+                self.samples,
+                lo,
+                lo * 2
+            ));
+        }
+        w
+    }
+
     /// Compute batch `index` (samples `index·BATCH_SIZE …`).
     pub fn run_batch(&self, index: usize) -> Result<BatchResult> {
         if index >= self.n_batches() {
@@ -414,10 +632,10 @@ impl RunSpec {
         let mut redraws = [0u64; N_PARAMS];
         let mut fallbacks = 0;
         let mut coupled = 0;
-        let streams = SampleStreams::new(self.seed);
+        let sampler = self.sampler();
         for k in 0..count {
             let i = (start + k) as u64;
-            let (p, r) = self.uncertainty.draw_from(&streams, i)?;
+            let (p, r) = sampler.draw(i)?;
             for (t, x) in redraws.iter_mut().zip(r) {
                 *t += u64::from(x);
             }
@@ -813,6 +1031,7 @@ mod tests {
             method: Method::Modal,
             samples,
             seed: 7,
+            sampling: Scheme::Random,
         }
     }
 

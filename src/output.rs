@@ -16,7 +16,6 @@ use crate::road::Band;
 use crate::sensitivity::{FosmOutput, IntervalResult, OutputIndices, SobolResult};
 use crate::spectral::{response_psd, Method, Options, Response, ResponseAnalysis};
 use crate::stats::Summary;
-use crate::stream::SampleStreams;
 use crate::study::StudyRow;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -195,9 +194,9 @@ pub fn psd_band(spec: &RunSpec, points: usize, samples: usize) -> Result<PsdBand
     let mean = response_psd(&spec.uncertainty.mean_vehicle(), &spec.road, spec.method, &spec.seat, &omegas)?;
     let n = samples.min(spec.samples as usize);
     let mut per_sample = Vec::with_capacity(n);
-    let streams = SampleStreams::new(spec.seed);
+    let sampler = spec.sampler();
     for i in 0..n as u64 {
-        let (p, _) = spec.uncertainty.draw_from(&streams, i)?;
+        let (p, _) = sampler.draw(i)?;
         per_sample.push(response_psd(&p, &spec.road, spec.method, &spec.seat, &omegas)?);
     }
     let mut responses = BTreeMap::new();

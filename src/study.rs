@@ -84,6 +84,7 @@ pub fn row_spec(varied: Varied, band: Band, method: Method, samples: u64, seed: 
         method,
         samples,
         seed,
+        sampling: crate::sampling::Scheme::Random,
     })
 }
 

@@ -14,10 +14,12 @@
 //! that a typo is never ignored.
 
 use crate::error::{Error, Num, Result};
+use crate::inputs::{Correlation, Wheelbase};
 use crate::montecarlo::{Distribution, ParamSpec, RunSpec, Uncertainty, MAX_SAMPLES, MAX_SEED};
 use crate::params::Param;
 use crate::ride::Seat;
 use crate::road::{Band, RearInput, Road, RoadClass};
+use crate::sampling::Scheme;
 use crate::spectral::Method;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -62,6 +64,16 @@ pub struct RoadEntry {
     pub rear_input: Option<RearInput>,
 }
 
+/// Geometry entry (the input models' constraint on the axle distances).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GeometryEntry {
+    /// `free` (default: l1 and l2 drawn independently) or `fixed` (l1 + l2 =
+    /// mean(l1) + mean(l2); l2 = L − l1, its cov 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wheelbase: Option<Wheelbase>,
+}
+
 /// Seat entry.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -78,6 +90,16 @@ pub struct Config {
     /// Parameter means and CoVs (serialised in [`Param::ALL`] order, the map's order).
     #[serde(default)]
     pub parameters: ParamEntries,
+    /// Correlations of the parameters' underlying normals (Gaussian copula);
+    /// pairs not listed are 0. Echoed only when not empty.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub correlation: Vec<Correlation>,
+    /// The wheelbase constraint (echoed only when not `free`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub geometry: Option<GeometryEntry>,
+    /// Sampling scheme: `random` (default), `lhs` or `sobol` (echoed only when not `random`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sampling: Option<Scheme>,
     /// Road.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub road: Option<RoadEntry>,
@@ -144,7 +166,8 @@ impl Config {
                 distribution: e.distribution.unwrap_or_default(),
             }
         });
-        let mut errors = Uncertainty::errors(&specs);
+        let wheelbase = self.geometry.and_then(|g| g.wheelbase).unwrap_or_default();
+        let mut errors = Uncertainty::model_errors(&specs, &self.correlation, wheelbase);
         let r = self.road.unwrap_or_default();
         let d = Road::default();
         if let (Some(a_b), Some(class)) = (r.a_b, r.class) {
@@ -182,8 +205,10 @@ impl Config {
         }
         match (band, errors.is_empty()) {
             (Some(band), true) => {
-                let uncertainty = Uncertainty::new(specs).map_err(|e| vec![e])?;
-                Ok(RunSpec { uncertainty, road, seat, band, method: self.method.unwrap_or_default(), samples, seed })
+                let uncertainty = Uncertainty::with_model(specs, &self.correlation, wheelbase).map_err(|e| vec![e])?;
+                let sampling = self.sampling.unwrap_or_default();
+                let method = self.method.unwrap_or_default();
+                Ok(RunSpec { uncertainty, road, seat, band, method, samples, seed, sampling })
             }
             _ => Err(errors),
         }
@@ -198,8 +223,14 @@ impl Config {
                 (p, ParamEntry { mean: Some(s.mean), cov: Some(s.cov), distribution: Some(s.distribution) })
             })
             .collect();
+        let u = &spec.uncertainty;
         Config {
             parameters,
+            // The input models' keys are echoed only when not their defaults,
+            // so that the documents of runs without them are unchanged.
+            correlation: u.correlation().to_vec(),
+            geometry: (u.wheelbase() != Wheelbase::Free).then_some(GeometryEntry { wheelbase: Some(u.wheelbase()) }),
+            sampling: (spec.sampling != Scheme::Random).then_some(spec.sampling),
             road: Some(RoadEntry {
                 // A class is echoed as the class (the A_b it means is not a second input).
                 a_b: if spec.road.class.is_some() { None } else { Some(spec.road.a_b) },
@@ -231,9 +262,17 @@ fn require_objects(v: &serde_json::Value) -> Result<()> {
             need(&format!("parameters.{k}"), e)?;
         }
     }
-    for key in ["road", "seat"] {
+    for key in ["road", "seat", "geometry"] {
         if let Some(r) = v.get(key) {
             need(key, r)?;
+        }
+    }
+    if let Some(c) = v.get("correlation") {
+        let serde_json::Value::Array(pairs) = c else {
+            return Err(Error::parse("correlation", format!("expected a list of pairs, found {}", kind(c))));
+        };
+        for (i, e) in pairs.iter().enumerate() {
+            need(&format!("correlation[{i}]"), e)?;
         }
     }
     Ok(())
