@@ -25,6 +25,7 @@ pub mod params;
 pub mod report;
 pub mod ride;
 pub mod road;
+pub mod sampling;
 pub mod sensitivity;
 pub mod spectral;
 pub mod stats;
