@@ -605,18 +605,7 @@ impl RunSpec {
     /// design whose N is not a power of two (its balance, and so its
     /// convergence benefit, holds only at powers of two).
     pub fn warnings(&self) -> Vec<String> {
-        let mut w = Vec::new();
-        if self.sampling == Scheme::Sobol && !self.samples.is_power_of_two() {
-            let lo = 1u64 << (63 - self.samples.leading_zeros());
-            w.push(format!(
-                "sampling = \"sobol\" with N = {} (not a power of two): the Sobol' points are balanced only at \
-                 powers of two; use N = {} or {}",
-                self.samples,
-                lo,
-                lo * 2
-            ));
-        }
-        w
+        crate::sampling::warning(self.sampling, self.samples).into_iter().collect()
     }
 
     /// Compute batch `index` (samples `index·BATCH_SIZE …`).
