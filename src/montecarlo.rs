@@ -164,7 +164,13 @@ impl Uncertainty {
             }
             let wheelbase_m = l1.mean + l2.mean;
             if let Ok(m) = Marginal::new(Param::L1, l1.distribution, l1.mean, l1.cov) {
-                if m.upper_bound() >= wheelbase_m && !errors.iter().any(|e| e.field().starts_with("parameters.l")) {
+                // Only a bounded family can be checked here; an unbounded one
+                // reaching L stops the run at that sample ([`Uncertainty::finish`]).
+                let top = m.upper_bound();
+                if top.is_finite()
+                    && top >= wheelbase_m
+                    && !errors.iter().any(|e| e.field().starts_with("parameters.l"))
+                {
                     errors.push(Error::invalid(
                         "parameters.l1.cov",
                         Num(l1.cov),

@@ -31,12 +31,16 @@ pub struct RunOutput {
     /// Statistics.
     #[serde(flatten)]
     pub summary: RunSummary,
+    /// Notes on the run's settings ([`RunSpec::warnings`]: a Sobol' design
+    /// at N not a power of two); left out when there are none.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub warnings: Vec<String>,
 }
 
 impl RunOutput {
     /// Bundle a summary with its run's configuration.
     pub fn new(spec: &RunSpec, summary: RunSummary) -> Self {
-        RunOutput { version: crate::VERSION, config: Config::from_spec(spec), summary }
+        RunOutput { version: crate::VERSION, config: Config::from_spec(spec), summary, warnings: spec.warnings() }
     }
 }
 
@@ -595,6 +599,12 @@ impl RunOutput {
         let config =
             map.remove("config").ok_or_else(|| Error::parse(".", "a results document without its `config`"))?;
         let spec = Config::from_value(config).and_then(|c| c.to_spec()).map_err(|e| under("config", e))?;
+        // The warnings follow from the config: read back, they are made again.
+        if let Some(w) = map.remove("warnings") {
+            if !w.is_array() {
+                return Err(Error::parse("warnings", "expected a list of texts"));
+            }
+        }
         let summary: RunSummary = serde_path_to_error::deserialize(serde_json::Value::Object(map))
             .map_err(|e| Error::parse(e.path().to_string(), e.into_inner().to_string().replace('\n', " ")))?;
         check_summary(&spec, &summary)?;

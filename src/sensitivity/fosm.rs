@@ -25,6 +25,7 @@ pub struct FosmOutput {
 /// FOSM estimates of every output: derivatives by central differences with
 /// relative step h = 10⁻³ and Richardson extrapolation (h, h/2), error O(h⁴).
 pub fn fosm(spec: &RunSpec) -> Result<BTreeMap<String, FosmOutput>> {
+    super::accepts(spec, super::Analysis::Fosm)?;
     let keys: Vec<String> = outputs(spec.method).into_iter().map(|o| o.key).collect();
     let n_out = keys.len();
     let mu = spec.uncertainty.mean_vehicle();

@@ -22,6 +22,7 @@ pub struct IntervalBox {
 impl IntervalBox {
     /// `mean ± k·σ` for each parameter (σ = CoV·mean); every lower edge must stay > 0.
     pub fn from_sigma(spec: &RunSpec, k: f64) -> Result<Self> {
+        super::accepts(spec, super::Analysis::Interval)?;
         if !(k.is_finite() && (0.0..=10.0).contains(&k)) {
             return Err(Error::invalid("k", Num(k), "must be a number from 0 to 10"));
         }

@@ -51,6 +51,7 @@ pub struct SobolBatch {
 impl SobolPlan {
     /// Plan for the config's means and CoVs with `base` rows (N).
     pub fn new(spec: &RunSpec, base: u64) -> Result<Self> {
+        super::accepts(spec, super::Analysis::Sobol)?;
         if !(2..=SOBOL_MAX_BASE).contains(&base) {
             return Err(Error::invalid(
                 "samples",

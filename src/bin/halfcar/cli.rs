@@ -19,10 +19,14 @@ USAGE:
   halfcar run --config FILE [--threads N] [--json]
       Run a configuration (JSON, see README) and print one JSON object:
       {\"samples\", \"seed\", \"outputs\": {NAME: {\"mean\", \"std\", \"min\", \"max\", \"p05\", \"p50\", \"p95\", ...}}, ...}
+      Honours every input model: parameters.P.distribution, correlation,
+      geometry.wheelbase and sampling (random | lhs | sobol).
   halfcar paper [--samples N] [--seed S] [--threads N] [--method modal|exact]
                 [--band LO HI] [--json]
       Run the paper's study (Tables 2 and 3: n = 0, each parameter alone with
-      n = 0.1, all with n = 0.1) and print it beside the paper's values.
+      n = 0.1, all with n = 0.1) and print it beside the paper's values. It
+      takes no config: always the paper's inputs (independent truncated
+      normals, free wheelbase, random sampling).
   halfcar report --config FILE --out FILE.html [--threads N] [--study] [--interval K] [--sobol]
                  [--baseline RESULTS] [--speeds LO:HI:N] [--date TEXT]
       Run a configuration and write a self-contained HTML report (inline SVG,
@@ -35,10 +39,15 @@ USAGE:
   halfcar sensitivity --config FILE [--threads N] [--json]
       Sobol first-order and total indices of every output (Saltelli sampling,
       base size N = the config's samples, N·14 model runs) with bootstrap
-      95 % intervals, and the FOSM (perturbation) mean and std.
+      95 % intervals, and the FOSM (perturbation) mean and std. Honours
+      parameters.P.distribution; rejects correlation, geometry.wheelbase =
+      fixed (both need independent inputs) and sampling other than random
+      (the Saltelli design is its own).
   halfcar interval --config FILE [--k K] [--threads N] [--json]
       Bounds of every output over the box mean ± K·σ (default K = 1) by the
-      vertex method (all 4096 corners), checked by interior sampling.
+      vertex method (all 4096 corners), checked by interior sampling. The box
+      is mean ± K·σ whatever the distribution; rejects correlation,
+      geometry.wheelbase = fixed and sampling other than random.
   halfcar sweep --config FILE --speeds LO:HI:N [--threads N] [--json]
       The run repeated at N equally spaced speeds from LO to HI m/s (N from 2
       to 200), with the same seed, so the same vehicles at every speed: a table
