@@ -562,6 +562,15 @@ impl Accumulator {
     }
 }
 
+/// The density sketch of one parameter's marginal for the page's table:
+/// `{param, unit, distribution, x, pdf, mean, std}` ([`Config::marginal_sketch`]:
+/// only that parameter's entry must be valid).
+#[wasm_bindgen(js_name = marginalDensity)]
+pub fn marginal_density(config: JsValue, param: &str, points: usize) -> Result<JsValue, JsValue> {
+    let p = Param::from_key(param).ok_or_else(|| js_err(Error::invalid("param", param, "is not a parameter key")))?;
+    to_js(&parse_config(config).and_then(|c| c.marginal_sketch(p, points)).map_err(js_err)?)
+}
+
 /// Deterministic analysis of the config's mean vehicle: eq. (8) matrices,
 /// modes, damped modes, mean squares by both methods.
 #[wasm_bindgen(js_name = meanVehicle)]

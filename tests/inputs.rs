@@ -346,3 +346,24 @@ fn sensitivity_and_interval_state_what_they_refuse() {
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert!(v["warnings"][0].as_str().unwrap().contains("power of two"), "{out}");
 }
+
+/// Every family, the copula and the fixed wheelbase under each scheme give
+/// the fixtures' bits (tests/wasm.rs checks the wasm build against the same
+/// files). Regenerate, when a change to the draw is intended, with
+/// `for s in random lhs sobol; do cargo run --release -- run --config
+/// tests/fixtures/inputs_${s}_config.json > tests/fixtures/inputs_${s}_run.json; done`.
+#[test]
+fn input_models_match_their_fixtures() {
+    for (config, run) in [
+        (include_str!("fixtures/inputs_random_config.json"), include_str!("fixtures/inputs_random_run.json")),
+        (include_str!("fixtures/inputs_lhs_config.json"), include_str!("fixtures/inputs_lhs_run.json")),
+        (include_str!("fixtures/inputs_sobol_config.json"), include_str!("fixtures/inputs_sobol_run.json")),
+    ] {
+        let s = spec(config);
+        let out = halfcar::output::RunOutput::new(&s, s.run(3).unwrap().summary(s.seed));
+        let got = serde_json::to_value(&out).unwrap();
+        let mut want: serde_json::Value = serde_json::from_str(run).unwrap();
+        want["version"] = got["version"].clone();
+        common::assert_same(&got, &want, s.sampling.key());
+    }
+}

@@ -42,6 +42,41 @@ fn wasm_matches_the_native_ride_fixture_bit_for_bit() {
     assert_same(&got, &want, "");
 }
 
+/// The input models (every family, the copula, the fixed wheelbase) under
+/// each sampling scheme: the same bits as natively (tests/inputs.rs checks
+/// the fixtures there).
+#[wasm_bindgen_test]
+fn wasm_matches_the_input_model_fixtures_bit_for_bit() {
+    for (config, run) in [
+        (include_str!("fixtures/inputs_random_config.json"), include_str!("fixtures/inputs_random_run.json")),
+        (include_str!("fixtures/inputs_lhs_config.json"), include_str!("fixtures/inputs_lhs_run.json")),
+        (include_str!("fixtures/inputs_sobol_config.json"), include_str!("fixtures/inputs_sobol_run.json")),
+    ] {
+        let s = Config::from_json(config).unwrap().to_spec().unwrap();
+        let mut acc = Accumulator::new(&s);
+        for b in (0..s.n_batches()).rev() {
+            acc.add(s.run_batch(b).unwrap()).unwrap();
+        }
+        let got = serde_json::to_value(RunOutput::new(&s, acc.summary(s.seed))).unwrap();
+        let mut want: serde_json::Value = serde_json::from_str(run).unwrap();
+        want["version"] = got["version"].clone();
+        assert_same(&got, &want, s.sampling.key());
+    }
+}
+
+/// The density sketch binding: the core's sketch; a bad entry throws naming its field.
+#[wasm_bindgen_test]
+fn marginal_density_is_the_cores_sketch() {
+    let cfg = r#"{"parameters":{"ks1":{"cov":0.2,"distribution":"triangular"},"ms":{"mean":-1}}}"#;
+    let got = halfcar::wasm::marginal_density(js_sys::JSON::parse(cfg).unwrap(), "ks1", 30).unwrap();
+    let want = Config::from_json(cfg).unwrap().marginal_sketch(halfcar::params::Param::Ks1, 30).unwrap();
+    let got: serde_json::Value = serde_wasm_bindgen::from_value(got).unwrap();
+    assert_same(&got, &serde_json::to_value(&want).unwrap(), "sketch");
+    let e = halfcar::wasm::marginal_density(js_sys::JSON::parse(cfg).unwrap(), "ms", 30).unwrap_err();
+    let field = js_sys::Reflect::get(&e, &"field".into()).unwrap().as_string().unwrap();
+    assert_eq!(field, "parameters.ms.mean");
+}
+
 /// The page's sweep: runs at the speeds of `sweepSpeeds`, assembled by
 /// `sweepDocument`, equal the library's sweep; bad speeds throw naming `speeds`.
 #[wasm_bindgen_test]

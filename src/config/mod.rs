@@ -247,6 +247,29 @@ impl Config {
     }
 }
 
+impl Config {
+    /// The density sketch of parameter `p`'s marginal ([`crate::inputs::DensitySketch`],
+    /// `points` points) from its entry alone, so that a row of the page's
+    /// table is drawn while other fields are still being edited: its mean
+    /// and CoV must pass their rules (the first error, at its field).
+    pub fn marginal_sketch(&self, p: Param, points: usize) -> Result<crate::inputs::DensitySketch> {
+        let e = self.parameters.get(&p).copied().unwrap_or_default();
+        let spec = ParamSpec {
+            mean: e.mean.unwrap_or(p.info().table1),
+            cov: e.cov.unwrap_or(0.0),
+            distribution: e.distribution.unwrap_or_default(),
+        };
+        let mut specs =
+            Param::ALL.map(|q| ParamSpec { mean: q.info().table1, cov: 0.0, distribution: Distribution::Normal });
+        specs[p.index()] = spec;
+        if let Some(e) = Uncertainty::errors(&specs).into_iter().next() {
+            return Err(e);
+        }
+        let m = crate::inputs::Marginal::new(p, spec.distribution, spec.mean, spec.cov)?;
+        crate::inputs::DensitySketch::new(p, &m, spec.distribution, points)
+    }
+}
+
 fn require_objects(v: &serde_json::Value) -> Result<()> {
     let need = |field: &str, v: &serde_json::Value| {
         if v.is_object() {
@@ -370,6 +393,19 @@ mod tests {
         assert!(e.field().starts_with("parameters"), "{e}");
         let text = e.to_string();
         assert!(text.contains("unknown parameter `mz`") && text.contains("ms, Is, mu1"), "{text}");
+    }
+
+    /// A row's sketch needs only its own entry to be valid.
+    #[test]
+    fn a_sketch_reads_one_entry() {
+        let c = Config::from_json(r#"{"parameters":{"ms":{"mean":-1},"ks1":{"cov":0.2,"distribution":"triangular"}}}"#)
+            .unwrap();
+        let s = c.marginal_sketch(Param::Ks1, 40).unwrap();
+        assert_eq!((s.param, s.unit, s.x.len()), ("ks1", "N/m", 42));
+        assert!((s.std / (0.2 * 66824.4) - 1.0).abs() < 1e-14);
+        assert_eq!(c.marginal_sketch(Param::Ms, 40).unwrap_err().field(), "parameters.ms.mean");
+        let bad = Config::from_json(r#"{"parameters":{"l1":{"cov":0.9,"distribution":"uniform"}}}"#).unwrap();
+        assert_eq!(bad.marginal_sketch(Param::L1, 40).unwrap_err().field(), "parameters.l1.cov");
     }
 
     #[test]
