@@ -1,7 +1,8 @@
 //! Criterion benchmarks: one sample's work (modal analysis + all mean
 //! squares) by each method, with independent and with delayed rear input
 //! (`sample/<method>_delayed`, the wheelbase delay at the default 50 m/s),
-//! one batch, and the whole paper study.
+//! one batch, the draw of one sample by each sampling scheme through the
+//! input models (`sample/draw_<scheme>`), and the whole paper study.
 //! Run with `cargo bench` (or `make bench`).
 
 // criterion_group! and criterion_main! generate undocumented public functions.
@@ -42,6 +43,31 @@ mod native {
         c.bench_function("sample/draw", |b| b.iter(|| u.draw(black_box(1), black_box(12345)).unwrap()));
     }
 
+    /// One draw per sampling scheme through the input models (issue 18): all
+    /// twelve parameters random (CoV 0.1, normal), two correlated pairs, so
+    /// each scheme's path with Φ⁻¹, L z and the marginals; against
+    /// `sample/modal` the target is < 10 %.
+    fn input_draws(c: &mut Criterion) {
+        use halfcar::sampling::Scheme;
+        for scheme in Scheme::ALL {
+            let text = format!(
+                r#"{{"parameters":{{{}}},"correlation":[{{"a":"ks1","b":"ks2","rho":0.5}},{{"a":"ms","b":"Is","rho":0.3}}],
+                   "sampling":"{}","samples":100000,"seed":1}}"#,
+                halfcar::params::Param::ALL.map(|p| format!(r#""{}":{{"cov":0.1}}"#, p.key())).join(","),
+                scheme.key()
+            );
+            let spec = Config::from_json(&text).unwrap().to_spec().unwrap();
+            let sampler = spec.sampler();
+            let mut i = 0u64;
+            c.bench_function(&format!("sample/draw_{}", scheme.key()), |b| {
+                b.iter(|| {
+                    i = (i + 7919) % 100_000;
+                    sampler.draw(black_box(i)).unwrap()
+                })
+            });
+        }
+    }
+
     fn paper_study(c: &mut Criterion) {
         let mut g = c.benchmark_group("paper_study");
         g.sample_size(10);
@@ -53,5 +79,5 @@ mod native {
         g.finish();
     }
 
-    criterion_group!(benches, one_sample, paper_study);
+    criterion_group!(benches, one_sample, input_draws, paper_study);
 }

@@ -609,9 +609,18 @@ impl RunSpec {
 
     /// Notes on this run's settings that its results should carry: a Sobol'
     /// design whose N is not a power of two (its balance, and so its
-    /// convergence benefit, holds only at powers of two).
+    /// convergence benefit, holds only at powers of two); for LHS and Sobol',
+    /// that the standard errors are the independent-sample formulas.
     pub fn warnings(&self) -> Vec<String> {
-        crate::sampling::warning(self.sampling, self.samples).into_iter().collect()
+        let mut w: Vec<String> = crate::sampling::warning(self.sampling, self.samples).into_iter().collect();
+        if self.sampling != Scheme::Random {
+            w.push(format!(
+                "se_mean and se_std are the formulas for independent samples, not the error of this {} design \
+                 (usually much smaller: docs/validation.md, section 8); to measure it, repeat the run with other seeds",
+                if self.sampling == Scheme::Lhs { "Latin hypercube" } else { "Sobol'" }
+            ));
+        }
+        w
     }
 
     /// Compute batch `index` (samples `index·BATCH_SIZE …`).

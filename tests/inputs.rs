@@ -233,18 +233,19 @@ fn every_scheme_is_thread_independent_and_warns_as_documented() {
         ));
         let a = s.run(1).unwrap().summary(s.seed);
         assert_eq!(a, s.run(3).unwrap().summary(s.seed), "{scheme}");
-        assert_eq!(s.warnings().len(), usize::from(scheme == "sobol"), "{scheme}");
+        assert_eq!(s.warnings().len(), usize::from(scheme == "sobol") + usize::from(scheme != "random"), "{scheme}");
         let out = halfcar::output::RunOutput::new(&s, a);
         let v = serde_json::to_value(&out).unwrap();
         assert_eq!(v["config"]["sampling"].as_str(), (scheme != "random").then_some(scheme));
         assert_eq!(v["config"]["correlation"][0]["rho"], 0.5);
         assert_eq!(v["config"]["geometry"]["wheelbase"], "fixed");
-        assert_eq!(v["warnings"].is_array(), scheme == "sobol");
+        assert_eq!(v["warnings"].is_array(), scheme != "random");
         // The document reads back, warnings and all.
         let back = halfcar::output::RunOutput::from_document(v).unwrap();
         assert_eq!(back, out);
     }
-    assert!(spec(r#"{"sampling":"sobol","samples":1024}"#).warnings().is_empty());
+    let w = spec(r#"{"sampling":"sobol","samples":1024}"#).warnings();
+    assert!(w.len() == 1 && w[0].starts_with("se_mean and se_std are the formulas for independent samples"), "{w:?}");
 }
 
 /// Each new rule is refused naming its field.
