@@ -16,7 +16,6 @@ use crate::road::Band;
 use crate::sensitivity::{FosmOutput, IntervalResult, OutputIndices, SobolResult};
 use crate::spectral::{response_psd, Method, Options, Response, ResponseAnalysis};
 use crate::stats::Summary;
-use crate::stream::SampleStreams;
 use crate::study::StudyRow;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -32,12 +31,16 @@ pub struct RunOutput {
     /// Statistics.
     #[serde(flatten)]
     pub summary: RunSummary,
+    /// Notes on the run's settings ([`RunSpec::warnings`]: a Sobol' design
+    /// at N not a power of two); left out when there are none.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub warnings: Vec<String>,
 }
 
 impl RunOutput {
     /// Bundle a summary with its run's configuration.
     pub fn new(spec: &RunSpec, summary: RunSummary) -> Self {
-        RunOutput { version: crate::VERSION, config: Config::from_spec(spec), summary }
+        RunOutput { version: crate::VERSION, config: Config::from_spec(spec), summary, warnings: spec.warnings() }
     }
 }
 
@@ -195,9 +198,9 @@ pub fn psd_band(spec: &RunSpec, points: usize, samples: usize) -> Result<PsdBand
     let mean = response_psd(&spec.uncertainty.mean_vehicle(), &spec.road, spec.method, &spec.seat, &omegas)?;
     let n = samples.min(spec.samples as usize);
     let mut per_sample = Vec::with_capacity(n);
-    let streams = SampleStreams::new(spec.seed);
+    let sampler = spec.sampler();
     for i in 0..n as u64 {
-        let (p, _) = spec.uncertainty.draw_from(&streams, i)?;
+        let (p, _) = sampler.draw(i)?;
         per_sample.push(response_psd(&p, &spec.road, spec.method, &spec.seat, &omegas)?);
     }
     let mut responses = BTreeMap::new();
@@ -596,6 +599,12 @@ impl RunOutput {
         let config =
             map.remove("config").ok_or_else(|| Error::parse(".", "a results document without its `config`"))?;
         let spec = Config::from_value(config).and_then(|c| c.to_spec()).map_err(|e| under("config", e))?;
+        // The warnings follow from the config: read back, they are made again.
+        if let Some(w) = map.remove("warnings") {
+            if !w.is_array() {
+                return Err(Error::parse("warnings", "expected a list of texts"));
+            }
+        }
         let summary: RunSummary = serde_path_to_error::deserialize(serde_json::Value::Object(map))
             .map_err(|e| Error::parse(e.path().to_string(), e.into_inner().to_string().replace('\n', " ")))?;
         check_summary(&spec, &summary)?;
