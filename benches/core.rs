@@ -1,7 +1,8 @@
 //! Criterion benchmarks: one sample's work (modal analysis + all mean
 //! squares) by each method, with independent and with delayed rear input
 //! (`sample/<method>_delayed`, the wheelbase delay at the default 50 m/s),
-//! one batch, and the whole paper study.
+//! one batch, the whole paper study, and one 12-coordinate design point of each
+//! sampling scheme (`sampling/lhs_point`, `sampling/sobol_point`).
 //! Run with `cargo bench` (or `make bench`).
 
 // criterion_group! and criterion_main! generate undocumented public functions.
@@ -21,6 +22,7 @@ mod native {
     use halfcar::config::{Config, RoadEntry};
     use halfcar::montecarlo::{evaluate, outputs, Uncertainty};
     use halfcar::road::{Band, RearInput};
+    use halfcar::sampling::{Design, Scheme};
     use halfcar::spectral::Method;
     use halfcar::study;
     use std::hint::black_box;
@@ -53,5 +55,23 @@ mod native {
         g.finish();
     }
 
-    criterion_group!(benches, one_sample, paper_study);
+    /// All 12 coordinates of one point of a 10^4-point design, stepping through
+    /// the points (an LHS point's cycle-walks and a Sobol' point's set bits vary with i).
+    fn sampling(c: &mut Criterion) {
+        let n = 10_000;
+        let mut g = c.benchmark_group("sampling");
+        for (scheme, name) in [(Scheme::Lhs, "lhs_point"), (Scheme::Sobol, "sobol_point")] {
+            let design = Design::new(scheme, 1, n).unwrap();
+            let mut i = 0;
+            g.bench_function(name, |b| {
+                b.iter(|| {
+                    i = if i + 1 == n { 0 } else { i + 1 };
+                    design.point(black_box(i))
+                })
+            });
+        }
+        g.finish();
+    }
+
+    criterion_group!(benches, one_sample, paper_study, sampling);
 }

@@ -72,14 +72,14 @@ impl Scheme {
 }
 
 /// The points of an LHS or Sobol' design of `n` points in [0,1)^dim, dim ≤ 12 (Param::ALL order).
-#[derive(Debug, Clone, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Design {
     /// Number of points N (1 ≤ N ≤ [`MAX_POINTS`]).
     n: u64,
     kind: Kind,
 }
 
-#[derive(Debug, Clone, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq)]
 enum Kind {
     /// Boxed: its 52 keys are ten times the Sobol' seeds' size.
     Lhs(Box<lhs::Lhs>),
@@ -133,7 +133,7 @@ impl Design {
     pub fn point(&self, i: u64) -> [f64; 12] {
         let i = self.index(i);
         match &self.kind {
-            Kind::Lhs(l) => std::array::from_fn(|d| l.coordinate(i, d)),
+            Kind::Lhs(l) => l.point(i),
             Kind::Sobol(s) => s.point(i),
         }
     }

@@ -77,6 +77,81 @@ fn lhs_hits_every_stratum_of_every_coordinate_once() {
 }
 
 #[test]
+fn lhs_extreme_jitters_stay_inside_their_strata() {
+    // The jitters nearest each end of a stratum, for every stratum: the one
+    // rounding of (π + j)/n never reaches the stratum's bounds (a naive
+    // (π + 53-bit j)/n rounds onto the upper bound for some π here).
+    for n in [1u64, 2, 3, 7, 1000, 1024, 4097, 1_000_003, 9_999_999, 10_000_000] {
+        let lhs = super::lhs::Lhs::new(1, n);
+        let strata: Vec<u64> = if n <= 5000 { (0..n).collect() } else { (0..2000).chain(n - 2000..n).collect() };
+        for k in strata {
+            for m in [0, 1, lhs.max_m() - 1, lhs.max_m()] {
+                assert_eq!(exact_stratum(lhs.unit(k, m), n), Some(k), "n {n}, stratum {k}, m {m}");
+            }
+        }
+    }
+}
+
+/// Pearson's χ² of counts against equal expected counts.
+fn chi_square(counts: &[u64]) -> f64 {
+    let expected = counts.iter().sum::<u64>() as f64 / counts.len() as f64;
+    counts.iter().map(|&c| (c as f64 - expected).powi(2) / expected).sum()
+}
+
+/// Over 84 000 seeds, the χ² of (π(i), π(j)) against the law of a uniformly
+/// random permutation: on the n(n − 1) ordered pairs of distinct strata if n ≤ 7,
+/// else on 7 × 7 groups of strata (their expected counts from the group sizes).
+fn pair_chi_square(n: u64, i: u64, j: u64) -> (f64, usize) {
+    let seeds = 84_000u64;
+    let groups = n.min(7);
+    let size = |g: u64| ((g + 1) * n).div_ceil(groups) - (g * n).div_ceil(groups);
+    let mut cells = vec![0u64; (groups * groups) as usize];
+    for seed in 0..seeds {
+        // A different coordinate for each seed: every coordinate's keys take part.
+        let lhs = super::lhs::Lhs::new(seed, n);
+        let d = (seed % 12) as usize;
+        let (x, y) = (lhs.stratum(i, d), lhs.stratum(j, d));
+        assert_ne!(x, y);
+        cells[(x * groups / n * groups + y * groups / n) as usize] += 1;
+    }
+    let mut chi = 0.0;
+    let mut kept = 0;
+    for (k, &count) in cells.iter().enumerate() {
+        let (gx, gy) = (k as u64 / groups, k as u64 % groups);
+        let (sx, sy) = (size(gx) as f64, size(gy) as f64);
+        let pairs = sx * sy - if gx == gy { sx } else { 0.0 };
+        if pairs > 0.0 {
+            let expected = seeds as f64 * pairs / (n as f64 * (n as f64 - 1.0));
+            chi += (count as f64 - expected).powi(2) / expected;
+            kept += 1;
+        }
+    }
+    (chi, kept)
+}
+
+#[test]
+fn lhs_permutations_are_uniform_over_seeds() {
+    // As for a uniformly random permutation (what McKay's unbiasedness and
+    // variance results assume): pairs of points, among them pairs with the same
+    // low Feistel half (i = 3 and j = 3 + k·b), which few rounds leave dependent.
+    // Bounds: the 1 − 10⁻⁶ quantiles, `scipy.stats.chi2.ppf(1 - 1e-6, k)` = 99.2
+    // for k = 41 (n = 7), 109.7 for k = 48, 23.9 for k = 1.
+    for (n, b) in [(7u64, 3u64), (20, 4), (65, 8), (257, 16), (1000, 32), (4097, 64)] {
+        for (i, j) in [(0, 1), (0, n - 1), (3, 3 + b), (3, 3 + b * ((n - 4) / b))] {
+            let (chi, cells) = pair_chi_square(n, i, j);
+            let bound = if cells == 42 { 99.2 } else { 109.7 };
+            println!("n {n}, (π({i}), π({j})): χ² {chi:.1} on {cells} cells");
+            assert!(chi < bound, "n {n}, ({i}, {j}): χ² {chi} on {cells} cells");
+        }
+    }
+    let mut two = [0u64; 2];
+    for seed in 0..84_000 {
+        two[super::lhs::Lhs::new(seed, 2).stratum(0, 0) as usize] += 1;
+    }
+    assert!(chi_square(&two) < 23.9, "{two:?}");
+}
+
+#[test]
 fn lhs_points_are_uniform_within_strata_and_coordinates_unpaired() {
     // n·u − π over 12 coordinates × 4097 points: uniform on (0, 1), so mean ½,
     // variance 1/12 (the variance of the sample variance of U(0,1) is (1/80 − 1/144)/N),
