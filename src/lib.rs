@@ -15,6 +15,7 @@
 //! the CLI and the page), [`output`] (the JSON documents it prints).
 
 pub mod config;
+pub mod convergence;
 pub mod error;
 pub mod modal;
 pub mod model;

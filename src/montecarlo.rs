@@ -202,6 +202,12 @@ pub struct RunSpec {
     pub samples: u64,
     /// Seed, 0 ≤ seed ≤ [`MAX_SEED`].
     pub seed: u64,
+    /// Convergence target: stop after the first batch at which it is met
+    /// (`samples` is then the maximum); see [`crate::convergence`].
+    pub target: Option<crate::convergence::Target>,
+    /// Exceedance thresholds by output name: P(output > threshold) with its
+    /// Wilson interval ([`crate::convergence`]).
+    pub limits: crate::convergence::Limits,
 }
 
 /// The quantities a run outputs, each a block of consecutive columns.
@@ -432,47 +438,58 @@ impl RunSpec {
     }
 
     /// Run every batch on `threads` native threads and accumulate in batch
-    /// order. The result does not depend on `threads`.
+    /// order. The result does not depend on `threads`: it is that of taking
+    /// the batches in order and stopping at the first that fails or after
+    /// which the target is met. Threads take batch indices in increasing
+    /// order and stop taking them once the target is met or beyond a failed
+    /// batch, so every batch before either point is computed; batches
+    /// computed beyond the stop are discarded by the accumulator, and a
+    /// failure beyond it is not an error of the run.
     #[cfg(not(target_arch = "wasm32"))]
     pub fn run(&self, threads: usize) -> Result<Accumulator> {
-        use std::sync::atomic::{AtomicUsize, Ordering};
+        use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
         use std::sync::Mutex;
         let n = self.n_batches();
         let next = AtomicUsize::new(0);
+        let done = AtomicBool::new(false);
         let acc = Mutex::new(Accumulator::new(self));
         let failed: Mutex<Option<(usize, Error)>> = Mutex::new(None);
+        let first_failure = || failed.lock().map(|f| f.as_ref().map(|(i, _)| *i)).unwrap_or(Some(0));
         std::thread::scope(|s| {
             for _ in 0..threads.clamp(1, 256) {
                 s.spawn(|| loop {
                     let b = next.fetch_add(1, Ordering::Relaxed);
-                    if b >= n || failed.lock().map(|f| f.is_some()).unwrap_or(true) {
+                    // Indices only grow: once past a failure or the stop, so is every later one.
+                    if b >= n || done.load(Ordering::Relaxed) || first_failure().is_some_and(|i| b > i) {
                         break;
                     }
-                    match self.run_batch(b) {
-                        Ok(r) => {
-                            let added = acc.lock().map_err(|_| Error::internal("Monte Carlo", "accumulator poisoned"));
-                            if let Err(e) = added.and_then(|mut a| a.add(r)) {
-                                if let Ok(mut f) = failed.lock() {
-                                    *f = Some((b, e));
-                                }
-                            }
+                    let result = self.run_batch(b).and_then(|r| {
+                        let mut a = acc.lock().map_err(|_| Error::internal("Monte Carlo", "accumulator poisoned"))?;
+                        a.add(r)?;
+                        if a.is_complete() {
+                            done.store(true, Ordering::Relaxed);
                         }
-                        Err(e) => {
-                            if let Ok(mut f) = failed.lock() {
-                                // Keep the first failure in sample order, whatever the thread timing.
-                                if f.as_ref().is_none_or(|(i, _)| b < *i) {
-                                    *f = Some((b, e));
-                                }
+                        Ok(())
+                    });
+                    if let Err(e) = result {
+                        if let Ok(mut f) = failed.lock() {
+                            // Keep the first failure in sample order, whatever the thread timing.
+                            if f.as_ref().is_none_or(|(i, _)| b < *i) {
+                                *f = Some((b, e));
                             }
                         }
                     }
                 });
             }
         });
-        if let Some((_, e)) = failed.into_inner().ok().flatten() {
-            return Err(e);
+        let acc = acc.into_inner().map_err(|_| Error::internal("Monte Carlo", "a worker thread panicked"))?;
+        if let Some((b, e)) = failed.into_inner().ok().flatten() {
+            // Every batch before `b` was merged: a stop before it makes `b` one never needed.
+            if acc.monitor.met_after().is_none_or(|k| k > b) {
+                return Err(e);
+            }
         }
-        acc.into_inner().map_err(|_| Error::internal("Monte Carlo", "a worker thread panicked"))
+        Ok(acc)
     }
 }
 
@@ -513,6 +530,8 @@ pub struct Accumulator {
     cache: RefCell<KeptCache>,
     /// The road in a comfort verdict's words ([`crate::ride::road_words`]).
     road_words: String,
+    /// The convergence target, the exceedance counts and the running estimates.
+    monitor: crate::convergence::Monitor,
 }
 
 /// Whether a summary of the kept samples must describe all of them now or
@@ -562,6 +581,14 @@ pub struct RunSummary {
     /// (empty before any sample is merged).
     #[serde(default)]
     pub comfort: BTreeMap<String, Comfort>,
+    /// The convergence target's outcome (only with a `target`): met or not,
+    /// at how many samples (= `samples`), the estimate and its standard error.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub target: Option<crate::convergence::TargetOutcome>,
+    /// P(output > threshold) of each limit over every sample, with its Wilson
+    /// 95 % interval and count (only with `limits`).
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub exceedance: BTreeMap<String, crate::convergence::Exceedance>,
 }
 
 impl Accumulator {
@@ -585,11 +612,14 @@ impl Accumulator {
             merged_samples: 0,
             cache: RefCell::default(),
             road_words: road_words(&spec.road),
+            monitor: crate::convergence::Monitor::new(spec.method, spec.target.as_ref(), &spec.limits),
         }
     }
 
     /// Add a batch; it is merged once all earlier batches are in.
     /// A batch of the wrong shape, a duplicate or an out-of-range index is rejected.
+    /// Once a target is met, later batches are accepted and discarded (the
+    /// workers computing ahead of the stop may deliver a few).
     pub fn add(&mut self, batch: BatchResult) -> Result<()> {
         let n_out = self.keys.len();
         let expected = BATCH_SIZE.min(self.samples as usize - (batch.index * BATCH_SIZE).min(self.samples as usize));
@@ -599,10 +629,17 @@ impl Accumulator {
         if batch.index < self.next || self.pending.contains_key(&batch.index) {
             return Err(Error::invalid("batch", batch.index, "was already added"));
         }
+        if self.monitor.met_after().is_some() {
+            return Ok(());
+        }
         self.pending.insert(batch.index, batch);
         while let Some(b) = self.pending.remove(&self.next) {
             self.merge(b);
             self.next += 1;
+            if self.monitor.after_merge(self.next, self.merged_samples, &self.moments, &self.rms_moments, &self.kept) {
+                self.pending.clear();
+                break;
+            }
         }
         Ok(())
     }
@@ -617,6 +654,7 @@ impl Accumulator {
                 let rms = column.iter().map(|&x| x.max(0.0).sqrt());
                 self.rms_moments[c - mean_squares.start].merge(&Moments::of_values(rms));
             }
+            self.monitor.count(c, column);
             let room = KEEP_CAP.saturating_sub(self.kept[c].len());
             self.kept[c].extend_from_slice(&column[..room.min(column.len())]);
         }
@@ -633,9 +671,15 @@ impl Accumulator {
         self.merged_samples
     }
 
-    /// True when every batch has been merged.
+    /// True when every batch has been merged, or the target was met.
     pub fn is_complete(&self) -> bool {
-        self.next == self.n_batches
+        self.next == self.n_batches || self.monitor.met_after().is_some()
+    }
+
+    /// The running mean and std of output `key` (an output or r.m.s. name)
+    /// with their 95 % intervals after each merged batch (None for an unknown key).
+    pub fn trace(&self, key: &str) -> Option<crate::convergence::Trace> {
+        self.monitor.trace(key)
     }
 
     /// Output keys in column order.
@@ -733,6 +777,8 @@ impl Accumulator {
             comfort: self.comfort(fresh).map(|c| ("ride_av".to_string(), c)).into_iter().collect(),
             modal_coupled: self.coupled,
             quantile_samples,
+            target: self.monitor.outcome(),
+            exceedance: self.monitor.exceedance(self.merged_samples),
         }
     }
 
@@ -813,6 +859,8 @@ mod tests {
             method: Method::Modal,
             samples,
             seed: 7,
+            target: None,
+            limits: Default::default(),
         }
     }
 

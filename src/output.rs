@@ -106,6 +106,13 @@ impl SweepOutput {
                 .road
                 .and_then(|road| road.speed)
                 .ok_or_else(|| Error::internal("sweep", format!("run {i} has no speed in its config")))?;
+            if r.config.target.is_some() || r.config.limits.is_some() {
+                return Err(Error::invalid(
+                    format!("runs[{i}].config.{}", if r.config.target.is_some() { "target" } else { "limits" }),
+                    "(given)",
+                    "a sweep takes neither a target nor limits: it runs the same N vehicles at every speed",
+                ));
+            }
             if without_speed(&r.config) != config {
                 return Err(Error::invalid(
                     format!("runs[{i}].config"),
@@ -606,7 +613,8 @@ impl RunOutput {
 /// The checks of [`RunOutput::from_document`] on a summary and its run.
 fn check_summary(spec: &RunSpec, s: &RunSummary) -> Result<()> {
     use crate::error::Num;
-    if s.samples != spec.samples {
+    check_target(spec, s)?;
+    if spec.target.is_none() && s.samples != spec.samples {
         return Err(Error::invalid(
             "samples",
             s.samples,
@@ -665,6 +673,7 @@ fn check_summary(spec: &RunSpec, s: &RunSummary) -> Result<()> {
             "must name the twelve mean-square outputs",
         ));
     }
+    check_exceedance(spec, s)?;
     for (key, r) in &s.rms {
         check_stats(&format!("rms.{key}"), r, n)?;
         // √ is increasing and correctly rounded: the extremes and quantiles of
@@ -684,6 +693,105 @@ fn check_summary(spec: &RunSpec, s: &RunSummary) -> Result<()> {
                     format!("must be the square root of outputs.{key}.{stat} = {}", Num(of)),
                 ));
             }
+        }
+    }
+    Ok(())
+}
+
+/// A results document's `target` against its config's: there exactly when the
+/// config has one, the same target, its `samples` the document's, N below the
+/// maximum only where the target was met (and then after whole batches), `met`
+/// exactly when se/|estimate| ≤ `relative_se`, and for the mean and the std
+/// the summary's own estimate and standard error.
+fn check_target(spec: &RunSpec, s: &RunSummary) -> Result<()> {
+    use crate::convergence::Statistic;
+    use crate::error::Num;
+    let (t, o) = match (&spec.target, &s.target) {
+        (None, None) => return Ok(()),
+        (None, Some(_)) => return Err(Error::invalid("target", "(given)", "the config has no target")),
+        (Some(_), None) => {
+            return Err(Error::invalid("target", "(missing)", "the config has a target: its outcome is missing"))
+        }
+        (Some(t), Some(o)) => (t, o),
+    };
+    if o.output != t.output || o.statistic != t.statistic || o.relative_se != t.relative_se {
+        return Err(Error::invalid(
+            "target",
+            format!("{} {} {}", o.output, o.statistic.name(), Num(o.relative_se)),
+            format!("must be the config's target ({} {} {})", t.output, t.statistic.name(), Num(t.relative_se)),
+        ));
+    }
+    if o.samples != s.samples {
+        return Err(Error::invalid(
+            "target.samples",
+            o.samples,
+            format!("must be the document's samples, {}", s.samples),
+        ));
+    }
+    let whole = s.samples >= 1
+        && s.samples <= spec.samples
+        && (s.samples == spec.samples || s.samples.is_multiple_of(crate::montecarlo::BATCH_SIZE as u64));
+    if (!o.met && s.samples != spec.samples) || !whole {
+        return Err(Error::invalid(
+            "samples",
+            s.samples,
+            format!(
+                "must be the config's N = {} or, where the target was met, a whole number of batches of {} below it",
+                spec.samples,
+                crate::montecarlo::BATCH_SIZE
+            ),
+        ));
+    }
+    let met = matches!((o.estimate, o.se), (Some(x), Some(se)) if x != 0.0 && se / x.abs() <= t.relative_se);
+    if o.met != met || o.estimate.is_some_and(|x| !x.is_finite()) || o.se.is_some_and(|x| !(x.is_finite() && x >= 0.0))
+    {
+        return Err(Error::invalid("target.met", o.met, "must say whether se/|estimate| ≤ relative_se"));
+    }
+    let summary = s
+        .outputs
+        .get(&t.output)
+        .or_else(|| Response::ALL.iter().find(|r| r.info().rms_key == t.output).and_then(|r| s.rms.get(r.info().key)));
+    let own = summary.map(|m| match t.statistic {
+        Statistic::Mean => (Some(m.mean), m.se_mean),
+        Statistic::Std => (Some(m.std), m.se_std),
+        Statistic::P95 => (Some(m.p95), o.se),
+    });
+    if own.is_some_and(|(x, se)| (x, se) != (o.estimate, o.se)) {
+        return Err(Error::invalid(
+            "target.estimate",
+            opt_num(o.estimate),
+            format!("must be the summary's {} of {} and its standard error", t.statistic.name(), t.output),
+        ));
+    }
+    Ok(())
+}
+
+/// A results document's `exceedance` against its config's `limits`: the same
+/// names and thresholds, k ≤ N, the probability k/N and Wilson's interval of
+/// (k, N) as the core computes them.
+fn check_exceedance(spec: &RunSpec, s: &RunSummary) -> Result<()> {
+    use crate::error::Num;
+    if !s.exceedance.keys().eq(spec.limits.keys()) {
+        return Err(Error::invalid(
+            "exceedance",
+            s.exceedance.keys().cloned().collect::<Vec<_>>().join(", "),
+            format!("must name the config's limits ({})", spec.limits.keys().cloned().collect::<Vec<_>>().join(", ")),
+        ));
+    }
+    for (key, e) in &s.exceedance {
+        let field = |f: &str| format!("exceedance.{key}.{f}");
+        if e.threshold != spec.limits[key] {
+            return Err(Error::invalid(field("threshold"), Num(e.threshold), "must be the config's limit"));
+        }
+        if e.count > s.samples {
+            return Err(Error::invalid(field("count"), e.count, format!("must be at most N = {}", s.samples)));
+        }
+        if crate::convergence::Exceedance::new(e.threshold, e.count, s.samples).as_ref() != Some(e) {
+            return Err(Error::invalid(
+                field("probability"),
+                Num(e.probability),
+                "must be count/N with Wilson's 95 % interval of (count, N)",
+            ));
         }
     }
     Ok(())
@@ -802,7 +910,14 @@ pub fn changed_inputs(a: &RunSpec, b: &RunSpec) -> Vec<ChangedInput> {
     push("method".into(), a.method.name().into(), b.method.name().into());
     push("samples".into(), a.samples.into(), b.samples.into());
     push("seed".into(), a.seed.into(), b.seed.into());
+    push("target".into(), json_of(&a.target), json_of(&b.target));
+    push("limits".into(), json_of(&a.limits), json_of(&b.limits));
     out
+}
+
+/// A config value as JSON for [`changed_inputs`] (these always serialise).
+fn json_of<T: Serialize>(v: &T) -> serde_json::Value {
+    serde_json::to_value(v).unwrap_or(serde_json::Value::Null)
 }
 
 /// One statistic of one output in two runs: the difference `current −

@@ -421,6 +421,66 @@ impl Summary {
     }
 }
 
+// ---- intervals for a convergence target and an exceedance probability -------------------
+
+/// z₀.₉₇₅ = Φ⁻¹(0.975), the two-sided 95 % normal quantile
+/// (`scipy.stats.norm.ppf(0.975)` = 1.959963984540054).
+pub const Z95: f64 = 1.959963984540054;
+
+/// Wilson's score interval for a binomial proportion: `k` successes in `n`
+/// trials, two-sided at the normal quantile `z` (95 %: [`Z95`]):
+///
+/// `(p̂ + z²/2n ± z·√(p̂(1 − p̂)/n + z²/4n²)) / (1 + z²/n)`, p̂ = k/n.
+///
+/// Unlike p̂ ± z·√(p̂(1−p̂)/n) it stays inside [0, 1] and does not collapse to
+/// a point at k = 0 or k = n; its ends are exactly 0 at k = 0 and 1 at k = n.
+/// None for n = 0 (or k > n).
+pub fn wilson_interval(k: u64, n: u64, z: f64) -> Option<[f64; 2]> {
+    if n == 0 || k > n {
+        return None;
+    }
+    let nf = n as f64;
+    let p = k as f64 / nf;
+    let z2 = z * z;
+    let denom = 1.0 + z2 / nf;
+    let centre = (p + z2 / (2.0 * nf)) / denom;
+    let half = z * (p * (1.0 - p) / nf + z2 / (4.0 * nf * nf)).sqrt() / denom;
+    let lo = if k == 0 { 0.0 } else { (centre - half).max(0.0) };
+    let hi = if k == n { 1.0 } else { (centre + half).min(1.0) };
+    Some([lo, hi])
+}
+
+/// The 0-based ranks of the order statistics that bound a distribution-free
+/// confidence interval for the `p`-quantile of `n` values: the binomial count
+/// of values below the quantile is B(n, p), approximately normal, so
+/// `[x₍ₗ₎, x₍ᵤ₎]` with `l = ⌊np − z√(np(1−p))⌋`, `u = ⌈np + z√(np(1−p))⌉`
+/// (1-based, clamped to 1…n) covers it with probability ≈ 95 % at z = [`Z95`]
+/// (Conover, *Practical Nonparametric Statistics*, §3.2). None for n = 0.
+pub fn quantile_interval_ranks(n: usize, p: f64, z: f64) -> Option<[usize; 2]> {
+    if n == 0 {
+        return None;
+    }
+    let nf = n as f64;
+    let half = z * (nf * p * (1.0 - p)).sqrt();
+    let l = ((nf * p - half).floor() as i64).clamp(1, n as i64) as usize;
+    let u = ((nf * p + half).ceil() as i64).clamp(1, n as i64) as usize;
+    Some([l - 1, u - 1])
+}
+
+/// The distribution-free 95 % interval `[x₍ₗ₎, x₍ᵤ₎]` of the `p`-quantile of
+/// `values` ([`quantile_interval_ranks`]), and the standard error it implies,
+/// `(x₍ᵤ₎ − x₍ₗ₎)/(2z)` (the half-width over z, as for a normal estimate).
+/// None for fewer than two values.
+pub fn quantile_se(values: &[f64], p: f64) -> Option<([f64; 2], f64)> {
+    if values.len() < 2 {
+        return None;
+    }
+    let [l, u] = quantile_interval_ranks(values.len(), p, Z95)?;
+    let keys: Vec<u64> = values.iter().map(|&x| total_order_key(x)).collect();
+    let [a, b] = order_statistics(&keys, [l, u]).map(from_total_order_key);
+    Some(([a, b], (b - a) / (2.0 * Z95)))
+}
+
 #[cfg(all(test, not(target_arch = "wasm32")))]
 mod tests {
     use super::*;

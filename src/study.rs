@@ -84,6 +84,8 @@ pub fn row_spec(varied: Varied, band: Band, method: Method, samples: u64, seed: 
         method,
         samples,
         seed,
+        target: None,
+        limits: Default::default(),
     })
 }
 

@@ -13,6 +13,7 @@
 //! method to `modal`, 10 000 samples, seed 1. Unknown fields are errors, so
 //! that a typo is never ignored.
 
+use crate::convergence::{Limits, Target};
 use crate::error::{Error, Num, Result};
 use crate::montecarlo::{Distribution, ParamSpec, RunSpec, Uncertainty, MAX_SAMPLES, MAX_SEED};
 use crate::params::Param;
@@ -96,6 +97,12 @@ pub struct Config {
     /// Seed.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub seed: Option<u64>,
+    /// Convergence target (`samples` is then the maximum): [`crate::convergence`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub target: Option<Target>,
+    /// Exceedance thresholds by output name: [`crate::convergence`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub limits: Option<Limits>,
 }
 
 /// Every field error of `config` (empty when it is valid): the whole form's
@@ -180,13 +187,33 @@ impl Config {
         if seed > MAX_SEED {
             errors.push(Error::invalid("seed", seed, format!("must be an integer from 0 to {MAX_SEED} (2^53 − 1)")));
         }
+        let (target, limits) = self.output_controls(&mut errors);
         match (band, errors.is_empty()) {
             (Some(band), true) => {
                 let uncertainty = Uncertainty::new(specs).map_err(|e| vec![e])?;
-                Ok(RunSpec { uncertainty, road, seat, band, method: self.method.unwrap_or_default(), samples, seed })
+                Ok(RunSpec {
+                    uncertainty,
+                    road,
+                    seat,
+                    band,
+                    method: self.method.unwrap_or_default(),
+                    samples,
+                    seed,
+                    target,
+                    limits,
+                })
             }
             _ => Err(errors),
         }
+    }
+
+    /// The convergence target and the exceedance limits, their errors
+    /// appended to `errors` (after every other field's: `target.output`,
+    /// `target.relative_se`, `limits.NAME` by name).
+    fn output_controls(&self, errors: &mut Vec<Error>) -> (Option<Target>, Limits) {
+        let limits = self.limits.clone().unwrap_or_default();
+        errors.extend(crate::convergence::errors(self.method.unwrap_or_default(), self.target.as_ref(), &limits));
+        (self.target.clone(), limits)
     }
 
     /// The complete configuration of a validated run (every field explicit).
@@ -212,6 +239,9 @@ impl Config {
             method: Some(spec.method),
             samples: Some(spec.samples),
             seed: Some(spec.seed),
+            // Echoed only when given, so that a run without them prints what it printed before.
+            target: spec.target.clone(),
+            limits: (!spec.limits.is_empty()).then(|| spec.limits.clone()),
         }
     }
 }
@@ -231,7 +261,7 @@ fn require_objects(v: &serde_json::Value) -> Result<()> {
             need(&format!("parameters.{k}"), e)?;
         }
     }
-    for key in ["road", "seat"] {
+    for key in ["road", "seat", "target", "limits"] {
         if let Some(r) = v.get(key) {
             need(key, r)?;
         }
