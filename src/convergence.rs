@@ -373,3 +373,286 @@ impl Monitor {
         })
     }
 }
+
+#[cfg(all(test, not(target_arch = "wasm32")))]
+mod tests {
+    use super::*;
+    use crate::config::Config;
+    use crate::montecarlo::{RunSpec, BATCH_SIZE};
+
+    fn spec(extra: &str) -> RunSpec {
+        let text = format!(
+            r#"{{"parameters":{{"ms":{{"cov":0.1}},"ks2":{{"cov":0.1}},"cs2":{{"cov":0.15}},"kt2":{{"cov":0.1}}}},
+                "seed":5{extra}}}"#
+        );
+        Config::from_json(&text).unwrap().to_spec().unwrap()
+    }
+
+    /// Mean, std and s/√N by plain two-pass sums over the first `n` values.
+    fn naive(x: &[f64]) -> (f64, f64) {
+        let n = x.len() as f64;
+        let mean = x.iter().sum::<f64>() / n;
+        let var = x.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>() / (n - 1.0);
+        (mean, var.sqrt())
+    }
+
+    /// The run stops after the first batch at which the relative standard
+    /// error of the mean, recomputed here by two-pass sums over the samples of
+    /// a run without a target (same seed: the same vehicles), is within the
+    /// target; at that N and with the same bits on 1, 2, 3 and 8 threads.
+    #[test]
+    fn a_mean_target_stops_at_the_first_batch_that_meets_it() {
+        let full = spec(r#","samples":20000"#).run(2).unwrap();
+        let x = full.kept("rear_suspension").unwrap();
+        let rel = |k: usize| {
+            let (m, s) = naive(&x[..k * BATCH_SIZE]);
+            s / ((k * BATCH_SIZE) as f64).sqrt() / m
+        };
+        // A target between the relative errors after batches 4 and 5 (never near a rounding tie).
+        let (r4, r5) = (rel(4), rel(5));
+        assert!(r5 < r4);
+        let target = 0.5 * (r4 + r5);
+        let want = (1..=20).find(|&k| rel(k) <= target).unwrap();
+        let s = spec(&format!(
+            r#","samples":20000,"target":{{"output":"rear_suspension","statistic":"mean","relative_se":{target}}}"#
+        ));
+        let reference = s.run(1).unwrap().summary(s.seed);
+        assert_eq!(reference.samples, (want * BATCH_SIZE) as u64);
+        let t = reference.target.clone().unwrap();
+        assert!(t.met && t.samples == reference.samples, "{t:?}");
+        assert_eq!(t.estimate, Some(reference.outputs["rear_suspension"].mean));
+        assert_eq!(t.se, reference.outputs["rear_suspension"].se_mean);
+        for threads in [2, 3, 8] {
+            assert_eq!(s.run(threads).unwrap().summary(s.seed), reference, "threads = {threads}");
+        }
+        // The samples used are the first N of the run without a target, to the bit.
+        let (m, _) = naive(&x[..want * BATCH_SIZE]);
+        assert!((reference.outputs["rear_suspension"].mean / m - 1.0).abs() < 1e-13);
+    }
+
+    /// std and p95 targets, on an r.m.s. output: the stop N is the first batch
+    /// count at which the independently recomputed error is within the target
+    /// (std: the delta method from the fourth moment, two-pass; p95: the
+    /// order statistics of the sorted r.m.s. values at the binomial ranks).
+    #[test]
+    fn std_and_p95_targets_stop_where_their_errors_say() {
+        let full = spec(r#","samples":30000"#).run(2).unwrap();
+        let ms = full.kept("rear_tyre_load").unwrap();
+        let rms: Vec<f64> = ms.iter().map(|v| v.sqrt()).collect();
+        let rel_std = |k: usize| {
+            let x = &rms[..k * BATCH_SIZE];
+            let n = x.len() as f64;
+            let (m, s) = naive(x);
+            let mu4 = x.iter().map(|v| (v - m).powi(4)).sum::<f64>() / n;
+            let var_s2 = (mu4 - s.powi(4) * (n - 3.0) / (n - 1.0)) / n;
+            var_s2.sqrt() / (2.0 * s) / s
+        };
+        let rel_p95 = |k: usize| {
+            let mut x = rms[..k * BATCH_SIZE].to_vec();
+            x.sort_by(f64::total_cmp);
+            let n = x.len() as f64;
+            let h = 1.959963984540054 * (n * 0.95 * 0.05).sqrt();
+            let (l, u) = ((n * 0.95 - h).floor() as usize, (n * 0.95 + h).ceil() as usize);
+            let mut sorted_ms = ms[..k * BATCH_SIZE].to_vec();
+            sorted_ms.sort_by(f64::total_cmp);
+            let q = crate::stats::quantile_sorted(&sorted_ms, 0.95).sqrt();
+            (x[u - 1] - x[l - 1]) / (2.0 * 1.959963984540054) / q
+        };
+        for (stat, rel) in [("std", &rel_std as &dyn Fn(usize) -> f64), ("p95", &rel_p95)] {
+            let (r3, r6) = (rel(3), rel(6));
+            let target = 0.5 * (r3 + r6);
+            let want = (1..=30).find(|&k| rel(k) <= target).unwrap();
+            // Not within rounding of the target at the stop or the batch before.
+            assert!(
+                (rel(want) / target - 1.0).abs() > 1e-9 && (want == 1 || (rel(want - 1) / target - 1.0).abs() > 1e-9)
+            );
+            let s = spec(&format!(
+                r#","samples":30000,"target":{{"output":"rear_tyre_load_rms","statistic":"{stat}","relative_se":{target}}}"#
+            ));
+            let a = s.run(1).unwrap().summary(s.seed);
+            assert_eq!(a.samples, (want * BATCH_SIZE) as u64, "{stat}");
+            assert_eq!(s.run(3).unwrap().summary(s.seed), a, "{stat}: 3 threads");
+            let t = a.target.as_ref().unwrap();
+            assert!(t.met, "{stat}");
+            assert!((t.se.unwrap() / t.estimate.unwrap() / rel(want) - 1.0).abs() < 1e-9, "{stat}");
+        }
+    }
+
+    /// A target not met by the maximum: every sample is used and `met` is false.
+    #[test]
+    fn an_unmet_target_runs_every_sample() {
+        let s = spec(r#","samples":2500,"target":{"output":"omega_1","statistic":"mean","relative_se":1e-9}"#);
+        let a = s.run(2).unwrap();
+        assert!(a.is_complete());
+        let sum = a.summary(s.seed);
+        let t = sum.target.unwrap();
+        assert_eq!((sum.samples, t.samples, t.met), (2500, 2500, false));
+        assert_eq!(t.se, sum.outputs["omega_1"].se_mean);
+    }
+
+    /// Once the target is met, batches arriving later (computed ahead by
+    /// other workers) are accepted and discarded; batches arriving out of
+    /// order stop at the same point.
+    #[test]
+    fn batches_after_the_stop_are_discarded() {
+        let s = spec(r#","samples":9000,"target":{"output":"body","statistic":"mean","relative_se":0.01}"#);
+        let batches: Vec<_> = (0..s.n_batches()).map(|b| s.run_batch(b).unwrap()).collect();
+        let mut fwd = crate::montecarlo::Accumulator::new(&s);
+        for b in &batches {
+            fwd.add(b.clone()).unwrap();
+        }
+        let mut rev = crate::montecarlo::Accumulator::new(&s);
+        for b in batches.iter().rev() {
+            rev.add(b.clone()).unwrap();
+        }
+        let (a, b) = (fwd.summary(s.seed), rev.summary(s.seed));
+        assert_eq!(a, b);
+        assert!(a.samples < 9000 && a.target.as_ref().unwrap().met, "{a:?}");
+        assert_eq!(fwd.trace("body").unwrap().samples.len() as u64 * BATCH_SIZE as u64, a.samples);
+    }
+
+    /// P(output > threshold) against an independent count over the samples
+    /// CSV (every sample is kept here), for a mean square, an r.m.s. (the
+    /// root of the CSV's mean square) and a frequency; Wilson's interval of
+    /// that count.
+    #[test]
+    fn exceedance_counts_every_sample_as_the_csv_does() {
+        let s = spec(r#","samples":4321,"limits":{"rear_suspension":0.002,"front_tyre_load_rms":3050,"omega_1":4.9}"#);
+        let acc = s.run(3).unwrap();
+        let sum = acc.summary(s.seed);
+        let csv = acc.samples_csv();
+        let mut lines = csv.lines();
+        let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+        let rows: Vec<Vec<f64>> = lines.map(|l| l.split(',').map(|v| v.parse().unwrap()).collect()).collect();
+        assert_eq!(rows.len(), 4321);
+        let col = |k: &str| header.iter().position(|h| *h == k).unwrap();
+        for (name, column, root, threshold) in [
+            ("rear_suspension", col("rear_suspension"), false, 0.002),
+            ("front_tyre_load_rms", col("front_tyre_load"), true, 3050.0),
+            ("omega_1", col("omega_1"), false, 4.9),
+        ] {
+            let k =
+                rows.iter().filter(|r| if root { r[column].sqrt() > threshold } else { r[column] > threshold }).count();
+            let e = &sum.exceedance[name];
+            assert_eq!((e.count, e.threshold), (k as u64, threshold), "{name}");
+            assert!(0 < k && k < 4321, "{name}: a threshold inside the spread ({k})");
+            assert_eq!(e.probability, k as f64 / 4321.0);
+            assert_eq!(e.ci95, stats::wilson_interval(k as u64, 4321, Z95).unwrap());
+        }
+    }
+
+    /// A known answer: with only m_s random (normal, CoV 0.1), the body-bounce
+    /// frequency ω₁ decreases with m_s (checked on a grid), so
+    /// P(ω₁ > ω₁(m*)) = P(m_s < m*) = Φ(0.5) = 0.691462461274013 for
+    /// m* = μ + σ/2 (scipy.stats.norm.cdf(0.5); the truncation at 0 lies 10σ
+    /// away). The count over 20 000 samples is within 4 binomial standard
+    /// errors of it, and Wilson's interval covers it.
+    #[test]
+    fn exceedance_of_a_monotone_output_is_the_normal_tail() {
+        use crate::params::{Param, ParamValues};
+        let mu = Param::Ms.info().table1;
+        let base = spec(r#","samples":1"#);
+        let omega1 = |ms: f64| {
+            let p = ParamValues::table1().with(Param::Ms, ms).unwrap();
+            let mut row = vec![0.0; base.n_outputs()];
+            crate::montecarlo::evaluate(&p, &base, &mut row).unwrap();
+            row[0]
+        };
+        let grid: Vec<f64> = (0..41).map(|i| omega1(mu * (0.6 + 0.02 * i as f64))).collect();
+        assert!(grid.windows(2).all(|w| w[1] < w[0]), "ω₁ decreases with m_s");
+        let t = omega1(mu * 1.05);
+        let s = Config::from_json(&format!(
+            r#"{{"parameters":{{"ms":{{"cov":0.1}}}},"samples":20000,"seed":9,"limits":{{"omega_1":{t}}}}}"#
+        ))
+        .unwrap()
+        .to_spec()
+        .unwrap();
+        let e = s.run(2).unwrap().summary(s.seed).exceedance["omega_1"].clone();
+        let want = 0.691462461274013;
+        let sd = (want * (1.0 - want) / 20000.0f64).sqrt();
+        assert!((e.probability - want).abs() < 4.0 * sd, "{} vs {want}", e.probability);
+        assert!(e.ci95[0] < want && want < e.ci95[1], "{:?}", e.ci95);
+    }
+
+    /// Bad targets and limits are field-named errors (strict reader: unknown
+    /// keys too); good ones are echoed in the complete config.
+    #[test]
+    fn bad_targets_and_limits_name_their_field() {
+        let cases = [
+            (r#"{"target":{"output":"nope","statistic":"mean","relative_se":0.01}}"#, "target.output"),
+            (r#"{"target":{"output":"omega_damped_1","statistic":"mean","relative_se":0.01}}"#, "target.output"),
+            (r#"{"target":{"output":"body","statistic":"median","relative_se":0.01}}"#, "target.statistic"),
+            (r#"{"target":{"output":"body","statistic":"mean","relative_se":0}}"#, "target.relative_se"),
+            (r#"{"target":{"output":"body","statistic":"mean","relative_se":-1}}"#, "target.relative_se"),
+            (r#"{"target":{"output":"body","statistic":"mean","relative_se":"x"}}"#, "target.relative_se"),
+            (r#"{"target":{"output":"body","statistic":"mean"}}"#, "target"),
+            (r#"{"target":{"output":"body","statistic":"mean","relative_se":0.1,"n":3}}"#, "target"),
+            (r#"{"target":["body","mean",0.1]}"#, "target"),
+            (r#"{"limits":{"bodyy":1}}"#, "limits.bodyy"),
+            (r#"{"limits":{"body":"1"}}"#, "limits.body"),
+            (r#"{"limits":[1]}"#, "limits"),
+        ];
+        for (text, field) in cases {
+            let e = Config::from_json(text).and_then(|c| c.to_spec()).unwrap_err();
+            assert!(e.field().starts_with(field), "{text}: {e} (field {:?})", e.field());
+        }
+        let text = r#"{"method":"exact","target":{"output":"omega_damped_1","statistic":"p95","relative_se":0.01},
+                       "limits":{"ride_av":0.5,"zeta_exact_2":0.3}}"#;
+        let s = Config::from_json(text).unwrap().to_spec().unwrap();
+        let back = serde_json::to_value(Config::from_spec(&s)).unwrap();
+        assert_eq!(back["target"], serde_json::json!({"output":"omega_damped_1","statistic":"p95","relative_se":0.01}));
+        assert_eq!(back["limits"], serde_json::json!({"ride_av":0.5,"zeta_exact_2":0.3}));
+        let plain = serde_json::to_value(Config::from_spec(&spec(""))).unwrap();
+        assert!(plain.get("target").is_none() && plain.get("limits").is_none(), "not echoed when not given");
+        let all = crate::config::validate_config(
+            &Config::from_json(
+                r#"{"target":{"output":"x","statistic":"std","relative_se":0},"limits":{"y":1,"body":2}}"#,
+            )
+            .unwrap(),
+        );
+        let fields: Vec<&str> = all.iter().map(Error::field).collect();
+        assert_eq!(fields, ["target.output", "target.relative_se", "limits.y"]);
+    }
+
+    /// A results document with a target and limits reads back; one whose
+    /// numbers do not belong to its config is refused, naming the field.
+    #[test]
+    fn results_with_target_and_limits_read_back_strictly() {
+        use crate::output::RunOutput;
+        let s = spec(
+            r#","samples":8000,"target":{"output":"body_rms","statistic":"mean","relative_se":0.004},"limits":{"body":1e-4}"#,
+        );
+        let run = RunOutput::new(&s, s.run(2).unwrap().summary(s.seed));
+        let doc = serde_json::to_value(&run).unwrap();
+        assert!(
+            doc["target"]["met"].as_bool().unwrap() && doc["samples"].as_u64().unwrap() < 8000,
+            "{}",
+            doc["target"]
+        );
+        assert_eq!(RunOutput::from_document(doc.clone()).unwrap(), run);
+        let refused = |edit: &dyn Fn(&mut serde_json::Value)| {
+            let mut d = doc.clone();
+            edit(&mut d);
+            RunOutput::from_document(d).unwrap_err().field().to_string()
+        };
+        assert_eq!(refused(&|d| d["target"]["met"] = false.into()), "samples");
+        assert_eq!(refused(&|d| d["target"]["samples"] = 8000.into()), "target.samples");
+        assert_eq!(refused(&|d| d["target"]["relative_se"] = 0.1.into()), "target");
+        assert_eq!(refused(&|d| d["target"]["se"] = 1.0.into()), "target.met");
+        assert_eq!(refused(&|d| d["exceedance"]["body"]["count"] = 1.into()), "exceedance.body.probability");
+        assert_eq!(refused(&|d| d["exceedance"]["body"]["threshold"] = 2e-4.into()), "exceedance.body.threshold");
+        assert_eq!(
+            refused(&|d| {
+                d["exceedance"].as_object_mut().unwrap().remove("body");
+            }),
+            "exceedance"
+        );
+        assert_eq!(
+            refused(&|d| {
+                d.as_object_mut().unwrap().remove("target");
+            }),
+            "target"
+        );
+        assert_eq!(refused(&|d| d["exceedance"]["body"]["extra"] = 1.into()), "exceedance.body.extra");
+    }
+}

@@ -654,4 +654,64 @@ mod tests {
         let c = h.normal.unwrap();
         assert!((c.y[60] - 1000.0 / (2.0 * std::f64::consts::PI).sqrt()).abs() < 1e-9 && c.x[60] == 0.0);
     }
+
+    /// Wilson's interval against scipy's, computed independently with
+    /// `python3 -c "from scipy.stats import binomtest; ci = binomtest(k, n).proportion_ci(0.95, method='wilson'); print(ci.low, ci.high)"`
+    /// (scipy 1.17.1) for each (k, n).
+    #[test]
+    fn wilson_interval_matches_scipy() {
+        let cases = [
+            (0, 10, 0.0, 0.27753279986288926),
+            (1, 10, 0.017876213095072896, 0.4041500267952385),
+            (5, 10, 0.236593090512564, 0.7634069094874361),
+            (10, 10, 0.7224672001371109, 1.0),
+            (3, 1000, 0.0010207838811386186, 0.008783014053503173),
+            (250, 1000, 0.2241530989836914, 0.27776028025908617),
+            (17, 4000, 0.002655247608755385, 0.006796040412983639),
+            (1, 1, 0.20654931437723745, 1.0),
+        ];
+        for (k, n, lo, hi) in cases {
+            let [a, b] = wilson_interval(k, n, Z95).unwrap();
+            assert!((a - lo).abs() <= 1e-14 && (b - hi).abs() <= 1e-14, "({k}, {n}): [{a}, {b}] vs [{lo}, {hi}]");
+        }
+        assert_eq!(wilson_interval(0, 0, Z95), None);
+        assert_eq!(wilson_interval(3, 2, Z95), None);
+        // z₀.₉₇₅ as scipy.stats.norm.ppf(0.975) prints it, and Φ(z) = 0.975.
+        assert!((normal_cdf(Z95) - 0.975).abs() < 1e-15);
+    }
+
+    /// The order-statistic ranks of the 95 % quantile's interval (1-based l, u
+    /// from `math.floor(n*p - h)`, `math.ceil(n*p + h)`, h = z√(np(1−p)),
+    /// in Python with z = scipy.stats.norm.ppf(0.975)): n = 1000 → 936, 964;
+    /// 2000 → 1880, 1920; 10000 → 9457, 9543.
+    #[test]
+    fn quantile_interval_ranks_are_the_binomial_ones() {
+        assert_eq!(quantile_interval_ranks(1000, 0.95, Z95), Some([935, 963]));
+        assert_eq!(quantile_interval_ranks(2000, 0.95, Z95), Some([1879, 1919]));
+        assert_eq!(quantile_interval_ranks(10000, 0.95, Z95), Some([9456, 9542]));
+        assert_eq!(quantile_interval_ranks(3, 0.95, Z95), Some([1, 2]), "clamped to the sample");
+        assert_eq!(quantile_interval_ranks(0, 0.95, Z95), None);
+    }
+
+    /// On uniform data the true 95 % quantile is 0.95: the interval covers it
+    /// in about 95 % of 400 samples of 1000 (binomial sd 1.1 %), and its
+    /// standard error is near the asymptotic √(p(1−p)/n)/f(q) = √(0.0475/1000)
+    /// = 0.006892 (f = 1).
+    #[test]
+    fn the_p95_interval_covers_the_true_quantile() {
+        let mut centred = crate::numerics::tests::centred_uniform(2024);
+        let (mut covered, mut se_sum) = (0, 0.0);
+        let reps = 400;
+        for _ in 0..reps {
+            let x: Vec<f64> = (0..1000).map(|_| centred() + 0.5).collect();
+            let ([a, b], se) = quantile_se(&x, 0.95).unwrap();
+            covered += usize::from(a <= 0.95 && 0.95 <= b);
+            se_sum += se;
+        }
+        let coverage = covered as f64 / reps as f64;
+        assert!((0.92..=0.98).contains(&coverage), "coverage {coverage}");
+        let se = se_sum / reps as f64;
+        assert!((se / 0.006892024376045111 - 1.0).abs() < 0.1, "se {se}");
+        assert_eq!(quantile_se(&[1.0], 0.95), None);
+    }
 }
