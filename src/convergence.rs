@@ -153,6 +153,49 @@ pub fn errors(method: Method, target: Option<&Target>, limits: &Limits) -> Vec<E
     errors
 }
 
+/// Refuse a target or limits in the config of `command` (`halfcar
+/// sensitivity`, `halfcar interval`, `halfcar sweep` and their page
+/// equivalents): Sobol indices, interval bounds and a sweep use a fixed N and
+/// report no exceedance, so neither would be honoured.
+pub fn refuse(spec: &crate::montecarlo::RunSpec, command: &str) -> crate::error::Result<()> {
+    if let Some(t) = &spec.target {
+        return Err(Error::invalid(
+            "target",
+            format!("{} {} {}", t.output, t.statistic.name(), Num(t.relative_se)),
+            format!("{command} takes no convergence target (it uses the config's samples as N): remove it"),
+        ));
+    }
+    if let Some(name) = spec.limits.keys().next() {
+        return Err(Error::invalid(
+            format!("limits.{name}"),
+            Num(spec.limits[name]),
+            format!("{command} computes no exceedance probabilities: remove `limits`"),
+        ));
+    }
+    Ok(())
+}
+
+/// Each limit as a threshold on a histogram of the run's columns (the
+/// histograms are of the columns): a column's own limit as it is, an r.m.s.
+/// limit t ≥ 0 on its mean square's histogram at t² (P(√x > t) = P(x > t²));
+/// where a column has both, its own. Keyed by column name.
+pub fn histogram_thresholds(method: Method, limits: &Limits) -> BTreeMap<String, f64> {
+    let keys: Vec<String> = outputs(method).into_iter().map(|o| o.key).collect();
+    let mut out = BTreeMap::new();
+    for (name, &t) in limits {
+        match Series::of(method, name) {
+            Some(Series::Column(c)) => {
+                out.insert(keys[c].clone(), t);
+            }
+            Some(Series::Rms { column, .. }) if t >= 0.0 && !limits.contains_key(&keys[column]) => {
+                out.insert(keys[column].clone(), t * t);
+            }
+            _ => {}
+        }
+    }
+    out
+}
+
 /// What a run with a target reports (`"target"` of `halfcar run`): the target,
 /// whether it was met and at how many samples, and the estimate and its
 /// standard error there.
@@ -654,5 +697,40 @@ mod tests {
             "target"
         );
         assert_eq!(refused(&|d| d["exceedance"]["body"]["extra"] = 1.into()), "exceedance.body.extra");
+    }
+
+    /// The report prints the target (met, at what N) and the limits among
+    /// the inputs, the exceedance table, the convergence charts and the
+    /// threshold on the histogram, and its embedded run reads back.
+    #[test]
+    fn the_report_shows_target_limits_and_convergence() {
+        let s = spec(
+            r#","samples":6000,"target":{"output":"body","statistic":"mean","relative_se":0.01},"limits":{"body":0.002}"#,
+        );
+        let acc = s.run(2).unwrap();
+        let sum = acc.summary(s.seed);
+        assert!(sum.target.as_ref().unwrap().met && sum.samples < 6000);
+        let html = crate::report::render(&crate::report::ReportInput::new(&s, &acc, "today")).unwrap();
+        for part in
+            ["<h2>Convergence target and limits</h2>", "<h2>Exceedance probabilities</h2>", "<h2>Convergence</h2>"]
+        {
+            assert!(html.contains(part), "{part}");
+        }
+        assert!(html.contains(&format!("N = {}, seed", sum.samples)) && !html.contains("Partial run"));
+        assert!(html.contains("<title>threshold 0.0020000</title>"), "threshold on the body histogram");
+        let imported = crate::report::import_run(&html).unwrap();
+        assert_eq!(imported.run.unwrap().unwrap().summary, sum);
+    }
+
+    /// Sensitivity, interval bounds and sweeps refuse a target or limits, naming the field.
+    #[test]
+    fn fixed_n_analyses_refuse_targets_and_limits() {
+        let t = spec(r#","target":{"output":"body","statistic":"mean","relative_se":0.01}"#);
+        assert_eq!(refuse(&t, "halfcar sensitivity").unwrap_err().field(), "target");
+        let l = spec(r#","limits":{"pitch_rms":0.01}"#);
+        assert_eq!(refuse(&l, "halfcar interval").unwrap_err().field(), "limits.pitch_rms");
+        assert!(refuse(&spec(""), "halfcar sweep").is_ok());
+        let thresholds = histogram_thresholds(Method::Modal, &l.limits);
+        assert_eq!(thresholds.get("pitch"), Some(&(0.01 * 0.01)));
     }
 }

@@ -313,6 +313,12 @@ pub fn rms_info() -> Result<JsValue, JsValue> {
     to_js(&montecarlo::rms_outputs())
 }
 
+/// The statistics a convergence target takes (`mean`, `std`, `p95`).
+#[wasm_bindgen(js_name = targetStatistics)]
+pub fn target_statistics() -> Vec<String> {
+    crate::convergence::Statistic::ALL.iter().map(|s| s.name().to_string()).collect()
+}
+
 /// Samples per batch.
 #[wasm_bindgen(js_name = batchSize)]
 pub fn batch_size() -> usize {
@@ -511,6 +517,14 @@ impl Accumulator {
         to_js(&h)
     }
 
+    /// The running estimate of one output (an output or r.m.s. key): after
+    /// each merged batch, `{output, samples, mean, mean_lo, mean_hi, std,
+    /// std_lo, std_hi}` (the 95 % intervals ± 1.96 se; null where there is no
+    /// standard error), for the convergence chart.
+    pub fn trace(&self, key: &str) -> Result<JsValue, JsValue> {
+        to_js(&self.acc.trace(key).ok_or_else(|| unknown_output(key))?)
+    }
+
     /// Kept samples as CSV text.
     #[wasm_bindgen(js_name = samplesCsv)]
     pub fn samples_csv(&self) -> String {
@@ -625,6 +639,7 @@ impl SobolRunner {
     #[wasm_bindgen(constructor)]
     pub fn new(config: JsValue) -> Result<SobolRunner, JsValue> {
         let spec = parse_spec(config)?;
+        crate::convergence::refuse(&spec, "the Sobol analysis").map_err(js_err)?;
         Ok(SobolRunner { plan: crate::sensitivity::SobolPlan::new(&spec, spec.samples).map_err(js_err)? })
     }
 
@@ -662,6 +677,7 @@ impl SobolCollector {
     #[wasm_bindgen(constructor)]
     pub fn new(config: JsValue) -> Result<SobolCollector, JsValue> {
         let spec = parse_spec(config)?;
+        crate::convergence::refuse(&spec, "the Sobol analysis").map_err(js_err)?;
         let plan = crate::sensitivity::SobolPlan::new(&spec, spec.samples).map_err(js_err)?;
         Ok(SobolCollector { acc: crate::sensitivity::SobolAccumulator::new(&plan) })
     }
@@ -735,6 +751,7 @@ pub fn interval_bounds(config: JsValue, k: JsValue) -> Result<JsValue, JsValue> 
     use crate::sensitivity::{interval_sequential, IntervalBox};
     let k = number_arg("k", &k)?;
     let spec = parse_spec(config)?;
+    crate::convergence::refuse(&spec, "the interval bounds").map_err(js_err)?;
     let bx = IntervalBox::from_sigma(&spec, k).map_err(js_err)?;
     to_js(&interval_sequential(&spec, &bx).map_err(js_err)?)
 }

@@ -220,3 +220,94 @@ pub fn psd_figure(psd: &PsdBand, c: &PsdCurves, key: &str) -> String {
     );
     s
 }
+
+/// A running estimate against N (the report's convergence chart, as the
+/// page draws it): the estimate after each merged batch (a line) inside its
+/// 95 % interval (shaded), with `label` on the y axis. The points without an
+/// interval (N < 2 for the mean, N < 4 for the std) are drawn without band.
+pub fn trace_figure(samples: &[u64], value: &[f64], lo: &[Option<f64>], hi: &[Option<f64>], label: &str) -> String {
+    let (w, h) = (360.0, 220.0);
+    let (ml, mr, mt, mb) = (62.0, 14.0, 10.0, 40.0);
+    let (pw, ph) = (w - ml - mr, h - mt - mb);
+    let mut s = String::new();
+    let _ = write!(s, "<svg viewBox=\"0 0 {w} {h}\" role=\"img\" aria-label=\"running {} against N\">", esc(label));
+    let finite = |v: &f64| v.is_finite();
+    let all = value.iter().chain(lo.iter().flatten()).chain(hi.iter().flatten()).copied().filter(finite);
+    let (ymin, ymax) = all.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+    if samples.is_empty() || !ymin.is_finite() {
+        let _ = write!(
+            s,
+            "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\" font-size=\"13\">no batch merged</text></svg>",
+            w / 2.0,
+            h / 2.0
+        );
+        return s;
+    }
+    let (x0, x1) = (0.0, samples[samples.len() - 1] as f64);
+    let pad = if ymax > ymin { 0.05 * (ymax - ymin) } else { 0.5 * ymin.abs().max(1e-300) };
+    let (y0, y1) = (ymin - pad, ymax + pad);
+    let xs = |x: f64| ml + (x - x0) / (x1 - x0) * pw;
+    let ys = |y: f64| mt + ph - (y - y0) / (y1 - y0) * ph;
+    let banded: Vec<(f64, f64, f64)> =
+        samples.iter().zip(lo.iter().zip(hi)).filter_map(|(&n, (a, b))| Some((n as f64, (*a)?, (*b)?))).collect();
+    if banded.len() > 1 {
+        let upper: Vec<String> = banded.iter().map(|(n, _, b)| format!("{:.1},{:.1}", xs(*n), ys(*b))).collect();
+        let lower: Vec<String> = banded.iter().rev().map(|(n, a, _)| format!("{:.1},{:.1}", xs(*n), ys(*a))).collect();
+        let _ = write!(
+            s,
+            "<polygon points=\"{} {}\" fill=\"#56B4E9\" fill-opacity=\"0.35\" stroke=\"#56B4E9\" stroke-width=\"0.8\"/>",
+            upper.join(" "),
+            lower.join(" ")
+        );
+    }
+    let line: Vec<String> =
+        samples.iter().zip(value).map(|(&n, v)| format!("{:.1},{:.1}", xs(n as f64), ys(*v))).collect();
+    if line.len() == 1 {
+        let _ = write!(s, "<circle cx=\"{:.1}\" cy=\"{:.1}\" r=\"3\" fill=\"#000\"/>", xs(x1), ys(value[0]));
+    } else {
+        let _ =
+            write!(s, "<polyline points=\"{}\" fill=\"none\" stroke=\"#000\" stroke-width=\"1.6\"/>", line.join(" "));
+    }
+    let yt = super::nice_ticks(y0, y1, 4);
+    let ystep = if yt.len() > 1 { yt[1] - yt[0] } else { y1 - y0 };
+    for t in &yt {
+        let _ = write!(
+            s,
+            "<line x1=\"{ml}\" y1=\"{0:.1}\" x2=\"{1}\" y2=\"{0:.1}\" stroke=\"#e3e3e3\"/>\
+             <text x=\"{2}\" y=\"{3:.1}\" text-anchor=\"end\" font-size=\"11\">{4}</text>",
+            ys(*t),
+            ml + pw,
+            ml - 5.0,
+            ys(*t) + 4.0,
+            esc(&super::tick_label(*t, ystep))
+        );
+    }
+    let xt = super::nice_ticks(x0, x1, 4);
+    let xstep = if xt.len() > 1 { xt[1] - xt[0] } else { x1 };
+    for t in &xt {
+        let x = xs(*t);
+        let anchor = if x > ml + pw - 12.0 { "end" } else { "middle" };
+        let _ = write!(
+            s,
+            "<line x1=\"{x:.1}\" y1=\"{b}\" x2=\"{x:.1}\" y2=\"{}\" stroke=\"#333\"/>\
+             <text x=\"{x:.1}\" y=\"{}\" text-anchor=\"{anchor}\" font-size=\"11\">{}</text>",
+            mt + ph + 4.0,
+            mt + ph + 16.0,
+            esc(&super::tick_label(*t, xstep)),
+            b = mt + ph,
+        );
+    }
+    let _ = write!(
+        s,
+        "<g stroke=\"#333\"><line x1=\"{ml}\" y1=\"{b}\" x2=\"{r}\" y2=\"{b}\"/><line x1=\"{ml}\" y1=\"{mt}\" x2=\"{ml}\" y2=\"{b}\"/></g>\
+         <text x=\"{}\" y=\"{}\" text-anchor=\"middle\" font-size=\"12\">N (samples merged)</text>\
+         <text transform=\"translate(12 {}) rotate(-90)\" text-anchor=\"middle\" font-size=\"12\">{}</text></svg>",
+        ml + pw / 2.0,
+        h - 6.0,
+        mt + ph / 2.0,
+        esc(label),
+        b = mt + ph,
+        r = ml + pw,
+    );
+    s
+}

@@ -230,7 +230,7 @@ pub fn render(input: &ReportInput) -> Result<String> {
     let mut h = String::with_capacity(256 * 1024);
     let title = format!(
         "halfcar report — N = {}, seed {}, {} method{}",
-        spec.samples,
+        summary.samples,
         spec.seed,
         spec.method.name(),
         if input.baseline.is_some() { ", compared with a baseline" } else { "" }
@@ -260,7 +260,8 @@ pub fn render(input: &ReportInput) -> Result<String> {
         num(spec.band.hz()[0]),
         num(spec.band.hz()[1]),
     );
-    if summary.samples != spec.samples {
+    // A run stopped by its target is complete at fewer samples than the maximum.
+    if summary.samples != spec.samples && !summary.target.as_ref().is_some_and(|t| t.met) {
         let _ = write!(h, "<p class=\"warn\">Partial run: {} of {} samples merged.</p>", summary.samples, spec.samples);
     }
 
@@ -307,6 +308,8 @@ pub fn render(input: &ReportInput) -> Result<String> {
         summary.quadrature_fallbacks,
         summary.modal_coupled
     );
+
+    h.push_str(&controls_inputs(spec, &summary));
 
     if let Some(c) = summary.comfort.get("ride_av") {
         h.push_str(&comfort_section(c, spec));
@@ -385,6 +388,9 @@ pub fn render(input: &ReportInput) -> Result<String> {
         summary.quantile_samples
     );
 
+    h.push_str(&exceedance_table(&summary, spec));
+    h.push_str(&convergence_section(input.acc, spec));
+
     if let (Some(c), Some(b)) = (&comparison, input.baseline) {
         let with_rms: Vec<OutputInfo> = infos.iter().cloned().chain(crate::montecarlo::rms_outputs()).collect();
         h.push_str(&comparison_tables(c, b.summary.seed == spec.seed, &with_rms));
@@ -392,6 +398,7 @@ pub fn render(input: &ReportInput) -> Result<String> {
 
     // Histograms.
     h.push_str("<section><h2>Distributions</h2><div class=\"grid\">");
+    let thresholds = crate::convergence::histogram_thresholds(spec.method, &spec.limits);
     for o in &infos {
         if let Some(hist) = input.acc.histogram(&o.key, REPORT_BINS) {
             let bounds = input
@@ -401,7 +408,7 @@ pub fn render(input: &ReportInput) -> Result<String> {
             let _ = write!(
                 h,
                 "<figure>{}<figcaption>{}</figcaption></figure>",
-                histogram_svg(&hist, o, bounds),
+                histogram_svg_with(&hist, o, bounds, thresholds.get(&o.key).copied()),
                 output_name(o)
             );
         }
@@ -902,6 +909,123 @@ fn study_tables(rows: &[RowComparison]) -> String {
     h
 }
 
+// ---- convergence target and exceedance limits ------------------------------------------------
+
+/// The output named `key` (an output or an r.m.s.) as the report names outputs.
+fn named_output(method: crate::spectral::Method, key: &str) -> String {
+    outputs(method)
+        .into_iter()
+        .chain(crate::montecarlo::rms_outputs())
+        .find(|o| o.key == key)
+        .map_or_else(|| esc(key), |o| output_name(&o))
+}
+
+/// The inputs section's part on the target and the limits (nothing without them).
+fn controls_inputs(spec: &RunSpec, summary: &crate::montecarlo::RunSummary) -> String {
+    if spec.target.is_none() && spec.limits.is_empty() {
+        return String::new();
+    }
+    let mut h = String::from("<section><h2>Convergence target and limits</h2>");
+    if let (Some(t), Some(o)) = (&spec.target, &summary.target) {
+        let se = |x: Option<f64>| x.map_or_else(|| "–".to_string(), num);
+        let _ = write!(
+            h,
+            "<p>Target: the relative standard error of the {} of {} at most {}, checked after every batch of {}              samples (N = {} at most). <b>{}</b> at N = {}: estimate {}, standard error {}.</p>",
+            esc(t.statistic.name()),
+            named_output(spec.method, &t.output),
+            num(t.relative_se),
+            crate::montecarlo::BATCH_SIZE,
+            spec.samples,
+            if o.met { "Met" } else { "Not met" },
+            o.samples,
+            se(o.estimate),
+            se(o.se)
+        );
+    }
+    if !spec.limits.is_empty() {
+        h.push_str("<p>Limits (P(output &gt; threshold) in the results): ");
+        let items: Vec<String> =
+            spec.limits.iter().map(|(k, x)| format!("{} &gt; {}", named_output(spec.method, k), num(*x))).collect();
+        h.push_str(&items.join("; "));
+        h.push_str(".</p>");
+    }
+    h.push_str(
+        "<p class=\"note\">Standard errors: mean s/√N; std by the delta method from the fourth moment; \
+         95 % quantile from its distribution-free order-statistic interval, (x<sub>(u)</sub> − x<sub>(l)</sub>)/(2·1.96).</p></section>",
+    );
+    h
+}
+
+/// The exceedance probabilities with their Wilson intervals (nothing without limits).
+fn exceedance_table(summary: &crate::montecarlo::RunSummary, spec: &RunSpec) -> String {
+    if summary.exceedance.is_empty() {
+        return String::new();
+    }
+    let mut h = String::from(
+        "<section><h2>Exceedance probabilities</h2><table><thead><tr><th>output</th><th>threshold</th>\
+         <th>P(output &gt; threshold)</th><th>95 % interval (Wilson)</th><th>count</th></tr></thead><tbody>",
+    );
+    for (k, e) in &summary.exceedance {
+        let _ = write!(
+            h,
+            "<tr><td>{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td><td class=\"n\">[{}, {}]</td>\
+             <td class=\"n\">{} of {}</td></tr>",
+            named_output(spec.method, k),
+            num(e.threshold),
+            num(e.probability),
+            num(e.ci95[0]),
+            num(e.ci95[1]),
+            e.count,
+            summary.samples
+        );
+    }
+    h.push_str(
+        "</tbody></table><p class=\"note\">Counted over every sample (not only those kept for quantiles); \
+         Wilson's score interval for a binomial proportion at z = 1.96.</p></section>",
+    );
+    h
+}
+
+/// The outputs whose running estimate a report (and the page, by default)
+/// draws: the target's, then each limited one, or with neither `body`.
+pub fn convergence_outputs(spec: &RunSpec) -> Vec<String> {
+    let mut keys: Vec<String> = spec.target.iter().map(|t| t.output.clone()).collect();
+    for k in spec.limits.keys() {
+        if !keys.contains(k) {
+            keys.push(k.clone());
+        }
+    }
+    if keys.is_empty() {
+        keys.push("body".into());
+    }
+    keys
+}
+
+/// The running mean and std against N, with their 95 % intervals, of
+/// [`convergence_outputs`].
+fn convergence_section(acc: &Accumulator, spec: &RunSpec) -> String {
+    let mut h = String::from(
+        "<section><h2>Convergence</h2><p class=\"note\">The running mean and standard deviation after each merged \
+         batch, shaded: their 95 % intervals (± 1.96 standard errors).</p><div class=\"grid\">",
+    );
+    let units: std::collections::BTreeMap<String, String> =
+        outputs(spec.method).into_iter().chain(crate::montecarlo::rms_outputs()).map(|o| (o.key, o.unit)).collect();
+    for key in convergence_outputs(spec) {
+        let Some(t) = acc.trace(&key) else { continue };
+        let unit = units.get(&key).map_or("", String::as_str);
+        for (what, v, lo, hi) in [("mean", &t.mean, &t.mean_lo, &t.mean_hi), ("std", &t.std, &t.std_lo, &t.std_hi)] {
+            let _ = write!(
+                h,
+                "<figure>{}<figcaption>running {what} of {}</figcaption></figure>",
+                figures::trace_figure(&t.samples, v, lo, hi, &format!("{what} of {key} ({unit})")),
+                named_output(spec.method, &key)
+            );
+        }
+    }
+    h.push_str("</div></section>");
+    h
+}
+
 /// "Nice" tick values covering [lo, hi] (1, 2, 5 × 10ᵏ steps).
 pub fn nice_ticks(lo: f64, hi: f64, target: usize) -> Vec<f64> {
     if !(hi > lo) || !lo.is_finite() || !hi.is_finite() {
@@ -930,6 +1054,17 @@ fn tick_label(x: f64, step: f64) -> String {
 /// and optional interval bounds `(lower, upper, vertex_exact)` as whiskers
 /// (the axis widens to show them).
 pub fn histogram_svg(hist: &Histogram, info: &OutputInfo, bounds: Option<(f64, f64, bool)>) -> String {
+    histogram_svg_with(hist, info, bounds, None)
+}
+
+/// [`histogram_svg`] with an exceedance threshold drawn as a dashed vertical
+/// line (when it lies within the axis).
+pub fn histogram_svg_with(
+    hist: &Histogram,
+    info: &OutputInfo,
+    bounds: Option<(f64, f64, bool)>,
+    threshold: Option<f64>,
+) -> String {
     let (w, hgt) = (360.0, 220.0);
     let (ml, mr, mt, mb) = (46.0, 10.0, 10.0, 42.0);
     let (pw, ph) = (w - ml - mr, hgt - mt - mb);
@@ -978,6 +1113,16 @@ pub fn histogram_svg(hist: &Histogram, info: &OutputInfo, bounds: Option<(f64, f
             .collect();
         let _ =
             write!(s, "<polyline points=\"{}\" fill=\"none\" stroke=\"#D55E00\" stroke-width=\"1.8\"/>", pts.join(" "));
+    }
+    if let Some(t) = threshold.filter(|t| (lo..=hi).contains(t)) {
+        let _ = write!(
+            s,
+            "<line x1=\"{0:.2}\" y1=\"{mt}\" x2=\"{0:.2}\" y2=\"{1}\" stroke=\"#009E73\" stroke-width=\"1.8\" \
+             stroke-dasharray=\"5 3\"><title>threshold {2}</title></line>",
+            xs(t),
+            mt + ph,
+            esc(&num(t))
+        );
     }
     if let Some((bl, bu, exact)) = bounds {
         let y = mt + 6.0;

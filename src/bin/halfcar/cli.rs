@@ -19,6 +19,10 @@ USAGE:
   halfcar run --config FILE [--threads N] [--json]
       Run a configuration (JSON, see README) and print one JSON object:
       {\"samples\", \"seed\", \"outputs\": {NAME: {\"mean\", \"std\", \"min\", \"max\", \"p05\", \"p50\", \"p95\", ...}}, ...}
+      A config's \"target\" stops the run after the first batch of 1000 at which
+      an output's statistic reaches its relative standard error (\"samples\" is
+      then the maximum; the result's \"target\" says met and at what N); its
+      \"limits\" add \"exceedance\": P(output > threshold) with a Wilson 95 % interval.
   halfcar paper [--samples N] [--seed S] [--threads N] [--method modal|exact]
                 [--band LO HI] [--json]
       Run the paper's study (Tables 2 and 3: n = 0, each parameter alone with
@@ -36,14 +40,17 @@ USAGE:
       Sobol first-order and total indices of every output (Saltelli sampling,
       base size N = the config's samples, N·14 model runs) with bootstrap
       95 % intervals, and the FOSM (perturbation) mean and std.
+      Refuses a config with \"target\" or \"limits\" (N is the config's samples).
   halfcar interval --config FILE [--k K] [--threads N] [--json]
       Bounds of every output over the box mean ± K·σ (default K = 1) by the
       vertex method (all 4096 corners), checked by interior sampling.
+      Refuses a config with \"target\" or \"limits\".
   halfcar sweep --config FILE --speeds LO:HI:N [--threads N] [--json]
       The run repeated at N equally spaced speeds from LO to HI m/s (N from 2
       to 200), with the same seed, so the same vehicles at every speed: a table
       of the ride outputs against speed, or with --json one object
       {\"speeds\": [...], \"runs\": [{\"speed\", \"outputs\", \"rms\", \"comfort\", ...}]}.
+      Refuses a config with \"target\" or \"limits\" (the same N vehicles at every speed).
   halfcar mean [--config FILE]
       Deterministic analysis of the mean vehicle (matrices of eq. 8, modes,
       damped modes, mean squares by both methods) as JSON.
@@ -360,6 +367,7 @@ fn report(o: &mut Options) -> Result<String, CliError> {
     o.finish()?;
     let spec = read_config(Some(path))?.to_spec()?;
     if let Some(speeds) = speeds {
+        halfcar::convergence::refuse(&spec, "halfcar report --speeds")?;
         if with_study || with_sobol || interval_k.is_some() || baseline_path.is_some() {
             return Err(CliError::Usage(
                 "a sweep report (--speeds) takes none of --study, --sobol, --interval, --baseline".into(),
@@ -431,6 +439,7 @@ fn sensitivity(o: &mut Options) -> Result<Printed<SensitivityOutput>, CliError> 
     let t = threads(o)?;
     o.finish()?;
     let spec = read_config(Some(path))?.to_spec()?;
+    halfcar::convergence::refuse(&spec, "halfcar sensitivity")?;
     let sobol = sensitivity::SobolPlan::new(&spec, spec.samples)?.run(t)?;
     let fosm = sensitivity::fosm(&spec)?;
     Ok(Printed::either(SensitivityOutput::new(&spec, sobol, fosm), json, render_sensitivity))
@@ -444,6 +453,7 @@ fn interval(o: &mut Options) -> Result<Printed<IntervalOutput>, CliError> {
     let t = threads(o)?;
     o.finish()?;
     let spec = read_config(Some(path))?.to_spec()?;
+    halfcar::convergence::refuse(&spec, "halfcar interval")?;
     let bx = sensitivity::IntervalBox::from_sigma(&spec, k)?;
     let r = sensitivity::interval(&spec, &bx, t)?;
     Ok(Printed::either(IntervalOutput::new(&spec, k, r), json, render_interval))
@@ -458,6 +468,7 @@ fn sweep(o: &mut Options) -> Result<Printed<SweepOutput>, CliError> {
     let t = threads(o)?;
     o.finish()?;
     let spec = read_config(Some(path))?.to_spec()?;
+    halfcar::convergence::refuse(&spec, "halfcar sweep")?;
     Ok(Printed::either(SweepOutput::run(&spec, &speeds, t)?, json, render_sweep))
 }
 
