@@ -21,7 +21,7 @@ fn run_stops_at_the_target_on_any_thread_count_and_reports_exceedance() {
     }
     let d: serde_json::Value = serde_json::from_str(&one).unwrap();
     let n = d["samples"].as_u64().unwrap();
-    assert!(n < 40000 && n % 1000 == 0, "{n}");
+    assert!(n < 40000 && n.is_multiple_of(1000), "{n}");
     assert_eq!(d["target"]["samples"].as_u64(), Some(n));
     assert_eq!(d["target"]["met"], true);
     assert_eq!(d["config"]["samples"], 40000, "the config keeps the maximum");
