@@ -313,6 +313,15 @@ pub fn rms_info() -> Result<JsValue, JsValue> {
     to_js(&montecarlo::rms_outputs())
 }
 
+/// The config's limits as thresholds on its histograms (which are of the
+/// columns): `{COLUMN: threshold}`, an r.m.s. limit t at t² on its mean
+/// square's ([`crate::convergence::histogram_thresholds`]).
+#[wasm_bindgen(js_name = histogramThresholds)]
+pub fn histogram_thresholds(config: JsValue) -> Result<JsValue, JsValue> {
+    let spec = parse_spec(config)?;
+    to_js(&crate::convergence::histogram_thresholds(spec.method, &spec.limits))
+}
+
 /// The statistics a convergence target takes (`mean`, `std`, `p95`).
 #[wasm_bindgen(js_name = targetStatistics)]
 pub fn target_statistics() -> Vec<String> {

@@ -140,8 +140,8 @@ async function boot() {
       link.show(config);
       meanVehicle.show(config);
       studyView.showSettings(config);
-      sensView.showSettings(config);
-      sweepView.showSettings(config);
+      sensView.showSettings(fixedN(config));
+      sweepView.showSettings(fixedN(config));
       // What a run of these inputs shows at its start, computed in a quiet moment.
       clearTimeout(prefetchTimer);
       prefetchTimer = setTimeout(() => runView.prefetch(config), 300);
@@ -171,8 +171,21 @@ async function boot() {
   /** The config of an API call: the one given, else the form's (if valid), else the defaults. */
   const configOr = (config) => config || form.current.config || form.defaults;
   const baseConfig = () => form.current.config;
+  /**
+   * A config without the Calculator's run settings `target` and `limits`:
+   * the study, the Sensitivity view and the sweep use a fixed N and report no
+   * exceedance (the core refuses both there, as the CLI does, when they are
+   * passed in explicitly to window.halfcar).
+   */
+  const fixedN = (cfg) => {
+    if (!cfg || (!cfg.target && !cfg.limits)) return cfg;
+    const { target: _t, limits: _l, ...rest } = cfg;
+    return rest;
+  };
+  const fixedConfig = () => fixedN(form.current.config);
+  const fixedOr = (config) => config || fixedN(form.current.config) || form.defaults;
   /** The interval bounds computed in the Sensitivity view for the inputs of `cfg`, or null. */
-  const boundsFor = (cfg) => sensView.boundsFor(cfg);
+  const boundsFor = (cfg) => sensView.boundsFor(fixedN(cfg));
 
   const link = createHashLink({ bindings: wasm, form, notice });
   const meanVehicle = createMeanVehicleView(wasm);
@@ -201,11 +214,11 @@ async function boot() {
   watchOverflow(byId('summary-wrap'), byId('summary-scroll-hint'));
   const studyView = createStudyView({ bindings: wasm, pool, baseConfig, workers: workersFor });
   const tabs = createTabs(['tab-calc', 'tab-study', 'tab-sens', 'tab-sweep']);
-  const sweepView = createSweepView({ bindings: wasm, pool, baseConfig, workers: workersFor, notice });
+  const sweepView = createSweepView({ bindings: wasm, pool, baseConfig: fixedConfig, workers: workersFor, notice });
   const sensView = createSensitivityView({
     bindings: wasm,
     pool,
-    baseConfig,
+    baseConfig: fixedConfig,
     workers: workersFor,
     onBounds: () => runView.showBounds(),
     showStudy: () => tabs.select('tab-study', { focus: true }),
@@ -238,9 +251,9 @@ async function boot() {
       return runView.run(config, { workers: w });
     },
     study: async (config, { workers } = {}) => studyView.run(wasm.normalizeConfig(configOr(config)), { workers: workersFor(workers) }),
-    sensitivity: (config, { workers } = {}) => sensView.runSobol(configOr(config), { workers: workersFor(workers) }),
-    interval: (config, k = 1) => sensView.interval(configOr(config), k),
-    sweep: (config, { speeds, workers } = {}) => sweepView.run(configOr(config), { speeds, workers: workersFor(workers) }),
+    sensitivity: (config, { workers } = {}) => sensView.runSobol(fixedOr(config), { workers: workersFor(workers) }),
+    interval: (config, k = 1) => sensView.interval(fixedOr(config), k),
+    sweep: (config, { speeds, workers } = {}) => sweepView.run(fixedOr(config), { speeds, workers: workersFor(workers) }),
     cancel: () => {
       sensView.cancel('cancelled');
       pool.cancel('cancelled');

@@ -124,6 +124,7 @@ export function createHistogramGrid(container, outputs) {
     if (shown) drain();
   }, { rootMargin: '300px' });
   let bounds = null; // {KEY: {bound_lower, bound_upper, vertex_exact}} from intervalBounds, or null
+  let thresholds = null; // {KEY: threshold} on the histograms (histogramThresholds of the config), or null
   const drawn = new Map(); // key -> {edges, counts}: the last histogram drawn (rad/s), for a baseline
   let baseline = null; // Map key -> {edges, counts} of a pinned run, drawn dashed; or null
   replace(container);
@@ -190,7 +191,13 @@ export function createHistogramGrid(container, outputs) {
         legend: { show: false },
         cursor: { drag: { x: false, y: false }, points: { show: false } },
         scales: { x: { time: false, range: (u, min, max) => boundsRange(bounds && bounds[info.key], isFrequency(info) && freqUnit === 'hz' ? 1 / TWO_PI : 1, min, max) }, y: { range: (u, min, max) => uPlot.rangeNum(0, max * (bounds && bounds[info.key] ? 1.2 : 1), 0.1, true) } },
-        hooks: { draw: [(u) => drawBounds(u, bounds && bounds[info.key], isFrequency(info) && freqUnit === 'hz' ? 1 / TWO_PI : 1)] },
+        hooks: {
+          draw: [(u) => {
+            const scale = isFrequency(info) && freqUnit === 'hz' ? 1 / TWO_PI : 1;
+            drawBounds(u, bounds && bounds[info.key], scale);
+            drawThreshold(u, thresholds && thresholds[info.key], scale);
+          }],
+        },
         series,
         axes: [axis(xLabel(info), { values: tickValues, space: 70 }), axis('count', { size: 56, values: tickValues })],
       }, data, card.plotEl);
@@ -285,6 +292,15 @@ export function createHistogramGrid(container, outputs) {
       baseline = hists || null;
       if (lastData) this.update(lastData.acc, lastData.summary, lastData.bins);
     },
+    /** Exceedance thresholds ({KEY: value}, the core's histogramThresholds) drawn as a dashed line; null: none. */
+    setThresholds(t) {
+      thresholds = t && Object.keys(t).length ? t : null;
+      for (const [key, c] of cards) {
+        if (thresholds && key in thresholds) c.el.dataset.threshold = String(thresholds[key]);
+        else delete c.el.dataset.threshold;
+      }
+      if (lastData) redraw({ all: true });
+    },
     /** Interval bounds to draw as a whisker on each histogram (null: none). */
     setBounds(b) {
       bounds = b || null;
@@ -317,6 +333,24 @@ function boundsRange(b, scale, min, max) {
   return [lo < min ? lo - pad : lo, hi > max ? hi + pad : hi];
 }
 
+/** An exceedance threshold as a dashed vertical line across the plot (when it lies within the x range). */
+function drawThreshold(u, t, scale) {
+  if (typeof t !== 'number' || !Number.isFinite(t)) return;
+  const x = t * scale;
+  if (x < u.scales.x.min || x > u.scales.x.max) return;
+  const { ctx } = u;
+  const px = u.valToPos(x, 'x', true);
+  ctx.save();
+  ctx.strokeStyle = OKABE_ITO.green || '#009E73';
+  ctx.lineWidth = 2 * devicePixelRatio;
+  ctx.setLineDash([5 * devicePixelRatio, 3 * devicePixelRatio]);
+  ctx.beginPath();
+  ctx.moveTo(px, u.bbox.top);
+  ctx.lineTo(px, u.bbox.top + u.bbox.height);
+  ctx.stroke();
+  ctx.restore();
+}
+
 /** Interval bounds as a whisker near the top of the plot: |—————| from bound_lower to bound_upper. */
 function drawBounds(u, b, scale) {
   if (!b) return;
@@ -342,6 +376,105 @@ function drawBounds(u, b, scale) {
   ctx.lineTo(x1, y + cap);
   ctx.stroke();
   ctx.restore();
+}
+
+// ---- convergence ----------------------------------------------------------------------
+
+/**
+ * The running mean and std of one output against N with their 95 % intervals
+ * (the core's Accumulator.trace, after each merged batch), live while a run
+ * goes on: two charts, the output chosen in `select` (any output or r.m.s.;
+ * by default the target's, else the first limit's, else body).
+ */
+export function createConvergenceView({ bindings, select, container, note }) {
+  const all = [...bindings.outputInfo('exact'), ...bindings.rmsInfo()];
+  for (const o of all) select.append(h('option', { value: o.key }, `${o.key}${o.unit && o.unit !== '–' ? ` (${o.unit})` : ''}`));
+  select.value = 'body';
+  let acc = null;
+  let charts = [];
+  let keyShown = null;
+  function destroy() {
+    for (const c of charts) c.u.destroy();
+    charts = [];
+    replace(container);
+  }
+  function build(key) {
+    destroy();
+    keyShown = key;
+    const info = all.find((o) => o.key === key) || { key, unit: '' };
+    const unit = info.unit && info.unit !== '–' ? ` (${info.unit})` : '';
+    for (const what of ['mean', 'std']) {
+      const el = h('div', { class: 'plot', role: 'img', 'aria-label': `running ${what} of ${key} against N`, 'data-stat': what });
+      container.append(h('figure', { class: 'plot-card', 'data-key': key, 'data-stat': what }, h('figcaption', {}, `running ${what} of ${key}${unit}`), el));
+      const u = new uPlot({
+        width: Math.max(220, Math.floor(el.clientWidth) || 320),
+        height: 200,
+        legend: { show: false },
+        cursor: { drag: { x: false, y: false } },
+        scales: { x: { time: false } },
+        series: [
+          { label: 'N' },
+          { label: `${what} − 1.96 se`, stroke: 'rgba(0,114,178,0.5)', width: 1, points: { show: false } },
+          { label: `${what} + 1.96 se`, stroke: 'rgba(0,114,178,0.5)', width: 1, points: { show: false } },
+          { label: what, stroke: OKABE_ITO.black, width: 2, points: { show: false } },
+        ],
+        bands: [{ series: [2, 1], fill: 'rgba(86,180,233,0.35)' }],
+        axes: [axis('N (samples merged)', { values: tickValues, space: 70 }), axis(`${what}${unit}`, { size: 64, values: tickValues })],
+      }, [[], [], [], []], el);
+      charts.push({ what, u });
+    }
+  }
+  function draw() {
+    if (!acc) return;
+    const key = select.value;
+    let t;
+    try {
+      t = acc.trace(key);
+    } catch (e) {
+      // An accumulator freed since (a later run's): keep what is drawn.
+      if (!(e && e.kind)) return;
+      t = null;
+    }
+    if (!t) {
+      note.textContent = `${key} is not an output of this run.`;
+      destroy();
+      keyShown = null;
+      return;
+    }
+    if (keyShown !== key) build(key);
+    for (const { what, u } of charts) {
+      const nulls = (v) => v.map((x) => (x === null || x === undefined ? null : x));
+      u.setData([t.samples, nulls(t[`${what}_lo`]), nulls(t[`${what}_hi`]), t[what]]);
+    }
+    container.dataset.points = String(t.samples.length);
+    note.textContent = t.samples.length
+      ? `After each batch of 1000 merged in order: the estimate (black) and its 95 % interval (shaded, ± 1.96 standard errors; the std's from the fourth moment). ${t.samples.length} point${t.samples.length === 1 ? '' : 's'}.`
+      : '';
+  }
+  select.addEventListener('change', draw);
+  return {
+    /** A new run of `cfg`: its default output chosen, the charts emptied. */
+    start(cfg) {
+      acc = null;
+      if (!cfg) return;
+      const pick = cfg.target ? cfg.target.output : Object.keys(cfg.limits || {})[0] || (select.value || 'body');
+      if (all.some((o) => o.key === pick)) select.value = pick;
+      for (const { u } of charts) u.setData([[], [], [], []]);
+      note.textContent = '';
+    },
+    /** Redraw from the accumulator (anything with `trace(key)`). */
+    update(a) {
+      acc = a;
+      draw();
+    },
+    /** No running estimate (results restored from a file): say why. */
+    clear(text) {
+      acc = null;
+      destroy();
+      keyShown = null;
+      note.textContent = text;
+    },
+  };
 }
 
 // ---- PSD ----------------------------------------------------------------------------

@@ -257,18 +257,23 @@ export function createPool({ createWorker, createFallback, module, onNotice = ()
         removeInflight(slot, m.runId, m.index);
         if (current && m.runId === current.runId && !current.delivered[m.index]) {
           current.delivered[m.index] = 1;
+          let stop;
           try {
-            current.onBatch(m);
+            stop = current.onBatch(m);
           } catch (e) {
             fail(e);
             break;
           }
           current.done += 1;
-          if (current.done === current.nBatches) {
+          if (current.done === current.nBatches || (current.ordered && stop === true)) {
+            // Complete, or (ordered) the caller's accumulator says the run is done:
+            // batches still in flight finish in the workers and are dropped.
             const run = current;
             current = null;
             end();
-            run.resolve({ batches: run.nBatches });
+            run.resolve({ batches: run.done, stopped: run.done < run.nBatches });
+          } else if (current.ordered) {
+            settleFailure(current);
           }
         }
         break;
@@ -297,7 +302,16 @@ export function createPool({ createWorker, createFallback, module, onNotice = ()
           return;
         }
         removeInflight(slot, m.runId, m.index);
-        if (current && m.runId === current.runId) fail(errorOf(m));
+        if (current && m.runId === current.runId) {
+          if (!current.ordered) {
+            fail(errorOf(m));
+          } else {
+            // As the batches in order would: the first failure counts only if the
+            // run has not stopped before it, which the earlier batches decide.
+            if (!current.failure || m.index < current.failure.index) current.failure = { index: m.index, error: errorOf(m) };
+            settleFailure(current);
+          }
+        }
         break;
       case 'result':
       case 'call-error': {
@@ -321,9 +335,21 @@ export function createPool({ createWorker, createFallback, module, onNotice = ()
   // ---- scheduling -----------------------------------------------------------
 
   function nextIndex(run) {
-    if (run.retry.length) return run.retry.shift();
-    while (run.next < run.nBatches && run.delivered[run.next]) run.next += 1;
-    return run.next < run.nBatches ? run.next++ : undefined;
+    // An ordered run hands out nothing beyond its first failure.
+    const limit = run.failure ? run.failure.index : run.nBatches;
+    while (run.retry.length) {
+      const i = run.retry.shift();
+      if (i < limit) return i;
+    }
+    while (run.next < limit && run.delivered[run.next]) run.next += 1;
+    return run.next < limit ? run.next++ : undefined;
+  }
+
+  /** An ordered run fails once every batch before its first failure is delivered (and none stopped it). */
+  function settleFailure(run) {
+    if (!run.failure || run !== current) return;
+    for (let i = 0; i < run.failure.index; i += 1) if (!run.delivered[i]) return;
+    fail(run.failure.error);
   }
 
   function pump() {
@@ -429,14 +455,19 @@ export function createPool({ createWorker, createFallback, module, onNotice = ()
    * @param o.depth    batches in flight per worker for this run (default: the pool's)
    * @param o.longTasks units take long (the study's rows): on cancel or failure the
    *                   workers busy with them are restarted instead of waited for
-   * @returns {Promise<{batches}>}  rejects with CancelledError when cancelled
+   * @param o.ordered  the run may stop early (a convergence target): when `onBatch`
+   *                   returns true the run resolves ({batches, stopped: true}) and no
+   *                   more batches are handed out; a failed batch fails the run only
+   *                   once every earlier batch is delivered without such a stop, so
+   *                   the outcome is that of the batches taken in order
+   * @returns {Promise<{batches, stopped}>}  rejects with CancelledError when cancelled
    */
-  function run(config, { nBatches, onBatch, onProgress, size, kind = 'mc', depth: runDepth, longTasks = false }) {
+  function run(config, { nBatches, onBatch, onProgress, size, kind = 'mc', depth: runDepth, longTasks = false, ordered = false }) {
     cancel('superseded by a new run');
     resize(size);
     return new Promise((resolve, reject) => {
       if (!(nBatches > 0)) {
-        resolve({ batches: 0 });
+        resolve({ batches: 0, stopped: false });
         return;
       }
       current = {
@@ -445,6 +476,8 @@ export function createPool({ createWorker, createFallback, module, onNotice = ()
         kind,
         depth: runDepth,
         longTasks,
+        ordered,
+        failure: null,
         nBatches,
         next: 0,
         retry: [],

@@ -70,18 +70,35 @@ export function groupBodies(outputs, columns, row) {
  */
 export function createSummaryTable(container, outputs) {
   const cells = new Map();
+  /** The exceedance cells: output key -> td of P(> threshold) [95 % interval]. */
+  const exceed = new Map();
   const table = h('table', { class: 'summary', id: 'summary-table' },
     h('caption', { class: 'visually-hidden' }, 'Statistics of each output over the samples (quantiles over the kept samples)'),
     h('thead', {}, h('tr', {},
       h('th', { scope: 'col' }, 'Output (unit)'),
-      COLUMNS.map(([stat, label, col, title]) => h('th', { scope: 'col', class: 'num', 'data-col': col, 'data-stat': stat, title }, label)))),
-    groupBodies(outputs, COLUMNS.length, (o) => COLUMNS.map(([stat, , col]) => {
-      const td = h('td', { class: 'num', 'data-key': o.key, 'data-stat': stat, 'data-col': col }, '—');
-      cells.set(`${o.key}/${stat}`, td);
-      return td;
-    })));
+      COLUMNS.map(([stat, label, col, title]) => h('th', { scope: 'col', class: 'num', 'data-col': col, 'data-stat': stat, title }, label)),
+      h('th', { scope: 'col', title: 'a limit: the run reports the probability that the output exceeds it (a config input; Run to update)' }, 'threshold'),
+      h('th', { scope: 'col', class: 'num', title: 'P(output > threshold) over every sample, with its Wilson 95 % interval' }, 'P(> threshold) [95 %]'))),
+    groupBodies(outputs, COLUMNS.length + 2, (o) => [
+      ...COLUMNS.map(([stat, , col]) => {
+        const td = h('td', { class: 'num', 'data-key': o.key, 'data-stat': stat, 'data-col': col }, '—');
+        cells.set(`${o.key}/${stat}`, td);
+        return td;
+      }),
+      h('td', { class: 'limit' },
+        h('input', { id: `limit-${o.key}`, class: 'limit-input', type: 'text', inputmode: 'decimal', size: 8, 'data-key': o.key,
+          'data-field': `limits.${o.key}`, 'aria-label': `threshold of ${o.key}${o.unit && o.unit !== '–' ? `, ${o.unit}` : ''}`, 'aria-describedby': `limit-${o.key}-err` }),
+        h('span', { id: `limit-${o.key}-err`, class: 'field-error', hidden: true })),
+      (() => {
+        const td = h('td', { class: 'num', 'data-exceedance': o.key }, '');
+        exceed.set(o.key, td);
+        return td;
+      })(),
+    ]));
   replace(container, table);
   applyColumns(table);
+  // The form (state.js) fills the threshold fields it holds.
+  document.dispatchEvent(new CustomEvent('halfcar:limit-inputs'));
   return {
     table,
     /** Back to '—' everywhere, for a new run. */
@@ -90,8 +107,19 @@ export function createSummaryTable(container, outputs) {
         td.textContent = '—';
         td.removeAttribute('title');
       }
+      for (const td of exceed.values()) {
+        td.textContent = '';
+        td.removeAttribute('title');
+      }
     },
     update(summary) {
+      const ex = summary.exceedance || {};
+      for (const [key, td] of exceed) {
+        const e = ex[key];
+        setText(td, e ? `${compact(e.probability)} [${compact(e.ci95[0])}, ${compact(e.ci95[1])}]` : '');
+        const full = e ? `${int(e.count)} of ${int(summary.samples)} samples above ${sig(e.threshold, 9)}: P = ${sig(e.probability, 9)}, Wilson 95 % interval [${sig(e.ci95[0], 9)}, ${sig(e.ci95[1], 9)}]` : '';
+        if (td.title !== full) td.title = full;
+      }
       for (const o of outputs) {
         const stats = statsOf(summary, o);
         if (!stats) continue;

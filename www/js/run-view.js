@@ -13,7 +13,7 @@
 
 import { byId, h, framePainter } from './dom.js';
 import { int, sig, duration, message as messageOf } from './format.js';
-import { createHistogramGrid, createPsdPlot, yieldToPage } from './plots.js';
+import { createHistogramGrid, createPsdPlot, createConvergenceView, yieldToPage } from './plots.js';
 import { createSummaryTable, runNotes, renderComfort, rideNote } from './results.js';
 import { createFosmTable, fosmContainer } from './fosm.js';
 import { createRunControls, progressLine } from './run-controls.js';
@@ -25,6 +25,12 @@ const REFRESH_SLICE_MS = 4; // main-thread time per frame for bringing outputs' 
 const BINS = 40; // histogram bins (the grid's default)
 const PSD_POINTS = 160;
 const PSD_SAMPLES = 500;
+
+/** ", target met at N = …" (or not met) for the run's closing line. */
+function targetText(t, max) {
+  if (!t) return '';
+  return t.met ? ` — target met at N = ${int(t.samples)} of at most ${int(max)}` : ` — target not met within N = ${int(max)}`;
+}
 
 /** The same output columns in the same order (what a job's plots and tables were built for). */
 const sameOutputs = (a, b) => a.length === b.length && a.every((o, i) => o.key === b[i].key);
@@ -63,6 +69,7 @@ export function createRunView({ bindings, pool, notice, boundsFor, onShown = () 
   let lastComplete = null;
   let jobSeq = 0;
   const psdPlot = createPsdPlot(byId('psd-plot'));
+  const convergence = createConvergenceView({ bindings, select: byId('trace-output'), container: byId('trace-plot'), note: byId('trace-note') });
   let psdData = null;
   let baselineShown = null; // the pinned baseline's {hists, psd}, drawn dashed
   const psdSelect = byId('psd-response');
@@ -105,9 +112,13 @@ export function createRunView({ bindings, pool, notice, boundsFor, onShown = () 
     const promise = pool.run(cfg, {
       nBatches,
       size: workers,
+      // With a convergence target the accumulator says when the run is done
+      // (the batches merged in order met it): the pool stops there.
+      ordered: Boolean(cfg.target),
       onBatch: (b) => {
         acc.addBatch(b.index, b.count, b.values, b.redraws, b.quadratureFallbacks, b.modalCoupled);
         if (onProgress) onProgress(acc);
+        return acc.isComplete;
       },
     });
     return { cfg, acc, promise, size: workers };
@@ -147,6 +158,8 @@ export function createRunView({ bindings, pool, notice, boundsFor, onShown = () 
       job.grid = newGrid(job);
     }
     if (baselineShown) job.grid.setBaseline(baselineShown.hists);
+    job.grid.setThresholds(job.cfg ? bindings.histogramThresholds(job.cfg) : null);
+    convergence.start(job.cfg);
     // There while the Monte Carlo runs: at once when known, else when the worker answers.
     const known = fosmCache.get(modelKey(job.cfg));
     if (known) job.fosm.setFosm(known.value, known.error);
@@ -183,6 +196,7 @@ export function createRunView({ bindings, pool, notice, boundsFor, onShown = () 
     }
     const histograms = { histogram: (key, bins) => (final ? acc.histogram(key, bins) : acc.progressHistogram(key, bins)) };
     job.grid.update(histograms, summary, BINS, { all: final });
+    convergence.update(acc, summary);
     byId('run-notes').textContent = runNotes(summary, keepCap);
     return summary;
   }
@@ -292,8 +306,9 @@ export function createRunView({ bindings, pool, notice, boundsFor, onShown = () 
       lastComplete = job;
       if (shown !== job) return summary;
       const secs = (performance.now() - job.t0) / 1000;
-      controls.finish(`Done: ${int(job.cfg.samples)} samples in ${duration(secs)} (${int(job.cfg.samples / Math.max(secs, 1e-3))} samples/s).`);
-      resultsStatus.textContent = `N = ${int(job.cfg.samples)}, seed ${job.cfg.seed}, ${job.cfg.method} method, band ${job.cfg.band_rad_s.map((x) => Number(x.toPrecision(6))).join('–')} rad/s.`;
+      const used = summary.samples;
+      controls.finish(`Done: ${int(used)} samples in ${duration(secs)} (${int(used / Math.max(secs, 1e-3))} samples/s)${targetText(summary.target, job.cfg.samples)}.`);
+      resultsStatus.textContent = `N = ${int(used)}${summary.target ? ` (target ${summary.target.met ? 'met' : 'not met'}; at most ${int(job.cfg.samples)})` : ''}, seed ${job.cfg.seed}, ${job.cfg.method} method, band ${job.cfg.band_rad_s.map((x) => Number(x.toPrecision(6))).join('–')} rad/s.`;
       setExports(true);
       showRide(job.cfg, summary);
       if (shown === job) setBusy(false);
@@ -453,6 +468,7 @@ export function createRunView({ bindings, pool, notice, boundsFor, onShown = () 
     job.table.update(runOutput);
     job.fosm.update(runOutput);
     byId('hist-section').hidden = true;
+    convergence.clear('The running estimates need the samples: Run computes them.');
     byId('run-notes').textContent = runNotes(runOutput, keepCap);
     showRide(cfg, runOutput);
     if (lastComplete && lastComplete !== job && lastComplete.acc) lastComplete.acc.free();
@@ -460,7 +476,7 @@ export function createRunView({ bindings, pool, notice, boundsFor, onShown = () 
     progress.max = 1;
     progress.value = 0;
     controls.say('Ready.');
-    resultsStatus.textContent = `Restored from ${from} (not computed again): N = ${int(cfg.samples)}, seed ${cfg.seed}, ${cfg.method} method, band ${cfg.band_rad_s.map((x) => Number(x.toPrecision(6))).join('–')} rad/s. Histograms and the samples CSV need the samples: Run computes them (the same numbers, same seed).`;
+    resultsStatus.textContent = `Restored from ${from} (not computed again): N = ${int(runOutput.samples)}, seed ${cfg.seed}, ${cfg.method} method, band ${cfg.band_rad_s.map((x) => Number(x.toPrecision(6))).join('–')} rad/s. Histograms and the samples CSV need the samples: Run computes them (the same numbers, same seed).`;
     setExports(false);
     byId('export-json').disabled = false;
     computePsd(job);

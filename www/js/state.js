@@ -108,6 +108,31 @@ export function createForm(bindings, { onChange = () => {} } = {}) {
   byId('samples-help').textContent =
     `1 to ${int(maxSamples)}. Means and standard deviations use all samples; quantiles, histograms and the CSV use the first ${int(bindings.keepCap())}.`;
 
+  // ---- convergence target and exceedance limits ---------------------------------------
+  // The target's controls are in the Simulation fieldset; a limit's threshold
+  // field is in the results table (results.js), one per output, so its text is
+  // kept here (limitText) across the table's rebuilds and read with the form.
+  const targetSel = byId('target-output');
+  for (const o of [...bindings.outputInfo('exact'), ...bindings.rmsInfo()]) targetSel.append(h('option', { value: o.key }, o.key));
+  const statSel = byId('target-statistic');
+  for (const st of bindings.targetStatistics()) statSel.append(h('option', { value: st }, st));
+  const limitText = new Map(); // output key -> threshold as typed
+  const limitInputs = () => document.querySelectorAll('input.limit-input');
+  function fillLimits() {
+    for (const el of limitInputs()) {
+      el.value = limitText.get(el.dataset.key) || '';
+      el.readOnly = locked;
+    }
+  }
+  // A results table built (a run of another method, the first one): its threshold fields from here.
+  document.addEventListener('halfcar:limit-inputs', fillLimits);
+  document.addEventListener('input', (ev) => {
+    const el = ev.target;
+    if (!el || !el.classList || !el.classList.contains('limit-input')) return;
+    limitText.set(el.dataset.key, el.value);
+    validate();
+  });
+
   // ---- road classes ---------------------------------------------------------------
   const classSel = byId('road-class');
   for (const c of roadClasses) classSel.append(h('option', { value: c.class }, `${c.class} · Gd(n₀) = ${gdText(c.gd_n0_m3)}`));
@@ -164,7 +189,19 @@ export function createForm(bindings, { onChange = () => {} } = {}) {
     for (const r of document.querySelectorAll('input[name="method"]')) r.checked = r.value === config.method;
     input('samples').value = String(config.samples);
     input('seed').value = String(config.seed);
+    writeControls(config);
     return validate();
+  }
+
+  /** The target's controls and the thresholds from a config (none: cleared). */
+  function writeControls(config) {
+    const t = config.target;
+    targetSel.value = t ? t.output : '';
+    if (t) statSel.value = t.statistic;
+    input('target-rse').value = t ? exact(t.relative_se) : input('target-rse').value || '0.005';
+    limitText.clear();
+    for (const [k, x] of Object.entries(config.limits || {})) limitText.set(k, exact(x));
+    fillLimits();
   }
 
   /** What the form shows for a field, with its unit, for a message ("1.5e9 kg", "from 100 Hz to 80 Hz"). */
@@ -181,6 +218,10 @@ export function createForm(bindings, { onChange = () => {} } = {}) {
     if (field === 'seat.x') return `${text('seat-x')} m`;
     if (field.startsWith('band_rad_s')) return `from ${text('band-lo')} Hz to ${text('band-hi')} Hz`;
     if (field === 'samples' || field === 'seed') return text(field);
+    if (field.startsWith('target.relative_se')) return text('target-rse');
+    if (field.startsWith('target.output')) return targetSel.value;
+    const lim = /^limits\.(\w+)$/.exec(field);
+    if (lim) return limitText.get(lim[1]);
     return undefined;
   }
 
@@ -241,6 +282,14 @@ export function createForm(bindings, { onChange = () => {} } = {}) {
       seed: num(input('seed').value, 'seed', errors, true),
     };
     if (seatX !== undefined) config.seat = { x: seatX };
+    if (targetSel.value) {
+      config.target = { output: targetSel.value, statistic: statSel.value, relative_se: num(input('target-rse').value, 'target.relative_se', errors) };
+    }
+    const limits = {};
+    for (const [k, text] of limitText) {
+      if (String(text).trim() !== '') limits[k] = num(text, `limits.${k}`, errors);
+    }
+    if (Object.keys(limits).length) config.limits = limits;
     return { config, errors };
   }
 
@@ -284,6 +333,12 @@ export function createForm(bindings, { onChange = () => {} } = {}) {
     if (field.startsWith('band_rad_s')) return { inputs: ['band-lo', 'band-hi'], err: 'band-err' };
     if (field === 'samples' || field === 'seed') return { inputs: [field], err: `${field}-err` };
     if (field === 'method') return { inputs: [], err: 'method-err' };
+    if (field.startsWith('target')) {
+      const id = field === 'target.relative_se' ? 'target-rse' : field === 'target.statistic' ? 'target-statistic' : 'target-output';
+      return { inputs: [id], err: 'target-err' };
+    }
+    const lim = /^limits\.(\w+)$/.exec(field);
+    if (lim && document.getElementById(`limit-${lim[1]}`)) return { inputs: [`limit-${lim[1]}`], err: `limit-${lim[1]}-err` };
     return { inputs: [], err: 'form-error' };
   }
 
@@ -408,6 +463,7 @@ export function createForm(bindings, { onChange = () => {} } = {}) {
       else el.disabled = locked;
     }
     for (const id of ['n-all-apply', 'reset-params', 'new-seed']) byId(id).disabled = locked;
+    for (const el of limitInputs()) el.readOnly = locked;
   }
 
   return {
