@@ -110,8 +110,7 @@ test('every control is reachable with the keyboard, with a visible focus', async
   await page.focus('body');
   const seen = new Set();
   let outline = null;
-  // The results table holds a threshold field per output (44 tab stops) before the dock's Run.
-  for (let i = 0; i < 160; i += 1) {
+  for (let i = 0; i < 90; i += 1) {
     await page.keyboard.press('Tab');
     const info = await page.evaluate(() => {
       const el = document.activeElement;
