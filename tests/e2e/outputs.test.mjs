@@ -56,6 +56,7 @@ test('the form: target controls and a threshold in the results table give the CL
   await page.selectOption('#target-output', 'rear_suspension_rms');
   await page.selectOption('#target-statistic', 'mean');
   await page.fill('#target-rse', '0.004');
+  await page.check('#show-limits'); // the optional threshold columns of the results table
   await page.fill('#limit-rear_suspension_rms', '0.045');
   await page.fill('#limit-omega_1', '4.8');
   const hash = await page.evaluate(() => location.hash);
@@ -95,6 +96,7 @@ test('a bad target or threshold is shown at its field and Run refuses', async ()
   await page.waitForFunction(() => !document.querySelector('#target-err').hidden);
   assert.match(await page.textContent('#target-err'), /relative|> 0|greater/i);
   await page.fill('#target-rse', '0.01');
+  await page.check('#show-limits');
   await page.fill('#limit-body', 'abc');
   await page.waitForFunction(() => !document.querySelector('#limit-body-err').hidden);
   await page.fill('#limit-body', '');

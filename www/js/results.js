@@ -77,20 +77,20 @@ export function createSummaryTable(container, outputs) {
     h('thead', {}, h('tr', {},
       h('th', { scope: 'col' }, 'Output (unit)'),
       COLUMNS.map(([stat, label, col, title]) => h('th', { scope: 'col', class: 'num', 'data-col': col, 'data-stat': stat, title }, label)),
-      h('th', { scope: 'col', title: 'a limit: the run reports the probability that the output exceeds it (a config input; Run to update)' }, 'threshold'),
-      h('th', { scope: 'col', class: 'num', title: 'P(output > threshold) over every sample, with its Wilson 95 % interval' }, 'P(> threshold) [95 %]'))),
+      h('th', { scope: 'col', 'data-col': 'limits', title: 'a limit: the run reports the probability that the output exceeds it (a config input; Run to update)' }, 'threshold'),
+      h('th', { scope: 'col', class: 'num', 'data-col': 'limits', title: 'P(output > threshold) over every sample, with its Wilson 95 % interval' }, 'P(> threshold) [95 %]'))),
     groupBodies(outputs, COLUMNS.length + 2, (o) => [
       ...COLUMNS.map(([stat, , col]) => {
         const td = h('td', { class: 'num', 'data-key': o.key, 'data-stat': stat, 'data-col': col }, '—');
         cells.set(`${o.key}/${stat}`, td);
         return td;
       }),
-      h('td', { class: 'limit' },
+      h('td', { class: 'limit', 'data-col': 'limits' },
         h('input', { id: `limit-${o.key}`, class: 'limit-input', type: 'text', inputmode: 'decimal', size: 8, 'data-key': o.key,
           'data-field': `limits.${o.key}`, 'aria-label': `threshold of ${o.key}${o.unit && o.unit !== '–' ? `, ${o.unit}` : ''}`, 'aria-describedby': `limit-${o.key}-err` }),
         h('span', { id: `limit-${o.key}-err`, class: 'field-error', hidden: true })),
       (() => {
-        const td = h('td', { class: 'num', 'data-exceedance': o.key }, '');
+        const td = h('td', { class: 'num', 'data-exceedance': o.key, 'data-col': 'limits' }, '');
         exceed.set(o.key, td);
         return td;
       })(),
@@ -138,11 +138,12 @@ export function createSummaryTable(container, outputs) {
 
 // ---- column toggles and the scroll hint ------------------------------------------------------------
 
-const hidden = new Set();
+// The threshold columns start hidden (their toggle is off until the config has limits).
+const hidden = new Set(['limits']);
 
 /** The optional columns hidden by the toggles, on `table` (the summary and the comparison tables). */
 export function applyColumns(table) {
-  for (const col of ['cov', 'quantiles', 'se_mean']) table.classList.toggle(`hide-${col}`, hidden.has(col));
+  for (const col of ['cov', 'quantiles', 'se_mean', 'limits']) table.classList.toggle(`hide-${col}`, hidden.has(col));
 }
 
 /**
@@ -151,13 +152,15 @@ export function applyColumns(table) {
  */
 export function wireColumnToggles(group, tables) {
   for (const box of group.querySelectorAll('input[data-col]')) {
-    if (!box.checked) hidden.add(box.dataset.col);
+    if (box.checked) hidden.delete(box.dataset.col);
+    else hidden.add(box.dataset.col);
     box.addEventListener('change', () => {
       if (box.checked) hidden.delete(box.dataset.col);
       else hidden.add(box.dataset.col);
       for (const t of tables()) if (t) applyColumns(t);
     });
   }
+  for (const t of tables()) if (t) applyColumns(t);
 }
 
 /**

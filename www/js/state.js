@@ -202,6 +202,12 @@ export function createForm(bindings, { onChange = () => {} } = {}) {
     limitText.clear();
     for (const [k, x] of Object.entries(config.limits || {})) limitText.set(k, exact(x));
     fillLimits();
+    // The threshold columns are optional (the table fits a laptop without them): shown when there are limits.
+    const box = document.getElementById('show-limits');
+    if (limitText.size && box && !box.checked) {
+      box.checked = true;
+      box.dispatchEvent(new Event('change'));
+    }
   }
 
   /** What the form shows for a field, with its unit, for a message ("1.5e9 kg", "from 100 Hz to 80 Hz"). */
