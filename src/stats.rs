@@ -421,6 +421,66 @@ impl Summary {
     }
 }
 
+// ---- intervals for a convergence target and an exceedance probability -------------------
+
+/// z₀.₉₇₅ = Φ⁻¹(0.975), the two-sided 95 % normal quantile
+/// (`scipy.stats.norm.ppf(0.975)` = 1.959963984540054).
+pub const Z95: f64 = 1.959963984540054;
+
+/// Wilson's score interval for a binomial proportion: `k` successes in `n`
+/// trials, two-sided at the normal quantile `z` (95 %: [`Z95`]):
+///
+/// `(p̂ + z²/2n ± z·√(p̂(1 − p̂)/n + z²/4n²)) / (1 + z²/n)`, p̂ = k/n.
+///
+/// Unlike p̂ ± z·√(p̂(1−p̂)/n) it stays inside [0, 1] and does not collapse to
+/// a point at k = 0 or k = n; its ends are exactly 0 at k = 0 and 1 at k = n.
+/// None for n = 0 (or k > n).
+pub fn wilson_interval(k: u64, n: u64, z: f64) -> Option<[f64; 2]> {
+    if n == 0 || k > n {
+        return None;
+    }
+    let nf = n as f64;
+    let p = k as f64 / nf;
+    let z2 = z * z;
+    let denom = 1.0 + z2 / nf;
+    let centre = (p + z2 / (2.0 * nf)) / denom;
+    let half = z * (p * (1.0 - p) / nf + z2 / (4.0 * nf * nf)).sqrt() / denom;
+    let lo = if k == 0 { 0.0 } else { (centre - half).max(0.0) };
+    let hi = if k == n { 1.0 } else { (centre + half).min(1.0) };
+    Some([lo, hi])
+}
+
+/// The 0-based ranks of the order statistics that bound a distribution-free
+/// confidence interval for the `p`-quantile of `n` values: the binomial count
+/// of values below the quantile is B(n, p), approximately normal, so
+/// `[x₍ₗ₎, x₍ᵤ₎]` with `l = ⌊np − z√(np(1−p))⌋`, `u = ⌈np + z√(np(1−p))⌉`
+/// (1-based, clamped to 1…n) covers it with probability ≈ 95 % at z = [`Z95`]
+/// (Conover, *Practical Nonparametric Statistics*, §3.2). None for n = 0.
+pub fn quantile_interval_ranks(n: usize, p: f64, z: f64) -> Option<[usize; 2]> {
+    if n == 0 {
+        return None;
+    }
+    let nf = n as f64;
+    let half = z * (nf * p * (1.0 - p)).sqrt();
+    let l = ((nf * p - half).floor() as i64).clamp(1, n as i64) as usize;
+    let u = ((nf * p + half).ceil() as i64).clamp(1, n as i64) as usize;
+    Some([l - 1, u - 1])
+}
+
+/// The distribution-free 95 % interval `[x₍ₗ₎, x₍ᵤ₎]` of the `p`-quantile of
+/// `values` ([`quantile_interval_ranks`]), and the standard error it implies,
+/// `(x₍ᵤ₎ − x₍ₗ₎)/(2z)` (the half-width over z, as for a normal estimate).
+/// None for fewer than two values.
+pub fn quantile_se(values: &[f64], p: f64) -> Option<([f64; 2], f64)> {
+    if values.len() < 2 {
+        return None;
+    }
+    let [l, u] = quantile_interval_ranks(values.len(), p, Z95)?;
+    let keys: Vec<u64> = values.iter().map(|&x| total_order_key(x)).collect();
+    let [a, b] = order_statistics(&keys, [l, u]).map(from_total_order_key);
+    Some(([a, b], (b - a) / (2.0 * Z95)))
+}
+
 #[cfg(all(test, not(target_arch = "wasm32")))]
 mod tests {
     use super::*;
@@ -593,5 +653,65 @@ mod tests {
         // Peak of the curve: n·w/(σ√(2π)) = 1000/√(2π) at x = 0 (the middle point).
         let c = h.normal.unwrap();
         assert!((c.y[60] - 1000.0 / (2.0 * std::f64::consts::PI).sqrt()).abs() < 1e-9 && c.x[60] == 0.0);
+    }
+
+    /// Wilson's interval against scipy's, computed independently with
+    /// `python3 -c "from scipy.stats import binomtest; ci = binomtest(k, n).proportion_ci(0.95, method='wilson'); print(ci.low, ci.high)"`
+    /// (scipy 1.17.1) for each (k, n).
+    #[test]
+    fn wilson_interval_matches_scipy() {
+        let cases = [
+            (0, 10, 0.0, 0.27753279986288926),
+            (1, 10, 0.017876213095072896, 0.4041500267952385),
+            (5, 10, 0.236593090512564, 0.7634069094874361),
+            (10, 10, 0.7224672001371109, 1.0),
+            (3, 1000, 0.0010207838811386186, 0.008783014053503173),
+            (250, 1000, 0.2241530989836914, 0.27776028025908617),
+            (17, 4000, 0.002655247608755385, 0.006796040412983639),
+            (1, 1, 0.20654931437723745, 1.0),
+        ];
+        for (k, n, lo, hi) in cases {
+            let [a, b] = wilson_interval(k, n, Z95).unwrap();
+            assert!((a - lo).abs() <= 1e-14 && (b - hi).abs() <= 1e-14, "({k}, {n}): [{a}, {b}] vs [{lo}, {hi}]");
+        }
+        assert_eq!(wilson_interval(0, 0, Z95), None);
+        assert_eq!(wilson_interval(3, 2, Z95), None);
+        // z₀.₉₇₅ as scipy.stats.norm.ppf(0.975) prints it, and Φ(z) = 0.975.
+        assert!((normal_cdf(Z95) - 0.975).abs() < 1e-15);
+    }
+
+    /// The order-statistic ranks of the 95 % quantile's interval (1-based l, u
+    /// from `math.floor(n*p - h)`, `math.ceil(n*p + h)`, h = z√(np(1−p)),
+    /// in Python with z = scipy.stats.norm.ppf(0.975)): n = 1000 → 936, 964;
+    /// 2000 → 1880, 1920; 10000 → 9457, 9543.
+    #[test]
+    fn quantile_interval_ranks_are_the_binomial_ones() {
+        assert_eq!(quantile_interval_ranks(1000, 0.95, Z95), Some([935, 963]));
+        assert_eq!(quantile_interval_ranks(2000, 0.95, Z95), Some([1879, 1919]));
+        assert_eq!(quantile_interval_ranks(10000, 0.95, Z95), Some([9456, 9542]));
+        assert_eq!(quantile_interval_ranks(3, 0.95, Z95), Some([1, 2]), "clamped to the sample");
+        assert_eq!(quantile_interval_ranks(0, 0.95, Z95), None);
+    }
+
+    /// On uniform data the true 95 % quantile is 0.95: the interval covers it
+    /// in about 95 % of 400 samples of 1000 (binomial sd 1.1 %), and its
+    /// standard error is near the asymptotic √(p(1−p)/n)/f(q) = √(0.0475/1000)
+    /// = 0.006892 (f = 1).
+    #[test]
+    fn the_p95_interval_covers_the_true_quantile() {
+        let mut centred = crate::numerics::tests::centred_uniform(2024);
+        let (mut covered, mut se_sum) = (0, 0.0);
+        let reps = 400;
+        for _ in 0..reps {
+            let x: Vec<f64> = (0..1000).map(|_| centred() + 0.5).collect();
+            let ([a, b], se) = quantile_se(&x, 0.95).unwrap();
+            covered += usize::from(a <= 0.95 && 0.95 <= b);
+            se_sum += se;
+        }
+        let coverage = covered as f64 / reps as f64;
+        assert!((0.92..=0.98).contains(&coverage), "coverage {coverage}");
+        let se = se_sum / reps as f64;
+        assert!((se / 0.006892024376045111 - 1.0).abs() < 0.1, "se {se}");
+        assert_eq!(quantile_se(&[1.0], 0.95), None);
     }
 }

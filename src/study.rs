@@ -85,6 +85,8 @@ pub fn row_spec(varied: Varied, band: Band, method: Method, samples: u64, seed: 
         samples,
         seed,
         sampling: crate::sampling::Scheme::Random,
+        target: None,
+        limits: Default::default(),
     })
 }
 

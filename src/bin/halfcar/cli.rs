@@ -21,6 +21,10 @@ USAGE:
       {\"samples\", \"seed\", \"outputs\": {NAME: {\"mean\", \"std\", \"min\", \"max\", \"p05\", \"p50\", \"p95\", ...}}, ...}
       Honours every input model: parameters.P.distribution, correlation,
       geometry.wheelbase and sampling (random | lhs | sobol).
+      A config's \"target\" stops the run after the first batch of 1000 at which
+      an output's statistic reaches its relative standard error (\"samples\" is
+      then the maximum; the result's \"target\" says met and at what N); its
+      \"limits\" add \"exceedance\": P(output > threshold) with a Wilson 95 % interval.
   halfcar paper [--samples N] [--seed S] [--threads N] [--method modal|exact]
                 [--band LO HI] [--json]
       Run the paper's study (Tables 2 and 3: n = 0, each parameter alone with
@@ -42,17 +46,20 @@ USAGE:
       95 % intervals, and the FOSM (perturbation) mean and std. Honours
       parameters.P.distribution; rejects correlation, geometry.wheelbase =
       fixed (both need independent inputs) and sampling other than random
-      (the Saltelli design is its own).
+      (the Saltelli design is its own), and a \"target\" or \"limits\" (N is the
+      config's samples).
   halfcar interval --config FILE [--k K] [--threads N] [--json]
       Bounds of every output over the box mean ± K·σ (default K = 1) by the
       vertex method (all 4096 corners), checked by interior sampling. The box
       is mean ± K·σ whatever the distribution; rejects correlation,
-      geometry.wheelbase = fixed and sampling other than random.
+      geometry.wheelbase = fixed, sampling other than random, and a
+      \"target\" or \"limits\".
   halfcar sweep --config FILE --speeds LO:HI:N [--threads N] [--json]
       The run repeated at N equally spaced speeds from LO to HI m/s (N from 2
       to 200), with the same seed, so the same vehicles at every speed: a table
       of the ride outputs against speed, or with --json one object
       {\"speeds\": [...], \"runs\": [{\"speed\", \"outputs\", \"rms\", \"comfort\", ...}]}.
+      Refuses a config with \"target\" or \"limits\" (the same N vehicles at every speed).
   halfcar simulate --config FILE [--duration S] [--dt S] [--vehicle mean|INDEX] [--json | --csv]
       A ride in the time domain: one road realisation from the config's road
       (class or A_b, speed, rear input; seeded by its seed, limited to its
@@ -380,6 +387,7 @@ fn report(o: &mut Options) -> Result<String, CliError> {
     o.finish()?;
     let spec = read_config(Some(path))?.to_spec()?;
     if let Some(speeds) = speeds {
+        halfcar::convergence::refuse(&spec, "halfcar report --speeds")?;
         if with_study || with_sobol || interval_k.is_some() || baseline_path.is_some() {
             return Err(CliError::Usage(
                 "a sweep report (--speeds) takes none of --study, --sobol, --interval, --baseline".into(),
@@ -451,6 +459,7 @@ fn sensitivity(o: &mut Options) -> Result<Printed<SensitivityOutput>, CliError> 
     let t = threads(o)?;
     o.finish()?;
     let spec = read_config(Some(path))?.to_spec()?;
+    halfcar::convergence::refuse(&spec, "halfcar sensitivity")?;
     let sobol = sensitivity::SobolPlan::new(&spec, spec.samples)?.run(t)?;
     let fosm = sensitivity::fosm(&spec)?;
     Ok(Printed::either(SensitivityOutput::new(&spec, sobol, fosm), json, render_sensitivity))
@@ -464,6 +473,7 @@ fn interval(o: &mut Options) -> Result<Printed<IntervalOutput>, CliError> {
     let t = threads(o)?;
     o.finish()?;
     let spec = read_config(Some(path))?.to_spec()?;
+    halfcar::convergence::refuse(&spec, "halfcar interval")?;
     let bx = sensitivity::IntervalBox::from_sigma(&spec, k)?;
     let r = sensitivity::interval(&spec, &bx, t)?;
     Ok(Printed::either(IntervalOutput::new(&spec, k, r), json, render_interval))
@@ -478,6 +488,7 @@ fn sweep(o: &mut Options) -> Result<Printed<SweepOutput>, CliError> {
     let t = threads(o)?;
     o.finish()?;
     let spec = read_config(Some(path))?.to_spec()?;
+    halfcar::convergence::refuse(&spec, "halfcar sweep")?;
     Ok(Printed::either(SweepOutput::run(&spec, &speeds, t)?, json, render_sweep))
 }
 
