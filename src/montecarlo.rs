@@ -616,13 +616,14 @@ impl RunSpec {
     /// Notes on this run's settings that its results should carry: a Sobol'
     /// design whose N is not a power of two (its balance, and so its
     /// convergence benefit, holds only at powers of two); for LHS and Sobol',
-    /// that the standard errors are the independent-sample formulas.
+    /// that the standard errors are not available.
     pub fn warnings(&self) -> Vec<String> {
         let mut w: Vec<String> = crate::sampling::warning(self.sampling, self.samples).into_iter().collect();
         if self.sampling != Scheme::Random {
             w.push(format!(
-                "se_mean and se_std are the formulas for independent samples, not the error of this {} design \
-                 (usually much smaller: docs/validation.md, section 8); to measure it, repeat the run with other seeds",
+                "standard errors are not available for a {} design (se_mean and se_std are null: the formulas \
+                 for independent samples do not apply, and its error is usually much smaller, docs/validation.md, \
+                 section 8); to measure it, repeat the run with other seeds",
                 if self.sampling == Scheme::Lhs { "Latin hypercube" } else { "Sobol'" }
             ));
         }
@@ -752,6 +753,10 @@ pub struct Accumulator {
     cache: RefCell<KeptCache>,
     /// The road in a comfort verdict's words ([`crate::ride::road_words`]).
     road_words: String,
+    /// Whether the samples are independent (random sampling): the standard
+    /// errors s/√N and the delta method's hold only then, so LHS and Sobol'
+    /// runs report them as not available (null).
+    independent: bool,
     /// The convergence target, the exceedance counts and the running estimates.
     monitor: crate::convergence::Monitor,
 }
@@ -834,6 +839,7 @@ impl Accumulator {
             merged_samples: 0,
             cache: RefCell::default(),
             road_words: road_words(&spec.road),
+            independent: spec.sampling == Scheme::Random,
             monitor: crate::convergence::Monitor::new(spec.method, spec.target.as_ref(), &spec.limits),
         }
     }
@@ -968,6 +974,15 @@ impl Accumulator {
         self.keys.iter().position(|k| k == key)
     }
 
+    /// `s` with its standard errors removed unless the samples are independent.
+    fn honest(&self, mut s: Summary) -> Summary {
+        if !self.independent {
+            s.se_mean = None;
+            s.se_std = None;
+        }
+        s
+    }
+
     fn summary_with(&self, seed: u64, fresh: Fresh) -> RunSummary {
         let mut quantile_samples = self.kept.first().map_or(0, |k| k.len() as u64);
         let outputs = self
@@ -977,7 +992,7 @@ impl Accumulator {
             .map(|(c, k)| {
                 let (used, q) = self.quantiles(c, fresh);
                 quantile_samples = quantile_samples.min(used as u64);
-                (k.clone(), Summary::with_quantiles(&self.moments[c], q))
+                (k.clone(), self.honest(Summary::with_quantiles(&self.moments[c], q)))
             })
             .collect();
         let start = Quantity::MeanSquare.columns().start;
@@ -986,7 +1001,10 @@ impl Accumulator {
             .enumerate()
             .map(|(r, resp)| {
                 let (_, q) = self.quantiles(start + r, fresh);
-                (resp.info().key.to_string(), Summary::with_quantiles(&self.rms_moments[r], q.map(f64::sqrt)))
+                (
+                    resp.info().key.to_string(),
+                    self.honest(Summary::with_quantiles(&self.rms_moments[r], q.map(f64::sqrt))),
+                )
             })
             .collect();
         RunSummary {

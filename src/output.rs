@@ -13,6 +13,7 @@ use crate::model::{z_to_paper, PaperMatrices, SystemMatrices};
 use crate::montecarlo::{RunSpec, RunSummary};
 use crate::params::Param;
 use crate::road::Band;
+use crate::sampling::Scheme;
 use crate::sensitivity::{FosmOutput, IntervalResult, OutputIndices, SobolResult};
 use crate::spectral::{response_psd, Method, Options, Response, ResponseAnalysis};
 use crate::stats::Summary;
@@ -672,7 +673,7 @@ fn check_summary(spec: &RunSpec, s: &RunSummary) -> Result<()> {
     }
     let n = s.samples;
     for (key, o) in &s.outputs {
-        check_stats(&format!("outputs.{key}"), o, n)?;
+        check_stats(&format!("outputs.{key}"), o, n, spec.sampling == Scheme::Random)?;
     }
     let responses: Vec<&str> = Response::ALL.iter().map(|r| r.info().key).collect();
     if !s.rms.keys().map(String::as_str).eq(responses.iter().copied().collect::<std::collections::BTreeSet<_>>()) {
@@ -684,7 +685,7 @@ fn check_summary(spec: &RunSpec, s: &RunSummary) -> Result<()> {
     }
     check_exceedance(spec, s)?;
     for (key, r) in &s.rms {
-        check_stats(&format!("rms.{key}"), r, n)?;
+        check_stats(&format!("rms.{key}"), r, n, spec.sampling == Scheme::Random)?;
         // √ is increasing and correctly rounded: the extremes and quantiles of
         // the r.m.s. are the square roots of the mean square's, to the bit.
         let ms = &s.outputs[key];
@@ -808,7 +809,9 @@ fn check_exceedance(spec: &RunSpec, s: &RunSummary) -> Result<()> {
 
 /// The statistics of one output (or one r.m.s.) of `n` samples, consistent
 /// with each other; `prefix` names them (`outputs.body`).
-fn check_stats(prefix: &str, o: &crate::stats::Summary, n: u64) -> Result<()> {
+/// `independent`: random sampling (the standard errors are then s/√N and the
+/// delta method's; for LHS and Sobol' they must be null).
+fn check_stats(prefix: &str, o: &crate::stats::Summary, n: u64, independent: bool) -> Result<()> {
     use crate::error::Num;
     let field = |stat: &str| format!("{prefix}.{stat}");
     let values = [
@@ -852,6 +855,17 @@ fn check_stats(prefix: &str, o: &crate::stats::Summary, n: u64) -> Result<()> {
     let cov = (o.mean != 0.0).then(|| o.std / o.mean.abs());
     if o.cov != cov {
         return Err(Error::invalid(field("cov"), opt_num(o.cov), "must be std/|mean| of this output"));
+    }
+    if !independent {
+        if o.se_mean.is_some() || o.se_std.is_some() {
+            let (stat, x) = if o.se_mean.is_some() { ("se_mean", o.se_mean) } else { ("se_std", o.se_std) };
+            return Err(Error::invalid(
+                field(stat),
+                opt_num(x),
+                "must be null: not available for an LHS or Sobol' design",
+            ));
+        }
+        return Ok(());
     }
     let se_mean = (n >= 2).then(|| o.std / (n as f64).sqrt());
     if o.se_mean != se_mean {

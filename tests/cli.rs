@@ -145,7 +145,9 @@ fn messages_stay_short_whatever_the_input() {
     assert!(err.len() < 2048, "{} bytes", err.len());
     let (code, _, err) = halfcar(&["run", "--config", &write_config("tiny.json", "{}"), &"x".repeat(50_000)]);
     assert_eq!(code, 2);
-    assert!(err.len() < 4096, "{} bytes", err.len());
+    // A usage error prints the usage (about 4.4 kB) after the clipped message.
+    let message = err.lines().next().unwrap_or("");
+    assert!(message.len() < 200 && err.len() < 8192, "{} bytes: {message}", err.len());
 }
 
 /// Numbers in messages print in short scientific form.

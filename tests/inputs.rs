@@ -240,12 +240,18 @@ fn every_scheme_is_thread_independent_and_warns_as_documented() {
         assert_eq!(v["config"]["correlation"][0]["rho"], 0.5);
         assert_eq!(v["config"]["geometry"]["wheelbase"], "fixed");
         assert_eq!(v["warnings"].is_array(), scheme != "random");
+        // The i.i.d. standard errors only where the samples are independent; null otherwise.
+        for block in ["outputs", "rms"] {
+            for stat in ["se_mean", "se_std"] {
+                assert_eq!(v[block]["body"][stat].is_null(), scheme != "random", "{scheme} {block}.body.{stat}");
+            }
+        }
         // The document reads back, warnings and all.
         let back = halfcar::output::RunOutput::from_document(v).unwrap();
         assert_eq!(back, out);
     }
     let w = spec(r#"{"sampling":"sobol","samples":1024}"#).warnings();
-    assert!(w.len() == 1 && w[0].starts_with("se_mean and se_std are the formulas for independent samples"), "{w:?}");
+    assert!(w.len() == 1 && w[0].starts_with("standard errors are not available for a Sobol' design"), "{w:?}");
 }
 
 /// Each new rule is refused naming its field.

@@ -211,6 +211,19 @@ impl Config {
             errors.push(Error::invalid("seed", seed, format!("must be an integer from 0 to {MAX_SEED} (2^53 − 1)")));
         }
         let (target, limits) = self.output_controls(&mut errors);
+        let sampling = self.sampling.unwrap_or_default();
+        if let (Some(t), true) = (&target, sampling != crate::sampling::Scheme::Random) {
+            errors.push(Error::invalid(
+                "target",
+                format!("{:?} of {}", t.statistic, t.output).to_lowercase(),
+                format!(
+                    "needs random sampling: it stops on standard errors, which are not available for a {} design \
+                     (use sampling \"random\" with a target, or {} with a fixed N)",
+                    sampling.key(),
+                    sampling.key()
+                ),
+            ));
+        }
         match (band, errors.is_empty()) {
             (Some(band), true) => {
                 let uncertainty = Uncertainty::with_model(specs, &self.correlation, wheelbase).map_err(|e| vec![e])?;
@@ -222,7 +235,7 @@ impl Config {
                     method: self.method.unwrap_or_default(),
                     samples,
                     seed,
-                    sampling: self.sampling.unwrap_or_default(),
+                    sampling,
                     target,
                     limits,
                 })
