@@ -88,6 +88,8 @@ EMBED_JS = ROOT / "scripts" / "dist-embed.js"
 EMBED_CSS = ROOT / "scripts" / "dist-embed.css"  # the embedded pages' <details> (embed_site_pages)
 BUNDLE_JS = ROOT / "scripts" / "dist-bundle.mjs"
 VENDOR = WWW / "vendor"
+# Licences of third-party data compiled into the wasm (no JS module carries them).
+WASM_LICENCES = [VENDOR / "joe-kuo" / "LICENSE"]
 DEFAULT_OUT = ROOT / "dist" / "halfcar.html"
 WORKER_ENTRY = WWW / "js" / "worker.js"
 # The wasm-bindgen module the sources import (the web build's output path).
@@ -381,7 +383,11 @@ def build(out: Path, check: bool) -> None:
 
     b64 = base64.b64encode(wasm).decode("ascii")
     b64 = "\n".join(b64[i:i + 120] for i in range(0, len(b64), 120))
+    licences = "\n".join(p.read_text(encoding="utf-8").replace("\r\n", "\n") for p in WASM_LICENCES)
+    if re.search(r"</script", licences, re.I):
+        fail("a wasm data licence contains </script")
     body_end = (
+        f"<script type=\"text/plain\" id=\"halfcar-wasm-licences\">\n{licences}</script>\n"
         f"<script type=\"text/plain\" id=\"halfcar-wasm\">\n{b64}\n</script>\n"
         f"<script id=\"halfcar-glue\">{glue_script}</script>\n"
         f"<script type=\"text/plain\" id=\"halfcar-worker\">{worker_script}</script>\n"

@@ -244,11 +244,11 @@ impl SimSpec {
         let sys = SystemMatrices::new(&self.vehicle);
         let wheelbase = self.vehicle.get(Param::L1) + self.vehicle.get(Param::L2);
         let (spectra, d_omega) = road_spectra(&self.road, &self.band, self.seed, steps, dt, wheelbase);
-        let road = spectra.each_ref().map(|x| inverse_fft_real(x, steps));
+        let road = inverse_fft_pair(&spectra[0], &spectra[1], steps);
         let step = Stepper::new(&sys, dt)?;
         let mut s = stationary_state(&sys, &spectra, d_omega);
         let (l1, l2, x_seat) = (self.vehicle.get(Param::L1), self.vehicle.get(Param::L2), self.seat.x_m);
-        let mut traces = vec![Vec::with_capacity(steps); Trace::ALL.len()];
+        let mut traces = vec![vec![0.0; steps]; Trace::ALL.len()];
         for n in 0..steps {
             let u = [road[0][n], road[1][n]];
             let acc = step.acceleration(&s, u);
@@ -266,7 +266,7 @@ impl SimSpec {
                 xu2 - u[1],
             ];
             for (t, v) in traces.iter_mut().zip(values) {
-                t.push(v);
+                t[n] = v;
             }
             if n + 1 < steps {
                 s = step.advance(&s, u, [road[0][n + 1], road[1][n + 1]]);
@@ -324,32 +324,61 @@ fn road_spectra(
     (x, d_omega)
 }
 
-/// `Re Σ_k X[k] e^{2πikn/N}` for n < N by a radix-2 FFT. Written here rather
-/// than taken from a crate because its twiddle factors must come from libm
-/// (the house rule that keeps native and wasm bit-identical); FFT crates
-/// compute them with the platform's `sin`/`cos`.
-fn inverse_fft_real(x: &[Complex], n: usize) -> Vec<f64> {
-    debug_assert!(n.is_power_of_two() && x.len() == n);
-    let bits = n.trailing_zeros();
-    let mut a: Vec<Complex> = (0..n).map(|i| x[i.reverse_bits() >> (usize::BITS - bits)]).collect();
-    if n == 1 {
-        return vec![a[0].re];
+/// `e^{2πik/N}` for k < N/2 from libm's cos and sin on the first octant only:
+/// the rest by the exact symmetries (swapping and negating cos and sin).
+fn twiddles(n: usize) -> Vec<Complex> {
+    let mut w = vec![Complex::new(0.0, 0.0); n / 2];
+    let eighth = n / 8;
+    for k in 0..n / 2 {
+        w[k] = if n < 8 || k <= eighth {
+            cis(2.0 * PI * k as f64 / n as f64)
+        } else if k <= 2 * eighth {
+            // angle π/2 − φ with φ = 2π(N/4 − k)/N: (sin φ, cos φ)
+            let c = w[2 * eighth - k];
+            Complex::new(c.im, c.re)
+        } else {
+            // angle π/2 + φ, φ = 2π(k − N/4)/N: (−sin φ, cos φ)
+            let c = w[k - 2 * eighth];
+            Complex::new(-c.im, c.re)
+        };
     }
-    let twiddles: Vec<Complex> = (0..n / 2).map(|k| cis(2.0 * PI * k as f64 / n as f64)).collect();
+    w
+}
+
+/// `(Re Σ_k X₁[k] e^{2πikn/N}, Re Σ_k X₂[k] e^{2πikn/N})` for n < N by one
+/// complex radix-2 FFT: each one-sided spectrum (X[0] = 0, X[k] = 0 from N/2
+/// on) is extended to the Hermitian `Y[k] = X[k]/2`, `Y[N−k] = conj(X[k])/2`,
+/// whose transform is real, and `Y₁ + iY₂` transforms to `y₁ + iy₂`.
+/// Written here rather than taken from a crate because its twiddle factors
+/// must come from libm (the house rule that keeps native and wasm
+/// bit-identical); FFT crates compute them with the platform's `sin`/`cos`.
+fn inverse_fft_pair(x1: &[Complex], x2: &[Complex], n: usize) -> [Vec<f64>; 2] {
+    debug_assert!(n.is_power_of_two() && x1.len() == n && x2.len() == n);
+    let i = Complex::new(0.0, 1.0);
+    let mut y = vec![Complex::new(0.0, 0.0); n];
+    for k in 1..n / 2 {
+        let (a, b) = (x1[k] * 0.5, x2[k] * 0.5);
+        y[k] = a + i * b;
+        y[n - k] = a.conj() + i * b.conj();
+    }
+    let bits = n.trailing_zeros();
+    let mut a: Vec<Complex> =
+        if n == 1 { y } else { (0..n).map(|j| y[j.reverse_bits() >> (usize::BITS - bits)]).collect() };
+    let w = twiddles(n);
     let mut len = 2;
     while len <= n {
-        let stride = n / len;
-        for start in (0..n).step_by(len) {
-            for j in 0..len / 2 {
-                let w = twiddles[j * stride];
-                let (p, q) = (a[start + j], a[start + j + len / 2] * w);
-                a[start + j] = p + q;
-                a[start + j + len / 2] = p - q;
+        let (half, stride) = (len / 2, n / len);
+        for block in a.chunks_exact_mut(len) {
+            let (lo, hi) = block.split_at_mut(half);
+            for (j, (p, q)) in lo.iter_mut().zip(hi.iter_mut()).enumerate() {
+                let t = *q * w[j * stride];
+                *q = *p - t;
+                *p += t;
             }
         }
         len *= 2;
     }
-    a.into_iter().map(|c| c.re).collect()
+    [a.iter().map(|c| c.re).collect(), a.iter().map(|c| c.im).collect()]
 }
 
 /// The stationary state at t = 0: `z = Re Σ_k R(ω_k)(f₁X₁[k] + f₂X₂[k])`,
@@ -583,17 +612,32 @@ mod tests {
         }
     }
 
-    /// The FFT against the direct sum Re Σ_k X[k] e^{2πikn/N}.
+    /// The FFT pair against the direct sums Re Σ_k X[k] e^{2πikn/N} of two
+    /// one-sided spectra; the twiddles against libm at every k.
     #[test]
     fn inverse_fft_matches_the_direct_sum() {
         let mut rng = crate::numerics::tests::centred_uniform(3);
-        for n in [1usize, 2, 8, 64, 256] {
-            let x: Vec<Complex> = (0..n).map(|_| Complex::new(rng(), rng())).collect();
-            let got = inverse_fft_real(&x, n);
-            for (m, g) in got.iter().enumerate() {
-                let want: f64 =
-                    x.iter().enumerate().map(|(k, c)| (c * cis(2.0 * PI * ((k * m) % n) as f64 / n as f64)).re).sum();
-                assert!((g - want).abs() < 1e-12, "n {n} m {m}: {g} vs {want}");
+        for n in [2usize, 4, 8, 64, 256, 1024] {
+            let one_sided = |rng: &mut dyn FnMut() -> f64| -> Vec<Complex> {
+                (0..n)
+                    .map(|k| if k == 0 || k >= n / 2 { Complex::new(0.0, 0.0) } else { Complex::new(rng(), rng()) })
+                    .collect()
+            };
+            let (x1, x2) = (one_sided(&mut rng), one_sided(&mut rng));
+            let got = inverse_fft_pair(&x1, &x2, n);
+            for (x, got) in [(&x1, &got[0]), (&x2, &got[1])] {
+                for (m, g) in got.iter().enumerate() {
+                    let want: f64 = x
+                        .iter()
+                        .enumerate()
+                        .map(|(k, c)| (c * cis(2.0 * PI * ((k * m) % n) as f64 / n as f64)).re)
+                        .sum();
+                    assert!((g - want).abs() < 1e-12, "n {n} m {m}: {g} vs {want}");
+                }
+            }
+            for (k, w) in twiddles(n).iter().enumerate() {
+                let want = cis(2.0 * PI * k as f64 / n as f64);
+                assert!((w - want).norm() <= 2.0 * f64::EPSILON, "n {n} k {k}: {w} vs {want}");
             }
         }
     }
@@ -606,8 +650,7 @@ mod tests {
         let s = spec(RearInput::Delayed, 16.384, 1e-3);
         let n = 16384;
         let (x, d_omega) = road_spectra(&s.road, &s.band, s.seed, n, s.dt_s, 2.7);
-        let front = inverse_fft_real(&x[0], n);
-        let rear = inverse_fft_real(&x[1], n);
+        let [front, rear] = inverse_fft_pair(&x[0], &x[1], n);
         let ms = front.iter().map(|v| v * v).sum::<f64>() / n as f64;
         // 2∫_a^b A_b v/ω² dω = 2 A_b v (1/a − 1/b), exactly (Δω = 0.38 rad/s).
         let (a, b) = (s.band.lo_rad_s(), s.band.hi_rad_s());
@@ -691,7 +734,8 @@ mod tests {
                     }
                 }
             }
-            let want: Vec<Vec<f64>> = zk.iter().map(|c| inverse_fft_real(c, n)).collect();
+            let zero = vec![Complex::new(0.0, 0.0); n];
+            let want: Vec<Vec<f64>> = zk.iter().map(|c| inverse_fft_pair(c, &zero, n)[0].clone()).collect();
             for (i, t) in [Trace::Body, Trace::Pitch, Trace::FrontWheel, Trace::RearWheel].iter().enumerate() {
                 let got = &sim.traces[*t as usize];
                 let scale = (want[i].iter().map(|v| v * v).sum::<f64>() / n as f64).sqrt();

@@ -88,6 +88,11 @@ test('dist/halfcar.html from file://, offline: the CLI numbers with 1 and 2 clas
   assert.equal(await page.textContent('#version'), execFileSync(ensureCli(), ['--version'], { encoding: 'utf8' }).trim().split(/\s+/).pop());
   assert.equal(await page.locator('#param-rows tr[data-key]').count(), 12);
   await page.waitForSelector('#mode-shapes svg');
+  // The licence of the data compiled into the wasm (the Sobol' direction numbers) travels with it.
+  assert.match(await page.textContent('#halfcar-wasm-licences'), /Copyright \(c\) 2008, Frances Y\. Kuo and Stephen Joe/);
+  // The time-domain ride works offline too.
+  const ride = await page.evaluate((c) => window.halfcar.simulate(c, { duration: 10, vehicle: 'mean' }), smallConfig({ samples: 10, seed: 3 }));
+  assert.ok(ride.outputs.seat_accel.rms > 0 && ride.steps === 16384, JSON.stringify(ride).slice(0, 200));
 
   const cfg = smallConfig({ samples: 1700, seed: 7 });
   const cli = cliRun(cfg);

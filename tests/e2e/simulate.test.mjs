@@ -65,13 +65,20 @@ test('the Ride view: Run fills the table and charts, the car moves at 60 frames/
     assert.ok(Math.abs(ratio - 1) < 0.01, `${r[0]}: ratio ${ratio}`);
   }
   assert.equal(await page.locator('#ride-plots .plot-card').count(), 5);
-  // Let it play two seconds, then read the frame intervals.
+  // Let it play: a second for the charts' first paint, then two seconds timed.
+  await page.waitForTimeout(1000);
+  const start = (await page.evaluate(() => window.halfcar._test.rideFrames())).frames;
   await page.waitForTimeout(2000);
-  const stats = await page.evaluate(() => window.halfcar._test.rideFrames());
-  assert.ok(stats.frames >= 60, `${stats.frames} frames in 2 s`);
-  const share = stats.dropped / stats.frames;
-  console.log(`ride animation: ${stats.frames} frames, ${stats.dropped} over 25 ms (${(100 * share).toFixed(1)} %); run ${elapsed} ms (click to table)`);
-  assert.ok(share < 0.05, `${stats.dropped} of ${stats.frames} frames dropped`);
+  const timed = await page.evaluate(() => window.halfcar._test.rideFrames());
+  const intervals = timed.intervals.slice(start);
+  const dropped = intervals.filter((f) => f > 25).length;
+  const share = dropped / intervals.length;
+  console.log(`ride: 60 s at 1 kHz computed in ${timed.computeMs.toFixed(1)} ms (wasm, main thread); animation ${intervals.length} frames in 2 s, `
+    + `${dropped} over 25 ms (${(100 * share).toFixed(1)} %); click to table ${elapsed} ms`);
+  // The issue's target is 50 ms; the bound leaves room for a loaded test machine.
+  assert.ok(timed.computeMs < 100, `computed in ${timed.computeMs} ms`);
+  assert.ok(intervals.length >= 100, `${intervals.length} frames in 2 s`);
+  assert.ok(share < 0.05, `${dropped} of ${intervals.length} frames dropped`);
   await page.click('#ride-play');
   assert.equal(await page.getAttribute('#ride-play', 'aria-pressed'), 'false');
   const before = await page.evaluate(() => document.getElementById('ride-canvas').toDataURL());

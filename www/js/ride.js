@@ -8,7 +8,7 @@ import uPlot from '../vendor/uplot/uPlot.esm.js';
 import { h, byId, replace, download, rich } from './dom.js';
 import { sig, settingsText, message as messageOf } from './format.js';
 import { OKABE_ITO } from './plots.js';
-import { parseNumber } from './state.js';
+import { numberOf } from './state.js';
 
 /** The time step asked of the core, s (it uses duration/N, N a power of two, at or below it). */
 const DT_S = 1e-3;
@@ -68,6 +68,7 @@ export function createRideView({ bindings, baseConfig }) {
   let playing = false;
   let lastFrame = null;
   let frames = []; // intervals between animation frames while playing, ms
+  let computeMs = null; // the last simulateRide call's wall time
 
   function showSettings(cfg) {
     replace(byId('ride-settings'), rich(cfg ? `${settingsText(cfg)}; ${roadWords(cfg)}` : 'the inputs are not valid yet'));
@@ -81,20 +82,22 @@ export function createRideView({ bindings, baseConfig }) {
   /** Run the ride of `cfg`; resolves to the document `halfcar simulate --json` prints. */
   function run(cfg, { duration, vehicle } = {}) {
     errEl.hidden = true;
-    const d = duration ?? parseNumber(byId('ride-duration').value);
+    const d = duration ?? numberOf(byId('ride-duration').value);
     const v = String(vehicle ?? (byId('ride-vehicle').value.trim() || 'mean'));
     if (!cfg) {
       fail('The Calculator\'s inputs are not valid: mend them there first.');
       return Promise.reject(new Error('invalid inputs'));
     }
     if (!Number.isFinite(d)) {
-      fail('Duration: type a number of seconds, e.g. 60.');
+      fail('Duration: type a number of seconds, e.g. 60 (a decimal point or your language\'s decimal comma).');
       return Promise.reject(new Error('bad duration'));
     }
     status.textContent = 'Simulating…';
     let r;
     try {
+      const t0 = performance.now();
       r = bindings.simulateRide(cfg, d, DT_S, v, RUNNING_POINTS);
+      computeMs = performance.now() - t0;
     } catch (e) {
       const text = messageOf(e);
       fail(text);
@@ -284,8 +287,8 @@ export function createRideView({ bindings, baseConfig }) {
   return {
     showSettings,
     run,
-    /** Intervals between the frames drawn while playing (ms), and how many exceeded 1.5 frames of 60 Hz. */
-    frameStats: () => ({ frames: frames.length, dropped: frames.filter((f) => f > 25).length, intervals: frames.slice() }),
+    /** Intervals between the frames drawn while playing (ms), how many exceeded 1.5 frames of 60 Hz, and the last ride's compute time (ms). */
+    frameStats: () => ({ frames: frames.length, dropped: frames.filter((f) => f > 25).length, intervals: frames.slice(), computeMs }),
     setPlaying,
     get playing() { return playing; },
   };
