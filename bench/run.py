@@ -231,6 +231,13 @@ def build_table(R):
                 c[f"sample/{m}_delayed"]["s"], acc_text[m])
     if "sample/draw" in c:
         add("criterion sample/draw (parameter draw only)", 1, c["sample/draw"]["s"])
+    for scheme in ("random", "lhs", "sobol"):
+        if f"sample/draw_{scheme}" in c:
+            add(f"criterion sample/draw_{scheme} (draw through the input models, two correlated pairs)", 1,
+                c[f"sample/draw_{scheme}"]["s"])
+    for scheme in ("lhs", "sobol"):
+        if f"sampling/{scheme}_point" in c:
+            add(f"criterion sampling/{scheme}_point (one 12-coordinate design point)", 1, c[f"sampling/{scheme}_point"]["s"])
     for m in ("modal", "exact"):
         k = f"paper_study/{m}_1_thread"
         if k in c:
@@ -314,6 +321,14 @@ def targets(R, rows):
         r = ratio(find(f"criterion sample/{m}_delayed"), find(f"criterion sample/{m} (native"))
         target(f"delayed / independent rear input ({m}, native sample)", fmt(r), r is not None and r <= 2.5, "≤ 2.5",
                f"criterion sample/{m}_delayed / sample/{m}")
+    for scheme in ("lhs", "sobol"):
+        r = ratio(find(f"criterion sampling/{scheme}_point"), find("criterion sample/modal (native"))
+        target(f"{scheme} design point / modal sample (native)", fmt(r), r is not None and r <= 0.10, "≤ 0.10",
+               f"criterion sampling/{scheme}_point / sample/modal")
+    for scheme in ("random", "lhs", "sobol"):
+        r = ratio(find(f"criterion sample/draw_{scheme}"), find("criterion sample/modal (native"))
+        target(f"whole draw ({scheme}, copula and marginals) / modal sample (native)", fmt(r), r is not None and r <= 0.10,
+               "≤ 0.10", f"criterion sample/draw_{scheme} / sample/modal (the scheme's point plus Φ⁻¹, Cholesky, F⁻¹)")
     st = find("Chromium halfcar.study (page study), modal, 2 workers")
     st1 = find("Chromium halfcar.study (page study), modal, 1 worker")
     rn = find("Chromium halfcar.run × 14 rows, modal, 2 workers")
