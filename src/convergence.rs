@@ -226,17 +226,19 @@ pub struct Exceedance {
     pub threshold: f64,
     /// k/N.
     pub probability: f64,
-    /// Wilson's 95 % score interval of the probability.
-    pub ci95: [f64; 2],
+    /// Wilson's 95 % score interval of the probability; null (None) for an
+    /// LHS or Sobol' design, whose samples are not independent draws.
+    pub ci95: Option<[f64; 2]>,
     /// k, the samples above the threshold.
     pub count: u64,
 }
 
 impl Exceedance {
-    /// `count` of `n` samples above `threshold` (None for n = 0).
-    pub fn new(threshold: f64, count: u64, n: u64) -> Option<Self> {
+    /// `count` of `n` samples above `threshold` (None for n = 0); the interval
+    /// only when the samples are `independent` (random sampling).
+    pub fn new(threshold: f64, count: u64, n: u64, independent: bool) -> Option<Self> {
         let ci95 = stats::wilson_interval(count, n, Z95)?;
-        Some(Exceedance { threshold, probability: count as f64 / n as f64, ci95, count })
+        Some(Exceedance { threshold, probability: count as f64 / n as f64, ci95: independent.then_some(ci95), count })
     }
 }
 
@@ -391,11 +393,12 @@ impl Monitor {
         self.outcome.clone()
     }
 
-    /// The exceedance of each limit over `n` samples merged (empty before any).
-    pub fn exceedance(&self, n: u64) -> BTreeMap<String, Exceedance> {
+    /// The exceedance of each limit over `n` samples merged (empty before
+    /// any), with Wilson's interval when the samples are `independent`.
+    pub fn exceedance(&self, n: u64, independent: bool) -> BTreeMap<String, Exceedance> {
         self.limits
             .iter()
-            .filter_map(|(k, x, _, count)| Exceedance::new(*x, *count, n).map(|e| (k.clone(), e)))
+            .filter_map(|(k, x, _, count)| Exceedance::new(*x, *count, n, independent).map(|e| (k.clone(), e)))
             .collect()
     }
 
@@ -580,7 +583,7 @@ mod tests {
             assert_eq!((e.count, e.threshold), (k as u64, threshold), "{name}");
             assert!(0 < k && k < 4321, "{name}: a threshold inside the spread ({k})");
             assert_eq!(e.probability, k as f64 / 4321.0);
-            assert_eq!(e.ci95, stats::wilson_interval(k as u64, 4321, Z95).unwrap());
+            assert_eq!(e.ci95, Some(stats::wilson_interval(k as u64, 4321, Z95).unwrap()));
         }
     }
 
@@ -614,7 +617,8 @@ mod tests {
         let want = 0.691462461274013;
         let sd = (want * (1.0 - want) / 20000.0f64).sqrt();
         assert!((e.probability - want).abs() < 4.0 * sd, "{} vs {want}", e.probability);
-        assert!(e.ci95[0] < want && want < e.ci95[1], "{:?}", e.ci95);
+        let [lo, hi] = e.ci95.unwrap();
+        assert!(lo < want && want < hi, "{:?}", e.ci95);
     }
 
     /// Bad targets and limits are field-named errors (strict reader: unknown

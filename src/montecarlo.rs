@@ -1018,7 +1018,7 @@ impl Accumulator {
             modal_coupled: self.coupled,
             quantile_samples,
             target: self.monitor.outcome(),
-            exceedance: self.monitor.exceedance(self.merged_samples),
+            exceedance: self.monitor.exceedance(self.merged_samples, self.independent),
         }
     }
 

@@ -778,7 +778,7 @@ fn check_target(spec: &RunSpec, s: &RunSummary) -> Result<()> {
 
 /// A results document's `exceedance` against its config's `limits`: the same
 /// names and thresholds, k ≤ N, the probability k/N and Wilson's interval of
-/// (k, N) as the core computes them.
+/// (k, N) as the core computes them (null for LHS and Sobol' designs).
 fn check_exceedance(spec: &RunSpec, s: &RunSummary) -> Result<()> {
     use crate::error::Num;
     if !s.exceedance.keys().eq(spec.limits.keys()) {
@@ -796,11 +796,16 @@ fn check_exceedance(spec: &RunSpec, s: &RunSummary) -> Result<()> {
         if e.count > s.samples {
             return Err(Error::invalid(field("count"), e.count, format!("must be at most N = {}", s.samples)));
         }
-        if crate::convergence::Exceedance::new(e.threshold, e.count, s.samples).as_ref() != Some(e) {
+        let independent = spec.sampling == Scheme::Random;
+        if crate::convergence::Exceedance::new(e.threshold, e.count, s.samples, independent).as_ref() != Some(e) {
             return Err(Error::invalid(
                 field("probability"),
                 Num(e.probability),
-                "must be count/N with Wilson's 95 % interval of (count, N)",
+                if independent {
+                    "must be count/N with Wilson's 95 % interval of (count, N)"
+                } else {
+                    "must be count/N, its interval null (not available for an LHS or Sobol' design)"
+                },
             ));
         }
     }

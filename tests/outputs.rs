@@ -59,3 +59,35 @@ fn fixed_n_commands_refuse_a_target_or_limits() {
     assert_eq!(code, 2);
     assert!(err.contains("target.relative_se"), "{err}");
 }
+
+/// An LHS or Sobol' design is not a set of independent draws: its exceedance
+/// keeps the count and k/N but no Wilson interval (null), its standard errors
+/// are null, the document reads back, and a target is refused naming it.
+#[test]
+fn designs_report_no_interval_and_refuse_a_target() {
+    for scheme in ["lhs", "sobol"] {
+        let cfg = write_config(
+            &format!("design_{scheme}.json"),
+            &format!(
+                r#"{{"parameters":{{"ks2":{{"cov":0.1}},"cs2":{{"cov":0.1}}}},"sampling":"{scheme}","samples":2048,
+                   "limits":{{"rear_suspension_rms":0.045}}}}"#
+            ),
+        );
+        let (code, out, err) = halfcar(&["run", "--config", &cfg, "--threads", "2"]);
+        assert_eq!(code, 0, "{err}");
+        let d: serde_json::Value = serde_json::from_str(&out).unwrap();
+        let e = &d["exceedance"]["rear_suspension_rms"];
+        assert!(e["ci95"].is_null(), "{scheme}: {e}");
+        assert_eq!(e["probability"].as_f64().unwrap(), e["count"].as_f64().unwrap() / 2048.0);
+        assert!(d["outputs"]["body"]["se_mean"].is_null() && d["rms"]["body"]["se_std"].is_null());
+        let back = halfcar::output::RunOutput::from_document(d.clone());
+        assert!(back.is_ok(), "{scheme}: {back:?}");
+        let target = write_config(
+            &format!("design_target_{scheme}.json"),
+            &format!(r#"{{"sampling":"{scheme}","target":{{"output":"body","statistic":"mean","relative_se":0.01}}}}"#),
+        );
+        let (code, _, err) = halfcar(&["run", "--config", &target]);
+        assert_eq!(code, 2);
+        assert!(err.contains("target") && err.contains("needs random sampling"), "{err}");
+    }
+}

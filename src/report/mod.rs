@@ -968,13 +968,15 @@ fn exceedance_table(summary: &crate::montecarlo::RunSummary, spec: &RunSpec) -> 
     for (k, e) in &summary.exceedance {
         let _ = write!(
             h,
-            "<tr><td>{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td><td class=\"n\">[{}, {}]</td>\
+            "<tr><td>{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td>\
              <td class=\"n\">{} of {}</td></tr>",
             named_output(spec.method, k),
             num(e.threshold),
             num(e.probability),
-            num(e.ci95[0]),
-            num(e.ci95[1]),
+            e.ci95.map_or_else(
+                || "n/a (not independent samples)".to_string(),
+                |[lo, hi]| format!("[{}, {}]", num(lo), num(hi))
+            ),
             e.count,
             summary.samples
         );

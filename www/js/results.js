@@ -116,8 +116,11 @@ export function createSummaryTable(container, outputs) {
       const ex = summary.exceedance || {};
       for (const [key, td] of exceed) {
         const e = ex[key];
-        setText(td, e ? `${compact(e.probability)} [${compact(e.ci95[0])}, ${compact(e.ci95[1])}]` : '');
-        const full = e ? `${int(e.count)} of ${int(summary.samples)} samples above ${sig(e.threshold, 9)}: P = ${sig(e.probability, 9)}, Wilson 95 % interval [${sig(e.ci95[0], 9)}, ${sig(e.ci95[1], 9)}]` : '';
+        const interval = e && e.ci95 ? ` [${compact(e.ci95[0])}, ${compact(e.ci95[1])}]` : '';
+        setText(td, e ? `${compact(e.probability)}${interval}` : '');
+        const why = e && e.ci95 ? `Wilson 95 % interval [${sig(e.ci95[0], 9)}, ${sig(e.ci95[1], 9)}]`
+          : 'no interval: the samples of an LHS or Sobol\' design are not independent draws';
+        const full = e ? `${int(e.count)} of ${int(summary.samples)} samples above ${sig(e.threshold, 9)}: P = ${sig(e.probability, 9)}, ${why}` : '';
         if (td.title !== full) td.title = full;
       }
       for (const o of outputs) {
