@@ -127,13 +127,30 @@ export function createSummaryTable(container, outputs) {
           const td = cells.get(`${o.key}/${stat}`);
           if (!td) continue;
           // Only what changed: an unchanged cell is not laid out again.
-          setText(td, compact(stats[stat]));
-          const full = sig(stats[stat], 9);
+          const na = stats[stat] === null && stat.startsWith('se_');
+          setText(td, na ? 'n/a' : compact(stats[stat]));
+          const full = na ? seMissing(summary) : sig(stats[stat], 9);
           if (td.title !== full) td.title = full;
         }
       }
     },
   };
+}
+
+/** Why a standard error is null (n/a), for its tooltip: a design's samples are not independent, or too few samples. */
+export function seMissing(summary) {
+  const scheme = summary.config && summary.config.sampling;
+  if (scheme === 'lhs' || scheme === 'sobol') {
+    return `n/a: a ${scheme === 'lhs' ? 'Latin hypercube' : 'Sobol′'} design's samples are not independent, so the standard error of independent samples does not apply (repeat the run with other seeds to measure its error)`;
+  }
+  return 'n/a: a standard error needs at least 2 samples (of the std, 4) and an output that varies';
+}
+
+/** The run's warnings (the core's `warnings`) as list items, or none. */
+export function renderWarnings(list, summary) {
+  const w = (summary && summary.warnings) || [];
+  replace(list, w.map((t) => h('li', {}, `Note: ${t}.`)));
+  list.hidden = w.length === 0;
 }
 
 // ---- column toggles and the scroll hint ------------------------------------------------------------

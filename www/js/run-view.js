@@ -14,7 +14,7 @@
 import { byId, h, framePainter } from './dom.js';
 import { int, sig, duration, message as messageOf } from './format.js';
 import { createHistogramGrid, createPsdPlot, createConvergenceView, yieldToPage } from './plots.js';
-import { createSummaryTable, runNotes, renderComfort, rideNote } from './results.js';
+import { createSummaryTable, runNotes, renderWarnings, renderComfort, rideNote } from './results.js';
 import { createFosmTable, fosmContainer } from './fosm.js';
 import { createRunControls, progressLine } from './run-controls.js';
 import { workersText } from './workers.js';
@@ -176,6 +176,7 @@ export function createRunView({ bindings, pool, notice, boundsFor, onShown = () 
       byId('psd-note').textContent = 'PSDs of the previous run (dimmed) until this run is done.';
     }
     byId('run-notes').textContent = '';
+    renderWarnings(byId('run-warnings'), null);
     showRide(job.cfg, null);
     resultsStatus.textContent = `Running: N = ${int(job.cfg.samples)}, seed ${job.cfg.seed}, ${job.cfg.method} method, ${workersText(job.size)}${pool.info.mainThread ? ' (main thread)' : ''}…`;
   }
@@ -198,6 +199,7 @@ export function createRunView({ bindings, pool, notice, boundsFor, onShown = () 
     job.grid.update(histograms, summary, BINS, { all: final });
     convergence.update(acc, summary);
     byId('run-notes').textContent = runNotes(summary, keepCap);
+    renderWarnings(byId('run-warnings'), summary);
     return summary;
   }
 
@@ -470,6 +472,7 @@ export function createRunView({ bindings, pool, notice, boundsFor, onShown = () 
     byId('hist-section').hidden = true;
     convergence.clear('The running estimates need the samples: Run computes them.');
     byId('run-notes').textContent = runNotes(runOutput, keepCap);
+    renderWarnings(byId('run-warnings'), runOutput);
     showRide(cfg, runOutput);
     if (lastComplete && lastComplete !== job && lastComplete.acc) lastComplete.acc.free();
     lastComplete = job;

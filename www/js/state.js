@@ -5,7 +5,7 @@
 // What the user typed is never rewritten here: inputs change only on an
 // explicit load (default, reset, "n for all", import, link).
 
-import { h, byId, symbol, replace, rich } from './dom.js';
+import { h, s as svgEl, byId, symbol, replace, rich } from './dom.js';
 import { int, exact, sig, message as messageOf } from './format.js';
 import { workerCount } from './workers.js';
 import { errorText } from './words.js';
@@ -14,6 +14,15 @@ const TWO_PI = 2 * Math.PI; // Hz <-> rad/s, a unit conversion for display and i
 const NUMBER_RE = /^[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$/;
 const COMMA_RE = /^[+-]?(\d+,\d*|,\d+)([eE][+-]?\d+)?$/;
 export const HASH_PREFIX = '#config=';
+/** The families of `parameters.P.distribution` (the core's keys) and their names in the table. */
+export const DISTRIBUTIONS = [['normal', 'normal'], ['lognormal', 'lognormal'], ['uniform', 'uniform'], ['triangular', 'triangular'], ['fixed', 'fixed']];
+/** The choices of `sampling` (the core's keys). */
+export const SAMPLING = [['random', 'random (independent samples)'], ['lhs', 'Latin hypercube'], ['sobol', 'Sobol′ (scrambled)']];
+/** Points of a density sketch (the core's marginalDensity). */
+const SKETCH_POINTS = 41;
+const SKETCH_W = 80;
+const SKETCH_H = 24;
+const SKETCH_DEBOUNCE_MS = 150;
 /** Largest config document accepted from a link or a file (the core's own limit is 1 MiB). */
 export const MAX_CONFIG_CHARS = 1 << 20;
 
@@ -98,11 +107,16 @@ export function createForm(bindings, { onChange = () => {} } = {}) {
           'aria-describedby': `${meanId}-err`, 'data-field': `parameters.${p.key}.mean` })),
         h('td', {}, h('input', { id: covId, type: 'text', inputmode: 'decimal', size: 5, 'aria-label': `coefficient of variation of ${name}`,
           'aria-describedby': `${covId}-err`, 'data-field': `parameters.${p.key}.cov` })),
-        h('td', { class: 'unit' }, p.unit)),
+        h('td', { class: 'unit' }, p.unit),
+        // The family and, under it, its density sketch (one cell: the table fits the form's column).
+        h('td', { class: 'dist' }, h('select', { id: `p-${p.key}-dist`, 'aria-label': `distribution of ${name}`, 'aria-describedby': `p-${p.key}-dist-err`,
+          'data-field': `parameters.${p.key}.distribution` }, DISTRIBUTIONS.map(([v, t]) => h('option', { value: v }, t))),
+        h('span', { id: `p-${p.key}-sketch`, class: 'density-sketch' }))),
       h('tr', { class: 'err-row', id: `p-${p.key}-err-row`, hidden: true },
-        h('td', { colspan: 5 },
+        h('td', { colspan: 6 },
           h('span', { id: `${meanId}-err`, class: 'field-error', hidden: true }),
-          h('span', { id: `${covId}-err`, class: 'field-error', hidden: true }))),
+          h('span', { id: `${covId}-err`, class: 'field-error', hidden: true }),
+          h('span', { id: `p-${p.key}-dist-err`, class: 'field-error', hidden: true }))),
     );
   }
   byId('samples-help').textContent =
@@ -175,7 +189,9 @@ export function createForm(bindings, { onChange = () => {} } = {}) {
       const e = config.parameters[p.key];
       input(`p-${p.key}-mean`).value = exact(e.mean);
       input(`p-${p.key}-cov`).value = exact(e.cov);
+      input(`p-${p.key}-dist`).value = e.distribution || 'normal';
     }
+    writeModels(config);
     const cls = roadClasses.find((c) => c.class === config.road.class);
     // With a class, the free field starts from the class's A_b (if the user switches to free).
     const aB = config.road.a_b !== undefined ? config.road.a_b : cls ? cls.a_b_m : undefined;
@@ -191,6 +207,117 @@ export function createForm(bindings, { onChange = () => {} } = {}) {
     input('seed').value = String(config.seed);
     writeControls(config);
     return validate();
+  }
+
+  // ---- input models: correlation, wheelbase, sampling ---------------------------------
+  const corrRows = byId('corr-rows');
+  const samplingSel = byId('sampling');
+  for (const [v, t] of SAMPLING) samplingSel.append(h('option', { value: v }, t));
+  const paramOptions = (selected) => params.map((p) => h('option', { value: p.key, selected: p.key === selected }, `${p.key} (${p.label})`));
+
+  /** Append a correlation row (a, b, rho as text); its fields are numbered by position at each read. */
+  function addCorrelation(a = params[0].key, b = params[1].key, rhoText = '0') {
+    const row = h('li', { class: 'corr-row' },
+      h('select', { class: 'corr-a', 'aria-label': 'first parameter of the correlation' }, paramOptions(a)),
+      h('select', { class: 'corr-b', 'aria-label': 'second parameter of the correlation' }, paramOptions(b)),
+      h('label', { class: 'inline' }, 'ρ = ', h('input', { class: 'corr-rho', type: 'text', inputmode: 'decimal', size: 6, value: rhoText, 'aria-label': 'correlation ρ of the pair' })),
+      h('button', { type: 'button', class: 'corr-remove', 'aria-label': 'remove this correlation', disabled: locked, onclick: () => { row.remove(); numberCorrelations(); validate(); } }, 'Remove'),
+      h('span', { class: 'field-error corr-err', hidden: true }));
+    row.querySelector('select.corr-a').value = a;
+    row.querySelector('select.corr-b').value = b;
+    corrRows.append(row);
+    numberCorrelations();
+    return row;
+  }
+  /** Ids and field paths by position (correlation[i]), so an error of the core lands at its row. */
+  function numberCorrelations() {
+    [...corrRows.children].forEach((row, i) => {
+      const err = `corr-${i}-err`;
+      row.id = `corr-${i}`;
+      row.querySelector('.corr-a').id = `corr-${i}-a`;
+      row.querySelector('.corr-b').id = `corr-${i}-b`;
+      const rho = row.querySelector('.corr-rho');
+      rho.id = `corr-${i}-rho`;
+      rho.dataset.field = `correlation[${i}].rho`;
+      row.querySelector('.corr-err').id = err;
+      for (const el of row.querySelectorAll('select, input')) el.setAttribute('aria-describedby', `${err} corr-err`);
+    });
+  }
+  byId('corr-add').addEventListener('click', () => {
+    const row = addCorrelation();
+    validate();
+    row.querySelector('select').focus();
+  });
+  // Edits in the rows validate through the form's own input listener (app.js).
+
+  /** The correlation list, the wheelbase and the sampling of a config (defaults: none, free, random). */
+  function writeModels(config) {
+    replace(corrRows);
+    for (const c of config.correlation || []) addCorrelation(c.a, c.b, exact(c.rho));
+    byId('wheelbase-fixed').checked = Boolean(config.geometry && config.geometry.wheelbase === 'fixed');
+    samplingSel.value = config.sampling || 'random';
+  }
+
+  /** What the form says of the input models: {correlation?, geometry?, sampling?} (defaults left out). */
+  function readModels(errors) {
+    const out = {};
+    const rows = [...corrRows.children];
+    if (rows.length) {
+      out.correlation = rows.map((row, i) => ({
+        a: row.querySelector('.corr-a').value,
+        b: row.querySelector('.corr-b').value,
+        // Not a number: its error is the form's; 0 stands in so the core checks the rest (no run follows).
+        rho: num(row.querySelector('.corr-rho').value, `correlation[${i}].rho`, errors) ?? 0,
+      }));
+    }
+    if (byId('wheelbase-fixed').checked) out.geometry = { wheelbase: 'fixed' };
+    if (samplingSel.value && samplingSel.value !== 'random') out.sampling = samplingSel.value;
+    return out;
+  }
+
+  // ---- density sketches -------------------------------------------------------------
+  // Each row's marginal drawn from the core's marginalDensity (x, f(x)): here
+  // only the mapping to the sketch's pixels. Redrawn as the user types, debounced.
+  let sketchTimer = null;
+  function scheduleSketches() {
+    clearTimeout(sketchTimer);
+    sketchTimer = setTimeout(drawSketches, SKETCH_DEBOUNCE_MS);
+  }
+  function drawSketches() {
+    for (const p of params) {
+      const mean = numberOf(input(`p-${p.key}-mean`).value);
+      const cov = numberOf(input(`p-${p.key}-cov`).value);
+      const distribution = input(`p-${p.key}-dist`).value;
+      const holder = byId(`p-${p.key}-sketch`);
+      let d = null;
+      if (mean !== undefined && cov !== undefined) {
+        try {
+          d = bindings.marginalDensity({ parameters: { [p.key]: { mean, cov, distribution } } }, p.key, SKETCH_POINTS);
+        } catch (_) {
+          d = null; // the row's own error is shown at its field
+        }
+      }
+      replace(holder, d ? sketchSvg(d, p) : '');
+      holder.setAttribute('role', 'img');
+      holder.setAttribute('aria-label', d
+        ? `density of ${p.label}: ${d.distribution}, mean ${sig(d.mean, 4)} ${p.unit}, std ${sig(d.std, 4)} ${p.unit}`
+        : `density of ${p.label}: none (see the row's inputs)`);
+      holder.dataset.distribution = d ? d.distribution : '';
+    }
+  }
+  function sketchSvg(d, p) {
+    const x0 = d.x[0];
+    const x1 = d.x[d.x.length - 1];
+    const top = Math.max(...d.pdf);
+    // Pixel positions only (display scaling): a fixed value (one x, f = 0) is a vertical line.
+    const px = (x) => (x1 > x0 ? 1 + ((x - x0) / (x1 - x0)) * (SKETCH_W - 2) : SKETCH_W / 2);
+    const py = (f) => SKETCH_H - 1 - (f / top) * (SKETCH_H - 3);
+    const line = top > 0
+      ? d.x.map((x, i) => `${i ? 'L' : 'M'}${px(x).toFixed(2)} ${py(d.pdf[i]).toFixed(2)}`).join(' ')
+      : `M${SKETCH_W / 2} ${SKETCH_H - 1} L${SKETCH_W / 2} 2`;
+    return svgEl('svg', { width: SKETCH_W, height: SKETCH_H, viewBox: `0 0 ${SKETCH_W} ${SKETCH_H}`, 'aria-hidden': 'true' },
+      svgEl('title', {}, `${d.distribution}: mean ${sig(d.mean, 6)} ${p.unit}, std ${sig(d.std, 6)} ${p.unit}`),
+      svgEl('path', { d: line, class: 'sketch-line' }));
   }
 
   /** The target's controls and the thresholds from a config (none: cleared). */
@@ -225,6 +352,9 @@ export function createForm(bindings, { onChange = () => {} } = {}) {
     if (field.startsWith('band_rad_s')) return `from ${text('band-lo')} Hz to ${text('band-hi')} Hz`;
     if (field === 'samples' || field === 'seed') return text(field);
     if (field.startsWith('target.relative_se')) return text('target-rse');
+    const rho = /^correlation\[(\d+)\]\.rho$/.exec(field);
+    if (rho && document.getElementById(`corr-${rho[1]}-rho`)) return text(`corr-${rho[1]}-rho`);
+    if (field === 'sampling') return samplingSel.value ? `“${samplingSel.value}”` : undefined;
     if (field.startsWith('target.output')) return targetSel.value;
     const lim = /^limits\.(\w+)$/.exec(field);
     if (lim) return limitText.get(lim[1]);
@@ -267,9 +397,10 @@ export function createForm(bindings, { onChange = () => {} } = {}) {
       parameters[p.key] = {
         mean: num(input(`p-${p.key}-mean`).value, `parameters.${p.key}.mean`, errors),
         cov: num(input(`p-${p.key}-cov`).value, `parameters.${p.key}.cov`, errors),
-        distribution: 'normal',
+        distribution: input(`p-${p.key}-dist`).value,
       };
     }
+    const models = readModels(errors);
     // A class (road.class) or a free A_b (road.a_b), never both.
     const road = classSel.value
       ? { class: classSel.value, speed: num(input('road-speed').value, 'road.speed', errors) }
@@ -281,6 +412,7 @@ export function createForm(bindings, { onChange = () => {} } = {}) {
     const checked = document.querySelector('input[name="method"]:checked');
     const config = {
       parameters,
+      ...models,
       road,
       band_rad_s: band,
       method: checked ? checked.value : undefined,
@@ -318,6 +450,7 @@ export function createForm(bindings, { onChange = () => {} } = {}) {
     }
     last = { config: errors.length ? null : normalized, errors };
     show(errors);
+    scheduleSketches();
     onChange(last);
     return last;
   }
@@ -328,9 +461,17 @@ export function createForm(bindings, { onChange = () => {} } = {}) {
   function targets(field) {
     const m = /^parameters\.(\w+)(?:\.(mean|cov|distribution))?$/.exec(field);
     if (m && params.some((p) => p.key === m[1])) {
-      const id = `p-${m[1]}-${m[2] === 'cov' ? 'cov' : 'mean'}`;
+      const id = `p-${m[1]}-${m[2] === 'cov' ? 'cov' : m[2] === 'distribution' ? 'dist' : 'mean'}`;
       return { inputs: [id], err: `${id}-err`, row: `p-${m[1]}-err-row` };
     }
+    const corr = /^correlation\[(\d+)\](?:\.(a|b|rho))?$/.exec(field);
+    if (corr && document.getElementById(`corr-${corr[1]}`)) {
+      const i = corr[1];
+      return { inputs: corr[2] ? [`corr-${i}-${corr[2]}`] : [`corr-${i}-a`, `corr-${i}-b`], err: `corr-${i}-err` };
+    }
+    if (field.startsWith('correlation')) return { inputs: [], err: 'corr-err' };
+    if (field.startsWith('geometry')) return { inputs: ['wheelbase-fixed'], err: 'wheelbase-err' };
+    if (field === 'sampling') return { inputs: ['sampling'], err: 'sampling-err' };
     if (field === 'road.a_b' || field === 'road.speed') return { inputs: [`road-${field.slice(5)}`], err: `road-${field.slice(5)}-err` };
     if (field === 'road.class') return { inputs: ['road-class'], err: 'road-class-err' };
     if (field === 'road.rear_input') return { inputs: [], err: 'rear-input-err' };
@@ -431,6 +572,7 @@ export function createForm(bindings, { onChange = () => {} } = {}) {
     for (const p of params) {
       input(`p-${p.key}-mean`).value = exact(defaults.parameters[p.key].mean);
       input(`p-${p.key}-cov`).value = exact(defaults.parameters[p.key].cov);
+      input(`p-${p.key}-dist`).value = defaults.parameters[p.key].distribution || 'normal';
     }
     return validate();
   }
@@ -468,7 +610,8 @@ export function createForm(bindings, { onChange = () => {} } = {}) {
       if (el.type === 'text') el.readOnly = locked;
       else el.disabled = locked;
     }
-    for (const id of ['n-all-apply', 'reset-params', 'new-seed']) byId(id).disabled = locked;
+    for (const id of ['n-all-apply', 'reset-params', 'new-seed', 'corr-add']) byId(id).disabled = locked;
+    for (const el of corrRows.querySelectorAll('button')) el.disabled = locked;
     for (const el of limitInputs()) el.readOnly = locked;
   }
 

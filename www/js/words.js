@@ -20,8 +20,13 @@ export function fieldLabel(field, params) {
   if (m) {
     const p = params.find((q) => q.key === m[1]);
     const name = p ? capital(p.label) : m[1];
-    return m[2] === 'cov' ? `${name}, CoV n` : m[2] === 'mean' ? `${name}, mean` : name;
+    return m[2] === 'cov' ? `${name}, CoV n` : m[2] === 'mean' ? `${name}, mean` : m[2] === 'distribution' ? `${name}, distribution` : name;
   }
+  const corr = /^correlation\[(\d+)\](?:\.(a|b|rho))?$/.exec(field);
+  if (corr) return `Correlation ${Number(corr[1]) + 1}${corr[2] === 'rho' ? ', ρ' : corr[2] ? `, parameter ${corr[2]}` : ''}`;
+  if (field === 'correlation') return 'Correlations';
+  if (field.startsWith('geometry')) return 'Fixed wheelbase';
+  if (field === 'sampling') return 'Sampling';
   if (field === 'road.a_b') return 'Roughness A_b';
   if (field === 'road.speed') return 'Speed v';
   if (field === 'road.class') return 'Road class';
