@@ -225,7 +225,13 @@ pub fn render(input: &ReportInput) -> Result<String> {
             &computed_psd
         }
     };
-    let fosm = crate::sensitivity::fosm(spec)?;
+    // FOSM refuses some input models (correlation, a fixed wheelbase): the
+    // report then says why in its place; any other failure is the report's.
+    let fosm = match crate::sensitivity::fosm(spec) {
+        Ok(f) => Ok(f),
+        Err(Error::Invalid { rule, .. }) => Err(rule),
+        Err(e) => return Err(e),
+    };
     let comparison = input.baseline.map(|b| Comparison::new(b, &run)).transpose()?;
     let mut h = String::with_capacity(256 * 1024);
     let title = format!(
@@ -280,12 +286,13 @@ pub fn render(input: &ReportInput) -> Result<String> {
         let _ = write!(
             h,
             "<tr><td>{}</td><td>{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td><td>{}</td>\
-             <td>normal, truncated &gt; 0</td></tr>",
+             <td>{}</td></tr>",
             rich(i.symbol),
             esc(i.label),
             num(s.mean),
             num(s.cov),
-            esc(i.unit)
+            esc(i.unit),
+            distribution_words(s.distribution)
         );
     }
     let _ = write!(
@@ -293,7 +300,7 @@ pub fn render(input: &ReportInput) -> Result<String> {
         "</tbody></table><p>{} Band of integration {}–{} rad/s. Method: {}. N = {}, \
          seed {}. Redraws from truncation at zero: {}. Samples whose band integrals used the quadrature \
          fallback: {}. Samples whose modal analysis kept a cluster of close modes coupled (see the notes): \
-         {}.</p></section>",
+         {}.</p>",
         road_sentence(spec),
         num(spec.band.lo_rad_s()),
         num(spec.band.hi_rad_s()),
@@ -309,6 +316,8 @@ pub fn render(input: &ReportInput) -> Result<String> {
         summary.modal_coupled
     );
 
+    h.push_str(&model_inputs(spec));
+    h.push_str("</section>");
     h.push_str(&controls_inputs(spec, &summary));
 
     if let Some(c) = summary.comfort.get("ride_av") {
@@ -438,7 +447,16 @@ pub fn render(input: &ReportInput) -> Result<String> {
     }
     h.push_str("</div></section>");
 
-    h.push_str(&fosm_table(&fosm, &summary, &infos));
+    match &fosm {
+        Ok(f) => h.push_str(&fosm_table(f, &summary, &infos)),
+        Err(why) => {
+            let _ = write!(
+                h,
+                "<section><h2>Perturbation (FOSM) beside the Monte Carlo</h2><p class=\"note\">Not computed: {}.</p></section>",
+                esc(why)
+            );
+        }
+    }
     if let Some(sobol) = input.sobol {
         h.push_str(&sobol_table(sobol, &infos));
     }
@@ -920,6 +938,54 @@ fn named_output(method: crate::spectral::Method, key: &str) -> String {
         .map_or_else(|| esc(key), |o| output_name(&o))
 }
 
+/// A parameter's family as the inputs table names it (HTML): every family
+/// keeps the mean μ and σ = n·μ (README, `parameters.P.distribution`).
+fn distribution_words(d: crate::inputs::Distribution) -> &'static str {
+    use crate::inputs::Distribution as D;
+    match d {
+        D::Normal => "normal, truncated &gt; 0",
+        D::Lognormal => "lognormal (σ<sub>ln</sub>² = ln(1 + n²), μ<sub>ln</sub> = ln μ − σ<sub>ln</sub>²/2)",
+        D::Uniform => "uniform on μ ± √3·σ",
+        D::Triangular => "symmetric triangular on μ ± √6·σ",
+        D::Fixed => "fixed (the mean)",
+    }
+}
+
+/// The inputs section's part on the input models: the sampling scheme, the
+/// wheelbase, the correlations of the underlying normals, and the run's
+/// warnings ([`RunSpec::warnings`]).
+fn model_inputs(spec: &RunSpec) -> String {
+    use crate::inputs::Wheelbase;
+    use crate::sampling::Scheme;
+    let u = &spec.uncertainty;
+    let sampling = match spec.sampling {
+        Scheme::Random => "random (independent samples)",
+        Scheme::Lhs => "Latin hypercube",
+        Scheme::Sobol => "scrambled Sobol′ points",
+    };
+    let wheelbase = match u.wheelbase() {
+        Wheelbase::Free => "free: l<sub>1</sub> and l<sub>2</sub> drawn independently (the paper)".to_string(),
+        Wheelbase::Fixed => format!(
+            "fixed: l<sub>2</sub> = L − l<sub>1</sub> with L = {} m (the CG moves, the car does not stretch)",
+            num(u.spec(Param::L1).mean + u.spec(Param::L2).mean)
+        ),
+    };
+    let pairs: Vec<String> = u
+        .correlation()
+        .iter()
+        .map(|c| format!("{}–{} ρ = {}", rich(c.a.info().symbol), rich(c.b.info().symbol), num(c.rho)))
+        .collect();
+    let mut h = format!(
+        "<p>Sampling: {sampling}. Wheelbase: {wheelbase}. Correlations of the parameters' underlying normals \
+         (Gaussian copula; pairs not listed uncorrelated): {}.</p>",
+        if pairs.is_empty() { "none".to_string() } else { pairs.join(", ") }
+    );
+    for w in spec.warnings() {
+        let _ = write!(h, "<p class=\"warn\">Note: {}.</p>", esc(w.trim_end_matches('.')));
+    }
+    h
+}
+
 /// The inputs section's part on the target and the limits (nothing without them).
 fn controls_inputs(spec: &RunSpec, summary: &crate::montecarlo::RunSummary) -> String {
     if spec.target.is_none() && spec.limits.is_empty() {
@@ -930,7 +996,8 @@ fn controls_inputs(spec: &RunSpec, summary: &crate::montecarlo::RunSummary) -> S
         let se = |x: Option<f64>| x.map_or_else(|| "–".to_string(), num);
         let _ = write!(
             h,
-            "<p>Target: the relative standard error of the {} of {} at most {}, checked after every batch of {}              samples (N = {} at most). <b>{}</b> at N = {}: estimate {}, standard error {}.</p>",
+            "<p>Target: the relative standard error of the {} of {} at most {}, checked after every batch of {} \
+             samples (N = {} at most). <b>{}</b> at N = {}: estimate {}, standard error {}.</p>",
             esc(t.statistic.name()),
             named_output(spec.method, &t.output),
             num(t.relative_se),
@@ -1356,6 +1423,58 @@ mod tests {
         assert!(
             html.contains(&format!("exceeds {COUPLING_ONSET}")) && html.contains(&format!("from ε = {COUPLING_FULL}"))
         );
+    }
+
+    /// Every input model in the inputs section: each parameter's family,
+    /// the sampling, the wheelbase (L = 1.271 + 1.716 m, Table 1), the
+    /// correlations and the run's warnings; a config without them says so.
+    #[test]
+    fn the_inputs_section_states_the_input_models() {
+        let spec = Config::from_json(
+            r#"{"parameters":{"ms":{"cov":0.1,"distribution":"lognormal"},"ks1":{"cov":0.1},
+                "ks2":{"cov":0.1,"distribution":"lognormal"},"cs1":{"cov":0.2,"distribution":"uniform"},
+                "cs2":{"cov":0.2,"distribution":"triangular"},"kt1":{"distribution":"fixed"},"l1":{"cov":0.05}},
+                "correlation":[{"a":"ks1","b":"ks2","rho":0.5},{"a":"cs1","b":"cs2","rho":-0.3}],
+                "geometry":{"wheelbase":"fixed"},"sampling":"sobol","samples":300,"seed":3}"#,
+        )
+        .unwrap()
+        .to_spec()
+        .unwrap();
+        let acc = spec.run(1).unwrap();
+        let html = render(&ReportInput::new(&spec, &acc, "g")).unwrap();
+        let inputs = html.split("<h2>Inputs</h2>").nth(1).unwrap();
+        let inputs = &inputs[..inputs.find("</section>").unwrap()];
+        let family = |sym: &str| {
+            let row = inputs.split(&format!("<tr><td>{sym}</td>")).nth(1).unwrap();
+            let row = &row[..row.find("</tr>").unwrap()];
+            row.rsplit("<td>").next().unwrap().trim_end_matches("</td>").to_string()
+        };
+        assert!(family("m<sub>s</sub>").starts_with("lognormal (σ<sub>ln</sub>² = ln(1 + n²)"));
+        assert_eq!(family("c<sub>s1</sub>"), "uniform on μ ± √3·σ");
+        assert_eq!(family("c<sub>s2</sub>"), "symmetric triangular on μ ± √6·σ");
+        assert_eq!(family("k<sub>t1</sub>"), "fixed (the mean)");
+        assert_eq!(family("k<sub>s1</sub>"), "normal, truncated &gt; 0");
+        assert!(inputs.contains("Sampling: scrambled Sobol′ points."));
+        assert!(inputs.contains("Wheelbase: fixed: l<sub>2</sub> = L − l<sub>1</sub> with L = 2.9870 m"));
+        assert!(inputs.contains(
+            "(Gaussian copula; pairs not listed uncorrelated): k<sub>s1</sub>–k<sub>s2</sub> ρ = 0.50000, \
+             c<sub>s1</sub>–c<sub>s2</sub> ρ = -0.30000."
+        ));
+        // 300 is not a power of two, and a design has no standard errors: two notes.
+        assert_eq!(inputs.matches("<p class=\"warn\">Note: ").count(), 2, "{inputs}");
+        assert!(inputs.contains("power of two") && inputs.contains("standard errors are not available"));
+        // FOSM takes no correlated inputs: its section says so instead of failing the report.
+        assert!(html.contains("<h2>Perturbation (FOSM) beside the Monte Carlo</h2><p class=\"note\">Not computed: FOSM estimates do not take correlated inputs"));
+        assert!(!inputs.contains(".."), "no doubled full stops");
+
+        let (spec, acc) = small();
+        let html = render(&ReportInput::new(&spec, &acc, "g")).unwrap();
+        assert!(html.contains(
+            "<p>Sampling: random (independent samples). Wheelbase: free: l<sub>1</sub> and l<sub>2</sub> drawn \
+             independently (the paper). Correlations of the parameters' underlying normals (Gaussian copula; pairs \
+             not listed uncorrelated): none.</p></section>"
+        ));
+        assert!(!html.contains("Note: "));
     }
 
     #[test]
