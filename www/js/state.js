@@ -17,7 +17,7 @@ export const HASH_PREFIX = '#config=';
 /** The families of `parameters.P.distribution` (the core's keys) and their names in the table. */
 export const DISTRIBUTIONS = [['normal', 'normal'], ['lognormal', 'lognormal'], ['uniform', 'uniform'], ['triangular', 'triangular'], ['fixed', 'fixed']];
 /** The choices of `sampling` (the core's keys). */
-export const SAMPLING = [['random', 'random (independent samples)'], ['lhs', 'Latin hypercube'], ['sobol', 'Sobol′ (scrambled)']];
+export const SAMPLING = [['random', 'random'], ['lhs', 'Latin hypercube'], ['sobol', 'Sobol′']];
 /** Points of a density sketch (the core's marginalDensity). */
 const SKETCH_POINTS = 41;
 const SKETCH_W = 80;
