@@ -462,9 +462,9 @@ test('dist/halfcar.html and the reports reference nothing outside themselves', (
   assert.deepEqual(policy['connect-src'], ["'none'"]);
   assert.ok(!policy['script-src'].includes("'unsafe-inline'") && !policy['script-src'].includes("'unsafe-eval'"), csp[1]);
   assert.ok(dist.indexOf(csp[0]) < dist.indexOf('<script'), 'the policy comes before every script');
-  // Everything the page needs is inside: the wasm, the glue, the workers' code.
+  // Everything the page needs is inside: the wasm (and the licence of the data compiled into it), the glue, the workers' code.
   assert.match(dist, /<script type="text\/plain" id="halfcar-wasm">\s*AGFzbQ/, 'the wasm, base64 ("\\0asm")');
-  assert.equal((dist.match(/<script\b/g) || []).length, 4);
+  assert.equal((dist.match(/<script\b/g) || []).length, 5);
 
   for (const f of ['report-page.html', 'report-cli.html', 'report-study-page.html', 'report-study-cli.html']) {
     const path = artifact(f);
