@@ -88,6 +88,15 @@ test('the Ride view: Run fills the table and charts, the car moves at 60 frames/
   assert.notEqual(await page.evaluate(() => document.getElementById('ride-canvas').toDataURL()), before, 'Step moves it on');
   await page.screenshot({ path: artifact('ride-view.png'), fullPage: false });
 
+  // A second ride while one plays keeps one animation loop: about 60 frames a second, not 120.
+  await page.click('#ride-play');
+  await page.click('#ride-run');
+  await page.waitForTimeout(500);
+  const n0 = (await page.evaluate(() => window.halfcar._test.rideFrames())).frames;
+  await page.waitForTimeout(1000);
+  const perSecond = (await page.evaluate(() => window.halfcar._test.rideFrames())).frames - n0;
+  assert.ok(perSecond <= 75, `${perSecond} frames in 1 s: two animation loops`);
+
   // Bad input: at its field, nothing else lost.
   await page.fill('#ride-duration', '2');
   await page.click('#ride-run');

@@ -258,11 +258,13 @@ export function createRideView({ bindings, baseConfig }) {
   }
 
   function setPlaying(on) {
+    const was = playing;
     playing = Boolean(on && ride);
     playBtn.textContent = playing ? 'Pause' : 'Play';
     playBtn.setAttribute('aria-pressed', String(playing));
     lastFrame = null;
-    if (playing) requestAnimationFrame(frame);
+    // One animation loop at a time: a new ride while playing keeps the running loop.
+    if (playing && !was) requestAnimationFrame(frame);
   }
 
   byId('ride-run').addEventListener('click', () => run(baseConfig()).catch(() => { /* shown beside the inputs */ }));
