@@ -161,7 +161,9 @@ export function createRideView({ bindings, baseConfig }) {
     if (!ride) return;
     const { r } = ride;
     const L = r.l1 + r.l2;
-    const ppm = (W * 0.45) / L; // pixels per metre along the road
+    // Pixels per metre: the wheelbase over 45 % of the width, unless the car (1.6 m from
+    // the ground to the body, plus its motion) would not fit the height.
+    const ppm = Math.min((W * 0.45) / L, (H * 0.55) / 1.6);
     const k = exaggeration() * ppm; // pixels per metre of displacement
     const xFront = W * 0.68;
     const xRear = xFront - L * ppm;
