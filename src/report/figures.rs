@@ -268,20 +268,7 @@ pub fn trace_figure(samples: &[u64], value: &[f64], lo: &[Option<f64>], hi: &[Op
         let _ =
             write!(s, "<polyline points=\"{}\" fill=\"none\" stroke=\"#000\" stroke-width=\"1.6\"/>", line.join(" "));
     }
-    let yt = super::nice_ticks(y0, y1, 4);
-    let ystep = if yt.len() > 1 { yt[1] - yt[0] } else { y1 - y0 };
-    for t in &yt {
-        let _ = write!(
-            s,
-            "<line x1=\"{ml}\" y1=\"{0:.1}\" x2=\"{1}\" y2=\"{0:.1}\" stroke=\"#e3e3e3\"/>\
-             <text x=\"{2}\" y=\"{3:.1}\" text-anchor=\"end\" font-size=\"11\">{4}</text>",
-            ys(*t),
-            ml + pw,
-            ml - 5.0,
-            ys(*t) + 4.0,
-            esc(&super::tick_label(*t, ystep))
-        );
-    }
+    super::y_grid(&mut s, &super::nice_ticks(y0, y1, 4), y1 - y0, ys, ml, pw, "#e3e3e3");
     let xt = super::nice_ticks(x0, x1, 4);
     let xstep = if xt.len() > 1 { xt[1] - xt[0] } else { x1 };
     for t in &xt {

@@ -1107,6 +1107,26 @@ pub fn nice_ticks(lo: f64, hi: f64, target: usize) -> Vec<f64> {
     (0..).map(|i| first + step * i as f64).take_while(|x| *x <= hi + step * 1e-9).take(50).collect()
 }
 
+/// The grid lines (colour `stroke`) across `[ml, ml + pw]` and the labels at
+/// the left of a linear y axis, at `ticks` ([`nice_ticks`]; `ys` maps a value to
+/// its y pixel; `span` stands in for the step when there is one tick).
+fn y_grid(s: &mut String, ticks: &[f64], span: f64, ys: impl Fn(f64) -> f64, ml: f64, pw: f64, stroke: &str) {
+    use std::fmt::Write;
+    let step = if ticks.len() > 1 { ticks[1] - ticks[0] } else { span };
+    for &t in ticks {
+        let _ = write!(
+            s,
+            "<line x1=\"{ml}\" y1=\"{0:.1}\" x2=\"{1}\" y2=\"{0:.1}\" stroke=\"{stroke}\"/>\
+             <text x=\"{2}\" y=\"{3:.1}\" text-anchor=\"end\" font-size=\"11\">{4}</text>",
+            ys(t),
+            ml + pw,
+            ml - 5.0,
+            ys(t) + 4.0,
+            esc(&tick_label(t, step))
+        );
+    }
+}
+
 fn tick_label(x: f64, step: f64) -> String {
     let a = x.abs().max(step);
     if x == 0.0 {

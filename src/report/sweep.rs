@@ -170,20 +170,7 @@ fn sweep_chart(doc: &SweepOutput, key: &str, name: &str, unit: &str, comfort: bo
             lo = r.hi_m_s2;
         }
     }
-    let yt = nice_ticks(0.0, ymax, 5);
-    let ystep = if yt.len() > 1 { yt[1] - yt[0] } else { ymax };
-    for y in &yt {
-        let _ = write!(
-            s,
-            "<line x1=\"{ml}\" y1=\"{0:.1}\" x2=\"{1}\" y2=\"{0:.1}\" stroke=\"#ddd\"/>\
-             <text x=\"{2}\" y=\"{3:.1}\" text-anchor=\"end\" font-size=\"11\">{4}</text>",
-            ys(*y),
-            ml + pw,
-            ml - 5.0,
-            ys(*y) + 4.0,
-            tick_label(*y, ystep)
-        );
-    }
+    super::y_grid(&mut s, &nice_ticks(0.0, ymax, 5), ymax, ys, ml, pw, "#ddd");
     let xt = nice_ticks(x0, x1, 5);
     let xstep = if xt.len() > 1 { xt[1] - xt[0] } else { x1 - x0 };
     for x in &xt {
