@@ -292,6 +292,15 @@ pub fn parse_config_json(text: &str) -> Result<JsValue, JsValue> {
     to_js(&Config::from_spec(&spec))
 }
 
+/// A config given as JSON text, read strictly but not validated: every
+/// field explicit, the values given kept as given ([`Config::filled`]), so
+/// that a link refused for a value fills the form, which shows each error at
+/// its field. Throws only when the document's shape is wrong (a parse error).
+#[wasm_bindgen(js_name = readConfigJson)]
+pub fn read_config_json(text: &str) -> Result<JsValue, JsValue> {
+    to_js(&Config::from_json(text).and_then(|c| c.filled()).map_err(js_err)?)
+}
+
 /// Key, symbol, meaning, unit, Table 1 value and accepted range of each parameter.
 #[wasm_bindgen(js_name = parameterInfo)]
 pub fn parameter_info() -> Result<JsValue, JsValue> {

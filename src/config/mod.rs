@@ -290,6 +290,47 @@ impl Config {
 }
 
 impl Config {
+    /// The config with every field explicit, as [`Config::from_spec`] writes a
+    /// valid one, but without validating: the values given are kept as given
+    /// (a ρ of 1.5 stays 1.5), the missing ones take their defaults. So that a
+    /// document refused for its values (not its shape) can still fill a form,
+    /// which then shows each error at its field and loses nothing.
+    pub fn filled(&self) -> Result<Config> {
+        let d = Config::from_spec(&Config::default().to_spec()?);
+        let mut parameters = d.parameters.clone();
+        for (p, given) in &self.parameters {
+            let e = parameters.entry(*p).or_default();
+            e.mean = given.mean.or(e.mean);
+            e.cov = given.cov.or(e.cov);
+            e.distribution = given.distribution.or(e.distribution);
+        }
+        let dr = d.road.unwrap_or_default();
+        let road = self.road.map_or(dr, |r| RoadEntry {
+            // A class stands for A_b: the default A_b is added only without one.
+            a_b: if r.class.is_some() { r.a_b } else { r.a_b.or(dr.a_b) },
+            speed: r.speed.or(dr.speed),
+            class: r.class,
+            rear_input: r.rear_input.or(dr.rear_input),
+        });
+        let seat_x = self.seat.and_then(|s| s.x).or(d.seat.and_then(|s| s.x));
+        Ok(Config {
+            parameters,
+            correlation: self.correlation.clone(),
+            geometry: self.geometry,
+            sampling: self.sampling,
+            road: Some(road),
+            seat: Some(SeatEntry { x: seat_x }),
+            band_rad_s: self.band_rad_s.or(d.band_rad_s),
+            method: self.method.or(d.method),
+            samples: self.samples.or(d.samples),
+            seed: self.seed.or(d.seed),
+            target: self.target.clone(),
+            limits: self.limits.clone(),
+        })
+    }
+}
+
+impl Config {
     /// The density sketch of parameter `p`'s marginal ([`crate::inputs::DensitySketch`],
     /// `points` points) from its entry alone, so that a row of the page's
     /// table is drawn while other fields are still being edited: its mean
@@ -366,6 +407,28 @@ mod tests {
         assert_eq!(s.method, Method::Modal);
         assert_eq!(s.uncertainty.mean_vehicle(), crate::params::ParamValues::table1());
         assert_eq!(s.road, Road::default());
+    }
+
+    /// `filled` keeps every value given, valid or not, and adds the defaults
+    /// that `from_spec` writes; of a valid document it is the validated one.
+    #[test]
+    fn filled_keeps_the_values_given_and_adds_the_defaults() {
+        let valid = r#"{"parameters":{"ms":{"mean":1500,"cov":0.2}},"road":{"class":"C"},"samples":50}"#;
+        let c = Config::from_json(valid).unwrap();
+        assert_eq!(c.filled().unwrap(), Config::from_spec(&c.to_spec().unwrap()));
+        let bad =
+            r#"{"parameters":{"ms":{"cov":2}},"correlation":[{"a":"ms","b":"Is","rho":1.5}],"seat":{"x":9},"seed":4}"#;
+        let f = Config::from_json(bad).unwrap().filled().unwrap();
+        let ms = f.parameters[&Param::Ms];
+        assert_eq!((ms.mean, ms.cov), (Some(Param::Ms.info().table1), Some(2.0)));
+        assert_eq!(f.correlation[0].rho, 1.5);
+        assert_eq!((f.seat.unwrap().x, f.seed, f.samples), (Some(9.0), Some(4), Some(10_000)));
+        let road = f.road.unwrap();
+        assert_eq!((road.a_b, road.speed), (Some(Road::default().a_b), Some(Road::default().speed)));
+        assert_eq!(f.parameters.len(), 12);
+        // Its errors are the document's, every one at its field.
+        let fields: Vec<String> = validate_config(&f).iter().map(|e| e.field().to_string()).collect();
+        assert_eq!(fields, ["parameters.ms.cov", "correlation[0].rho", "seat.x"]);
     }
 
     #[test]

@@ -203,3 +203,32 @@ test('the density sketches: one per row, from the core, labelled, redrawn as the
   assert.deepEqual(errors, []);
   await page.close();
 });
+
+test('a link refused for its values loads whole: every value at its field with the core\'s message, nothing lost', async () => {
+  const cfg = { ...modelsConfig(), correlation: [{ a: 'ks1', b: 'ks2', rho: 1.5 }] };
+  cfg.parameters = { ...cfg.parameters, ms: { cov: 2, distribution: 'lognormal' } };
+  const { page, errors } = await openPage(browser.context, `${server.url}#config=${encodeURIComponent(JSON.stringify(cfg))}`);
+  await page.waitForSelector('#corr-0-err:not([hidden])');
+  assert.match(await page.textContent('#corr-0-err'), /^Correlation 1, ρ: 1\.5 — must be in \(−1, 1\)$/);
+  assert.equal(await page.inputValue('#corr-0-rho'), '1.5');
+  assert.equal(await page.isVisible('#p-ms-cov-err'), true);
+  assert.equal(await page.inputValue('#p-ms-cov'), '2');
+  assert.match(await page.textContent('#notices'), /with errors/);
+  // The rest of the link is in the form: families, wheelbase, sampling, N, seed.
+  const m = await formModels(page);
+  assert.equal(m.dist.ms, 'lognormal');
+  assert.equal(m.dist.cs2, 'triangular');
+  assert.equal(m.fixed, true);
+  assert.equal(m.sampling, 'sobol');
+  assert.equal(await page.inputValue('#samples'), '2048');
+  assert.equal(await page.inputValue('#seed'), '11');
+  // Mended at the fields, the link's config is the form's (and the address bar's).
+  await page.fill('#corr-0-rho', '0.5');
+  await page.fill('#p-ms-cov', '0.1');
+  await page.waitForFunction(() => document.querySelector('#corr-0-err').hidden && document.querySelector('#p-ms-cov-err').hidden);
+  const h = await hashConfig(page);
+  assert.deepEqual(h.correlation, [{ a: 'ks1', b: 'ks2', rho: 0.5 }]);
+  assert.deepEqual([h.sampling, h.samples, h.seed, h.parameters.ms.distribution], ['sobol', 2048, 11, 'lognormal']);
+  assert.deepEqual(errors, []);
+  await page.close();
+});

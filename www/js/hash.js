@@ -23,7 +23,7 @@ export function createHashLink({ bindings, form, notice }) {
       if (back) {
         form.write(back.config);
         form.putInvalid(back.invalid);
-        notice('warn', 'Inputs loaded from the link, with an error: see the message at its field.');
+        notice('warn', 'Inputs loaded from the link, with errors: see the messages at their fields.');
         return true;
       }
       notice('error', `The link was not loaded: ${r.error}. The inputs keep their values.`);

@@ -694,17 +694,28 @@ export function configFromText(text, bindings, { allowReport = true } = {}) {
 }
 
 /**
- * A link refused only for a ride choice the form can hold as typed (a road
- * class that is not one, a seat position off the wheelbase or not a number):
- * the rest of it, and the values to put back at their fields, so that the
- * core's message is shown there and nothing of the link is lost. Returns
+ * A link refused for what the form can hold as typed: the rest of it, and
+ * the values to put back at their fields, so that the core's messages are
+ * shown there and nothing of the link is lost. A document of the right shape
+ * refused for its values (a ρ of 1.5, a CoV of 2, a seat off the wheelbase)
+ * comes back whole with every value as given (the core's readConfigJson);
+ * one whose road class is not a class, or whose seat position is not a
+ * number, comes back without it and with the value for its field. Returns
  * {config, invalid: {'road.class'?, 'seat.x'?}} or null (the link is refused
  * as a whole).
  */
 export function recoverLink(refused, bindings) {
-  const f = refused && refused.field;
-  const which = (f === 'road.class' && refused.kind === 'parse') ? 'road.class' : f === 'seat.x' ? 'seat.x' : null;
-  if (!which || typeof refused.text !== 'string') return null;
+  if (!refused || typeof refused.text !== 'string') return null;
+  if (refused.kind === 'invalid') {
+    try {
+      return { config: bindings.readConfigJson(refused.text), invalid: {} };
+    } catch (_) {
+      return null;
+    }
+  }
+  const f = refused.field;
+  const which = refused.kind === 'parse' && (f === 'road.class' || f === 'seat.x') ? f : null;
+  if (!which) return null;
   let doc;
   try {
     doc = JSON.parse(refused.text);
@@ -718,7 +729,7 @@ export function recoverLink(refused, bindings) {
   if (typeof value !== 'string' && typeof value !== 'number') return null;
   delete holder[key];
   try {
-    return { config: bindings.parseConfigJson(JSON.stringify(doc)), invalid: { [which]: value } };
+    return { config: bindings.readConfigJson(JSON.stringify(doc)), invalid: { [which]: value } };
   } catch (_) {
     return null;
   }
