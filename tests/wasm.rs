@@ -145,6 +145,21 @@ fn the_sweep_bindings_give_the_library_sweep() {
     assert!(halfcar::wasm::road_class_of(-1.0).is_err());
 }
 
+/// `readConfigJson` gives a document refused for its values back whole (the
+/// page's links then show every error at its field) and throws on a wrong shape.
+#[wasm_bindgen_test]
+fn read_config_json_keeps_refused_values_and_throws_on_shape() {
+    let text = r#"{"correlation":[{"a":"ms","b":"Is","rho":1.5}],"samples":77}"#;
+    assert!(halfcar::wasm::parse_config_json(text).is_err());
+    let c = halfcar::wasm::read_config_json(text).unwrap();
+    let json: String = js_sys::JSON::stringify(&c).unwrap().into();
+    let back: serde_json::Value = serde_json::from_str(&json).unwrap();
+    assert_eq!(back["correlation"][0]["rho"], 1.5);
+    assert_eq!(back["samples"], 77);
+    assert_eq!(back["parameters"]["ms"]["cov"], 0.0, "the defaults are added");
+    assert!(halfcar::wasm::read_config_json(r#"{"method":"fast"}"#).is_err());
+}
+
 #[wasm_bindgen_test]
 fn bindings_reject_bad_config_with_the_field_named() {
     let cfg = js_sys::JSON::parse(r#"{"parameters":{"ms":{"cov":2}}}"#).unwrap();
