@@ -24,6 +24,7 @@ pub mod montecarlo;
 pub mod numerics;
 pub mod output;
 pub mod params;
+pub mod presets;
 pub mod report;
 pub mod ride;
 pub mod road;

@@ -1012,3 +1012,28 @@ pub fn simulate_ride(
     set(&o, "running", &running.into())?;
     Ok(o.into())
 }
+
+// ---- vehicle presets (src/presets.rs) ----
+
+/// The vehicle presets: `[{key, title, summary, config}]`, `config` the
+/// preset's document validated and complete (as `normalizeConfig` gives it),
+/// `summary` one line from its mean vehicle ([`crate::presets::Preset::summary`]).
+#[wasm_bindgen]
+pub fn presets() -> Result<JsValue, JsValue> {
+    #[derive(Serialize)]
+    struct PresetOut {
+        key: &'static str,
+        title: &'static str,
+        summary: String,
+        config: Config,
+    }
+    let out = crate::presets::ALL
+        .iter()
+        .map(|p| {
+            let spec = p.config()?.to_spec()?;
+            Ok(PresetOut { key: p.key, title: p.title, summary: p.summary()?, config: Config::from_spec(&spec) })
+        })
+        .collect::<Result<Vec<_>, Error>>()
+        .map_err(js_err)?;
+    to_js(&out)
+}

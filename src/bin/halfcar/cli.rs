@@ -12,6 +12,10 @@ use std::io::{Read, Write};
 use std::path::Path;
 use std::process::ExitCode;
 
+// `halfcar presets` (the vehicle presets), in a file of its own.
+#[path = "presets.rs"]
+mod presets;
+
 const USAGE: &str = "\
 halfcar — Monte-Carlo stochastic half-car model
 
@@ -73,6 +77,10 @@ USAGE:
   halfcar mean [--config FILE]
       Deterministic analysis of the mean vehicle (matrices of eq. 8, modes,
       damped modes, mean squares by both methods) as JSON.
+  halfcar presets [--json | KEY]
+      The vehicle presets (the paper's vehicle, a compact car, an SUV, a bus,
+      a race car; docs/presets.md): the list, or with KEY that preset's config
+      document, usable as --config (halfcar presets suv > suv.json).
   halfcar --help | --version
 
 --threads defaults to all cores; results never depend on it.
@@ -302,6 +310,7 @@ fn dispatch(args: &[OsString]) -> Result<String, CliError> {
         "mean" => mean(&mut o)?.print(),
         "sweep" => sweep(&mut o)?.print(),
         "simulate" => simulate(&mut o),
+        "presets" => presets::command(rest),
         _ => Err(CliError::Usage(format!("unknown command '{}'", clip(&cmd.to_string_lossy())))),
     }
 }
