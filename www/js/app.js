@@ -23,6 +23,9 @@ import { createCompareView } from './compare.js';
 import { createDock } from './dock.js';
 import { renderPrintInputs } from './print-inputs.js';
 import { wireColumnToggles, watchOverflow } from './results.js';
+import { createDiagram } from './diagram.js';
+import { createPresets } from './presets.js';
+import { createPresent } from './present.js';
 
 // window.halfcar exists from the start, so tests can wait for `ready`.
 let resolveReady;
@@ -124,6 +127,7 @@ function wireFormEvents(form, onSubmit, onRefused) {
 // ---- the app ---------------------------------------------------------------------------------
 
 async function boot() {
+  createPresent(); // before anything is drawn: ?present applies from the first frame
   const module = await compileWasm();
   await init({ module_or_path: module });
   byId('version').textContent = wasm.version();
@@ -139,6 +143,8 @@ async function boot() {
   // link and the views (the first is link.start's form.write below, once they all exist).
   const form = createForm(wasm, {
     onChange: ({ config, errors }) => {
+      diagram.update(errors);
+      presetMenu.sync(config);
       dock.show(errors);
       markStale();
       if (!config) {
@@ -197,6 +203,8 @@ async function boot() {
   const boundsFor = (cfg) => sensView.boundsFor(fixedN(cfg));
 
   const link = createHashLink({ bindings: wasm, form, notice });
+  const diagram = createDiagram({ params, defaults: form.defaults });
+  const presetMenu = createPresets({ bindings: wasm, form, notice });
   const meanVehicle = createMeanVehicleView(wasm);
   let compare = null;
   const runView = createRunView({

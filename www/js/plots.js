@@ -2,7 +2,7 @@
 // Numbers come from the wasm API (histogram edges and counts, PSD curves,
 // mode shapes); this file only maps them to pixels.
 
-import uPlot from '../vendor/uplot/uPlot.esm.js';
+import uPlotBase from '../vendor/uplot/uPlot.esm.js';
 import { h, s, replace, rich } from './dom.js';
 import { sig, int } from './format.js';
 
@@ -19,6 +19,54 @@ export const OKABE_ITO = {
 };
 
 const TWO_PI = 2 * Math.PI; // rad/s -> Hz, a unit conversion for display
+
+// ---- line-width factor (projector mode, present.js) --------------------------------------
+// Every chart of this file is made through `uPlot` below, which records its
+// series' and axes' widths as given and draws them times the factor; changing
+// the factor redraws the live charts. Nothing else of the charts changes.
+let lineFactor = 1;
+const liveCharts = new Set();
+
+function applyLineFactor(u) {
+  const base = u.hcBaseWidths;
+  u.series.forEach((sr, i) => { if (base.series[i] !== undefined) sr.width = base.series[i] * lineFactor; });
+  u.axes.forEach((ax, i) => {
+    const [grid, ticks] = base.axes[i];
+    if (ax.grid && grid !== undefined) ax.grid.width = grid * lineFactor;
+    if (ax.ticks && ticks !== undefined) ax.ticks.width = ticks * lineFactor;
+  });
+}
+
+/** uPlot, with the line-width factor (the same statics: paths, join, rangeNum, …). */
+function uPlot(opts, data, then) {
+  const u = new uPlotBase(opts, data, then);
+  u.hcBaseWidths = {
+    series: u.series.map((sr) => sr.width),
+    axes: u.axes.map((ax) => [ax.grid && ax.grid.width, ax.ticks && ax.ticks.width]),
+  };
+  liveCharts.add(u);
+  const destroy = u.destroy;
+  u.destroy = (...args) => {
+    liveCharts.delete(u);
+    return destroy(...args);
+  };
+  if (lineFactor !== 1) {
+    applyLineFactor(u);
+    u.redraw(true, false);
+  }
+  return u;
+}
+Object.assign(uPlot, uPlotBase);
+
+/** Draw every chart's lines and axes `factor` times their width (1: as designed). */
+export function setLineWidthFactor(factor) {
+  if (!(factor > 0) || factor === lineFactor) return;
+  lineFactor = factor;
+  for (const u of liveCharts) {
+    applyLineFactor(u);
+    u.redraw(true, false);
+  }
+}
 const FONT = '15px system-ui, -apple-system, "Segoe UI", Roboto, sans-serif';
 const LABEL_FONT = 'bold 15px system-ui, -apple-system, "Segoe UI", Roboto, sans-serif';
 

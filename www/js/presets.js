@@ -1,0 +1,84 @@
+// The "Vehicle preset" menu: the presets are complete configs from the core
+// (wasm presets(): presets/*.json, compiled in). Choosing one fills the form
+// as an imported config does (form.write: the URL hash, the link and the
+// exports follow); it asks first only when the form holds inputs that are
+// neither the page's defaults nor a preset, and "Undo preset" writes back the
+// inputs it replaced, as long as the form still holds the preset (the hash
+// is replaced, not pushed, so the browser's Back does not undo it).
+
+import { h, byId, replace, rich } from './dom.js';
+
+/**
+ * @param o.bindings the wasm bindings (presets)
+ * @param o.form     the form controller (createForm)
+ * @param o.notice   (level, text) => void
+ * @param o.confirm  (text) => boolean, asked before replacing edited inputs (window.confirm)
+ * @returns {{sync(config): void, list: Array}}
+ */
+export function createPresets({ bindings, form, notice, confirm = (t) => window.confirm(t) }) {
+  const list = bindings.presets();
+  const select = byId('preset-select');
+  const undo = byId('preset-undo');
+  const summary = byId('preset-summary');
+  const text = (cfg) => (cfg ? JSON.stringify(cfg) : '');
+  const byText = new Map(list.map((p) => [text(p.config), p]));
+  const defaultText = text(form.defaults);
+  for (const p of list) select.append(h('option', { value: p.key }, p.title));
+  byId('preset-row').hidden = false;
+  /** The inputs a preset replaced (a valid config), for Undo; null when there is nothing to undo. */
+  let previous = null;
+  let loadedKey = '';
+  let shownKey = '';
+
+  function say(p) {
+    replace(summary, p ? rich(p.summary) : '');
+  }
+
+  /** The form's inputs changed (every validation): show the preset they are, if any. */
+  function sync(config) {
+    const p = config ? byText.get(text(config)) : null;
+    shownKey = p ? p.key : '';
+    select.value = shownKey;
+    say(p);
+    // Undo is offered while the form still holds the preset loaded: an edit after it keeps the edit.
+    if (previous && shownKey !== loadedKey) {
+      previous = null;
+      undo.hidden = true;
+    }
+  }
+
+  select.addEventListener('change', () => {
+    const p = list.find((q) => q.key === select.value);
+    if (!p) {
+      select.value = shownKey; // "your inputs" is not a choice: it is what the form holds
+      return;
+    }
+    const current = form.current.config;
+    const curText = text(current);
+    const untouched = curText === defaultText || byText.has(curText);
+    if (!untouched) {
+      const q = current
+        ? `Replace your inputs with the preset “${p.title}”? Undo preset brings them back.`
+        : `Replace your inputs with the preset “${p.title}”? They have errors, so Undo preset cannot bring them back.`;
+      if (!confirm(q)) {
+        select.value = shownKey;
+        return;
+      }
+    }
+    previous = current;
+    loadedKey = p.key;
+    form.write(p.config);
+    undo.hidden = !previous;
+    notice('info', `Preset “${p.title}” loaded (${p.summary}). Press Run to sample it${previous ? '; Undo preset puts the previous inputs back' : ''}.`);
+  });
+
+  undo.addEventListener('click', () => {
+    if (!previous || form.locked) return;
+    form.write(previous);
+    previous = null;
+    undo.hidden = true;
+    notice('info', 'The inputs before the preset are back.');
+  });
+
+  return { sync, list };
+}
