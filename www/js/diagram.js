@@ -94,7 +94,7 @@ export function createDiagram({ params, defaults }) {
   let frame = 0;
   const linked = { hover: null, focus: null, rowHover: null, rowFocus: null };
 
-  const svg = s('svg', { class: 'dg-svg', role: 'group', 'aria-labelledby': 'dg-title', 'aria-describedby': 'dg-desc' });
+  const svg = s('svg', { class: 'dg-svg', tabindex: -1, role: 'group', 'aria-labelledby': 'dg-title', 'aria-describedby': 'dg-desc' });
   holder.append(svg);
 
   // ---- reading the means ------------------------------------------------------------

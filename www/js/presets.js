@@ -47,8 +47,14 @@ export function createPresets({ bindings, form, notice, confirm = (t) => window.
     }
   }
 
+  // The choice is read at its `input` event, before the form's own input listener validates and
+  // sync() puts back the key the inputs still are.
+  let picked = null;
+  select.addEventListener('input', () => { picked = select.value; });
   select.addEventListener('change', () => {
-    const p = list.find((q) => q.key === select.value);
+    const key = picked !== null ? picked : select.value;
+    picked = null;
+    const p = list.find((q) => q.key === key);
     if (!p) {
       select.value = shownKey; // "your inputs" is not a choice: it is what the form holds
       return;
