@@ -450,6 +450,25 @@ test('the single file as a workbench: two designs compared, results restored fro
   await page.close();
 });
 
+// ---- the classroom pieces (issue 19) ------------------------------------------------------------
+
+test('the single file has the model diagram, the vehicle presets (from its wasm) and the projector toggle', async () => {
+  const { page, errors } = await openDist();
+  await page.waitForSelector('#model-diagram svg .dg-sym');
+  assert.equal(await page.locator('#model-diagram .dg-sym[role="button"]').count(), 12);
+  const options = await page.$$eval('#preset-select option', (els) => els.map((o) => o.value));
+  assert.deepEqual(options, ['', 'paper', 'compact', 'suv', 'bus', 'race']);
+  await page.selectOption('#preset-select', 'race');
+  await page.waitForFunction(() => document.querySelector('#p-ms-mean').value === '1000');
+  assert.match(await page.evaluate(() => decodeURIComponent(location.hash)), /"ks1":\{"mean":193000/);
+  await page.click('#present-toggle');
+  assert.equal(await page.getAttribute('#present-toggle', 'aria-pressed'), 'true');
+  assert.equal(await page.evaluate(() => document.documentElement.classList.contains('present')), true);
+  assert.deepEqual(await cspViolations(page), []);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
 // ---- nothing outside the files ---------------------------------------------------------------
 
 test('dist/halfcar.html and the reports reference nothing outside themselves', () => {
