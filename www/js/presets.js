@@ -78,6 +78,8 @@ export function createPresets({ bindings, form, notice, confirm = (t) => window.
     notice('info', `Preset “${p.title}” loaded (${p.summary}). Press Run to sample it${previous ? '; Undo preset puts the previous inputs back' : ''}.`);
   });
 
+  // The form's lock during a run disables the menu (a .lockable select); Undo follows it.
+  new MutationObserver(() => { undo.disabled = select.disabled; }).observe(select, { attributes: true, attributeFilter: ['disabled'] });
   undo.addEventListener('click', () => {
     if (!previous || form.locked) return;
     form.write(previous);
