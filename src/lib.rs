@@ -20,6 +20,7 @@ pub mod error;
 pub mod inputs;
 pub mod modal;
 pub mod model;
+pub mod modes; // the animated mode shapes' frames (classroom)
 pub mod montecarlo;
 pub mod numerics;
 pub mod output;
