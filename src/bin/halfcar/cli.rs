@@ -12,6 +12,9 @@ use std::io::{Read, Write};
 use std::path::Path;
 use std::process::ExitCode;
 
+#[path = "explain.rs"]
+mod explain; // `halfcar explain`
+
 const USAGE: &str = "\
 halfcar — Monte-Carlo stochastic half-car model
 
@@ -73,6 +76,11 @@ USAGE:
   halfcar mean [--config FILE]
       Deterministic analysis of the mean vehicle (matrices of eq. 8, modes,
       damped modes, mean squares by both methods) as JSON.
+  halfcar explain [--config FILE] [--json]
+      The paper's chain for the mean vehicle with the numbers filled in
+      (eq. 8 matrices, eq. 13 modes, eq. 14 damping, eq. 17 transfer
+      functions, eq. 9 road PSD, eq. 18 mean squares), each step with its
+      equation, values and what they mean: the page's Explain tab.
   halfcar --help | --version
 
 --threads defaults to all cores; results never depend on it.
@@ -302,6 +310,7 @@ fn dispatch(args: &[OsString]) -> Result<String, CliError> {
         "mean" => mean(&mut o)?.print(),
         "sweep" => sweep(&mut o)?.print(),
         "simulate" => simulate(&mut o),
+        "explain" => explain::explain(&mut o)?.print(),
         _ => Err(CliError::Usage(format!("unknown command '{}'", clip(&cmd.to_string_lossy())))),
     }
 }
