@@ -166,7 +166,7 @@ pub fn null_vector(q: &Matrix4<Complex>) -> Vector4<Complex> {
     let column = |j: usize| -> Vector4<Complex> {
         Vector4::from_fn(|i, _| {
             let c = minor(j, i);
-            if (i + j) % 2 == 0 {
+            if (i + j) & 1 == 0 {
                 c
             } else {
                 -c

@@ -1012,3 +1012,49 @@ pub fn simulate_ride(
     set(&o, "running", &running.into())?;
     Ok(o.into())
 }
+
+// ---- the animated mode shapes and the explain view (src/modes.rs, src/explain.rs) ----
+
+/// A whole-number argument from `lo` to `hi`: a JS number only (as [`number_arg`]), and no fraction.
+fn whole_arg(name: &str, v: &JsValue, lo: usize, hi: usize) -> Result<usize, JsValue> {
+    let x = number_arg(name, v)?;
+    if x.fract() == 0.0 && x >= lo as f64 && x <= hi as f64 {
+        Ok(x as usize)
+    } else {
+        Err(js_err(Error::invalid(name, crate::error::Num(x), format!("must be a whole number from {lo} to {hi}"))))
+    }
+}
+
+/// The free motion of mode `mode` (1–4) of the config's mean vehicle, of
+/// kind `"undamped"`, `"damped"` or `"exact"`, sampled `framesPerPeriod`
+/// times a period over at most `periods` periods: the document of
+/// [`crate::modes::ModeMotion`] (`frames`, `points`, `phase_deg`, `slow_factor`, …).
+#[wasm_bindgen(js_name = modeMotion)]
+pub fn mode_motion(
+    config: JsValue,
+    mode: JsValue,
+    kind: &str,
+    frames_per_period: JsValue,
+    periods: JsValue,
+) -> Result<JsValue, JsValue> {
+    use crate::modes::{ModeMotion, MotionKind, FRAMES_PER_PERIOD, PERIODS};
+    let spec = parse_spec(config)?;
+    let mode = whole_arg("mode", &mode, 1, 4)?;
+    let kind = MotionKind::from_name(kind).map_err(js_err)?;
+    let fpp = whole_arg("frames_per_period", &frames_per_period, *FRAMES_PER_PERIOD.start(), *FRAMES_PER_PERIOD.end())?;
+    let periods = whole_arg("periods", &periods, *PERIODS.start(), *PERIODS.end())?;
+    let p = spec.uncertainty.mean_vehicle();
+    to_js(&ModeMotion::new(&p, mode, kind, fpp, periods).map_err(js_err)?)
+}
+
+/// The explain view's document for the config's mean vehicle, as `halfcar explain --json` prints it.
+#[wasm_bindgen]
+pub fn explain(config: JsValue) -> Result<JsValue, JsValue> {
+    to_js(&crate::explain::Explanation::new(&parse_spec(config)?).map_err(js_err)?)
+}
+
+/// The id of the explain step that computes run output `key` (the calculator's "how is this computed?" links).
+#[wasm_bindgen(js_name = explainStepOf)]
+pub fn explain_step_of(key: &str) -> String {
+    crate::explain::step_of_output(key).to_string()
+}
