@@ -452,6 +452,23 @@ test('the single file as a workbench: two designs compared, results restored fro
 
 // ---- nothing outside the files ---------------------------------------------------------------
 
+test('the single file has the Explain tab and the mode animation', async () => {
+  const { page, errors } = await openDist();
+  await page.click('#tab-explain');
+  await page.waitForSelector('#explain-step-mean-squares');
+  assert.equal(await page.locator('#explain-steps .explain-step').count(), 6);
+  assert.ok(Number(await page.getAttribute('#explain-step-modes table[data-table="modes"] tbody td', 'data-value')) > 0);
+  await page.click('#tab-calc');
+  await page.locator('#mode-anim').scrollIntoViewIfNeeded();
+  await page.waitForFunction(() => window.halfcar._test.modeState().frames > 0 && window.halfcar._test.modeState().playing);
+  const a = await page.evaluate(() => window.halfcar._test.modeState().frame);
+  await page.waitForTimeout(600);
+  assert.notEqual(await page.evaluate(() => window.halfcar._test.modeState().frame), a, 'the mode animation runs');
+  assert.deepStrictEqual(await cspViolations(page), []);
+  assert.deepStrictEqual(errors, []);
+  await page.close();
+});
+
 test('dist/halfcar.html and the reports reference nothing outside themselves', () => {
   const dist = readFileSync(DIST, 'utf8');
   assert.deepEqual(outsideReferences(dist), []);

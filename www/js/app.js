@@ -14,6 +14,7 @@ import { createSensitivityView } from './sensitivity.js';
 import { createSweepView } from './sweep.js';
 import { createRideView } from './ride.js';
 import { createTabs } from './tabs.js';
+import { createExplainView } from './explain.js';
 import { wireImportExport } from './import-export.js';
 import { createNotices } from './notices.js';
 import { checkedWorkers, workerCount } from './workers.js';
@@ -55,6 +56,9 @@ const api = {
     poolInfo: () => app.pool.info,
     rideFrames: () => app.rideView.frameStats(),
     ridePlay: (on) => app.rideView.setPlaying(on),
+    modeState: () => app.meanVehicle.animation.state(),
+    modePlay: (on) => app.meanVehicle.animation.setPlaying(on),
+    explainDocument: () => app.explainView.document,
   },
 };
 window.halfcar = api;
@@ -151,6 +155,7 @@ async function boot() {
       sensView.showSettings(fixedN(config));
       sweepView.showSettings(fixedN(config));
       rideView.showSettings(config);
+      explainView.showSettings();
       // What a run of these inputs shows at its start, computed in a quiet moment.
       clearTimeout(prefetchTimer);
       prefetchTimer = setTimeout(() => runView.prefetch(config), 300);
@@ -222,7 +227,8 @@ async function boot() {
   wireColumnToggles(document.querySelector('.column-toggles'), () => [document.getElementById('summary-table'), document.getElementById('compare-table')]);
   watchOverflow(byId('summary-wrap'), byId('summary-scroll-hint'));
   const studyView = createStudyView({ bindings: wasm, pool, baseConfig, workers: workersFor });
-  const tabs = createTabs(['tab-calc', 'tab-study', 'tab-sens', 'tab-sweep', 'tab-ride']);
+  const tabs = createTabs(['tab-calc', 'tab-study', 'tab-sens', 'tab-sweep', 'tab-ride', 'tab-explain']);
+  const explainView = createExplainView({ bindings: wasm, baseConfig, tabs });
   const sweepView = createSweepView({ bindings: wasm, pool, baseConfig: fixedConfig, workers: workersFor, notice });
   const rideView = createRideView({ bindings: wasm, baseConfig });
   const sensView = createSensitivityView({
@@ -265,6 +271,8 @@ async function boot() {
     interval: (config, k = 1) => sensView.interval(fixedOr(config), k),
     sweep: (config, { speeds, workers } = {}) => sweepView.run(fixedOr(config), { speeds, workers: workersFor(workers) }),
     rideView,
+    meanVehicle,
+    explainView,
     simulate: (config, { duration, vehicle } = {}) => rideView.run(wasm.normalizeConfig(configOr(config)), { duration, vehicle }),
     cancel: () => {
       sensView.cancel('cancelled');

@@ -6,6 +6,7 @@ import { byId } from './dom.js';
 import { message as messageOf } from './format.js';
 import { drawModeShapes } from './plots.js';
 import { renderMatrices, renderMeanTables } from './results.js';
+import { createModeAnimation } from './modes.js';
 
 const DELAY_MS = 120; // after the last change of the inputs
 
@@ -13,6 +14,7 @@ const DELAY_MS = 120; // after the last change of the inputs
 export function createMeanVehicleView(bindings) {
   const responses = bindings.responseInfo();
   const status = byId('mean-status');
+  const animation = createModeAnimation(bindings);
   let timer = null;
   let said = 'Deterministic analysis of the mean values (no sampling).';
   let extra = '';
@@ -27,6 +29,7 @@ export function createMeanVehicleView(bindings) {
       drawModeShapes(byId('mode-shapes'), mv);
       renderMeanTables(byId('mean-tables'), mv, responses);
       renderMatrices(byId('matrices'), mv);
+      animation.show(config);
       say('Deterministic analysis of the mean values (no sampling).');
     } catch (e) {
       say(`Mean vehicle: ${messageOf(e)}`);
@@ -34,6 +37,7 @@ export function createMeanVehicleView(bindings) {
   }
 
   return {
+    animation,
     /** The mean vehicle of `config` (a valid config), drawn DELAY_MS after the last call. */
     show(config) {
       clearTimeout(timer);

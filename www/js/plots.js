@@ -618,6 +618,9 @@ export function drawModeShapes(container, mv) {
 
 
 
+/** The mode cards' half car and its geometry, for the animated mode (modes.js). */
+export const halfCarDrawing = { car, W, H, GROUND, BODY_Y, AMP };
+
 // ---- speed sweep --------------------------------------------------------------------
 
 /** The comfort bands' colours (as .band-0 … .band-5 in style.css), translucent behind the curves. */

@@ -50,7 +50,17 @@ export const COLUMNS = [
 /** The row header of an output: its name (with subscripts) and, small under it, its code name and unit. */
 export function outputHeader(o) {
   return h('th', { scope: 'row' }, h('span', { class: 'out-label' }, rich(shortLabel(o))),
-    h('span', { class: 'out-key' }, h('code', {}, o.key), o.unit && o.unit !== '–' ? ` · ${o.unit}` : ' · no unit'));
+    h('span', { class: 'out-key' }, h('code', {}, o.key), o.unit && o.unit !== '–' ? ` · ${o.unit}` : ' · no unit'),
+    explainLink({ 'data-explain-key': o.key }, o.key));
+}
+
+/**
+ * A "how is this computed?" button that opens its step of the Explain tab
+ * (explain.js listens for clicks on data-explain-step / data-explain-key).
+ * Its "?" is drawn by CSS, so the header's text stays the output's.
+ */
+export function explainLink(attrs, what) {
+  return h('button', { type: 'button', class: 'explain-link', ...attrs, 'aria-label': `How is ${what} computed? (Explain tab)`, title: 'How is this computed?' });
 }
 
 /** A table body per group of `outputs`, each row from `row(o)` (its cells after the header). */
@@ -264,14 +274,14 @@ export function renderMeanTables(container, mv, responses) {
     h('tbody', {}, mv.omega_rad_s.map((w, j) => {
       const d = mv.damped_modes[j] || {};
       return h('tr', {},
-        h('th', { scope: 'row' }, String(j + 1)),
+        h('th', { scope: 'row' }, String(j + 1), explainLink({ 'data-explain-step': 'explain-step-modes' }, `mode ${j + 1}`)),
         [w, mv.frequency_hz[j], mv.zeta[j], d.omega_n_rad_s, d.omega_d_rad_s, d.zeta].map((v) => h('td', { class: 'num' }, sig(v, 5))));
     })));
   const ms = h('table', { class: 'summary compact' },
     h('caption', {}, `Mean squares of the mean vehicle over ${sig(mv.band_rad_s[0], 5)}–${sig(mv.band_rad_s[1], 5)} rad/s`),
     h('thead', {}, h('tr', {}, ['response', 'unit', 'modal', 'exact'].map((t) => h('th', { scope: 'col' }, t)))),
     h('tbody', {}, responses.map((r) => h('tr', {},
-      h('th', { scope: 'row' }, rich(r.label)),
+      h('th', { scope: 'row' }, rich(r.label), explainLink({ 'data-explain-step': 'explain-step-mean-squares' }, r.key)),
       h('td', { class: 'unit' }, r.unit),
       h('td', { class: 'num' }, sig(mv.mean_square_modal[r.key], 5)),
       h('td', { class: 'num' }, sig(mv.mean_square_exact[r.key], 5))))));

@@ -1,0 +1,104 @@
+// The Explain tab: the paper's chain for the Calculator's mean vehicle with
+// the numbers filled in (explain(config) in wasm = `halfcar explain --json`).
+// This file only lays the document out: every number, equation and sentence
+// comes from the core. It is rebuilt when the tab is shown and when the
+// inputs change while it is shown; "how is this computed?" buttons
+// (data-explain-step or data-explain-key) anywhere on the page open a step.
+
+import { byId, h, replace, rich } from './dom.js';
+import { sig, message as messageOf } from './format.js';
+
+/** A number as shown: six significant digits, the full value in the tooltip and in data-value. */
+function num(v) {
+  if (v === null || v === undefined) return h('td', { class: 'num', 'data-value': 'inf', title: 'infinite' }, '∞');
+  return h('td', { class: 'num', 'data-value': String(v), title: String(v) }, sig(v, 6));
+}
+
+function renderTable(t) {
+  return h('div', { class: 'table-scroll' }, h('table', { class: 'summary compact explain-table', 'data-table': t.key },
+    h('caption', {}, rich(t.caption)),
+    h('thead', {}, h('tr', {}, t.columns.map((c) => h('th', { scope: 'col' }, rich(c))))),
+    h('tbody', {}, t.rows.map((r) => h('tr', {}, h('th', { scope: 'row' }, rich(r.label)), r.values.map(num))))));
+}
+
+function renderStep(step, i) {
+  return h('section', { id: step.id, class: 'explain-step', tabindex: '-1', 'aria-labelledby': `${step.id}-h` },
+    h('h3', { id: `${step.id}-h` }, `${String.fromCharCode(97 + i)}. ${step.title}`),
+    h('div', { class: 'equation', role: 'math', 'aria-label': step.equations.join('; ') },
+      step.equations.map((e) => h('div', { class: 'equation-line' }, e))),
+    h('p', { class: 'meaning' }, step.meaning),
+    step.facts.length ? h('dl', { class: 'explain-facts' }, step.facts.map((f) => [
+      h('dt', {}, rich(f.label)),
+      h('dd', { 'data-fact': f.key, 'data-value': String(f.value), title: String(f.value) }, `${sig(f.value, 6)}${f.unit ? ` ${f.unit}` : ''}`),
+    ])) : null,
+    step.tables.map(renderTable));
+}
+
+/**
+ * @param o.bindings    wasm bindings (explain, explainStepOf)
+ * @param o.baseConfig  () => the Calculator's valid config, or null
+ * @param o.tabs        createTabs(...) (select)
+ */
+export function createExplainView({ bindings, baseConfig, tabs }) {
+  const view = byId('view-explain');
+  let shownFor = null; // JSON of the config shown
+  let doc = null;
+
+  function render() {
+    const cfg = baseConfig();
+    if (!cfg) {
+      byId('explain-inputs').textContent = 'The Calculator\'s inputs have errors: mend them there to see their explanation (the last one stays below).';
+      return;
+    }
+    const key = JSON.stringify(cfg);
+    if (key === shownFor) return;
+    try {
+      doc = bindings.explain(cfg);
+    } catch (e) {
+      byId('explain-inputs').textContent = `Cannot explain these inputs: ${messageOf(e)}`;
+      return;
+    }
+    shownFor = key;
+    byId('explain-inputs').textContent = `${doc.inputs} It follows the Calculator's inputs as typed.`;
+    replace(byId('explain-toc'), h('ol', {}, doc.steps.map((st) => h('li', {}, h('a', { href: `#${st.id}` }, st.title)))));
+    replace(byId('explain-steps'), doc.steps.map(renderStep));
+  }
+
+  // Rebuilt whenever the panel becomes visible (a click, the arrow keys, or a link below).
+  new MutationObserver(() => { if (!view.hidden) render(); }).observe(view, { attributes: true, attributeFilter: ['hidden'] });
+
+  /** Switch to the Explain tab and move the focus to step `id`. */
+  function open(id) {
+    tabs.select('tab-explain');
+    render();
+    const el = document.getElementById(id);
+    if (!el) return;
+    el.focus({ preventScroll: true });
+    el.scrollIntoView({ block: 'start' });
+  }
+
+  // "How is this computed?" buttons anywhere: data-explain-step names the step, data-explain-key a run output.
+  document.addEventListener('click', (ev) => {
+    const b = ev.target instanceof Element ? ev.target.closest('[data-explain-step], [data-explain-key]') : null;
+    if (!b) return;
+    ev.preventDefault();
+    open(b.dataset.explainStep || bindings.explainStepOf(b.dataset.explainKey));
+  });
+  // The table of contents moves the focus too (its links are in-page anchors).
+  byId('explain-toc').addEventListener('click', (ev) => {
+    const a = ev.target instanceof Element ? ev.target.closest('a[href^="#"]') : null;
+    if (!a) return;
+    ev.preventDefault();
+    open(a.getAttribute('href').slice(1));
+  });
+
+  return {
+    /** The inputs changed: rebuild now if the tab is shown, else when it is next shown. */
+    showSettings() {
+      if (!view.hidden) render();
+    },
+    open,
+    /** The document shown (for the tests), or null. */
+    get document() { return doc; },
+  };
+}
