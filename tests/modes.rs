@@ -136,21 +136,27 @@ fn exact_frames_are_the_free_response_of_the_full_equations() {
             s0[4 + k] = (lambda * u).re;
         }
         let scale = m.frames.iter().map(|f| max_abs(f)).fold(0.0, f64::max);
+        let mut worst: f64 = 0.0;
         for (n, f) in m.frames.iter().enumerate() {
             let s = (a * (n as f64 * m.dt_s)).exp() * s0;
             for k in 0..4 {
                 assert!((s[k] - f[k]).abs() < 1e-9 * scale, "mode {mode} frame {n} z{k}: {} vs {}", s[k], f[k]);
+                worst = worst.max((s[k] - f[k]).abs() / scale);
             }
         }
+        eprintln!("mode {mode}: frames against e^(At) s0, largest error {worst:.1e} of the largest displacement");
         let knorm = sys.stiffness.norm();
         let dt = m.dt_s;
+        let mut fd_worst: f64 = 0.0;
         for n in 1..m.frames.len() - 1 {
             let x = |i: usize| Vector4::from(m.frames[i]);
             let acc = (x(n + 1) - x(n) * 2.0 + x(n - 1)) / (dt * dt);
             let vel = (x(n + 1) - x(n - 1)) / (2.0 * dt);
             let r = sys.mass() * acc + sys.damping * vel + sys.stiffness * x(n);
             assert!(r.norm() < 3e-3 * knorm * scale, "mode {mode} frame {n}: {:e}", r.norm() / (knorm * scale));
+            fd_worst = fd_worst.max(r.norm() / (knorm * scale));
         }
+        eprintln!("mode {mode}: M z'' + C z' + K z by central differences, largest {fd_worst:.1e} of ||K|| max|z|");
     }
 }
 
