@@ -61,9 +61,9 @@ fn shared_numbers_are_the_mean_vehicles() {
         ("symmetric_stiffness", &mv.symmetric_matrices.stiffness),
     ] {
         let t = m.table(key).unwrap();
-        for i in 0..4 {
-            for j in 0..4 {
-                same(value(t, i, j), mat[i][j], key);
+        for (i, r) in mat.iter().enumerate() {
+            for (j, v) in r.iter().enumerate() {
+                same(value(t, i, j), *v, key);
             }
         }
     }

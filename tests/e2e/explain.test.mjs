@@ -70,7 +70,7 @@ test('the Explain tab shows every step with the numbers of `halfcar explain --js
     tables: s.tables.map((t) => ({ key: t.key, rows: t.rows.map((r) => r.values) })),
   })), 'every number, equation and sentence of the CLI document');
   // A number as shown: six significant digits of its value.
-  const w1 = await page.textContent('#explain-step-modes table[data-table="modes"] tbody tr:first-child td:first-child');
+  const w1 = await page.textContent('#explain-step-modes table[data-table="modes"] tbody tr:first-child td:nth-of-type(1)');
   assert.equal(w1, want.steps[1].tables[0].rows[0].values[0].toPrecision(6));
   // The inputs change while the tab is shown: it follows them.
   await page.click('#tab-calc');
