@@ -97,6 +97,16 @@ test('a result cell\'s "how is this computed?" link opens its step of the Explai
     assert.equal(await page.getAttribute('#tab-explain', 'aria-selected'), 'true', key);
     assert.equal(await page.evaluate(() => document.activeElement && document.activeElement.id), step, key);
   }
+  // One Tab stop per table: the arrow keys move along its "?" buttons, the stop follows.
+  await page.click('#tab-calc');
+  assert.equal(await page.locator('#summary-table .explain-link[tabindex="0"]').count(), 1);
+  await page.focus('#summary-table .explain-link[tabindex="0"]');
+  const first = await page.evaluate(() => document.activeElement.dataset.explainKey);
+  await page.keyboard.press('ArrowDown');
+  const second = await page.evaluate(() => ({ key: document.activeElement.dataset.explainKey, tab: document.activeElement.tabIndex }));
+  assert.notEqual(second.key, first);
+  assert.equal(second.tab, 0);
+  assert.equal(await page.locator('#summary-table .explain-link[tabindex="0"]').count(), 1);
   // From the mean-vehicle tables too, and by keyboard.
   await page.click('#tab-calc');
   await page.focus('#mean-tables .explain-link[data-explain-step="explain-step-mean-squares"]');

@@ -84,6 +84,40 @@ export function createExplainView({ bindings, baseConfig, tabs }) {
     ev.preventDefault();
     open(b.dataset.explainStep || bindings.explainStepOf(b.dataset.explainKey));
   });
+  // In each table the "?" buttons are one Tab stop (roving tabindex): the first is reachable,
+  // ArrowDown/ArrowUp (Home/End) move along the column, the one left takes the stop.
+  const linksOf = (table) => [...table.querySelectorAll('.explain-link')];
+  const entry = (table) => {
+    const links = linksOf(table);
+    if (links.length && !links.some((l) => l.tabIndex === 0)) links[0].tabIndex = 0;
+  };
+  const watched = ['results', 'mean-vehicle'].map((id) => document.getElementById(id)).filter(Boolean);
+  const observer = new MutationObserver((records) => {
+    for (const r of records) {
+      for (const n of r.addedNodes) {
+        if (n.nodeType !== 1) continue; // text updates of the cells
+        const tables = n.matches('table') ? [n] : [...n.querySelectorAll('table')];
+        tables.forEach(entry);
+        const t = n.closest('table');
+        if (t && n.querySelector('.explain-link')) entry(t);
+      }
+    }
+  });
+  for (const el of watched) {
+    observer.observe(el, { childList: true, subtree: true });
+    el.querySelectorAll('table').forEach(entry);
+  }
+  document.addEventListener('keydown', (ev) => {
+    const b = ev.target instanceof Element && ev.target.matches('table .explain-link') ? ev.target : null;
+    if (!b || !['ArrowDown', 'ArrowUp', 'Home', 'End'].includes(ev.key)) return;
+    const links = linksOf(b.closest('table'));
+    const i = links.indexOf(b);
+    const j = { ArrowDown: Math.min(i + 1, links.length - 1), ArrowUp: Math.max(i - 1, 0), Home: 0, End: links.length - 1 }[ev.key];
+    ev.preventDefault();
+    links.forEach((l, k) => { l.tabIndex = k === j ? 0 : -1; });
+    links[j].focus();
+  });
+
   // The table of contents moves the focus too (its links are in-page anchors).
   byId('explain-toc').addEventListener('click', (ev) => {
     const a = ev.target instanceof Element ? ev.target.closest('a[href^="#"]') : null;

@@ -57,10 +57,12 @@ export function outputHeader(o) {
 /**
  * A "how is this computed?" button that opens its step of the Explain tab
  * (explain.js listens for clicks on data-explain-step / data-explain-key).
- * Its "?" is drawn by CSS, so the header's text stays the output's.
+ * Its "?" is drawn by CSS, so the header's text stays the output's. In a
+ * table only one of them is a Tab stop (explain.js: the arrow keys move
+ * between them), so that a table of 40 outputs adds one stop, not 40.
  */
 export function explainLink(attrs, what) {
-  return h('button', { type: 'button', class: 'explain-link', ...attrs, 'aria-label': `How is ${what} computed? (Explain tab)`, title: 'How is this computed?' });
+  return h('button', { type: 'button', class: 'explain-link', tabindex: '-1', ...attrs, 'aria-label': `How is ${what} computed? (Explain tab)`, title: 'How is this computed? (arrow keys: the other rows)' });
 }
 
 /** A table body per group of `outputs`, each row from `row(o)` (its cells after the header). */
