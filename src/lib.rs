@@ -15,9 +15,9 @@
 //! the CLI and the page), [`output`] (the JSON documents it prints).
 
 pub mod config;
-pub mod explain; // the explain view's document (classroom)
 pub mod convergence;
 pub mod error;
+pub mod explain; // the explain view's document (classroom)
 pub mod inputs;
 pub mod modal;
 pub mod model;
