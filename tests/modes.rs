@@ -6,6 +6,8 @@
 //! state, plus its phases against the Rayleigh path's complex null vectors.
 #![cfg(not(target_arch = "wasm32"))]
 
+mod common;
+
 use halfcar::modal::{DampedModes, ModalAnalysis};
 use halfcar::model::{paper_to_z, SystemMatrices};
 use halfcar::modes::{ModeMotion, MotionKind, DECAYED};
@@ -202,6 +204,21 @@ fn exact_phases_are_those_of_the_complex_mode() {
         assert_eq!(m.phase_deg[big], 0.0);
     }
     assert!(some_phase_not_0_or_180, "the exact modes of Table 1 are not all in phase");
+}
+
+/// `halfcar modes --json` is the library's `ModeMotion` of the config's mean vehicle.
+#[test]
+fn cli_prints_the_motion() {
+    let cfg = common::write_config("modes.json", r#"{"parameters":{"cs1":{"mean":1500}},"samples":10}"#);
+    let (code, out, err) =
+        common::halfcar(&["modes", "--config", &cfg, "--mode", "3", "--kind", "damped", "--frames", "24"]);
+    assert_eq!(code, 0, "{err}");
+    let spec = halfcar::config::Config::from_json(&std::fs::read_to_string(&cfg).unwrap()).unwrap().to_spec().unwrap();
+    let want = ModeMotion::new(&spec.uncertainty.mean_vehicle(), 3, MotionKind::Damped, 24, 12).unwrap();
+    assert_eq!(serde_json::from_str::<serde_json::Value>(&out).unwrap(), serde_json::to_value(&want).unwrap());
+    let (code, _, err) = common::halfcar(&["modes", "--config", &cfg, "--kind", "sideways"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("kind"), "{err}");
 }
 
 /// Invalid requests are typed errors with their field.

@@ -116,6 +116,30 @@ test('a result cell\'s "how is this computed?" link opens its step of the Explai
   await page.close();
 });
 
+test('the animation\'s frames are `halfcar modes --json` bit for bit (wasm = native), every mode and kind', async () => {
+  const { page, errors } = await openPage(browser.context, server.url);
+  const dir = mkdtempSync(join(tmpdir(), 'halfcar-modes-'));
+  const file = join(dir, 'config.json');
+  writeFileSync(file, JSON.stringify(CONFIG));
+  try {
+    for (const mode of [1, 2, 3, 4]) {
+      for (const kind of ['undamped', 'damped', 'exact']) {
+        const want = JSON.parse(execFileSync(ensureCli(), ['modes', '--config', file, '--mode', String(mode), '--kind', kind, '--frames', '60', '--periods', '12'],
+          { encoding: 'utf8', maxBuffer: 64 << 20 }));
+        const got = await page.evaluate(([c, m, k]) => window.halfcar._test.modeMotion(c, m, k, 60, 12), [CONFIG, mode, kind]);
+        assert.deepStrictEqual(got, want, `mode ${mode} ${kind}`);
+      }
+    }
+  } finally {
+    rmSync(dir, { recursive: true, force: true });
+  }
+  // Arguments are not coerced: a fraction or text is refused with its field.
+  const bad = await page.evaluate((c) => { try { window.halfcar._test.modeMotion(c, 1.5, 'exact', 60, 12); return null; } catch (e) { return [e.field, e.kind]; } }, CONFIG);
+  assert.deepStrictEqual(bad, ['mode', 'invalid']);
+  assert.deepStrictEqual(errors, []);
+  await page.close();
+});
+
 /** The frame shown after `ms` milliseconds. */
 async function frameAfter(page, ms) {
   await page.waitForTimeout(ms);

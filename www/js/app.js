@@ -59,6 +59,8 @@ const api = {
     modeState: () => app.meanVehicle.animation.state(),
     modePlay: (on) => app.meanVehicle.animation.setPlaying(on),
     explainDocument: () => app.explainView.document,
+    /** The wasm modeMotion of a config's mean vehicle (the animation's frames), for a comparison with `halfcar modes`. */
+    modeMotion: (config, mode, kind, frames, periods) => wasm.modeMotion(config, mode, kind, frames, periods),
   },
 };
 window.halfcar = api;

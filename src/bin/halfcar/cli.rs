@@ -81,6 +81,11 @@ USAGE:
       (eq. 8 matrices, eq. 13 modes, eq. 14 damping, eq. 17 transfer
       functions, eq. 9 road PSD, eq. 18 mean squares), each step with its
       equation, values and what they mean: the page's Explain tab.
+  halfcar modes [--config FILE] [--mode 1-4] [--kind undamped|damped|exact] [--frames F] [--periods P]
+      The free motion of one mode of the mean vehicle as the page animates
+      it (JSON: frames of [x_s, θ, x_u1, x_u2], the points, their phases,
+      the slow-motion factor). Defaults: mode 1, undamped, 60 frames per
+      period, 12 periods.
   halfcar --help | --version
 
 --threads defaults to all cores; results never depend on it.
@@ -311,6 +316,7 @@ fn dispatch(args: &[OsString]) -> Result<String, CliError> {
         "sweep" => sweep(&mut o)?.print(),
         "simulate" => simulate(&mut o),
         "explain" => explain::explain(&mut o)?.print(),
+        "modes" => explain::modes(&mut o)?.print(),
         _ => Err(CliError::Usage(format!("unknown command '{}'", clip(&cmd.to_string_lossy())))),
     }
 }
