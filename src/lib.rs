@@ -17,9 +17,11 @@
 pub mod config;
 pub mod convergence;
 pub mod error;
+pub mod explain; // the explain view's document (classroom)
 pub mod inputs;
 pub mod modal;
 pub mod model;
+pub mod modes; // the animated mode shapes' frames (classroom)
 pub mod montecarlo;
 pub mod numerics;
 pub mod output;
