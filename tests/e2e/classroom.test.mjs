@@ -50,10 +50,10 @@ test('the diagram: twelve labelled parameter symbols, the coordinates, a title a
   })));
   assert.equal(syms.length, 12);
   assert.deepEqual(syms.map((x) => x.key).sort(), [...KEYS].sort());
-  for (const x of syms) {
-    assert.equal(x.role, 'button');
-    assert.equal(x.tab, '0');
-  }
+  for (const x of syms) assert.equal(x.role, 'button');
+  // One Tab stop for the drawing (roving tabindex): the body mass holds it first.
+  assert.deepEqual(syms.filter((x) => x.tab === '0').map((x) => x.key), ['ms']);
+  assert.equal(syms.filter((x) => x.tab === '-1').length, 11);
   // Named by symbol, meaning, value and unit (the Table 1 values of the page default).
   const name = (k) => syms.find((x) => x.key === k).name;
   assert.equal(name('ks1'), 'k_s1, front suspension stiffness, 66\u202f824.4 N/m');
@@ -131,14 +131,25 @@ test('symbols and input rows are linked: hover, focus, click and the keyboard', 
   await page.click('.dg-sym[data-key="mu1"]');
   assert.equal(await page.evaluate(() => document.activeElement.id), 'p-mu1-mean');
   assert.deepEqual(await active(), ['mu1']);
-  // The keyboard: the symbols follow the preset menu in the tab order; Enter goes to the input.
+  // The keyboard: the drawing follows the preset menu in the tab order as one stop; the arrow
+  // keys move between its symbols (and the stop with them); Enter goes to the input.
   await page.focus('#preset-select');
   await page.keyboard.press('Tab');
   assert.equal(await page.evaluate(() => document.activeElement.dataset.key), 'ms');
   assert.deepEqual(await linked(), ['ms'], 'focusing a symbol highlights its row');
-  await page.keyboard.press('Tab');
+  await page.keyboard.press('ArrowRight');
   const second = await page.evaluate(() => document.activeElement.dataset.key);
-  assert.ok(KEYS.includes(second), second);
+  assert.ok(KEYS.includes(second) && second !== 'ms', second);
+  assert.deepEqual(await page.$$eval('.dg-sym[tabindex="0"]', (els) => els.map((e) => e.dataset.key)), [second]);
+  await page.keyboard.press('ArrowLeft');
+  assert.equal(await page.evaluate(() => document.activeElement.dataset.key), 'ms');
+  await page.keyboard.press('End');
+  await page.keyboard.press('Home');
+  await page.keyboard.press('ArrowRight');
+  await page.keyboard.press('Tab');
+  assert.equal(await page.evaluate(() => document.activeElement.closest('.dg-sym')), null, 'Tab leaves the drawing');
+  await page.keyboard.press('Shift+Tab');
+  assert.equal(await page.evaluate(() => document.activeElement.dataset.key), second, 'back to the symbol last moved to');
   await page.keyboard.press('Enter');
   assert.equal(await page.evaluate(() => document.activeElement.id), `p-${second}-mean`);
   assert.deepEqual(errors, []);

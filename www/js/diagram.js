@@ -93,6 +93,8 @@ export function createDiagram({ params, defaults }) {
   let errorsSeen = [];
   let frame = 0;
   const linked = { hover: null, focus: null, rowHover: null, rowFocus: null };
+  /** The symbol that holds the drawing's one Tab stop (the last one moved to). */
+  let current = 'ms';
 
   const svg = s('svg', { class: 'dg-svg', tabindex: -1, role: 'group', 'aria-labelledby': 'dg-title', 'aria-describedby': 'dg-desc' });
   holder.append(svg);
@@ -120,7 +122,8 @@ export function createDiagram({ params, defaults }) {
     const value = `${shown(good.get(key))} ${p.unit}`;
     const name = `${p.symbol}, ${p.label}, ${value}${bad ? ' (the field holds an invalid value: the last valid one is drawn)' : ''}`;
     const g = s('g', {
-      class: `dg-sym${bad ? ' dg-invalid' : ''}`, 'data-key': key, tabindex: 0, role: 'button', 'aria-label': name,
+      // One Tab stop for the whole drawing (roving tabindex): the arrow keys move between the symbols.
+      class: `dg-sym${bad ? ' dg-invalid' : ''}`, 'data-key': key, tabindex: key === current ? 0 : -1, role: 'button', 'aria-label': name,
     }, s('title', {}, `${name}. Click to edit.`), ...children);
     return g;
   }
@@ -266,10 +269,22 @@ export function createDiagram({ params, defaults }) {
   });
   svg.addEventListener('keydown', (ev) => {
     const key = keyOf(ev);
-    if (key && (ev.key === 'Enter' || ev.key === ' ')) {
+    if (!key) return;
+    if (ev.key === 'Enter' || ev.key === ' ') {
       ev.preventDefault();
       edit(key);
+      return;
     }
+    const syms = [...svg.querySelectorAll('.dg-sym')];
+    const i = syms.findIndex((g) => g.dataset.key === key);
+    const step = { ArrowRight: 1, ArrowDown: 1, ArrowLeft: -1, ArrowUp: -1 }[ev.key];
+    const to = ev.key === 'Home' ? 0 : ev.key === 'End' ? syms.length - 1 : step ? (i + step + syms.length) % syms.length : -1;
+    if (to < 0) return;
+    ev.preventDefault();
+    syms[i].setAttribute('tabindex', '-1');
+    syms[to].setAttribute('tabindex', '0');
+    current = syms[to].dataset.key;
+    syms[to].focus();
   });
   const rows = byId('param-rows');
   const rowKey = (ev) => {
