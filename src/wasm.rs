@@ -634,13 +634,14 @@ pub fn response_info() -> Result<JsValue, JsValue> {
 }
 
 /// Computes Sobol batches of one run (used inside a worker). The base
-/// sample size N is the config's `samples`; N·14 model evaluations.
+/// sample size N is the config's `samples`; N·14 model evaluations. Each
+/// batch leaves the worker reduced to its estimator moments.
 #[wasm_bindgen]
 pub struct SobolRunner {
     plan: crate::sensitivity::SobolPlan,
 }
 
-/// One Sobol batch: `count × 14 × nOutputs` values.
+/// One Sobol batch: `nOutputs × 309` values (each output's `SaltelliMoments`, packed).
 #[wasm_bindgen(getter_with_clone)]
 pub struct SobolBatchOut {
     /// Batch number.
@@ -681,9 +682,9 @@ impl SobolRunner {
     }
 }
 
-/// Collects Sobol batches on the main thread; the indices come from
-/// [`SobolCollector::finish`], or output by output from [`sobol_output`]
-/// in the workers (what the page does).
+/// Collects Sobol batches on the main thread, merging them in batch order
+/// as they arrive (whatever the order); the indices and their delta-method
+/// intervals come from [`SobolCollector::finish`] at once.
 #[wasm_bindgen]
 pub struct SobolCollector {
     acc: crate::sensitivity::SobolAccumulator,
@@ -722,15 +723,6 @@ impl SobolCollector {
         self.acc.keys()
     }
 
-    /// The model values of output column `column` (`f(A), f(B), f(A_B⁽ⁱ⁾)`,
-    /// N each), for [`sobol_output`] in a worker: the page estimates the
-    /// outputs' bootstrap intervals there, in parallel, instead of
-    /// [`SobolCollector::finish`] on the main thread.
-    #[wasm_bindgen(js_name = outputSample)]
-    pub fn output_sample(&self, column: usize) -> Result<Float64Array, JsValue> {
-        Ok(Float64Array::from(self.acc.output_sample(column).map_err(js_err)?.packed().as_slice()))
-    }
-
     /// `base_samples` of the result (N).
     #[wasm_bindgen(getter, js_name = baseSamples)]
     pub fn base_samples(&self) -> f64 {
@@ -742,18 +734,6 @@ impl SobolCollector {
     pub fn evaluations(&self) -> f64 {
         self.acc.evaluations() as f64
     }
-}
-
-/// One output's Sobol indices with bootstrap intervals, from
-/// [`SobolCollector::output_sample`] of column `column` of a run of `config`:
-/// the same numbers as that output in [`SobolCollector::finish`].
-#[wasm_bindgen(js_name = sobolOutput)]
-pub fn sobol_output(config: JsValue, column: usize, samples: Vec<f64>) -> Result<JsValue, JsValue> {
-    let spec = parse_spec(config)?;
-    let sample =
-        crate::sensitivity::OutputSample::from_packed(&samples, crate::sensitivity::bootstrap_seed(spec.seed, column))
-            .map_err(js_err)?;
-    to_js(&crate::sensitivity::OutputIndices::estimate(&sample))
 }
 
 /// First-order second-moment estimates of every output (instant).

@@ -8,7 +8,8 @@ use halfcar::modal::ModalAnalysis;
 use halfcar::model::SystemMatrices;
 use halfcar::montecarlo::{evaluate, outputs, RunSpec};
 use halfcar::params::{Param, ParamValues};
-use halfcar::sensitivity::{fosm, interval, IntervalBox, OutputIndices, OutputSample, SobolAccumulator, SobolPlan};
+use halfcar::sensitivity::{fosm, interval, IntervalBox, SobolAccumulator, SobolBatch, SobolPlan};
+use halfcar::stats::Moments;
 
 fn all_cov(n: f64, samples: u64) -> RunSpec {
     let entries: Vec<String> = Param::ALL.iter().map(|p| format!("\"{}\":{{\"cov\":{n}}}", p.key())).collect();
@@ -132,34 +133,95 @@ fn interval_rejects_a_box_reaching_zero() {
     assert!(e.field().starts_with("interval."), "{e}");
 }
 
-/// The outputs estimated apart (threads here, the page's workers through
-/// `OutputSample::packed`) give exactly `finish`'s numbers.
+/// The batched, shifted, merged moments give the estimators written out
+/// directly over the whole design (f(A), f(B), f(A_B⁽ⁱ⁾) from `evaluate`):
+/// V the variance of the 2N values f(A) ∪ f(B), Sᵢ = (1/N) Σ (f(B) − f₀)(f(A_B⁽ⁱ⁾) − f(A))/V,
+/// S_Ti = (1/2N) Σ (f(A) − f(A_B⁽ⁱ⁾))²/V.
 #[test]
-fn sobol_outputs_estimated_apart_equal_finish() {
-    let spec = all_cov(0.1, 300);
-    let plan = SobolPlan::new(&spec, 300).unwrap();
-    let mut acc = SobolAccumulator::new(&plan);
-    for b in (0..plan.n_batches()).rev() {
-        acc.add(plan.run_batch(b).unwrap()).unwrap();
+fn sobol_batches_give_the_estimators_over_the_whole_design() {
+    let n = 230; // five batches, the last one short
+    let spec = all_cov(0.1, n);
+    let plan = SobolPlan::new(&spec, n).unwrap();
+    let r = plan.run(2).unwrap();
+    let keys: Vec<String> = outputs(spec.method).into_iter().map(|o| o.key).collect();
+    let n_out = keys.len();
+    let (mut fa, mut fb) = (vec![vec![0.0; n_out]; n as usize], vec![vec![0.0; n_out]; n as usize]);
+    let mut fab = vec![vec![vec![0.0; n_out]; n as usize]; 12];
+    for j in 0..n as usize {
+        let [a, b] = plan.rows(j as u64).unwrap();
+        evaluate(&a, &spec, &mut fa[j]).unwrap();
+        evaluate(&b, &spec, &mut fb[j]).unwrap();
+        for p in Param::ALL {
+            evaluate(&a.with(p, b.get(p)).unwrap(), &spec, &mut fab[p.index()][j]).unwrap();
+        }
     }
-    let whole = acc.finish().unwrap();
-    for threads in [1, 2, 3] {
-        assert_eq!(acc.finish_threads(threads).unwrap(), whole, "{threads} threads");
-    }
-    let keys = acc.keys();
-    assert_eq!(keys.len(), whole.outputs.len());
     for (c, key) in keys.iter().enumerate() {
-        let sample = acc.output_sample(c).unwrap();
-        let packed = sample.packed();
-        assert_eq!(packed.len(), 300 * 14);
-        let back = OutputSample::from_packed(&packed, sample.seed).unwrap();
-        assert_eq!(back, sample);
-        assert_eq!(OutputIndices::estimate(&back), whole.outputs[key], "{key}");
+        let mut m = Moments::default();
+        for j in 0..n as usize {
+            m.push(fa[j][c]);
+            m.push(fb[j][c]);
+        }
+        let (v, f0) = (m.std() * m.std(), m.mean());
+        let o = &r.outputs[key];
+        assert!((o.variance - v).abs() <= 1e-12 * v, "{key}: V {} vs {v}", o.variance);
+        for p in Param::ALL {
+            let i = p.index();
+            let s: f64 =
+                (0..n as usize).map(|j| (fb[j][c] - f0) * (fab[i][j][c] - fa[j][c])).sum::<f64>() / n as f64 / v;
+            let st: f64 =
+                (0..n as usize).map(|j| (fa[j][c] - fab[i][j][c]).powi(2)).sum::<f64>() / (2.0 * n as f64) / v;
+            assert!(
+                (o.first_order[p.key()] - s).abs() < 1e-12,
+                "{key} S_{}: {} vs {s}",
+                p.key(),
+                o.first_order[p.key()]
+            );
+            assert!((o.total[p.key()] - st).abs() < 1e-12, "{key} S_T{}: {} vs {st}", p.key(), o.total[p.key()]);
+            for ci in [o.first_order_ci[p.key()], o.total_ci[p.key()]] {
+                assert!(ci[0].is_finite() && ci[0] <= ci[1], "{key} {}: {ci:?}", p.key());
+            }
+        }
     }
-    assert!(acc.output_sample(keys.len()).is_err(), "a column past the outputs");
-    assert!(OutputSample::from_packed(&[1.0; 13], 0).is_err(), "not 14 columns");
-    assert!(OutputSample::from_packed(&[], 0).is_err());
-    // Not every batch in: no sample yet.
-    let partial = SobolAccumulator::new(&plan);
-    assert!(partial.output_sample(0).is_err());
+}
+
+/// Bit-identical for any thread count and any order in which the batches
+/// arrive (they are merged in batch order); wrong batches are refused.
+#[test]
+fn sobol_result_is_the_same_for_any_thread_count_and_batch_order() {
+    let spec = all_cov(0.1, 420);
+    let plan = SobolPlan::new(&spec, 420).unwrap();
+    let whole = plan.run(1).unwrap();
+    for threads in [2, 3] {
+        assert_eq!(plan.run(threads).unwrap(), whole, "{threads} threads");
+    }
+    let batches: Vec<SobolBatch> = (0..plan.n_batches()).map(|b| plan.run_batch(b).unwrap()).collect();
+    // Reversed, and interleaved from both ends.
+    let orders: [Vec<usize>; 2] = [
+        (0..batches.len()).rev().collect(),
+        (0..batches.len()).map(|i| if i % 2 == 0 { i / 2 } else { batches.len() - 1 - i / 2 }).collect(),
+    ];
+    for order in orders {
+        let mut acc = SobolAccumulator::new(&plan);
+        for (k, &b) in order.iter().enumerate() {
+            assert!(acc.finish().is_err(), "not every batch in");
+            acc.add(batches[b].clone()).unwrap();
+            assert_eq!(acc.done(), k + 1);
+        }
+        assert_eq!(acc.finish().unwrap(), whole, "order {order:?}");
+        assert!(acc.add(batches[0].clone()).is_err(), "a batch twice");
+    }
+    let mut acc = SobolAccumulator::new(&plan);
+    let mut bad = batches[1].clone();
+    bad.values.pop();
+    assert!(acc.add(bad).is_err(), "short values");
+    let mut bad = batches[1].clone();
+    bad.index = plan.n_batches();
+    assert!(acc.add(bad).is_err(), "an index past the run");
+    let mut bad = batches[1].clone();
+    bad.values[0] = 49.0; // the first output's row count
+    assert!(acc.add(bad).is_err(), "moments that do not count the batch's rows");
+    let mut bad = batches[1].clone();
+    bad.values[5] = f64::NAN;
+    assert!(acc.add(bad).is_err(), "NaN");
+    assert!(acc.moments(0).is_err(), "no moments before every batch is in");
 }

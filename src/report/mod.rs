@@ -66,7 +66,7 @@ impl<'a> ReportInput<'a> {
 }
 
 /// Sobol indices as the report shows them: per output, the first-order
-/// and total index of each parameter with their bootstrap intervals
+/// and total index of each parameter with their 95 % intervals
 /// (`halfcar sensitivity --json`'s `outputs`, the page's Sobol result).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -87,9 +87,9 @@ pub struct SobolIndices {
     pub first_order: BTreeMap<String, f64>,
     /// Total indices S_Ti.
     pub total: BTreeMap<String, f64>,
-    /// Bootstrap 95 % intervals of S_i.
+    /// 95 % intervals of S_i (delta method; bootstrap before issue 20, same field).
     pub first_order_ci: BTreeMap<String, [f64; 2]>,
-    /// Bootstrap 95 % intervals of S_Ti.
+    /// 95 % intervals of S_Ti.
     pub total_ci: BTreeMap<String, [f64; 2]>,
     /// Variance of the output.
     pub variance: f64,
@@ -827,7 +827,7 @@ fn sobol_table(r: &SobolReport, infos: &[OutputInfo]) -> String {
     let mut h = format!(
         "<section><h2>Sobol indices</h2><p class=\"note\">Total index S<sub>T</sub> (the share of the output's \
          variance in which the parameter takes part, alone or through interactions) and, small, the first-order \
-         index S (the parameter alone); base sample N = {}, {} model runs (bootstrap intervals: the page's \
+         index S (the parameter alone); base sample N = {}, {} model runs (95 % intervals, delta method: the page's \
          Sensitivity view and <code>halfcar sensitivity</code>). Estimates: with small N they can be slightly negative or \
          above 1.</p><table class=\"sobol\"><thead><tr><th>output</th>",
         r.base_samples, r.evaluations

@@ -5,7 +5,7 @@
 
 mod fosm; // first-order second-moment estimates
 mod interval; // interval bounds by the vertex method
-mod sobol; // Sobol indices on a Saltelli design, with bootstrap intervals
+mod sobol; // Sobol indices on a Saltelli design, with delta-method intervals
 #[cfg(not(target_arch = "wasm32"))]
 mod threads; // the native thread loop of the Sobol and interval runs
 
@@ -16,8 +16,8 @@ pub use interval::{
     interval_point, interval_result, interval_sequential, IntervalBox, IntervalResult, OutputBounds, INTERVAL_INTERIOR,
 };
 pub use sobol::{
-    bootstrap_seed, sobol_estimates, OutputIndices, OutputSample, SobolAccumulator, SobolBatch, SobolPlan, SobolResult,
-    BOOTSTRAP, SOBOL_BATCH, SOBOL_MAX_BASE,
+    OutputIndices, SaltelliEstimates, SaltelliMoments, SobolAccumulator, SobolBatch, SobolPlan, SobolResult,
+    SOBOL_BATCH, SOBOL_MAX_BASE, Z_95,
 };
 
 /// The methods of this module, for [`accepts`].

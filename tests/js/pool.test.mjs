@@ -190,7 +190,7 @@ test('calls made together spread over the workers, one at a time each', async ()
     module: {},
     createWorker: () => {
       const id = ++made;
-      const own = { ...fakeBindings(), sobolOutput: () => {
+      const own = { ...fakeBindings(), fosm: () => {
         running.set(id, (running.get(id) || 0) + 1);
         assert.equal(running.get(id), 1, `worker ${id} runs one call at a time`);
         const until = Date.now() + 5;
@@ -204,7 +204,7 @@ test('calls made together spread over the workers, one at a time each', async ()
   });
   pool.prepare(2);
   await sleep(20);
-  const got = await Promise.all(Array.from({ length: 8 }, (_, c) => pool.call('sobolOutput', {}, c, [])));
+  const got = await Promise.all(Array.from({ length: 8 }, (_, c) => pool.call('fosm', { c })));
   const workers = new Set(got.map((r) => r.worker));
   assert.deepEqual([...workers].sort(), [1, 2], 'both workers answered');
   pool.terminate();

@@ -13,7 +13,8 @@
 //   in  {type:'init', module?}            instantiate the compiled module (if given)
 //   out {type:'ready', version} | {type:'error', kind:'crash', message}
 //   in  {type:'run', runId, config, kind?} make the Runner of a run (replaces the old one);
-//                                         kind 'sobol': a SobolRunner (values only, no redraws);
+//                                         kind 'sobol': a SobolRunner (values: the batch reduced to each
+//                                         output's estimator moments, no redraws);
 //                                         kind 'study': config {rows: [config], varied: [key], head,
 //                                         tailStarts}, the paper study's rows: units below `head` are
 //                                         whole rows, computed and summarised here
@@ -41,7 +42,7 @@
 //   out {type:'result', callId, value} | {type:'call-error', callId, message, kind, detail}
 //   in  {type:'end'}                      free the Runner
 
-const CALLABLE = ['psdBand', 'meanVehicle', 'fosm', 'intervalBounds', 'sobolOutput'];
+const CALLABLE = ['psdBand', 'meanVehicle', 'fosm', 'intervalBounds'];
 
 /** Milliseconds between progress messages while a study row runs. */
 const PROGRESS_MS = 100;

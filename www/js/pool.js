@@ -355,8 +355,8 @@ export function createPool({ createWorker, createFallback, module, onNotice = ()
   function pump() {
     for (const slot of slots) {
       if (!slot.ready || !slot.exec) continue;
-      // One call at a time per worker, so that several calls (the Sobol outputs'
-      // bootstrap) spread over the workers instead of queueing on the first.
+      // One call at a time per worker, so that several calls made together
+      // spread over the workers instead of queueing on the first.
       while (callQueue.length && slot.inflight.length < depth + 1 && !callsOn(slot)) {
         const c = callQueue.shift();
         c.slot = slot;
@@ -503,7 +503,7 @@ export function createPool({ createWorker, createFallback, module, onNotice = ()
     return true;
   }
 
-  /** Call a whitelisted binding (psdBand, meanVehicle, fosm, intervalBounds, sobolOutput) on a worker. */
+  /** Call a whitelisted binding (psdBand, meanVehicle, fosm, intervalBounds) on a worker. */
   function call(fn, ...args) {
     if (slots.length === 0) resize(1);
     return new Promise((resolve, reject) => {

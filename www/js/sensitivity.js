@@ -3,7 +3,7 @@
 //    merged by a SobolCollector on the main thread in any order, so the
 //    result is the same for any number of workers; rendered as a heat-map of
 //    the total indices (outputs × parameters), a bar chart per output (first
-//    order and total, bootstrap intervals) and a sentence per output.
+//    order and total, 95 % delta-method intervals) and a sentence per output.
 //  - Interval bounds: intervalBounds(config, k) on a worker (pool.call), as a
 //    table with the corners and the vertex-exact flag; the bounds are handed
 //    to the app (onBounds) for the whiskers on the Calculator's histograms.
@@ -13,7 +13,6 @@
 import { h, s, byId, replace, symbol, rich } from './dom.js';
 import { sig, int, duration, message as messageOf, settingsText } from './format.js';
 import { OKABE_ITO } from './plots.js';
-import { CancelledError } from './pool.js';
 import { shortLabel as outputName } from './results.js';
 import { createRunControls, USER_CANCEL } from './run-controls.js';
 import { workersText } from './workers.js';
@@ -109,7 +108,7 @@ export function createSensitivityView({ bindings, pool, baseConfig, workers, onB
     }
     cost.classList.remove('field-error');
     cost.textContent = `Base sample size N = ${int(cfg.samples)} (the Calculator's N): N·14 = ${int(runs)} model runs (two sample matrices and one per parameter; N is at most ${int(maxBase)} here). ` +
-      'Saltelli (2010) first-order and Jansen (1999) total estimators with 95 % bootstrap intervals; deterministic from the seed, the same for any number of workers.';
+      'Saltelli (2010) first-order and Jansen (1999) total estimators with asymptotic 95 % intervals (delta method); deterministic from the seed, the same for any number of workers.';
   }
 
   // ---- rendering --------------------------------------------------------------
@@ -129,7 +128,7 @@ export function createSensitivityView({ bindings, pool, baseConfig, workers, onB
     const outputs = outputsOf(cfg);
     const table = h('table', { class: 'heatmap', id: 'sobol-heatmap-table' },
       h('caption', {}, 'Total Sobol indices S', h('sub', {}, 'T'),
-        ' (share of the output variance in which the parameter takes part, alone or through interactions); 95 % bootstrap intervals in the cell tooltips and the bar charts below.'),
+        ' (share of the output variance in which the parameter takes part, alone or through interactions); 95 % intervals in the cell tooltips and the bar charts below.'),
       h('thead', {}, h('tr', {}, h('th', { scope: 'col' }, 'Output'),
         params.map((p) => h('th', { scope: 'col', class: 'sym', title: `${p.label} (${p.key})` }, symbol(p.symbol))))),
       h('tbody', {}, outputs.map((o) => {
@@ -239,7 +238,7 @@ export function createSensitivityView({ bindings, pool, baseConfig, workers, onB
       h('p', { class: 'help bar-legend' },
         h('span', { class: 'key-swatch', style: `background:${OKABE_ITO.orange}` }), ' first-order S', h('sub', {}, 'i'), ' (the parameter alone)  ',
         h('span', { class: 'key-swatch', style: `background:${OKABE_ITO.blue}` }), ' total S', h('sub', {}, 'Ti'), ' (with its interactions)  ',
-        '│ whiskers: 95 % bootstrap intervals. A total well above the first-order index means the parameter acts through interactions.'),
+        '│ whiskers: 95 % intervals (delta method). A total well above the first-order index means the parameter acts through interactions.'),
       h('div', { class: 'plot-grid sobol-grid' }, cards));
   }
 
@@ -251,43 +250,12 @@ export function createSensitivityView({ bindings, pool, baseConfig, workers, onB
 
   // ---- Sobol on the pool ------------------------------------------------------
 
-  let stopBootstrap = null; // set while the bootstrap runs: stops it (cancel)
-
   /**
-   * The indices and bootstrap intervals of every output, one `sobolOutput`
-   * call per output on the workers (`size` at a time), instead of
-   * SobolCollector.finish() on the main thread: the bootstrap is most of a
-   * Sobol run (2.4 s of 2.8 s at N = 10 000 in one thread), and the page
-   * would freeze for it. Same numbers as finish().
+   * Run the Sobol analysis of `config` on `workers` workers; resolves to SobolCollector.finish()'s numbers.
+   * The workers reduce each batch to its estimator moments (a few kB per output); the collector merges
+   * them in batch order as they arrive, so the progress counts the whole computation and finish() only
+   * evaluates the closed-form indices and intervals (instant). Cancel stops the batches at any point.
    */
-  async function bootstrap(cfg, collector, size, onOutput) {
-    const keys = collector.outputKeys();
-    const got = new Array(keys.length);
-    let next = 0;
-    let stopped = null;
-    stopBootstrap = (reason) => { stopped = stopped || new CancelledError(reason); };
-    const lane = async () => {
-      while (next < keys.length && !stopped) {
-        const c = next;
-        next += 1;
-        got[c] = await pool.call('sobolOutput', cfg, c, collector.outputSample(c));
-        onOutput();
-      }
-    };
-    try {
-      await Promise.all(Array.from({ length: Math.min(size, keys.length) }, lane));
-    } finally {
-      stopBootstrap = null;
-    }
-    if (stopped) throw stopped;
-    return {
-      base_samples: collector.baseSamples,
-      evaluations: collector.evaluations,
-      outputs: Object.fromEntries(keys.map((k, c) => [k, got[c]])),
-    };
-  }
-
-  /** Run the Sobol analysis of `config` on `workers` workers; resolves to SobolCollector.finish()'s numbers. */
   async function runSobol(config, { workers: size = workers() } = {}) {
     const cfg = bindings.normalizeConfig(config);
     const runner = new bindings.SobolRunner(cfg); // throws with the field named (N above the cap)
@@ -301,10 +269,8 @@ export function createSensitivityView({ bindings, pool, baseConfig, workers, onB
     clearSobol('Running…');
     return controls.run(evaluations, async () => {
       controls.say(`Starting ${int(evaluations)} model runs on ${workersText(size)}…`);
-      let bootstrapping = false;
       const requestPaint = controls.painter(() => {
-        // A frame requested by the last batch must not paint over the second phase.
-        if (!bootstrapping) controls.show(rows * perRow, evaluations, { label: 'Model runs (1 of 2)', unit: 'model runs', perSecond: 'runs/s' });
+        controls.show(rows * perRow, evaluations, { label: 'Model runs', unit: 'model runs', perSecond: 'runs/s' });
       });
       try {
         await pool.run(cfg, {
@@ -317,17 +283,7 @@ export function createSensitivityView({ bindings, pool, baseConfig, workers, onB
             requestPaint();
           },
         });
-        // The second phase, counted on its own: the bar restarts, the time left is its own.
-        const keys = collector.outputKeys().length;
-        let estimated = 0;
-        const label = `${int(evaluations)} model runs done; bootstrap intervals (2 of 2)`;
-        bootstrapping = true;
-        controls.phase(keys);
-        controls.say(`${label}: 0 / ${int(keys)} outputs…`);
-        const result = await bootstrap(cfg, collector, size, () => {
-          estimated += 1;
-          controls.show(estimated, keys, { label, unit: 'outputs', perSecond: 'outputs/s' });
-        });
+        const result = collector.finish();
         controls.finish(`Done: ${int(evaluations)} model runs (N = ${int(cfg.samples)}) in ${duration(controls.seconds())}.`);
         renderHeatmap(result, cfg);
         renderBars(result, cfg);
@@ -340,18 +296,15 @@ export function createSensitivityView({ bindings, pool, baseConfig, workers, onB
         collector.free();
       }
     }, {
-      cancelled: (e) => (rows * perRow >= evaluations
-        ? `Cancelled (${e.message}) during the bootstrap intervals, after all ${int(evaluations)} model runs.`
-        : `Cancelled (${e.message}) after ${int(rows * perRow)} of ${int(evaluations)} model runs.`),
+      cancelled: (e) => `Cancelled (${e.message}) after ${int(rows * perRow)} of ${int(evaluations)} model runs.`,
     });
   }
 
   controls.onRun(baseConfig, 'Fix the inputs in the Calculator view first (they set the parameters, road, band, method, N and seed).', runSobol);
-  /** Cancel a Sobol run: its batches, or its bootstrap once they are done. */
+  /** Cancel a Sobol run (its batches; the indices follow from them at once). */
   function cancel(reason = USER_CANCEL) {
     if (!controls.busy) return;
-    if (stopBootstrap) stopBootstrap(reason);
-    else pool.cancel(reason);
+    pool.cancel(reason);
   }
   byId('sens-study-link').addEventListener('click', () => showStudy());
 

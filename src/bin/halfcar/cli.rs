@@ -42,8 +42,8 @@ USAGE:
       --speeds writes the report of a speed sweep instead (see sweep).
   halfcar sensitivity --config FILE [--threads N] [--json]
       Sobol first-order and total indices of every output (Saltelli sampling,
-      base size N = the config's samples, N·14 model runs) with bootstrap
-      95 % intervals, and the FOSM (perturbation) mean and std. Honours
+      base size N = the config's samples, N·14 model runs) with asymptotic
+      95 % intervals (delta method), and the FOSM (perturbation) mean and std. Honours
       parameters.P.distribution; rejects correlation, geometry.wheelbase =
       fixed (both need independent inputs) and sampling other than random
       (the Saltelli design is its own), and a \"target\" or \"limits\" (N is the
@@ -598,7 +598,7 @@ fn now_utc() -> String {
 fn render_sensitivity(d: &SensitivityOutput) -> String {
     use std::fmt::Write;
     let mut s = format!(
-        "Sobol indices (Saltelli/Jansen estimators, N = {}, {} model runs; bootstrap 95 % intervals) and FOSM\n",
+        "Sobol indices (Saltelli/Jansen estimators, N = {}, {} model runs; delta-method 95 % intervals) and FOSM\n",
         d.base_samples, d.evaluations
     );
     for (key, o) in &d.outputs {
