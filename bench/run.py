@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """`make bench`: every benchmark of halfcar's performance targets in one run, one table.
 
-    python3 bench/run.py [--quick] [--skip criterion,cli,node,browser,numpy] [--out bench/results.md]
+    python3 bench/run.py [--quick] [--skip criterion,cli,node,browser,numpy,sobol] [--out bench/results.md]
 
 Runs, one after the other on the same machine (ratios are taken within this
 one run, because the machine is noisy):
@@ -17,7 +17,9 @@ one run, because the machine is noisy):
    1 and 2 workers, and 10^6 samples with the page's responsiveness watched;
 5. bench/numpy_baseline.py: the vectorised NumPy/SciPy implementation, grids
    chosen by measured accuracy, run with OPENBLAS_CORETYPE / OPENBLAS_L2_SIZE
-   removed from its environment (only there).
+   removed from its environment (only there);
+6. Sobol indices at N = 10^4, 4·10^4, 10^5 natively (`halfcar sensitivity`)
+   and 10^4, 4·10^4 on the page (bench/sobol_browser.mjs), issue 20.
 
 Prints the table (Markdown) and writes it to --out (default bench/results.md),
 with the raw JSON of every stage beside it (bench/results.json).
@@ -193,6 +195,85 @@ def numpy_bench(quick: bool):
     p, dt = sh(args, timeout=900, env=env)
     sys.stderr.write(p.stderr)
     return json.loads(p.stdout)
+
+
+# ---------------------------------------------------------------------------------------
+# 6. Sobol indices at scale (issue 20)
+# ---------------------------------------------------------------------------------------
+SOBOL_PARAMS = ["ms", "Is", "mu1", "mu2", "cs1", "cs2", "ks1", "ks2", "kt1", "kt2", "l1", "l2"]
+
+
+def sobol_bench(quick: bool):
+    """`halfcar sensitivity --json --threads 2` at N = 10^4, 4·10^4, 10^5 (all twelve parameters at CoV 0.1),
+    wall time and peak RSS by /usr/bin/time (best of 2 for the two small sizes, 1 run at 10^5), then
+    bench/sobol_browser.mjs (the page, 2 workers) at N = 10^4 and 4·10^4. About 40 s in all."""
+    sh(["cargo", "build", "--release", "--bin", "halfcar"], timeout=900)
+    res = {"native": {}, "browser": None}
+    with tempfile.TemporaryDirectory() as d:
+        for n, reps in ((10_000, 2), (40_000, 2), (100_000, 1)):
+            cfg = Path(d) / f"sobol{n}.json"
+            cfg.write_text(json.dumps({"parameters": {k: {"cov": 0.1} for k in SOBOL_PARAMS}, "samples": n, "seed": 7}))
+            best = None
+            for _ in range(1 if quick else reps):
+                p, dt = sh(["/usr/bin/time", "-f", "%e %M %U %S", str(CLI), "sensitivity", "--config", str(cfg), "--threads", "2",
+                            "--json"], timeout=900)
+                wall, rss_kb, user, system = p.stderr.strip().splitlines()[-1].split()
+                r = {"seconds": float(wall), "cpu_seconds": float(user) + float(system), "peak_mb": int(rss_kb) / 1024,
+                     "evaluations": json.loads(p.stdout)["evaluations"]}
+                if best is None or r["seconds"] < best["seconds"]:
+                    best = r
+            res["native"][str(n)] = best
+    p, _ = sh(["node", "bench/sobol_browser.mjs", "--json", "--sizes", "10000,40000", "--workers", "2", *PKG_ARGS],
+              timeout=600, check=False)
+    sys.stderr.write(p.stderr)
+    res["browser"] = json.loads(p.stdout.strip().splitlines()[-1]) if p.returncode == 0 else {
+        "error": (p.stderr.strip().splitlines() or ["failed"])[-1]}
+    return res
+
+
+def sobol_targets(R):
+    """The targets of issue 20 from `sobol_bench`'s figures (none when the stage was skipped)."""
+    S = R.get("sobol") or {}
+    nat = S.get("native") or {}
+    br = (S.get("browser") or {}).get("runs") or {}
+    out = []
+
+    def target(name, value, ok, goal, how):
+        out.append({"target": name, "goal": goal, "value": value, "met": None if ok is None else bool(ok), "how": how})
+
+    if "10000" in nat and "40000" in nat:
+        r = nat["40000"]["seconds"] / nat["10000"]["seconds"]
+        target("Sobol cost linear in N, native: time(4·10⁴) / time(10⁴)", fmt(r), r <= 5, "≤ 5", "halfcar sensitivity --threads 2")
+    if "100000" in nat:
+        x = nat["100000"]
+        target("Sobol N = 10⁵, native, 2 threads", f"{fmt(x['seconds'])} s", x["seconds"] <= 10, "≤ 10 s", "halfcar sensitivity --threads 2")
+        target("Sobol N = 10⁵, peak memory (native)", f"{fmt(x['peak_mb'])} MB", x["peak_mb"] <= 100, "≤ 100 MB", "/usr/bin/time %M")
+    if "10000" in br and "40000" in br:
+        r = br["40000"]["seconds"] / br["10000"]["seconds"]
+        target("Sobol cost linear in N, page (2 workers): time(4·10⁴) / time(10⁴)", fmt(r), r <= 5, "≤ 5",
+               "bench/sobol_browser.mjs, window.halfcar.sensitivity")
+    return out
+
+
+def sobol_markdown(R):
+    """The Sobol rows (issue 20): N, model runs, wall and CPU time, peak memory, per model run."""
+    S = R.get("sobol") or {}
+    if not S or "error" in S:
+        return "" if not S else f"\nSobol stage failed: {S['error']}\n"
+    lines = ["", "Sobol indices with 95 % intervals, all twelve parameters at CoV 0.1 (`halfcar sensitivity --json`, "
+             "bench/sobol_browser.mjs):", "",
+             "| where | N | model runs | wall s | CPU s | peak MB | µs per model run (wall) | longest frame gap ms |",
+             "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"]
+    for n, x in sorted((S.get("native") or {}).items(), key=lambda kv: int(kv[0])):
+        lines.append(f"| native, 2 threads | {int(n):,} | {int(x['evaluations']):,} | {fmt(x['seconds'])} | {fmt(x['cpu_seconds'])} | "
+                     f"{fmt(x['peak_mb'])} | {fmt(x['seconds'] / x['evaluations'] * 1e6)} | – |")
+    br = S.get("browser") or {}
+    if "error" in br:
+        lines.append(f"| page | – | – | – | – | – | – | – | (failed: {br['error']}) |")
+    for n, x in sorted((br.get("runs") or {}).items(), key=lambda kv: int(kv[0])):
+        lines.append(f"| page, {br.get('workers')} workers | {int(n):,} | {int(x['evaluations']):,} | {fmt(x['seconds'])} | – | – | "
+                     f"{fmt(x['seconds'] / x['evaluations'] * 1e6)} | {fmt(x['max_frame_gap_ms'])} |")
+    return "\n".join(lines) + "\n"
 
 
 # ---------------------------------------------------------------------------------------
@@ -442,7 +523,7 @@ def markdown(R, rows, tg):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--quick", action="store_true", help="shorter criterion times, 2 NumPy rows, 2·10^5-sample big run")
-    ap.add_argument("--skip", default="", help="comma list of stages to skip: criterion,cli,node,browser,numpy")
+    ap.add_argument("--skip", default="", help="comma list of stages to skip: criterion,cli,node,browser,numpy,sobol")
     ap.add_argument("--out", default=str(ROOT / "bench" / "results.md"))
     ap.add_argument("--pkg", help="wasm-pack --target web output to benchmark instead of www/pkg")
     args = ap.parse_args(argv)
@@ -458,7 +539,8 @@ def main(argv=None):
         R["warning"] = f"{wasm_file} is older than src/ (run `make build`): wasm and native may not be the same code"
         log("WARNING: " + R["warning"])
     stages = [("criterion", lambda: criterion(args.quick)), ("cli", lambda: cli(3 if args.quick else 5)), ("node", node_bench),
-              ("browser", lambda: browser_bench(args.quick)), ("numpy", lambda: numpy_bench(args.quick))]
+              ("browser", lambda: browser_bench(args.quick)), ("numpy", lambda: numpy_bench(args.quick)),
+              ("sobol", lambda: sobol_bench(args.quick))]
     for name, fn in stages:
         if name in skip:
             continue
@@ -487,8 +569,8 @@ def main(argv=None):
         R["identical"] = "yes (bit for bit)" if worst == 0 else (
             f"NO: max relative difference {worst:.1e} (are www/pkg and target/release built from the same source? `make build` first)")
     rows = build_table(R)
-    tg = targets(R, rows)
-    md = markdown(R, rows, tg)
+    tg = targets(R, rows) + sobol_targets(R)
+    md = markdown(R, rows, tg) + sobol_markdown(R)
     R["wall_s"] = time.perf_counter() - t0
     md += f"\n`bench/run.py` took {R['wall_s']:.0f} s.\n"
     print(md)

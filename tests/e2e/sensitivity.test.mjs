@@ -42,15 +42,20 @@ useServerAndBrowser((s, b) => {
 test('Sobol through the pool equals `halfcar sensitivity --json`, for 1 and 2 workers', async () => {
   const { page, errors } = await openPage(browser.context, server.url);
   await page.click('#tab-sens');
-  const config = smallConfig({ samples: 200, seed: 7 });
+  // 330 base rows: 7 batches, the last one short, arriving in any order from 2 or 3 workers.
+  const config = smallConfig({ samples: 330, seed: 7 });
   const want = cli('sensitivity', config);
+  const wantThreads = cli('sensitivity', config, ['--threads', '1']);
+  assert.deepStrictEqual(wantThreads.outputs, want.outputs, '`halfcar sensitivity` with 1 and 2 threads');
   const one = await page.evaluate((c) => window.halfcar.sensitivity(c, { workers: 1 }), config);
+  const three = await page.evaluate((c) => window.halfcar.sensitivity(c, { workers: 3 }), config);
   const two = await page.evaluate((c) => window.halfcar.sensitivity(c, { workers: 2 }), config);
   assert.deepStrictEqual(one.outputs, want.outputs, 'the indices and their intervals, bit for bit');
   assert.equal(one.base_samples, want.base_samples);
   assert.equal(one.evaluations, want.evaluations);
-  assert.equal(one.evaluations, 200 * 14);
+  assert.equal(one.evaluations, 330 * 14);
   assert.deepStrictEqual(two, one, '1 and 2 workers');
+  assert.deepStrictEqual(three, one, '1 and 3 workers');
 
   // The heat-map: an output per row (24 with the ride outputs) × 12 parameters, the numbers in the cells.
   const nOut = Object.keys(want.outputs).length;
@@ -72,7 +77,7 @@ test('Sobol through the pool equals `halfcar sensitivity --json`, for 1 and 2 wo
     const best = Object.keys(t).reduce((a, b) => (t[b] > t[a] ? b : a));
     assert.ok(textContent.includes(sym[best]), `${key}: "${textContent}" names ${best}`);
   }
-  assert.match(await page.textContent('#sobol-progress-text'), /^Done: 2\u202f800 model runs/);
+  assert.match(await page.textContent('#sobol-progress-text'), /^Done: 4\u202f620 model runs/);
   // Above the cap the core's message names the field.
   const msg = await page.evaluate((c) => window.halfcar.sensitivity({ ...c, samples: 100001 }).then(() => 'resolved', (e) => e.message), config);
   assert.match(msg, /samples/);
@@ -170,38 +175,62 @@ test('Cancel stops a Sobol run', async () => {
   await page.close();
 });
 
-test('the bootstrap intervals run on the workers: the page keeps drawing frames, and Cancel stops them', async () => {
+test('a Sobol run keeps the page drawing frames, and its progress reaches the end only when the indices are there', async () => {
   const { page, errors } = await openPage(browser.context, server.url);
   await page.click('#tab-sens');
-  // N = 10 000: the 20 outputs' bootstrap (200 resamples each) took 2.4 s on the main thread before (24 outputs now).
+  // N = 10 000 (140 000 model runs): the batches are reduced in the workers; the main thread only merges
+  // them and, at the end, evaluates the indices and intervals (the bootstrap that once took 2.4 s is gone).
   const r = await page.evaluate(async () => {
+    const bar = document.querySelector('#sobol-progress');
+    const text = document.querySelector('#sobol-progress-text');
     const gaps = [];
     let last = performance.now();
-    let inBootstrap = false;
+    let full = null; // when the bar first showed every model run
+    let values = [];
     let on = true;
     const frame = (t) => {
-      if (inBootstrap) gaps.push(t - last);
+      gaps.push(t - last);
       last = t;
-      inBootstrap = /bootstrap intervals/.test(document.querySelector('#sobol-progress-text').textContent);
+      values.push(bar.value);
+      if (full === null && bar.max > 0 && bar.value >= bar.max && !/^Done/.test(text.textContent)) full = t;
       if (on) requestAnimationFrame(frame);
     };
     requestAnimationFrame(frame);
     const result = await window.halfcar.sensitivity({ samples: 10000, seed: 3 }, { workers: 2 });
+    const done = performance.now();
     on = false;
-    return { outputs: Object.keys(result.outputs).length, frames: gaps.length, maxGap: Math.max(...gaps) };
+    values = values.filter((v) => v > 0);
+    return {
+      outputs: Object.keys(result.outputs).length,
+      frames: gaps.length,
+      maxGap: Math.max(...gaps),
+      monotone: values.every((v, k) => k === 0 || v >= values[k - 1]),
+      tail: full === null ? 0 : done - full,
+      line: text.textContent,
+    };
   });
   assert.equal(r.outputs, N_OUTPUTS);
-  assert.ok(r.frames >= 5, `frames drawn during the bootstrap: ${r.frames}`);
-  assert.ok(r.maxGap < 500, `longest frame gap during the bootstrap: ${r.maxGap} ms`);
-  // Cancel once the model runs are done, during the bootstrap.
+  assert.ok(r.frames >= 5, `frames drawn during the run: ${r.frames}`);
+  assert.ok(r.maxGap < 500, `longest frame gap during the run: ${r.maxGap} ms`);
+  assert.ok(r.monotone, 'the bar never goes back');
+  assert.ok(r.tail < 300, `from a full bar to the result: ${r.tail} ms (no hidden phase after the model runs)`);
+  assert.match(r.line, /^Done: 140\u202f000 model runs/);
+  // Cancel near the end of the model runs: no indices, and the next run completes.
   await page.click('#tab-calc');
   await page.fill('#samples', '20000');
   await page.click('#tab-sens');
   await page.click('#sobol-run');
-  await page.waitForFunction(() => /bootstrap intervals/.test(document.querySelector('#sobol-progress-text').textContent), null, { timeout: 60000 });
+  await page.waitForFunction(() => {
+    const bar = document.querySelector('#sobol-progress');
+    return bar.max > 0 && bar.value >= 0.8 * bar.max;
+  }, null, { timeout: 60000, polling: 'raf' });
   await page.click('#sobol-cancel');
-  await page.waitForFunction(() => /^Cancelled/.test(document.querySelector('#sobol-progress-text').textContent), null, { timeout: 10000 });
-  assert.match(await page.textContent('#sobol-progress-text'), /during the bootstrap intervals/);
+  await page.waitForFunction(() => /^(Cancelled|Done)/.test(document.querySelector('#sobol-progress-text').textContent), null, { timeout: 10000 });
+  const line = await page.textContent('#sobol-progress-text');
+  if (/^Cancelled/.test(line)) {
+    assert.match(line, /cancelled by the user\) after [\d\u202f]+ of 280\u202f000 model runs/);
+    assert.match(await page.textContent('#sobol-heatmap'), /Cancelled: no indices/);
+  }
   assert.equal(await page.locator('#sobol-run').isDisabled(), false);
   const again = await page.evaluate(() => window.halfcar.sensitivity({ samples: 100, seed: 4 }, { workers: 2 }));
   assert.equal(Object.keys(again.outputs).length, 24, 'the next run completes (4 ω, 4 ζ, 16 mean squares)');

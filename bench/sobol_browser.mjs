@@ -1,0 +1,109 @@
+#!/usr/bin/env node
+// Sobol indices on the page (issue 20): window.halfcar.sensitivity(config,
+// {workers}) in headless Chromium, all twelve parameters at CoV 0.1, for each
+// base size N given, timed from the call to the result (the page's
+// Sensitivity view: batches on the workers, merged on the main thread, the
+// indices and intervals drawn), with the main thread's longest frame gap.
+//
+//   node bench/sobol_browser.mjs [--sizes 10000,40000] [--workers 2] [--repeat R] [--pkg DIR] [--json]
+//
+// Needs `make build` (www/pkg). Starts scripts/serve.py and /usr/bin/chromium
+// (CHROMIUM_PATH) through playwright-core, as bench/browser.mjs does.
+
+import { createRequire } from 'node:module';
+import { mkdtempSync, rmSync, existsSync, cpSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import path from 'node:path';
+import { fileURLToPath } from 'node:url';
+
+const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..');
+const require = createRequire(path.join(ROOT, 'package.json'));
+
+function arg(name, dflt) {
+  const i = process.argv.indexOf(name);
+  return i >= 0 ? process.argv[i + 1] : dflt;
+}
+const SIZES = arg('--sizes', '10000,40000').split(',').map(Number);
+const WORKERS = Number(arg('--workers', 2));
+const REPEAT = Math.max(1, Number(arg('--repeat', 1)));
+const JSON_OUT = process.argv.includes('--json');
+let SITE = path.join(ROOT, 'www');
+let tempSite = null;
+if (arg('--pkg')) {
+  tempSite = mkdtempSync(path.join(tmpdir(), 'halfcar-site-'));
+  cpSync(SITE, tempSite, { recursive: true, filter: (src) => !src.startsWith(path.join(SITE, 'pkg')) });
+  cpSync(path.resolve(arg('--pkg')), path.join(tempSite, 'pkg'), { recursive: true });
+  SITE = tempSite;
+}
+const log = (m) => console.error(`[sobol-browser] ${m}`);
+if (!existsSync(path.join(SITE, 'pkg', 'halfcar_bg.wasm'))) {
+  console.error(`sobol_browser.mjs: ${SITE}/pkg/halfcar_bg.wasm is missing (run \`make build\`)`);
+  process.exit(2);
+}
+const { chromium } = require('playwright-core');
+const { startServer } = await import('../tests/e2e/helpers.mjs');
+
+const KEYS = ['ms', 'Is', 'mu1', 'mu2', 'cs1', 'cs2', 'ks1', 'ks2', 'kt1', 'kt2', 'l1', 'l2'];
+const config = (n) => ({ parameters: Object.fromEntries(KEYS.map((k) => [k, { cov: 0.1 }])), samples: n, seed: 7 });
+
+/** In the page: one Sobol run, timed, with the longest gap between animation frames. */
+async function pageSobol({ cfg, workers }) {
+  let last = performance.now();
+  let maxGap = 0;
+  let on = true;
+  const tick = (t) => {
+    maxGap = Math.max(maxGap, t - last);
+    last = t;
+    if (on) requestAnimationFrame(tick);
+  };
+  requestAnimationFrame(tick);
+  const t0 = performance.now();
+  const r = await window.halfcar.sensitivity(cfg, { workers });
+  const seconds = (performance.now() - t0) / 1000;
+  on = false;
+  return { seconds, max_frame_gap_ms: maxGap, evaluations: r.evaluations, outputs: Object.keys(r.outputs).length };
+}
+
+const server = await startServer({ root: SITE });
+const userDataDir = mkdtempSync(path.join(tmpdir(), 'halfcar-sobol-'));
+let context;
+const results = { workers: WORKERS, runs: {} };
+let failure = null;
+try {
+  context = await chromium.launchPersistentContext(userDataDir, {
+    executablePath: process.env.CHROMIUM_PATH || '/usr/bin/chromium',
+    headless: true,
+    viewport: { width: 1400, height: 900 },
+    args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update',
+      '--no-first-run', '--disable-quic', '--disable-sync'],
+  });
+  results.chromium = context.browser() ? context.browser().version() : null;
+  const page = await context.newPage();
+  await page.goto(server.url);
+  await page.waitForFunction(() => (window.halfcar && window.halfcar.ready ? true : null), null, { timeout: 20000 });
+  await page.evaluate(() => window.halfcar.ready);
+  // Warm-up (workers started, wasm compiled): a small run.
+  await page.evaluate(pageSobol, { cfg: config(500), workers: WORKERS });
+  for (let rep = 0; rep < REPEAT; rep += 1) {
+    for (const n of SIZES) {
+      const r = await page.evaluate(pageSobol, { cfg: config(n), workers: WORKERS });
+      log(`N = ${n}: ${r.seconds.toFixed(2)} s (${r.evaluations} model runs, ${WORKERS} workers), longest frame gap ${r.max_frame_gap_ms.toFixed(0)} ms`);
+      const best = results.runs[n];
+      if (!best || r.seconds < best.seconds) results.runs[n] = { ...r, all_seconds: [...(best ? best.all_seconds : []), r.seconds] };
+      else best.all_seconds.push(r.seconds);
+    }
+  }
+} catch (e) {
+  failure = e;
+} finally {
+  if (context) await context.close().catch(() => {});
+  await server.stop();
+  rmSync(userDataDir, { recursive: true, force: true });
+  if (tempSite) rmSync(tempSite, { recursive: true, force: true });
+}
+if (failure) {
+  console.error(`sobol_browser.mjs: ${failure.stack || failure}`);
+  process.exit(2);
+}
+if (JSON_OUT) process.stdout.write(JSON.stringify(results) + '\n');
+else console.log(JSON.stringify(results, null, 1));
