@@ -1,5 +1,5 @@
 // The Sensitivity view against the command line: Sobol indices through the
-// worker pool (1 and 2 workers) equal `halfcar sensitivity --json`, the FOSM
+// worker pool (1, 2 and 3 workers) equal `halfcar sensitivity --json`, the FOSM
 // table of the Calculator equals its `fosm`, the interval table equals
 // `halfcar interval --json`, Cancel stops a Sobol run, and a screenshot of
 // the view. (The pool's 'sobol' job kind without a browser:
@@ -39,7 +39,7 @@ useServerAndBrowser((s, b) => {
   browser = b;
 });
 
-test('Sobol through the pool equals `halfcar sensitivity --json`, for 1 and 2 workers', async () => {
+test('Sobol through the pool equals `halfcar sensitivity --json`, for 1, 2 and 3 workers', async () => {
   const { page, errors } = await openPage(browser.context, server.url);
   await page.click('#tab-sens');
   // 330 base rows: 7 batches, the last one short, arriving in any order from 2 or 3 workers.
@@ -150,7 +150,7 @@ test('the interval table equals `halfcar interval --json`; whiskers on the histo
 
 test('Cancel stops a Sobol run', async () => {
   const { page, errors } = await openPage(browser.context, server.url);
-  await page.fill('#samples', '60000'); // the Calculator's N is the Sobol N: 840 000 model runs, long enough to cancel
+  await page.fill('#samples', '100000'); // the Calculator's N is the Sobol N: 1.4 M model runs (about 4 s), long enough to cancel
   await page.click('#tab-sens');
   await page.click('#sobol-run');
   await page.waitForFunction(() => /model runs ·/.test(document.querySelector('#sobol-progress-text').textContent), null, { timeout: 30000 });
