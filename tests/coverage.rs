@@ -179,11 +179,10 @@ fn run(seed: u64, n: u64) -> SobolResult {
 /// Coverage at base size `n` over `reps` replicates (seeds 1 … reps), the
 /// truth the mean of `truth_runs` runs at N = 10⁵ (seeds 10⁶ + 1 …).
 fn half_car_coverage(n: u64, reps: usize, truth_runs: usize) -> Coverage {
-    // Seeds with 8 low zero bits: the streams of A (seed ⊕ …01) and B (seed ⊕ …02) of one
-    // replicate are then never those of another.
-    let truth_seeds: Vec<u64> = (1..=truth_runs as u64).map(|s| (1_000_000 + s) << 8).collect();
+    // Any two seeds' plans share no stream (`SobolPlan`), so consecutive seeds are independent replicates.
+    let truth_seeds: Vec<u64> = (1..=truth_runs as u64).map(|s| 1_000_000 + s).collect();
     let truth = on_two_threads(&truth_seeds, |s| run(s, 100_000));
-    let seeds: Vec<u64> = (1..=reps as u64).map(|s| s << 8).collect();
+    let seeds: Vec<u64> = (1..=reps as u64).collect();
     let reps_out = on_two_threads(&seeds, |s| run(s, n));
     let (mut hits, mut truths) = (Vec::new(), Vec::new());
     let mut exact_zeros = 0;

@@ -28,16 +28,29 @@ pub const Z_95: f64 = 1.959963984540054;
 
 /// Saltelli sampling plan: matrices A and B of N rows each (independent
 /// draws of the twelve parameters), and A_B⁽ⁱ⁾ = A with column i from B.
-/// Row j of A is Monte-Carlo sample j of seed `seed ⊕ A_TAG`, of B of seed
-/// `seed ⊕ B_TAG`, so the plan is deterministic from the seed.
+/// Rows j of A and B read streams 2j and 2j + 1 of one key, that of seed
+/// `seed ⊕ SOBOL_TAG`, so the plan is deterministic from the seed, and the
+/// plans of two seeds share no stream (with one tag per matrix, `seed ⊕ A_TAG`
+/// and `seed ⊕ B_TAG`, the B of seed s was the A of seed s ⊕ 3: runs of
+/// seeds 1 and 2 shared a matrix).
 #[derive(Debug, Clone)]
 pub struct SobolPlan {
     spec: RunSpec,
     base: u64,
 }
 
-const A_TAG: u64 = 0x5A17_E111_0000_0001;
-const B_TAG: u64 = 0x5A17_E111_0000_0002;
+const SOBOL_TAG: u64 = 0x5A17_E111_0000_0000;
+
+/// The key of a plan's streams and the stream numbers of base row j in A and in B.
+fn plan_streams(seed: u64) -> SampleStreams {
+    SampleStreams::new(seed ^ SOBOL_TAG)
+}
+const fn a_stream(j: u64) -> u64 {
+    2 * j
+}
+const fn b_stream(j: u64) -> u64 {
+    2 * j + 1
+}
 
 /// One Sobol batch, reduced: for each output (in [`outputs`] order) the
 /// [`SaltelliMoments`] of the batch's base rows, packed
@@ -80,8 +93,8 @@ impl SobolPlan {
     /// of A_B⁽ⁱ⁾ is A_j with parameter i from B_j).
     pub fn rows(&self, j: u64) -> Result<[crate::params::ParamValues; 2]> {
         let u = &self.spec.uncertainty;
-        let seed = self.spec.seed;
-        Ok([u.draw_from(&SampleStreams::new(seed ^ A_TAG), j)?.0, u.draw_from(&SampleStreams::new(seed ^ B_TAG), j)?.0])
+        let streams = plan_streams(self.spec.seed);
+        Ok([u.draw_from(&streams, a_stream(j))?.0, u.draw_from(&streams, b_stream(j))?.0])
     }
 
     /// Evaluate batch `index` (f(A_j), f(B_j), f(A_B⁽ⁱ⁾_j) of its rows) and
@@ -100,13 +113,13 @@ impl SobolPlan {
         let mut raw = vec![0.0; count * width * n_out];
         let u = &self.spec.uncertainty;
         let s = &self.spec;
-        let (streams_a, streams_b) = (SampleStreams::new(s.seed ^ A_TAG), SampleStreams::new(s.seed ^ B_TAG));
+        let streams = plan_streams(s.seed);
         let mut shift = vec![0.0; n_out];
-        evaluate(&u.draw_from(&streams_a, 0)?.0, s, &mut shift)?;
+        evaluate(&u.draw_from(&streams, a_stream(0))?.0, s, &mut shift)?;
         for (r, chunk) in raw.chunks_mut(width * n_out).enumerate() {
             let j = (start + r) as u64;
-            let a = u.draw_from(&streams_a, j)?.0;
-            let b = u.draw_from(&streams_b, j)?.0;
+            let a = u.draw_from(&streams, a_stream(j))?.0;
+            let b = u.draw_from(&streams, b_stream(j))?.0;
             let mut rows = chunk.chunks_mut(n_out);
             evaluate(&a, s, rows.next().expect("row"))?;
             evaluate(&b, s, rows.next().expect("row"))?;
@@ -586,6 +599,33 @@ mod tests {
     use rand::RngExt;
     use rand_chacha::rand_core::SeedableRng;
     use rand_chacha::ChaCha8Rng;
+
+    /// Two seeds' plans share no row: the B of seed 1 is not the A of seed 2
+    /// (it was, with one XOR tag per matrix), nor any row of another plan.
+    #[test]
+    fn plans_of_nearby_seeds_share_no_rows() {
+        let plan = |seed: u64| {
+            let spec =
+                crate::config::Config::from_json(&format!(r#"{{"parameters":{{"ms":{{"cov":0.1}}}},"seed":{seed}}}"#))
+                    .unwrap()
+                    .to_spec()
+                    .unwrap();
+            SobolPlan::new(&spec, 10).unwrap()
+        };
+        let mut seen = Vec::new();
+        for seed in 0..8 {
+            let p = plan(seed);
+            for j in 0..10 {
+                let [a, b] = p.rows(j).unwrap();
+                seen.push(a.get(Param::Ms).to_bits());
+                seen.push(b.get(Param::Ms).to_bits());
+            }
+        }
+        let n = seen.len();
+        seen.sort_unstable();
+        seen.dedup();
+        assert_eq!(seen.len(), n, "a row of one plan repeats in another");
+    }
 
     /// Ishigami function (a = 7, b = 0.1) on [−π, π]³.
     fn ishigami(x: &[f64; 3]) -> f64 {
