@@ -269,6 +269,9 @@ test('projector mode: ?present and the toggle, larger type, high contrast, the e
   await page.waitForTimeout(300);
   const scroll = await page.evaluate(() => [document.documentElement.scrollWidth, window.innerWidth]);
   assert.ok(scroll[0] <= scroll[1], `no horizontal scroll: ${scroll}`);
+  // The mode shapes' strokes are twice as wide too (2 px as designed).
+  await page.waitForSelector('.mode-svg .ground', { state: 'attached' });
+  assert.equal(await page.$eval('.mode-svg .ground', (el) => getComputedStyle(el).strokeWidth), '4px');
   await page.evaluate(() => { document.querySelector('.inputs').scrollTop = 0; window.scrollTo(0, 0); });
   await page.screenshot({ path: artifact('present.png') });
 

@@ -37,8 +37,8 @@ function applyLineFactor(u) {
   });
 }
 
-/** uPlot, with the line-width factor (the same statics: paths, join, rangeNum, …). */
-function uPlot(opts, data, then) {
+/** uPlot, with the line-width factor (the same statics: paths, join, rangeNum, …); ride.js makes its charts with it too. */
+export function uPlot(opts, data, then) {
   const u = new uPlotBase(opts, data, then);
   u.hcBaseWidths = {
     series: u.series.map((sr) => sr.width),
@@ -57,6 +57,11 @@ function uPlot(opts, data, then) {
   return u;
 }
 Object.assign(uPlot, uPlotBase);
+
+/** The factor of setLineWidthFactor (the Ride view's canvas drawing scales its strokes by it). */
+export function lineWidthFactor() {
+  return lineFactor;
+}
 
 /** Draw every chart's lines and axes `factor` times their width (1: as designed). */
 export function setLineWidthFactor(factor) {

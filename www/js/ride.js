@@ -4,10 +4,9 @@
 // time, and the running r.m.s. converging to the spectral value. Every
 // number is the core's; this file maps them to pixels and runs the clock.
 
-import uPlot from '../vendor/uplot/uPlot.esm.js';
 import { h, byId, replace, download, rich } from './dom.js';
 import { sig, settingsText, message as messageOf } from './format.js';
-import { OKABE_ITO } from './plots.js';
+import { OKABE_ITO, uPlot, lineWidthFactor } from './plots.js';
 import { numberOf } from './state.js';
 
 /** The time step asked of the core, s (it uses duration/N, N a power of two, at or below it). */
@@ -182,7 +181,7 @@ export function createRideView({ bindings, baseConfig }) {
       ctx.beginPath();
       ctx.setLineDash(dash);
       ctx.strokeStyle = colour;
-      ctx.lineWidth = 2;
+      ctx.lineWidth = 2 * lineWidthFactor();
       for (let x = 0; x <= W; x += 2) {
         const y = ground - k * (track === r.road_rear ? roadAt(track, (x - xRear) / ppm) : roadAt(track, (x - xFront) / ppm));
         if (x === 0) ctx.moveTo(x, y); else ctx.lineTo(x, y);
@@ -205,7 +204,7 @@ export function createRideView({ bindings, baseConfig }) {
     // Suspension springs (zigzag) and dampers between the body's ends and the wheels.
     for (const [x, yTop, yBottom] of [[xFront, yBodyF, yf], [xRear, yBodyR, yr]]) {
       ctx.strokeStyle = '#555';
-      ctx.lineWidth = 2;
+      ctx.lineWidth = 2 * lineWidthFactor();
       ctx.beginPath();
       const zig = 8;
       for (let i = 0; i <= zig; i += 1) {
@@ -228,7 +227,7 @@ export function createRideView({ bindings, baseConfig }) {
     }
     // Body.
     ctx.strokeStyle = OKABE_ITO.blue;
-    ctx.lineWidth = 14;
+    ctx.lineWidth = 14 * lineWidthFactor();
     ctx.beginPath();
     ctx.moveTo(xRear - 0.3 * ppm, yBodyR - (yBodyF - yBodyR) * (0.3 / L));
     ctx.lineTo(xFront + 0.3 * ppm, yBodyF + (yBodyF - yBodyR) * (0.3 / L));
