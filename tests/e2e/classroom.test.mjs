@@ -124,7 +124,7 @@ test('symbols and input rows are linked: hover, focus, click and the keyboard', 
   await page.focus('#p-cs2-cov');
   assert.deepEqual(await active(), ['cs2'], 'any field of the row');
   await page.evaluate(() => document.activeElement.blur());
-  await page.hover('#param-rows tr[data-key="kt2"] td.meaning');
+  await page.hover('#param-rows tr[data-key="kt2"] .meaning');
   assert.deepEqual(await active(), ['kt2']);
   await page.mouse.move(5, 5);
   // Clicking a symbol focuses its input.

@@ -49,9 +49,10 @@ export const COLUMNS = [
 
 /** The row header of an output: its name (with subscripts) and, small under it, its code name and unit. */
 export function outputHeader(o) {
+  // The "?" beside the name (not on a line of its own under the unit: the table stays compact).
   return h('th', { scope: 'row' }, h('span', { class: 'out-label' }, rich(shortLabel(o))),
-    h('span', { class: 'out-key' }, h('code', {}, o.key), o.unit && o.unit !== '–' ? ` · ${o.unit}` : ' · no unit'),
-    explainLink({ 'data-explain-key': o.key }, o.key));
+    explainLink({ 'data-explain-key': o.key }, o.key),
+    h('span', { class: 'out-key' }, h('code', {}, o.key), o.unit && o.unit !== '–' ? ` · ${o.unit}` : ' · no unit'));
 }
 
 /**

@@ -101,8 +101,8 @@ export function createForm(bindings, { onChange = () => {} } = {}) {
     const name = `${p.symbol} (${p.label})`;
     tbody.append(
       h('tr', { 'data-key': p.key },
-        h('th', { scope: 'row', class: 'sym' }, symbol(p.symbol)),
-        h('td', { class: 'meaning' }, p.label),
+        // The meaning under the symbol (one column less: the table fits the form's column at 1280 px).
+        h('th', { scope: 'row', class: 'sym' }, symbol(p.symbol), h('span', { class: 'meaning' }, p.label)),
         h('td', {}, h('input', { id: meanId, type: 'text', inputmode: 'decimal', size: 9, 'aria-label': `mean of ${name}, ${p.unit}`,
           'aria-describedby': `${meanId}-err`, 'data-field': `parameters.${p.key}.mean` })),
         h('td', {}, h('input', { id: covId, type: 'text', inputmode: 'decimal', size: 5, 'aria-label': `coefficient of variation of ${name}`,
@@ -113,7 +113,7 @@ export function createForm(bindings, { onChange = () => {} } = {}) {
           'data-field': `parameters.${p.key}.distribution` }, DISTRIBUTIONS.map(([v, t]) => h('option', { value: v }, t))),
         h('span', { id: `p-${p.key}-sketch`, class: 'density-sketch' }))),
       h('tr', { class: 'err-row', id: `p-${p.key}-err-row`, hidden: true },
-        h('td', { colspan: 6 },
+        h('td', { colspan: 5 },
           h('span', { id: `${meanId}-err`, class: 'field-error', hidden: true }),
           h('span', { id: `${covId}-err`, class: 'field-error', hidden: true }),
           h('span', { id: `p-${p.key}-dist-err`, class: 'field-error', hidden: true }))),
