@@ -829,7 +829,10 @@ fn sobol_table(r: &SobolReport, infos: &[OutputInfo]) -> String {
          variance in which the parameter takes part, alone or through interactions) and, small, the first-order \
          index S (the parameter alone); base sample N = {}, {} model runs (95 % intervals, delta method: the page's \
          Sensitivity view and <code>halfcar sensitivity</code>). Estimates: with small N they can be slightly negative or \
-         above 1.</p><table class=\"sobol\"><thead><tr><th>output</th>",
+         above 1. The intervals hold the true index about 95 % of the time for indices of 0.1 or more; for total \
+         indices below about 0.01, and for ω<sub>3</sub>, ω<sub>4</sub> and the damping ratios, they can be far too \
+         narrow (a rare vehicle whose wheel-hop modes swap order carries much of such an index): read those as small, \
+         not as bounds.</p><table class=\"sobol\"><thead><tr><th>output</th>",
         r.base_samples, r.evaluations
     );
     for p in Param::ALL {

@@ -153,7 +153,10 @@ export function createSensitivityView({ bindings, pool, baseConfig, workers, onB
       legend(),
       h('div', { class: 'table-scroll', tabindex: '0', role: 'region', 'aria-label': 'heat-map of the total Sobol indices (scrollable)' }, table),
       h('p', { class: 'help' }, `N = ${int(result.base_samples)} base samples, ${int(result.evaluations)} model runs. Bold: the largest S`, h('sub', {}, 'T'),
-        ' of the row (when ≥ 0.1). Indices are estimates: with small N they can be slightly negative or above 1.'));
+        ' of the row (when ≥ 0.1). Indices are estimates: with small N they can be slightly negative or above 1. ' +
+        'The 95 % intervals hold the true index about 95 % of the time for indices of 0.1 or more; for total indices below about 0.01, ' +
+        'and for ω₃, ω₄ and the damping ratios, they can be far too narrow (a rare vehicle whose wheel-hop modes swap order carries much of such an index): ' +
+        'read those as “small”, not as bounds (docs/validation.md §10).'));
   }
 
   /** The sentence of one output: its dominant parameters, from ranking the core's indices. */
