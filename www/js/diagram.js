@@ -95,6 +95,8 @@ export function createDiagram({ params, defaults }) {
   const linked = { hover: null, focus: null, rowHover: null, rowFocus: null };
   /** The symbol that holds the drawing's one Tab stop (the last one moved to). */
   let current = 'ms';
+  /** What the drawing shows (size, values, marks), to skip redrawing the same. */
+  let drawnKey = null;
 
   const svg = s('svg', { class: 'dg-svg', tabindex: -1, role: 'group', 'aria-labelledby': 'dg-title', 'aria-describedby': 'dg-desc' });
   holder.append(svg);
@@ -135,6 +137,10 @@ export function createDiagram({ params, defaults }) {
     const zoom = document.documentElement.classList.contains('present') ? PRESENT_ZOOM : 1;
     const shownW = Math.floor(holder.clientWidth) || 460;
     const W = Math.max(MIN_W, Math.min(MAX_W, Math.floor(shownW / zoom)));
+    // Unchanged values, marks and size (a Run, an edit of another field): the drawing stands.
+    const key = JSON.stringify([W, zoom, [...good], [...invalid]]);
+    if (key === drawnKey) return;
+    drawnKey = key;
     const l1 = good.get('l1');
     const l2 = good.get('l2');
     const L = l1 + l2;

@@ -16,6 +16,7 @@ export function createMeanVehicleView(bindings) {
   const status = byId('mean-status');
   const animation = createModeAnimation(bindings);
   let timer = null;
+  let drawn = null; // the config (as JSON) of the last drawing
   let said = 'Deterministic analysis of the mean values (no sampling).';
   let extra = '';
   const say = (text) => {
@@ -40,11 +41,22 @@ export function createMeanVehicleView(bindings) {
     animation,
     /** The mean vehicle of `config` (a valid config), drawn DELAY_MS after the last call. */
     show(config) {
+      // The same inputs as drawn (a Run, a re-validation): nothing to redo, and nothing to put in the
+      // frame that starts a run (the drawing and the mode animation's frames cost tens of ms).
+      // N, seed, sampling, target and limits do not change the mean vehicle.
+      const { samples, seed, sampling, target, limits, ...vehicle } = config; // eslint-disable-line no-unused-vars
+      const key = JSON.stringify(vehicle);
       clearTimeout(timer);
-      timer = setTimeout(() => draw(config), DELAY_MS);
+      if (key === drawn) return;
+      timer = setTimeout(() => {
+        drawn = key;
+        draw(config);
+      }, DELAY_MS);
     },
     /** The inputs have errors: say so (the last drawing stays). */
     invalid() {
+      clearTimeout(timer);
+      drawn = null; // the next valid inputs are drawn again (and the status with them)
       say('The inputs have errors: fix them to see the mean vehicle.');
     },
     /** A second sentence after the status (how the section relates to the Monte-Carlo results), or ''. */
