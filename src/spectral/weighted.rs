@@ -39,7 +39,7 @@
 
 use super::delay::DelayKernel;
 use super::kernel::BandKernel;
-use super::pole_residue::PoleResidue;
+use super::pole_residue::{ModalResidues, PoleResidue, Residues};
 use super::response::{OutputMap, N_RESPONSES};
 use super::tau_table::PoleTable;
 use super::weighting::{PoleForm, Weighting, MAX_POLES};
@@ -195,6 +195,11 @@ pub(super) fn weighted_integrals(
         let part = cell.as_mut().expect("just filled");
         let delay = delay.map(|(vehicle, tau)| Delay::new(vehicle, &pr.poles, part, tau));
         let part = &**part;
+        if let (Residues::Modal(m), None) = (&pr.residues, &delay) {
+            if modal_pairs(pr, m) {
+                return modal_integrals(pr, m, kernel, part, maps, out);
+            }
+        }
         match mirror_pairs(&pr.poles) {
             Some(pairs) => paired_integrals(pr, kernel, part, &pairs, delay.as_ref(), maps, out),
             None => general_integrals(pr, kernel, part, delay.as_ref(), maps, out),
@@ -338,6 +343,140 @@ fn paired_integrals(
             }
         }
         let value = 2.0 * sum.re;
+        *o = value;
+        ok &= value.is_finite() && value > 0.0 && 2.0 * bound <= MAX_CANCELLATION * value;
+    }
+    ok
+}
+
+/// True when every mode of the modal form `m` is underdamped, so that its
+/// poles `q_2j = (ω_dj, ζ_jω_j)`, `q_2j+1 = −q̄_2j` are mirror pairs and its
+/// `1/(q_j⁺ − q_j⁻) = 1/(2ω_dj)` is real: [`modal_integrals`]' premises.
+fn modal_pairs(pr: &PoleResidue, m: &ModalResidues) -> bool {
+    (0..4).all(|j| {
+        let (q, qm) = (pr.poles[2 * j], pr.poles[2 * j + 1]);
+        q.re > 0.0 && qm == Complex::new(-q.re, q.im) && m.inv_split[j].im == 0.0
+    })
+}
+
+/// [`paired_integrals`] for the modal form with independent inputs
+/// ([`modal_pairs`]), as one short form per output over the vehicle's modes.
+///
+/// With `x_a = c·φ_a` and `a_ia = φ_a·f_i` the acceleration residues are
+/// `s_{i,2a} = x_a a_ia σ_a`, `σ_a = −i q_a/(q_a⁺ − q_a⁻)`, and their mirrors
+/// `s_{i,2a+1} = −s̄_{i,2a}` (x, a real). So everything in the paired sum that
+/// is linear in the residues factors into per-vehicle matrices and the
+/// output's four `x_a`:
+///
+/// - `G_i(q̄_a) = Σ_b x_b a_ib M_ab`, `M_ab = σ_b/(q̄_a − q_b) − σ̄_b/(q̄_a + q̄_b)`;
+/// - `e_a = Σ_i s_ia conj G_i(q̄_a) = x_a Σ_b x_b N_ab`,
+///   `N_ab = σ_a (Σ_i a_ia a_ib) conj M_ab`;
+/// - the paired sum `Re[Σ_a e_a |W|²(q_a) Λ_a − Σ_j α_j R(w_j) Λ_j]` is, with
+///   `R(w_j) = −Σ_a (e_a P_aj + ē_a Q_aj)` (`P_aj = du_aj + conj dl_aj̃`,
+///   `Q_aj = dl_aj + conj du_aj̃`), `Re Σ_a e_a C_a` with the per-vehicle,
+///   per-weighting `C_a = |W|²(q_a) Λ_a − Σ_j (α_jΛ_j P_aj + conj(α_jΛ_j Q_aj))`.
+///
+/// An output then costs 16 real-by-complex products for `e` and four complex
+/// ones for the sum, where the paired sum forms the residues, `G_i` per wheel
+/// and the weights per output. The rounding bound is
+/// `B = Σ_a |e_a|₁ D_a`, `D_a = |W|²(q_a)|₁ (|L_a|₁ + |L_ã|₁) +
+/// Σ_j |α_j|₁ (|L_j|₁ + |L_j̃|₁)(|du_aj|₁ + |dl_aj̃|₁ + |dl_aj|₁ + |du_aj̃|₁)`,
+/// by `|zw|₁ ≤ |z|₁|w|₁` never below the paired sum's (so this sum falls
+/// back to the quadrature wherever that one does, and at most slightly more
+/// often). Same integrals as [`paired_integrals`], other rounding (≤ 1e-13
+/// relative in the tests).
+// A mode index addresses several tables at once: index loops say it plainly.
+#[allow(clippy::needless_range_loop)]
+fn modal_integrals(
+    pr: &PoleResidue,
+    m: &ModalResidues,
+    kernel: &BandKernel,
+    part: &BandPart,
+    maps: &[OutputMap; N_RESPONSES],
+    out: &mut [f64; N_RESPONSES],
+) -> bool {
+    let zero = Complex::new(0.0, 0.0);
+    let n = part.n;
+    let q: [Complex; 4] = std::array::from_fn(|a| pr.poles[2 * a]);
+    let sigma: [Complex; 4] = std::array::from_fn(|a| -m.inv_split[a].re * (I * q[a]));
+    // Λ_a = L_a − conj L_ã from the kernel (as in paired_integrals), and its bound.
+    let l_of = |k: usize| kernel.v[k].conj() * pr.poles[k] + part.ln_ba;
+    let (mut lam, mut lam_abs) = ([zero; 4], [0.0; 4]);
+    for a in 0..4 {
+        let (lk, lm) = (l_of(2 * a), l_of(2 * a + 1));
+        lam[a] = lk - lm.conj();
+        lam_abs[a] = abs1(lk) + abs1(lm);
+    }
+    // M_ab, then N_ab = σ_a F_ab conj M_ab with F_ab = Σ_i a_ia a_ib.
+    let mut big_m = [[zero; 4]; 4];
+    for a in 0..4 {
+        for b in a..4 {
+            let m2 = recip(q[a].conj() + q[b].conj()); // symmetric in a, b
+            big_m[a][b] = sigma[b] * recip(q[a].conj() - q[b]) - sigma[b].conj() * m2;
+            if b > a {
+                big_m[b][a] = sigma[a] * recip(q[b].conj() - q[a]) - sigma[a].conj() * m2;
+            }
+        }
+    }
+    let f = |a: usize, b: usize| m.a[0][a] * m.a[0][b] + m.a[1][a] * m.a[1][b];
+    let big_n: [[Complex; 4]; 4] =
+        std::array::from_fn(|a| std::array::from_fn(|b| sigma[a] * f(a, b) * big_m[a][b].conj()));
+    let mut du = [[zero; MAX_UNION]; 4];
+    let mut dl = [[zero; MAX_UNION]; 4];
+    for a in 0..4 {
+        for u in 0..n {
+            du[a][u] = recip(q[a] - part.poles[u]);
+            dl[a][u] = recip(q[a].conj() - part.poles[u]);
+        }
+    }
+    // C_a and D_a of each weighting in use, formed on its first output.
+    let mut per_weighting: [Option<([Complex; 4], [f64; 4])>; 3] = [None; 3];
+    let mut ok = true;
+    for (o, map) in out.iter_mut().zip(maps) {
+        let Some(weighting) = map.weighting else { continue };
+        let (c, d) = *per_weighting[weighting as usize].get_or_insert_with(|| {
+            let form = weighting.pole_form();
+            let (idx, alpha) = (&part.index[weighting as usize], &part.alpha[weighting as usize]);
+            // PoleForm's even poles are the ones with Re w > 0, each followed by its mirror:
+            // with β_j = α_jΛ_j the pair's part of C_a is β_j du_aj + β̄_j du_aj̃ + β_j conj dl_aj̃
+            // + β̄_j conj dl_aj, so pole u carries γ_u on du_au and γ_ũ on conj dl_au.
+            let (mut gamma, mut gamma_mirror, mut weight) = ([zero; MAX_POLES], [zero; MAX_POLES], [0.0; MAX_POLES]);
+            for j in (0..form.len).step_by(2) {
+                let beta = alpha[j] * part.lam[idx[j]];
+                (gamma[j], gamma[j + 1]) = (beta, beta.conj());
+                (gamma_mirror[j], gamma_mirror[j + 1]) = (beta.conj(), beta);
+                weight[j] = abs1(alpha[j]) * part.lam_abs[idx[j]];
+                weight[j + 1] = weight[j];
+            }
+            let (mut c, mut d) = ([zero; 4], [0.0; 4]);
+            for a in 0..4 {
+                let (mut wu, mut wl) = (zero, zero); // W(q_a), W(q̄_a)
+                let (mut r, mut rb) = (zero, 0.0);
+                for j in 0..form.len {
+                    let (x, y) = (du[a][idx[j]], dl[a][idx[j]]);
+                    wu += form.residues[j] * x;
+                    wl += form.residues[j] * y;
+                    r += gamma[j] * x + gamma_mirror[j] * y.conj();
+                    rb += weight[j] * (abs1(x) + abs1(y));
+                }
+                let v = wu * wl.conj();
+                c[a] = v * lam[a] - r;
+                d[a] = abs1(v) * lam_abs[a] + rb;
+            }
+            (c, d)
+        });
+        let x: [f64; 4] = std::array::from_fn(|a| map.c.dot(&m.shapes.column(a)));
+        let (mut sum, mut bound) = (0.0, 0.0);
+        for a in 0..4 {
+            let mut e = zero;
+            for b in 0..4 {
+                e += big_n[a][b] * x[b];
+            }
+            e *= x[a];
+            sum += (e * c[a]).re;
+            bound += abs1(e) * d[a];
+        }
+        let value = 2.0 * sum;
         *o = value;
         ok &= value.is_finite() && value > 0.0 && 2.0 * bound <= MAX_CANCELLATION * value;
     }
@@ -633,7 +772,7 @@ mod tests {
     /// equal the logarithms formed directly.
     #[test]
     fn paired_general_and_hermitian_forms_agree() {
-        let mut paired_cases = 0;
+        let (mut paired_cases, mut modal_cases) = (0, 0);
         for (scale, x) in [(0.05, 0.0), (1.0, 0.8), (8.0, -1.2), (40.0, 0.3)] {
             let (p, maps) = vehicle(scale, x);
             for (pr, _) in forms(&p) {
@@ -664,10 +803,28 @@ mod tests {
                     let mut dispatched = [0.0; N_RESPONSES];
                     assert!(weighted_integrals(&pr, &kernel, None, &maps, &band, &mut dispatched));
                     let pairs = mirror_pairs(&pr.poles);
+                    let modal = match &pr.residues {
+                        Residues::Modal(m) if modal_pairs(&pr, m) => Some(m),
+                        _ => None,
+                    };
                     if let Some(pairs) = pairs {
                         let mut paired = [0.0; N_RESPONSES];
                         assert!(paired_integrals(&pr, &kernel, &part, &pairs, None, &maps, &mut paired));
-                        assert_eq!(paired, dispatched);
+                        if let Some(m) = modal {
+                            let mut by_modes = [0.0; N_RESPONSES];
+                            assert!(modal_integrals(&pr, m, &kernel, &part, &maps, &mut by_modes));
+                            assert_eq!(by_modes, dispatched);
+                            for k in weighted_keys() {
+                                let (x, y) = (by_modes[k], paired[k]);
+                                assert!(
+                                    (x - y).abs() < 1e-13 * y,
+                                    "scale {scale} {band:?}: modal {x:e} vs paired {y:e}"
+                                );
+                            }
+                            modal_cases += 1;
+                        } else {
+                            assert_eq!(paired, dispatched);
+                        }
                         paired_cases += 1;
                     } else {
                         assert_eq!(general, dispatched);
@@ -688,6 +845,42 @@ mod tests {
             }
         }
         assert!(paired_cases >= 20, "the paired sum ran in only {paired_cases} cases");
+        assert!(modal_cases >= 8, "the modal sum ran in only {modal_cases} cases");
+    }
+
+    /// The modal form's sum ([`modal_integrals`]) against the paired one it
+    /// factors, on 2000 random vehicles (all twelve parameters at CoV 0.2, the
+    /// seat anywhere on the body): the same values to rounding, and where the
+    /// paired sum trusts its result the modal one does too unless its bound,
+    /// never below the paired one's, is near the limit.
+    #[test]
+    fn modal_sum_equals_the_paired_sum_on_random_vehicles() {
+        let u = crate::montecarlo::Uncertainty::table1_with_cov(0.2).unwrap();
+        let band = Band::iso2631();
+        let mask = bit(Weighting::Wk) | bit(Weighting::We);
+        let part = BandPart::new((band.lo_rad_s().to_bits(), band.hi_rad_s().to_bits(), mask), &band);
+        let (mut worst, mut cases) = (0.0f64, 0);
+        for i in 0..2000u64 {
+            let (p, _) = u.draw(11, i).unwrap();
+            let x_seat = -1.5 + 3.0 * (i as f64) / 2000.0;
+            let maps = Response::ALL.map(|r| r.map(&p, &Seat { x_m: x_seat }));
+            let sys = SystemMatrices::new(&p);
+            let Ok(modal) = ModalAnalysis::new(&sys) else { continue };
+            let pr = PoleResidue::modal(&sys, &modal).unwrap();
+            let Residues::Modal(m) = &pr.residues else { unreachable!() };
+            let (Some(pairs), true) = (mirror_pairs(&pr.poles), modal_pairs(&pr, m)) else { continue };
+            let kernel = BandKernel::new(&pr.poles, &band);
+            let (mut a, mut b) = ([0.0; N_RESPONSES], [0.0; N_RESPONSES]);
+            let ok_modal = modal_integrals(&pr, m, &kernel, &part, &maps, &mut a);
+            let ok_paired = paired_integrals(&pr, &kernel, &part, &pairs, None, &maps, &mut b);
+            assert!(ok_modal == ok_paired, "vehicle {i}: trusted {ok_modal} vs {ok_paired}");
+            for k in weighted_keys() {
+                worst = worst.max((a[k] - b[k]).abs() / b[k]);
+            }
+            cases += 1;
+        }
+        eprintln!("modal vs paired weighted sums: worst {worst:.1e} over {cases} vehicles");
+        assert!(cases > 1900 && worst < 1e-13, "{cases} vehicles, worst {worst:e}");
     }
 
     /// Against the adaptive quadrature (tolerance 1e-10) of the directly
