@@ -387,6 +387,7 @@ fn modal_pairs(pr: &PoleResidue, m: &ModalResidues) -> bool {
 /// relative in the tests).
 // A mode index addresses several tables at once: index loops say it plainly.
 #[allow(clippy::needless_range_loop)]
+#[inline(never)]
 fn modal_integrals(
     pr: &PoleResidue,
     m: &ModalResidues,
