@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """`make bench`: every benchmark of halfcar's performance targets in one run, one table.
 
-    python3 bench/run.py [--quick] [--skip criterion,cli,node,browser,numpy,sobol] [--out bench/results.md]
+    python3 bench/run.py [--quick] [--skip criterion,cli,node,browser,numpy,sobol,persample] [--out bench/results.md]
 
 Runs, one after the other on the same machine (ratios are taken within this
 one run, because the machine is noisy):
@@ -20,6 +20,9 @@ one run, because the machine is noisy):
    removed from its environment (only there);
 6. Sobol indices at N = 10^4, 4·10^4, 10^5 natively (`halfcar sensitivity`)
    and 10^4, 4·10^4 on the page (bench/sobol_browser.mjs), issue 20.
+7. bench/persample_browser.mjs: 10^6 samples on the page (2 workers) against
+   10^6 x the wasm per-sample cost / 2 measured in the same browser session,
+   issue 20.
 
 Prints the table (Markdown) and writes it to --out (default bench/results.md),
 with the raw JSON of every stage beside it (bench/results.json).
@@ -277,6 +280,50 @@ def sobol_markdown(R):
 
 
 # ---------------------------------------------------------------------------------------
+# 7. Per-sample cost in the browser (issue 20): 10^6 samples against 10^6 x the wasm cost / workers
+# ---------------------------------------------------------------------------------------
+def persample_bench(quick: bool):
+    """bench/persample_browser.mjs: the all-parameters row, 10^6 samples through window.halfcar.run with 2
+    workers, against 10^6 x the wasm per-sample compute (Runner.runBatch on the page's main thread) / 2, both
+    in the same browser session, 2 interleaved rounds (best of each). About 20 s."""
+    args = ["node", "bench/persample_browser.mjs", "--json", "--workers", "2", "--repeat", "1" if quick else "2", *PKG_ARGS]
+    if quick:
+        args += ["--samples", "200000"]
+    p, _ = sh(args, timeout=600, check=False)
+    sys.stderr.write(p.stderr)
+    if p.returncode != 0:
+        return {"error": (p.stderr.strip().splitlines() or ["failed"])[-1]}
+    return json.loads(p.stdout.strip().splitlines()[-1])
+
+
+def persample_targets(R):
+    """Issue 20's browser target from `persample_bench` (none when the stage was skipped or failed)."""
+    P = R.get("persample") or {}
+    if not P.get("ratio"):
+        return []
+    w = P["workers"]
+    return [{"target": f"{P['samples']:,} samples in the browser ({w} workers) / ({P['samples']:,} × wasm per-sample ÷ {w})",
+             "goal": "≤ 1.2", "value": f"{fmt(P['ratio'])} ({fmt(P['run']['seconds'])} s against {fmt(P['ideal_seconds'])} s; "
+             f"{fmt(P['probe']['us_per_sample'])} µs per sample)", "met": P["ratio"] <= 1.2,
+             "how": "bench/persample_browser.mjs, same session"}]
+
+
+def persample_markdown(R):
+    P = R.get("persample") or {}
+    if not P:
+        return ""
+    if "error" in P:
+        return f"\nPer-sample browser stage failed: {P['error']}\n"
+    return ("\nPer-sample cost in the browser (bench/persample_browser.mjs, the all-parameters row, modal): "
+            f"wasm {fmt(P['probe']['us_per_sample'])} µs per sample (Runner.runBatch on the main thread, "
+            f"{P['probe']['samples']:,} samples; rounds {', '.join(fmt(x) for x in P['probe']['all_us_per_sample'])}); "
+            f"{P['samples']:,} samples with {P['workers']} workers {fmt(P['run']['seconds'])} s "
+            f"(rounds {', '.join(fmt(x) for x in P['run']['all_seconds'])}; {fmt(P['run'].get('tail_seconds'))} s of it after the last "
+            f"worker message; longest frame gap {fmt(P['run']['max_frame_gap_ms'])} ms) against {fmt(P['ideal_seconds'])} s: "
+            f"ratio {fmt(P['ratio'])}.\n")
+
+
+# ---------------------------------------------------------------------------------------
 # the table
 # ---------------------------------------------------------------------------------------
 def fmt(x, digits=3):
@@ -430,6 +477,9 @@ def targets(R, rows):
         n = find(f"native CLI paper, {m}, --threads 1")
         r = ratio(w, n)
         target(f"wasm Node / native 1 thread ({m})", fmt(r), r is not None and r <= 1.5, "≤ 1.5", "same study, wall")
+        if m == "modal":
+            target("wasm Node / native 1 thread (modal, issue 20's per-sample target)", fmt(r), r is not None and r <= 1.25,
+                   "≤ 1.25", "same study, wall")
         if w and n and w.get("cpu") and n.get("cpu"):
             rc = w["cpu"] / n["cpu"]
             target(f"wasm Node / native 1 thread ({m}, CPU time)", fmt(rc), rc <= 1.5, "≤ 1.5", "same study, user+sys CPU (less sensitive to load)")
@@ -523,7 +573,7 @@ def markdown(R, rows, tg):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--quick", action="store_true", help="shorter criterion times, 2 NumPy rows, 2·10^5-sample big run")
-    ap.add_argument("--skip", default="", help="comma list of stages to skip: criterion,cli,node,browser,numpy,sobol")
+    ap.add_argument("--skip", default="", help="comma list of stages to skip: criterion,cli,node,browser,numpy,sobol,persample")
     ap.add_argument("--out", default=str(ROOT / "bench" / "results.md"))
     ap.add_argument("--pkg", help="wasm-pack --target web output to benchmark instead of www/pkg")
     args = ap.parse_args(argv)
@@ -540,7 +590,7 @@ def main(argv=None):
         log("WARNING: " + R["warning"])
     stages = [("criterion", lambda: criterion(args.quick)), ("cli", lambda: cli(3 if args.quick else 5)), ("node", node_bench),
               ("browser", lambda: browser_bench(args.quick)), ("numpy", lambda: numpy_bench(args.quick)),
-              ("sobol", lambda: sobol_bench(args.quick))]
+              ("sobol", lambda: sobol_bench(args.quick)), ("persample", lambda: persample_bench(args.quick))]
     for name, fn in stages:
         if name in skip:
             continue
@@ -569,8 +619,8 @@ def main(argv=None):
         R["identical"] = "yes (bit for bit)" if worst == 0 else (
             f"NO: max relative difference {worst:.1e} (are www/pkg and target/release built from the same source? `make build` first)")
     rows = build_table(R)
-    tg = targets(R, rows) + sobol_targets(R)
-    md = markdown(R, rows, tg) + sobol_markdown(R)
+    tg = targets(R, rows) + sobol_targets(R) + persample_targets(R)
+    md = markdown(R, rows, tg) + sobol_markdown(R) + persample_markdown(R)
     R["wall_s"] = time.perf_counter() - t0
     md += f"\n`bench/run.py` took {R['wall_s']:.0f} s.\n"
     print(md)
