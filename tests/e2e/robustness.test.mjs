@@ -335,11 +335,15 @@ test('the page API, links and files are as strict as the CLI: unknown fields, du
   }
 });
 
-// The target is 100 ms for both (make bench checks it, on its own machine
-// time); this test, which shares the machine with whatever else runs, fails
-// only beyond 150 ms, so that a scheduling hiccup of the OS is not taken for a
-// stall of the page. Its figures are written as an artifact either way.
-const STALL_MS = 150;
+// The target is 100 ms for both, and `make bench` checks it (a benchmark, on
+// its own machine time). This test shares the machine with whatever else runs
+// and guards against a freeze: it fails beyond 400 ms, which the page's old
+// stalls (a 663 ms task, a 1.4 s tab click) exceed and the machine's noise does
+// not (on 2026-12-17 the task that starts the run measured 149-294 ms on the
+// last landed build, 2b05693, as on this one; docs/reliability.md's 62-86 ms
+// were measured on a quieter machine). Its figures are written as an artifact
+// either way.
+const STALL_MS = 400;
 
 test('a 10^6-sample run: no main-thread task stalls the page, a tab switch is answered at once', async () => {
   const { page, errors } = await openPage(browser.context, server.url);

@@ -154,10 +154,15 @@ async function boot() {
       dock.show(errors);
       markStale();
       if (!config) {
+        settingsShown = null;
         meanVehicle.invalid();
         return;
       }
       link.show(config);
+      // The same inputs validated again (Run re-validates before it starts): the views already show them.
+      const key = JSON.stringify(config);
+      if (key === settingsShown) return;
+      settingsShown = key;
       meanVehicle.show(config);
       studyView.showSettings(config);
       sensView.showSettings(fixedN(config));
@@ -170,6 +175,7 @@ async function boot() {
     },
   });
   let prefetchTimer = null;
+  let settingsShown = null; // the config (as JSON) the views' settings last showed
   const params = form.params;
   const dock = createDock({ params, isCalc: () => !byId('view-calc').hidden });
 

@@ -289,6 +289,10 @@ export function createForm(bindings, { onChange = () => {} } = {}) {
       const cov = numberOf(input(`p-${p.key}-cov`).value);
       const distribution = input(`p-${p.key}-dist`).value;
       const holder = byId(`p-${p.key}-sketch`);
+      // The same row as drawn (a Run, an edit elsewhere): its sketch stands.
+      const drawnAs = `${mean} ${cov} ${distribution}`;
+      if (holder.dataset.drawnAs === drawnAs) continue;
+      holder.dataset.drawnAs = drawnAs;
       let d = null;
       if (mean !== undefined && cov !== undefined) {
         try {
