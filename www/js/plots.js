@@ -477,9 +477,7 @@ export function createConvergenceView({ bindings, select, container, note }) {
       charts.push({ what, u });
     }
   }
-  /** `split`: after building the charts, fill them in a task of their own (a run's first frame
-   * already draws the tables and histograms; building two charts there made it a long task). */
-  function draw({ split = false } = {}) {
+  function draw() {
     if (!acc) return;
     const key = select.value;
     let t;
@@ -496,13 +494,7 @@ export function createConvergenceView({ bindings, select, container, note }) {
       keyShown = null;
       return;
     }
-    if (keyShown !== key) {
-      build(key);
-      if (split) {
-        setTimeout(() => draw(), 0);
-        return;
-      }
-    }
+    if (keyShown !== key) build(key);
     for (const { what, u } of charts) {
       const nulls = (v) => v.map((x) => (x === null || x === undefined ? null : x));
       u.setData([t.samples, nulls(t[`${what}_lo`]), nulls(t[`${what}_hi`]), t[what]]);
@@ -512,7 +504,7 @@ export function createConvergenceView({ bindings, select, container, note }) {
       ? `After each batch of 1000 merged in order: the estimate (black) and its 95 % interval (shaded, ± 1.96 standard errors; the std's from the fourth moment). ${t.samples.length} point${t.samples.length === 1 ? '' : 's'}.`
       : '';
   }
-  select.addEventListener('change', () => draw());
+  select.addEventListener('change', draw);
   return {
     /** A new run of `cfg`: its default output chosen, the charts emptied. */
     start(cfg) {
@@ -526,7 +518,7 @@ export function createConvergenceView({ bindings, select, container, note }) {
     /** Redraw from the accumulator (anything with `trace(key)`). */
     update(a) {
       acc = a;
-      draw({ split: true });
+      draw();
     },
     /** No running estimate (results restored from a file): say why. */
     clear(text) {
