@@ -118,7 +118,7 @@ async function pageMainThread({ samples, method }) {
       const a = performance.now();
       const b = runner.runBatch(i);
       compute += performance.now() - a;
-      acc.addBatch(b.index, b.count, b.values, b.redraws, b.quadratureFallbacks, b.modalCoupled);
+      acc.addBatch(b.index, b.count, b.values, b.redraws, b.quadratureFallbacks, b.modalCoupled, b.moments, b.exceedances);
       b.free();
     }
     acc.summary();

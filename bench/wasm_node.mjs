@@ -55,7 +55,7 @@ function study(method) {
       const a = performance.now();
       const b = runner.runBatch(i);
       const c = performance.now();
-      acc.addBatch(b.index, b.count, b.values, b.redraws, b.quadratureFallbacks, b.modalCoupled);
+      acc.addBatch(b.index, b.count, b.values, b.redraws, b.quadratureFallbacks, b.modalCoupled, b.moments, b.exceedances);
       b.free();
       merge += performance.now() - c;
       compute += c - a;

@@ -106,7 +106,7 @@ impl Series {
         match self {
             Series::Column(_) => x,
             // As the r.m.s. moments: a mean square is ≥ 0, max(0) keeps a rounding −0 from NaN.
-            Series::Rms { .. } => x.max(0.0).sqrt(),
+            Series::Rms { .. } => crate::numerics::max_num(0.0, x).sqrt(),
         }
     }
 
@@ -315,6 +315,20 @@ pub struct Monitor {
     names: Vec<String>,
 }
 
+/// The values of a batch (`values` column-major, `count` per column) above
+/// each limit's threshold, in the order of `limits` (by name, as
+/// [`Monitor`] counts them; an unknown name is left out, as there).
+pub fn exceedances(method: Method, limits: &Limits, values: &[f64], count: usize) -> Vec<u64> {
+    limits
+        .iter()
+        .filter_map(|(k, &threshold)| Series::of(method, k).map(|s| (threshold, s)))
+        .map(|(threshold, series)| {
+            let column = values.chunks_exact(count.max(1)).nth(series.column()).unwrap_or(&[]);
+            column.iter().filter(|&&x| series.value(x) > threshold).count() as u64
+        })
+        .collect()
+}
+
 impl Monitor {
     /// The monitor of a run with `method`, `target` and `limits` (already
     /// validated: an unknown name is left out).
@@ -338,10 +352,15 @@ impl Monitor {
         }
     }
 
-    /// Count the exceedances of column `c`'s batch values.
-    pub fn count(&mut self, c: usize, column: &[f64]) {
-        for (_, threshold, series, count) in self.limits.iter_mut().filter(|l| l.2.column() == c) {
-            *count += column.iter().filter(|&&x| series.value(x) > *threshold).count() as u64;
+    /// Number of limits (the length of [`exceedances`]' counts).
+    pub fn n_limits(&self) -> usize {
+        self.limits.len()
+    }
+
+    /// Add a batch's [`exceedances`].
+    pub fn add_exceedances(&mut self, counts: &[u64]) {
+        for (l, k) in self.limits.iter_mut().zip(counts) {
+            l.3 += k;
         }
     }
 

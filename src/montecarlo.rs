@@ -12,6 +12,7 @@
 
 use crate::error::{Error, Num, Result};
 use crate::inputs::{Copula, Correlation, Marginal, Wheelbase};
+use crate::numerics::max_num;
 use crate::params::{Param, ParamValues, N_PARAMS};
 use crate::ride::{road_words, Comfort, Seat};
 use crate::road::{Band, Road};
@@ -578,23 +579,60 @@ pub fn evaluate(p: &ParamValues, spec: &RunSpec, out: &mut [f64]) -> Result<Samp
     Ok(SampleNotes { quadrature: a.used_quadrature, modal_coupled: a.modal_coupled() })
 }
 
-/// Outputs of one batch of samples.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+/// Outputs of one batch of samples, reduced where they were computed (a
+/// thread, a worker): the merge in batch order then adds each column's
+/// moments and copies values only while the run keeps samples.
+#[derive(Debug, Clone, PartialEq)]
 pub struct BatchResult {
     /// Batch number.
     pub index: usize,
     /// Samples in this batch.
     pub count: usize,
     /// `n_outputs × count` values, column-major: output `c` of sample `k`
-    /// at `c·count + k`, so that merging reads and copies each output's
-    /// values contiguously.
+    /// at `c·count + k`, so that merging copies each output's values
+    /// contiguously. Only for a batch that starts below [`KEEP_CAP`]
+    /// ([`keeps_values`]); empty after it, where no value is kept (the
+    /// moments carry the batch).
     pub values: Vec<f64>,
+    /// [`Moments::of_values`] of each output column, then of each mean
+    /// square's r.m.s. √max(0, x) in [`Response::ALL`] order: `n_outputs +
+    /// N_RESPONSES` entries.
+    pub moments: Vec<Moments>,
+    /// Values above each limit's threshold, in the order of the run's limits
+    /// (the config's, by name).
+    pub exceedances: Vec<u64>,
     /// Redraws per parameter, in [`Param::ALL`] order.
     pub redraws: [u64; N_PARAMS],
     /// Samples whose band integrals used the quadrature fallback.
     pub quadrature_fallbacks: u64,
     /// Samples whose modal analysis coupled a cluster of close modes.
     pub modal_coupled: u64,
+}
+
+/// Whether batch `index` carries its values: the run keeps the first
+/// [`KEEP_CAP`] samples for quantiles, and batches merge in order, so a
+/// batch starting at or after the cap has none to give.
+pub fn keeps_values(index: usize) -> bool {
+    index * BATCH_SIZE < KEEP_CAP
+}
+
+/// The moments of a batch's columns and of its mean squares' r.m.s., as
+/// [`BatchResult::moments`] holds them.
+fn batch_moments(values: &[f64], count: usize, n_out: usize) -> Vec<Moments> {
+    let mean_squares = Quantity::MeanSquare.columns();
+    let columns: Vec<&[f64]> = values.chunks_exact(count.max(1)).take(n_out).collect();
+    let mut moments: Vec<Moments> = columns.iter().map(|c| Moments::of_values(c.iter().copied())).collect();
+    let mut rms = Vec::with_capacity(count);
+    for column in &columns[mean_squares] {
+        // A mean square is ≥ 0; the max keeps a rounding −0 from becoming
+        // NaN. Rooted once into a buffer, as `of_values` reads its values
+        // twice. (`max_num`, not `f64::max`: that is a call of libm's fmax
+        // per value in wasm.)
+        rms.clear();
+        rms.extend(column.iter().map(|&x| max_num(0.0, x).sqrt()));
+        moments.push(Moments::of_values(rms.iter().copied()));
+    }
+    moments
 }
 
 impl RunSpec {
@@ -657,7 +695,21 @@ impl RunSpec {
                 values[c * count + k] = x;
             }
         }
-        Ok(BatchResult { index, count, values, redraws, quadrature_fallbacks: fallbacks, modal_coupled: coupled })
+        let moments = batch_moments(&values, count, n_out);
+        let exceedances = crate::convergence::exceedances(self.method, &self.limits, &values, count);
+        if !keeps_values(index) {
+            values = Vec::new();
+        }
+        Ok(BatchResult {
+            index,
+            count,
+            values,
+            moments,
+            exceedances,
+            redraws,
+            quadrature_fallbacks: fallbacks,
+            modal_coupled: coupled,
+        })
     }
 
     /// Run every batch on `threads` native threads and accumulate in batch
@@ -851,7 +903,14 @@ impl Accumulator {
     pub fn add(&mut self, batch: BatchResult) -> Result<()> {
         let n_out = self.keys.len();
         let expected = BATCH_SIZE.min(self.samples as usize - (batch.index * BATCH_SIZE).min(self.samples as usize));
-        if batch.index >= self.n_batches || batch.count != expected || batch.values.len() != batch.count * n_out {
+        let n_values = if keeps_values(batch.index) { batch.count * n_out } else { 0 };
+        if batch.index >= self.n_batches
+            || batch.count != expected
+            || batch.values.len() != n_values
+            || batch.moments.len() != n_out + N_RESPONSES
+            || batch.moments.iter().any(|m| m.count() != batch.count as u64)
+            || batch.exceedances.len() != self.monitor.n_limits()
+        {
             return Err(Error::invalid("batch", batch.index, "does not belong to this run"));
         }
         if batch.index < self.next || self.pending.contains_key(&batch.index) {
@@ -874,17 +933,14 @@ impl Accumulator {
 
     fn merge(&mut self, b: BatchResult) {
         let n_out = self.keys.len();
-        let mean_squares = Quantity::MeanSquare.columns();
-        for (c, column) in b.values.chunks_exact(b.count.max(1)).take(n_out).enumerate() {
-            self.moments[c].merge(&Moments::of_values(column.iter().copied()));
-            if mean_squares.contains(&c) {
-                // A mean square is ≥ 0; max(0) keeps a rounding −0 from becoming NaN.
-                let rms = column.iter().map(|&x| x.max(0.0).sqrt());
-                self.rms_moments[c - mean_squares.start].merge(&Moments::of_values(rms));
-            }
-            self.monitor.count(c, column);
-            let room = KEEP_CAP.saturating_sub(self.kept[c].len());
-            self.kept[c].extend_from_slice(&column[..room.min(column.len())]);
+        let (columns, rms) = b.moments.split_at(n_out);
+        for (m, o) in self.moments.iter_mut().zip(columns).chain(self.rms_moments.iter_mut().zip(rms)) {
+            m.merge(o);
+        }
+        self.monitor.add_exceedances(&b.exceedances);
+        for (kept, column) in self.kept.iter_mut().zip(b.values.chunks_exact(b.count.max(1))) {
+            let room = KEEP_CAP.saturating_sub(kept.len());
+            kept.extend_from_slice(&column[..room.min(column.len())]);
         }
         for (t, r) in self.redraws.iter_mut().zip(b.redraws) {
             *t += r;
@@ -1153,6 +1209,95 @@ mod tests {
         let acc = s.run(1).unwrap();
         let key = &acc.keys()[3];
         assert_eq!(acc.kept(key).unwrap()[BATCH_SIZE + 2].to_bits(), b.values[3 * b.count + 2].to_bits());
+    }
+
+    /// Batches past the keep cap carry moments only, and the run merges to
+    /// the same bits as reducing every sample's values on the merging side
+    /// (what the merge did before batches were reduced where computed), to
+    /// rounding the same as pushing each value one at a time, with the same
+    /// exceedance counts as counting the values.
+    #[test]
+    fn batches_reduced_where_computed_merge_as_their_values() {
+        let mut s = spec(0.1, (KEEP_CAP + BATCH_SIZE + 500) as u64);
+        let (ms_key, rms_key) =
+            (outputs(s.method)[Quantity::MeanSquare.columns().start].key.clone(), rms_outputs()[1].key.clone());
+        let n_out = s.n_outputs();
+        let ms = Quantity::MeanSquare.columns();
+        // Every sample's row, recomputed here.
+        let rows: Vec<Vec<f64>> = (0..s.samples)
+            .map(|i| {
+                let (p, _) = s.uncertainty.draw(s.seed, i).unwrap();
+                let mut row = vec![0.0; n_out];
+                evaluate(&p, &s, &mut row).unwrap();
+                row
+            })
+            .collect();
+        let col = |c: usize| rows.iter().map(move |r| r[c]);
+        let median = |c: usize, f: &dyn Fn(f64) -> f64| {
+            let mut v: Vec<f64> = col(c).map(f).collect();
+            v.sort_by(f64::total_cmp);
+            v[v.len() / 2]
+        };
+        let root = |x: f64| x.max(0.0).sqrt();
+        s.limits.insert(ms_key.clone(), median(ms.start, &|x| x));
+        s.limits.insert(rms_key.clone(), median(ms.start + 1, &root));
+
+        assert!(keeps_values(KEEP_CAP / BATCH_SIZE - 1) && !keeps_values(KEEP_CAP / BATCH_SIZE));
+        let b = s.run_batch(KEEP_CAP / BATCH_SIZE).unwrap();
+        assert!(b.values.is_empty());
+        assert_eq!((b.moments.len(), b.exceedances.len()), (n_out + N_RESPONSES, 2));
+        assert_eq!(s.run_batch(KEEP_CAP / BATCH_SIZE - 1).unwrap().values.len(), BATCH_SIZE * n_out);
+
+        let acc = s.run(2).unwrap();
+        let summary = acc.summary(s.seed);
+        for c in 0..n_out {
+            // The old merge: each batch's column reduced on the merging side.
+            let mut by_batch = Moments::default();
+            let mut pushed = Moments::default();
+            for chunk in rows.chunks(BATCH_SIZE) {
+                by_batch.merge(&Moments::of_values(chunk.iter().map(|r| r[c])));
+            }
+            col(c).for_each(|x| pushed.push(x));
+            let m = acc.moments(&acc.keys()[c]).unwrap();
+            assert_eq!(m.to_parts().map(f64::to_bits), by_batch.to_parts().map(f64::to_bits), "column {c}");
+            assert!((m.mean() - pushed.mean()).abs() <= 1e-12 * pushed.mean().abs().max(1e-300), "column {c}");
+            assert!((m.std() - pushed.std()).abs() <= 1e-10 * pushed.std().max(1e-300), "column {c}");
+            if ms.contains(&c) {
+                let mut rms = Moments::default();
+                for chunk in rows.chunks(BATCH_SIZE) {
+                    rms.merge(&Moments::of_values(chunk.iter().map(|r| root(r[c]))));
+                }
+                let out = &summary.rms[&acc.keys()[c]];
+                assert_eq!(
+                    (out.mean.to_bits(), out.std.to_bits()),
+                    (rms.mean().to_bits(), rms.std().to_bits()),
+                    "r.m.s. {c}"
+                );
+            }
+        }
+        let over = |c: usize, f: &dyn Fn(f64) -> f64, t: f64| col(c).filter(|&x| f(x) > t).count() as u64;
+        assert_eq!(summary.exceedance[&ms_key].count, over(ms.start, &|x| x, s.limits[&ms_key]));
+        assert_eq!(summary.exceedance[&rms_key].count, over(ms.start + 1, &root, s.limits[&rms_key]));
+        let kept = acc.kept(&ms_key).unwrap();
+        assert_eq!(kept.len(), KEEP_CAP);
+        assert!(kept.iter().zip(col(ms.start)).all(|(a, b)| a.to_bits() == b.to_bits()));
+    }
+
+    /// A batch whose moments do not describe its samples is refused.
+    #[test]
+    fn a_batch_with_foreign_moments_is_refused() {
+        let s = spec(0.1, 2 * BATCH_SIZE as u64);
+        let mut acc = Accumulator::new(&s);
+        let mut b = s.run_batch(0).unwrap();
+        b.moments.pop();
+        assert!(acc.add(b).is_err());
+        let mut b = s.run_batch(0).unwrap();
+        b.moments[3] = Moments::of_values([1.0, 2.0].into_iter());
+        assert!(acc.add(b).is_err());
+        let mut b = s.run_batch(0).unwrap();
+        b.exceedances.push(1);
+        assert!(acc.add(b).is_err());
+        assert!(acc.add(s.run_batch(0).unwrap()).is_ok());
     }
 
     #[test]

@@ -112,6 +112,28 @@ impl Moments {
             Moments { n: self.n + o.n, mean, m2, m3, m4, min: min_num(self.min, o.min), max: max_num(self.max, o.max) };
     }
 
+    /// The moments as seven numbers `[n, mean, M2, M3, M4, min, max]`: how a
+    /// worker hands a batch's moments to the thread that merges them.
+    pub fn to_parts(&self) -> [f64; 7] {
+        [self.n as f64, self.mean, self.m2, self.m3, self.m4, self.min, self.max]
+    }
+
+    /// The moments of [`Moments::to_parts`]; None unless `n` is a whole
+    /// number below 2⁵³ (every other part is taken as given, as merging
+    /// takes what a batch computed).
+    pub fn from_parts(p: [f64; 7]) -> Option<Self> {
+        let [n, mean, m2, m3, m4, min, max] = p;
+        ((0.0..9_007_199_254_740_992.0).contains(&n) && n.fract() == 0.0).then_some(Moments {
+            n: n as u64,
+            mean,
+            m2,
+            m3,
+            m4,
+            min,
+            max,
+        })
+    }
+
     /// Number of values.
     pub fn count(&self) -> u64 {
         self.n
@@ -484,6 +506,18 @@ pub fn quantile_se(values: &[f64], p: f64) -> Option<([f64; 2], f64)> {
 #[cfg(all(test, not(target_arch = "wasm32")))]
 mod tests {
     use super::*;
+
+    #[test]
+    fn moments_round_trip_through_their_parts() {
+        let m = Moments::of_values([1.5, -2.0, 7.25, 0.125].into_iter());
+        assert_eq!(Moments::from_parts(m.to_parts()), Some(m));
+        assert_eq!(Moments::from_parts(Moments::default().to_parts()), Some(Moments::default()));
+        for n in [-1.0, 2.5, f64::NAN, f64::INFINITY, 2f64.powi(53)] {
+            let mut p = m.to_parts();
+            p[0] = n;
+            assert_eq!(Moments::from_parts(p), None, "n = {n}");
+        }
+    }
 
     fn naive(xs: &[f64]) -> (f64, f64, f64, f64) {
         let n = xs.len() as f64;

@@ -12,6 +12,7 @@ use crate::montecarlo::{self, Accumulator as CoreAccumulator, BatchResult, RunSp
 use crate::output::{self, MeanVehicle, RunOutput};
 use crate::params::{Param, N_PARAMS};
 use crate::spectral::{Method, Response};
+use crate::stats::Moments;
 use crate::study::{self, Varied};
 use crate::Error;
 use js_sys::{Array, Float64Array, Reflect};
@@ -380,6 +381,11 @@ pub struct Batch {
     pub values: Float64Array,
     /// Redraws per parameter.
     pub redraws: Float64Array,
+    /// The batch's moments, seven numbers each ([`Moments::to_parts`]): every
+    /// output column's, then every mean square's r.m.s.
+    pub moments: Float64Array,
+    /// Values above each limit's threshold (the config's limits by name).
+    pub exceedances: Float64Array,
     /// Samples that used the quadrature fallback.
     #[wasm_bindgen(js_name = quadratureFallbacks)]
     pub quadrature_fallbacks: f64,
@@ -417,6 +423,8 @@ impl Runner {
             count: b.count,
             values: Float64Array::from(b.values.as_slice()),
             redraws: Float64Array::from(b.redraws.map(|r| r as f64).as_slice()),
+            moments: Float64Array::from(b.moments.iter().flat_map(|m| m.to_parts()).collect::<Vec<_>>().as_slice()),
+            exceedances: Float64Array::from(b.exceedances.iter().map(|&k| k as f64).collect::<Vec<_>>().as_slice()),
             quadrature_fallbacks: b.quadrature_fallbacks as f64,
             modal_coupled: b.modal_coupled as f64,
         })
@@ -441,8 +449,9 @@ impl Accumulator {
         Ok(Accumulator { acc: CoreAccumulator::new(&spec), spec })
     }
 
-    /// Add one batch (as produced by [`Runner::run_batch`]).
+    /// Add one batch (as produced by [`Runner::run_batch`]: its fields in order).
     #[wasm_bindgen(js_name = addBatch)]
+    #[allow(clippy::too_many_arguments)]
     pub fn add_batch(
         &mut self,
         index: usize,
@@ -451,6 +460,8 @@ impl Accumulator {
         redraws: Vec<f64>,
         quadrature_fallbacks: f64,
         modal_coupled: f64,
+        moments: Vec<f64>,
+        exceedances: Vec<f64>,
     ) -> Result<(), JsValue> {
         let mut r = [0u64; N_PARAMS];
         if redraws.len() != N_PARAMS {
@@ -459,11 +470,22 @@ impl Accumulator {
         for (t, x) in r.iter_mut().zip(&redraws) {
             *t = *x as u64;
         }
+        let bad_moments = || internal("batch", "moments must be groups of seven numbers with a whole count");
+        if !moments.len().is_multiple_of(7) {
+            return Err(bad_moments());
+        }
+        let moments = moments
+            .chunks_exact(7)
+            .map(|p| Moments::from_parts([p[0], p[1], p[2], p[3], p[4], p[5], p[6]]))
+            .collect::<Option<Vec<_>>>()
+            .ok_or_else(bad_moments)?;
         self.acc
             .add(BatchResult {
                 index,
                 count,
                 values,
+                moments,
+                exceedances: exceedances.iter().map(|&k| k as u64).collect(),
                 redraws: r,
                 quadrature_fallbacks: quadrature_fallbacks as u64,
                 modal_coupled: modal_coupled as u64,

@@ -24,8 +24,10 @@
 //                                         runs as one job: unit u is batch u − starts[k] of row k, the
 //                                         last k with starts[k] ≤ u (sweepUnit)
 //   in  {type:'batch', runId, index}      compute one batch of that run
-//   out {type:'batch', runId, index, count, values, redraws, quadratureFallbacks, modalCoupled}
-//       (values and redraws are Float64Arrays whose buffers are transferred)
+//   out {type:'batch', runId, index, count, values, redraws, quadratureFallbacks, modalCoupled,
+//        moments, exceedances}
+//       (Float64Arrays, their buffers transferred; values are empty for a batch past the
+//       run's kept samples, whose moments carry it: the main thread only merges them)
 //   out {type:'batch', runId, index, count, row}   (kind 'study', a whole row: row = studyRow's
 //       {comparison, summary}, count = the row's samples)
 //   out {type:'progress', runId, index, samples}  (kind 'study': samples of row `index` done
@@ -43,6 +45,23 @@
 //   in  {type:'end'}                      free the Runner
 
 const CALLABLE = ['psdBand', 'meanVehicle', 'fosm', 'intervalBounds'];
+
+/**
+ * Merge a batch message (or a Runner's batch) into an Accumulator as batch
+ * `index`: the one place that knows addBatch's field order.
+ */
+export function mergeBatch(acc, index, b) {
+  acc.addBatch(index, b.count, b.values, b.redraws, b.quadratureFallbacks, b.modalCoupled, b.moments, b.exceedances);
+}
+
+/** A Runner's batch as unit `index` of a job of several runs (the same fields). */
+function asUnit(index, b) {
+  return {
+    index, count: b.count, values: b.values, redraws: b.redraws, moments: b.moments, exceedances: b.exceedances,
+    quadratureFallbacks: b.quadratureFallbacks, modalCoupled: b.modalCoupled,
+    free: () => b.free(),
+  };
+}
 
 /** Milliseconds between progress messages while a study row runs. */
 const PROGRESS_MS = 100;
@@ -112,12 +131,7 @@ function sweepRunner(bindings, config) {
         runner = new bindings.Runner(config.rows[row]);
       }
       runners.set(row, runner);
-      const b = runner.runBatch(batch);
-      return {
-        index: unit, count: b.count, values: b.values, redraws: b.redraws,
-        quadratureFallbacks: b.quadratureFallbacks, modalCoupled: b.modalCoupled,
-        free: () => b.free(),
-      };
+      return asUnit(unit, runner.runBatch(batch));
     },
     free() { for (const r of runners.values()) r.free(); },
   };
@@ -161,13 +175,7 @@ function studyRunner(bindings, config, post, hooks) {
     runBatch(unit) {
       const { row, batch } = studyUnit(config, unit);
       if (!runners.has(row)) runners.set(row, new bindings.Runner(rows[row]));
-      const b = runners.get(row).runBatch(batch);
-      // The same fields, with the unit as the index.
-      return {
-        index: unit, count: b.count, values: b.values, redraws: b.redraws,
-        quadratureFallbacks: b.quadratureFallbacks, modalCoupled: b.modalCoupled,
-        free: () => b.free(),
-      };
+      return asUnit(unit, runners.get(row).runBatch(batch));
     },
     free() { for (const r of runners.values()) r.free(); },
   };
@@ -250,13 +258,13 @@ export function createBatchServer(bindings, post, hooks = {}) {
         let b;
         try {
           b = runner.runBatch(msg.index);
-          const values = b.values;
-          const redraws = b.redraws;
+          // A Sobol batch has values only.
           const out = {
-            type: 'batch', runId, index: b.index, count: b.count, values, redraws,
+            type: 'batch', runId, index: b.index, count: b.count, values: b.values, redraws: b.redraws,
+            moments: b.moments, exceedances: b.exceedances,
             quadratureFallbacks: b.quadratureFallbacks, modalCoupled: b.modalCoupled,
           };
-          post(out, redraws ? [values.buffer, redraws.buffer] : [values.buffer]);
+          post(out, [out.values, out.redraws, out.moments, out.exceedances].filter(Boolean).map((a) => a.buffer));
         } catch (e) {
           post({ type: 'error', kind: kindOf(e), runId: msg.runId, index: msg.index, message: text(e), detail: detail(e) });
         } finally {

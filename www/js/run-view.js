@@ -18,6 +18,7 @@ import { createSummaryTable, runNotes, renderWarnings, renderComfort, rideNote }
 import { createFosmTable, fosmContainer } from './fosm.js';
 import { createRunControls, progressLine } from './run-controls.js';
 import { workersText } from './workers.js';
+import { mergeBatch } from './batch-loop.js';
 
 const PLOT_INTERVAL_MS = 200; // redraw the plots at most this often during a run
 const TABLE_INTERVAL_MS = 1000; // and the tables (their layout is the costlier part of a frame)
@@ -116,7 +117,7 @@ export function createRunView({ bindings, pool, notice, boundsFor, onShown = () 
       // (the batches merged in order met it): the pool stops there.
       ordered: Boolean(cfg.target),
       onBatch: (b) => {
-        acc.addBatch(b.index, b.count, b.values, b.redraws, b.quadratureFallbacks, b.modalCoupled);
+        mergeBatch(acc, b.index, b);
         if (onProgress) onProgress(acc);
         return acc.isComplete;
       },

@@ -3,7 +3,7 @@
 // bindings are arguments (tests/js/study-scheduler.test.mjs runs it over fake
 // ones).
 
-import { studyUnit } from './batch-loop.js';
+import { studyUnit, mergeBatch } from './batch-loop.js';
 
 /**
  * Each worker runs and summarises whole rows, so the main thread receives
@@ -77,7 +77,7 @@ export async function accumulateStudy(rows, { pool, bindings, workers, onMerged,
           const u = studyUnit(config, b.index);
           row = u.row;
           const acc = accs.get(row);
-          acc.addBatch(u.batch, b.count, b.values, b.redraws, b.quadratureFallbacks, b.modalCoupled);
+          mergeBatch(acc, u.batch, b);
           partial[row] += b.count;
           if (acc.isComplete) done[row] = acc.studyRow(rows[row].varied);
         }

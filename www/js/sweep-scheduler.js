@@ -15,7 +15,7 @@
 // It is kept for the tail it removes where the cores are free (3 batches on
 // 2 workers: 2 rounds a speed instead of 1.5).
 
-import { sweepUnit } from './batch-loop.js';
+import { sweepUnit, mergeBatch } from './batch-loop.js';
 
 /**
  * Run `configs` (one complete config per speed, in speed order; they differ
@@ -82,7 +82,7 @@ export async function accumulateSweep(configs, { pool, bindings, workers, onMerg
       onBatch: (b) => {
         const { row, batch } = sweepUnit(job, b.index);
         const acc = accOf(row);
-        acc.addBatch(batch, b.count, b.values, b.redraws, b.quadratureFallbacks, b.modalCoupled);
+        mergeBatch(acc, batch, b);
         merged += b.count;
         if (acc.isComplete) {
           summaries[row] = acc.summary();
