@@ -12,37 +12,22 @@
 // scripts/serve.py on a free port and /usr/bin/chromium (CHROMIUM_PATH) via
 // playwright-core from the repository's node_modules, with a fresh user-data dir.
 
-import { createRequire } from 'node:module';
-import { mkdtempSync, rmSync, readFileSync, readdirSync, existsSync, cpSync } from 'node:fs';
-import { tmpdir } from 'node:os';
-import path from 'node:path';
-import { fileURLToPath } from 'node:url';
+import { readFileSync, readdirSync } from 'node:fs';
+import { arg, flag, benchSite, launchBench } from './common.mjs';
+// The e2e tests' static server (scripts/serve.py on a free port), serving SITE.
+import { startServer } from '../tests/e2e/helpers.mjs';
 
-const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..');
-const require = createRequire(path.join(ROOT, 'package.json'));
-
-function arg(name, dflt) {
-  const i = process.argv.indexOf(name);
-  return i >= 0 ? process.argv[i + 1] : dflt;
-}
 const SAMPLES = Number(arg('--samples', 10000));
 const BIG = Number(arg('--big', 1_000_000));
 const REPEAT = Math.max(1, Number(arg('--repeat', 2)));
-const SKIP_BIG = process.argv.includes('--skip-big');
+const SKIP_BIG = flag('--skip-big');
 // --only main,run,study,big: run only these phases (experiments).
 const ONLY = arg('--only') ? new Set(arg('--only').split(',')) : null;
 const phase = (name) => !ONLY || ONLY.has(name);
-const JSON_OUT = process.argv.includes('--json');
+const JSON_OUT = flag('--json');
 // --root DIR: serve another copy of the site (experiments on a patched www/ copy).
 // --pkg DIR: serve www/ with this wasm-pack output instead of www/pkg (copied to a temp site).
-let SITE = arg('--root', path.join(ROOT, 'www'));
-let tempSite = null;
-if (arg('--pkg')) {
-  tempSite = mkdtempSync(path.join(tmpdir(), 'halfcar-site-'));
-  cpSync(SITE, tempSite, { recursive: true, filter: (src) => !src.startsWith(path.join(SITE, 'pkg')) });
-  cpSync(path.resolve(arg('--pkg')), path.join(tempSite, 'pkg'), { recursive: true });
-  SITE = tempSite;
-}
+const { site: SITE, cleanup } = benchSite('browser.mjs');
 const log = (m) => console.error(`[browser] ${m}`);
 
 class BenchError extends Error {}
@@ -53,17 +38,6 @@ function fail(msg) {
   process.exit(2);
 }
 let started = false;
-
-let chromium;
-try {
-  ({ chromium } = require('playwright-core'));
-} catch (e) {
-  fail(`cannot load playwright-core from node_modules (run \`make setup\`): ${e.message}`);
-}
-if (!existsSync(path.join(SITE, 'pkg', 'halfcar_bg.wasm'))) fail(`${SITE}/pkg/halfcar_bg.wasm is missing (run \`make build\`)`);
-
-// The e2e tests' static server (scripts/serve.py on a free port), serving SITE.
-const { startServer } = await import('../tests/e2e/helpers.mjs');
 
 // ---- memory of the browser's processes (Linux /proc) ----------------------------------------
 function childrenOf() {
@@ -210,22 +184,13 @@ async function pageBig({ config, workers }) {
 // ---- main -----------------------------------------------------------------------------------
 started = true;
 const server = await startServer({ root: SITE });
-const userDataDir = mkdtempSync(path.join(tmpdir(), 'halfcar-bench-'));
-let context;
+let browser;
 const results = { samples_per_row: SAMPLES };
 let failure = null;
 try {
-  // Playwright refuses --user-data-dir among the args: the fresh directory is
-  // given to launchPersistentContext, which passes it to Chromium.
-  context = await chromium.launchPersistentContext(userDataDir, {
-    executablePath: process.env.CHROMIUM_PATH || '/usr/bin/chromium',
-    headless: true,
-    viewport: { width: 1400, height: 900 },
-    args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update',
-      '--no-first-run', '--disable-quic', '--disable-sync', '--enable-precise-memory-info'],
-  });
-  results.chromium = context.browser() ? context.browser().version() : null;
-  const page = await context.newPage();
+  browser = await launchBench(['--enable-precise-memory-info']);
+  results.chromium = browser.version;
+  const page = await browser.context.newPage();
   const errors = [];
   page.on('pageerror', (e) => errors.push(e.message));
   page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
@@ -312,10 +277,9 @@ try {
 } catch (e) {
   failure = e;
 } finally {
-  if (context) await context.close().catch(() => {});
+  if (browser) await browser.close();
   await server.stop();
-  rmSync(userDataDir, { recursive: true, force: true });
-  if (tempSite) rmSync(tempSite, { recursive: true, force: true });
+  cleanup();
 }
 if (failure) {
   console.error(`browser.mjs: ${failure instanceof BenchError ? failure.message : failure.stack || failure}`);

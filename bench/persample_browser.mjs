@@ -5,47 +5,27 @@
 // per sample is the compute of Runner.runBatch on the page's main thread (no
 // merge, no drawing) for the same config: the all-parameters row of the paper
 // study (CoV 0.1, modal), the configuration of bench/browser.mjs's big run.
-// The two are interleaved (--repeat R rounds) and the best of each is kept.
+// The two are interleaved: a probe, then each of R rounds (--repeat R) a run
+// and a probe, and each round's ratio is its run against the mean of the
+// probes either side of it (this machine's speed drifts by a third over
+// minutes, so a best run against a best probe taken minutes apart can land
+// anywhere); `ratio` is the median of the rounds' ratios.
 //
 //   node bench/persample_browser.mjs [--samples 1000000] [--workers 2] [--probe-batches 50] [--repeat 2] [--root DIR | --pkg DIR] [--json]
 //
 // Needs `make build` (www/pkg). Starts scripts/serve.py and /usr/bin/chromium
 // (CHROMIUM_PATH) through playwright-core, as bench/browser.mjs does.
 
-import { createRequire } from 'node:module';
-import { mkdtempSync, rmSync, existsSync, cpSync } from 'node:fs';
-import { tmpdir } from 'node:os';
-import path from 'node:path';
-import { fileURLToPath } from 'node:url';
+import { arg, flag, benchSite, launchBench } from './common.mjs';
+import { startServer } from '../tests/e2e/helpers.mjs';
 
-const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..');
-const require = createRequire(path.join(ROOT, 'package.json'));
-
-function arg(name, dflt) {
-  const i = process.argv.indexOf(name);
-  return i >= 0 ? process.argv[i + 1] : dflt;
-}
 const SAMPLES = Number(arg('--samples', 1_000_000));
 const WORKERS = Number(arg('--workers', 2));
 const PROBE_BATCHES = Number(arg('--probe-batches', 50));
 const REPEAT = Math.max(1, Number(arg('--repeat', 2)));
-const JSON_OUT = process.argv.includes('--json');
-// --root DIR: serve another copy of the site (experiments on a patched www/ copy).
-let SITE = arg('--root', path.join(ROOT, 'www'));
-let tempSite = null;
-if (arg('--pkg')) {
-  tempSite = mkdtempSync(path.join(tmpdir(), 'halfcar-site-'));
-  cpSync(SITE, tempSite, { recursive: true, filter: (src) => !src.startsWith(path.join(SITE, 'pkg')) });
-  cpSync(path.resolve(arg('--pkg')), path.join(tempSite, 'pkg'), { recursive: true });
-  SITE = tempSite;
-}
+const JSON_OUT = flag('--json');
+const { site: SITE, cleanup } = benchSite('persample_browser.mjs');
 const log = (m) => console.error(`[persample-browser] ${m}`);
-if (!existsSync(path.join(SITE, 'pkg', 'halfcar_bg.wasm'))) {
-  console.error(`persample_browser.mjs: ${SITE}/pkg/halfcar_bg.wasm is missing (run \`make build\`)`);
-  process.exit(2);
-}
-const { chromium } = require('playwright-core');
-const { startServer } = await import('../tests/e2e/helpers.mjs');
 
 /** In the page: the all-parameters row's config (the paper study's last row). */
 async function pageConfig() {
@@ -92,20 +72,13 @@ async function pageRun({ config, workers }) {
 }
 
 const server = await startServer({ root: SITE });
-const userDataDir = mkdtempSync(path.join(tmpdir(), 'halfcar-persample-'));
-let context;
+let browser;
 const results = { workers: WORKERS, samples: SAMPLES, probe: null, run: null };
 let failure = null;
 try {
-  context = await chromium.launchPersistentContext(userDataDir, {
-    executablePath: process.env.CHROMIUM_PATH || '/usr/bin/chromium',
-    headless: true,
-    viewport: { width: 1400, height: 900 },
-    args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update',
-      '--no-first-run', '--disable-quic', '--disable-sync'],
-  });
-  results.chromium = context.browser() ? context.browser().version() : null;
-  const page = await context.newPage();
+  browser = await launchBench();
+  results.chromium = browser.version;
+  const page = await browser.context.newPage();
   // Every worker's messages time-stamped as they arrive (for the run's tail after the last batch).
   await page.addInitScript(() => {
     const Native = window.Worker;
@@ -123,30 +96,42 @@ try {
   // Warm-up: the workers started and compiled, the main thread's wasm compiled.
   await page.evaluate(pageRun, { config: { ...config, samples: 20000 }, workers: WORKERS });
   await page.evaluate(pageProbe, { config, batches: 5 });
-  const probes = [];
-  const runs = [];
-  for (let rep = 0; rep < REPEAT; rep += 1) {
+  const probe = async () => {
     const p = await page.evaluate(pageProbe, { config, batches: PROBE_BATCHES });
-    probes.push(p);
     log(`wasm per sample (main thread, ${p.samples} samples): ${p.us_per_sample.toFixed(3)} µs`);
+    return p;
+  };
+  const probes = [await probe()];
+  const runs = [];
+  const ratios = [];
+  for (let rep = 0; rep < REPEAT; rep += 1) {
     const r = await page.evaluate(pageRun, { config: { ...config, samples: SAMPLES }, workers: WORKERS });
     runs.push(r);
     log(`${SAMPLES} samples, ${WORKERS} workers: ${r.seconds.toFixed(3)} s (of which ${r.tail_seconds === null ? '?' : r.tail_seconds.toFixed(3)} s after the last worker message), longest frame gap ${r.max_frame_gap_ms.toFixed(0)} ms`);
     await new Promise((res) => setTimeout(res, 300));
+    probes.push(await probe());
+    const around = (probes[rep].us_per_sample + probes[rep + 1].us_per_sample) / 2;
+    ratios.push(r.seconds / ((SAMPLES * around * 1e-6) / WORKERS));
+    log(`round ${rep + 1}: ratio ${ratios[rep].toFixed(3)} (against ${around.toFixed(3)} µs, the probes either side)`);
   }
   const best = (xs, key) => xs.reduce((a, b) => (b[key] < a[key] ? b : a));
+  const median = (xs) => {
+    const v = [...xs].sort((a, b) => a - b);
+    return v.length % 2 ? v[(v.length - 1) / 2] : (v[v.length / 2 - 1] + v[v.length / 2]) / 2;
+  };
   results.probe = { ...best(probes, 'us_per_sample'), all_us_per_sample: probes.map((p) => p.us_per_sample) };
   results.run = { ...best(runs, 'seconds'), all_seconds: runs.map((r) => r.seconds) };
-  results.ideal_seconds = (SAMPLES * results.probe.us_per_sample * 1e-6) / WORKERS;
-  results.ratio = results.run.seconds / results.ideal_seconds;
-  log(`ideal ${results.ideal_seconds.toFixed(3)} s (10⁶ × per-sample ÷ ${WORKERS}); measured ${results.run.seconds.toFixed(3)} s; ratio ${results.ratio.toFixed(3)}`);
+  results.round_ratios = ratios;
+  results.ratio = median(ratios);
+  // The ideal of the median round's probes, for the table's "s against s".
+  results.ideal_seconds = (SAMPLES * median(probes.map((p) => p.us_per_sample)) * 1e-6) / WORKERS;
+  log(`rounds' ratios ${ratios.map((x) => x.toFixed(3)).join(', ')}: median ${results.ratio.toFixed(3)}`);
 } catch (e) {
   failure = e;
 } finally {
-  if (context) await context.close().catch(() => {});
+  if (browser) await browser.close();
   await server.stop();
-  rmSync(userDataDir, { recursive: true, force: true });
-  if (tempSite) rmSync(tempSite, { recursive: true, force: true });
+  cleanup();
 }
 if (failure) {
   console.error(`persample_browser.mjs: ${failure.stack || failure}`);

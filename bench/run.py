@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """`make bench`: every benchmark of halfcar's performance targets in one run, one table.
 
-    python3 bench/run.py [--quick] [--skip criterion,cli,node,browser,numpy,sobol,persample] [--out bench/results.md]
+    python3 bench/run.py [--quick] [--skip criterion,cli,node,pairs,browser,numpy,sobol,persample] [--out bench/results.md]
 
 Runs, one after the other on the same machine (ratios are taken within this
 one run, because the machine is noisy):
@@ -12,7 +12,9 @@ one run, because the machine is noisy):
    `--threads 2`, modal and exact, best of 3 wall times; plus `halfcar mean`
    against tools/reference/reference_values.json for the accuracy column;
 3. bench/wasm_node.mjs: the wasm build in Node, single-threaded, same study;
-   its row means are compared with the CLI's (they must be identical);
+   its row means are compared with the CLI's (they must be identical); then
+   (stage `pairs`) the CLI and wasm_node.mjs in alternating pairs, modal, for
+   issue 20's wasm/native ratio as the median of the pairs' ratios;
 4. bench/browser.mjs: headless Chromium, the page's window.halfcar API with
    1 and 2 workers, and 10^6 samples with the page's responsiveness watched;
 5. bench/numpy_baseline.py: the vectorised NumPy/SciPy implementation, grids
@@ -179,6 +181,23 @@ def node_bench():
     return json.loads(p.stdout.strip().splitlines()[-1])
 
 
+def pairs_bench(quick: bool):
+    """wasm in Node against the native CLI, one thread, modal paper study, in alternating pairs (native, then
+    wasm, R times): this machine's speed drifts by a third over minutes, so the ratio of each pair, taken
+    seconds apart, is steadier than the best of one stage against the best of another. About 5 s a pair."""
+    sh(["cargo", "build", "--release", "--bin", "halfcar"], timeout=900)  # no-op when up to date
+    pairs = []
+    for _ in range(2 if quick else 5):
+        _, native = sh([str(CLI), "paper", "--samples", "10000", "--seed", "1", "--method", "modal", "--threads", "1", "--json"])
+        p, _ = sh(["node", "bench/wasm_node.mjs", "--json", "--methods", "modal", *PKG_ARGS], timeout=600)
+        wasm = json.loads(p.stdout.strip().splitlines()[-1])["methods"]["modal"]["seconds"]
+        pairs.append({"native_seconds": native, "wasm_seconds": wasm, "ratio": wasm / native})
+    ratios = sorted(x["ratio"] for x in pairs)
+    mid = len(ratios) // 2
+    median = ratios[mid] if len(ratios) % 2 else (ratios[mid - 1] + ratios[mid]) / 2
+    return {"pairs": pairs, "median_ratio": median}
+
+
 def browser_bench(quick: bool):
     args = ["node", "bench/browser.mjs", "--json", "--repeat", "1" if quick else "2", *PKG_ARGS]
     if quick:
@@ -285,8 +304,9 @@ def sobol_markdown(R):
 def persample_bench(quick: bool):
     """bench/persample_browser.mjs: the all-parameters row, 10^6 samples through window.halfcar.run with 2
     workers, against 10^6 x the wasm per-sample compute (Runner.runBatch on the page's main thread) / 2, both
-    in the same browser session, 2 interleaved rounds (best of each). About 20 s."""
-    args = ["node", "bench/persample_browser.mjs", "--json", "--workers", "2", "--repeat", "1" if quick else "2", *PKG_ARGS]
+    in the same browser session: 3 rounds, each run against the probes either side of it, the median
+    round's ratio. About 30 s."""
+    args = ["node", "bench/persample_browser.mjs", "--json", "--workers", "2", "--repeat", "1" if quick else "3", *PKG_ARGS]
     if quick:
         args += ["--samples", "200000"]
     p, _ = sh(args, timeout=600, check=False)
@@ -303,9 +323,9 @@ def persample_targets(R):
         return []
     w = P["workers"]
     return [{"target": f"{P['samples']:,} samples in the browser ({w} workers) / ({P['samples']:,} × wasm per-sample ÷ {w})",
-             "goal": "≤ 1.2", "value": f"{fmt(P['ratio'])} ({fmt(P['run']['seconds'])} s against {fmt(P['ideal_seconds'])} s; "
-             f"{fmt(P['probe']['us_per_sample'])} µs per sample)", "met": P["ratio"] <= 1.2,
-             "how": "bench/persample_browser.mjs, same session"}]
+             "goal": "≤ 1.2", "value": f"{fmt(P['ratio'])} (rounds {', '.join(fmt(x) for x in P.get('round_ratios', []))}; "
+             f"best run {fmt(P['run']['seconds'])} s)", "met": P["ratio"] <= 1.2,
+             "how": "bench/persample_browser.mjs, same session, median of the rounds (each run against the probes either side)"}]
 
 
 def persample_markdown(R):
@@ -319,8 +339,8 @@ def persample_markdown(R):
             f"{P['probe']['samples']:,} samples; rounds {', '.join(fmt(x) for x in P['probe']['all_us_per_sample'])}); "
             f"{P['samples']:,} samples with {P['workers']} workers {fmt(P['run']['seconds'])} s "
             f"(rounds {', '.join(fmt(x) for x in P['run']['all_seconds'])}; {fmt(P['run'].get('tail_seconds'))} s of it after the last "
-            f"worker message; longest frame gap {fmt(P['run']['max_frame_gap_ms'])} ms) against {fmt(P['ideal_seconds'])} s: "
-            f"ratio {fmt(P['ratio'])}.\n")
+            f"worker message; longest frame gap {fmt(P['run']['max_frame_gap_ms'])} ms); each round's run against the mean "
+            f"of the probes either side: ratios {', '.join(fmt(x) for x in P.get('round_ratios', []))}, median {fmt(P['ratio'])}.\n")
 
 
 # ---------------------------------------------------------------------------------------
@@ -478,8 +498,15 @@ def targets(R, rows):
         r = ratio(w, n)
         target(f"wasm Node / native 1 thread ({m})", fmt(r), r is not None and r <= 1.5, "≤ 1.5", "same study, wall")
         if m == "modal":
-            target("wasm Node / native 1 thread (modal, issue 20's per-sample target)", fmt(r), r is not None and r <= 1.25,
-                   "≤ 1.25", "same study, wall")
+            pr = R.get("pairs") or {}
+            if pr.get("median_ratio"):
+                rs = [x["ratio"] for x in pr["pairs"]]
+                target("wasm Node / native 1 thread (modal, issue 20's per-sample target)",
+                       f"{fmt(pr['median_ratio'])} (pairs {fmt(min(rs))}–{fmt(max(rs))})", pr["median_ratio"] <= 1.25,
+                       "≤ 1.25", f"median of {len(rs)} alternating native/wasm pairs, wall")
+            else:
+                target("wasm Node / native 1 thread (modal, issue 20's per-sample target)", fmt(r), r is not None and r <= 1.25,
+                       "≤ 1.25", "same study, wall (best of each stage)")
         if w and n and w.get("cpu") and n.get("cpu"):
             rc = w["cpu"] / n["cpu"]
             target(f"wasm Node / native 1 thread ({m}, CPU time)", fmt(rc), rc <= 1.5, "≤ 1.5", "same study, user+sys CPU (less sensitive to load)")
@@ -573,7 +600,7 @@ def markdown(R, rows, tg):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--quick", action="store_true", help="shorter criterion times, 2 NumPy rows, 2·10^5-sample big run")
-    ap.add_argument("--skip", default="", help="comma list of stages to skip: criterion,cli,node,browser,numpy,sobol,persample")
+    ap.add_argument("--skip", default="", help="comma list of stages to skip: criterion,cli,node,pairs,browser,numpy,sobol,persample")
     ap.add_argument("--out", default=str(ROOT / "bench" / "results.md"))
     ap.add_argument("--pkg", help="wasm-pack --target web output to benchmark instead of www/pkg")
     args = ap.parse_args(argv)
@@ -589,7 +616,7 @@ def main(argv=None):
         R["warning"] = f"{wasm_file} is older than src/ (run `make build`): wasm and native may not be the same code"
         log("WARNING: " + R["warning"])
     stages = [("criterion", lambda: criterion(args.quick)), ("cli", lambda: cli(3 if args.quick else 5)), ("node", node_bench),
-              ("browser", lambda: browser_bench(args.quick)), ("numpy", lambda: numpy_bench(args.quick)),
+              ("pairs", lambda: pairs_bench(args.quick)), ("browser", lambda: browser_bench(args.quick)), ("numpy", lambda: numpy_bench(args.quick)),
               ("sobol", lambda: sobol_bench(args.quick)), ("persample", lambda: persample_bench(args.quick))]
     for name, fn in stages:
         if name in skip:

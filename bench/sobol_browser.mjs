@@ -10,38 +10,15 @@
 // Needs `make build` (www/pkg). Starts scripts/serve.py and /usr/bin/chromium
 // (CHROMIUM_PATH) through playwright-core, as bench/browser.mjs does.
 
-import { createRequire } from 'node:module';
-import { mkdtempSync, rmSync, existsSync, cpSync } from 'node:fs';
-import { tmpdir } from 'node:os';
-import path from 'node:path';
-import { fileURLToPath } from 'node:url';
+import { arg, flag, benchSite, launchBench } from './common.mjs';
+import { startServer } from '../tests/e2e/helpers.mjs';
 
-const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..');
-const require = createRequire(path.join(ROOT, 'package.json'));
-
-function arg(name, dflt) {
-  const i = process.argv.indexOf(name);
-  return i >= 0 ? process.argv[i + 1] : dflt;
-}
 const SIZES = arg('--sizes', '10000,40000').split(',').map(Number);
 const WORKERS = Number(arg('--workers', 2));
 const REPEAT = Math.max(1, Number(arg('--repeat', 1)));
-const JSON_OUT = process.argv.includes('--json');
-let SITE = path.join(ROOT, 'www');
-let tempSite = null;
-if (arg('--pkg')) {
-  tempSite = mkdtempSync(path.join(tmpdir(), 'halfcar-site-'));
-  cpSync(SITE, tempSite, { recursive: true, filter: (src) => !src.startsWith(path.join(SITE, 'pkg')) });
-  cpSync(path.resolve(arg('--pkg')), path.join(tempSite, 'pkg'), { recursive: true });
-  SITE = tempSite;
-}
+const JSON_OUT = flag('--json');
+const { site: SITE, cleanup } = benchSite('sobol_browser.mjs');
 const log = (m) => console.error(`[sobol-browser] ${m}`);
-if (!existsSync(path.join(SITE, 'pkg', 'halfcar_bg.wasm'))) {
-  console.error(`sobol_browser.mjs: ${SITE}/pkg/halfcar_bg.wasm is missing (run \`make build\`)`);
-  process.exit(2);
-}
-const { chromium } = require('playwright-core');
-const { startServer } = await import('../tests/e2e/helpers.mjs');
 
 const KEYS = ['ms', 'Is', 'mu1', 'mu2', 'cs1', 'cs2', 'ks1', 'ks2', 'kt1', 'kt2', 'l1', 'l2'];
 const config = (n) => ({ parameters: Object.fromEntries(KEYS.map((k) => [k, { cov: 0.1 }])), samples: n, seed: 7 });
@@ -65,20 +42,13 @@ async function pageSobol({ cfg, workers }) {
 }
 
 const server = await startServer({ root: SITE });
-const userDataDir = mkdtempSync(path.join(tmpdir(), 'halfcar-sobol-'));
-let context;
+let browser;
 const results = { workers: WORKERS, runs: {} };
 let failure = null;
 try {
-  context = await chromium.launchPersistentContext(userDataDir, {
-    executablePath: process.env.CHROMIUM_PATH || '/usr/bin/chromium',
-    headless: true,
-    viewport: { width: 1400, height: 900 },
-    args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update',
-      '--no-first-run', '--disable-quic', '--disable-sync'],
-  });
-  results.chromium = context.browser() ? context.browser().version() : null;
-  const page = await context.newPage();
+  browser = await launchBench();
+  results.chromium = browser.version;
+  const page = await browser.context.newPage();
   await page.goto(server.url);
   await page.waitForFunction(() => (window.halfcar && window.halfcar.ready ? true : null), null, { timeout: 20000 });
   await page.evaluate(() => window.halfcar.ready);
@@ -96,10 +66,9 @@ try {
 } catch (e) {
   failure = e;
 } finally {
-  if (context) await context.close().catch(() => {});
+  if (browser) await browser.close();
   await server.stop();
-  rmSync(userDataDir, { recursive: true, force: true });
-  if (tempSite) rmSync(tempSite, { recursive: true, force: true });
+  cleanup();
 }
 if (failure) {
   console.error(`sobol_browser.mjs: ${failure.stack || failure}`);

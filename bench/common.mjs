@@ -1,0 +1,88 @@
+// What the browser benchmarks (browser.mjs, sobol_browser.mjs,
+// persample_browser.mjs) share: their command-line options, the site they
+// serve (www/, another copy of it, or www/ with another wasm build) and
+// headless Chromium with the benchmarks' window size and flags.
+
+import { createRequire } from 'node:module';
+import { mkdtempSync, rmSync, existsSync, cpSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import path from 'node:path';
+import { fileURLToPath } from 'node:url';
+
+/** The repository's root. */
+export const ROOT = path.resolve(path.dirname(fileURLToPath(import.meta.url)), '..');
+
+/** The value after `name` on the command line, or `dflt`. */
+export function arg(name, dflt) {
+  const i = process.argv.indexOf(name);
+  return i >= 0 ? process.argv[i + 1] : dflt;
+}
+
+/** Whether `name` is on the command line. */
+export const flag = (name) => process.argv.includes(name);
+
+/**
+ * The site to serve: `--root DIR` (another copy of the site, for experiments
+ * on a patched www/), else www/; with `--pkg DIR`, that site copied to a
+ * temporary directory with DIR (another wasm-pack output) as its pkg/.
+ * Exits (status 2) when the site has no wasm build. `cleanup()` removes the
+ * temporary copy.
+ * @param script  the benchmark's file name, for the message
+ */
+export function benchSite(script) {
+  let site = arg('--root', path.join(ROOT, 'www'));
+  let temp = null;
+  if (arg('--pkg')) {
+    temp = mkdtempSync(path.join(tmpdir(), 'halfcar-site-'));
+    const from = site;
+    cpSync(from, temp, { recursive: true, filter: (src) => !src.startsWith(path.join(from, 'pkg')) });
+    cpSync(path.resolve(arg('--pkg')), path.join(temp, 'pkg'), { recursive: true });
+    site = temp;
+  }
+  if (!existsSync(path.join(site, 'pkg', 'halfcar_bg.wasm'))) {
+    console.error(`${script}: ${site}/pkg/halfcar_bg.wasm is missing (run \`make build\`)`);
+    if (temp) rmSync(temp, { recursive: true, force: true });
+    process.exit(2);
+  }
+  return { site, cleanup: () => { if (temp) rmSync(temp, { recursive: true, force: true }); } };
+}
+
+/**
+ * Headless Chromium (CHROMIUM_PATH, else /usr/bin/chromium) through the
+ * repository's playwright-core, in a fresh user-data directory, at
+ * 1400 × 900; `extraArgs` are added to the common flags. Resolves to
+ * `{context, version, close()}`.
+ */
+export async function launchBench(extraArgs = []) {
+  const require = createRequire(path.join(ROOT, 'package.json'));
+  let chromium;
+  try {
+    ({ chromium } = require('playwright-core'));
+  } catch (e) {
+    throw new Error(`cannot load playwright-core from node_modules (run \`make setup\`): ${e.message}`, { cause: e });
+  }
+  const userDataDir = mkdtempSync(path.join(tmpdir(), 'halfcar-bench-'));
+  let context;
+  try {
+    // Playwright refuses --user-data-dir among the args: the fresh directory is
+    // given to launchPersistentContext, which passes it to Chromium.
+    context = await chromium.launchPersistentContext(userDataDir, {
+      executablePath: process.env.CHROMIUM_PATH || '/usr/bin/chromium',
+      headless: true,
+      viewport: { width: 1400, height: 900 },
+      args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-component-update',
+        '--no-first-run', '--disable-quic', '--disable-sync', ...extraArgs],
+    });
+  } catch (e) {
+    rmSync(userDataDir, { recursive: true, force: true });
+    throw e;
+  }
+  return {
+    context,
+    version: context.browser() ? context.browser().version() : null,
+    async close() {
+      await context.close().catch(() => {});
+      rmSync(userDataDir, { recursive: true, force: true });
+    },
+  };
+}
