@@ -392,3 +392,53 @@ fn runs_are_compared_and_results_restored_through_the_bindings() {
         (Some("seed"), Some(1.0), Some(5.0))
     );
 }
+
+/// A batch handed from a worker to the main thread through the bindings
+/// (`Runner.runBatch`'s arrays into `Accumulator.addBatch`, as the page
+/// does) merges to the same summary as the library's run; moments that are
+/// not groups of seven, or whose count is not a whole number or not the
+/// batch's, are refused with a message.
+#[wasm_bindgen_test]
+fn batches_through_the_bindings_merge_as_the_library_does() {
+    let cfg = r#"{"parameters":{"ks1":{"cov":0.1}},"limits":{"body":1e-4},"samples":2300,"seed":5}"#;
+    let runner = halfcar::wasm::Runner::new(js_sys::JSON::parse(cfg).unwrap()).unwrap();
+    let mut acc = halfcar::wasm::Accumulator::new(js_sys::JSON::parse(cfg).unwrap()).unwrap();
+    let add = |acc: &mut halfcar::wasm::Accumulator, b: &halfcar::wasm::Batch, moments: Vec<f64>| {
+        acc.add_batch(
+            b.index,
+            b.count,
+            b.values.to_vec(),
+            b.redraws.to_vec(),
+            b.quadrature_fallbacks,
+            b.modal_coupled,
+            moments,
+            b.exceedances.to_vec(),
+        )
+    };
+    for i in 0..runner.n_batches() {
+        let b = runner.run_batch(i).unwrap();
+        assert_eq!(b.exceedances.length(), 1);
+        if i == 0 {
+            let mut short = b.moments.to_vec();
+            short.pop();
+            let e = add(&mut acc, &b, short).unwrap_err();
+            assert!(format!("{e:?}").contains("groups of seven"), "{e:?}");
+            let mut bad = b.moments.to_vec();
+            bad[0] = 0.5;
+            assert!(add(&mut acc, &b, bad).is_err());
+            bad = b.moments.to_vec();
+            bad[7] += 1.0; // the second column's count
+            assert!(add(&mut acc, &b, bad).is_err());
+        }
+        add(&mut acc, &b, b.moments.to_vec()).unwrap();
+    }
+    let got: serde_json::Value =
+        serde_json::from_str(&String::from(js_sys::JSON::stringify(&acc.summary().unwrap()).unwrap())).unwrap();
+    let s = Config::from_json(cfg).unwrap().to_spec().unwrap();
+    let mut lib = Accumulator::new(&s);
+    for b in 0..s.n_batches() {
+        lib.add(s.run_batch(b).unwrap()).unwrap();
+    }
+    let want = serde_json::to_value(RunOutput::new(&s, lib.summary(s.seed))).unwrap();
+    assert_same(&got, &want, "");
+}
