@@ -160,22 +160,22 @@ fn abs1(z: Complex) -> f64 {
 /// `1/z` with one division.
 #[inline]
 /// 1/(q_a − w_u) and 1/(q̄_a − w_u) for the four modes' poles q_a against the
-/// band part's first `n` weighting poles w_u (the paired and the modal sums share them).
+/// band part's first `n` weighting poles w_u (the paired and the modal sums
+/// share them), written into `du` and `dl` (1.5 kB returned by value was
+/// copied by memcpy).
 fn pole_reciprocals(
     q: &[Complex; 4],
     part: &BandPart,
     n: usize,
-) -> ([[Complex; MAX_UNION]; 4], [[Complex; MAX_UNION]; 4]) {
-    let zero = Complex::new(0.0, 0.0);
-    let mut du = [[zero; MAX_UNION]; 4];
-    let mut dl = [[zero; MAX_UNION]; 4];
+    du: &mut [[Complex; MAX_UNION]; 4],
+    dl: &mut [[Complex; MAX_UNION]; 4],
+) {
     for a in 0..4 {
         for u in 0..n {
             du[a][u] = recip(q[a] - part.poles[u]);
             dl[a][u] = recip(q[a].conj() - part.poles[u]);
         }
     }
-    (du, dl)
 }
 
 fn recip(z: Complex) -> Complex {
@@ -288,7 +288,8 @@ fn paired_integrals(
             }
         }
     }
-    let (du, dl) = pole_reciprocals(&q, part, n);
+    let (mut du, mut dl) = ([[zero; MAX_UNION]; 4], [[zero; MAX_UNION]; 4]);
+    pole_reciprocals(&q, part, n, &mut du, &mut dl);
     let res: [[CVec4; 4]; 2] = std::array::from_fn(|i| std::array::from_fn(|a| pr.residue(i, pairs[a].0) * (I * q[a])));
     let mut ok = true;
     for (o, map) in out.iter_mut().zip(maps) {
@@ -434,7 +435,8 @@ fn modal_integrals(
     let f = |a: usize, b: usize| m.a[0][a] * m.a[0][b] + m.a[1][a] * m.a[1][b];
     let big_n: [[Complex; 4]; 4] =
         std::array::from_fn(|a| std::array::from_fn(|b| sigma[a] * f(a, b) * big_m[a][b].conj()));
-    let (du, dl) = pole_reciprocals(&q, part, n);
+    let (mut du, mut dl) = ([[zero; MAX_UNION]; 4], [[zero; MAX_UNION]; 4]);
+    pole_reciprocals(&q, part, n, &mut du, &mut dl);
     // C_a and D_a of each weighting in use, formed on its first output.
     let mut per_weighting: [Option<([Complex; 4], [f64; 4])>; 3] = [None; 3];
     let mut ok = true;
