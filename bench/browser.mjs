@@ -13,7 +13,7 @@
 // playwright-core from the repository's node_modules, with a fresh user-data dir.
 
 import { readFileSync, readdirSync } from 'node:fs';
-import { arg, flag, benchSite, launchBench } from './common.mjs';
+import { arg, flag, benchSite, launchBench, finish } from './common.mjs';
 // The e2e tests' static server (scripts/serve.py on a free port), serving SITE.
 import { startServer } from '../tests/e2e/helpers.mjs';
 
@@ -24,7 +24,6 @@ const SKIP_BIG = flag('--skip-big');
 // --only main,run,study,big: run only these phases (experiments).
 const ONLY = arg('--only') ? new Set(arg('--only').split(',')) : null;
 const phase = (name) => !ONLY || ONLY.has(name);
-const JSON_OUT = flag('--json');
 // --root DIR: serve another copy of the site (experiments on a patched www/ copy).
 // --pkg DIR: serve www/ with this wasm-pack output instead of www/pkg (copied to a temp site).
 const { site: SITE, cleanup } = benchSite('browser.mjs');
@@ -276,14 +275,5 @@ try {
   results.page_errors = errors;
 } catch (e) {
   failure = e;
-} finally {
-  if (browser) await browser.close();
-  await server.stop();
-  cleanup();
 }
-if (failure) {
-  console.error(`browser.mjs: ${failure instanceof BenchError ? failure.message : failure.stack || failure}`);
-  process.exit(2);
-}
-if (JSON_OUT) process.stdout.write(JSON.stringify(results) + '\n');
-else console.log(JSON.stringify(results, null, 1));
+await finish('browser.mjs', { browser, server, cleanup, failure, results, describe: (e) => (e instanceof BenchError ? e.message : e.stack || e) });

@@ -1,7 +1,8 @@
 // What the browser benchmarks (browser.mjs, sobol_browser.mjs,
 // persample_browser.mjs) share: their command-line options, the site they
-// serve (www/, another copy of it, or www/ with another wasm build) and
-// headless Chromium with the benchmarks' window size and flags.
+// serve (www/, another copy of it, or www/ with another wasm build),
+// headless Chromium with the benchmarks' window size and flags, and their
+// ending (close everything, then report the failure or print the results).
 
 import { createRequire } from 'node:module';
 import { mkdtempSync, rmSync, existsSync, cpSync } from 'node:fs';
@@ -85,4 +86,23 @@ export async function launchBench(extraArgs = []) {
       rmSync(userDataDir, { recursive: true, force: true });
     },
   };
+}
+
+/**
+ * A benchmark's ending: close the browser (if it started) and the server,
+ * remove the temporary site, then report `failure` and exit with status 2,
+ * or print `results` (one JSON line with --json, indented otherwise).
+ * @param script    the benchmark's file name, for the message
+ * @param describe  the failure's message (default: its stack)
+ */
+export async function finish(script, { browser, server, cleanup, failure, results, describe = (e) => e.stack || e }) {
+  if (browser) await browser.close();
+  await server.stop();
+  cleanup();
+  if (failure) {
+    console.error(`${script}: ${describe(failure)}`);
+    process.exit(2);
+  }
+  if (flag('--json')) process.stdout.write(JSON.stringify(results) + '\n');
+  else console.log(JSON.stringify(results, null, 1));
 }

@@ -16,14 +16,13 @@
 // Needs `make build` (www/pkg). Starts scripts/serve.py and /usr/bin/chromium
 // (CHROMIUM_PATH) through playwright-core, as bench/browser.mjs does.
 
-import { arg, flag, benchSite, launchBench } from './common.mjs';
+import { arg, benchSite, launchBench, finish } from './common.mjs';
 import { startServer } from '../tests/e2e/helpers.mjs';
 
 const SAMPLES = Number(arg('--samples', 1_000_000));
 const WORKERS = Number(arg('--workers', 2));
 const PROBE_BATCHES = Number(arg('--probe-batches', 50));
 const REPEAT = Math.max(1, Number(arg('--repeat', 2)));
-const JSON_OUT = flag('--json');
 const { site: SITE, cleanup } = benchSite('persample_browser.mjs');
 const log = (m) => console.error(`[persample-browser] ${m}`);
 
@@ -128,14 +127,5 @@ try {
   log(`rounds' ratios ${ratios.map((x) => x.toFixed(3)).join(', ')}: median ${results.ratio.toFixed(3)}`);
 } catch (e) {
   failure = e;
-} finally {
-  if (browser) await browser.close();
-  await server.stop();
-  cleanup();
 }
-if (failure) {
-  console.error(`persample_browser.mjs: ${failure.stack || failure}`);
-  process.exit(2);
-}
-if (JSON_OUT) process.stdout.write(JSON.stringify(results) + '\n');
-else console.log(JSON.stringify(results, null, 1));
+await finish('persample_browser.mjs', { browser, server, cleanup, failure, results });

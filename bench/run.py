@@ -175,6 +175,16 @@ def cli(repeat: int):
 PKG_ARGS: list = []  # ["--pkg", DIR] when --pkg is given
 
 
+def node_json(args, timeout):
+    """A benchmark script run with `--json` (its stderr echoed): its last stdout line parsed, or
+    {"error": its last stderr line} when it fails (the other stages go on)."""
+    p, _ = sh(args, timeout=timeout, check=False)
+    sys.stderr.write(p.stderr)
+    if p.returncode != 0:
+        return {"error": (p.stderr.strip().splitlines() or ["failed"])[-1]}
+    return json.loads(p.stdout.strip().splitlines()[-1])
+
+
 def node_bench():
     p, dt = sh(["node", "bench/wasm_node.mjs", "--json", "--repeat", "3", *PKG_ARGS], timeout=600)
     sys.stderr.write(p.stderr)
@@ -202,11 +212,7 @@ def browser_bench(quick: bool):
     args = ["node", "bench/browser.mjs", "--json", "--repeat", "1" if quick else "2", *PKG_ARGS]
     if quick:
         args += ["--big", "200000"]
-    p, dt = sh(args, timeout=900, check=False)
-    sys.stderr.write(p.stderr)
-    if p.returncode != 0:
-        return {"error": (p.stderr.strip().splitlines() or ["failed"])[-1]}
-    return json.loads(p.stdout.strip().splitlines()[-1])
+    return node_json(args, timeout=900)
 
 
 def numpy_bench(quick: bool):
@@ -245,11 +251,8 @@ def sobol_bench(quick: bool):
                 if best is None or r["seconds"] < best["seconds"]:
                     best = r
             res["native"][str(n)] = best
-    p, _ = sh(["node", "bench/sobol_browser.mjs", "--json", "--sizes", "10000,40000", "--workers", "2", *PKG_ARGS],
-              timeout=600, check=False)
-    sys.stderr.write(p.stderr)
-    res["browser"] = json.loads(p.stdout.strip().splitlines()[-1]) if p.returncode == 0 else {
-        "error": (p.stderr.strip().splitlines() or ["failed"])[-1]}
+    res["browser"] = node_json(["node", "bench/sobol_browser.mjs", "--json", "--sizes", "10000,40000", "--workers", "2",
+                                *PKG_ARGS], timeout=600)
     return res
 
 
@@ -309,11 +312,7 @@ def persample_bench(quick: bool):
     args = ["node", "bench/persample_browser.mjs", "--json", "--workers", "2", "--repeat", "1" if quick else "3", *PKG_ARGS]
     if quick:
         args += ["--samples", "200000"]
-    p, _ = sh(args, timeout=600, check=False)
-    sys.stderr.write(p.stderr)
-    if p.returncode != 0:
-        return {"error": (p.stderr.strip().splitlines() or ["failed"])[-1]}
-    return json.loads(p.stdout.strip().splitlines()[-1])
+    return node_json(args, timeout=600)
 
 
 def persample_targets(R):

@@ -10,13 +10,12 @@
 // Needs `make build` (www/pkg). Starts scripts/serve.py and /usr/bin/chromium
 // (CHROMIUM_PATH) through playwright-core, as bench/browser.mjs does.
 
-import { arg, flag, benchSite, launchBench } from './common.mjs';
+import { arg, benchSite, launchBench, finish } from './common.mjs';
 import { startServer } from '../tests/e2e/helpers.mjs';
 
 const SIZES = arg('--sizes', '10000,40000').split(',').map(Number);
 const WORKERS = Number(arg('--workers', 2));
 const REPEAT = Math.max(1, Number(arg('--repeat', 1)));
-const JSON_OUT = flag('--json');
 const { site: SITE, cleanup } = benchSite('sobol_browser.mjs');
 const log = (m) => console.error(`[sobol-browser] ${m}`);
 
@@ -65,14 +64,5 @@ try {
   }
 } catch (e) {
   failure = e;
-} finally {
-  if (browser) await browser.close();
-  await server.stop();
-  cleanup();
 }
-if (failure) {
-  console.error(`sobol_browser.mjs: ${failure.stack || failure}`);
-  process.exit(2);
-}
-if (JSON_OUT) process.stdout.write(JSON.stringify(results) + '\n');
-else console.log(JSON.stringify(results, null, 1));
+await finish('sobol_browser.mjs', { browser, server, cleanup, failure, results });
