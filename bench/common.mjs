@@ -1,8 +1,9 @@
 // What the browser benchmarks (browser.mjs, sobol_browser.mjs,
 // persample_browser.mjs) share: their command-line options, the site they
 // serve (www/, another copy of it, or www/ with another wasm build),
-// headless Chromium with the benchmarks' window size and flags, and their
-// ending (close everything, then report the failure or print the results).
+// headless Chromium with the benchmarks' window size and flags, the page's
+// frame-gap watch, and their ending (close everything, then report the
+// failure or print the results).
 
 import { createRequire } from 'node:module';
 import { mkdtempSync, rmSync, existsSync, cpSync } from 'node:fs';
@@ -85,6 +86,29 @@ export async function launchBench(extraArgs = []) {
       await context.close().catch(() => {});
       rmSync(userDataDir, { recursive: true, force: true });
     },
+  };
+}
+
+/**
+ * An init script for `page.addInitScript`: `window.__watchFrameGaps()` starts
+ * counting the gaps between animation frames and returns a function that
+ * stops and returns the longest, in ms (how the main thread's freezes show).
+ */
+export function frameGapWatch() {
+  window.__watchFrameGaps = () => {
+    let last = performance.now();
+    let maxGap = 0;
+    let on = true;
+    const tick = (t) => {
+      maxGap = Math.max(maxGap, t - last);
+      last = t;
+      if (on) requestAnimationFrame(tick);
+    };
+    requestAnimationFrame(tick);
+    return () => {
+      on = false;
+      return maxGap;
+    };
   };
 }
 

@@ -16,7 +16,7 @@
 // Needs `make build` (www/pkg). Starts scripts/serve.py and /usr/bin/chromium
 // (CHROMIUM_PATH) through playwright-core, as bench/browser.mjs does.
 
-import { arg, benchSite, launchBench, finish } from './common.mjs';
+import { arg, benchSite, launchBench, frameGapWatch, finish } from './common.mjs';
 import { startServer } from '../tests/e2e/helpers.mjs';
 
 const SAMPLES = Number(arg('--samples', 1_000_000));
@@ -52,19 +52,11 @@ async function pageProbe({ config, batches }) {
 
 /** In the page: one run through the page's run path, timed, with the longest gap between animation frames. */
 async function pageRun({ config, workers }) {
-  let last = performance.now();
-  let maxGap = 0;
-  let on = true;
-  const tick = (t) => {
-    maxGap = Math.max(maxGap, t - last);
-    last = t;
-    if (on) requestAnimationFrame(tick);
-  };
-  requestAnimationFrame(tick);
+  const stopWatch = window.__watchFrameGaps();
   const t0 = performance.now();
   const s = await window.halfcar.run(config, { workers });
   const t1 = performance.now();
-  on = false;
+  const maxGap = stopWatch();
   // The time after the last worker message (the final refresh of every output and the last draw).
   const tail = window.__halfcarLastWorkerMessage ? (t1 - window.__halfcarLastWorkerMessage) / 1000 : null;
   return { seconds: (t1 - t0) / 1000, tail_seconds: tail, samples: s.samples, max_frame_gap_ms: maxGap };
@@ -79,6 +71,7 @@ try {
   results.chromium = browser.version;
   const page = await browser.context.newPage();
   // Every worker's messages time-stamped as they arrive (for the run's tail after the last batch).
+  await page.addInitScript(frameGapWatch);
   await page.addInitScript(() => {
     const Native = window.Worker;
     window.Worker = class extends Native {

@@ -10,7 +10,7 @@
 // Needs `make build` (www/pkg). Starts scripts/serve.py and /usr/bin/chromium
 // (CHROMIUM_PATH) through playwright-core, as bench/browser.mjs does.
 
-import { arg, benchSite, launchBench, finish } from './common.mjs';
+import { arg, benchSite, launchBench, frameGapWatch, finish } from './common.mjs';
 import { startServer } from '../tests/e2e/helpers.mjs';
 
 const SIZES = arg('--sizes', '10000,40000').split(',').map(Number);
@@ -24,20 +24,11 @@ const config = (n) => ({ parameters: Object.fromEntries(KEYS.map((k) => [k, { co
 
 /** In the page: one Sobol run, timed, with the longest gap between animation frames. */
 async function pageSobol({ cfg, workers }) {
-  let last = performance.now();
-  let maxGap = 0;
-  let on = true;
-  const tick = (t) => {
-    maxGap = Math.max(maxGap, t - last);
-    last = t;
-    if (on) requestAnimationFrame(tick);
-  };
-  requestAnimationFrame(tick);
+  const stopWatch = window.__watchFrameGaps();
   const t0 = performance.now();
   const r = await window.halfcar.sensitivity(cfg, { workers });
   const seconds = (performance.now() - t0) / 1000;
-  on = false;
-  return { seconds, max_frame_gap_ms: maxGap, evaluations: r.evaluations, outputs: Object.keys(r.outputs).length };
+  return { seconds, max_frame_gap_ms: stopWatch(), evaluations: r.evaluations, outputs: Object.keys(r.outputs).length };
 }
 
 const server = await startServer({ root: SITE });
@@ -48,6 +39,7 @@ try {
   browser = await launchBench();
   results.chromium = browser.version;
   const page = await browser.context.newPage();
+  await page.addInitScript(frameGapWatch);
   await page.goto(server.url);
   await page.waitForFunction(() => (window.halfcar && window.halfcar.ready ? true : null), null, { timeout: 20000 });
   await page.evaluate(() => window.halfcar.ready);
