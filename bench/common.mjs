@@ -113,6 +113,19 @@ export function frameGapWatch() {
 }
 
 /**
+ * A new page of the site at `url`, with the frame-gap watch and `inits`
+ * (more init scripts) installed, once `window.halfcar.ready` has resolved.
+ */
+export async function openBenchPage(browser, url, ...inits) {
+  const page = await browser.context.newPage();
+  for (const init of [frameGapWatch, ...inits]) await page.addInitScript(init);
+  await page.goto(url);
+  await page.waitForFunction(() => (window.halfcar && window.halfcar.ready ? true : null), null, { timeout: 20000 });
+  await page.evaluate(() => window.halfcar.ready);
+  return page;
+}
+
+/**
  * A benchmark's ending: close the browser (if it started) and the server,
  * remove the temporary site, then report `failure` and exit with status 2,
  * or print `results` (one JSON line with --json, indented otherwise).

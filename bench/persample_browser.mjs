@@ -16,7 +16,7 @@
 // Needs `make build` (www/pkg). Starts scripts/serve.py and /usr/bin/chromium
 // (CHROMIUM_PATH) through playwright-core, as bench/browser.mjs does.
 
-import { arg, benchSite, launchBench, frameGapWatch, finish } from './common.mjs';
+import { arg, benchSite, launchBench, openBenchPage, finish } from './common.mjs';
 import { startServer } from '../tests/e2e/helpers.mjs';
 
 const SAMPLES = Number(arg('--samples', 1_000_000));
@@ -69,10 +69,8 @@ let failure = null;
 try {
   browser = await launchBench();
   results.chromium = browser.version;
-  const page = await browser.context.newPage();
   // Every worker's messages time-stamped as they arrive (for the run's tail after the last batch).
-  await page.addInitScript(frameGapWatch);
-  await page.addInitScript(() => {
+  const page = await openBenchPage(browser, server.url, () => {
     const Native = window.Worker;
     window.Worker = class extends Native {
       constructor(...a) {
@@ -81,9 +79,6 @@ try {
       }
     };
   });
-  await page.goto(server.url);
-  await page.waitForFunction(() => (window.halfcar && window.halfcar.ready ? true : null), null, { timeout: 20000 });
-  await page.evaluate(() => window.halfcar.ready);
   const config = await page.evaluate(pageConfig);
   // Warm-up: the workers started and compiled, the main thread's wasm compiled.
   await page.evaluate(pageRun, { config: { ...config, samples: 20000 }, workers: WORKERS });

@@ -10,7 +10,7 @@
 // Needs `make build` (www/pkg). Starts scripts/serve.py and /usr/bin/chromium
 // (CHROMIUM_PATH) through playwright-core, as bench/browser.mjs does.
 
-import { arg, benchSite, launchBench, frameGapWatch, finish } from './common.mjs';
+import { arg, benchSite, launchBench, openBenchPage, finish } from './common.mjs';
 import { startServer } from '../tests/e2e/helpers.mjs';
 
 const SIZES = arg('--sizes', '10000,40000').split(',').map(Number);
@@ -38,11 +38,7 @@ let failure = null;
 try {
   browser = await launchBench();
   results.chromium = browser.version;
-  const page = await browser.context.newPage();
-  await page.addInitScript(frameGapWatch);
-  await page.goto(server.url);
-  await page.waitForFunction(() => (window.halfcar && window.halfcar.ready ? true : null), null, { timeout: 20000 });
-  await page.evaluate(() => window.halfcar.ready);
+  const page = await openBenchPage(browser, server.url);
   // Warm-up (workers started, wasm compiled): a small run.
   await page.evaluate(pageSobol, { cfg: config(500), workers: WORKERS });
   for (let rep = 0; rep < REPEAT; rep += 1) {
