@@ -29,7 +29,7 @@
 //! of a mean square, in its own unit).
 
 use crate::error::{Error, Num};
-use crate::montecarlo::{outputs, rms_outputs};
+use crate::montecarlo::{outputs, rms_of, rms_outputs};
 use crate::spectral::Method;
 use crate::stats::{self, Moments, Z95};
 use serde::{Deserialize, Serialize};
@@ -105,8 +105,7 @@ impl Series {
     fn value(self, x: f64) -> f64 {
         match self {
             Series::Column(_) => x,
-            // As the r.m.s. moments: a mean square is ≥ 0, max(0) keeps a rounding −0 from NaN.
-            Series::Rms { .. } => crate::numerics::max_num(0.0, x).sqrt(),
+            Series::Rms { .. } => rms_of(x),
         }
     }
 
@@ -253,7 +252,7 @@ pub fn estimate(statistic: Statistic, m: &Moments, kept: &[f64], rms: bool) -> (
             if kept.is_empty() {
                 return (None, None);
             }
-            let root = |x: f64| if rms { x.max(0.0).sqrt() } else { x };
+            let root = |x: f64| if rms { rms_of(x) } else { x };
             let q = root(crate::stats::Summary::quantiles(kept)[2]);
             let se = stats::quantile_se(kept, 0.95)
                 .map(|([a, b], se)| if rms { (root(b) - root(a)) / (2.0 * Z95) } else { se });

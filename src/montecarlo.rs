@@ -525,6 +525,14 @@ pub fn outputs(method: Method) -> Vec<OutputInfo> {
         .collect()
 }
 
+/// The r.m.s. √max(0, x) of a mean square `x`: a mean square is ≥ 0, and the
+/// max keeps a rounding −0 from becoming NaN. (`max_num`, not `f64::max`,
+/// which is a call of libm's fmax in wasm: this runs once per value.)
+#[inline]
+pub fn rms_of(mean_square: f64) -> f64 {
+    max_num(0.0, mean_square).sqrt()
+}
+
 /// The r.m.s. √(mean square) of each mean-square output, as
 /// [`RunSummary::rms`] gives them (under the mean square's key, `of`):
 /// keys `body_rms`, …, group `rms`, in m, rad, N, m/s², rad/s².
@@ -624,12 +632,9 @@ fn batch_moments(values: &[f64], count: usize, n_out: usize) -> Vec<Moments> {
     let mut moments: Vec<Moments> = columns.iter().map(|c| Moments::of_values(c.iter().copied())).collect();
     let mut rms = Vec::with_capacity(count);
     for column in &columns[mean_squares] {
-        // A mean square is ≥ 0; the max keeps a rounding −0 from becoming
-        // NaN. Rooted once into a buffer, as `of_values` reads its values
-        // twice. (`max_num`, not `f64::max`: that is a call of libm's fmax
-        // per value in wasm.)
+        // Rooted once into a buffer, as `of_values` reads its values twice.
         rms.clear();
-        rms.extend(column.iter().map(|&x| max_num(0.0, x).sqrt()));
+        rms.extend(column.iter().map(|&x| rms_of(x)));
         moments.push(Moments::of_values(rms.iter().copied()));
     }
     moments
