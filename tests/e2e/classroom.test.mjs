@@ -269,6 +269,18 @@ test('projector mode: ?present and the toggle, larger type, high contrast, the e
   await page.waitForTimeout(300);
   const scroll = await page.evaluate(() => [document.documentElement.scrollWidth, window.innerWidth]);
   assert.ok(scroll[0] <= scroll[1], `no horizontal scroll: ${scroll}`);
+  // Charts made with the wider lines draw their data: coloured strokes on the canvas
+  // (they were once left empty, a redraw at construction unsetting their x scale).
+  for (const sel of ['#histograms .plot-card canvas', '#psd-plot canvas']) {
+    await page.locator(sel).first().scrollIntoViewIfNeeded();
+    await page.waitForFunction((q) => {
+      const c = document.querySelector(q);
+      const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+      let n = 0;
+      for (let i = 0; i < d.length; i += 4) if (Math.max(d[i], d[i + 1], d[i + 2]) - Math.min(d[i], d[i + 1], d[i + 2]) > 60) n += 1;
+      return n > 500;
+    }, sel, { timeout: 10000 });
+  }
   // The mode shapes' strokes are twice as wide too (2 px as designed).
   await page.waitForSelector('.mode-svg .ground', { state: 'attached' });
   assert.equal(await page.$eval('.mode-svg .ground', (el) => getComputedStyle(el).strokeWidth), '4px');

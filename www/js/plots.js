@@ -50,10 +50,10 @@ export function uPlot(opts, data, then) {
     liveCharts.delete(u);
     return destroy(...args);
   };
-  if (lineFactor !== 1) {
-    applyLineFactor(u);
-    u.redraw(true, false);
-  }
+  // The first draw is still queued (uPlot commits in a microtask), so it
+  // takes the widths as they are set here. A redraw that rebuilds paths would
+  // set the x scale to its min/max, still unset now, and leave the chart empty.
+  if (lineFactor !== 1) applyLineFactor(u);
   return u;
 }
 Object.assign(uPlot, uPlotBase);
@@ -69,7 +69,7 @@ export function setLineWidthFactor(factor) {
   lineFactor = factor;
   for (const u of liveCharts) {
     applyLineFactor(u);
-    u.redraw(true, false);
+    if (u.status === 1) u.redraw(true, false); // else its first draw is still to come (see uPlot above)
   }
 }
 const FONT = '15px system-ui, -apple-system, "Segoe UI", Roboto, sans-serif';
