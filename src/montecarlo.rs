@@ -11,6 +11,7 @@
 //! transcendental functions come from the `libm` crate).
 
 use crate::error::{Error, Num, Result};
+use crate::inputs::marginal::four_digits as sig4;
 use crate::inputs::{Copula, Correlation, Marginal, Wheelbase};
 use crate::numerics::max_num;
 use crate::params::{Param, ParamValues, N_PARAMS};
@@ -38,6 +39,10 @@ pub const MAX_SEED: u64 = (1 << 53) - 1;
 pub const KEEP_CAP: usize = 200_000;
 /// Redraws allowed for one parameter of one sample before giving up.
 const MAX_REDRAWS: u32 = 10_000;
+
+/// A truncated normal whose mean moves up by more than this fraction of the
+/// given mean gets a note ([`Uncertainty::warnings`]).
+const TRUNCATION_NOTE: f64 = 1e-3;
 
 pub use crate::inputs::Distribution;
 
@@ -213,6 +218,42 @@ impl Uncertainty {
     /// The marginal distribution of one parameter.
     pub fn marginal(&self, p: Param) -> &Marginal {
         &self.marginals[p.index()]
+    }
+
+    /// Notes on parameters whose drawn law does not have the mean and σ the
+    /// config gives: a `normal` is conditioned on x > 0, which moves its mean
+    /// up by σ·φ(α)/Φ(−α) (α = −1/CoV; [`Marginal::mean`]). Below CoV ≈ 0.3
+    /// the shift is under 0.1 % of the mean and nothing is said; at CoV 0.5
+    /// it is 2.8 %, at 0.99 28 %.
+    pub fn warnings(&self) -> Vec<String> {
+        let mut w = Vec::new();
+        for p in Param::ALL {
+            let m = &self.marginals[p.index()];
+            let Marginal::Normal { cut, .. } = *m else { continue };
+            let s = self.specs[p.index()];
+            let (mean, std, sigma) = (m.mean(), m.std(), s.cov * s.mean);
+            if mean - s.mean <= TRUNCATION_NOTE * s.mean {
+                continue;
+            }
+            let unit = p.info().unit;
+            let pct = |x: f64, of: f64| format!("{:+.1} %", 100.0 * (x / of - 1.0));
+            w.push(format!(
+                "parameters.{key}: its normal distribution with CoV {cov} is cut off at 0, which removes \
+                 {cut:.1} % of it, so the values drawn have mean {mean} {unit} ({dm}) and σ {std} {unit} ({ds}), \
+                 not the {mu} and {sigma} {unit} given; the lognormal family keeps both (docs/validation.md, \
+                 section 8)",
+                key = p.key(),
+                cov = Num(s.cov),
+                cut = 100.0 * cut,
+                mean = sig4(mean),
+                dm = pct(mean, s.mean),
+                std = sig4(std),
+                ds = pct(std, sigma),
+                mu = sig4(s.mean),
+                sigma = sig4(sigma),
+            ));
+        }
+        w
     }
 
     /// The correlation pairs, as given.
@@ -656,12 +697,14 @@ impl RunSpec {
         Sampler::new(&self.uncertainty, self.sampling, self.seed, self.samples)
     }
 
-    /// Notes on this run's settings that its results should carry: a Sobol'
+    /// Notes on this run's settings that its results should carry: normals
+    /// whose cut-off at 0 moves their mean ([`Uncertainty::warnings`]); a Sobol'
     /// design whose N is not a power of two (its balance, and so its
     /// convergence benefit, holds only at powers of two); for LHS and Sobol',
     /// that the standard errors are not available.
     pub fn warnings(&self) -> Vec<String> {
-        let mut w: Vec<String> = crate::sampling::warning(self.sampling, self.samples).into_iter().collect();
+        let mut w = self.uncertainty.warnings();
+        w.extend(crate::sampling::warning(self.sampling, self.samples));
         if self.sampling != Scheme::Random {
             w.push(format!(
                 "standard errors are not available for a {} design (se_mean and se_std are null: the formulas \

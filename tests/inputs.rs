@@ -254,6 +254,29 @@ fn every_scheme_is_thread_independent_and_warns_as_documented() {
     assert!(w.len() == 1 && w[0].starts_with("standard errors are not available for a Sobol' design"), "{w:?}");
 }
 
+/// A normal cut off at 0 is said to have moved: its drawn mean and σ against
+/// scipy.stats.truncnorm (μ = 1794.4 kg: CoV 0.5 → mean 1843.97 kg, +2.8 %,
+/// σ 844.73 kg, −5.8 %; CoV 0.99 → 2298.69 kg, +28.1 %, σ 1413.0 kg, −20.5 %,
+/// 15.6 % of the normal below 0). Nothing is said below a 0.1 % shift (CoV 0.3:
+/// +0.046 %), nor for a lognormal, which keeps both moments.
+#[test]
+fn a_normal_moved_by_its_cut_off_is_named_with_its_drawn_moments() {
+    let w = spec(
+        r#"{"parameters":{"ms":{"cov":0.99},"ks1":{"cov":0.5},"kt1":{"cov":0.3},
+        "cs1":{"cov":0.99,"distribution":"lognormal"}}}"#,
+    )
+    .warnings();
+    assert_eq!(w.len(), 2, "{w:?}");
+    assert!(w[0].starts_with("parameters.ms: its normal distribution with CoV 0.99 is cut off at 0"), "{w:?}");
+    for piece in ["removes 15.6 %", "mean 2299 kg (+28.1 %)", "σ 1413 kg (-20.5 %)", "not the 1794 and 1776 kg given"]
+    {
+        assert!(w[0].contains(piece), "{piece}: {}", w[0]);
+    }
+    assert!(w[1].starts_with("parameters.ks1:") && w[1].contains("(+2.8 %)") && w[1].contains("(-5.8 %)"), "{}", w[1]);
+    // Within 0.1 %: no note.
+    assert!(spec(r#"{"parameters":{"ms":{"cov":0.3}}}"#).warnings().is_empty());
+}
+
 /// Each new rule is refused naming its field.
 #[test]
 fn bad_input_models_name_their_field() {

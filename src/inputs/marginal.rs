@@ -390,7 +390,7 @@ const SQRT_3: f64 = 1.732_050_807_568_877_2;
 const SQRT_6: f64 = 2.449_489_742_783_178;
 
 /// Four significant digits, for a message.
-fn four_digits(x: f64) -> String {
+pub(crate) fn four_digits(x: f64) -> String {
     if x == 0.0 || !x.is_finite() {
         return Num(x).to_string();
     }
