@@ -160,7 +160,7 @@ pub fn warning(scheme: Scheme, n: u64) -> Option<String> {
     Some(format!(
         "Sobol' sampling works best with a number of samples that is a power of two: with {n} samples \
          the points do not fill the cube as evenly as they do at {below} or {above}, and the run gains \
-         less over random sampling."
+         less over random sampling"
     ))
 }
 
