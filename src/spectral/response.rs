@@ -151,7 +151,7 @@ impl Response {
             }
             Response::RideAvSq => (
                 "ride_av_sq",
-                "point vibration total value a_v = √(a_wz² + (0.40 m/rad · a_wθ)²)",
+                "point vibration total value a_v, from a_v² = a_wz² + (0.40 m/rad · a_wθ)²",
                 "(m/s²)²",
                 "m/s²",
                 "ride_av",
