@@ -273,6 +273,7 @@ fn js_objects_are_read_as_strictly_as_the_cli_reads_json() {
         r#"{"__proto__": {"samples": 5}}"#,
         r#"{"constructor": 1}"#,
         r#"{"samples": 2.5}"#,
+        r#"{"seed": null}"#,
     ] {
         let want = cli_message(json);
         assert!(!want.is_empty(), "the CLI refuses {json}");

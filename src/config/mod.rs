@@ -148,8 +148,13 @@ impl Config {
     /// Build from a JSON value (the wasm bindings convert the JS object to
     /// one, as `JSON.stringify` would). Objects are required where the schema
     /// has objects: serde would otherwise accept an array as a positional struct.
-    pub fn from_value(value: serde_json::Value) -> Result<Self> {
+    /// `null` is refused anywhere (leaving a field out gives its default; a
+    /// `null` would silently do the same, and it is what `JSON.stringify`
+    /// writes for NaN), and a whole number written as a float (`1e3`,
+    /// `1000.0`) counts as that integer, as the page's numbers do.
+    pub fn from_value(mut value: serde_json::Value) -> Result<Self> {
         require_objects(&value)?;
+        whole_numbers_without_nulls(&mut value, "")?;
         serde_path_to_error::deserialize(value).map_err(|e| {
             let field = e.path().to_string();
             Error::parse(field, e.into_inner().to_string().replace('\n', " "))
@@ -384,6 +389,35 @@ fn require_objects(v: &serde_json::Value) -> Result<()> {
     Ok(())
 }
 
+/// Refuse `null` at any depth (naming its field) and turn floats that hold
+/// a whole number (below 1e21 in magnitude) into integers: the rule by which
+/// the wasm bindings read a JS number (`wasm.rs`, `JsonReader`), so that the
+/// CLI and the page accept the same documents.
+fn whole_numbers_without_nulls(v: &mut serde_json::Value, path: &str) -> Result<()> {
+    use serde_json::Value;
+    let at = |p: &str| if p.is_empty() { ".".to_string() } else { p.to_string() };
+    match v {
+        Value::Null => Err(Error::parse(at(path), "null is not a value here: leave the field out for its default")),
+        Value::Number(n) => {
+            if let Some(x) = n.as_f64().filter(|x| n.is_f64() && x.fract() == 0.0 && x.abs() < 1e21) {
+                if x >= 0.0 && x <= u64::MAX as f64 {
+                    *v = Value::Number((x as u64).into());
+                } else if x >= i64::MIN as f64 {
+                    *v = Value::Number((x as i64).into());
+                }
+            }
+            Ok(())
+        }
+        Value::Array(items) => {
+            items.iter_mut().enumerate().try_for_each(|(i, x)| whole_numbers_without_nulls(x, &format!("{path}[{i}]")))
+        }
+        Value::Object(map) => map.iter_mut().try_for_each(|(k, x)| {
+            whole_numbers_without_nulls(x, &if path.is_empty() { k.clone() } else { format!("{path}.{k}") })
+        }),
+        Value::Bool(_) | Value::String(_) => Ok(()),
+    }
+}
+
 fn kind(v: &serde_json::Value) -> &'static str {
     match v {
         serde_json::Value::Null => "null",
@@ -407,6 +441,35 @@ mod tests {
         assert_eq!(s.method, Method::Modal);
         assert_eq!(s.uncertainty.mean_vehicle(), crate::params::ParamValues::table1());
         assert_eq!(s.road, Road::default());
+    }
+
+    /// `null` is refused at its field, never read as "the default"; whole
+    /// numbers written as floats are the integers (as the page reads them),
+    /// other floats stay refused where an integer is needed.
+    #[test]
+    fn nulls_are_refused_and_whole_floats_are_integers() {
+        for (text, field) in [
+            (r#"{"parameters":{"ms":{"mean":null}}}"#, "parameters.ms.mean"),
+            (r#"{"samples":null}"#, "samples"),
+            (r#"{"method":null}"#, "method"),
+            (r#"{"band_rad_s":[3,null]}"#, "band_rad_s[1]"),
+            (r#"{"limits":{"body":null}}"#, "limits.body"),
+            (r#"{"correlation":[{"a":"ms","b":"Is","rho":null}]}"#, "correlation[0].rho"),
+        ] {
+            let e = Config::from_json(text).unwrap_err();
+            assert_eq!(e.field(), field, "{text}");
+            assert!(e.to_string().contains("null is not a value here"), "{e}");
+        }
+        let s = Config::from_json(r#"{"samples":1e3,"seed":7.0,"parameters":{"ms":{"mean":1.5e3}}}"#)
+            .unwrap()
+            .to_spec()
+            .unwrap();
+        assert_eq!((s.samples, s.seed), (1000, 7));
+        assert_eq!(s.uncertainty.spec(Param::Ms).mean, 1500.0);
+        for text in [r#"{"samples":2.5}"#, r#"{"seed":-1}"#, r#"{"seed":-1.0}"#] {
+            let e = Config::from_json(text).unwrap_err();
+            assert!(matches!(e.field(), "samples" | "seed"), "{text}: {e}");
+        }
     }
 
     /// `filled` keeps every value given, valid or not, and adds the defaults
