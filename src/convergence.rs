@@ -147,6 +147,13 @@ pub fn errors(method: Method, target: Option<&Target>, limits: &Limits) -> Vec<E
             errors.push(unknown(field, name, method));
         } else if !x.is_finite() {
             errors.push(Error::invalid(field, Num(x), "must be a finite number (the threshold, in the output's unit)"));
+        } else if x < 0.0 {
+            // Every output (frequency, damping ratio, mean square, r.m.s.) is ≥ 0.
+            errors.push(Error::invalid(
+                field,
+                Num(x),
+                "must be ≥ 0: the output is never negative, so every sample would exceed it",
+            ));
         }
     }
     errors
@@ -655,6 +662,7 @@ mod tests {
             (r#"{"target":["body","mean",0.1]}"#, "target"),
             (r#"{"limits":{"bodyy":1}}"#, "limits.bodyy"),
             (r#"{"limits":{"body":"1"}}"#, "limits.body"),
+            (r#"{"limits":{"body":-1e-4}}"#, "limits.body"),
             (r#"{"limits":[1]}"#, "limits"),
         ];
         for (text, field) in cases {
