@@ -194,6 +194,14 @@ fn output_failures_are_reported_and_never_panic() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{err}");
     assert!(err.contains("the standard output is closed"), "{err}");
+
+    // A report that cannot be written is an output failure too (1), not bad input (2).
+    let cfg = write_config("unwritable_report.json", r#"{"samples": 20}"#);
+    for out in ["/dev/full", "/nonexistent-dir/r.html"] {
+        let (code, _, err) = halfcar(&["report", "--config", &cfg, "--out", out]);
+        assert_eq!(code, 1, "{out}: {err}");
+        assert!(err.contains("cannot write") && !err.contains("panicked"), "{err}");
+    }
 }
 
 /// Arguments need not be UTF-8: a path is taken as it is, other values are

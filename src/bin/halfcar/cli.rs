@@ -114,6 +114,7 @@ pub fn main() -> ExitCode {
             ExitCode::from(2)
         }
         Err(CliError::Input(e)) => fail(2, &e),
+        Err(CliError::Output(e)) => fail(1, &e),
         Err(CliError::Numerical(e)) => fail(3, &e),
         Err(CliError::Internal(e)) => fail(4, &e),
     }
@@ -187,6 +188,8 @@ fn stdout_was_closed() -> bool {
 enum CliError {
     Usage(String),
     Input(String),
+    /// A file that cannot be written (status 1, as the standard output's).
+    Output(String),
     Numerical(String),
     Internal(String),
 }
@@ -418,7 +421,7 @@ fn report(o: &mut Options) -> Result<String, CliError> {
         }
         let html = halfcar::report::render_sweep(&SweepOutput::run(&spec, &speeds, t)?, &date)?;
         let shown = out.display();
-        std::fs::write(out, html.as_bytes()).map_err(|e| CliError::Input(format!("cannot write '{shown}': {e}")))?;
+        std::fs::write(out, html.as_bytes()).map_err(|e| CliError::Output(format!("cannot write '{shown}': {e}")))?;
         return Ok(format!("halfcar: wrote {shown} ({} bytes)", html.len()));
     }
     let baseline = baseline_path.map(read_baseline).transpose()?;
@@ -447,7 +450,7 @@ fn report(o: &mut Options) -> Result<String, CliError> {
         ..halfcar::report::ReportInput::new(&spec, &acc, &date)
     })?;
     let shown = out.display();
-    std::fs::write(out, html.as_bytes()).map_err(|e| CliError::Input(format!("cannot write '{shown}': {e}")))?;
+    std::fs::write(out, html.as_bytes()).map_err(|e| CliError::Output(format!("cannot write '{shown}': {e}")))?;
     Ok(format!("halfcar: wrote {shown} ({} bytes)", html.len()))
 }
 
