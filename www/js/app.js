@@ -27,6 +27,7 @@ import { wireColumnToggles, watchOverflow } from './results.js';
 import { createDiagram } from './diagram.js';
 import { createPresets } from './presets.js';
 import { createPresent } from './present.js';
+import { createStaleMark, inputsKey } from './stale.js';
 
 // window.halfcar exists from the start, so tests can wait for `ready`.
 let resolveReady;
@@ -156,6 +157,8 @@ async function boot() {
       if (!config) {
         settingsShown = null;
         meanVehicle.invalid();
+        // The views' results are now of other inputs than the current ones (they mark it).
+        showViewSettings(null);
         return;
       }
       link.show(config);
@@ -164,19 +167,28 @@ async function boot() {
       if (key === settingsShown) return;
       settingsShown = key;
       meanVehicle.show(config);
-      studyView.showSettings(config);
-      sensView.showSettings(fixedN(config));
-      sweepView.showSettings(fixedN(config));
-      rideView.showSettings(config);
+      showViewSettings(config);
       explainView.showSettings();
       // What a run of these inputs shows at its start, computed in a quiet moment.
       clearTimeout(prefetchTimer);
       prefetchTimer = setTimeout(() => runView.prefetch(config), 300);
     },
   });
+  /**
+   * The result views follow the inputs (null: not valid): a view without results
+   * shows what its Run would compute; one with results keeps their settings and
+   * marks them while they are not of the current inputs.
+   */
+  function showViewSettings(cfg) {
+    studyView.showSettings(cfg);
+    sensView.showSettings(fixedN(cfg));
+    sweepView.showSettings(fixedN(cfg));
+    rideView.showSettings(cfg);
+  }
   let prefetchTimer = null;
   let settingsShown = null; // the config (as JSON) the views' settings last showed
   const params = form.params;
+  const calcMark = createStaleMark({ root: byId('results'), banner: byId('stale-banner'), current: () => inputsKey(form.current.config) });
   const dock = createDock({ params, isCalc: () => !byId('view-calc').hidden });
 
   /**
@@ -188,9 +200,7 @@ async function boot() {
     const s = runView && runView.shown;
     const formCfg = form.current.config;
     // Before any run (the empty tables, cfg null) nothing is stale.
-    const stale = Boolean(s && s.cfg && (!formCfg || JSON.stringify(formCfg) !== JSON.stringify(s.cfg)));
-    byId('results').classList.toggle('outdated', stale);
-    byId('stale-banner').hidden = !stale;
+    const stale = calcMark.set(s && s.cfg ? inputsKey(s.cfg) : null);
     byId('export-config').disabled = !(s || formCfg);
     meanVehicle.note(stale ? 'It follows the inputs as you type (it is instant): these are the edited inputs, not those of the Monte-Carlo results above.' : '');
   }
