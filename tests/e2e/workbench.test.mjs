@@ -242,6 +242,72 @@ test('never stale: inputs locked during a run, results dimmed after an edit, the
   await page.close();
 });
 
+/**
+ * The mark of a view's results (stale.js): whether its note shows, whether they are dimmed,
+ * the note's text, and whether the note is inside a live region (read out, not only seen).
+ */
+const markOf = (page, note, results) => page.evaluate(([n, r]) => {
+  const el = document.getElementById(n);
+  return {
+    note: !el.hidden && el.offsetParent !== null,
+    dimmed: document.getElementById(r).classList.contains('outdated'),
+    text: el.textContent.replace(/\s+/g, ' ').trim(),
+    live: Boolean(el.closest('[role="status"]')),
+  };
+}, [note, results]);
+
+/** Type `value` into the Calculator's field `selector` and come back to the view of tab `tab`. */
+async function edit(page, selector, value, tab) {
+  await page.click('#tab-calc');
+  await page.fill(selector, value);
+  await page.click(tab);
+}
+
+test('the paper study keeps the settings of its tables and marks them while the inputs differ', async () => {
+  const { page, errors } = await openPage(browser.context, server.url);
+  await page.fill('#samples', '60');
+  await page.click('#tab-study');
+  await page.click('#study-run');
+  await page.waitForFunction(() => /^Done/.test(document.querySelector('#study-progress-text').textContent), null, { timeout: 60000 });
+  const settings = await page.textContent('#study-settings');
+  assert.match(settings, /^N = 60, seed 1, modal, band 3\.1416–502\.65 rad\/s$/);
+  let m = await markOf(page, 'study-stale', 'study-results');
+  assert.equal(m.note, false);
+  assert.equal(m.dimmed, false);
+  // The band's lower edge at 0.1 Hz: the tables stay, dimmed under the note; the line is still theirs.
+  await edit(page, '#band-lo', '0.1', '#tab-study');
+  m = await markOf(page, 'study-stale', 'study-results');
+  assert.equal(m.note, true);
+  assert.equal(m.dimmed, true);
+  assert.equal(m.live, true);
+  assert.match(m.text, /^Inputs changed since this study: run it again for the current inputs\./);
+  assert.equal(await page.textContent('#study-settings'), settings, 'the settings line describes the tables, not the edited inputs');
+  assert.equal(await page.locator('#table2-table tbody tr').count(), 12, 'nothing is lost');
+  // Inputs that are not valid are not these either.
+  await edit(page, '#samples', 'x', '#tab-study');
+  assert.equal((await markOf(page, 'study-stale', 'study-results')).note, true);
+  await edit(page, '#samples', '60', '#tab-study');
+  // Back to the study's band: the mark goes.
+  await edit(page, '#band-lo', '0.5', '#tab-study');
+  m = await markOf(page, 'study-stale', 'study-results');
+  assert.equal(m.note, false);
+  assert.equal(m.dimmed, false);
+  // A parameter's mean is not an input of the study (Table 1's means): no mark.
+  await edit(page, '#p-ks1-mean', '70000', '#tab-study');
+  assert.equal((await markOf(page, 'study-stale', 'study-results')).note, false);
+  // Run again with the new band: the line is the new study's and nothing is marked.
+  await edit(page, '#band-lo', '0.1', '#tab-study');
+  assert.equal((await markOf(page, 'study-stale', 'study-results')).note, true);
+  await page.click('#study-run');
+  await page.waitForFunction(() => /^Done/.test(document.querySelector('#study-progress-text').textContent), null, { timeout: 60000 });
+  m = await markOf(page, 'study-stale', 'study-results');
+  assert.equal(m.note, false);
+  assert.equal(m.dimmed, false);
+  assert.match(await page.textContent('#study-settings'), /band 0\.62832–502\.65 rad\/s$/);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
 test('errors in the form\'s words, summarised beside Run; a refused Run moves the focus; Ctrl+Enter and the skip link', async () => {
   const { page, errors } = await openPage(browser.context, server.url);
   await page.setViewportSize({ width: 1280, height: 720 });

@@ -6,6 +6,7 @@ import { h, byId, replace, symbol } from './dom.js';
 import { sig, paperStyle, signed, int, duration, settingsText } from './format.js';
 import { createRunControls } from './run-controls.js';
 import { accumulateStudy } from './study-scheduler.js';
+import { createStaleMark, inputsKey } from './stale.js';
 
 /** CSS class of a deviation: |Δ| ≤ 2 ok, ≤ 3 warn, > 3 bad; null: no Δ. */
 export function deviationClass(d) {
@@ -59,6 +60,11 @@ export function notesLink(anchor, text) {
   return h('a', { href: `${NOTES_PAGE}#${anchor}`, target: '_blank', rel: 'noopener' }, text);
 }
 
+/** What a study depends on of a config (its settings line says it): the band, method, N and seed; null for none. */
+export function studyKey(cfg) {
+  return cfg ? inputsKey([cfg.band_rad_s, cfg.method, cfg.samples, cfg.seed]) : null;
+}
+
 /**
  * @param o.bindings    wasm bindings
  * @param o.pool        the worker pool (the rows run on it as one job, study-scheduler.js)
@@ -81,6 +87,14 @@ export function createStudyView({ bindings, pool, baseConfig, workers }) {
   const t3 = byId('table3');
   let tables = null;
   let lastComparisons = null; // of the last complete study, for the report
+  // The tables are of the settings of the study that filled them (its line), marked when the inputs differ.
+  const mark = createStaleMark({ root: byId('study-results'), banner: byId('study-stale'), current: () => studyKey(baseConfig()) });
+
+  /** The settings line: the study's shown, else what Run would compute (`cfg`, the current inputs). */
+  function showSettings(cfg) {
+    if (cfg && !mark.showing) byId('study-settings').textContent = settingsText(cfg);
+    mark.check();
+  }
 
   function rowTitle(varied) {
     if (varied === 'none') {
@@ -180,6 +194,7 @@ export function createStudyView({ bindings, pool, baseConfig, workers }) {
     const rows = bindings.paperStudyRows(base);
     clear();
     byId('study-settings').textContent = settingsText(base);
+    mark.set(studyKey(base));
     const perRow = base.samples;
     const total = rows.length * perRow;
     const results = [];
@@ -215,7 +230,14 @@ export function createStudyView({ bindings, pool, baseConfig, workers }) {
       controls.finish(`Done: ${rows.length} rows × ${int(perRow)} samples in ${duration(controls.seconds())}.`);
       lastComparisons = results.map((r) => r.comparison);
       return results;
-    }, { cancelled: () => `Cancelled after ${results.length} of ${rows.length} rows.` });
+    }, { cancelled: () => `Cancelled after ${results.length} of ${rows.length} rows.` }).catch((e) => {
+      // The rows done stay (of `base`); with none, the view is back to what Run would compute.
+      if (!results.length) {
+        mark.set(null);
+        showSettings(baseConfig());
+      }
+      throw e;
+    });
   }
 
   controls.onRun(baseConfig, 'Fix the inputs in the Calculator view first (they set band, method, N and seed).', run);
@@ -225,6 +247,7 @@ export function createStudyView({ bindings, pool, baseConfig, workers }) {
     get running() { return controls.busy; },
     /** studyRow().comparison of each row of the last complete study, or null. */
     get comparisons() { return lastComparisons; },
-    showSettings(cfg) { if (cfg && !controls.busy) byId('study-settings').textContent = settingsText(cfg); },
+    /** The Calculator's inputs changed (`cfg`, null while not valid). */
+    showSettings,
   };
 }
