@@ -308,6 +308,57 @@ test('the paper study keeps the settings of its tables and marks them while the 
   await page.close();
 });
 
+test('the Sobol indices and the interval bounds keep their settings and are marked while the inputs differ', async () => {
+  const { page, errors } = await openPage(browser.context, server.url);
+  await page.fill('#samples', '100'); // the Sobol N: 1400 model runs
+  await page.click('#tab-sens');
+  await page.click('#sobol-run');
+  await page.waitForFunction(() => /^Done/.test(document.querySelector('#sobol-progress-text').textContent), null, { timeout: 60000 });
+  const settings = await page.textContent('#sens-settings');
+  assert.match(settings, /^N = 100, seed 1, /);
+  assert.equal((await markOf(page, 'sobol-stale', 'sobol-results')).note, false);
+  // ks1's mean changed: the heat-map and the bars stay, dimmed under the note.
+  const ks1 = await page.inputValue('#p-ks1-mean');
+  await edit(page, '#p-ks1-mean', '80000', '#tab-sens');
+  let m = await markOf(page, 'sobol-stale', 'sobol-results');
+  assert.equal(m.note, true);
+  assert.equal(m.dimmed, true);
+  assert.equal(m.live, true);
+  assert.match(m.text, /^Inputs changed since these indices: run Sobol again for the current inputs\./);
+  assert.equal(await page.locator('#sobol-heatmap-table').count(), 1, 'nothing is lost');
+  assert.match(await page.textContent('#sobol-progress-text'), /^Done/);
+  await edit(page, '#p-ks1-mean', ks1, '#tab-sens');
+  assert.equal((await markOf(page, 'sobol-stale', 'sobol-results')).note, false);
+  assert.equal((await markOf(page, 'sobol-stale', 'sobol-results')).dimmed, false);
+  // Another N: the line keeps the indices' N until they are run again.
+  await edit(page, '#samples', '120', '#tab-sens');
+  assert.equal((await markOf(page, 'sobol-stale', 'sobol-results')).note, true);
+  assert.equal(await page.textContent('#sens-settings'), settings);
+  assert.match(await page.textContent('#sobol-cost'), /N = 120 \(the Calculator's N\)/, 'the cost is of the next run');
+  await page.click('#sobol-run');
+  await page.waitForFunction(() => /^Done/.test(document.querySelector('#sobol-progress-text').textContent), null, { timeout: 60000 });
+  assert.equal((await markOf(page, 'sobol-stale', 'sobol-results')).note, false);
+  assert.match(await page.textContent('#sens-settings'), /^N = 120, seed 1, /);
+  // The bounds: marked for another k or other inputs, not after they are computed again.
+  await page.click('#interval-run');
+  await page.waitForSelector('#interval-bounds-table');
+  assert.equal((await markOf(page, 'interval-stale', 'interval-table')).note, false);
+  await page.fill('#interval-k', '2');
+  m = await markOf(page, 'interval-stale', 'interval-table');
+  assert.equal(m.note, true);
+  assert.equal(m.dimmed, true);
+  assert.match(m.text, /^Inputs changed since these bounds: compute them again for the current inputs\./);
+  await page.fill('#interval-k', '1');
+  assert.equal((await markOf(page, 'interval-stale', 'interval-table')).note, false);
+  await edit(page, '#p-ks1-mean', '80000', '#tab-sens');
+  assert.equal((await markOf(page, 'interval-stale', 'interval-table')).note, true);
+  await page.click('#interval-run');
+  await page.waitForFunction(() => !document.querySelector('#interval-table').classList.contains('outdated'), null, { timeout: 30000 });
+  assert.equal((await markOf(page, 'interval-stale', 'interval-table')).note, false);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
 test('errors in the form\'s words, summarised beside Run; a refused Run moves the focus; Ctrl+Enter and the skip link', async () => {
   const { page, errors } = await openPage(browser.context, server.url);
   await page.setViewportSize({ width: 1280, height: 720 });

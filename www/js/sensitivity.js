@@ -17,6 +17,7 @@ import { shortLabel as outputName } from './results.js';
 import { createRunControls, USER_CANCEL } from './run-controls.js';
 import { workersText } from './workers.js';
 import { numberOf } from './state.js';
+import { createStaleMark, inputsKey } from './stale.js';
 
 /** ColorBrewer "Blues" (sequential, colour-blind safe, prints in grey). */
 const BLUES = ['#f7fbff', '#deebf7', '#c6dbef', '#9ecae1', '#6baed6', '#4292c6', '#2171b5', '#08519c', '#08306b'];
@@ -92,10 +93,22 @@ export function createSensitivityView({ bindings, pool, baseConfig, workers, onB
   let intervalBusy = false;
   let lastBounds = null; // {cfg, k, result} of the last interval bounds
   let lastSobol = null; // {cfg, result} of the last Sobol run, for the Calculator's report
+  // The indices and the bounds shown are of the inputs they were computed with (the settings line, the
+  // interval's line and caption), marked while the current inputs (and k) differ.
+  const sobolMark = createStaleMark({ root: byId('sobol-results'), banner: byId('sobol-stale'), current: () => inputsKey(baseConfig()) });
+  const intervalKey = (cfg, k) => (cfg && k !== undefined ? inputsKey([cfg, k]) : null);
+  const intervalMark = createStaleMark({ root: intervalTable, banner: byId('interval-stale'), current: () => intervalKey(baseConfig(), numberOf(kInput.value)) });
 
+  /**
+   * The Calculator's inputs changed (`cfg`, null while not valid): the settings line follows them
+   * while no indices are shown (else it stays theirs), the cost line while no run goes on.
+   */
   function showSettings(cfg) {
-    if (!cfg || controls.busy) return;
-    byId('sens-settings').textContent = settingsText(cfg);
+    sobolMark.check();
+    intervalMark.check();
+    if (!cfg) return;
+    if (!sobolMark.showing) byId('sens-settings').textContent = settingsText(cfg);
+    if (controls.busy) return;
     let runs;
     try {
       const r = new bindings.SobolRunner(cfg);
@@ -245,9 +258,13 @@ export function createSensitivityView({ bindings, pool, baseConfig, workers, onB
       h('div', { class: 'plot-grid sobol-grid' }, cards));
   }
 
+  /** No indices shown, `note` in their place: the settings line is the current inputs' again. */
   function clearSobol(note) {
     replace(heat, h('p', { class: 'help' }, note));
     replace(bars);
+    sobolMark.set(null);
+    const cfg = baseConfig();
+    if (cfg) byId('sens-settings').textContent = settingsText(cfg);
   }
   clearSobol('Run Sobol to fill the heat-map and the charts.');
 
@@ -268,8 +285,9 @@ export function createSensitivityView({ bindings, pool, baseConfig, workers, onB
     const collector = new bindings.SobolCollector(cfg);
     const perRow = evaluations / cfg.samples;
     let rows = 0;
-    byId('sens-settings').textContent = settingsText(cfg);
     clearSobol('Running…');
+    byId('sens-settings').textContent = settingsText(cfg);
+    sobolMark.set(inputsKey(cfg));
     return controls.run(evaluations, async () => {
       controls.say(`Starting ${int(evaluations)} model runs on ${workersText(size)}…`);
       const requestPaint = controls.painter(() => {
@@ -300,7 +318,7 @@ export function createSensitivityView({ bindings, pool, baseConfig, workers, onB
       }
     }, {
       cancelled: (e) => `Cancelled (${e.message}) after ${int(rows * perRow)} of ${int(evaluations)} model runs.`,
-    });
+    }).finally(() => showSettings(baseConfig())); // the cost line of the inputs now (they may have changed meanwhile)
   }
 
   controls.onRun(baseConfig, 'Fix the inputs in the Calculator view first (they set the parameters, road, band, method, N and seed).', runSobol);
@@ -365,6 +383,7 @@ export function createSensitivityView({ bindings, pool, baseConfig, workers, onB
     try {
       const res = await pool.call('intervalBounds', cfg, k);
       renderInterval(res, cfg, k);
+      intervalMark.set(intervalKey(cfg, k));
       lastBounds = { cfg, k, result: res };
       try { onBounds(lastBounds); } catch (_) { /* drawing the whiskers must not fail the bounds */ }
       return res;
@@ -402,6 +421,7 @@ export function createSensitivityView({ bindings, pool, baseConfig, workers, onB
     });
   }
   intervalBtn.addEventListener('click', intervalFromForm);
+  kInput.addEventListener('input', () => intervalMark.check());
   kInput.addEventListener('keydown', (ev) => {
     if (ev.key === 'Enter') {
       ev.preventDefault();
