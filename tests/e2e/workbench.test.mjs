@@ -359,6 +359,49 @@ test('the Sobol indices and the interval bounds keep their settings and are mark
   await page.close();
 });
 
+test('the speed sweep keeps the settings of its curves and marks them while the inputs or its speeds differ', async () => {
+  const { page, errors } = await openPage(browser.context, server.url);
+  await page.fill('#samples', '100');
+  await page.click('#tab-sweep');
+  await page.fill('#sweep-n', '3');
+  await page.click('#sweep-run');
+  await page.waitForFunction(() => /^Done: 3 speeds/.test(document.querySelector('#sweep-progress-text').textContent), null, { timeout: 60000 });
+  const settings = await page.textContent('#sweep-settings');
+  assert.match(settings, /^N = 100, seed 1, /);
+  assert.equal((await markOf(page, 'sweep-stale', 'sweep-results')).note, false);
+  // cs1's mean changed: the curves stay, dimmed under the note.
+  const cs1 = await page.inputValue('#p-cs1-mean');
+  await edit(page, '#p-cs1-mean', '1500', '#tab-sweep');
+  let m = await markOf(page, 'sweep-stale', 'sweep-results');
+  assert.equal(m.note, true);
+  assert.equal(m.dimmed, true);
+  assert.equal(m.live, true);
+  assert.match(m.text, /^Inputs changed since this sweep: run it again for the current inputs\./);
+  assert.equal(await page.locator('#sweep-table-el tbody tr').count(), 3, 'nothing is lost');
+  await edit(page, '#p-cs1-mean', cs1, '#tab-sweep');
+  assert.equal((await markOf(page, 'sweep-stale', 'sweep-results')).note, false);
+  // The Calculator's speed is not an input of a sweep (each run has its own).
+  await edit(page, '#road-speed', '20', '#tab-sweep');
+  assert.equal((await markOf(page, 'sweep-stale', 'sweep-results')).note, false);
+  // Its own speeds are.
+  await page.fill('#sweep-n', '4');
+  assert.equal((await markOf(page, 'sweep-stale', 'sweep-results')).note, true);
+  await page.fill('#sweep-n', '3');
+  assert.equal((await markOf(page, 'sweep-stale', 'sweep-results')).note, false);
+  // Another N: the line keeps the sweep's until it is run again.
+  await edit(page, '#samples', '120', '#tab-sweep');
+  assert.equal((await markOf(page, 'sweep-stale', 'sweep-results')).note, true);
+  assert.equal(await page.textContent('#sweep-settings'), settings);
+  await page.click('#sweep-run');
+  await page.waitForFunction(() => /^Done: 3 speeds/.test(document.querySelector('#sweep-progress-text').textContent), null, { timeout: 60000 });
+  m = await markOf(page, 'sweep-stale', 'sweep-results');
+  assert.equal(m.note, false);
+  assert.equal(m.dimmed, false);
+  assert.match(await page.textContent('#sweep-settings'), /^N = 120, seed 1, /);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
 test('errors in the form\'s words, summarised beside Run; a refused Run moves the focus; Ctrl+Enter and the skip link', async () => {
   const { page, errors } = await openPage(browser.context, server.url);
   await page.setViewportSize({ width: 1280, height: 720 });

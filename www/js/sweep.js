@@ -13,6 +13,7 @@ import { accumulateSweep } from './sweep-scheduler.js';
 import { createSweepPlots } from './plots.js';
 import { groupedOutputs, shortLabel, statsOf } from './results.js';
 import { parseNumber } from './state.js';
+import { createStaleMark, inputsKey } from './stale.js';
 
 /** The outputs plotted until the user chooses others. */
 export const DEFAULT_SWEEP_OUTPUTS = ['seat_accel_wk_rms', 'ride_av'];
@@ -27,6 +28,16 @@ function roadWords(cfg) {
   const road = cfg.road.class ? `ISO 8608 class ${cfg.road.class}` : `A_b = ${cfg.road.a_b} m`;
   const rear = cfg.road.rear_input === 'delayed' ? 'rear wheel on the front\'s track' : 'independent wheel inputs';
   return `${road}, ${rear}, seat at x = ${cfg.seat ? cfg.seat.x : 0} m`;
+}
+
+/**
+ * What a sweep depends on: the config but its speed (each run has its own) and the speeds; null
+ * without a config (speeds null: not valid).
+ */
+export function sweepKey(cfg, speeds) {
+  if (!cfg) return null;
+  const { speed: _speed, ...road } = cfg.road;
+  return inputsKey([{ ...cfg, road }, speeds]);
 }
 
 /**
@@ -56,8 +67,10 @@ export function createSweepView({ bindings, pool, baseConfig, workers, notice = 
   /** What is drawn: {cfg, speeds, summaries (so far, in speed order)}; the document once complete. */
   let shown = null;
   let lastDocument = null;
+  // The curves are of the inputs and speeds of the sweep that drew them (its settings line), marked when those differ.
+  const mark = createStaleMark({ root: byId('sweep-results'), banner: byId('sweep-stale'), current: () => sweepKey(baseConfig(), parseSpeeds().speeds) });
 
-  /** The settings line: what Run sweeps (the Calculator's inputs). */
+  /** The settings line: the inputs of the sweep shown, else what Run sweeps (the Calculator's inputs). */
   function showSettingsOf(cfg) {
     replace(byId('sweep-settings'), rich(`${settingsText(cfg)}; ${roadWords(cfg)}`));
   }
@@ -84,10 +97,24 @@ export function createSweepView({ bindings, pool, baseConfig, workers, notice = 
         h('span', {}, rich(shortLabel(o))), h('code', { class: 'out-key' }, o.key))))));
   }
 
+  /**
+   * The Calculator's inputs changed (`cfg`, null while not valid): the settings line and the output
+   * choices follow them while no sweep is shown (else they stay the sweep's), the cost while none runs.
+   */
+  function showSettings(cfg) {
+    mark.check();
+    if (!cfg || controls.busy) return;
+    if (!mark.showing) {
+      buildChoices(cfg.method);
+      showSettingsOf(cfg);
+    }
+    showCost(cfg);
+  }
+
   // ---- the speeds -------------------------------------------------------------------------
 
-  /** The speeds the inputs ask for (the core's sweepSpeeds), or {error} shown at the inputs. */
-  function readSpeeds() {
+  /** The speeds the inputs ask for (the core's sweepSpeeds): {speeds, lo, hi, n}, or {error, bad} (per input). */
+  function parseSpeeds() {
     const [lo, hi, n] = inputs.map((el) => parseNumber(el.value));
     let error = null;
     let speeds = null;
@@ -107,17 +134,28 @@ export function createSweepView({ bindings, pool, baseConfig, workers, notice = 
         bad.fill(true);
       }
     }
-    inputs.forEach((el, i) => (bad[i] && error ? el.setAttribute('aria-invalid', 'true') : el.removeAttribute('aria-invalid')));
-    errEl.hidden = !error;
-    errEl.textContent = error || '';
-    return error ? { error } : { speeds, lo: lo.value, hi: hi.value, n: n.value };
+    return error ? { error, bad } : { speeds, lo: lo.value, hi: hi.value, n: n.value };
+  }
+
+  /** parseSpeeds, its error shown at the inputs. */
+  function readSpeeds() {
+    const r = parseSpeeds();
+    inputs.forEach((el, i) => (r.error && r.bad[i] ? el.setAttribute('aria-invalid', 'true') : el.removeAttribute('aria-invalid')));
+    errEl.hidden = !r.error;
+    errEl.textContent = r.error || '';
+    return r;
   }
 
   function showCost(cfg) {
     const r = readSpeeds();
     byId('sweep-cost').textContent = r.error || !cfg ? '' : `${r.speeds.length} runs of ${int(cfg.samples)} samples: ${int(r.speeds.length * cfg.samples)} samples in all.`;
   }
-  for (const el of inputs) el.addEventListener('input', () => showCost(baseConfig()));
+  for (const el of inputs) {
+    el.addEventListener('input', () => {
+      showCost(baseConfig());
+      mark.check();
+    });
+  }
 
   // ---- drawing ----------------------------------------------------------------------------
 
@@ -189,6 +227,7 @@ export function createSweepView({ bindings, pool, baseConfig, workers, notice = 
     jsonBtn.disabled = true;
     reportBtn.disabled = true;
     showSettingsOf(cfg);
+    mark.set(sweepKey(cfg, speeds));
     byId('sweep-note').textContent = '';
     draw();
     const total = speeds.length * cfg.samples;
@@ -219,6 +258,13 @@ export function createSweepView({ bindings, pool, baseConfig, workers, notice = 
           + 'Weighted values and a_v are integrated over the run\'s band; behind ride_av, the reaction bands of ISO 2631-1 Annex C (they overlap as published).'));
         return doc;
       }, { cancelled: (e) => `Cancelled (${e.message === USER_CANCEL ? 'by you' : e.message}) after ${shown.summaries.length} of ${speeds.length} speeds; the speeds done are drawn.` });
+    } catch (e) {
+      // The speeds done stay drawn (of `cfg`); with none, the view is back to what Run would sweep.
+      if (!shown.summaries.length) {
+        mark.set(null);
+        showSettings(baseConfig());
+      }
+      throw e;
     } finally {
       for (const el of document.querySelectorAll('.sweep-lockable input')) el.disabled = false;
       draw();
@@ -263,12 +309,6 @@ export function createSweepView({ bindings, pool, baseConfig, workers, notice = 
     get running() { return controls.busy; },
     /** The sweep JSON of the last complete sweep, or null. */
     get document() { return lastDocument; },
-    /** The Calculator's inputs changed: the settings line and the output choices follow them while no sweep runs. */
-    showSettings(cfg) {
-      if (!cfg || controls.busy) return;
-      if (!shown || !shown.summaries.length) buildChoices(cfg.method);
-      showSettingsOf(cfg);
-      showCost(cfg);
-    },
+    showSettings,
   };
 }
