@@ -402,6 +402,46 @@ test('the speed sweep keeps the settings of its curves and marks them while the 
   await page.close();
 });
 
+test('the ride keeps the settings it was simulated with and is marked while the inputs differ', async () => {
+  const { page, errors } = await openPage(browser.context, server.url);
+  await page.fill('#samples', '100');
+  await page.click('#tab-ride');
+  await page.fill('#ride-duration', '8');
+  await page.click('#ride-run');
+  await page.waitForSelector('#ride-rms-table');
+  assert.match(await page.textContent('#ride-settings'), / at 50 m\/s/);
+  assert.match(await page.textContent('#ride-caption'), /the road moves past at 50\.00 m\/s/);
+  assert.equal((await markOf(page, 'ride-stale', 'ride-results')).note, false);
+  // Speed v at 20: the ride stays, dimmed under the note, and its line still says 50 m/s.
+  await edit(page, '#road-speed', '20', '#tab-ride');
+  let m = await markOf(page, 'ride-stale', 'ride-results');
+  assert.equal(m.note, true);
+  assert.equal(m.dimmed, true);
+  assert.equal(m.live, true);
+  assert.match(m.text, /^Inputs changed since this ride: simulate it again for the current inputs\./);
+  assert.match(await page.textContent('#ride-settings'), / at 50 m\/s/);
+  assert.match(await page.textContent('#ride-caption'), /at 50\.00 m\/s/);
+  await edit(page, '#road-speed', '50', '#tab-ride');
+  m = await markOf(page, 'ride-stale', 'ride-results');
+  assert.equal(m.note, false);
+  assert.equal(m.dimmed, false);
+  // The ride's own duration is one of its inputs.
+  await page.fill('#ride-duration', '9');
+  assert.equal((await markOf(page, 'ride-stale', 'ride-results')).note, true);
+  await page.fill('#ride-duration', '8');
+  assert.equal((await markOf(page, 'ride-stale', 'ride-results')).note, false);
+  // Simulated again at 20 m/s: the line and the caption are the new ride's, nothing is marked.
+  await edit(page, '#road-speed', '20', '#tab-ride');
+  await page.click('#ride-run');
+  await page.waitForFunction(() => /at 20\.00 m\/s/.test(document.querySelector('#ride-caption').textContent));
+  m = await markOf(page, 'ride-stale', 'ride-results');
+  assert.equal(m.note, false);
+  assert.equal(m.dimmed, false);
+  assert.match(await page.textContent('#ride-settings'), / at 20 m\/s/);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
 test('errors in the form\'s words, summarised beside Run; a refused Run moves the focus; Ctrl+Enter and the skip link', async () => {
   const { page, errors } = await openPage(browser.context, server.url);
   await page.setViewportSize({ width: 1280, height: 720 });

@@ -8,6 +8,7 @@ import { h, byId, replace, download, rich } from './dom.js';
 import { sig, settingsText, message as messageOf } from './format.js';
 import { OKABE_ITO, uPlot, lineWidthFactor } from './plots.js';
 import { numberOf } from './state.js';
+import { createStaleMark, inputsKey } from './stale.js';
 
 /** The time step asked of the core, s (it uses duration/N, N a power of two, at or below it). */
 const DT_S = 1e-3;
@@ -30,6 +31,16 @@ function roadWords(cfg) {
   const road = cfg.road.class ? `ISO 8608 class ${cfg.road.class}` : `A_b = ${cfg.road.a_b} m`;
   const rear = cfg.road.rear_input === 'delayed' ? 'rear wheel on the front\'s track' : 'independent wheel inputs';
   return `${road} at ${cfg.road.speed} m/s, ${rear}`;
+}
+
+/**
+ * What a ride depends on (or its settings line states): the config but the Calculator's run settings
+ * `target` and `limits`, the duration (s; undefined: not a number) and the vehicle; null without a config.
+ */
+export function rideKey(cfg, duration, vehicle) {
+  if (!cfg) return null;
+  const { target: _t, limits: _l, ...rest } = cfg;
+  return inputsKey([rest, duration === undefined ? null : duration, vehicle]);
 }
 
 /** A time chart of `series` ([[label, colour, values]]) against `t` (s). */
@@ -68,9 +79,19 @@ export function createRideView({ bindings, baseConfig }) {
   let lastFrame = null;
   let frames = []; // intervals between animation frames while playing, ms
   let computeMs = null; // the last simulateRide call's wall time
+  const durationNow = () => numberOf(byId('ride-duration').value);
+  const vehicleNow = () => byId('ride-vehicle').value.trim() || 'mean';
+  // The ride shown is of the inputs it was simulated with (its settings line), marked when they differ.
+  const mark = createStaleMark({ root: byId('ride-results'), banner: byId('ride-stale'), current: () => rideKey(baseConfig(), durationNow(), vehicleNow()) });
 
-  function showSettings(cfg) {
+  function writeSettings(cfg) {
     replace(byId('ride-settings'), rich(cfg ? `${settingsText(cfg)}; ${roadWords(cfg)}` : 'the inputs are not valid yet'));
+  }
+
+  /** The Calculator's inputs changed (`cfg`, null while not valid): the settings line follows them while no ride is shown. */
+  function showSettings(cfg) {
+    if (!mark.showing) writeSettings(cfg);
+    mark.check();
   }
 
   function fail(text) {
@@ -81,8 +102,8 @@ export function createRideView({ bindings, baseConfig }) {
   /** Run the ride of `cfg`; resolves to the document `halfcar simulate --json` prints. */
   function run(cfg, { duration, vehicle } = {}) {
     errEl.hidden = true;
-    const d = duration ?? numberOf(byId('ride-duration').value);
-    const v = String(vehicle ?? (byId('ride-vehicle').value.trim() || 'mean'));
+    const d = duration ?? durationNow();
+    const v = String(vehicle ?? vehicleNow());
     if (!cfg) {
       fail('The Calculator\'s inputs are not valid: mend them there first.');
       return Promise.reject(new Error('invalid inputs'));
@@ -104,6 +125,8 @@ export function createRideView({ bindings, baseConfig }) {
       return Promise.reject(e);
     }
     ride = { r, cfg };
+    writeSettings(cfg);
+    mark.set(rideKey(cfg, d, v));
     clock = 0;
     showTable(r);
     showCharts(r);
@@ -276,6 +299,7 @@ export function createRideView({ bindings, baseConfig }) {
     draw();
   });
   byId('ride-exag').addEventListener('change', draw);
+  for (const id of ['ride-duration', 'ride-vehicle']) byId(id).addEventListener('input', () => mark.check());
   csvBtn.addEventListener('click', () => {
     if (!ride) return;
     const { r } = ride;
