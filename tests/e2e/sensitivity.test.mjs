@@ -158,6 +158,16 @@ test('Cancel stops a Sobol run', async () => {
   await page.click('#sobol-cancel');
   await page.waitForFunction(() => /^Cancelled/.test(document.querySelector('#sobol-progress-text').textContent), null, { timeout: 10000 });
   assert.match(await page.textContent('#sobol-progress-text'), /cancelled by the user/);
+  // The bar stops where the line says (the batches merged after its last paint counted too).
+  const stopped = await page.evaluate(() => {
+    const bar = document.querySelector('#sobol-progress');
+    const m = /after ([\d\u202f]+) of ([\d\u202f]+) model runs/.exec(document.querySelector('#sobol-progress-text').textContent);
+    return { value: bar.value, max: bar.max, done: m && Number(m[1].replace(/\u202f/g, '')), total: m && Number(m[2].replace(/\u202f/g, '')) };
+  });
+  assert.equal(stopped.total, 1400000);
+  assert.equal(stopped.max, stopped.total);
+  assert.ok(stopped.done > 0 && stopped.done < stopped.total, `cancelled after ${stopped.done}`);
+  assert.equal(stopped.value, stopped.done, 'the bar shows the count of the line');
   assert.equal(await page.locator('#sobol-cancel').isDisabled(), true);
   assert.equal(await page.locator('#sobol-run').isDisabled(), false);
   assert.equal(await page.evaluate(() => window.halfcar._test.poolInfo().inflight >= 0), true);

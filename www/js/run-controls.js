@@ -82,10 +82,12 @@ export function createRunControls({ runBtn = null, cancelBtn, progress, text, on
     /**
      * The view's job: busy (Run disabled, Cancel enabled), the bar at 0 of
      * `max` and the clock started, until `body()` settles. Resolves to its
-     * result; when it rejects, the line says so (`cancelled(e)` for a cancel)
+     * result; when it rejects, the line says so (`cancelled(e)` for a cancel),
+     * the bar is put at `reached()` if given (the count the line states: the
+     * painter paints only while busy, so the bar can be a few batches behind),
      * and the promise rejects with the error (an Error).
      */
-    async run(max, body, { cancelled = (e) => `Cancelled (${e.message}).` } = {}) {
+    async run(max, body, { cancelled = (e) => `Cancelled (${e.message}).`, reached = null } = {}) {
       setBusy(true);
       t0 = performance.now();
       phaseT0 = t0;
@@ -94,6 +96,7 @@ export function createRunControls({ runBtn = null, cancelBtn, progress, text, on
       try {
         return await body();
       } catch (e) {
+        if (reached) progress.value = reached();
         ended(e, cancelled);
         throw e instanceof Error ? e : new Error(String(e));
       } finally {

@@ -318,6 +318,8 @@ export function createSensitivityView({ bindings, pool, baseConfig, workers, onB
       }
     }, {
       cancelled: (e) => `Cancelled (${e.message}) after ${int(rows * perRow)} of ${int(evaluations)} model runs.`,
+      // The bar at the count the line gives (the batches merged since its last paint included).
+      reached: () => rows * perRow,
     }).finally(() => showSettings(baseConfig())); // the cost line of the inputs now (they may have changed meanwhile)
   }
 
