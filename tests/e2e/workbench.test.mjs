@@ -242,6 +242,206 @@ test('never stale: inputs locked during a run, results dimmed after an edit, the
   await page.close();
 });
 
+/**
+ * The mark of a view's results (stale.js): whether its note shows, whether they are dimmed,
+ * the note's text, and whether the note is inside a live region (read out, not only seen).
+ */
+const markOf = (page, note, results) => page.evaluate(([n, r]) => {
+  const el = document.getElementById(n);
+  return {
+    note: !el.hidden && el.offsetParent !== null,
+    dimmed: document.getElementById(r).classList.contains('outdated'),
+    text: el.textContent.replace(/\s+/g, ' ').trim(),
+    live: Boolean(el.closest('[role="status"]')),
+  };
+}, [note, results]);
+
+/** Type `value` into the Calculator's field `selector` and come back to the view of tab `tab`. */
+async function edit(page, selector, value, tab) {
+  await page.click('#tab-calc');
+  await page.fill(selector, value);
+  await page.click(tab);
+}
+
+test('the paper study keeps the settings of its tables and marks them while the inputs differ', async () => {
+  const { page, errors } = await openPage(browser.context, server.url);
+  await page.fill('#samples', '60');
+  await page.click('#tab-study');
+  await page.click('#study-run');
+  await page.waitForFunction(() => /^Done/.test(document.querySelector('#study-progress-text').textContent), null, { timeout: 60000 });
+  const settings = await page.textContent('#study-settings');
+  assert.match(settings, /^N = 60, seed 1, modal, band 3\.1416–502\.65 rad\/s$/);
+  let m = await markOf(page, 'study-stale', 'study-results');
+  assert.equal(m.note, false);
+  assert.equal(m.dimmed, false);
+  // The band's lower edge at 0.1 Hz: the tables stay, dimmed under the note; the line is still theirs.
+  await edit(page, '#band-lo', '0.1', '#tab-study');
+  m = await markOf(page, 'study-stale', 'study-results');
+  assert.equal(m.note, true);
+  assert.equal(m.dimmed, true);
+  assert.equal(m.live, true);
+  assert.match(m.text, /^Inputs changed since this study: run it again for the current inputs\./);
+  assert.equal(await page.textContent('#study-settings'), settings, 'the settings line describes the tables, not the edited inputs');
+  assert.equal(await page.locator('#table2-table tbody tr').count(), 12, 'nothing is lost');
+  // Inputs that are not valid are not these either.
+  await edit(page, '#samples', 'x', '#tab-study');
+  assert.equal((await markOf(page, 'study-stale', 'study-results')).note, true);
+  await edit(page, '#samples', '60', '#tab-study');
+  // Back to the study's band: the mark goes.
+  await edit(page, '#band-lo', '0.5', '#tab-study');
+  m = await markOf(page, 'study-stale', 'study-results');
+  assert.equal(m.note, false);
+  assert.equal(m.dimmed, false);
+  // A parameter's mean is not an input of the study (Table 1's means): no mark.
+  await edit(page, '#p-ks1-mean', '70000', '#tab-study');
+  assert.equal((await markOf(page, 'study-stale', 'study-results')).note, false);
+  // Run again with the new band: the line is the new study's and nothing is marked.
+  await edit(page, '#band-lo', '0.1', '#tab-study');
+  assert.equal((await markOf(page, 'study-stale', 'study-results')).note, true);
+  await page.click('#study-run');
+  await page.waitForFunction(() => /^Done/.test(document.querySelector('#study-progress-text').textContent), null, { timeout: 60000 });
+  m = await markOf(page, 'study-stale', 'study-results');
+  assert.equal(m.note, false);
+  assert.equal(m.dimmed, false);
+  assert.match(await page.textContent('#study-settings'), /band 0\.62832–502\.65 rad\/s$/);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test('the Sobol indices and the interval bounds keep their settings and are marked while the inputs differ', async () => {
+  const { page, errors } = await openPage(browser.context, server.url);
+  await page.fill('#samples', '100'); // the Sobol N: 1400 model runs
+  await page.click('#tab-sens');
+  await page.click('#sobol-run');
+  await page.waitForFunction(() => /^Done/.test(document.querySelector('#sobol-progress-text').textContent), null, { timeout: 60000 });
+  const settings = await page.textContent('#sens-settings');
+  assert.match(settings, /^N = 100, seed 1, /);
+  assert.equal((await markOf(page, 'sobol-stale', 'sobol-results')).note, false);
+  // ks1's mean changed: the heat-map and the bars stay, dimmed under the note.
+  const ks1 = await page.inputValue('#p-ks1-mean');
+  await edit(page, '#p-ks1-mean', '80000', '#tab-sens');
+  let m = await markOf(page, 'sobol-stale', 'sobol-results');
+  assert.equal(m.note, true);
+  assert.equal(m.dimmed, true);
+  assert.equal(m.live, true);
+  assert.match(m.text, /^Inputs changed since these indices: run Sobol again for the current inputs\./);
+  assert.equal(await page.locator('#sobol-heatmap-table').count(), 1, 'nothing is lost');
+  assert.match(await page.textContent('#sobol-progress-text'), /^Done/);
+  await edit(page, '#p-ks1-mean', ks1, '#tab-sens');
+  assert.equal((await markOf(page, 'sobol-stale', 'sobol-results')).note, false);
+  assert.equal((await markOf(page, 'sobol-stale', 'sobol-results')).dimmed, false);
+  // Another N: the line keeps the indices' N until they are run again.
+  await edit(page, '#samples', '120', '#tab-sens');
+  assert.equal((await markOf(page, 'sobol-stale', 'sobol-results')).note, true);
+  assert.equal(await page.textContent('#sens-settings'), settings);
+  assert.match(await page.textContent('#sobol-cost'), /N = 120 \(the Calculator's N\)/, 'the cost is of the next run');
+  await page.click('#sobol-run');
+  await page.waitForFunction(() => /^Done/.test(document.querySelector('#sobol-progress-text').textContent), null, { timeout: 60000 });
+  assert.equal((await markOf(page, 'sobol-stale', 'sobol-results')).note, false);
+  assert.match(await page.textContent('#sens-settings'), /^N = 120, seed 1, /);
+  // The bounds: marked for another k or other inputs, not after they are computed again.
+  await page.click('#interval-run');
+  await page.waitForSelector('#interval-bounds-table');
+  assert.equal((await markOf(page, 'interval-stale', 'interval-table')).note, false);
+  await page.fill('#interval-k', '2');
+  m = await markOf(page, 'interval-stale', 'interval-table');
+  assert.equal(m.note, true);
+  assert.equal(m.dimmed, true);
+  assert.match(m.text, /^Inputs changed since these bounds: compute them again for the current inputs\./);
+  await page.fill('#interval-k', '1');
+  assert.equal((await markOf(page, 'interval-stale', 'interval-table')).note, false);
+  await edit(page, '#p-ks1-mean', '80000', '#tab-sens');
+  assert.equal((await markOf(page, 'interval-stale', 'interval-table')).note, true);
+  await page.click('#interval-run');
+  await page.waitForFunction(() => !document.querySelector('#interval-table').classList.contains('outdated'), null, { timeout: 30000 });
+  assert.equal((await markOf(page, 'interval-stale', 'interval-table')).note, false);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test('the speed sweep keeps the settings of its curves and marks them while the inputs or its speeds differ', async () => {
+  const { page, errors } = await openPage(browser.context, server.url);
+  await page.fill('#samples', '100');
+  await page.click('#tab-sweep');
+  await page.fill('#sweep-n', '3');
+  await page.click('#sweep-run');
+  await page.waitForFunction(() => /^Done: 3 speeds/.test(document.querySelector('#sweep-progress-text').textContent), null, { timeout: 60000 });
+  const settings = await page.textContent('#sweep-settings');
+  assert.match(settings, /^N = 100, seed 1, /);
+  assert.equal((await markOf(page, 'sweep-stale', 'sweep-results')).note, false);
+  // cs1's mean changed: the curves stay, dimmed under the note.
+  const cs1 = await page.inputValue('#p-cs1-mean');
+  await edit(page, '#p-cs1-mean', '1500', '#tab-sweep');
+  let m = await markOf(page, 'sweep-stale', 'sweep-results');
+  assert.equal(m.note, true);
+  assert.equal(m.dimmed, true);
+  assert.equal(m.live, true);
+  assert.match(m.text, /^Inputs changed since this sweep: run it again for the current inputs\./);
+  assert.equal(await page.locator('#sweep-table-el tbody tr').count(), 3, 'nothing is lost');
+  await edit(page, '#p-cs1-mean', cs1, '#tab-sweep');
+  assert.equal((await markOf(page, 'sweep-stale', 'sweep-results')).note, false);
+  // The Calculator's speed is not an input of a sweep (each run has its own).
+  await edit(page, '#road-speed', '20', '#tab-sweep');
+  assert.equal((await markOf(page, 'sweep-stale', 'sweep-results')).note, false);
+  // Its own speeds are.
+  await page.fill('#sweep-n', '4');
+  assert.equal((await markOf(page, 'sweep-stale', 'sweep-results')).note, true);
+  await page.fill('#sweep-n', '3');
+  assert.equal((await markOf(page, 'sweep-stale', 'sweep-results')).note, false);
+  // Another N: the line keeps the sweep's until it is run again.
+  await edit(page, '#samples', '120', '#tab-sweep');
+  assert.equal((await markOf(page, 'sweep-stale', 'sweep-results')).note, true);
+  assert.equal(await page.textContent('#sweep-settings'), settings);
+  await page.click('#sweep-run');
+  await page.waitForFunction(() => /^Done: 3 speeds/.test(document.querySelector('#sweep-progress-text').textContent), null, { timeout: 60000 });
+  m = await markOf(page, 'sweep-stale', 'sweep-results');
+  assert.equal(m.note, false);
+  assert.equal(m.dimmed, false);
+  assert.match(await page.textContent('#sweep-settings'), /^N = 120, seed 1, /);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test('the ride keeps the settings it was simulated with and is marked while the inputs differ', async () => {
+  const { page, errors } = await openPage(browser.context, server.url);
+  await page.fill('#samples', '100');
+  await page.click('#tab-ride');
+  await page.fill('#ride-duration', '8');
+  await page.click('#ride-run');
+  await page.waitForSelector('#ride-rms-table');
+  assert.match(await page.textContent('#ride-settings'), / at 50 m\/s/);
+  assert.match(await page.textContent('#ride-caption'), /the road moves past at 50\.00 m\/s/);
+  assert.equal((await markOf(page, 'ride-stale', 'ride-results')).note, false);
+  // Speed v at 20: the ride stays, dimmed under the note, and its line still says 50 m/s.
+  await edit(page, '#road-speed', '20', '#tab-ride');
+  let m = await markOf(page, 'ride-stale', 'ride-results');
+  assert.equal(m.note, true);
+  assert.equal(m.dimmed, true);
+  assert.equal(m.live, true);
+  assert.match(m.text, /^Inputs changed since this ride: simulate it again for the current inputs\./);
+  assert.match(await page.textContent('#ride-settings'), / at 50 m\/s/);
+  assert.match(await page.textContent('#ride-caption'), /at 50\.00 m\/s/);
+  await edit(page, '#road-speed', '50', '#tab-ride');
+  m = await markOf(page, 'ride-stale', 'ride-results');
+  assert.equal(m.note, false);
+  assert.equal(m.dimmed, false);
+  // The ride's own duration is one of its inputs.
+  await page.fill('#ride-duration', '9');
+  assert.equal((await markOf(page, 'ride-stale', 'ride-results')).note, true);
+  await page.fill('#ride-duration', '8');
+  assert.equal((await markOf(page, 'ride-stale', 'ride-results')).note, false);
+  // Simulated again at 20 m/s: the line and the caption are the new ride's, nothing is marked.
+  await edit(page, '#road-speed', '20', '#tab-ride');
+  await page.click('#ride-run');
+  await page.waitForFunction(() => /at 20\.00 m\/s/.test(document.querySelector('#ride-caption').textContent));
+  m = await markOf(page, 'ride-stale', 'ride-results');
+  assert.equal(m.note, false);
+  assert.equal(m.dimmed, false);
+  assert.match(await page.textContent('#ride-settings'), / at 20 m\/s/);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
 test('errors in the form\'s words, summarised beside Run; a refused Run moves the focus; Ctrl+Enter and the skip link', async () => {
   const { page, errors } = await openPage(browser.context, server.url);
   await page.setViewportSize({ width: 1280, height: 720 });
