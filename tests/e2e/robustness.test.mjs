@@ -134,6 +134,25 @@ test('every control is reachable with the keyboard, with a visible focus', async
   await page.close();
 });
 
+test('at 1280×720 a field reached with Tab is scrolled into view above the run dock, not under it', async () => {
+  const { page, errors } = await openPage(browser.context, server.url);
+  await page.setViewportSize({ width: 1280, height: 720 });
+  await page.focus('body');
+  const hidden = [];
+  for (let i = 0; i < 70; i += 1) {
+    await page.keyboard.press('Tab');
+    const at = await page.evaluate(() => {
+      const el = document.activeElement;
+      if (!el.closest('#config-form')) return null;
+      return { id: el.id || el.name, bottom: el.getBoundingClientRect().bottom, dock: document.querySelector('#run-dock').getBoundingClientRect().top };
+    });
+    if (at && at.bottom > at.dock + 0.5) hidden.push(`${at.id} (bottom ${Math.round(at.bottom)}, dock at ${Math.round(at.dock)})`);
+  }
+  assert.deepEqual(hidden, [], 'no focused field under the dock');
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
 test('a phone, a laptop and a projector: no view is wider than the window (wide tables scroll in their box)', async () => {
   const { page, errors } = await openPage(browser.context, server.url);
   const cfg = smallConfig({ samples: 600, seed: 5 });
