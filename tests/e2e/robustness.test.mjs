@@ -23,8 +23,11 @@ test('Cancel stops a long run, no stale batch is merged, the next runs complete'
   await page.click('#run');
   await page.waitForFunction(() => Number(document.querySelector('#progress').value) >= 2000, null, { timeout: 30000 });
   assert.equal(await page.locator('#cancel').isDisabled(), false);
-  await page.click('#cancel');
+  // From the keyboard: the focus goes back to Run (the disabled Cancel would drop it to the page).
+  await page.focus('#cancel');
+  await page.keyboard.press('Space');
   await page.waitForFunction(() => /^Cancelled/.test(document.querySelector('#progress-text').textContent));
+  assert.equal(await page.evaluate(() => document.activeElement.id), 'run');
   const at = await page.evaluate(() => Number(document.querySelector('#progress').value));
   assert.ok(at < 1000000, `cancelled at ${at}`);
   assert.equal(await page.locator('#cancel').isDisabled(), true);

@@ -22,16 +22,20 @@ export function progressLine(done, total, seconds, { unit = 'samples', perSecond
  * @param o.progress   its <progress>
  * @param o.text       its progress line (a live region: aria-busy while busy)
  * @param o.onCancel   (reason) => void
+ * @param o.home       where the focus goes when the job ends with it on Cancel (default runBtn): a
+ *                     disabled Cancel would drop it to the page's start
  */
-export function createRunControls({ runBtn = null, cancelBtn, progress, text, onCancel }) {
+export function createRunControls({ runBtn = null, cancelBtn, progress, text, onCancel, home = runBtn }) {
   let busy = false;
   let t0 = 0; // when the job started
   let phaseT0 = 0; // when its current phase started (the bar and the time left are the phase's)
 
   function setBusy(on) {
     busy = on;
+    const focused = document.activeElement === cancelBtn;
     if (runBtn) runBtn.disabled = on;
     cancelBtn.disabled = !on;
+    if (!on && focused && home) home.focus();
     // Screen readers hold a busy live region's updates and read the final state.
     text.setAttribute('aria-busy', String(on));
   }

@@ -62,6 +62,7 @@ export function createRunView({ bindings, pool, notice, boundsFor, onShown = () 
     progress,
     text: byId('progress-text'),
     onCancel: (reason) => pool.cancel(reason),
+    home: byId('run'),
   });
 
   /** The job whose results are on screen: {cfg, acc, table, grid, ...}. */
