@@ -71,6 +71,14 @@ test('bad input: the message is at the field, Run is disabled, the text stays', 
   assert.equal(await page.getAttribute('#p-Is-mean', 'aria-invalid'), 'true');
   assert.equal(await page.textContent('#p-Is-mean-err'), 'Body pitch inertia, mean: empty — enter a number');
   assert.equal(await page.textContent('#samples-err'), 'Samples N: “12abc” is not a whole number');
+  // Numbers the parser refuses for a whole-number field, in the same words.
+  await page.fill('#samples', '2.5');
+  assert.equal(await page.textContent('#samples-err'), 'Samples N: 2.5 — must be a whole number');
+  await page.fill('#samples', '500');
+  await page.fill('#seed', '-1');
+  assert.equal(await page.textContent('#seed-err'), 'Seed: -1 — must be a whole number ≥ 0');
+  await page.fill('#seed', '1');
+  await page.fill('#samples', '12abc');
   assert.equal(await page.locator('#run').isDisabled(), true);
   // The error is tied to its input for assistive technology.
   assert.match(await page.getAttribute('#p-ms-cov', 'aria-describedby'), /p-ms-cov-err/);

@@ -72,6 +72,10 @@ export function ruleWords(field, rule) {
   if (m) return `must lie on the mean vehicle's wheelbase, from ${m[1].replace('-', '−')} m (the rear axle, −l2) to ${m[2]} m (the front axle, l1)`;
   m = /^unknown variant `([^`]*)`, expected (.+)$/.exec(r);
   if (m) return `must be ${m[2].replace(/`/g, '')}`;
+  // The parser's complaint about a whole-number field (samples, seed): a negative or a fractional number.
+  if (/^invalid value: integer `-\d+`, expected u64$/.test(r)) return 'must be a whole number ≥ 0';
+  m = /^invalid type: floating point `([^`]*)`, expected u64$/.exec(r);
+  if (m) return Number.isInteger(Number(m[1])) ? 'is out of range' : 'must be a whole number';
   if (field.startsWith('band_rad_s')) {
     if (/^the lower edge must be > 0/.test(r)) return 'the lower edge must be above 0 Hz (the displacement mean squares grow without limit towards 0)';
     if (r === 'both edges must be finite numbers') return 'both edges must be numbers';
@@ -102,8 +106,9 @@ export function errorText(e, { params, typed = () => undefined }) {
     const v = value === undefined ? e.value : value;
     return `${label}${v === undefined || v === null || v === '' ? '' : `: ${v}`} — ${ruleWords(e.field || '', e.rule)}`;
   }
-  if (e.kind === 'parse' && /^(road\.class|road\.rear_input)$/.test(e.field || '')) {
-    // A value that is not one of the choices (from a link): the choice as typed, the choices there are.
+  if (e.kind === 'parse' && /^(road\.class|road\.rear_input|samples|seed)$/.test(e.field || '')) {
+    // A value that is not one of the choices (from a link), or not a whole number ≥ 0: the value as
+    // typed, what the field takes.
     const value = typed(e.field);
     return `${label}${value ? `: ${value}` : ''} — ${ruleWords(e.field, e.rule)}`;
   }
