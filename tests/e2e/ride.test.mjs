@@ -236,6 +236,10 @@ test('bad input at its field: an unknown class or a seat off the wheelbase from 
   await page.fill('#sweep-lo', '0');
   await page.waitForSelector('#sweep-speeds-err:not([hidden])');
   assert.match(await page.textContent('#sweep-speeds-err'), /^Speeds 0 to 30 m\/s, N = 5: the lowest speed must be a number > 0 \(m\/s\)$/);
+  await page.fill('#sweep-lo', '30');
+  await page.fill('#sweep-hi', '10');
+  assert.equal(await page.textContent('#sweep-speeds-err'), 'Speeds 30 to 10 m/s, N = 5: the highest speed must be a number above 30 m/s, the lowest speed');
+  await page.fill('#sweep-hi', '30');
   await page.fill('#sweep-lo', '10');
   await page.fill('#sweep-n', '2.5');
   assert.match(await page.textContent('#sweep-speeds-err'), /Speeds N: 2\.5 is not a whole number/);

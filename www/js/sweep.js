@@ -102,8 +102,9 @@ export function createSweepView({ bindings, pool, baseConfig, workers, notice = 
       try {
         speeds = Array.from(bindings.sweepSpeeds(lo.value, hi.value, n.value));
       } catch (e) {
-        // The core's rule, in the form's words (the inputs are named, not LO:HI:N).
-        error = e && e.rule ? `Speeds ${lo.value} to ${hi.value} m/s, N = ${n.value}: ${e.rule.replace(/ (LO|HI|N)\b/g, '')}` : messageOf(e);
+        // The core's rule, in the form's words (the inputs are named, not LO:HI:N; "above LO" says the value).
+        const rule = e && e.rule ? e.rule.replace(/ above LO \(m\/s\)/, ` above ${lo.value} m/s, the lowest speed`).replace(/ (LO|HI|N)\b/g, '') : '';
+        error = rule ? `Speeds ${lo.value} to ${hi.value} m/s, N = ${n.value}: ${rule}` : messageOf(e);
         bad.fill(true);
       }
     }
