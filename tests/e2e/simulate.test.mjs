@@ -106,6 +106,10 @@ test('the Ride view: Run fills the table and charts, the car moves at 60 frames/
   await page.waitForSelector('#ride-err:not([hidden])');
   assert.match(await page.textContent('#ride-err'), /duration/);
   assert.equal(await page.locator('#ride-rms-table').count(), 1, 'the last ride stays shown');
+  // A decimal comma in an English page: the Calculator's hint, not a contradiction.
+  await page.fill('#ride-duration', '6,5');
+  await page.click('#ride-run');
+  assert.equal(await page.textContent('#ride-err'), 'Duration: “6,5” is not a number — write decimals with a point (6.5)');
   await page.fill('#ride-duration', '20');
   await page.fill('#ride-vehicle', 'front');
   await page.click('#ride-run');

@@ -304,6 +304,13 @@ test('a decimal comma where the language writes one', async () => {
     assert.equal(cfg.parameters.kt1.cov, 0.2);
     assert.equal(cfg.road.speed, 42.5);
     assert.equal(await page.inputValue('#p-kt1-cov'), '0,2', 'what was typed stays');
+    // The Ride view's duration reads numbers as the Calculator does.
+    await page.click('#tab-ride');
+    await page.fill('#ride-duration', '8,5');
+    await page.click('#ride-run');
+    await page.waitForSelector('#ride-rms-table');
+    assert.match(await page.textContent('#ride-status'), /^8\.50* s in /);
+    assert.equal(await page.isVisible('#ride-err'), false);
     assert.deepEqual(errors, []);
     await page.close();
   } finally {

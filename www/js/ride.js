@@ -7,7 +7,8 @@
 import { h, byId, replace, download, rich } from './dom.js';
 import { sig, settingsText, message as messageOf } from './format.js';
 import { OKABE_ITO, uPlot, lineWidthFactor } from './plots.js';
-import { numberOf } from './state.js';
+import { parseNumber } from './state.js';
+import { errorText } from './words.js';
 
 /** The time step asked of the core, s (it uses duration/N, N a power of two, at or below it). */
 const DT_S = 1e-3;
@@ -81,14 +82,17 @@ export function createRideView({ bindings, baseConfig }) {
   /** Run the ride of `cfg`; resolves to the document `halfcar simulate --json` prints. */
   function run(cfg, { duration, vehicle } = {}) {
     errEl.hidden = true;
-    const d = duration ?? numberOf(byId('ride-duration').value);
+    const typed = byId('ride-duration').value.trim();
+    // The Calculator's number fields' rules: a decimal comma only where the language writes one.
+    const parsed = duration === undefined || duration === null ? parseNumber(typed) : { value: duration };
+    const d = parsed.value;
     const v = String(vehicle ?? (byId('ride-vehicle').value.trim() || 'mean'));
     if (!cfg) {
       fail('The Calculator\'s inputs are not valid: mend them there first.');
       return Promise.reject(new Error('invalid inputs'));
     }
-    if (!Number.isFinite(d)) {
-      fail('Duration: type a number of seconds, e.g. 60 (a decimal point or your language\'s decimal comma).');
+    if (parsed.error) {
+      fail(errorText({ field: 'duration', local: parsed.error, text: typed }, { params: [] }));
       return Promise.reject(new Error('bad duration'));
     }
     status.textContent = 'Simulating…';

@@ -38,6 +38,7 @@ export function fieldLabel(field, params) {
   if (field === 'seed') return 'Seed';
   if (field === 'method') return 'Response method';
   if (field === 'n for all') return 'n for all';
+  if (field === 'duration') return 'Duration'; // the Ride view's
   return 'Inputs';
 }
 
