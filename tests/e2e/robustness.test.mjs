@@ -136,11 +136,17 @@ test('every control is reachable with the keyboard, with a visible focus', async
     assert.ok(seen.has(id), `${id} is reachable with Tab`);
   }
   assert.equal(outline, true, 'the focused Run button shows an outline');
-  // The tabs switch with the arrow keys.
+  // The tabs switch with the arrow keys, Home and End.
   await page.focus('#tab-calc');
   await page.keyboard.press('ArrowRight');
   assert.equal(await page.getAttribute('#tab-study', 'aria-selected'), 'true');
   assert.equal(await page.isVisible('#study-run'), true);
+  await page.keyboard.press('End');
+  assert.equal(await page.getAttribute('#tab-explain', 'aria-selected'), 'true');
+  assert.equal(await page.evaluate(() => document.activeElement.id), 'tab-explain');
+  await page.keyboard.press('Home');
+  assert.equal(await page.getAttribute('#tab-calc', 'aria-selected'), 'true');
+  assert.equal(await page.evaluate(() => document.activeElement.id), 'tab-calc');
   assert.deepEqual(errors, []);
   await page.close();
 });

@@ -1,6 +1,6 @@
 // The view tabs (Calculator, Paper study, Sensitivity): ARIA tabs whose
-// panels are the elements their aria-controls name; a click or the arrow
-// keys select one (roving tabindex).
+// panels are the elements their aria-controls name; a click, the arrow
+// keys, Home or End select one (roving tabindex).
 
 import { byId } from './dom.js';
 
@@ -23,8 +23,10 @@ export function createTabs(ids) {
   tabs.forEach((t, i) => {
     t.addEventListener('click', () => select(t));
     t.addEventListener('keydown', (ev) => {
-      if (ev.key !== 'ArrowRight' && ev.key !== 'ArrowLeft') return;
-      const next = tabs[(i + (ev.key === 'ArrowRight' ? 1 : tabs.length - 1)) % tabs.length];
+      const to = { ArrowRight: (i + 1) % tabs.length, ArrowLeft: (i + tabs.length - 1) % tabs.length, Home: 0, End: tabs.length - 1 }[ev.key];
+      if (to === undefined) return;
+      ev.preventDefault(); // Home and End would scroll the page
+      const next = tabs[to];
       select(next);
       next.focus();
     });
