@@ -112,6 +112,12 @@ test('bad input: the message is at the field, Run is disabled, the text stays', 
   await page.click('#n-all-apply');
   assert.match(await page.textContent('#n-all-err'), /not a number/);
   assert.equal(await page.inputValue('#p-l1-cov'), '0.1');
+  // A number that is no CoV: a CoV field's rule and words, and nothing copied.
+  await page.fill('#n-all', '5');
+  await page.click('#n-all-apply');
+  assert.equal(await page.textContent('#n-all-err'), 'n for all: 5 — must be at least 0 and below 1 (0.1 is 10 %)');
+  assert.equal(await page.getAttribute('#n-all', 'aria-invalid'), 'true');
+  assert.equal(await page.inputValue('#p-l1-cov'), '0.1');
   assert.deepEqual(errors, []);
   await page.close();
 });

@@ -356,6 +356,7 @@ export function createForm(bindings, { onChange = () => {} } = {}) {
     if (field.startsWith('band_rad_s')) return `from ${text('band-lo')} Hz to ${text('band-hi')} Hz`;
     if (field === 'samples' || field === 'seed') return text(field);
     if (field.startsWith('target.relative_se')) return text('target-rse');
+    if (field === 'n for all') return text('n-all');
     const rho = /^correlation\[(\d+)\]\.rho$/.exec(field);
     if (rho && document.getElementById(`corr-${rho[1]}-rho`)) return text(`corr-${rho[1]}-rho`);
     if (field === 'sampling') return samplingSel.value ? `“${samplingSel.value}”` : undefined;
@@ -585,7 +586,13 @@ export function createForm(bindings, { onChange = () => {} } = {}) {
   function applyCovToAll() {
     const text = input('n-all').value;
     const errors = [];
-    num(text, 'n for all', errors);
+    const cov = num(text, 'n for all', errors);
+    if (cov !== undefined) {
+      // The core's rule of a CoV, and a CoV field's words: checked on a config with only this CoV.
+      const key = params[0].key;
+      const e = bindings.validateConfig({ parameters: { [key]: { cov } } }).errors.find((x) => x.field === `parameters.${key}.cov`);
+      if (e) errors.push(shown({ ...e, field: 'n for all' }));
+    }
     const err = byId('n-all-err');
     if (errors.length) {
       input('n-all').setAttribute('aria-invalid', 'true');
