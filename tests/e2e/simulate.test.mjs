@@ -64,6 +64,12 @@ test('the Ride view: Run fills the table and charts, the car moves at 60 frames/
     const ratio = Number(r[3]);
     assert.ok(Math.abs(ratio - 1) < 0.01, `${r[0]}: ratio ${ratio}`);
   }
+  // The page's table style: rules under the rows, numbers right-aligned, row labels plain and left.
+  const style = await page.evaluate(() => {
+    const cs = (sel) => getComputedStyle(document.querySelector(`#ride-rms-table ${sel}`));
+    return { num: cs('tbody td').textAlign, rule: cs('tbody td').borderBottomStyle, th: [cs('tbody th').textAlign, cs('tbody th').fontWeight] };
+  });
+  assert.deepEqual(style, { num: 'right', rule: 'solid', th: ['left', '400'] });
   assert.equal(await page.locator('#ride-plots .plot-card').count(), 5);
   // Let it play: a second for the charts' first paint, then two seconds timed.
   await page.waitForTimeout(1000);

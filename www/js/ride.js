@@ -126,14 +126,15 @@ export function createRideView({ bindings, baseConfig }) {
       const o = r.doc.outputs[key];
       return h('tr', {},
         h('th', { scope: 'row' }, label),
-        h('td', {}, sig(o.rms, 4)),
-        h('td', {}, sig(o.spectral_rms, 4)),
-        h('td', {}, sig(o.rms / o.spectral_rms, 4)),
+        h('td', { class: 'num' }, sig(o.rms, 4)),
+        h('td', { class: 'num' }, sig(o.spectral_rms, 4)),
+        h('td', { class: 'num' }, sig(o.rms / o.spectral_rms, 4)),
         h('td', {}, o.unit));
     });
-    replace(byId('ride-table'), h('table', { id: 'ride-rms-table', class: 'data-table' },
+    // The page's table style (table.summary), as the sweep's and the results' tables.
+    replace(byId('ride-table'), h('table', { id: 'ride-rms-table', class: 'summary compact' },
       h('caption', {}, `r.m.s. over the ride and the spectral value of the same vehicle (exact method, band ${sig(r.doc.band_hz[0], 3)}–${sig(r.doc.band_hz[1], 3)} Hz)`),
-      h('thead', {}, h('tr', {}, ['output', 'ride r.m.s.', 'spectral r.m.s.', 'ratio', 'unit'].map((c) => h('th', { scope: 'col' }, c)))),
+      h('thead', {}, h('tr', {}, [['output'], ['ride r.m.s.', 'num'], ['spectral r.m.s.', 'num'], ['ratio', 'num'], ['unit']].map(([c, cls]) => h('th', { scope: 'col', class: cls }, c)))),
       h('tbody', {}, rows)));
   }
 
