@@ -93,6 +93,8 @@ test('a run through the form shows the CLI numbers (within display rounding)', a
   for (const [key, stat, text] of cells) {
     const want = cli.outputs[key][stat];
     assert.ok(matchesDisplay(text, want, 4), `${key}.${stat}: shown ${text}, CLI ${want}`);
+    // One exponent style (8.901e6, 3.037e4, 1.842e-3), whatever the size (front_tyre_load's SE is 3.037e4 here).
+    assert.doesNotMatch(text, /e\+/, `${key}.${stat}: ${text}`);
   }
   assert.equal(await page.locator('#summary-table tbody[data-group="damped_mode"]').count(), 1);
   assert.deepEqual(errors, []);

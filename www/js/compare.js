@@ -7,7 +7,7 @@
 // and marks |Δ/SE| > 2.
 
 import { h, byId, replace, rich } from './dom.js';
-import { compact, signedCompact, percentText, exact, int, message as messageOf } from './format.js';
+import { compact, signedCompact, percentText, precision, exact, int, message as messageOf } from './format.js';
 import { groupedOutputs, outputHeader, applyColumns } from './results.js';
 import { fieldLabel } from './words.js';
 
@@ -99,7 +99,7 @@ export function createCompareView({ bindings, pool, runView, notice, onChange = 
             cell('current', compact(c.current)),
             cell('difference', signedCompact(c.difference)),
             cell('percent', percentText(c.percent)),
-            cell('ratio', c.ratio === null || c.ratio === undefined ? '—' : c.ratio.toPrecision(4)),
+            cell('ratio', c.ratio === null || c.ratio === undefined ? '—' : precision(c.ratio, 4)),
             h('td', { class: `num${sig ? ' sig' : ''}`, 'data-key': o.key, 'data-cmp': 'z', title: c.se === null ? 'no standard error for this statistic' : `SE of Δ = ${compact(c.se)}` },
               c.z === null || c.z === undefined ? '—' : [sig ? h('span', { class: 'sig-mark', 'aria-label': 'unlikely to be sampling noise' }, '● ') : null, (c.z >= 0 ? '+' : '−') + Math.abs(c.z).toFixed(1)]));
         }))));

@@ -7,8 +7,18 @@ export function sig(x, digits = 5) {
   if (!Number.isFinite(x)) return x > 0 ? '∞' : '−∞';
   if (x === 0) return '0';
   const a = Math.abs(x);
-  if (a >= 1e-2 && a < 1e6) return a >= 10 ** digits ? x.toFixed(0) : x.toPrecision(digits);
+  if (a >= 1e-2 && a < 1e6) return a >= 10 ** digits ? x.toFixed(0) : precision(x, digits);
   return expo(x, digits);
+}
+
+/**
+ * `x.toPrecision(digits)`, with the exponent, where it takes one (54 840 to
+ * four digits, or 9999.7 rounded up to 1.000e4), written as expo writes it:
+ * 5.484e4, not 5.484e+4.
+ */
+export function precision(x, digits) {
+  const t = x.toPrecision(digits);
+  return t.includes('e') ? expo(x, digits) : t;
 }
 
 /** A number for an input field: exact (shortest round trip), exponent form below 1e-3. */
@@ -67,8 +77,8 @@ export function settingsText(cfg) {
 
 /**
  * A number for the results tables: four significant digits, exponent form
- * outside [0.01, 1e5) ("1.842e-3", "8.652e6", "0.07807", "4.643"), so that
- * seven statistics fit beside an output's name on a laptop.
+ * outside [0.01, 1e4) ("1.842e-3", "5.484e4", "8.652e6", "0.07807", "4.643"),
+ * so that seven statistics fit beside an output's name on a laptop.
  */
 export function compact(x) {
   if (x === null || x === undefined) return '—';
@@ -76,7 +86,7 @@ export function compact(x) {
   if (!Number.isFinite(x)) return x > 0 ? '∞' : '−∞';
   if (x === 0) return '0';
   const a = Math.abs(x);
-  if (a >= 1e-2 && a < 1e5) return x.toPrecision(4);
+  if (a >= 1e-2 && a < 1e4) return precision(x, 4);
   return expo(x, 4);
 }
 
