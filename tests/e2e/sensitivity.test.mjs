@@ -252,6 +252,27 @@ test('a screenshot of the Sensitivity view', async () => {
   await page.click('#tab-sens');
   await page.evaluate(() => window.scrollTo(0, 0));
   await page.screenshot({ path: artifact('sensitivity.png'), fullPage: true });
+
+  // The heat map fits a laptop and a projector (the output names wrap), its caption wraps in its box;
+  // on a phone it scrolls sideways, and says so as the results table does.
+  const heat = () => page.evaluate(() => new Promise((r) => requestAnimationFrame(() => {
+    const box = document.querySelector('#sobol-heatmap .table-scroll');
+    const caption = box.querySelector('caption').getBoundingClientRect();
+    const b = box.getBoundingClientRect();
+    r({ table: box.scrollWidth, box: box.clientWidth, caption: caption.left >= b.left - 0.5 && caption.right <= b.right + 0.5, hint: !document.querySelector('#sobol-heatmap .scroll-hint').hidden });
+  })));
+  for (const [w, h, present] of [[1024, 768, false], [1280, 720, true], [390, 844, false]]) {
+    if (present) await page.click('#present-toggle');
+    await page.setViewportSize({ width: w, height: h });
+    const tag = `${w}x${h}${present ? '-present' : ''}`;
+    const r = await heat();
+    assert.equal(r.caption, true, `${tag}: the caption within the box`);
+    if (w > 400) assert.ok(r.table <= r.box && !r.hint, `${tag}: ${JSON.stringify(r)}`);
+    else assert.ok(r.table > r.box && r.hint, `${tag}: the hint is shown: ${JSON.stringify(r)}`);
+    await page.evaluate(() => document.querySelector('#sobol-heatmap').scrollIntoView());
+    await page.screenshot({ path: artifact(`sensitivity-heatmap-${tag}.png`) });
+    if (present) await page.click('#present-toggle');
+  }
   assert.deepEqual(errors, []);
   await page.close();
 });

@@ -13,7 +13,7 @@
 import { h, s, byId, replace, symbol, rich } from './dom.js';
 import { sig, int, duration, message as messageOf, settingsText } from './format.js';
 import { OKABE_ITO } from './plots.js';
-import { shortLabel as outputName } from './results.js';
+import { shortLabel as outputName, watchOverflow } from './results.js';
 import { createRunControls, USER_CANCEL } from './run-controls.js';
 import { workersText } from './workers.js';
 import { numberOf } from './state.js';
@@ -128,7 +128,7 @@ export function createSensitivityView({ bindings, pool, baseConfig, workers, onB
     const outputs = outputsOf(cfg);
     const table = h('table', { class: 'heatmap', id: 'sobol-heatmap-table' },
       h('caption', {}, 'Total Sobol indices S', h('sub', {}, 'T'),
-        ' (share of the output variance in which the parameter takes part, alone or through interactions); 95 % intervals in the cell tooltips and the bar charts below.'),
+        ' (share of the output variance in which the parameter takes part, alone or through interactions); 95\u00a0% intervals in the cell tooltips and the bar charts below.'),
       h('thead', {}, h('tr', {}, h('th', { scope: 'col' }, 'Output'),
         params.map((p) => h('th', { scope: 'col', class: 'sym', title: `${p.label} (${p.key})` }, symbol(p.symbol))))),
       h('tbody', {}, outputs.map((o) => {
@@ -149,14 +149,18 @@ export function createSensitivityView({ bindings, pool, baseConfig, workers, onB
             }, idx(v));
           }));
       })));
+    const box = h('div', { class: 'table-scroll', tabindex: '0', role: 'region', 'aria-label': 'heat-map of the total Sobol indices (scrollable)' }, table);
+    const hint = h('p', { class: 'scroll-hint', hidden: true }, 'Scroll the table sideways for more columns →');
     replace(heat,
       legend(),
-      h('div', { class: 'table-scroll', tabindex: '0', role: 'region', 'aria-label': 'heat-map of the total Sobol indices (scrollable)' }, table),
+      hint,
+      box,
       h('p', { class: 'help' }, `N = ${int(result.base_samples)} base samples, ${int(result.evaluations)} model runs. Bold: the largest S`, h('sub', {}, 'T'),
         ' of the row (when ≥ 0.1). Indices are estimates: with small N they can be slightly negative or above 1. ' +
         'The 95 % intervals hold the true index about 95 % of the time for indices of 0.1 or more; for total indices below about 0.01, ' +
         'and for ω₃, ω₄ and the damping ratios, they can be far too narrow (a rare vehicle whose wheel-hop modes swap order carries much of such an index): ' +
         'read those as “small”, not as bounds (docs/validation.md §10).'));
+    watchOverflow(box, hint);
   }
 
   /** The sentence of one output: its dominant parameters, from ranking the core's indices. */
