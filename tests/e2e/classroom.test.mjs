@@ -63,6 +63,14 @@ test('the diagram: twelve labelled parameter symbols, the coordinates, a title a
   const coords = await page.$$eval('.dg-coord[role="img"]', (els) => els.map((g) => g.getAttribute('aria-label')));
   for (const c of ['x_s,', 'θ,', 'x_u1,', 'x_u2,', 'x_r1,', 'x_r2,']) assert.ok(coords.some((t) => t.startsWith(c)), `${c} in ${coords}`);
   assert.match(coords.find((t) => t.startsWith('θ')), /nose up/);
+  // Each length's label centred on its span, the two apart (not both crowding the CG's tick).
+  const dims = await page.evaluate(() => Object.fromEntries(['l1', 'l2'].map((k) => {
+    const t = document.querySelector(`.dg-sym[data-key="${k}"] text`).getBoundingClientRect();
+    const line = document.querySelector(`.dg-sym[data-key="${k}"] line`).getBoundingClientRect();
+    return [k, { text: [t.left, t.right], span: [line.left, line.right] }];
+  })));
+  for (const { text, span } of Object.values(dims)) assert.ok(Math.abs((text[0] + text[1]) / 2 - (span[0] + span[1]) / 2) < 1, JSON.stringify(dims));
+  assert.ok(dims.l1.text[0] - dims.l2.text[1] >= 8, JSON.stringify(dims));
   // It fits the form's column at 1280×720.
   const box = await svg.boundingBox();
   const col = await page.locator('.inputs').boundingBox();

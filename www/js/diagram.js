@@ -19,7 +19,8 @@ const MAX_W = 900;
 const SIDE = 82; // room beside each axle for the wheel's coordinate and labels, px
 const SIDE_NARROW = 62; // the same on a phone (drawings narrower than NARROW_W)
 const NARROW_W = 420;
-const DIM_LABEL_PX = 118; // room a length's label "l₁ = 1.271 m" needs
+const DIM_LABEL_PX = 118; // room a length's label "l₁ = 1.271 m" needs (where it cannot be measured)
+const DIM_GAP_PX = 10; // least gap between the two lengths' labels
 const PRESENT_ZOOM = 1.3; // projector mode: everything of the drawing this much larger
 /** Wheelbases up to this are drawn at one scale, so that cars of different length look it; longer ones shrink to fit. */
 const REF_WHEELBASE_M = 3.2;
@@ -76,6 +77,25 @@ function arrow(x, y0, y1, cls = 'dg-arrow') {
   return s('g', { class: cls },
     s('line', { x1: x, y1: y0, x2: x, y2: y1 }),
     s('path', { d: `M${x - 4.5},${y1 + d} L${x},${y1} L${x + 4.5},${y1 + d} Z` }));
+}
+
+/**
+ * The lengths' labels of `svg` (drawn centred on their spans, l2's left of l1's) moved apart
+ * from the CG alike where they would overlap, just enough, then alike into the drawing's
+ * width `W`: centred on its span when there is room, never over the other.
+ */
+function separateLengthLabels(svg, W) {
+  const texts = ['l2', 'l1'].map((k) => svg.querySelector(`.dg-sym[data-key="${k}"] text`));
+  let [x2, x1] = texts.map((t) => Number(t.getAttribute('x')));
+  let [w2, w1] = texts.map((t) => t.getComputedTextLength());
+  if (!(w2 > 0 && w1 > 0)) [w2, w1] = [DIM_LABEL_PX - DIM_GAP_PX, DIM_LABEL_PX - DIM_GAP_PX]; // not laid out
+  const push = Math.max(0, ((w2 + w1) / 2 + DIM_GAP_PX - (x1 - x2)) / 2);
+  [x2, x1] = [x2 - push, x1 + push];
+  const left = Math.max(0, w2 / 2 - x2);
+  const right = Math.max(0, x1 + w1 / 2 - W);
+  [x2, x1] = [x2 + left - right, x1 + left - right];
+  texts[0].setAttribute('x', x2.toFixed(1));
+  texts[1].setAttribute('x', x1.toFixed(1));
 }
 
 /**
@@ -185,15 +205,12 @@ export function createDiagram({ params, defaults }) {
     // The head: a triangle along the arc's tangent at its end, (−0.906, 0.423) on the screen, with normal (0.423, 0.906).
     const head = `M${(p1x - 3 * 0.906).toFixed(1)},${(p1y + 3 * 0.423).toFixed(1)} L${(p1x + 5 * 0.906 + 4.5 * 0.423).toFixed(1)},${(p1y - 5 * 0.423 + 4.5 * 0.906).toFixed(1)} L${(p1x + 5 * 0.906 - 4.5 * 0.423).toFixed(1)},${(p1y - 5 * 0.423 - 4.5 * 0.906).toFixed(1)} Z`;
 
-    // Each length's label centred on its span, or, when a span is too short for it, pushed
-    // outward from the CG (l2's ends there, l1's starts there) so that the two never overlap.
-    const narrow = Math.min(xcg - xr, xf - xcg) < DIM_LABEL_PX;
-    const dim = (x0, x1, key, sym, side) => symbolGroup(key,
+    // Each length's label centred on its span (moved apart where the two would overlap: separateLengthLabels).
+    const dim = (x0, x1, key, sym) => symbolGroup(key,
       s('line', { x1: x0, y1: Y.dim, x2: x1, y2: Y.dim, class: 'dg-dim' }),
       s('line', { x1: x0, y1: Y.dim - 6, x2: x0, y2: Y.dim + 6, class: 'dg-dim' }),
       s('line', { x1: x1, y1: Y.dim - 6, x2: x1, y2: Y.dim + 6, class: 'dg-dim' }),
-      label(narrow ? xcg + side * 4 : (x0 + x1) / 2, Y.dimText, sym,
-        { anchor: narrow ? (side < 0 ? 'end' : 'start') : 'middle', extra: ` = ${shown(good.get(key))} m` }));
+      label((x0 + x1) / 2, Y.dimText, sym, { anchor: 'middle', extra: ` = ${shown(good.get(key))} m` }));
 
     const scaleBar = ppm >= 10 ? s('g', { class: 'dg-scale', 'aria-hidden': 'true' },
       s('line', { x1: 10, y1: H - 8, x2: 10 + ppm, y2: H - 8 }),
@@ -226,8 +243,8 @@ export function createDiagram({ params, defaults }) {
       s('g', { role: 'img', 'aria-label': COORDINATES[0][1], class: 'dg-coord' },
         arrow(xcg, bodyMid - 8, Y.dim + 12), label(xcg + 5, Y.dim + 24, 'x_s')),
       // Geometry to scale.
-      dim(xr, xcg, 'l2', 'l_2', -1),
-      dim(xcg, xf, 'l1', 'l_1', 1),
+      dim(xr, xcg, 'l2', 'l_2'),
+      dim(xcg, xf, 'l1', 'l_1'),
       s('text', { x: xr - 10, y: bodyMid + 5, 'text-anchor': 'end', class: 'dg-small' }, 'rear'),
       s('text', { x: xf + 10, y: bodyMid + 5, class: 'dg-small' }, 'front'),
       ...axle(xf, 1, 1),
@@ -237,6 +254,7 @@ export function createDiagram({ params, defaults }) {
     svg.setAttribute('viewBox', `0 0 ${W} ${H}`);
     svg.setAttribute('width', Math.round(W * zoom));
     svg.setAttribute('height', Math.round(H * zoom));
+    separateLengthLabels(svg, W);
     svg.dataset.cgX = xcg.toFixed(2);
     figure.classList.toggle('dg-has-invalid', invalid.size > 0);
     showLinks();
