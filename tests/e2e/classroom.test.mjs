@@ -139,6 +139,9 @@ test('symbols and input rows are linked: hover, focus, click and the keyboard', 
   await page.click('.dg-sym[data-key="mu1"]');
   assert.equal(await page.evaluate(() => document.activeElement.id), 'p-mu1-mean');
   assert.deepEqual(await active(), ['mu1']);
+  // The pointer off the drawing: the focused input scrolled the symbol away from under it, and
+  // the browser's own pointer update after a scroll comes when it comes (the hover then raced the Tab below).
+  await page.mouse.move(5, 5);
   // The keyboard: the drawing follows the preset menu in the tab order as one stop; the arrow
   // keys move between its symbols (and the stop with them); Enter goes to the input.
   await page.focus('#preset-select');
