@@ -23,8 +23,11 @@ test('Cancel stops a long run, no stale batch is merged, the next runs complete'
   await page.click('#run');
   await page.waitForFunction(() => Number(document.querySelector('#progress').value) >= 2000, null, { timeout: 30000 });
   assert.equal(await page.locator('#cancel').isDisabled(), false);
-  await page.click('#cancel');
+  // From the keyboard: the focus goes back to Run (the disabled Cancel would drop it to the page).
+  await page.focus('#cancel');
+  await page.keyboard.press('Space');
   await page.waitForFunction(() => /^Cancelled/.test(document.querySelector('#progress-text').textContent));
+  assert.equal(await page.evaluate(() => document.activeElement.id), 'run');
   const at = await page.evaluate(() => Number(document.querySelector('#progress').value));
   assert.ok(at < 1000000, `cancelled at ${at}`);
   assert.equal(await page.locator('#cancel').isDisabled(), true);
@@ -68,6 +71,14 @@ test('bad input: the message is at the field, Run is disabled, the text stays', 
   assert.equal(await page.getAttribute('#p-Is-mean', 'aria-invalid'), 'true');
   assert.equal(await page.textContent('#p-Is-mean-err'), 'Body pitch inertia, mean: empty — enter a number');
   assert.equal(await page.textContent('#samples-err'), 'Samples N: “12abc” is not a whole number');
+  // Numbers the parser refuses for a whole-number field, in the same words.
+  await page.fill('#samples', '2.5');
+  assert.equal(await page.textContent('#samples-err'), 'Samples N: 2.5 — must be a whole number');
+  await page.fill('#samples', '500');
+  await page.fill('#seed', '-1');
+  assert.equal(await page.textContent('#seed-err'), 'Seed: -1 — must be a whole number ≥ 0');
+  await page.fill('#seed', '1');
+  await page.fill('#samples', '12abc');
   assert.equal(await page.locator('#run').isDisabled(), true);
   // The error is tied to its input for assistive technology.
   assert.match(await page.getAttribute('#p-ms-cov', 'aria-describedby'), /p-ms-cov-err/);
@@ -101,6 +112,12 @@ test('bad input: the message is at the field, Run is disabled, the text stays', 
   await page.click('#n-all-apply');
   assert.match(await page.textContent('#n-all-err'), /not a number/);
   assert.equal(await page.inputValue('#p-l1-cov'), '0.1');
+  // A number that is no CoV: a CoV field's rule and words, and nothing copied.
+  await page.fill('#n-all', '5');
+  await page.click('#n-all-apply');
+  assert.equal(await page.textContent('#n-all-err'), 'n for all: 5 — must be at least 0 and below 1 (0.1 is 10 %)');
+  assert.equal(await page.getAttribute('#n-all', 'aria-invalid'), 'true');
+  assert.equal(await page.inputValue('#p-l1-cov'), '0.1');
   assert.deepEqual(errors, []);
   await page.close();
 });
@@ -125,11 +142,36 @@ test('every control is reachable with the keyboard, with a visible focus', async
     assert.ok(seen.has(id), `${id} is reachable with Tab`);
   }
   assert.equal(outline, true, 'the focused Run button shows an outline');
-  // The tabs switch with the arrow keys.
+  // The tabs switch with the arrow keys, Home and End.
   await page.focus('#tab-calc');
   await page.keyboard.press('ArrowRight');
   assert.equal(await page.getAttribute('#tab-study', 'aria-selected'), 'true');
   assert.equal(await page.isVisible('#study-run'), true);
+  await page.keyboard.press('End');
+  assert.equal(await page.getAttribute('#tab-explain', 'aria-selected'), 'true');
+  assert.equal(await page.evaluate(() => document.activeElement.id), 'tab-explain');
+  await page.keyboard.press('Home');
+  assert.equal(await page.getAttribute('#tab-calc', 'aria-selected'), 'true');
+  assert.equal(await page.evaluate(() => document.activeElement.id), 'tab-calc');
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test('at 1280×720 a field reached with Tab is scrolled into view above the run dock, not under it', async () => {
+  const { page, errors } = await openPage(browser.context, server.url);
+  await page.setViewportSize({ width: 1280, height: 720 });
+  await page.focus('body');
+  const hidden = [];
+  for (let i = 0; i < 70; i += 1) {
+    await page.keyboard.press('Tab');
+    const at = await page.evaluate(() => {
+      const el = document.activeElement;
+      if (!el.closest('#config-form')) return null;
+      return { id: el.id || el.name, bottom: el.getBoundingClientRect().bottom, dock: document.querySelector('#run-dock').getBoundingClientRect().top };
+    });
+    if (at && at.bottom > at.dock + 0.5) hidden.push(`${at.id} (bottom ${Math.round(at.bottom)}, dock at ${Math.round(at.dock)})`);
+  }
+  assert.deepEqual(hidden, [], 'no focused field under the dock');
   assert.deepEqual(errors, []);
   await page.close();
 });

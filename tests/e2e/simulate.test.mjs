@@ -64,6 +64,12 @@ test('the Ride view: Run fills the table and charts, the car moves at 60 frames/
     const ratio = Number(r[3]);
     assert.ok(Math.abs(ratio - 1) < 0.01, `${r[0]}: ratio ${ratio}`);
   }
+  // The page's table style: rules under the rows, numbers right-aligned, row labels plain and left.
+  const style = await page.evaluate(() => {
+    const cs = (sel) => getComputedStyle(document.querySelector(`#ride-rms-table ${sel}`));
+    return { num: cs('tbody td').textAlign, rule: cs('tbody td').borderBottomStyle, th: [cs('tbody th').textAlign, cs('tbody th').fontWeight] };
+  });
+  assert.deepEqual(style, { num: 'right', rule: 'solid', th: ['left', '400'] });
   assert.equal(await page.locator('#ride-plots .plot-card').count(), 5);
   // Let it play: a second for the charts' first paint, then two seconds timed.
   await page.waitForTimeout(1000);
@@ -106,6 +112,10 @@ test('the Ride view: Run fills the table and charts, the car moves at 60 frames/
   await page.waitForSelector('#ride-err:not([hidden])');
   assert.match(await page.textContent('#ride-err'), /duration/);
   assert.equal(await page.locator('#ride-rms-table').count(), 1, 'the last ride stays shown');
+  // A decimal comma in an English page: the Calculator's hint, not a contradiction.
+  await page.fill('#ride-duration', '6,5');
+  await page.click('#ride-run');
+  assert.equal(await page.textContent('#ride-err'), 'Duration: “6,5” is not a number — write decimals with a point (6.5)');
   await page.fill('#ride-duration', '20');
   await page.fill('#ride-vehicle', 'front');
   await page.click('#ride-run');

@@ -7,8 +7,9 @@
 import { h, byId, replace, download, rich } from './dom.js';
 import { sig, settingsText, message as messageOf } from './format.js';
 import { OKABE_ITO, uPlot, lineWidthFactor } from './plots.js';
-import { numberOf } from './state.js';
+import { numberOf, parseNumber } from './state.js';
 import { createStaleMark, inputsKey } from './stale.js';
+import { errorText } from './words.js';
 
 /** The time step asked of the core, s (it uses duration/N, N a power of two, at or below it). */
 const DT_S = 1e-3;
@@ -102,14 +103,17 @@ export function createRideView({ bindings, baseConfig }) {
   /** Run the ride of `cfg`; resolves to the document `halfcar simulate --json` prints. */
   function run(cfg, { duration, vehicle } = {}) {
     errEl.hidden = true;
-    const d = duration ?? durationNow();
+    const typed = byId('ride-duration').value.trim();
+    // The Calculator's number fields' rules (durationNow's too): a decimal comma only where the language writes one.
+    const parsed = duration === undefined || duration === null ? parseNumber(typed) : { value: duration };
+    const d = parsed.value;
     const v = String(vehicle ?? vehicleNow());
     if (!cfg) {
       fail('The Calculator\'s inputs are not valid: mend them there first.');
       return Promise.reject(new Error('invalid inputs'));
     }
-    if (!Number.isFinite(d)) {
-      fail('Duration: type a number of seconds, e.g. 60 (a decimal point or your language\'s decimal comma).');
+    if (parsed.error) {
+      fail(errorText({ field: 'duration', local: parsed.error, text: typed }, { params: [] }));
       return Promise.reject(new Error('bad duration'));
     }
     status.textContent = 'Simulating…';
@@ -145,14 +149,15 @@ export function createRideView({ bindings, baseConfig }) {
       const o = r.doc.outputs[key];
       return h('tr', {},
         h('th', { scope: 'row' }, label),
-        h('td', {}, sig(o.rms, 4)),
-        h('td', {}, sig(o.spectral_rms, 4)),
-        h('td', {}, sig(o.rms / o.spectral_rms, 4)),
+        h('td', { class: 'num' }, sig(o.rms, 4)),
+        h('td', { class: 'num' }, sig(o.spectral_rms, 4)),
+        h('td', { class: 'num' }, sig(o.rms / o.spectral_rms, 4)),
         h('td', {}, o.unit));
     });
-    replace(byId('ride-table'), h('table', { id: 'ride-rms-table', class: 'data-table' },
+    // The page's table style (table.summary), as the sweep's and the results' tables.
+    replace(byId('ride-table'), h('table', { id: 'ride-rms-table', class: 'summary compact' },
       h('caption', {}, `r.m.s. over the ride and the spectral value of the same vehicle (exact method, band ${sig(r.doc.band_hz[0], 3)}–${sig(r.doc.band_hz[1], 3)} Hz)`),
-      h('thead', {}, h('tr', {}, ['output', 'ride r.m.s.', 'spectral r.m.s.', 'ratio', 'unit'].map((c) => h('th', { scope: 'col' }, c)))),
+      h('thead', {}, h('tr', {}, [['output'], ['ride r.m.s.', 'num'], ['spectral r.m.s.', 'num'], ['ratio', 'num'], ['unit']].map(([c, cls]) => h('th', { scope: 'col', class: cls }, c)))),
       h('tbody', {}, rows)));
   }
 
