@@ -515,6 +515,9 @@ pub struct SensitivityOutput {
     pub outputs: BTreeMap<String, OutputIndices>,
     /// First-order second-moment mean and std per output.
     pub fosm: BTreeMap<String, FosmOutput>,
+    /// The Sobol result's notes ([`SobolResult::warnings`]; not written when empty).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub warnings: Vec<String>,
 }
 
 impl SensitivityOutput {
@@ -527,6 +530,7 @@ impl SensitivityOutput {
             evaluations: sobol.evaluations,
             outputs: sobol.outputs,
             fosm,
+            warnings: sobol.warnings,
         }
     }
 }

@@ -225,3 +225,37 @@ fn sobol_result_is_the_same_for_any_thread_count_and_batch_order() {
     assert!(acc.add(bad).is_err(), "NaN");
     assert!(acc.moments(0).is_err(), "no moments before every batch is in");
 }
+
+/// Below the N at which the intervals' coverage was checked, a result says
+/// that its intervals may be too narrow, and the report shows the note; from
+/// that N on, none. (With one random parameter, S = S_T = 1 exactly: at N = 5
+/// the intervals of most seeds exclude it, which is what the note is for.)
+#[test]
+fn a_sobol_result_below_the_checked_n_says_its_intervals_may_be_too_narrow() {
+    use halfcar::sensitivity::SOBOL_CHECKED_BASE;
+    let spec = all_cov(0.1, 50);
+    let small = SobolPlan::new(&spec, 50).unwrap().run(1).unwrap();
+    assert_eq!(small.warnings.len(), 1, "{:?}", small.warnings);
+    assert!(
+        small.warnings[0].starts_with("with N = 50 the 95 % intervals may be much too narrow"),
+        "{}",
+        small.warnings[0]
+    );
+    let json = serde_json::to_value(&small).unwrap();
+    assert_eq!(json["warnings"][0], small.warnings[0].as_str());
+    let report = halfcar::report::SobolReport::from_result(&small).unwrap();
+    assert_eq!(report.warnings, small.warnings);
+    // One random parameter: every index of an output that varies is 1; at N = 5 most intervals miss it.
+    let one: RunSpec =
+        halfcar::config::Config::from_json(r#"{"parameters":{"ms":{"cov":0.1}}}"#).unwrap().to_spec().unwrap();
+    let mut missed = 0;
+    for seed in 1..=20 {
+        let r = SobolPlan::new(&RunSpec { seed, ..one.clone() }, 5).unwrap().run(1).unwrap();
+        let [lo, hi] = r.outputs["omega_1"].total_ci["ms"];
+        missed += usize::from(!(lo <= 1.0 && 1.0 <= hi));
+    }
+    println!("N = 5: {missed} of 20 intervals miss S_T = 1");
+    assert!(missed >= 5, "a 95 % interval would miss about 1 of 20; {missed} missed");
+    let checked = SobolPlan::new(&spec, SOBOL_CHECKED_BASE).unwrap().run(2).unwrap();
+    assert!(checked.warnings.is_empty() && serde_json::to_value(&checked).unwrap().get("warnings").is_none());
+}

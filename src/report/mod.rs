@@ -77,6 +77,9 @@ pub struct SobolReport {
     pub evaluations: u64,
     /// Output key → its indices.
     pub outputs: BTreeMap<String, SobolIndices>,
+    /// The result's notes (an N below the one the intervals were checked at).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub warnings: Vec<String>,
 }
 
 /// One output's Sobol indices, keyed by parameter.
@@ -832,9 +835,13 @@ fn sobol_table(r: &SobolReport, infos: &[OutputInfo]) -> String {
          above 1. The intervals hold the true index about 95 % of the time for indices of 0.1 or more; for total \
          indices below about 0.01, and for ω<sub>3</sub>, ω<sub>4</sub> and the damping ratios, they can be far too \
          narrow (a rare vehicle whose wheel-hop modes swap order carries much of such an index): read those as small, \
-         not as bounds.</p><table class=\"sobol\"><thead><tr><th>output</th>",
+         not as bounds.</p>",
         r.base_samples, r.evaluations
     );
+    for w in &r.warnings {
+        let _ = write!(h, "<p class=\"warn\">Note: {}.</p>", esc(w));
+    }
+    h.push_str("<table class=\"sobol\"><thead><tr><th>output</th>");
     for p in Param::ALL {
         let _ = write!(h, "<th>{}</th>", rich(p.info().symbol));
     }

@@ -17,7 +17,7 @@ pub use interval::{
 };
 pub use sobol::{
     OutputIndices, SaltelliEstimates, SaltelliMoments, SobolAccumulator, SobolBatch, SobolPlan, SobolResult,
-    SOBOL_BATCH, SOBOL_MAX_BASE, Z_95,
+    SOBOL_BATCH, SOBOL_CHECKED_BASE, SOBOL_MAX_BASE, Z_95,
 };
 
 /// The methods of this module, for [`accepts`].

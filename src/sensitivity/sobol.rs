@@ -22,6 +22,10 @@ use std::collections::BTreeMap;
 pub const SOBOL_BATCH: usize = 50;
 /// Largest base sample size N (the model is evaluated N·(k + 2) times).
 pub const SOBOL_MAX_BASE: u64 = 100_000;
+
+/// The smallest N at which the intervals' coverage was checked (tests/coverage.rs,
+/// docs/validation.md §10); below it a result says that its intervals may be too narrow.
+pub const SOBOL_CHECKED_BASE: u64 = 1000;
 /// z₀.₉₇₅ = Φ⁻¹(0.975), the half-width of the 95 % intervals in standard
 /// errors (`python3 -c "from scipy.stats import norm; print(repr(norm.ppf(0.975)))"`).
 pub const Z_95: f64 = 1.959963984540054;
@@ -254,7 +258,12 @@ impl SobolAccumulator {
         for (c, key) in self.keys().into_iter().enumerate() {
             out.insert(key, OutputIndices::from_moments(self.moments(c)?)?);
         }
-        Ok(SobolResult { base_samples: self.plan.base, evaluations: self.plan.evaluations(), outputs: out })
+        Ok(SobolResult {
+            base_samples: self.plan.base,
+            evaluations: self.plan.evaluations(),
+            outputs: out,
+            warnings: small_n_warning(self.plan.base).into_iter().collect(),
+        })
     }
 }
 
@@ -556,6 +565,24 @@ pub struct SobolResult {
     pub evaluations: u64,
     /// Per output.
     pub outputs: BTreeMap<String, OutputIndices>,
+    /// Notes on how far the intervals can be trusted at this N (none from
+    /// [`SOBOL_CHECKED_BASE`] on; not written when empty).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub warnings: Vec<String>,
+}
+
+/// The note of a result with N below [`SOBOL_CHECKED_BASE`]: the delta-method
+/// intervals are asymptotic, and with few rows they are too narrow (with one
+/// random parameter, S = S_T = 1, they held 1 in about a third of 30 runs at
+/// N = 2 and in 6 to 7 of 10 at N = 5).
+fn small_n_warning(base: u64) -> Option<String> {
+    (base < SOBOL_CHECKED_BASE).then(|| {
+        format!(
+            "with N = {base} the 95 % intervals may be much too narrow: they rest on the normal approximation \
+             of the estimators (delta method), whose coverage was checked from N = {SOBOL_CHECKED_BASE} on \
+             (docs/validation.md, section 10); for intervals to rely on, run N ≥ {SOBOL_CHECKED_BASE}"
+        )
+    })
 }
 
 /// Indices of one output with respect to each parameter.

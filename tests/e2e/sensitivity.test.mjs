@@ -78,6 +78,10 @@ test('Sobol through the pool equals `halfcar sensitivity --json`, for 1, 2 and 3
     assert.ok(textContent.includes(sym[best]), `${key}: "${textContent}" names ${best}`);
   }
   assert.match(await page.textContent('#sobol-progress-text'), /^Done: 4\u202f620 model runs/);
+  // N = 330 is below the N the intervals' coverage was checked at: the core's note, above the heat-map.
+  assert.deepStrictEqual(one.warnings, want.warnings);
+  assert.match(want.warnings[0], /^with N = 330 the 95 % intervals may be much too narrow/);
+  assert.equal(await page.textContent('#sobol-heatmap .run-warnings'), `Note: ${want.warnings[0]}.`);
   // Above the cap the core's message names the field.
   const msg = await page.evaluate((c) => window.halfcar.sensitivity({ ...c, samples: 100001 }).then(() => 'resolved', (e) => e.message), config);
   assert.match(msg, /samples/);

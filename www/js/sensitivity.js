@@ -13,7 +13,7 @@
 import { h, s, byId, replace, symbol, rich } from './dom.js';
 import { sig, int, duration, message as messageOf, settingsText } from './format.js';
 import { OKABE_ITO } from './plots.js';
-import { shortLabel as outputName, watchOverflow } from './results.js';
+import { shortLabel as outputName, watchOverflow, renderWarnings } from './results.js';
 import { createRunControls, USER_CANCEL } from './run-controls.js';
 import { workersText } from './workers.js';
 import { numberOf } from './state.js';
@@ -164,7 +164,11 @@ export function createSensitivityView({ bindings, pool, baseConfig, workers, onB
       })));
     const box = h('div', { class: 'table-scroll', tabindex: '0', role: 'region', 'aria-label': 'heat-map of the total Sobol indices (scrollable)' }, table);
     const hint = h('p', { class: 'scroll-hint', hidden: true }, 'Scroll the table sideways for more columns →');
+    // The core's notes on the result (an N below the one its intervals were checked at).
+    const notes = h('ul', { class: 'run-warnings' });
+    renderWarnings(notes, result);
     replace(heat,
+      notes,
       legend(),
       hint,
       box,

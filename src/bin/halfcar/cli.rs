@@ -627,6 +627,9 @@ fn render_sensitivity(d: &SensitivityOutput) -> String {
         "Sobol indices (Saltelli/Jansen estimators, N = {}, {} model runs; delta-method 95 % intervals) and FOSM\n",
         d.base_samples, d.evaluations
     );
+    for w in &d.warnings {
+        let _ = writeln!(s, "Note: {w}.");
+    }
     for (key, o) in &d.outputs {
         let mut ranked: Vec<(&str, f64)> = o.total.iter().map(|(k, v)| (*k, *v)).collect();
         ranked.sort_by(|a, b| b.1.total_cmp(&a.1));
