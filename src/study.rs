@@ -170,10 +170,17 @@ pub fn printed_half_unit(printed: f64) -> f64 {
 /// Monte-Carlo standard error; the paper's estimate has its own, taken equal
 /// to ours since it used the same N = 10 000 (hence 2·se²); `u = h/√3` is
 /// the standard uncertainty of the paper's rounding to half-unit `h`.
-pub fn deviation(computed: f64, se: Option<f64>, printed: f64) -> f64 {
+pub fn deviation(computed: f64, se: f64, printed: f64) -> f64 {
     let u = printed_half_unit(printed) / 3f64.sqrt();
-    let se = se.unwrap_or(0.0);
     (computed - printed) / (2.0 * se * se + u * u).sqrt()
+}
+
+/// The standard errors a deviation uses, of the mean and of the std: the
+/// summary's, and 0 for a std that is exactly 0 (every sample equal, N ≥ 4:
+/// no Monte-Carlo error); None where N is too small for one (N < 2, N < 4),
+/// where no deviation can be given.
+fn deviation_errors(o: &crate::stats::Summary, samples: u64) -> (Option<f64>, Option<f64>) {
+    (o.se_mean, o.se_std.or((samples >= 4 && o.std == 0.0).then_some(0.0)))
 }
 
 /// Run every row of the study with `threads` native threads.
@@ -209,6 +216,29 @@ mod tests {
     fn an_unknown_row_name_is_an_error() {
         for bad in ["", "None", "ms ", "mz", "all_"] {
             assert_eq!(Varied::from_name(bad).unwrap_err().field(), "varied", "{bad:?}");
+        }
+    }
+
+    /// Without a standard error (N < 2 for a mean, N < 4 for a std) there is
+    /// no Δ, never one computed as if the error were 0; a std that is exactly
+    /// 0 (the mean vehicle's row) has no Monte-Carlo error and keeps its Δ.
+    #[test]
+    fn no_deviation_without_a_standard_error() {
+        for (n, std_has_se) in [(2, false), (4, true)] {
+            let rows = run(Band::iso2631(), Method::Modal, n, 1, 1).unwrap();
+            for r in &rows {
+                let c = compare(r.varied, &r.summary);
+                for cell in c.table2.iter().chain(&c.table3).filter(|c| c.paper_si.is_some()) {
+                    let want = cell.statistic == "mean" || std_has_se;
+                    assert_eq!(cell.se.is_some(), want, "N = {n}, {} {}", c.varied, cell.output);
+                    assert_eq!(cell.deviation.is_some(), want, "N = {n}, {} {}", c.varied, cell.output);
+                }
+                if r.varied == Varied::None && n == 4 {
+                    assert!(c.table2.iter().filter(|c| c.statistic == "std").all(|c| c.se == Some(0.0)));
+                }
+            }
+            let text = render_text(&rows, Band::iso2631(), Method::Modal, n, 1);
+            assert_eq!(text.contains("± – | 1.5346 | Δ –"), !std_has_se, "{text}");
         }
     }
 
@@ -267,8 +297,8 @@ pub fn compare(varied: Varied, summary: &RunSummary) -> RowComparison {
     if let Some(paper) = table2(varied) {
         for (j, key) in TABLE2_KEYS.iter().enumerate() {
             if let Some(o) = stats(key) {
-                for (stat, x, se, p) in [("mean", o.mean, o.se_mean, paper[j].0), ("std", o.std, o.se_std, paper[j].1)]
-                {
+                let (se_mean, se_std) = deviation_errors(o, summary.samples);
+                for (stat, x, se, p) in [("mean", o.mean, se_mean, paper[j].0), ("std", o.std, se_std, paper[j].1)] {
                     t2.push(Cell {
                         output: key.to_string(),
                         statistic: stat.to_string(),
@@ -276,7 +306,7 @@ pub fn compare(varied: Varied, summary: &RunSummary) -> RowComparison {
                         se,
                         printed: p,
                         paper_si: Some(p),
-                        deviation: Some(deviation(x, se, p)),
+                        deviation: se.map(|e| deviation(x, e, p)),
                     });
                 }
             }
@@ -286,8 +316,9 @@ pub fn compare(varied: Varied, summary: &RunSummary) -> RowComparison {
     for (j, key) in TABLE3_KEYS.iter().enumerate() {
         if let Some(o) = stats(key) {
             let scale = TABLE3_SCALE[j];
+            let (se_mean, se_std) = deviation_errors(o, summary.samples);
             for (k, (stat, x, se, p)) in
-                [("mean", o.mean, o.se_mean, paper[j].0), ("std", o.std, o.se_std, paper[j].1)].into_iter().enumerate()
+                [("mean", o.mean, se_mean, paper[j].0), ("std", o.std, se_std, paper[j].1)].into_iter().enumerate()
             {
                 let si = scale.map(|(a, b)| p * if k == 0 { a } else { b });
                 t3.push(Cell {
@@ -297,7 +328,7 @@ pub fn compare(varied: Varied, summary: &RunSummary) -> RowComparison {
                     se,
                     printed: p,
                     paper_si: si,
-                    deviation: si.map(|q| deviation(x, se, q)),
+                    deviation: si.zip(se).map(|(q, e)| deviation(x, e, q)),
                 });
             }
         }
@@ -361,9 +392,11 @@ fn sig5(x: f64) -> String {
 }
 
 fn cell(c: &Cell) -> String {
-    let se_txt = c.se.map_or("0".to_string(), |e| format!("{e:.1e}"));
+    // No standard error (N < 2 for a mean, N < 4 for a std): no Δ either.
+    let se_txt = c.se.map_or("–".to_string(), |e| format!("{e:.1e}"));
     match (c.paper_si, c.deviation) {
         (Some(p), Some(d)) => format!("{} ± {se_txt} | {p} | Δ = {d:+.1}", sig5(c.computed)),
+        (Some(p), None) => format!("{} ± {se_txt} | {p} | Δ –", sig5(c.computed)),
         _ => format!("{} ± {se_txt} | printed {}", sig5(c.computed), c.printed),
     }
 }

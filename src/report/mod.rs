@@ -919,7 +919,8 @@ fn study_tables(rows: &[RowComparison]) -> String {
                     Some(d) if d.abs() <= 2.0 => ("ok", format!("Δ {d:+.1}")),
                     Some(d) if d.abs() <= 3.0 => ("warn", format!("Δ {d:+.1}")),
                     Some(d) => ("bad", format!("Δ {d:+.1}")),
-                    None => ("na", "units unknown".into()),
+                    None if c.paper_si.is_none() => ("na", "units unknown".into()),
+                    None => ("na", "no Δ (N too small for a standard error)".into()),
                 };
                 let _ = write!(
                     h,

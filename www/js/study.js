@@ -148,7 +148,9 @@ export function createStudyView({ bindings, pool, baseConfig, workers }) {
       h('span', { class: 'se' }, c.se === null || c.se === undefined ? '' : `± ${sig(c.se, 2)}`),
       h('span', { class: 'paper' }, `paper ${paperStyle(c.printed)}`),
       c.deviation === null || c.deviation === undefined
-        ? h('span', { class: 'badge unknown', title: 'the paper\'s units for this column are garbled; no deviation is computed' }, 'units unknown')
+        ? (c.paper_si === null || c.paper_si === undefined
+          ? h('span', { class: 'badge unknown', title: 'the paper\'s units for this column are garbled; no deviation is computed' }, 'units unknown')
+          : h('span', { class: 'badge unknown', title: 'a standard error needs N ≥ 2 (of a std, N ≥ 4): no deviation is computed' }, 'no Δ (N too small)'))
         : h('span', { class: `badge ${cls}`, title }, `${MARK[cls]} Δ ${signed(c.deviation)}`),
       cls === 'bad' ? why(varied, c) : null);
     return { td, cls };
