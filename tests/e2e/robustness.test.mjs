@@ -30,6 +30,9 @@ test('Cancel stops a long run, no stale batch is merged, the next runs complete'
   assert.equal(await page.evaluate(() => document.activeElement.id), 'run');
   const at = await page.evaluate(() => Number(document.querySelector('#progress').value));
   assert.ok(at < 1000000, `cancelled at ${at}`);
+  // The bar stops at the count the line states.
+  const line = await page.textContent('#progress-text');
+  assert.equal(Number(/ at ([\d\u202f\u00a0 ]+) \//.exec(line)[1].replace(/\D/g, '')), at, line);
   assert.equal(await page.locator('#cancel').isDisabled(), true);
   assert.equal(await page.locator('#run').isDisabled(), false);
   // The page stays responsive and nothing more is merged.

@@ -343,6 +343,8 @@ export function createRunView({ bindings, pool, notice, boundsFor, onShown = () 
           job.grid.destroy();
           job.grid = newGrid(job);
         }
+        // The bar as the line states it (it is repainted at most every 100 ms, so it can lag a few batches).
+        progress.value = done;
         controls.ended(e, (c) => `Cancelled (${c.message}) at ${int(done)} / ${int(job.cfg.samples)} samples.`);
         if (e && e.cancelled) {
           resultsStatus.textContent = done ? `Partial results: the first ${int(done)} samples of a cancelled run (not exported).` : 'Cancelled before any batch finished.';
