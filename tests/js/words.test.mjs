@@ -31,6 +31,9 @@ test('an error of the core in the user\'s words and units', () => {
   assert.equal(errorText({ kind: 'invalid', field: 'parameters.ms.cov', value: '1.5', rule: 'must be in [0, 1)' }, { params }), 'Body mass, CoV n: 1.5 — must be at least 0 and below 1 (0.1 is 10 %)');
   assert.equal(ruleWords('band_rad_s', 'edges must lie within [1e-6, 1e7] rad/s'), 'the edges must lie between 1.6e-7 and 1.6e6 Hz');
   assert.equal(ruleWords('samples', 'must be an integer from 1 to 10000000'), 'must be a whole number from 1 to 10\u202f000\u202f000');
+  // The parser's words for a negative whole number: the field's own lower limit.
+  assert.equal(ruleWords('samples', 'invalid value: integer `-5`, expected u64'), 'must be a whole number ≥ 1');
+  assert.equal(ruleWords('seed', 'invalid value: integer `-1`, expected u64'), 'must be a whole number ≥ 0');
   // A numerical failure keeps the core's message.
   assert.equal(errorText({ kind: 'numerical', field: '', rule: 'r', message: 'mean vehicle: r (outside the supported range)' }, { params }), 'mean vehicle: r (outside the supported range)');
 });

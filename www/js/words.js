@@ -74,7 +74,7 @@ export function ruleWords(field, rule) {
   m = /^unknown variant `([^`]*)`, expected (.+)$/.exec(r);
   if (m) return `must be ${m[2].replace(/`/g, '')}`;
   // The parser's complaint about a whole-number field (samples, seed): a negative or a fractional number.
-  if (/^invalid value: integer `-\d+`, expected u64$/.test(r)) return 'must be a whole number ≥ 0';
+  if (/^invalid value: integer `-\d+`, expected u64$/.test(r)) return field === 'samples' ? 'must be a whole number ≥ 1' : 'must be a whole number ≥ 0';
   m = /^invalid type: floating point `([^`]*)`, expected u64$/.exec(r);
   if (m) return Number.isInteger(Number(m[1])) ? 'is out of range' : 'must be a whole number';
   if (field.startsWith('band_rad_s')) {
