@@ -250,13 +250,21 @@ async function boot() {
     const s = runView.shown;
     if (s) form.write(s.cfg);
   });
+  /**
+   * The other views' "Put … inputs back" (stale.js putBack): the same path as the Calculator's
+   * button (form.write: validation, the link, every view), with the current inputs merged with what
+   * the view's results depend on (`merge`), so that the rest of the form stays. Not during a run.
+   */
+  const putInputs = (merge) => {
+    if (!form.locked) form.write(merge(form.current.config));
+  };
   wireColumnToggles(document.querySelector('.column-toggles'), () => [document.getElementById('summary-table'), document.getElementById('compare-table')]);
   watchOverflow(byId('summary-wrap'), byId('summary-scroll-hint'));
-  const studyView = createStudyView({ bindings: wasm, pool, baseConfig, workers: workersFor });
+  const studyView = createStudyView({ bindings: wasm, pool, baseConfig, workers: workersFor, putInputs });
   const tabs = createTabs(['tab-calc', 'tab-study', 'tab-sens', 'tab-sweep', 'tab-ride', 'tab-explain']);
   const explainView = createExplainView({ bindings: wasm, baseConfig, tabs });
-  const sweepView = createSweepView({ bindings: wasm, pool, baseConfig: fixedConfig, workers: workersFor, notice });
-  const rideView = createRideView({ bindings: wasm, baseConfig });
+  const sweepView = createSweepView({ bindings: wasm, pool, baseConfig: fixedConfig, workers: workersFor, notice, putInputs });
+  const rideView = createRideView({ bindings: wasm, baseConfig, putInputs });
   const sensView = createSensitivityView({
     bindings: wasm,
     pool,
@@ -264,6 +272,7 @@ async function boot() {
     workers: workersFor,
     onBounds: () => runView.showBounds(),
     showStudy: () => tabs.select('tab-study', { focus: true }),
+    putInputs,
   });
   wireImportExport({
     bindings: wasm,

@@ -8,7 +8,7 @@ import { h, byId, replace, download, rich } from './dom.js';
 import { sig, settingsText, message as messageOf } from './format.js';
 import { OKABE_ITO, uPlot, lineWidthFactor } from './plots.js';
 import { numberOf, parseNumber } from './state.js';
-import { createStaleMark, inputsKey } from './stale.js';
+import { createStaleMark, inputsKey, withRunSettingsOf } from './stale.js';
 import { errorText } from './words.js';
 
 /** The time step asked of the core, s (it uses duration/N, N a power of two, at or below it). */
@@ -63,8 +63,9 @@ function timeChart(container, title, unit, t, series) {
 /**
  * @param o.bindings    wasm bindings (simulateRide)
  * @param o.baseConfig  () => the Calculator's valid config, or null
+ * @param o.putInputs   (merge) => void: the Calculator's form gets merge(its config, null while not valid)
  */
-export function createRideView({ bindings, baseConfig }) {
+export function createRideView({ bindings, baseConfig, putInputs = () => {} }) {
   const canvas = byId('ride-canvas');
   const ctx = canvas.getContext('2d');
   const playBtn = byId('ride-play');
@@ -83,7 +84,22 @@ export function createRideView({ bindings, baseConfig }) {
   const durationNow = () => numberOf(byId('ride-duration').value);
   const vehicleNow = () => byId('ride-vehicle').value.trim() || 'mean';
   // The ride shown is of the inputs it was simulated with (its settings line), marked when they differ.
-  const mark = createStaleMark({ root: byId('ride-results'), banner: byId('ride-stale'), current: () => rideKey(baseConfig(), durationNow(), vehicleNow()) });
+  // Its button puts back the ride's duration, vehicle and inputs, but the Calculator's target and limits (unused here).
+  const mark = createStaleMark({
+    root: byId('ride-results'),
+    banner: byId('ride-stale'),
+    current: () => rideKey(baseConfig(), durationNow(), vehicleNow()),
+    putBack: {
+      button: byId('ride-restore'),
+      focus: byId('ride-run'),
+      put: ({ cfg, duration, vehicle }) => {
+        byId('ride-duration').value = String(duration);
+        byId('ride-vehicle').value = vehicle;
+        errEl.hidden = true;
+        putInputs((cur) => withRunSettingsOf(cfg, cur));
+      },
+    },
+  });
 
   function writeSettings(cfg) {
     replace(byId('ride-settings'), rich(cfg ? `${settingsText(cfg)}; ${roadWords(cfg)}` : 'the inputs are not valid yet'));
@@ -130,7 +146,7 @@ export function createRideView({ bindings, baseConfig }) {
     }
     ride = { r, cfg };
     writeSettings(cfg);
-    mark.set(rideKey(cfg, d, v));
+    mark.set(rideKey(cfg, d, v), { cfg, duration: d, vehicle: v });
     clock = 0;
     showTable(r);
     showCharts(r);

@@ -17,7 +17,7 @@ import { shortLabel as outputName, watchOverflow, renderWarnings } from './resul
 import { createRunControls, USER_CANCEL } from './run-controls.js';
 import { workersText } from './workers.js';
 import { numberOf } from './state.js';
-import { createStaleMark, inputsKey } from './stale.js';
+import { createStaleMark, inputsKey, withRunSettingsOf } from './stale.js';
 
 /** ColorBrewer "Blues" (sequential, colour-blind safe, prints in grey). */
 const BLUES = ['#f7fbff', '#deebf7', '#c6dbef', '#9ecae1', '#6baed6', '#4292c6', '#2171b5', '#08519c', '#08306b'];
@@ -71,8 +71,9 @@ export function sameModel(a, b) {
  * @param o.workers     () => the worker count of a Sobol run started by its button
  * @param o.onBounds    ({cfg, k, result}) => void, after bounds are computed
  * @param o.showStudy   () => void: select the Paper study tab
+ * @param o.putInputs   (merge) => void: the Calculator's form gets merge(its config, null while not valid)
  */
-export function createSensitivityView({ bindings, pool, baseConfig, workers, onBounds = () => {}, showStudy = () => {} }) {
+export function createSensitivityView({ bindings, pool, baseConfig, workers, onBounds = () => {}, showStudy = () => {}, putInputs = () => {} }) {
   const params = bindings.parameterInfo();
   const controls = createRunControls({
     runBtn: byId('sobol-run'),
@@ -95,9 +96,29 @@ export function createSensitivityView({ bindings, pool, baseConfig, workers, onB
   let lastSobol = null; // {cfg, result} of the last Sobol run, for the Calculator's report
   // The indices and the bounds shown are of the inputs they were computed with (the settings line, the
   // interval's line and caption), marked while the current inputs (and k) differ.
-  const sobolMark = createStaleMark({ root: byId('sobol-results'), banner: byId('sobol-stale'), current: () => inputsKey(baseConfig()) });
+  // Their buttons put those inputs back, but the Calculator's target and limits (which neither uses).
+  const sobolMark = createStaleMark({
+    root: byId('sobol-results'),
+    banner: byId('sobol-stale'),
+    current: () => inputsKey(baseConfig()),
+    putBack: { button: byId('sobol-restore'), focus: byId('sobol-run'), put: (cfg) => putInputs((cur) => withRunSettingsOf(cfg, cur)) },
+  });
   const intervalKey = (cfg, k) => (cfg && k !== undefined ? inputsKey([cfg, k]) : null);
-  const intervalMark = createStaleMark({ root: intervalTable, banner: byId('interval-stale'), current: () => intervalKey(baseConfig(), numberOf(kInput.value)) });
+  const intervalMark = createStaleMark({
+    root: intervalTable,
+    banner: byId('interval-stale'),
+    current: () => intervalKey(baseConfig(), numberOf(kInput.value)),
+    putBack: {
+      button: byId('interval-restore'),
+      focus: intervalBtn,
+      put: ({ cfg, k }) => {
+        kInput.value = String(k);
+        kErr.hidden = true;
+        kInput.removeAttribute('aria-invalid');
+        putInputs((cur) => withRunSettingsOf(cfg, cur));
+      },
+    },
+  });
 
   /**
    * The Calculator's inputs changed (`cfg`, null while not valid): the settings line follows them
@@ -295,7 +316,7 @@ export function createSensitivityView({ bindings, pool, baseConfig, workers, onB
     let rows = 0;
     clearSobol('Running…');
     byId('sens-settings').textContent = settingsText(cfg);
-    sobolMark.set(inputsKey(cfg));
+    sobolMark.set(inputsKey(cfg), cfg);
     return controls.run(evaluations, async () => {
       controls.say(`Starting ${int(evaluations)} model runs on ${workersText(size)}…`);
       const requestPaint = controls.painter(() => {
@@ -393,7 +414,7 @@ export function createSensitivityView({ bindings, pool, baseConfig, workers, onB
     try {
       const res = await pool.call('intervalBounds', cfg, k);
       renderInterval(res, cfg, k);
-      intervalMark.set(intervalKey(cfg, k));
+      intervalMark.set(intervalKey(cfg, k), { cfg, k });
       lastBounds = { cfg, k, result: res };
       try { onBounds(lastBounds); } catch (_) { /* drawing the whiskers must not fail the bounds */ }
       return res;

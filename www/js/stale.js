@@ -7,6 +7,9 @@
 // style.css) and shows the view's note (a .stale-banner, text inside a live
 // region, so it is read and announced, not only seen). Nothing is cleared:
 // the results stay, with the settings line of the inputs they are of.
+// A note may carry a button that puts the results' inputs back (as the
+// Calculator's "Put this run's inputs back"): the view tells the mark, with
+// the key, what to write back; only the inputs the results depend on change.
 
 /** The key of some inputs: their JSON; null (or undefined) for no valid inputs. */
 export function inputsKey(value) {
@@ -14,13 +17,42 @@ export function inputsKey(value) {
 }
 
 /**
+ * `cfg` (the inputs a view's results were computed with) with the Calculator's run settings
+ * `target` and `limits` of `current` (the form's config, null while not valid): the views that
+ * ignore those put their inputs back without losing them. Without `current`, `cfg` as it is.
+ */
+export function withRunSettingsOf(cfg, current) {
+  if (!current) return cfg;
+  const { target: _t, limits: _l, ...rest } = cfg;
+  return {
+    ...rest,
+    ...(current.target ? { target: current.target } : {}),
+    ...(current.limits ? { limits: current.limits } : {}),
+  };
+}
+
+/**
  * @param o.root     the element that dims (its class `outdated`)
  * @param o.banner   the note shown while the results are not of the current inputs
  * @param o.current  () => the key of the current inputs (inputsKey), null while they are not valid
+ * @param o.putBack  optional {button, put, focus}: the note's button that puts the results' inputs
+ *                   back; put(inputs) writes what set() was given with the key (the view's fields,
+ *                   then the Calculator's form, whose validation updates the link and the views);
+ *                   then the mark checks again and the focus goes to `focus` (the view's run button:
+ *                   the button hides with its note)
  */
-export function createStaleMark({ root, banner, current }) {
+export function createStaleMark({ root, banner, current, putBack = null }) {
   let of = null; // the key of the inputs of the results shown; null: no results shown
+  let inputs = null; // what putBack.put writes back for them
   let stale = false;
+
+  if (putBack) {
+    putBack.button.addEventListener('click', () => {
+      if (of === null || inputs === null) return;
+      putBack.put(inputs);
+      if (!check() && putBack.focus) putBack.focus.focus();
+    });
+  }
 
   /** Compare the results' inputs with the current ones; returns whether the results are stale. */
   function check() {
@@ -31,9 +63,13 @@ export function createStaleMark({ root, banner, current }) {
   }
 
   return {
-    /** The results shown are of the inputs `key` (null: no results shown, nothing is stale); then check. */
-    set(key) {
+    /**
+     * The results shown are of the inputs `key` (null: no results shown, nothing is stale); `restore`:
+     * what the note's button puts back (putBack.put's argument). Then check.
+     */
+    set(key, restore = null) {
       of = key;
+      inputs = key === null ? null : restore;
       return check();
     },
     check,

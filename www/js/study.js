@@ -70,8 +70,9 @@ export function studyKey(cfg) {
  * @param o.pool        the worker pool (the rows run on it as one job, study-scheduler.js)
  * @param o.baseConfig  () => a valid config (band, method, N, seed) or null
  * @param o.workers     () => the worker count of a study started by its button
+ * @param o.putInputs   (merge) => void: the Calculator's form gets merge(its config, null while not valid)
  */
-export function createStudyView({ bindings, pool, baseConfig, workers }) {
+export function createStudyView({ bindings, pool, baseConfig, workers, putInputs = () => {} }) {
   const params = new Map(bindings.parameterInfo().map((p) => [p.key, p]));
   const responses = new Map(bindings.responseInfo().map((r) => [r.key, r]));
   const outputs = new Map(bindings.outputInfo('modal').map((o) => [o.key, o]));
@@ -88,7 +89,17 @@ export function createStudyView({ bindings, pool, baseConfig, workers }) {
   let tables = null;
   let lastComparisons = null; // of the last complete study, for the report
   // The tables are of the settings of the study that filled them (its line), marked when the inputs differ.
-  const mark = createStaleMark({ root: byId('study-results'), banner: byId('study-stale'), current: () => studyKey(baseConfig()) });
+  // Its button puts back only what the study depends on: the Calculator's other inputs stay.
+  const mark = createStaleMark({
+    root: byId('study-results'),
+    banner: byId('study-stale'),
+    current: () => studyKey(baseConfig()),
+    putBack: {
+      button: byId('study-restore'),
+      focus: byId('study-run'),
+      put: (of) => putInputs((cur) => (cur ? { ...cur, band_rad_s: of.band_rad_s, method: of.method, samples: of.samples, seed: of.seed } : of)),
+    },
+  });
 
   /** The settings line: the study's shown, else what Run would compute (`cfg`, the current inputs). */
   function showSettings(cfg) {
@@ -196,7 +207,7 @@ export function createStudyView({ bindings, pool, baseConfig, workers }) {
     const rows = bindings.paperStudyRows(base);
     clear();
     byId('study-settings').textContent = settingsText(base);
-    mark.set(studyKey(base));
+    mark.set(studyKey(base), base);
     const perRow = base.samples;
     const total = rows.length * perRow;
     const results = [];

@@ -13,7 +13,7 @@ import { accumulateSweep } from './sweep-scheduler.js';
 import { createSweepPlots } from './plots.js';
 import { groupedOutputs, shortLabel, statsOf } from './results.js';
 import { parseNumber } from './state.js';
-import { createStaleMark, inputsKey } from './stale.js';
+import { createStaleMark, inputsKey, withRunSettingsOf } from './stale.js';
 
 /** The outputs plotted until the user chooses others. */
 export const DEFAULT_SWEEP_OUTPUTS = ['seat_accel_wk_rms', 'ride_av'];
@@ -46,8 +46,9 @@ export function sweepKey(cfg, speeds) {
  * @param o.baseConfig  () => the Calculator's valid config, or null
  * @param o.workers     () => the worker count of a sweep started by its button
  * @param o.notice      (level, text) => void
+ * @param o.putInputs   (merge) => void: the Calculator's form gets merge(its config, null while not valid)
  */
-export function createSweepView({ bindings, pool, baseConfig, workers, notice = () => {} }) {
+export function createSweepView({ bindings, pool, baseConfig, workers, notice = () => {}, putInputs = () => {} }) {
   const rmsInfo = bindings.rmsInfo();
   const controls = createRunControls({
     runBtn: byId('sweep-run'),
@@ -68,7 +69,25 @@ export function createSweepView({ bindings, pool, baseConfig, workers, notice = 
   let shown = null;
   let lastDocument = null;
   // The curves are of the inputs and speeds of the sweep that drew them (its settings line), marked when those differ.
-  const mark = createStaleMark({ root: byId('sweep-results'), banner: byId('sweep-stale'), current: () => sweepKey(baseConfig(), parseSpeeds().speeds) });
+  // Its button puts back the sweep's speeds and inputs, but the Calculator's speed, target and limits (unused here).
+  const mark = createStaleMark({
+    root: byId('sweep-results'),
+    banner: byId('sweep-stale'),
+    current: () => sweepKey(baseConfig(), parseSpeeds().speeds),
+    putBack: {
+      button: byId('sweep-restore'),
+      focus: byId('sweep-run'),
+      put: ({ cfg, spec }) => {
+        [inputs[0].value, inputs[1].value, inputs[2].value] = [String(spec.lo), String(spec.hi), String(spec.n)];
+        readSpeeds();
+        putInputs((cur) => {
+          const c = withRunSettingsOf(cfg, cur);
+          return cur ? { ...c, road: { ...c.road, speed: cur.road.speed } } : c;
+        });
+        showCost(baseConfig());
+      },
+    },
+  });
 
   /** The settings line: the inputs of the sweep shown, else what Run sweeps (the Calculator's inputs). */
   function showSettingsOf(cfg) {
@@ -228,7 +247,7 @@ export function createSweepView({ bindings, pool, baseConfig, workers, notice = 
     jsonBtn.disabled = true;
     reportBtn.disabled = true;
     showSettingsOf(cfg);
-    mark.set(sweepKey(cfg, speeds));
+    mark.set(sweepKey(cfg, speeds), { cfg, spec: { lo: spec.lo, hi: spec.hi, n: spec.n } });
     byId('sweep-note').textContent = '';
     draw();
     const total = speeds.length * cfg.samples;
