@@ -442,6 +442,110 @@ test('the ride keeps the settings it was simulated with and is marked while the 
   await page.close();
 });
 
+/** The id of the focused element. */
+const focusedId = (page) => page.evaluate(() => document.activeElement && document.activeElement.id);
+
+test('each view\'s note puts back the inputs its results depend on, and only those', async () => {
+  const { page, errors } = await openPage(browser.context, server.url);
+  await page.fill('#samples', '100');
+  // A target: a run setting of the Calculator none of these views uses; it stays through every put-back.
+  await page.selectOption('#target-output', 'rear_suspension_rms');
+  await page.fill('#target-rse', '0.01');
+  const target = (await hashConfig(page)).target;
+  assert.equal(target && target.output, 'rear_suspension_rms');
+  const targetKept = async (what) => {
+    assert.equal(await page.inputValue('#target-output'), 'rear_suspension_rms', `${what}: the target stays`);
+    assert.deepEqual((await hashConfig(page)).target, target, `${what}: the link keeps the target`);
+  };
+
+  // The study: its band back; a mean (not one of its inputs) stays as edited.
+  await page.click('#tab-study');
+  await page.click('#study-run');
+  await page.waitForFunction(() => /^Done/.test(document.querySelector('#study-progress-text').textContent), null, { timeout: 60000 });
+  await edit(page, '#band-lo', '0.1', '#tab-study');
+  await edit(page, '#p-ks1-mean', '70000', '#tab-study');
+  assert.equal((await markOf(page, 'study-stale', 'study-results')).note, true);
+  assert.match(await page.textContent('#study-stale'), /Put this study's inputs back/);
+  await page.click('#study-restore');
+  let m = await markOf(page, 'study-stale', 'study-results');
+  assert.equal(m.note, false);
+  assert.equal(m.dimmed, false);
+  assert.equal(await page.inputValue('#band-lo'), '0.5');
+  assert.equal(await page.inputValue('#p-ks1-mean'), '70000', 'not an input of the study: as edited');
+  assert.ok(Math.abs((await hashConfig(page)).band_rad_s[0] - Math.PI) < 1e-9, 'the link follows');
+  assert.equal(await focusedId(page), 'study-run');
+  await targetKept('study');
+
+  // Sobol (with ks1 at 70000), then the bounds; ks1 edited and k changed: each button puts its own back.
+  await page.click('#tab-sens');
+  await page.click('#sobol-run');
+  await page.waitForFunction(() => /^Done/.test(document.querySelector('#sobol-progress-text').textContent), null, { timeout: 60000 });
+  await page.click('#interval-run');
+  await page.waitForSelector('#interval-bounds-table');
+  await edit(page, '#p-ks1-mean', '80000', '#tab-sens');
+  assert.equal((await markOf(page, 'sobol-stale', 'sobol-results')).note, true);
+  await page.click('#sobol-restore');
+  m = await markOf(page, 'sobol-stale', 'sobol-results');
+  assert.equal(m.note, false);
+  assert.equal(m.dimmed, false);
+  assert.equal(await page.inputValue('#p-ks1-mean'), '70000');
+  assert.equal((await hashConfig(page)).parameters.ks1.mean, 70000);
+  assert.equal(await focusedId(page), 'sobol-run');
+  await targetKept('Sobol');
+  assert.equal((await markOf(page, 'interval-stale', 'interval-table')).note, false, 'the same inputs as the bounds too');
+  await edit(page, '#p-ks1-mean', '80000', '#tab-sens');
+  await page.fill('#interval-k', '2');
+  assert.equal((await markOf(page, 'interval-stale', 'interval-table')).note, true);
+  await page.click('#interval-restore');
+  m = await markOf(page, 'interval-stale', 'interval-table');
+  assert.equal(m.note, false);
+  assert.equal(m.dimmed, false);
+  assert.equal(await page.inputValue('#interval-k'), '1');
+  assert.equal(await page.inputValue('#p-ks1-mean'), '70000');
+  assert.equal(await focusedId(page), 'interval-run');
+  await targetKept('bounds');
+
+  // The sweep: cs1's mean and its own N back; the Calculator's speed (not an input of a sweep) stays.
+  await page.click('#tab-sweep');
+  await page.fill('#sweep-n', '3');
+  await page.click('#sweep-run');
+  await page.waitForFunction(() => /^Done: 3 speeds/.test(document.querySelector('#sweep-progress-text').textContent), null, { timeout: 60000 });
+  const cs1 = await page.inputValue('#p-cs1-mean');
+  await edit(page, '#p-cs1-mean', '1500', '#tab-sweep');
+  await edit(page, '#road-speed', '20', '#tab-sweep');
+  await page.fill('#sweep-n', '4');
+  assert.equal((await markOf(page, 'sweep-stale', 'sweep-results')).note, true);
+  await page.click('#sweep-restore');
+  m = await markOf(page, 'sweep-stale', 'sweep-results');
+  assert.equal(m.note, false);
+  assert.equal(m.dimmed, false);
+  assert.equal(await page.inputValue('#p-cs1-mean'), cs1);
+  assert.equal(await page.inputValue('#sweep-n'), '3');
+  assert.equal(await page.inputValue('#road-speed'), '20', 'the Calculator\'s speed stays');
+  assert.equal(await focusedId(page), 'sweep-run');
+  assert.match(await page.textContent('#sweep-cost'), /^3 runs of 100 samples/);
+  await targetKept('sweep');
+
+  // The ride: its duration and the speed back.
+  await page.click('#tab-ride');
+  await page.fill('#ride-duration', '8');
+  await page.click('#ride-run');
+  await page.waitForSelector('#ride-rms-table');
+  await edit(page, '#road-speed', '30', '#tab-ride');
+  await page.fill('#ride-duration', '9');
+  assert.equal((await markOf(page, 'ride-stale', 'ride-results')).note, true);
+  await page.click('#ride-restore');
+  m = await markOf(page, 'ride-stale', 'ride-results');
+  assert.equal(m.note, false);
+  assert.equal(m.dimmed, false);
+  assert.equal(await page.inputValue('#ride-duration'), '8');
+  assert.equal(await page.inputValue('#road-speed'), '20');
+  assert.equal(await focusedId(page), 'ride-run');
+  await targetKept('ride');
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
 test('errors in the form\'s words, summarised beside Run; a refused Run moves the focus; Ctrl+Enter and the skip link', async () => {
   const { page, errors } = await openPage(browser.context, server.url);
   await page.setViewportSize({ width: 1280, height: 720 });
