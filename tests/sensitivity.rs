@@ -230,8 +230,9 @@ fn sobol_result_is_the_same_for_any_thread_count_and_batch_order() {
 /// that its intervals may be too narrow, and the report shows the note; from
 /// that N on, none. (With one random parameter, S = S_T = 1 exactly: at N = 5
 /// the intervals of most seeds exclude it, which is what the note is for.)
+/// A normal moved by its cut-off at 0 is named as in a run's warnings.
 #[test]
-fn a_sobol_result_below_the_checked_n_says_its_intervals_may_be_too_narrow() {
+fn a_sobol_result_says_when_its_intervals_or_its_inputs_are_not_what_they_seem() {
     use halfcar::sensitivity::SOBOL_CHECKED_BASE;
     let spec = all_cov(0.1, 50);
     let small = SobolPlan::new(&spec, 50).unwrap().run(1).unwrap();
@@ -258,4 +259,14 @@ fn a_sobol_result_below_the_checked_n_says_its_intervals_may_be_too_narrow() {
     assert!(missed >= 5, "a 95 % interval would miss about 1 of 20; {missed} missed");
     let checked = SobolPlan::new(&spec, SOBOL_CHECKED_BASE).unwrap().run(2).unwrap();
     assert!(checked.warnings.is_empty() && serde_json::to_value(&checked).unwrap().get("warnings").is_none());
+    // A normal moved by its cut-off at 0 is named here too, as in a run, before the N note.
+    let wide: RunSpec =
+        halfcar::config::Config::from_json(r#"{"parameters":{"ms":{"cov":0.6}}}"#).unwrap().to_spec().unwrap();
+    let w = SobolPlan::new(&wide, 50).unwrap().run(1).unwrap().warnings;
+    assert_eq!(w.len(), 2, "{w:?}");
+    assert_eq!(w[0], wide.warnings()[0]);
+    assert!(
+        w[0].starts_with("parameters.ms: its normal distribution with CoV 0.6 is cut off at 0")
+            && w[1].starts_with("with N = 50")
+    );
 }

@@ -262,7 +262,15 @@ impl SobolAccumulator {
             base_samples: self.plan.base,
             evaluations: self.plan.evaluations(),
             outputs: out,
-            warnings: small_n_warning(self.plan.base).into_iter().collect(),
+            // The inputs' notes (a normal moved by its cut-off at 0), then the intervals' at small N.
+            warnings: self
+                .plan
+                .spec
+                .uncertainty
+                .warnings()
+                .into_iter()
+                .chain(small_n_warning(self.plan.base))
+                .collect(),
         })
     }
 }
@@ -565,8 +573,10 @@ pub struct SobolResult {
     pub evaluations: u64,
     /// Per output.
     pub outputs: BTreeMap<String, OutputIndices>,
-    /// Notes on how far the intervals can be trusted at this N (none from
-    /// [`SOBOL_CHECKED_BASE`] on; not written when empty).
+    /// Notes on the result: the inputs' ([`crate::montecarlo::Uncertainty::warnings`],
+    /// a normal whose cut-off at 0 moves its mean), then how far the intervals
+    /// can be trusted at this N (none from [`SOBOL_CHECKED_BASE`] on); not
+    /// written when empty.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub warnings: Vec<String>,
 }
