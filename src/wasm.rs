@@ -102,13 +102,8 @@ impl JsonReader {
                 return Err(Error::invalid(at(path), crate::error::Num(x), "must be a finite number"));
             }
             // Whole numbers as integers, as JSON.stringify writes them (below 1e21).
-            if x.fract() == 0.0 && x.abs() < 1e21 {
-                if x >= 0.0 && x <= u64::MAX as f64 {
-                    return Ok(Value::Number((x as u64).into()));
-                }
-                if x >= i64::MIN as f64 {
-                    return Ok(Value::Number((x as i64).into()));
-                }
+            if let Some(n) = config::whole_number(x) {
+                return Ok(Value::Number(n));
             }
             return serde_json::Number::from_f64(x)
                 .map(Value::Number)

@@ -390,21 +390,17 @@ fn require_objects(v: &serde_json::Value) -> Result<()> {
 }
 
 /// Refuse `null` at any depth (naming its field) and turn floats that hold
-/// a whole number (below 1e21 in magnitude) into integers: the rule by which
-/// the wasm bindings read a JS number (`wasm.rs`, `JsonReader`), so that the
-/// CLI and the page accept the same documents.
+/// a whole number into integers ([`whole_number`], the rule by which the wasm
+/// bindings read a JS number), so that the CLI and the page accept the same
+/// documents.
 fn whole_numbers_without_nulls(v: &mut serde_json::Value, path: &str) -> Result<()> {
     use serde_json::Value;
     let at = |p: &str| if p.is_empty() { ".".to_string() } else { p.to_string() };
     match v {
         Value::Null => Err(Error::parse(at(path), "null is not a value here: leave the field out for its default")),
         Value::Number(n) => {
-            if let Some(x) = n.as_f64().filter(|x| n.is_f64() && x.fract() == 0.0 && x.abs() < 1e21) {
-                if x >= 0.0 && x <= u64::MAX as f64 {
-                    *v = Value::Number((x as u64).into());
-                } else if x >= i64::MIN as f64 {
-                    *v = Value::Number((x as i64).into());
-                }
+            if let Some(whole) = n.as_f64().filter(|_| n.is_f64()).and_then(whole_number) {
+                *v = Value::Number(whole);
             }
             Ok(())
         }
@@ -415,6 +411,21 @@ fn whole_numbers_without_nulls(v: &mut serde_json::Value, path: &str) -> Result<
             whole_numbers_without_nulls(x, &if path.is_empty() { k.clone() } else { format!("{path}.{k}") })
         }),
         Value::Bool(_) | Value::String(_) => Ok(()),
+    }
+}
+
+/// `x` as a JSON integer when it holds a whole number below 1e21 in magnitude
+/// (as `JSON.stringify` writes one): how both the CLI's documents and the
+/// page's JS numbers are read, so that `1e3` is the integer 1000 in both.
+pub(crate) fn whole_number(x: f64) -> Option<serde_json::Number> {
+    if !(x.fract() == 0.0 && x.abs() < 1e21) {
+        None
+    } else if x >= 0.0 && x <= u64::MAX as f64 {
+        Some((x as u64).into())
+    } else if x >= i64::MIN as f64 {
+        Some((x as i64).into())
+    } else {
+        None
     }
 }
 
