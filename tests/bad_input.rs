@@ -29,8 +29,8 @@ fn check(text: &str, field: &str, tried: &mut usize) {
 }
 
 /// Each bad value in each field must either be rejected naming that field or
-/// (for the few that are legal, like `null` = default or 1e300 for an
-/// upper band edge beyond the range) never be accepted silently as something else.
+/// (for the few that are legal, like CoV 0 or seed 0) never be accepted
+/// silently as something else; `null` is refused everywhere (7f22fba).
 #[test]
 fn table_of_bad_values_for_every_field() {
     let mut tried = 0;
@@ -43,20 +43,20 @@ fn table_of_bad_values_for_every_field() {
         fields.push((
             format!("parameters.{k}.mean"),
             Box::new(move |v: &str| format!("{{\"parameters\":{{\"{k}\":{{\"mean\":{v}}}}}}}")),
-            &["null"],
+            &[],
         ));
         fields.push((
             format!("parameters.{k}.cov"),
             Box::new(move |v: &str| format!("{{\"parameters\":{{\"{k}\":{{\"cov\":{v}}}}}}}")),
-            &["null", "0", "1e-300"],
+            &["0", "1e-300"],
         ));
     }
-    fields.push(("road.a_b".into(), Box::new(|v: &str| format!("{{\"road\":{{\"a_b\":{v}}}}}")), &["null"]));
-    fields.push(("road.speed".into(), Box::new(|v: &str| format!("{{\"road\":{{\"speed\":{v}}}}}")), &["null"]));
+    fields.push(("road.a_b".into(), Box::new(|v: &str| format!("{{\"road\":{{\"a_b\":{v}}}}}")), &[]));
+    fields.push(("road.speed".into(), Box::new(|v: &str| format!("{{\"road\":{{\"speed\":{v}}}}}")), &[]));
     fields.push(("band_rad_s".into(), Box::new(|v: &str| format!("{{\"band_rad_s\":[{v}, 100]}}")), &[]));
     fields.push(("band_rad_s".into(), Box::new(|v: &str| format!("{{\"band_rad_s\":[1, {v}]}}")), &[]));
-    fields.push(("samples".into(), Box::new(|v: &str| format!("{{\"samples\":{v}}}")), &["null"]));
-    fields.push(("seed".into(), Box::new(|v: &str| format!("{{\"seed\":{v}}}")), &["null", "0"]));
+    fields.push(("samples".into(), Box::new(|v: &str| format!("{{\"samples\":{v}}}")), &[]));
+    fields.push(("seed".into(), Box::new(|v: &str| format!("{{\"seed\":{v}}}")), &["0"]));
     for (field, make, legal) in &fields {
         for v in BAD_NUMBERS {
             let text = make(v);
