@@ -25,6 +25,7 @@ use crate::spectral::Method;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
+pub mod options;
 pub mod text;
 pub use text::{MAX_JSON_BYTES, MAX_JSON_DEPTH};
 
@@ -335,6 +336,51 @@ impl Config {
     }
 }
 
+/// A link's document taken back as far as a form can show it: the config,
+/// every field explicit with the values given kept as given
+/// ([`Config::filled`]), and the values that a field cannot hold as typed
+/// (`road.class` not a class, `seat.x` not a number) taken out and handed
+/// back by field, for the form to put at their fields with their messages.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Recovered {
+    /// The rest of the document, filled.
+    pub config: Config,
+    /// Field path → the value given there (a string or a number), taken out.
+    pub invalid: BTreeMap<String, serde_json::Value>,
+}
+
+impl Config {
+    /// Read a link's document as [`Config::from_json`] does (strictly: a key
+    /// given twice, `{"seat": {"x": 5, "x": 0.5}}`, is refused whole, as
+    /// everywhere), but keep a document refused only for its values: see
+    /// [`Recovered`]. Errors when the document's shape is wrong elsewhere.
+    pub fn recover_json(text: &str) -> Result<Recovered> {
+        let mut value = text::parse_json(text)?;
+        let mut invalid = BTreeMap::new();
+        loop {
+            match Config::from_value(value.clone()) {
+                Ok(c) => return Ok(Recovered { config: c.filled()?, invalid }),
+                Err(e) => {
+                    let (holder, key) = match e.field() {
+                        "road.class" if e.kind() == "parse" => ("road", "class"),
+                        "seat.x" if e.kind() == "parse" => ("seat", "x"),
+                        _ => return Err(e),
+                    };
+                    let taken = value.get_mut(holder).and_then(|h| h.as_object_mut()).and_then(|h| h.remove(key));
+                    match taken {
+                        Some(v @ (serde_json::Value::String(_) | serde_json::Value::Number(_)))
+                            if !invalid.contains_key(e.field()) =>
+                        {
+                            invalid.insert(e.field().to_string(), v);
+                        }
+                        _ => return Err(e),
+                    }
+                }
+            }
+        }
+    }
+}
+
 impl Config {
     /// The density sketch of parameter `p`'s marginal ([`crate::inputs::DensitySketch`],
     /// `points` points) from its entry alone, so that a row of the page's
@@ -503,6 +549,31 @@ mod tests {
         // Its errors are the document's, every one at its field.
         let fields: Vec<String> = validate_config(&f).iter().map(|e| e.field().to_string()).collect();
         assert_eq!(fields, ["parameters.ms.cov", "correlation[0].rho", "seat.x"]);
+    }
+
+    /// A link's recovery reads as strictly as every document: a key given
+    /// twice is refused whole, also at the two fields whose bad values are
+    /// taken out for the form (`seat.x`, `road.class`).
+    #[test]
+    fn recovery_refuses_a_key_given_twice_and_takes_out_what_a_field_cannot_hold() {
+        for (text, field) in [
+            (r#"{"seat":{"x":5,"x":0.5}}"#, "seat.x"),
+            (r#"{"road":{"class":"Z","class":"C"}}"#, "road.class"),
+            (r#"{"road":{"class":"C","class":"Z"}}"#, "road.class"),
+            (r#"{"samples":0,"samples":100}"#, "samples"),
+        ] {
+            let e = Config::recover_json(text).expect_err(text);
+            assert_eq!(e.field(), field, "{text}: {e}");
+            assert!(e.to_string().contains("duplicate key"), "{text}: {e}");
+        }
+        let r = Config::recover_json(r#"{"seat":{"x":"abc"},"road":{"class":"Z","speed":30},"samples":0}"#).unwrap();
+        assert_eq!(r.invalid["seat.x"], serde_json::json!("abc"));
+        assert_eq!(r.invalid["road.class"], serde_json::json!("Z"));
+        assert_eq!((r.config.samples, r.config.road.unwrap().speed), (Some(0), Some(30.0)));
+        let t =
+            Config::recover_json(r#"{"target":{"output":"body_rsm","statistic":"mean","relative_se":0.01}}"#).unwrap();
+        assert_eq!(t.config.target.unwrap().output, "body_rsm");
+        assert!(Config::recover_json(r#"{"method":"fast"}"#).is_err());
     }
 
     #[test]

@@ -232,3 +232,34 @@ test('a link refused for its values loads whole: every value at its field with t
   assert.deepEqual(errors, []);
   await page.close();
 });
+
+test('a link\'s values the form cannot hold are shown at their field, and a key given twice refuses the link whole', async () => {
+  // An unknown target output: the select holds it (marked), the core's message is at the select, nothing is dropped.
+  const cfg = { samples: 1234, target: { output: 'body_rsm', statistic: 'mean', relative_se: 0.01 } };
+  let { page, errors } = await openPage(browser.context, `${server.url}#config=${encodeURIComponent(JSON.stringify(cfg))}`);
+  await page.waitForSelector('#target-err:not([hidden])');
+  assert.match(await page.textContent('#target-err'), /body_rsm/);
+  assert.match(await page.textContent('#target-err'), /not an output/);
+  assert.equal(await page.inputValue('#target-output'), 'body_rsm');
+  assert.equal(await page.getAttribute('#target-output', 'aria-invalid'), 'true');
+  assert.equal(await page.inputValue('#samples'), '1234');
+  assert.match(await page.textContent('#notices'), /with errors: see the messages at their fields/);
+  // Chosen another output, the error goes and the config carries it.
+  await page.selectOption('#target-output', 'body');
+  await page.waitForFunction(() => document.querySelector('#target-err').hidden);
+  assert.equal((await hashConfig(page)).target.output, 'body');
+  assert.deepEqual(errors, []);
+  await page.close();
+
+  // A key given twice is refused as the CLI and an import refuse it, at the two fields whose bad values a link
+  // may otherwise give back (seat.x, road.class): the link does not load, the form keeps the defaults.
+  for (const [text, field] of [['{"seed":77,"seat":{"x":5,"x":0.5}}', 'seat.x'], ['{"seed":77,"road":{"class":"Z","class":"C"}}', 'road.class']]) {
+    ({ page, errors } = await openPage(browser.context, `${server.url}#config=${encodeURIComponent(text)}`));
+    await page.waitForFunction(() => /not loaded/.test(document.querySelector('#notices').textContent));
+    assert.match(await page.textContent('#notices'), new RegExp(`The link was not loaded: ${field.replace('.', '\\.')}: duplicate key`), text);
+    assert.equal(await page.inputValue('#seed'), '1', text);
+    assert.equal(await page.inputValue('#seat-x'), '0', text);
+    assert.deepEqual(errors, []);
+    await page.close();
+  }
+});

@@ -22,8 +22,11 @@ export function createHashLink({ bindings, form, notice }) {
       const back = recoverLink(r, bindings);
       if (back) {
         form.write(back.config);
-        form.putInvalid(back.invalid);
-        notice('warn', 'Inputs loaded from the link, with errors: see the messages at their fields.');
+        // Every value the link gave is at a field; were none of its errors shown there, the notice says it.
+        const { errors } = form.putInvalid(back.invalid);
+        notice('warn', errors.length
+          ? 'Inputs loaded from the link, with errors: see the messages at their fields.'
+          : `Inputs loaded from the link, but its error is at no field: ${r.error}.`);
         return true;
       }
       notice('error', `The link was not loaded: ${r.error}. The inputs keep their values.`);

@@ -76,6 +76,22 @@ export function classText(c) {
 }
 
 /**
+ * Put `value` into a <select>: the one rule by which the form writes a choice
+ * of a config. A value that is none of its options (a link's road class
+ * "Z", a target output "body_rsm") gets an option of its own, marked
+ * (`note`), so that the form's config keeps it, the core's message is shown
+ * at the select, and nothing of the link is dropped silently.
+ */
+export function choose(sel, value, note) {
+  for (const o of sel.querySelectorAll('option[data-unknown]')) o.remove();
+  const v = value === undefined || value === null ? '' : String(value);
+  if (v !== '' && ![...sel.options].some((o) => o.value === v)) {
+    sel.append(h('option', { value: v, 'data-unknown': true }, `“${v.length > 20 ? `${v.slice(0, 20)}…` : v}” (${note})`));
+  }
+  sel.value = v;
+}
+
+/**
  * The form controller.
  * @param bindings the wasm bindings
  * @param onChange ({config, errors}) => void after every validation
@@ -150,18 +166,9 @@ export function createForm(bindings, { onChange = () => {} } = {}) {
   // ---- road classes ---------------------------------------------------------------
   const classSel = byId('road-class');
   for (const c of roadClasses) classSel.append(h('option', { value: c.class }, `${c.class} · Gd(n₀) = ${gdText(c.gd_n0_m3)}`));
-  /**
-   * Put `value` (a class from a config) into the select; one that is not a
-   * class (from a link) gets an option of its own, marked, so that the core's
-   * message is shown at the field and nothing of the link is lost.
-   */
+  /** Put `value` (a class from a config) into the road class's select (choose). */
   function selectClass(value) {
-    for (const o of classSel.querySelectorAll('option[data-unknown]')) o.remove();
-    const v = value === undefined || value === null ? '' : String(value);
-    if (v !== '' && !roadClasses.some((c) => c.class === v)) {
-      classSel.append(h('option', { value: v, 'data-unknown': true }, `“${v.length > 20 ? `${v.slice(0, 20)}…` : v}” (not a class)`));
-    }
-    classSel.value = v;
+    choose(classSel, value, 'not a class');
   }
 
   // ---- workers --------------------------------------------------------------------
@@ -327,8 +334,8 @@ export function createForm(bindings, { onChange = () => {} } = {}) {
   /** The target's controls and the thresholds from a config (none: cleared). */
   function writeControls(config) {
     const t = config.target;
-    targetSel.value = t ? t.output : '';
-    if (t) statSel.value = t.statistic;
+    choose(targetSel, t ? t.output : '', 'not an output');
+    if (t) choose(statSel, t.statistic, 'not a statistic');
     input('target-rse').value = t ? exact(t.relative_se) : input('target-rse').value || '0.005';
     limitText.clear();
     for (const [k, x] of Object.entries(config.limits || {})) limitText.set(k, exact(x));
@@ -707,40 +714,19 @@ export function configFromText(text, bindings, { allowReport = true } = {}) {
 /**
  * A link refused for what the form can hold as typed: the rest of it, and
  * the values to put back at their fields, so that the core's messages are
- * shown there and nothing of the link is lost. A document of the right shape
- * refused for its values (a ρ of 1.5, a CoV of 2, a seat off the wheelbase)
- * comes back whole with every value as given (the core's readConfigJson);
- * one whose road class is not a class, or whose seat position is not a
- * number, comes back without it and with the value for its field. Returns
- * {config, invalid: {'road.class'?, 'seat.x'?}} or null (the link is refused
- * as a whole).
+ * shown there and nothing of the link is lost. The core reads it
+ * (recoverConfigJson, as strictly as every document: a key given twice is
+ * refused whole): a document of the right shape refused for its values (a ρ
+ * of 1.5, a CoV of 2, a seat off the wheelbase, a target output that is not
+ * one) comes back whole with every value as given; one whose road class is
+ * not a class, or whose seat position is not a number, comes back without it
+ * and with the value for its field. Returns {config, invalid: {'road.class'?,
+ * 'seat.x'?}} or null (the link is refused as a whole).
  */
 export function recoverLink(refused, bindings) {
   if (!refused || typeof refused.text !== 'string') return null;
-  if (refused.kind === 'invalid') {
-    try {
-      return { config: bindings.readConfigJson(refused.text), invalid: {} };
-    } catch (_) {
-      return null;
-    }
-  }
-  const f = refused.field;
-  const which = refused.kind === 'parse' && (f === 'road.class' || f === 'seat.x') ? f : null;
-  if (!which) return null;
-  let doc;
   try {
-    doc = JSON.parse(refused.text);
-  } catch (_) {
-    return null;
-  }
-  const holder = which === 'road.class' ? doc && doc.road : doc && doc.seat;
-  const key = which === 'road.class' ? 'class' : 'x';
-  if (!holder || typeof holder !== 'object' || !(key in holder)) return null;
-  const value = holder[key];
-  if (typeof value !== 'string' && typeof value !== 'number') return null;
-  delete holder[key];
-  try {
-    return { config: bindings.readConfigJson(JSON.stringify(doc)), invalid: { [which]: value } };
+    return bindings.recoverConfigJson(refused.text);
   } catch (_) {
     return null;
   }
