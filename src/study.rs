@@ -90,6 +90,31 @@ pub fn row_spec(varied: Varied, band: Band, method: Method, samples: u64, seed: 
     })
 }
 
+/// The fields of a config that a study asked for on its own (the page's
+/// `window.halfcar.study(config)`) may give: its band, method, N and seed.
+/// The rest is the paper's (Table 1 means, CoV 0.1, its road and seat).
+pub const CONFIG_FIELDS: [&str; 4] = ["band_rad_s", "method", "samples", "seed"];
+
+/// The config of a study asked for on its own, validated and complete:
+/// only [`CONFIG_FIELDS`]; any other field is refused by name (as
+/// `halfcar paper` takes no config), since the study would not use it.
+pub fn config_of(value: serde_json::Value) -> Result<crate::config::Config> {
+    if let serde_json::Value::Object(map) = &value {
+        if let Some(key) = map.keys().find(|k| !CONFIG_FIELDS.contains(&k.as_str())) {
+            return Err(Error::invalid(
+                key.as_str(),
+                crate::error::clip(&map[key].to_string()),
+                format!(
+                    "the paper study does not use it: it takes only {} (the parameters, road and seat are the paper's)",
+                    CONFIG_FIELDS.join(", ")
+                ),
+            ));
+        }
+    }
+    let spec = crate::config::Config::from_value(value)?.to_spec()?;
+    Ok(crate::config::Config::from_spec(&spec))
+}
+
 /// A printed (mean, standard deviation) pair.
 pub type Printed = (f64, f64);
 
@@ -198,6 +223,24 @@ pub fn run(band: Band, method: Method, samples: u64, seed: u64, threads: usize) 
 #[cfg(all(test, not(target_arch = "wasm32")))]
 mod tests {
     use super::*;
+
+    /// A study asked for on its own takes its band, method, N and seed, and
+    /// refuses any other field by name (it would not use it).
+    #[test]
+    fn a_study_config_refuses_what_the_study_does_not_use() {
+        let c = config_of(serde_json::json!({"samples": 400, "seed": 3, "method": "exact"})).unwrap();
+        assert_eq!((c.samples, c.seed, c.method), (Some(400), Some(3), Some(Method::Exact)));
+        for (v, field) in [
+            (serde_json::json!({"correlation": [{"a": "ms", "b": "Is", "rho": 0.5}]}), "correlation"),
+            (serde_json::json!({"parameters": {"ms": {"cov": 0.1}}}), "parameters"),
+            (serde_json::json!({"road": {"speed": 10}, "samples": 10}), "road"),
+        ] {
+            let e = config_of(v.clone()).expect_err(&v.to_string());
+            assert_eq!(e.field(), field, "{v}: {e}");
+            assert!(e.to_string().contains("the paper study does not use it"), "{e}");
+        }
+        assert_eq!(config_of(serde_json::json!({"samples": 0})).unwrap_err().field(), "samples");
+    }
 
     #[test]
     fn fourteen_rows_in_the_papers_order() {

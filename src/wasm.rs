@@ -297,6 +297,16 @@ pub fn read_config_json(text: &str) -> Result<JsValue, JsValue> {
     to_js(&Config::from_json(text).and_then(|c| c.filled()).map_err(js_err)?)
 }
 
+/// A link refused by [`parse_config_json`], taken back as far as the form can
+/// show it ([`Config::recover_json`]): `{config, invalid}`, `invalid` the
+/// values by field (`road.class`, `seat.x`) that the form puts back at their
+/// fields. Read strictly (a key given twice is refused whole); throws when
+/// the document's shape is wrong elsewhere.
+#[wasm_bindgen(js_name = recoverConfigJson)]
+pub fn recover_config_json(text: &str) -> Result<JsValue, JsValue> {
+    to_js(&Config::recover_json(text).map_err(js_err)?)
+}
+
 /// Key, symbol, meaning, unit, Table 1 value and accepted range of each parameter.
 #[wasm_bindgen(js_name = parameterInfo)]
 pub fn parameter_info() -> Result<JsValue, JsValue> {
@@ -653,6 +663,31 @@ pub fn paper_study_rows(config: JsValue) -> Result<JsValue, JsValue> {
     Ok(out.into())
 }
 
+/// The config of `window.halfcar.study(config)`, validated and complete:
+/// only the fields the study uses ([`study::config_of`]); any other is
+/// refused by name. (The Paper study view takes the form's band, method, N
+/// and seed from the whole config, which [`paper_study_rows`] reads.)
+#[wasm_bindgen(js_name = studyConfig)]
+pub fn study_config(config: JsValue) -> Result<JsValue, JsValue> {
+    let value = JsonReader::new().read(&config, "", 0).map_err(js_err)?;
+    to_js(&study::config_of(value).map_err(js_err)?)
+}
+
+/// The options of a `window.halfcar` call (`call`: run, study, sensitivity,
+/// sweep or simulate), read as strictly as a config
+/// ([`config::options::read`]): `undefined` is no options; an unknown name,
+/// a value of another type, or options that are not an object throw,
+/// naming it. Returns the options given, typed.
+#[wasm_bindgen(js_name = callOptions)]
+pub fn call_options(call: &str, options: JsValue) -> Result<JsValue, JsValue> {
+    let value = if options.is_undefined() {
+        serde_json::Value::Object(Default::default())
+    } else {
+        JsonReader::new().read(&options, "", 0).map_err(js_err)?
+    };
+    to_js(&config::options::read(call, &value).map_err(js_err)?)
+}
+
 /// Keys, labels and units of the mean-square responses.
 #[wasm_bindgen(js_name = responseInfo)]
 pub fn response_info() -> Result<JsValue, JsValue> {
@@ -975,17 +1010,21 @@ pub fn render_sweep_report(document: JsValue, generated: &str) -> Result<String,
 /// road_rear, traces: {KEY: Float64Array}, running: {KEY: {t, rms}}}` with
 /// `doc` the CLI's `--json` document, the traces per step and the running
 /// r.m.s. of each at `points` times (for the convergence plot). `vehicle`
-/// is `"mean"` or a sample index as text.
+/// is `"mean"` or a sample index as text; `dt_s` `undefined` for the
+/// default step ([`crate::simulate::default_dt_s`]).
 #[wasm_bindgen(js_name = simulateRide)]
 pub fn simulate_ride(
     config: JsValue,
-    duration_s: f64,
-    dt_s: f64,
+    duration_s: JsValue,
+    dt_s: JsValue,
     vehicle: &str,
     points: usize,
 ) -> Result<JsValue, JsValue> {
-    use crate::simulate::{of_run, SimulationOutput, Trace, VehicleChoice};
+    use crate::simulate::{default_dt_s, of_run, SimulationOutput, Trace, VehicleChoice};
     let spec = parse_spec(config)?;
+    let duration_s = number_arg("duration", &duration_s)?;
+    // No step given (the Ride view gives none): the CLI's default for the band.
+    let dt_s = if dt_s.is_undefined() { default_dt_s(&spec.band) } else { number_arg("dt", &dt_s)? };
     let choice = VehicleChoice::parse(vehicle, spec.samples).map_err(js_err)?;
     let sim_spec = of_run(&spec, choice, duration_s, dt_s).map_err(js_err)?;
     let sim = sim_spec.run().map_err(js_err)?;

@@ -353,7 +353,8 @@ test('single-file reports: page = CLI numbers, import reproduces, renders withou
 
   // With the paper study (run first, with the same config): its tables are in the report too.
   const small = smallConfig({ samples: 300, seed: 9 });
-  await page.evaluate((c) => window.halfcar.study(c, { workers: 2 }), small);
+  // The study takes only what it uses of a config (its band, method, N and seed), as `report --study` does.
+  await page.evaluate((c) => window.halfcar.study({ method: c.method, samples: c.samples, seed: c.seed }, { workers: 2 }), small);
   await page.evaluate((c) => window.halfcar.run(c, { workers: 2 }), small);
   const studyPage = await downloadReport(page, 'report-study-page');
   const studyCli = cliReport(small, 'report-study-cli', ['--study']);

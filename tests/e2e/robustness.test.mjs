@@ -380,6 +380,44 @@ test('the page API, links and files are as strict as the CLI: unknown fields, du
   }
 });
 
+test('every window.halfcar call reads its options as strictly as a config: names, types, non-objects refused by name', async () => {
+  const { page, errors } = await openPage(browser.context, server.url);
+  const refusal = (fn, ...args) => page.evaluate(async ([name, a]) => {
+    try {
+      await window.halfcar[name](...a);
+      return null;
+    } catch (e) {
+      return { message: e.message, kind: e.kind, field: e.field };
+    }
+  }, [fn, args]);
+  const small = smallConfig({ samples: 20 });
+  const speeds = { lo: 10, hi: 20, n: 2 };
+  for (const [fn, args, field, re] of [
+    ['run', [small, { worker: 99 }], 'worker', /^worker = 99: is not an option of run \(its options: workers\)$/],
+    ['run', [small, 'fast'], 'options', /^options = "fast" \(text\): must be an object/],
+    ['run', [small, null], 'options', /must be an object/],
+    ['sensitivity', [small, { workers: 1, samples: 5 }], 'samples', /is not an option of sensitivity/],
+    ['sweep', [false, { speeds }], '.', /expected an object, found a boolean/],
+    ['sweep', [small, { speeds: { ...speeds, n: '2' } }], 'speeds.n', /must be a number/],
+    ['study', [{ samples: 20, correlation: [{ a: 'ms', b: 'Is', rho: 0.5 }] }], 'correlation', /the paper study does not use it/],
+    ['study', [{ samples: 20, road: { speed: 10 } }], 'road', /the paper study does not use it/],
+    ['simulate', [small, { duration: ' 0x10 ' }], 'duration', /^duration = " 0x10 " \(text\): must be a number$/],
+    ['simulate', [small, { duration: '30' }], 'duration', /must be a number/],
+    ['simulate', [small, { duration: [30] }], 'duration', /^duration = \[30\]: must be a number$/],
+    ['simulate', [small, { vehicle: [3] }], 'vehicle', /must be "mean" or a sample index/],
+    ['simulate', [small, { vehicle: '7' }], 'vehicle', /must be "mean" or a sample index/],
+    ['simulate', [small, { duration: 10, dtt: 0.002 }], 'dtt', /is not an option of simulate \(its options: duration, dt, vehicle\)/],
+    ['simulate', [small, { duration: 10, dt: 0.01 }], 'dt', /^dt = 0\.01: must be ≤ 0\.003125 s/],
+  ]) {
+    const r = await refusal(fn, ...args);
+    assert.ok(r, `${fn} ${JSON.stringify(args[1] ?? args[0])} should be refused`);
+    assert.equal(r.field, field, `${fn}: ${r.message}`);
+    assert.match(r.message, re, fn);
+  }
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
 // The target is 100 ms for both, and `make bench` checks it (a benchmark, on
 // its own machine time). This test shares the machine with whatever else runs
 // and guards against a freeze: it fails beyond 400 ms, which the page's old

@@ -33,24 +33,29 @@ import { createStaleMark, inputsKey } from './stale.js';
 let resolveReady;
 let rejectReady;
 const ready = new Promise((res, rej) => { resolveReady = res; rejectReady = rej; });
+/** A call's options read by the core, as strictly as a config (callOptions): an unknown name or a wrong type throws, naming it. */
+const optionsOf = (call, opts) => wasm.callOptions(call, opts);
 const api = {
   ready,
   /** Run a config; resolves to exactly what `halfcar run --config FILE` prints. */
-  run: (config, opts) => ready.then(() => app.runAndShow(config, opts || {})),
-  /** The paper study; resolves to [{varied, comparison, summary}]. */
-  study: (config, opts) => ready.then(() => app.study(config, opts || {})),
+  run: (config, opts) => ready.then(() => app.runAndShow(config, optionsOf('run', opts))),
+  /**
+   * The paper study of `config` (or the form's): only its band_rad_s, method, samples and seed (the core's
+   * studyConfig refuses any other field by name); resolves to [{varied, comparison, summary}].
+   */
+  study: (config, opts) => ready.then(() => app.study(config, optionsOf('study', opts))),
   /** Sobol indices of a config on the pool; resolves to SobolCollector.finish() (= `halfcar sensitivity --json` outputs). */
-  sensitivity: (config, opts) => ready.then(() => app.sensitivity(config, opts || {})),
+  sensitivity: (config, opts) => ready.then(() => app.sensitivity(config, optionsOf('sensitivity', opts))),
   /**
    * A speed sweep: `config` (or the form's) at the speeds {lo, hi, n} (m/s); resolves to exactly what
    * `halfcar sweep --config FILE --speeds LO:HI:N --json` prints.
    */
-  sweep: (config, opts) => ready.then(() => app.sweep(config, opts || {})),
+  sweep: (config, opts) => ready.then(() => app.sweep(config, optionsOf('sweep', opts))),
   /**
-   * A ride in the time domain of `config` (or the form's), {duration (s), vehicle ("mean" or a sample index)};
-   * resolves to exactly what `halfcar simulate --config FILE --duration S --vehicle V --json` prints.
+   * A ride in the time domain of `config` (or the form's), {duration (s), dt (s), vehicle ("mean" or a sample
+   * index)}; resolves to exactly what `halfcar simulate --config FILE --duration S --dt S --vehicle V --json` prints.
    */
-  simulate: (config, opts) => ready.then(() => app.simulate(config, opts || {})),
+  simulate: (config, opts) => ready.then(() => app.simulate(config, optionsOf('simulate', opts))),
   /** Interval bounds over mean ± k·σ; resolves to intervalBounds(config, k) (= `halfcar interval --json` result). */
   interval: (config, k) => ready.then(() => app.interval(config, k)),
   /** Cancel whatever runs. */
@@ -206,8 +211,11 @@ async function boot() {
   }
   /** Workers of a run: `requested` (window.halfcar's {workers}, checked) if given, else the form's choice. */
   const workersFor = (requested) => workerCount(checkedWorkers(requested), form.workers());
-  /** The config of an API call: the one given, else the form's (if valid), else the defaults. */
-  const configOr = (config) => config || form.current.config || form.defaults;
+  /**
+   * The config of an API call: the one given (anything but undefined, for the core to read: `false` is
+   * refused there, not taken for none), else the form's (if valid), else the defaults.
+   */
+  const configOr = (config) => (config !== undefined ? config : form.current.config || form.defaults);
   const baseConfig = () => form.current.config;
   /**
    * A config without the Calculator's run settings `target` and `limits`:
@@ -221,7 +229,7 @@ async function boot() {
     return rest;
   };
   const fixedConfig = () => fixedN(form.current.config);
-  const fixedOr = (config) => config || fixedN(form.current.config) || form.defaults;
+  const fixedOr = (config) => (config !== undefined ? config : fixedN(form.current.config) || form.defaults);
   /** The interval bounds computed in the Sensitivity view for the inputs of `cfg`, or null. */
   const boundsFor = (cfg) => sensView.boundsFor(fixedN(cfg));
 
@@ -301,14 +309,14 @@ async function boot() {
       form.write(wasm.normalizeConfig(config));
       return runView.run(config, { workers: w });
     },
-    study: async (config, { workers } = {}) => studyView.run(wasm.normalizeConfig(configOr(config)), { workers: workersFor(workers) }),
+    study: async (config, { workers } = {}) => studyView.run(config !== undefined ? wasm.studyConfig(config) : configOr(config), { workers: workersFor(workers) }),
     sensitivity: (config, { workers } = {}) => sensView.runSobol(fixedOr(config), { workers: workersFor(workers) }),
     interval: (config, k = 1) => sensView.interval(fixedOr(config), k),
     sweep: (config, { speeds, workers } = {}) => sweepView.run(fixedOr(config), { speeds, workers: workersFor(workers) }),
     rideView,
     meanVehicle,
     explainView,
-    simulate: (config, { duration, vehicle } = {}) => rideView.run(wasm.normalizeConfig(configOr(config)), { duration, vehicle }),
+    simulate: (config, { duration, dt, vehicle } = {}) => rideView.run(wasm.normalizeConfig(configOr(config)), { duration, dt, vehicle }),
     cancel: () => {
       sensView.cancel('cancelled');
       pool.cancel('cancelled');
