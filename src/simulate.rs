@@ -58,6 +58,8 @@ const ROAD_STREAMS: [u64; 2] = [u64::MAX - 1, u64::MAX - 2];
 pub const MAX_DURATION_S: f64 = 3600.0;
 /// Most time steps of one simulation.
 pub const MAX_STEPS: usize = 1 << 22;
+/// Time step asked for by default, s (less for a band above 250 Hz: [`default_dt_s`]).
+pub const DEFAULT_DT_S: f64 = 1e-3;
 
 /// The traces a simulation records, in this order.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -198,36 +200,96 @@ impl Simulation {
 }
 
 impl SimSpec {
-    /// Every rule the spec breaks: a duration of at least four periods of the
-    /// band's bottom (so the road's grid, Δω = 2π/duration, has its bottom
-    /// octave), at most [`MAX_DURATION_S`] and [`MAX_STEPS`] steps, and a step
-    /// that resolves the band (Δt ≤ 1/(4 f_hi): four samples per period of its top).
+    /// Every rule the spec breaks, each naming the input to change: a
+    /// duration of at least four periods of the band's lower edge (so the
+    /// road's grid, Δω = 2π/duration, has its bottom octave) and at most
+    /// [`MAX_DURATION_S`], a step that resolves the band's upper edge
+    /// (Δt ≤ 1/(4 f_hi): four samples per its period), and at most
+    /// [`MAX_STEPS`] steps. A band for which no duration passes (its lower
+    /// edge needs more than the longest ride, or its two edges together more
+    /// than the most steps) is the band's error, not the duration's. Bounds
+    /// are stated rounded inwards to four digits, so that the value shown passes.
     pub fn errors(&self) -> Vec<Error> {
         let mut e = Vec::new();
+        let (lo, hi) = (self.band.lo_rad_s(), self.band.hi_rad_s());
         let [f_lo, f_hi] = self.band.hz();
+        let edges = format!("[{}, {}]", Num(lo), Num(hi));
         let shortest = 4.0 / f_lo;
-        if !(self.duration_s.is_finite() && self.duration_s >= shortest && self.duration_s <= MAX_DURATION_S) {
+        let dt_max = 0.25 / f_hi;
+        let longest = MAX_DURATION_S.min(MAX_STEPS as f64 * dt_max);
+        if shortest > MAX_DURATION_S {
+            e.push(Error::invalid(
+                "band_rad_s",
+                edges,
+                format!(
+                    "the band's lower edge, {} rad/s ({} Hz), needs a ride of at least {} s (four of its periods), \
+                     longer than the longest ride, {} s: raise the lower edge to at least {} rad/s",
+                    Num(lo),
+                    Num(round4(f_lo, false)),
+                    Num(round4(shortest, true)),
+                    Num(MAX_DURATION_S),
+                    Num(round4(2.0 * PI * 4.0 / MAX_DURATION_S, true)),
+                ),
+            ));
+            return e;
+        }
+        if shortest > longest {
+            e.push(Error::invalid(
+                "band_rad_s",
+                edges,
+                format!(
+                    "too wide for a ride: its lower edge ({} Hz) needs at least {} s of road, its upper edge ({} Hz) \
+                     steps of at most {} s, more than {MAX_STEPS} steps together: raise the lower edge or lower the upper edge",
+                    Num(round4(f_lo, false)),
+                    Num(round4(shortest, true)),
+                    Num(round4(f_hi, true)),
+                    Num(round4(dt_max, false)),
+                ),
+            ));
+            return e;
+        }
+        if !(self.duration_s.is_finite() && self.duration_s >= shortest && self.duration_s <= longest) {
+            let top = if longest < MAX_DURATION_S {
+                format!(
+                    "{MAX_STEPS} steps of the {} s the band's upper edge ({} Hz) allows",
+                    Num(round4(dt_max, false)),
+                    Num(round4(f_hi, true))
+                )
+            } else {
+                "the longest ride".to_string()
+            };
             e.push(Error::invalid(
                 "duration",
                 Num(self.duration_s),
                 format!(
-                    "must be in [{shortest}, {MAX_DURATION_S}] s (at least four periods of the band's bottom, {f_lo} Hz)"
+                    "must be in [{}, {}] s: at least four periods of the band's lower edge ({} Hz), at most {top}",
+                    Num(round4(shortest, true)),
+                    Num(round4(longest, false)),
+                    Num(round4(f_lo, false)),
                 ),
             ));
         }
         if !(self.dt_s.is_finite() && self.dt_s > 0.0) {
-            e.push(Error::invalid("dt", Num(self.dt_s), "must be finite and > 0 s"));
-        } else if self.dt_s > 0.25 / f_hi {
+            e.push(Error::invalid("dt", Num(self.dt_s), "must be a number > 0 s"));
+        } else if self.dt_s > dt_max {
             e.push(Error::invalid(
                 "dt",
                 Num(self.dt_s),
-                format!("must be ≤ {:.3e} s: four steps per period of the band's top, {f_hi} Hz", 0.25 / f_hi),
+                format!(
+                    "must be ≤ {} s: four steps per period of the band's upper edge, {} Hz",
+                    Num(round4(dt_max, false)),
+                    Num(round4(f_hi, true))
+                ),
             ));
-        } else if self.duration_s.is_finite() && self.duration_s / self.dt_s > MAX_STEPS as f64 {
+        } else if e.is_empty() && self.duration_s / self.dt_s > MAX_STEPS as f64 {
             e.push(Error::invalid(
-                "duration",
-                Num(self.duration_s),
-                format!("too many steps of {} s (at most {MAX_STEPS})", self.dt_s),
+                "dt",
+                Num(self.dt_s),
+                format!(
+                    "too small for a ride of {} s: at most {MAX_STEPS} steps, so at least {} s (or a shorter duration)",
+                    Num(self.duration_s),
+                    Num(round4(self.duration_s / MAX_STEPS as f64, true))
+                ),
             ));
         }
         e
@@ -504,6 +566,28 @@ impl VehicleChoice {
             )),
         }
     }
+}
+
+/// The step asked for when none is given, s: 1 ms, or less where the band's
+/// upper edge needs it (four steps per its period), so that any valid band
+/// has a ride without a step to choose.
+pub fn default_dt_s(band: &Band) -> f64 {
+    DEFAULT_DT_S.min(0.25 / band.hz()[1])
+}
+
+/// `x` to four significant digits, rounded up (`up`) or down, for a bound
+/// stated in a message: the value shown still passes the rule it states.
+fn round4(x: f64, up: bool) -> f64 {
+    if !(x.is_finite() && x > 0.0) {
+        return x;
+    }
+    let near: f64 = format!("{x:.3e}").parse().unwrap_or(x);
+    if (up && near >= x) || (!up && near <= x) {
+        return near;
+    }
+    let digit = 10f64.powi(x.log10().floor() as i32 - 3);
+    let moved = if up { near + digit } else { near - digit };
+    format!("{moved:.3e}").parse().unwrap_or(moved)
 }
 
 /// The simulation of a run's config: its road, band, seat and seed, one vehicle.

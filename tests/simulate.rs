@@ -81,6 +81,44 @@ fn bad_requests_name_the_field() {
     assert_eq!(code, 2, "{err}");
 }
 
+/// A step too small for the duration is the step's error, and a band no
+/// ride can follow is the band's (naming the edge to change and the bound),
+/// numbers in short form; a band above 250 Hz gets a step of its own when no
+/// --dt is given (1 ms cannot resolve it), while the 0.5–80 Hz band keeps
+/// 1 ms. Every bound stated below is worked by hand from its rule.
+#[test]
+fn impossible_steps_and_bands_name_what_to_change() {
+    let def = write_config("sim_default.json", "{}");
+    // 60 s / 2^22 steps = 1.4305e-5 s: a step of 1e-12 s is the one to change.
+    let (code, _, err) = halfcar(&["simulate", "--config", &def, "--dt", "1e-12"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("dt = 1e-12: too small for a ride of 60 s"), "{err}");
+    assert!(err.contains("at least 1.431e-5 s"), "{err}");
+    assert!(!err.contains("0.000000000001") && !err.contains("duration ="), "{err}");
+    // Lower edge 0.005 rad/s: four periods are 4·2π/0.005 = 5026.5 s > 3600 s; the lowest edge that
+    // fits is 4·2π/3600 = 0.0069813 rad/s.
+    let low = write_config("sim_low_band.json", r#"{"band_rad_s": [0.005, 502.6548245743669]}"#);
+    let (code, _, err) = halfcar(&["simulate", "--config", &low]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("band_rad_s = [0.005, "), "{err}");
+    assert!(
+        err.contains("at least 5027 s") && err.contains("raise the lower edge to at least 0.006982 rad/s"),
+        "{err}"
+    );
+    assert!(!err.contains("5026.548"), "{err}");
+    // Upper edge 6000 rad/s = 954.93 Hz: 1 ms is above 1/(4·954.93 Hz) = 2.618e-4 s, so the default step is
+    // 2.618e-4 s and 60 s take 2^18 steps of 60/262144 s.
+    let wide = write_config("sim_high_band.json", r#"{"band_rad_s": [3.14159, 6000]}"#);
+    let (code, out, err) = halfcar(&["simulate", "--config", &wide, "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!((v["steps"].as_u64(), v["dt"].as_f64()), (Some(262_144), Some(60.0 / 262_144.0)), "{out}");
+    // Too long for that band's step: 2^22 · 2.618e-4 s = 1098.1 s at most.
+    let (code, _, err) = halfcar(&["simulate", "--config", &wide, "--duration", "3000"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("duration = 3000: must be in [8.001, 1098] s"), "{err}");
+}
+
 /// The cross-platform fixture tests/wasm.rs checks the wasm build against:
 /// `cargo run --release -- simulate --config tests/fixtures/ride_config.json --duration 8 --vehicle 3 --json > tests/fixtures/simulate_run.json`.
 /// Not a correctness reference (the tests above are): it pins native = wasm.

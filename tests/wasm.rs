@@ -54,11 +54,11 @@ fn wasm_matches_the_native_simulate_fixture_bit_for_bit() {
     let want: serde_json::Value = serde_json::from_str(include_str!("fixtures/simulate_run.json")).unwrap();
     assert_same(&got, &want, "");
     let config = js_sys::JSON::parse(include_str!("fixtures/ride_config.json")).unwrap();
-    let js = halfcar::wasm::simulate_ride(config, 8.0, 1e-3, "3", 50).unwrap();
+    let js = halfcar::wasm::simulate_ride(config, 8.0.into(), 1e-3.into(), "3", 50).unwrap();
     let doc = js_sys::Reflect::get(&js, &"doc".into()).unwrap();
     let doc: serde_json::Value = serde_wasm_bindgen::from_value(doc).unwrap();
     assert_same(&doc, &want, "");
-    let bad = halfcar::wasm::simulate_ride(js_sys::JSON::parse("{}").unwrap(), 8.0, 1e-3, "front", 50);
+    let bad = halfcar::wasm::simulate_ride(js_sys::JSON::parse("{}").unwrap(), 8.0.into(), 1e-3.into(), "front", 50);
     assert!(bad.is_err());
 }
 

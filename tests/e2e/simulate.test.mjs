@@ -40,11 +40,45 @@ function cliSimulate(config, args) {
 test('window.halfcar.simulate is `halfcar simulate --json` bit for bit (mean vehicle and a sample)', async () => {
   const { page, errors } = await openPage(browser.context, server.url);
   const cfg = rideConfig();
-  for (const vehicle of ['mean', '7']) {
-    const want = cliSimulate(cfg, ['--duration', '20', '--vehicle', vehicle]);
+  // A sample index is a number (nothing is coerced: "7" as text is refused, below).
+  for (const vehicle of ['mean', 7]) {
+    const want = cliSimulate(cfg, ['--duration', '20', '--vehicle', String(vehicle)]);
     const got = await page.evaluate(([c, v]) => window.halfcar.simulate(c, { duration: 20, vehicle: v }), [cfg, vehicle]);
     assert.deepStrictEqual(got, want, `vehicle ${vehicle}`);
   }
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test('the Ride view follows any band: its own step above 250 Hz, a band no ride can follow names the edge to change; dt is honoured', async () => {
+  // The bands come in by a link (the form's inputs, as typed ones would be): the Ride view runs on them.
+  const link = (cfg) => `${server.url}#config=${encodeURIComponent(JSON.stringify(cfg))}`;
+  // 6000 rad/s = 955 Hz: 1 ms cannot resolve it; without a step of its own the core takes 1/(4·955 Hz) = 2.618e-4 s.
+  const high = { ...smallConfig({ samples: 10, seed: 3 }), band_rad_s: [3.14159, 6000] };
+  let { page, errors } = await openPage(browser.context, link(high));
+  assert.deepStrictEqual(await page.evaluate((c) => window.halfcar.simulate(c, { duration: 10 }), high), cliSimulate(high, ['--duration', '10']));
+  await page.click('#tab-ride');
+  await page.fill('#ride-duration', '10');
+  await page.click('#ride-run');
+  await page.waitForSelector('#ride-rms-table');
+  assert.equal(await page.isVisible('#ride-err'), false);
+  assert.match(await page.textContent('#ride-status'), /steps of 0\.\d+ ms/);
+  // A lower edge of 0.005 rad/s needs 4·2π/0.005 = 5027 s of road, beyond the 3600 s cap: the band is named, with the
+  // edge that would do (4·2π/3600 = 0.006982 rad/s), in short numbers.
+  const low = { ...smallConfig({ samples: 10, seed: 3 }), band_rad_s: [0.005, 502.6548245743669] };
+  assert.deepEqual(errors, []);
+  await page.close();
+  ({ page, errors } = await openPage(browser.context, link(low)));
+  await page.click('#tab-ride');
+  await page.fill('#ride-duration', '60');
+  await page.click('#ride-run');
+  await page.waitForSelector('#ride-err:not([hidden])');
+  const text = await page.textContent('#ride-err');
+  assert.match(text, /^band_rad_s = \[0\.005, .*lower edge.*at least 5027 s.*raise the lower edge to at least 0\.006982 rad\/s$/);
+  assert.doesNotMatch(text, /5026\.5|duration =/);
+  // A step asked for is used, as `halfcar simulate --dt`.
+  const cfg = rideConfig();
+  assert.deepStrictEqual(await page.evaluate((c) => window.halfcar.simulate(c, { duration: 8, dt: 0.002, vehicle: 'mean' }), cfg), cliSimulate(cfg, ['--duration', '8', '--dt', '0.002']));
   assert.deepEqual(errors, []);
   await page.close();
 });

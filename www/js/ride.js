@@ -11,8 +11,6 @@ import { numberOf, parseNumber } from './state.js';
 import { createStaleMark, inputsKey, withRunSettingsOf } from './stale.js';
 import { errorText } from './words.js';
 
-/** The time step asked of the core, s (it uses duration/N, N a power of two, at or below it). */
-const DT_S = 1e-3;
 /** Points of each running r.m.s. curve. */
 const RUNNING_POINTS = 400;
 /** The traces plotted, by chart: [title, unit, [[key, label, colour]]]. */
@@ -116,8 +114,11 @@ export function createRideView({ bindings, baseConfig, putInputs = () => {} }) {
     errEl.hidden = false;
   }
 
-  /** Run the ride of `cfg`; resolves to the document `halfcar simulate --json` prints. */
-  function run(cfg, { duration, vehicle } = {}) {
+  /**
+   * Run the ride of `cfg`; resolves to the document `halfcar simulate --json` prints. No `dt`: the
+   * core's step for the band (`halfcar simulate` without --dt), so any valid band has a ride.
+   */
+  function run(cfg, { duration, dt, vehicle } = {}) {
     errEl.hidden = true;
     const typed = byId('ride-duration').value.trim();
     // The Calculator's number fields' rules (durationNow's too): a decimal comma only where the language writes one.
@@ -136,7 +137,7 @@ export function createRideView({ bindings, baseConfig, putInputs = () => {} }) {
     let r;
     try {
       const t0 = performance.now();
-      r = bindings.simulateRide(cfg, d, DT_S, v, RUNNING_POINTS);
+      r = bindings.simulateRide(cfg, d, dt, v, RUNNING_POINTS);
       computeMs = performance.now() - t0;
     } catch (e) {
       const text = messageOf(e);

@@ -74,7 +74,8 @@ USAGE:
       of the run. Prints each output's r.m.s. beside the exact method's
       spectral value (--json: {\"duration\", \"dt\", \"steps\", \"seed\", \"vehicle\",
       \"band_hz\", \"outputs\": {NAME: {\"rms\", \"spectral_rms\", \"unit\"}}}), or
-      with --csv the traces. Defaults: 60 s, 1 ms (the step used is
+      with --csv the traces. Defaults: 60 s, 1 ms (less where the band's upper
+      edge needs it: four steps per its period; the step used is
       duration/N with N the power of two of steps at or below it).
   halfcar mean [--config FILE]
       Deterministic analysis of the mean vehicle (matrices of eq. 8, modes,
@@ -550,7 +551,7 @@ fn simulate(o: &mut Options) -> Result<String, CliError> {
     use halfcar::simulate::{of_run, SimulationOutput, Trace, VehicleChoice};
     let path = o.path("--config")?.ok_or_else(|| CliError::Usage("simulate needs --config FILE".into()))?;
     let duration: f64 = o.number("--duration", "a number of seconds")?.unwrap_or(60.0);
-    let dt: f64 = o.number("--dt", "a number of seconds")?.unwrap_or(1e-3);
+    let dt: Option<f64> = o.number("--dt", "a number of seconds")?;
     let vehicle = o.value("--vehicle")?.unwrap_or("mean");
     let (json, csv) = (o.flag("--json"), o.flag("--csv"));
     o.finish()?;
@@ -559,6 +560,8 @@ fn simulate(o: &mut Options) -> Result<String, CliError> {
     }
     let spec = read_config(Some(path))?.to_spec()?;
     let choice = VehicleChoice::parse(vehicle, spec.samples)?;
+    // Without --dt, 1 ms or what the band's upper edge needs (the page's default too).
+    let dt = dt.unwrap_or_else(|| halfcar::simulate::default_dt_s(&spec.band));
     let sim_spec = of_run(&spec, choice, duration, dt)?;
     let sim = sim_spec.run()?;
     if csv {
