@@ -127,7 +127,8 @@ test('window.halfcar.sweep gives `halfcar sweep --json` bit for bit; the view\'s
   ]), cfg);
   assert.match(bad[0], /^speeds: .*LO must be a number > 0/);
   assert.match(bad[1], /^speeds: .*from 2 to 200/);
-  assert.match(bad[2], /speeds\.lo must be a number/);
+  // The core's options reader (callOptions), as for every call's options.
+  assert.match(bad[2], /^speeds\.lo = "10" \(text\): must be a number$/);
   assert.match(bad[3], /^seat\.x: /);
 
   // The view: the form's inputs at 10, 15, …, 30 m/s through the Run button.

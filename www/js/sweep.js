@@ -231,9 +231,8 @@ export function createSweepView({ bindings, pool, baseConfig, workers, notice = 
    * bad config, CancelledError when cancelled.
    */
   async function run(config, { speeds: spec, workers: size = workers() } = {}) {
-    if (!spec || typeof spec !== 'object') throw new TypeError('sweep: give {speeds: {lo, hi, n}}');
-    // Nothing is coerced (as window.halfcar.run's workers): numbers; their rules are the core's (sweepSpeeds).
-    for (const k of ['lo', 'hi', 'n']) if (typeof spec[k] !== 'number') throw new TypeError(`sweep: speeds.${k} must be a number, not ${JSON.stringify(spec[k])}`);
+    // `spec` is numbers: window.halfcar.sweep's options are read by the core (callOptions), the view's from its
+    // inputs (parseSpeeds); their rules are the core's (sweepSpeeds).
     const speeds = Array.from(bindings.sweepSpeeds(spec.lo, spec.hi, spec.n));
     const cfg = bindings.normalizeConfig(config);
     const configs = speeds.map((v) => bindings.normalizeConfig({ ...cfg, road: { ...cfg.road, speed: v } }));
