@@ -223,12 +223,13 @@ impl SimSpec {
                 edges,
                 format!(
                     "the band's lower edge, {} rad/s ({} Hz), needs a ride of at least {} s (four of its periods), \
-                     longer than the longest ride, {} s: raise the lower edge to at least {} rad/s",
+                     longer than the longest ride, {} s: raise the lower edge to at least {} rad/s ({} Hz)",
                     Num(lo),
                     Num(round4(f_lo, false)),
                     Num(round4(shortest, true)),
                     Num(MAX_DURATION_S),
                     Num(round4(2.0 * PI * 4.0 / MAX_DURATION_S, true)),
+                    Num(round4(4.0 / MAX_DURATION_S, true)),
                 ),
             ));
             return e;

@@ -96,13 +96,14 @@ fn impossible_steps_and_bands_name_what_to_change() {
     assert!(err.contains("at least 1.431e-5 s"), "{err}");
     assert!(!err.contains("0.000000000001") && !err.contains("duration ="), "{err}");
     // Lower edge 0.005 rad/s: four periods are 4·2π/0.005 = 5026.5 s > 3600 s; the lowest edge that
-    // fits is 4·2π/3600 = 0.0069813 rad/s.
+    // fits is 4·2π/3600 = 0.0069813 rad/s (4/3600 = 0.0011111 Hz).
     let low = write_config("sim_low_band.json", r#"{"band_rad_s": [0.005, 502.6548245743669]}"#);
     let (code, _, err) = halfcar(&["simulate", "--config", &low]);
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("band_rad_s = [0.005, "), "{err}");
     assert!(
-        err.contains("at least 5027 s") && err.contains("raise the lower edge to at least 0.006982 rad/s"),
+        err.contains("at least 5027 s")
+            && err.contains("raise the lower edge to at least 0.006982 rad/s (0.001112 Hz)"),
         "{err}"
     );
     assert!(!err.contains("5026.548"), "{err}");

@@ -74,7 +74,7 @@ test('the Ride view follows any band: its own step above 250 Hz, a band no ride 
   await page.click('#ride-run');
   await page.waitForSelector('#ride-err:not([hidden])');
   const text = await page.textContent('#ride-err');
-  assert.match(text, /^band_rad_s = \[0\.005, .*lower edge.*at least 5027 s.*raise the lower edge to at least 0\.006982 rad\/s$/);
+  assert.match(text, /^band_rad_s = \[0\.005, .*lower edge.*at least 5027 s.*raise the lower edge to at least 0\.006982 rad\/s \(0\.001112 Hz\)$/);
   assert.doesNotMatch(text, /5026\.5|duration =/);
   // A step asked for is used, as `halfcar simulate --dt`.
   const cfg = rideConfig();
