@@ -224,7 +224,8 @@ impl Uncertainty {
     /// config gives: a `normal` is conditioned on x > 0, which moves its mean
     /// up by σ·φ(α)/Φ(−α) (α = −1/CoV; [`Marginal::mean`]). Below CoV ≈ 0.3
     /// the shift is under 0.1 % of the mean and nothing is said; at CoV 0.5
-    /// it is 2.8 %, at 0.99 28 %.
+    /// it is 2.8 %, at 0.99 28 %. Then the correlation pairs that have no
+    /// effect because a parameter of theirs is not drawn (CoV 0).
     pub fn warnings(&self) -> Vec<String> {
         let mut w = Vec::new();
         for p in Param::ALL {
@@ -251,6 +252,25 @@ impl Uncertainty {
                 ds = pct(std, sigma),
                 mu = sig4(s.mean),
                 sigma = sig4(sigma),
+            ));
+        }
+        // A pair with a parameter that is not drawn (CoV 0, or `fixed`) correlates
+        // nothing: the joint law of the drawn parameters is the copula's on their
+        // own pairs. Accepted as before (a config that ran still runs), but said.
+        for (i, c) in self.correlation.iter().enumerate() {
+            let constant: Vec<&str> =
+                [c.a, c.b].into_iter().filter(|p| self.specs[p.index()].cov == 0.0).map(|p| p.key()).collect();
+            if constant.is_empty() {
+                continue;
+            }
+            w.push(format!(
+                "correlation[{i}]: the pair {a}–{b} (ρ = {rho}) has no effect: {which} {has} CoV 0 (not drawn), so \
+                 no sample changes; give {which} a CoV or remove the pair",
+                a = c.a.key(),
+                b = c.b.key(),
+                rho = Num(c.rho),
+                which = constant.join(" and "),
+                has = if constant.len() == 1 { "has" } else { "have" },
             ));
         }
         w
@@ -281,9 +301,10 @@ impl Uncertainty {
         self.mean
     }
 
-    /// Draw sample `index` of the run seeded `seed` with random sampling:
+    /// Draw sample `index` of a run seeded `seed` with **random** sampling:
     /// its parameters and the number of redraws per parameter caused by
-    /// truncation at zero (the paper's draw only).
+    /// truncation at zero (the paper's draw only). A run's sample under any
+    /// scheme is [`RunSpec::sample`].
     pub fn draw(&self, seed: u64, index: u64) -> Result<(ParamValues, [u32; N_PARAMS])> {
         self.draw_from(&SampleStreams::new(seed), index)
     }
@@ -692,9 +713,18 @@ impl RunSpec {
         (self.samples as usize).div_ceil(BATCH_SIZE)
     }
 
-    /// The source of this run's samples ([`Sampler`]).
+    /// The source of this run's samples ([`Sampler`]): what [`RunSpec::run_batch`]
+    /// evaluates, whatever the scheme, input models and wheelbase.
     pub fn sampler(&self) -> Sampler<'_> {
         Sampler::new(&self.uncertainty, self.sampling, self.seed, self.samples)
+    }
+
+    /// The run's sample `index`: the vehicle [`RunSpec::run_batch`] evaluates
+    /// as sample `index` (its scheme's point, not the random stream's, under
+    /// LHS and Sobol'). For one sample; a loop over many takes
+    /// [`RunSpec::sampler`] once (the same draws).
+    pub fn sample(&self, index: u64) -> Result<ParamValues> {
+        Ok(self.sampler().draw(index)?.0)
     }
 
     /// Notes on this run's settings that its results should carry: normals

@@ -485,7 +485,7 @@ impl Stepper {
 pub enum VehicleChoice {
     /// The mean vehicle (the parameters' means).
     Mean,
-    /// Sample i of the run (its parameters as the run draws them for (seed, i)).
+    /// Sample i of the run ([`RunSpec::sample`]: the vehicle the run evaluates as sample i).
     Sample(u64),
 }
 
@@ -510,7 +510,7 @@ impl VehicleChoice {
 pub fn of_run(spec: &RunSpec, vehicle: VehicleChoice, duration_s: f64, dt_s: f64) -> Result<SimSpec> {
     let p = match vehicle {
         VehicleChoice::Mean => spec.uncertainty.mean_vehicle(),
-        VehicleChoice::Sample(i) => spec.uncertainty.draw(spec.seed, i)?.0,
+        VehicleChoice::Sample(i) => spec.sample(i)?,
     };
     Ok(SimSpec { vehicle: p, road: spec.road, band: spec.band, seat: spec.seat, seed: spec.seed, duration_s, dt_s })
 }

@@ -101,3 +101,60 @@ fn native_matches_the_simulate_fixture() {
     let want: serde_json::Value = serde_json::from_str(include_str!("fixtures/simulate_run.json")).unwrap();
     common::assert_same(&got, &want, "");
 }
+
+/// `--vehicle I` is the run's sample I whatever the scheme, the correlation
+/// and the wheelbase: the vehicle `of_run` picks gives, bit for bit, the
+/// outputs `run_batch` computed as sample I (which draws through the run's
+/// sampler, independently of `of_run`). Before the fix, LHS and Sobol' took
+/// sample I from the random stream: another car.
+#[test]
+fn the_simulated_vehicle_is_the_runs_sample_under_every_scheme() {
+    use halfcar::config::Config;
+    use halfcar::montecarlo::evaluate;
+    use halfcar::simulate::{of_run, VehicleChoice};
+    for sampling in ["random", "lhs", "sobol"] {
+        let json = format!(
+            r#"{{"parameters":{{"ms":{{"cov":0.2}},"ks1":{{"cov":0.2,"distribution":"lognormal"}},"ks2":{{"cov":0.2}},
+                 "l1":{{"cov":0.05}}}},"correlation":[{{"a":"ks1","b":"ks2","rho":0.6}}],
+                 "geometry":{{"wheelbase":"fixed"}},"sampling":"{sampling}","samples":8,"method":"exact","seed":5}}"#
+        );
+        let spec = Config::from_json(&json).unwrap().to_spec().unwrap();
+        let batch = spec.run_batch(0).unwrap();
+        let n_out = spec.n_outputs();
+        let mut row = vec![0.0; n_out];
+        for i in 0..8u64 {
+            let sim = of_run(&spec, VehicleChoice::Sample(i), 8.0, 0.002).unwrap();
+            evaluate(&sim.vehicle, &spec, &mut row).unwrap();
+            for (c, &x) in row.iter().enumerate() {
+                let want = batch.values[c * batch.count + i as usize];
+                assert_eq!(x.to_bits(), want.to_bits(), "{sampling}, sample {i}, output {c}: {x} vs {want}");
+            }
+        }
+    }
+}
+
+/// The issue's case through the CLI: under Sobol' at N = 1 the run's mean
+/// is sample 0's exact mean square, so `simulate --vehicle 0` must give its
+/// root as the spectral r.m.s. (0.0438974 m for the body, not the random
+/// stream's 0.0487897 m).
+#[test]
+fn simulate_vehicle_0_under_sobol_is_the_runs_sample() {
+    let cfg = write_config(
+        "sim_sobol.json",
+        r#"{"parameters":{"ms":{"cov":0.2},"ks1":{"cov":0.2},"ks2":{"cov":0.2}},"sampling":"sobol","samples":1,
+            "method":"exact","seed":5}"#,
+    );
+    let (code, out, err) = halfcar(&["simulate", "--config", &cfg, "--duration", "8", "--vehicle", "0", "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let sim: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let (code, out, err) = halfcar(&["run", "--config", &cfg, "--threads", "1"]);
+    assert_eq!(code, 0, "{err}");
+    let run: serde_json::Value = serde_json::from_str(&out).unwrap();
+    for name in ["body", "pitch", "seat_accel", "front_suspension", "rear_tyre"] {
+        let ms = run["outputs"][name]["mean"].as_f64().unwrap();
+        let spectral = sim["outputs"][name]["spectral_rms"].as_f64().unwrap();
+        assert!((spectral - ms.sqrt()).abs() <= 1e-12 * spectral, "{name}: {spectral} vs √{ms}");
+    }
+    let body = sim["outputs"]["body"]["spectral_rms"].as_f64().unwrap();
+    assert!((body - 0.0438974).abs() < 1e-7, "{body}");
+}
