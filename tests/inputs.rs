@@ -397,3 +397,42 @@ fn input_models_match_their_fixtures() {
         common::assert_same(&got, &want, s.sampling.key());
     }
 }
+
+/// A correlation with a parameter that is not drawn (CoV 0, given or
+/// default, or `fixed`) changes no sample: the run says so, naming the pair,
+/// in the results document (which the page and the report show). A pair of
+/// drawn parameters gets no such note.
+#[test]
+fn a_correlation_with_a_parameter_not_drawn_is_named_in_the_warnings() {
+    let s = spec(
+        r#"{"parameters":{"ks1":{"cov":0.1},"ms":{"mean":1800,"distribution":"fixed"}},
+            "correlation":[{"a":"ks1","b":"ks2","rho":0.5},{"a":"ks1","b":"ms","rho":-0.3},{"a":"cs1","b":"cs2","rho":0.2}],
+            "samples":10,"seed":3}"#,
+    );
+    let notes: Vec<String> = s.warnings().into_iter().filter(|w| w.starts_with("correlation[")).collect();
+    assert_eq!(notes.len(), 3, "{notes:#?}");
+    assert!(
+        notes[0].starts_with("correlation[0]: the pair ks1–ks2 (ρ = 0.5) has no effect: ks2 has CoV 0"),
+        "{}",
+        notes[0]
+    );
+    assert!(
+        notes[1].starts_with("correlation[1]: the pair ks1–ms (ρ = -0.3) has no effect: ms has CoV 0"),
+        "{}",
+        notes[1]
+    );
+    assert!(notes[2].contains("cs1 and cs2 have CoV 0"), "{}", notes[2]);
+    let drawn =
+        spec(r#"{"parameters":{"ks1":{"cov":0.1},"ks2":{"cov":0.1}},"correlation":[{"a":"ks1","b":"ks2","rho":0.5}]}"#);
+    assert!(drawn.warnings().is_empty(), "{:?}", drawn.warnings());
+    // Through the CLI: the results document carries the note.
+    let cfg = write_config(
+        "corr_not_drawn.json",
+        r#"{"parameters":{"ks1":{"cov":0.1}},"correlation":[{"a":"ks1","b":"ks2","rho":0.5}],"samples":10,"seed":3}"#,
+    );
+    let (code, out, err) = halfcar(&["run", "--config", &cfg, "--threads", "1"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let w = v["warnings"].as_array().expect("warnings");
+    assert!(w.iter().any(|x| x.as_str().unwrap().starts_with("correlation[0]: the pair ks1–ks2")), "{w:?}");
+}

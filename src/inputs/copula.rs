@@ -126,7 +126,8 @@ pub fn matrix(pairs: &[Correlation]) -> [[f64; N_PARAMS]; N_PARAMS] {
     r
 }
 
-/// The error for a matrix that is not positive definite: its smallest
+/// The error for a matrix that is not positive definite, or too close to
+/// singular (a pivot ≤ [`MIN_PIVOT`], so λ_min ≤ MIN_PIVOT): its smallest
 /// eigenvalue (nalgebra's symmetric eigensolver) and the pairs among the
 /// parameters its eigenvector involves (|v_k| > 0.05), which are the ones
 /// to relax.
@@ -142,14 +143,18 @@ fn not_positive_definite(pairs: &[Correlation], r: &[[f64; N_PARAMS]; N_PARAMS])
         .filter(|c| involved(c.a) && involved(c.b))
         .map(|c| format!("{}–{} ({})", c.a.key(), c.b.key(), Num(c.rho)))
         .collect();
+    let pairs_named = if named.is_empty() { "given".to_string() } else { named.join(", ") };
+    // A positive eigenvalue means the matrix is positive definite but too
+    // close to singular for the draws (a Cholesky pivot ≤ MIN_PIVOT, which
+    // bounds the smallest eigenvalue from above): say so, with the threshold.
+    let what = if lambda > 0.0 {
+        format!("is too close to singular (smallest eigenvalue {lambda:.3e}, at most the {MIN_PIVOT:e} the draws need)")
+    } else {
+        format!("is not positive definite (smallest eigenvalue {lambda:.3e})")
+    };
     Error::invalid(
         "correlation",
         format!("{} pair(s)", pairs.len()),
-        format!(
-            "the correlation matrix is not positive definite (smallest eigenvalue {:.3e}): the pairs {} cannot \
-             hold together; reduce their |rho|",
-            lambda,
-            if named.is_empty() { "given".to_string() } else { named.join(", ") }
-        ),
+        format!("the correlation matrix {what}: the pairs {pairs_named} cannot hold together; reduce their |rho|"),
     )
 }

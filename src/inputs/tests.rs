@@ -256,6 +256,23 @@ fn correlation_rules() {
     assert!(text.contains("Is–mu1 (-0.9)") && text.contains("not positive definite"), "{text}");
 }
 
+/// A matrix that is positive definite but nearly singular is refused for
+/// what it is, with the threshold: ρ = ±(1 − 1e-11) has eigenvalues 1 ± ρ,
+/// the smallest 1e-11, under the 1e-10 the Cholesky pivots need (before,
+/// "not positive definite (smallest eigenvalue 1.000e-11)", which contradicts
+/// itself). ρ = 0.99999 (eigenvalue 1e-5) is accepted.
+#[test]
+fn a_nearly_singular_matrix_is_called_so_with_its_threshold() {
+    for rho in [0.99999999999, -0.99999999999] {
+        let e = Copula::errors(&[pair(Param::Ks1, Param::Ks2, rho)]);
+        assert_eq!(e.len(), 1, "{rho}");
+        let text = e[0].to_string();
+        assert!(text.contains("too close to singular (smallest eigenvalue 1.000e-11, at most the 1e-10"), "{text}");
+        assert!(!text.contains("not positive definite") && text.contains("ks1–ks2"), "{text}");
+    }
+    assert!(Copula::errors(&[pair(Param::Ks1, Param::Ks2, 0.99999)]).is_empty());
+}
+
 /// L Lᵀ = R, and the sample correlation of z' = L z over 200 000 pseudo-random
 /// normals is R within 4.5 standard errors ((1 − ρ²)/√n for each entry).
 #[test]
