@@ -37,8 +37,18 @@ pub const MAX_SEED: u64 = (1 << 53) - 1;
 /// Samples kept per output for quantiles, histograms and export; beyond
 /// this, quantiles use the first `KEEP_CAP` samples (moments use all).
 pub const KEEP_CAP: usize = 200_000;
-/// Redraws allowed for one parameter of one sample before giving up.
+/// Redraws allowed for one parameter of one sample before giving up: never
+/// reached by a config that validates. A draw x = μ + σz is ≤ 0 with
+/// p = Φ(−1/CoV) < Φ(−1) = 0.1587 for every accepted CoV < 1, so one
+/// parameter of one sample fails with p^(MAX_REDRAWS + 1) < 10^−7992 and a
+/// run of 12 parameters × [`MAX_SAMPLES`] with less than 10^−7984
+/// (`tests::redraws_never_run_out`); a sample that succeeds today used fewer.
 const MAX_REDRAWS: u32 = 10_000;
+
+/// Largest accepted probability that a run stops at a sample its laws
+/// allow but the run cannot take (an unbounded l1 reaching a fixed
+/// wheelbase's L): one run in a million.
+pub const MAX_RUN_FAILURE: f64 = 1e-6;
 
 /// A truncated normal whose mean moves up by more than this fraction of the
 /// given mean gets a note ([`Uncertainty::warnings`]).
@@ -103,7 +113,7 @@ impl Uncertainty {
     /// [`Uncertainty::new`] with correlated inputs and a wheelbase
     /// constraint: the first of [`Uncertainty::model_errors`].
     pub fn with_model(specs: [ParamSpec; N_PARAMS], correlation: &[Correlation], wheelbase: Wheelbase) -> Result<Self> {
-        if let Some(e) = Self::model_errors(&specs, correlation, wheelbase).into_iter().next() {
+        if let Some(e) = Self::model_errors(&specs, correlation, wheelbase, 0).into_iter().next() {
             return Err(e);
         }
         let mean = ParamValues::new(specs.map(|s| s.mean))?;
@@ -150,12 +160,15 @@ impl Uncertainty {
     }
 
     /// [`Uncertainty::errors`], then the wheelbase's (`parameters.l2.cov`
-    /// must be 0 when it is fixed; a bounded l1 must stay below L) and the
-    /// correlation's ([`Copula::errors`]).
+    /// must be 0 when it is fixed; a bounded l1 must stay below L; an
+    /// unbounded l1 must reach L in none of the run's `samples` samples but
+    /// with a probability below [`MAX_RUN_FAILURE`]) and the correlation's
+    /// ([`Copula::errors`]). `samples` 0: the laws alone, for no run.
     pub fn model_errors(
         specs: &[ParamSpec; N_PARAMS],
         correlation: &[Correlation],
         wheelbase: Wheelbase,
+        samples: u64,
     ) -> Vec<Error> {
         let mut errors = Self::errors(specs);
         if wheelbase == Wheelbase::Fixed {
@@ -170,8 +183,7 @@ impl Uncertainty {
             }
             let wheelbase_m = l1.mean + l2.mean;
             if let Ok(m) = Marginal::new(Param::L1, l1.distribution, l1.mean, l1.cov) {
-                // Only a bounded family can be checked here; an unbounded one
-                // reaching L stops the run at that sample ([`Uncertainty::finish`]).
+                // A bounded family must stay below L.
                 let top = m.upper_bound();
                 if top.is_finite()
                     && top >= wheelbase_m
@@ -184,6 +196,33 @@ impl Uncertainty {
                             "with geometry.wheelbase = \"fixed\", l1 reaches {} m ≥ L = {} m, where l2 = L − l1 ≤ 0",
                             Num(m.upper_bound()),
                             Num(wheelbase_m)
+                        ),
+                    ));
+                }
+                // Unbounded (normal, lognormal): each sample's l1 has the marginal's
+                // law whatever the scheme (a design's points are uniform one by one)
+                // or the copula, so P(some sample reaches L) ≤ N·P(l1 ≥ L), the union
+                // bound. A run that would stop at such a sample with a fair chance is
+                // refused here rather than at sample 298 758.
+                let per_sample = m.upper_tail(wheelbase_m);
+                let run = (samples as f64 * per_sample).min(1.0);
+                if top.is_infinite()
+                    && run > MAX_RUN_FAILURE
+                    && !errors.iter().any(|e| e.field().starts_with("parameters.l"))
+                {
+                    errors.push(Error::invalid(
+                        "parameters.l1.cov",
+                        Num(l1.cov),
+                        format!(
+                            "with geometry.wheelbase = \"fixed\", {} l1 reaches L = {} m (where l2 = L − l1 ≤ 0) \
+                             with probability {:.1e} per sample, up to {:.1e} in N = {samples} samples (above {:e}), \
+                             and the run would stop at that sample: reduce l1's cov or N, or bound l1 (uniform, \
+                             triangular)",
+                            l1.distribution.key(),
+                            Num(wheelbase_m),
+                            per_sample,
+                            run,
+                            MAX_RUN_FAILURE,
                         ),
                     ));
                 }
@@ -1223,6 +1262,26 @@ impl Accumulator {
 #[cfg(all(test, not(target_arch = "wasm32")))]
 mod tests {
     use super::*;
+
+    /// The redraw limit is never what stops a valid run (issue 28): the
+    /// chance that a draw is ≤ 0, Φ(−1/CoV), grows with the CoV and stays
+    /// below Φ(−1) = 0.15866 for every CoV the config accepts (< 1), so
+    /// MAX_REDRAWS + 1 failures in a row have log10 probability
+    /// 10 001·log10(0.15866) = −7996.3 per parameter and sample, and
+    /// −7988.2 for 12 parameters × 10⁷ samples (the union bound).
+    #[test]
+    fn redraws_never_run_out() {
+        use crate::inputs::normal::cdf;
+        let largest_cov = 1.0 - f64::EPSILON / 2.0; // the largest double below 1
+        assert!(Uncertainty::table1_with_cov(largest_cov).is_ok());
+        let p = cdf(-1.0 / largest_cov);
+        assert!(p < 0.15866 && cdf(-1.0 / 0.99) < p && cdf(-1.0 / 0.5) < cdf(-1.0 / 0.99), "{p}");
+        let per_parameter = f64::from(MAX_REDRAWS + 1) * p.log10();
+        assert!(per_parameter < -7992.0, "{per_parameter}");
+        let run = per_parameter + (N_PARAMS as f64 * MAX_SAMPLES as f64).log10();
+        assert!(run < -7984.0, "{run}");
+        assert!(Uncertainty::table1_with_cov(1.0).is_err());
+    }
 
     fn spec(n: f64, samples: u64) -> RunSpec {
         RunSpec {

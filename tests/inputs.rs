@@ -180,12 +180,47 @@ fn a_fixed_wheelbase_moves_the_centre_of_gravity() {
     assert_eq!(error(r#"{"geometry":{"wheelbase":"rigid"}}"#).field(), "geometry.wheelbase");
     assert!(error(r#"{"geometry":{"base":"fixed"}}"#).to_string().contains("unknown field `base`"));
     assert_eq!(error(r#"{"geometry":"fixed"}"#).field(), "geometry");
-    // An unbounded l1 that reaches L: the run stops at that sample, saying why.
-    let s =
-        spec(r#"{"parameters":{"l1":{"cov":0.5},"l2":{"mean":0.3}},"geometry":{"wheelbase":"fixed"},"samples":50}"#);
-    let e = s.run(1).unwrap_err();
-    assert_eq!(e.field(), "geometry.wheelbase");
-    assert!(e.to_string().contains("so l2 = L − l1 ≤ 0"), "{e}");
+    // An unbounded l1 that reaches L in some sample: refused before the run
+    // (it used to stop at that sample), with the probability. Normal l1
+    // N(1.271, 0.6355²) cut at 0, L = 1.571 m: P(l1 > L) = Φ(−0.4721)/Φ(2) = 0.3259.
+    let e =
+        error(r#"{"parameters":{"l1":{"cov":0.5},"l2":{"mean":0.3}},"geometry":{"wheelbase":"fixed"},"samples":50}"#);
+    assert_eq!(e.field(), "parameters.l1.cov");
+    assert!(e.to_string().contains("normal l1 reaches L = 1.571 m (where l2 = L − l1 ≤ 0) with probability 3.3e-1 per sample, up to 1.0e0 in N = 50 samples"), "{e}");
+}
+
+/// Issue 28: a valid config must not fail late. With a fixed wheelbase and
+/// an unbounded l1, P(some sample draws l1 ≥ L) ≤ N·P(l1 ≥ L) (the union
+/// bound, for every scheme); a run is accepted only when that is ≤ 1e-6.
+/// Normal l1 at CoV 0.2 on Table 1 (L = 2.987 m): P(l1 ≥ L) =
+/// Φ(−6.7507)/Φ(5) = 7.362e-12 per sample, so 7.4e-8 at N = 10⁴ (runs) and
+/// 7.4e-5 at N = 10⁷ (refused); lognormal at CoV 0.3: 1.116e-3 per sample.
+#[test]
+fn an_unbounded_l1_that_can_reach_a_fixed_wheelbase_is_refused_with_its_probability() {
+    let cfg = |l1: &str, n: u64| {
+        format!(r#"{{"parameters":{{"l1":{l1}}},"geometry":{{"wheelbase":"fixed"}},"samples":{n}}}"#)
+    };
+    spec(&cfg(r#"{"cov":0.2}"#, 10_000));
+    let e = error(&cfg(r#"{"cov":0.2}"#, 10_000_000));
+    assert_eq!(e.field(), "parameters.l1.cov");
+    assert!(
+        e.to_string()
+            .contains("with probability 7.4e-12 per sample, up to 7.4e-5 in N = 10000000 samples (above 1e-6)"),
+        "{e}"
+    );
+    let e = error(&cfg(r#"{"cov":0.3,"distribution":"lognormal"}"#, 1000));
+    assert!(
+        e.to_string().contains(
+            "lognormal l1 reaches L = 2.987 m (where l2 = L − l1 ≤ 0) with probability 1.1e-3 per sample, up to 1.0e0"
+        ),
+        "{e}"
+    );
+    // The probability itself against the closed forms above.
+    let u = spec(&cfg(r#"{"cov":0.2}"#, 1)).uncertainty;
+    let p = u.marginal(Param::L1).upper_tail(1.271 + 1.716);
+    assert!((p / 7.362255142123134e-12 - 1.0).abs() < 1e-9, "{p}");
+    // The free wheelbase takes any l1 (l2 is drawn on its own).
+    spec(r#"{"parameters":{"l1":{"cov":0.5}},"samples":10000000}"#);
 }
 
 /// LHS through the marginals: the values of each parameter fall once in each
@@ -374,7 +409,10 @@ fn sensitivity_and_interval_state_what_they_refuse() {
     let (code, out, err) = halfcar(&["run", "--config", &all, "--threads", "2"]);
     assert_eq!(code, 0, "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
-    assert!(v["warnings"][0].as_str().unwrap().contains("power of two"), "{out}");
+    let warnings = v["warnings"].as_array().unwrap();
+    assert!(warnings.iter().any(|w| w.as_str().unwrap().contains("power of two")), "{out}");
+    // Is has CoV 0 here: the ms–Is pair is named as having no effect (issue 28).
+    assert!(warnings[0].as_str().unwrap().starts_with("correlation[0]: the pair ms–Is"), "{out}");
 }
 
 /// Every family, the copula and the fixed wheelbase under each scheme give
@@ -435,4 +473,11 @@ fn a_correlation_with_a_parameter_not_drawn_is_named_in_the_warnings() {
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     let w = v["warnings"].as_array().expect("warnings");
     assert!(w.iter().any(|x| x.as_str().unwrap().starts_with("correlation[0]: the pair ks1–ks2")), "{w:?}");
+    // And the report's inputs section.
+    let html = std::env::temp_dir().join(format!("halfcar-corr-not-drawn-{}.html", std::process::id()));
+    let (code, _, err) = halfcar(&["report", "--config", &cfg, "--out", html.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let text = std::fs::read_to_string(&html).unwrap();
+    let _ = std::fs::remove_file(&html);
+    assert!(text.contains("Note: correlation[0]: the pair ks1–ks2 (ρ = 0.5) has no effect: ks2 has CoV 0"), "report");
 }

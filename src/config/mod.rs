@@ -179,7 +179,8 @@ impl Config {
             }
         });
         let wheelbase = self.geometry.and_then(|g| g.wheelbase).unwrap_or_default();
-        let mut errors = Uncertainty::model_errors(&specs, &self.correlation, wheelbase);
+        let samples = self.samples.unwrap_or(10_000);
+        let mut errors = Uncertainty::model_errors(&specs, &self.correlation, wheelbase, samples);
         let r = self.road.unwrap_or_default();
         let d = Road::default();
         if let (Some(a_b), Some(class)) = (r.a_b, r.class) {
@@ -207,7 +208,6 @@ impl Config {
             Some([lo, hi]) => Band::new(lo, hi).map_err(|e| errors.push(e)).ok(),
             None => Some(Band::iso2631()),
         };
-        let samples = self.samples.unwrap_or(10_000);
         if samples == 0 || samples > MAX_SAMPLES {
             errors.push(Error::invalid("samples", samples, format!("must be an integer from 1 to {MAX_SAMPLES}")));
         }

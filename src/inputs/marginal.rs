@@ -346,6 +346,26 @@ impl Marginal {
         }
     }
 
+    /// P(x > t), the upper tail at `t` > 0 of the law drawn (a normal's
+    /// conditioned on x > 0), each family from its own tail (no 1 − F
+    /// cancellation): accurate to a few ulps relative where it is above 1e-300.
+    pub fn upper_tail(&self, t: f64) -> f64 {
+        match *self {
+            Marginal::Fixed { x } => f64::from(u8::from(x > t)),
+            Marginal::Normal { mu, sigma, kept, .. } => (normal::cdf(-(t - mu) / sigma) / kept).min(1.0),
+            Marginal::Lognormal { mu_ln, sigma_ln } => normal::cdf(-(libm::log(t) - mu_ln) / sigma_ln),
+            Marginal::Uniform { c, w } => ((c + w - t) / (2.0 * w)).clamp(0.0, 1.0),
+            Marginal::Triangular { c, h } => {
+                let d = (c + h - t).clamp(0.0, 2.0 * h) / h; // 0 … 2
+                if d <= 1.0 {
+                    0.5 * d * d
+                } else {
+                    1.0 - 0.5 * (2.0 - d) * (2.0 - d)
+                }
+            }
+        }
+    }
+
     /// The upper end of the support (+∞ when unbounded).
     pub fn upper_bound(&self) -> f64 {
         match *self {

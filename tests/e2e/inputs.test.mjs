@@ -62,6 +62,21 @@ function assertFormShowsModels(m) {
   assert.equal(m.sampling, 'sobol');
 }
 
+// Issue 28: a correlation with a parameter that is not drawn changes nothing; the run says so,
+// and the page lists it with the run's other warnings, as the CLI's document does.
+test('a correlation with a CoV-0 parameter is named in the run\'s warnings', async () => {
+  const { page, errors } = await openPage(browser.context, server.url);
+  const cfg = { parameters: { ks1: { cov: 0.1 } }, correlation: [{ a: 'ks1', b: 'ks2', rho: 0.5 }], samples: 200, seed: 3 };
+  const want = cliRun(cfg);
+  const got = await page.evaluate((c) => window.halfcar.run(c, { workers: 1 }), cfg);
+  assert.deepStrictEqual(got, want);
+  assert.match(want.warnings[0], /^correlation\[0\]: the pair ks1–ks2 \(ρ = 0\.5\) has no effect: ks2 has CoV 0/);
+  assert.equal(await page.locator('#run-warnings li').count(), want.warnings.length);
+  assert.match(await page.textContent('#run-warnings'), /the pair ks1–ks2 \(ρ = 0\.5\) has no effect/);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
 test('a config with every new key: the page gives the CLI\'s JSON bit for bit on 1 and 2 workers; the form, the link and Config JSON carry the keys', async () => {
   const { page, errors } = await openPage(browser.context, server.url);
   const cfg = modelsConfig();

@@ -49,6 +49,31 @@ test('window.halfcar.simulate is `halfcar simulate --json` bit for bit (mean veh
   await page.close();
 });
 
+// Issue 28: under LHS or Sobol' the simulated sample I is the run's sample I, not the random
+// stream's. At N = 1 the exact method's run mean is sample 0's mean square (the CLI's).
+test('window.halfcar.simulate under sobol drives the run\'s sample', async () => {
+  const { page, errors } = await openPage(browser.context, server.url);
+  const cfg = { parameters: { ms: { cov: 0.2 }, ks1: { cov: 0.2 }, ks2: { cov: 0.2 } }, sampling: 'sobol', samples: 1, method: 'exact', seed: 5 };
+  const dir = mkdtempSync(join(tmpdir(), 'halfcar-sim-'));
+  const file = join(dir, 'config.json');
+  writeFileSync(file, JSON.stringify(cfg));
+  let run;
+  try {
+    run = JSON.parse(execFileSync(ensureCli(), ['run', '--config', file, '--threads', '1'], { encoding: 'utf8' }));
+  } finally {
+    rmSync(dir, { recursive: true, force: true });
+  }
+  const got = await page.evaluate((c) => window.halfcar.simulate(c, { duration: 8, vehicle: '0' }), cfg);
+  for (const name of ['body', 'pitch', 'seat_accel', 'front_tyre']) {
+    const want = Math.sqrt(run.outputs[name].mean);
+    const spectral = got.outputs[name].spectral_rms;
+    assert.ok(Math.abs(spectral - want) <= 1e-12 * want, `${name}: ${spectral} vs ${want}`);
+  }
+  assert.ok(Math.abs(got.outputs.body.spectral_rms - 0.0438974) < 1e-7, `${got.outputs.body.spectral_rms}`);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
 test('the Ride view: Run fills the table and charts, the car moves at 60 frames/s, Pause holds it', async () => {
   const { page, errors } = await openPage(browser.context, server.url);
   await page.evaluate((c) => window.halfcar.run(c, { workers: 1 }), rideConfig());
