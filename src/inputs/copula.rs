@@ -148,13 +148,18 @@ fn not_positive_definite(pairs: &[Correlation], r: &[[f64; N_PARAMS]; N_PARAMS])
     // close to singular for the draws (a Cholesky pivot ≤ MIN_PIVOT, which
     // bounds the smallest eigenvalue from above): say so, with the threshold.
     let what = if lambda > 0.0 {
-        format!("is too close to singular (smallest eigenvalue {lambda:.3e}, at most the {MIN_PIVOT:e} the draws need)")
+        format!(
+            "is too close to singular (smallest eigenvalue {lambda:.3e}, at most the {MIN_PIVOT:e} the draws need): \
+             the pairs {pairs_named} make it so"
+        )
     } else {
-        format!("is not positive definite (smallest eigenvalue {lambda:.3e})")
+        format!(
+            "is not positive definite (smallest eigenvalue {lambda:.3e}): the pairs {pairs_named} cannot hold together"
+        )
     };
     Error::invalid(
         "correlation",
         format!("{} pair(s)", pairs.len()),
-        format!("the correlation matrix {what}: the pairs {pairs_named} cannot hold together; reduce their |rho|"),
+        format!("the correlation matrix {what}; reduce their |rho|"),
     )
 }
