@@ -134,6 +134,25 @@ test('a config with every new key: the page gives the CLI\'s JSON bit for bit on
   await linked.page.close();
 });
 
+// Issue 28: a matrix positive definite but too close to singular is called so, with the threshold,
+// in the form's words (words.js passes the core's rule through).
+test('a nearly singular correlation is refused as too close to singular, with its threshold', async () => {
+  const { page, errors } = await openPage(browser.context, server.url);
+  await page.click('#corr-add');
+  await page.selectOption('#corr-0-a', 'ks1');
+  await page.selectOption('#corr-0-b', 'ks2');
+  await page.fill('#corr-0-rho', '0.99999999999');
+  await page.waitForSelector('#corr-err:not([hidden])');
+  assert.equal(
+    await page.textContent('#corr-err'),
+    'Correlations: 1 pair(s) — the correlation matrix is too close to singular (smallest eigenvalue 1.000e-11, at most the 1e-10 the draws need): the pairs ks1–ks2 (0.99999999999) make it so; reduce their |rho|',
+  );
+  await page.fill('#corr-0-rho', '0.99999');
+  await page.waitForFunction(() => document.querySelector('#corr-err').hidden);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
 test('the editors: a correlation added, a bad ρ and a matrix that is not positive definite at their fields, the wheelbase and sampling into the config', async () => {
   const { page, errors } = await openPage(browser.context, server.url);
   assert.equal(await page.locator('#corr-rows li').count(), 0);
