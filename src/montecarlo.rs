@@ -37,8 +37,18 @@ pub const MAX_SEED: u64 = (1 << 53) - 1;
 /// Samples kept per output for quantiles, histograms and export; beyond
 /// this, quantiles use the first `KEEP_CAP` samples (moments use all).
 pub const KEEP_CAP: usize = 200_000;
-/// Redraws allowed for one parameter of one sample before giving up.
+/// Redraws allowed for one parameter of one sample before giving up: never
+/// reached by a config that validates. A draw x = μ + σz is ≤ 0 with
+/// p = Φ(−1/CoV) < Φ(−1) = 0.1587 for every accepted CoV < 1, so one
+/// parameter of one sample fails with p^(MAX_REDRAWS + 1) < 10^−7992 and a
+/// run of 12 parameters × [`MAX_SAMPLES`] with less than 10^−7984
+/// (`tests::redraws_never_run_out`); a sample that succeeds today used fewer.
 const MAX_REDRAWS: u32 = 10_000;
+
+/// Largest accepted probability that a run stops at a sample its laws
+/// allow but the run cannot take (an unbounded l1 reaching a fixed
+/// wheelbase's L): one run in a million.
+pub const MAX_RUN_FAILURE: f64 = 1e-6;
 
 /// A truncated normal whose mean moves up by more than this fraction of the
 /// given mean gets a note ([`Uncertainty::warnings`]).
@@ -103,7 +113,7 @@ impl Uncertainty {
     /// [`Uncertainty::new`] with correlated inputs and a wheelbase
     /// constraint: the first of [`Uncertainty::model_errors`].
     pub fn with_model(specs: [ParamSpec; N_PARAMS], correlation: &[Correlation], wheelbase: Wheelbase) -> Result<Self> {
-        if let Some(e) = Self::model_errors(&specs, correlation, wheelbase).into_iter().next() {
+        if let Some(e) = Self::model_errors(&specs, correlation, wheelbase, 0).into_iter().next() {
             return Err(e);
         }
         let mean = ParamValues::new(specs.map(|s| s.mean))?;
@@ -150,12 +160,15 @@ impl Uncertainty {
     }
 
     /// [`Uncertainty::errors`], then the wheelbase's (`parameters.l2.cov`
-    /// must be 0 when it is fixed; a bounded l1 must stay below L) and the
-    /// correlation's ([`Copula::errors`]).
+    /// must be 0 when it is fixed; a bounded l1 must stay below L; an
+    /// unbounded l1 must reach L in none of the run's `samples` samples but
+    /// with a probability below [`MAX_RUN_FAILURE`]) and the correlation's
+    /// ([`Copula::errors`]). `samples` 0: the laws alone, for no run.
     pub fn model_errors(
         specs: &[ParamSpec; N_PARAMS],
         correlation: &[Correlation],
         wheelbase: Wheelbase,
+        samples: u64,
     ) -> Vec<Error> {
         let mut errors = Self::errors(specs);
         if wheelbase == Wheelbase::Fixed {
@@ -170,8 +183,7 @@ impl Uncertainty {
             }
             let wheelbase_m = l1.mean + l2.mean;
             if let Ok(m) = Marginal::new(Param::L1, l1.distribution, l1.mean, l1.cov) {
-                // Only a bounded family can be checked here; an unbounded one
-                // reaching L stops the run at that sample ([`Uncertainty::finish`]).
+                // A bounded family must stay below L.
                 let top = m.upper_bound();
                 if top.is_finite()
                     && top >= wheelbase_m
@@ -184,6 +196,33 @@ impl Uncertainty {
                             "with geometry.wheelbase = \"fixed\", l1 reaches {} m ≥ L = {} m, where l2 = L − l1 ≤ 0",
                             Num(m.upper_bound()),
                             Num(wheelbase_m)
+                        ),
+                    ));
+                }
+                // Unbounded (normal, lognormal): each sample's l1 has the marginal's
+                // law whatever the scheme (a design's points are uniform one by one)
+                // or the copula, so P(some sample reaches L) ≤ N·P(l1 ≥ L), the union
+                // bound. A run that would stop at such a sample with a fair chance is
+                // refused here rather than at sample 298 758.
+                let per_sample = m.upper_tail(wheelbase_m);
+                let run = (samples as f64 * per_sample).min(1.0);
+                if top.is_infinite()
+                    && run > MAX_RUN_FAILURE
+                    && !errors.iter().any(|e| e.field().starts_with("parameters.l"))
+                {
+                    errors.push(Error::invalid(
+                        "parameters.l1.cov",
+                        Num(l1.cov),
+                        format!(
+                            "with geometry.wheelbase = \"fixed\", {} l1 reaches L = {} m (where l2 = L − l1 ≤ 0) \
+                             with probability {:.1e} per sample, up to {:.1e} in N = {samples} samples (above {:e}), \
+                             and the run would stop at that sample: reduce l1's cov or N, or bound l1 (uniform, \
+                             triangular)",
+                            l1.distribution.key(),
+                            Num(wheelbase_m),
+                            per_sample,
+                            run,
+                            MAX_RUN_FAILURE,
                         ),
                     ));
                 }
@@ -224,7 +263,8 @@ impl Uncertainty {
     /// config gives: a `normal` is conditioned on x > 0, which moves its mean
     /// up by σ·φ(α)/Φ(−α) (α = −1/CoV; [`Marginal::mean`]). Below CoV ≈ 0.3
     /// the shift is under 0.1 % of the mean and nothing is said; at CoV 0.5
-    /// it is 2.8 %, at 0.99 28 %.
+    /// it is 2.8 %, at 0.99 28 %. Then the correlation pairs that have no
+    /// effect because a parameter of theirs is not drawn (CoV 0).
     pub fn warnings(&self) -> Vec<String> {
         let mut w = Vec::new();
         for p in Param::ALL {
@@ -251,6 +291,25 @@ impl Uncertainty {
                 ds = pct(std, sigma),
                 mu = sig4(s.mean),
                 sigma = sig4(sigma),
+            ));
+        }
+        // A pair with a parameter that is not drawn (CoV 0, or `fixed`) correlates
+        // nothing: the joint law of the drawn parameters is the copula's on their
+        // own pairs. Accepted as before (a config that ran still runs), but said.
+        for (i, c) in self.correlation.iter().enumerate() {
+            let constant: Vec<&str> =
+                [c.a, c.b].into_iter().filter(|p| self.specs[p.index()].cov == 0.0).map(|p| p.key()).collect();
+            if constant.is_empty() {
+                continue;
+            }
+            w.push(format!(
+                "correlation[{i}]: the pair {a}–{b} (ρ = {rho}) has no effect: {which} {has} CoV 0 (not drawn), so \
+                 no sample changes; give {which} a CoV or remove the pair",
+                a = c.a.key(),
+                b = c.b.key(),
+                rho = Num(c.rho),
+                which = constant.join(" and "),
+                has = if constant.len() == 1 { "has" } else { "have" },
             ));
         }
         w
@@ -281,9 +340,10 @@ impl Uncertainty {
         self.mean
     }
 
-    /// Draw sample `index` of the run seeded `seed` with random sampling:
+    /// Draw sample `index` of a run seeded `seed` with **random** sampling:
     /// its parameters and the number of redraws per parameter caused by
-    /// truncation at zero (the paper's draw only).
+    /// truncation at zero (the paper's draw only). A run's sample under any
+    /// scheme is [`RunSpec::sample`].
     pub fn draw(&self, seed: u64, index: u64) -> Result<(ParamValues, [u32; N_PARAMS])> {
         self.draw_from(&SampleStreams::new(seed), index)
     }
@@ -692,9 +752,18 @@ impl RunSpec {
         (self.samples as usize).div_ceil(BATCH_SIZE)
     }
 
-    /// The source of this run's samples ([`Sampler`]).
+    /// The source of this run's samples ([`Sampler`]): what [`RunSpec::run_batch`]
+    /// evaluates, whatever the scheme, input models and wheelbase.
     pub fn sampler(&self) -> Sampler<'_> {
         Sampler::new(&self.uncertainty, self.sampling, self.seed, self.samples)
+    }
+
+    /// The run's sample `index`: the vehicle [`RunSpec::run_batch`] evaluates
+    /// as sample `index` (its scheme's point, not the random stream's, under
+    /// LHS and Sobol'). For one sample; a loop over many takes
+    /// [`RunSpec::sampler`] once (the same draws).
+    pub fn sample(&self, index: u64) -> Result<ParamValues> {
+        Ok(self.sampler().draw(index)?.0)
     }
 
     /// Notes on this run's settings that its results should carry: normals
@@ -1193,6 +1262,26 @@ impl Accumulator {
 #[cfg(all(test, not(target_arch = "wasm32")))]
 mod tests {
     use super::*;
+
+    /// The redraw limit is never what stops a valid run (issue 28): the
+    /// chance that a draw is ≤ 0, Φ(−1/CoV), grows with the CoV and stays
+    /// below Φ(−1) = 0.15866 for every CoV the config accepts (< 1), so
+    /// MAX_REDRAWS + 1 failures in a row have log10 probability
+    /// 10 001·log10(0.15866) = −7996.3 per parameter and sample, and
+    /// −7988.2 for 12 parameters × 10⁷ samples (the union bound).
+    #[test]
+    fn redraws_never_run_out() {
+        use crate::inputs::normal::cdf;
+        let largest_cov = 1.0 - f64::EPSILON / 2.0; // the largest double below 1
+        assert!(Uncertainty::table1_with_cov(largest_cov).is_ok());
+        let p = cdf(-1.0 / largest_cov);
+        assert!(p < 0.15866 && cdf(-1.0 / 0.99) < p && cdf(-1.0 / 0.5) < cdf(-1.0 / 0.99), "{p}");
+        let per_parameter = f64::from(MAX_REDRAWS + 1) * p.log10();
+        assert!(per_parameter < -7992.0, "{per_parameter}");
+        let run = per_parameter + (N_PARAMS as f64 * MAX_SAMPLES as f64).log10();
+        assert!(run < -7984.0, "{run}");
+        assert!(Uncertainty::table1_with_cov(1.0).is_err());
+    }
 
     fn spec(n: f64, samples: u64) -> RunSpec {
         RunSpec {

@@ -62,6 +62,21 @@ function assertFormShowsModels(m) {
   assert.equal(m.sampling, 'sobol');
 }
 
+// Issue 28: a correlation with a parameter that is not drawn changes nothing; the run says so,
+// and the page lists it with the run's other warnings, as the CLI's document does.
+test('a correlation with a CoV-0 parameter is named in the run\'s warnings', async () => {
+  const { page, errors } = await openPage(browser.context, server.url);
+  const cfg = { parameters: { ks1: { cov: 0.1 } }, correlation: [{ a: 'ks1', b: 'ks2', rho: 0.5 }], samples: 200, seed: 3 };
+  const want = cliRun(cfg);
+  const got = await page.evaluate((c) => window.halfcar.run(c, { workers: 1 }), cfg);
+  assert.deepStrictEqual(got, want);
+  assert.match(want.warnings[0], /^correlation\[0\]: the pair ks1–ks2 \(ρ = 0\.5\) has no effect: ks2 has CoV 0/);
+  assert.equal(await page.locator('#run-warnings li').count(), want.warnings.length);
+  assert.match(await page.textContent('#run-warnings'), /the pair ks1–ks2 \(ρ = 0\.5\) has no effect/);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
 test('a config with every new key: the page gives the CLI\'s JSON bit for bit on 1 and 2 workers; the form, the link and Config JSON carry the keys', async () => {
   const { page, errors } = await openPage(browser.context, server.url);
   const cfg = modelsConfig();
@@ -117,6 +132,25 @@ test('a config with every new key: the page gives the CLI\'s JSON bit for bit on
   assert.deepStrictEqual(await hashConfig(linked.page), want.config, 'from a link');
   assert.deepEqual(linked.errors, []);
   await linked.page.close();
+});
+
+// Issue 28: a matrix positive definite but too close to singular is called so, with the threshold,
+// in the form's words (words.js passes the core's rule through).
+test('a nearly singular correlation is refused as too close to singular, with its threshold', async () => {
+  const { page, errors } = await openPage(browser.context, server.url);
+  await page.click('#corr-add');
+  await page.selectOption('#corr-0-a', 'ks1');
+  await page.selectOption('#corr-0-b', 'ks2');
+  await page.fill('#corr-0-rho', '0.99999999999');
+  await page.waitForSelector('#corr-err:not([hidden])');
+  assert.equal(
+    await page.textContent('#corr-err'),
+    'Correlations: 1 pair(s) — the correlation matrix is too close to singular (smallest eigenvalue 1.000e-11, at most the 1e-10 the draws need): the pairs ks1–ks2 (0.99999999999) make it so; reduce their |rho|',
+  );
+  await page.fill('#corr-0-rho', '0.99999');
+  await page.waitForFunction(() => document.querySelector('#corr-err').hidden);
+  assert.deepEqual(errors, []);
+  await page.close();
 });
 
 test('the editors: a correlation added, a bad ρ and a matrix that is not positive definite at their fields, the wheelbase and sampling into the config', async () => {
