@@ -204,6 +204,40 @@ fn output_failures_are_reported_and_never_panic() {
     }
 }
 
+/// `/dev/null` opened read-write as the standard output (`1<>/dev/null`,
+/// Python's `subprocess.DEVNULL`) is a place to write, not a closed output:
+/// exit 0 and the report written. Only a descriptor really closed at start
+/// (`>&-`, which Rust's runtime reopens read-write on `/dev/null`) is refused.
+#[test]
+fn stdout_on_dev_null_read_write_is_written_and_only_a_closed_one_refused() {
+    let dir = temp_dir();
+    std::fs::create_dir_all(&dir).unwrap();
+    let cfg = write_config("devnull_rw.json", r#"{"samples": 20}"#);
+    let html = dir.join("devnull_rw.html");
+    let _ = std::fs::remove_file(&html);
+    let null = std::fs::OpenOptions::new().read(true).write(true).open("/dev/null").unwrap();
+    let (code, err) = halfcar_with(&["report", "--config", &cfg, "--out", html.to_str().unwrap()], null.into());
+    assert_eq!(code, 0, "{err}");
+    assert!(std::fs::read_to_string(&html).unwrap().contains("</html>"), "the report is written");
+    // The same through a shell's `1<>`, and a printed document.
+    let out = Command::new("sh")
+        .args(["-c", "exec \"$0\" mean 1<>/dev/null", env!("CARGO_BIN_EXE_halfcar")])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    // Closed: still refused before any work, and no report written.
+    let _ = std::fs::remove_file(&html);
+    let out = Command::new("sh")
+        .args(["-c", "exec \"$0\" report --config \"$1\" --out \"$2\" >&-", env!("CARGO_BIN_EXE_halfcar"), &cfg])
+        .arg(&html)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(err.contains("the standard output is closed"), "{err}");
+    assert!(!html.exists(), "nothing written with a closed standard output");
+}
+
 /// Arguments need not be UTF-8: a path is taken as it is, other values are
 /// refused with exit 2.
 #[test]

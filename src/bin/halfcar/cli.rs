@@ -167,18 +167,33 @@ impl Output {
 
 /// Whether the standard output was closed when the program started. Rust's
 /// runtime reopens a closed standard descriptor on `/dev/null` (read-write)
-/// before `main`, so writes would vanish with status 0; a shell's
-/// `> /dev/null` opens it write-only. Linux tells the two apart in /proc.
+/// before `main`, so writes would vanish with status 0; once reopened it
+/// cannot be told from a `/dev/null` the caller opened read-write itself
+/// (`1<>/dev/null`, Python's `subprocess.DEVNULL`), which is a legitimate
+/// place to send the output. So the descriptor is looked at before the
+/// runtime touches it, by a function the loader runs first ([`STDOUT_AT_LOAD`]).
 #[cfg(target_os = "linux")]
 fn stdout_was_closed() -> bool {
-    let is_null = std::fs::read_link("/proc/self/fd/1").is_ok_and(|p| p == Path::new("/dev/null"));
-    let read_write = || {
-        let info = std::fs::read_to_string("/proc/self/fdinfo/1").unwrap_or_default();
-        let flags = info.lines().find_map(|l| l.strip_prefix("flags:")).map(str::trim);
-        flags.and_then(|f| u32::from_str_radix(f, 8).ok()).is_some_and(|f| f & 0o3 == 0o2)
-    };
-    is_null && read_write()
+    STDOUT_CLOSED_AT_LOAD.load(std::sync::atomic::Ordering::Relaxed)
 }
+
+#[cfg(target_os = "linux")]
+static STDOUT_CLOSED_AT_LOAD: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// Run by the dynamic loader (`.init_array`) before the C `main` that starts
+/// Rust's runtime, hence before the runtime reopens closed descriptors:
+/// duplicating descriptor 1 fails (EBADF) exactly when it is closed.
+#[cfg(target_os = "linux")]
+#[used]
+#[link_section = ".init_array"]
+static STDOUT_AT_LOAD: extern "C" fn() = {
+    extern "C" fn record() {
+        use std::os::fd::AsFd;
+        let closed = std::io::stdout().as_fd().try_clone_to_owned().is_err_and(|e| e.raw_os_error() == Some(9));
+        STDOUT_CLOSED_AT_LOAD.store(closed, std::sync::atomic::Ordering::Relaxed);
+    }
+    record
+};
 
 #[cfg(all(unix, not(target_os = "linux")))]
 fn stdout_was_closed() -> bool {
