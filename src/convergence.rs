@@ -164,13 +164,7 @@ pub fn errors(method: Method, target: Option<&Target>, limits: &Limits) -> Vec<E
 /// equivalents): Sobol indices, interval bounds and a sweep use a fixed N and
 /// report no exceedance, so neither would be honoured.
 pub fn refuse(spec: &crate::montecarlo::RunSpec, command: &str) -> crate::error::Result<()> {
-    if let Some(t) = &spec.target {
-        return Err(Error::invalid(
-            "target",
-            format!("{} {} {}", t.output, t.statistic.name(), Num(t.relative_se)),
-            format!("{command} takes no convergence target (it uses the config's samples as N): remove it"),
-        ));
-    }
+    refuse_target(spec, command)?;
     if let Some(name) = spec.limits.keys().next() {
         return Err(Error::invalid(
             format!("limits.{name}"),
@@ -179,6 +173,23 @@ pub fn refuse(spec: &crate::montecarlo::RunSpec, command: &str) -> crate::error:
         ));
     }
     Ok(())
+}
+
+/// Refuse a target in the config of `command`, whose results are at the
+/// config's samples as N: with a target the run would stop at another N.
+/// [`refuse`] for the analyses that also have no use for limits; alone for
+/// the sections of `halfcar report` (`--study`, `--sobol`, `--interval`)
+/// that would otherwise sit at the config's N beside a run stopped earlier,
+/// while limits concern the run's own section, where they are honoured.
+pub fn refuse_target(spec: &crate::montecarlo::RunSpec, command: &str) -> crate::error::Result<()> {
+    match &spec.target {
+        Some(t) => Err(Error::invalid(
+            "target",
+            format!("{} {} {}", t.output, t.statistic.name(), Num(t.relative_se)),
+            format!("{command} takes no convergence target (it uses the config's samples as N): remove it"),
+        )),
+        None => Ok(()),
+    }
 }
 
 /// Each limit as a threshold on a histogram of the run's columns (the

@@ -238,6 +238,43 @@ fn stdout_on_dev_null_read_write_is_written_and_only_a_closed_one_refused() {
     assert!(!html.exists(), "nothing written with a closed standard output");
 }
 
+/// A report whose `--out` cannot be written fails before the work: with
+/// N = 10⁵ and `--sobol --study` (minutes of computing) the error comes at once, and
+/// the sweep report's likewise. A bad `--interval` K is refused before the
+/// work too, without creating the file. An existing longer file is replaced
+/// whole by the report.
+#[test]
+fn a_report_that_cannot_be_written_fails_before_the_work() {
+    let big = write_config("report_big.json", r#"{"parameters":{"ms":{"cov":0.1}},"samples":100000}"#);
+    let missing = "/nonexistent-halfcar-dir/r.html";
+    for extra in [vec!["--sobol", "--study"], vec!["--speeds", "10:30:200"]] {
+        let mut args = vec!["report", "--config", &big, "--out", missing, "--threads", "1"];
+        args.extend(&extra);
+        let t0 = std::time::Instant::now();
+        let (code, _, err) = halfcar(&args);
+        let took = t0.elapsed().as_secs_f64();
+        assert_eq!(code, 1, "{extra:?}: {err}");
+        assert!(err.contains(&format!("cannot write '{missing}'")), "{err}");
+        // The work takes minutes on one thread; refusing takes milliseconds.
+        assert!(took < 10.0, "{extra:?}: failed only after {took} s of work");
+    }
+    let dir = temp_dir();
+    let out = dir.join("report_bad_k.html");
+    let _ = std::fs::remove_file(&out);
+    let (code, _, err) = halfcar(&["report", "--config", &big, "--out", out.to_str().unwrap(), "--interval", "1e308"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("k = 1e308"), "{err}");
+    assert!(!out.exists(), "no file created for a refused input");
+    // A longer file at the path is replaced whole (opened without truncating, emptied when written).
+    std::fs::write(&out, "x".repeat(4 << 20)).unwrap();
+    let small = write_config("report_small.json", r#"{"samples": 20}"#);
+    let (code, said, err) = halfcar(&["report", "--config", &small, "--out", out.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let html = std::fs::read_to_string(&out).unwrap();
+    assert!(html.len() < 4 << 20 && html.trim_end().ends_with("</html>") && !html.contains("xxxx"));
+    assert!(said.contains(&format!("({} bytes)", html.len())), "{said}");
+}
+
 /// Arguments need not be UTF-8: a path is taken as it is, other values are
 /// refused with exit 2.
 #[test]

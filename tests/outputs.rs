@@ -60,6 +60,36 @@ fn fixed_n_commands_refuse_a_target_or_limits() {
     assert!(err.contains("target.relative_se"), "{err}");
 }
 
+/// `report --study`, `--sobol` and `--interval` compute their sections at the
+/// config's samples as N: a target (which may stop the run earlier) is
+/// refused with any of them, naming it, before any work and without writing
+/// the report; limits are honoured (they add to the run's own section), and a
+/// plain report with a target still stops at it.
+#[test]
+fn report_sections_at_the_configs_n_refuse_a_target() {
+    let with_target = write_config("outputs-report-target.json", CONFIG);
+    let out = common::temp_path("outputs-report-target.html");
+    let _ = std::fs::remove_file(&out);
+    for flags in [vec!["--study"], vec!["--sobol"], vec!["--interval", "1"], vec!["--study", "--sobol"]] {
+        let mut args = vec!["report", "--config", &with_target, "--out", &out];
+        args.extend(&flags);
+        let t0 = std::time::Instant::now();
+        let (code, _, err) = halfcar(&args);
+        assert_eq!(code, 2, "{flags:?}: {err}");
+        assert!(err.contains(&format!("halfcar report {} takes no convergence target", flags[0])), "{err}");
+        assert!(err.contains("target =") && err.contains("remove"), "{flags:?}: {err}");
+        assert!(t0.elapsed().as_secs_f64() < 5.0, "refused before the work");
+        assert!(!std::path::Path::new(&out).exists(), "{flags:?}: no report written");
+    }
+    let with_limits = write_config("outputs-report-limits.json", r#"{"limits":{"body":1e-3},"samples":200}"#);
+    let (code, _, err) = halfcar(&["report", "--config", &with_limits, "--out", &out, "--interval", "1"]);
+    assert_eq!(code, 0, "limits are honoured: {err}");
+    assert!(std::fs::read_to_string(&out).unwrap().contains("<h2>Exceedance probabilities</h2>"));
+    let (code, _, err) = halfcar(&["report", "--config", &with_target, "--out", &out, "--threads", "2"]);
+    assert_eq!(code, 0, "a plain report honours the target: {err}");
+    assert!(std::fs::read_to_string(&out).unwrap().contains("<h2>Convergence target and limits</h2>"));
+}
+
 /// An LHS or Sobol' design is not a set of independent draws: its exceedance
 /// keeps the count and k/N but no Wilson interval (null), its standard errors
 /// are null, the document reads back, and a target is refused naming it.

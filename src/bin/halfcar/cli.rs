@@ -434,12 +434,23 @@ fn report(o: &mut Options) -> Result<String, CliError> {
                 "a sweep report (--speeds) takes none of --study, --sobol, --interval, --baseline".into(),
             ));
         }
+        let file = OutFile::open(out)?;
         let html = halfcar::report::render_sweep(&SweepOutput::run(&spec, &speeds, t)?, &date)?;
-        let shown = out.display();
-        std::fs::write(out, html.as_bytes()).map_err(|e| CliError::Output(format!("cannot write '{shown}': {e}")))?;
-        return Ok(format!("halfcar: wrote {shown} ({} bytes)", html.len()));
+        return file.write(&html);
     }
+    // The added sections are computed at the config's samples as N: a target
+    // (which may stop the run earlier) is refused with them, as `halfcar
+    // sensitivity` and `interval` refuse it; limits only add to the run's section.
+    let sections = [(with_study, "--study"), (with_sobol, "--sobol"), (interval_k.is_some(), "--interval")];
+    if let Some((_, flag)) = sections.iter().find(|(on, _)| *on) {
+        halfcar::convergence::refuse_target(&spec, &format!("halfcar report {flag}"))?;
+    }
+    // Every input checked before the work: the baseline, the box, the Sobol design, then the output file.
     let baseline = baseline_path.map(read_baseline).transpose()?;
+    let interval_box =
+        interval_k.map(|k| sensitivity::IntervalBox::from_sigma(&spec, k).map(|b| (k, b))).transpose()?;
+    let sobol_plan = with_sobol.then(|| sensitivity::SobolPlan::new(&spec, spec.samples)).transpose()?;
+    let file = OutFile::open(out)?;
     let acc = spec.run(t)?;
     let study_rows = if with_study {
         let rows = study::run(spec.band, spec.method, spec.samples, spec.seed, t)?;
@@ -447,15 +458,14 @@ fn report(o: &mut Options) -> Result<String, CliError> {
     } else {
         None
     };
-    let bounds = match interval_k {
+    let bounds = match interval_box {
         None => None,
-        Some(k) => Some((k, sensitivity::interval(&spec, &sensitivity::IntervalBox::from_sigma(&spec, k)?, t)?)),
+        Some((k, bx)) => Some((k, sensitivity::interval(&spec, &bx, t)?)),
     };
     let interval = bounds.as_ref().map(|(k, r)| halfcar::report::IntervalReport { k: *k, result: r });
-    let sobol = if with_sobol {
-        Some(halfcar::report::SobolReport::from_result(&sensitivity::SobolPlan::new(&spec, spec.samples)?.run(t)?)?)
-    } else {
-        None
+    let sobol = match sobol_plan {
+        Some(plan) => Some(halfcar::report::SobolReport::from_result(&plan.run(t)?)?),
+        None => None,
     };
     let html = halfcar::report::render(&halfcar::report::ReportInput {
         study: study_rows.as_deref(),
@@ -464,9 +474,57 @@ fn report(o: &mut Options) -> Result<String, CliError> {
         sobol: sobol.as_ref(),
         ..halfcar::report::ReportInput::new(&spec, &acc, &date)
     })?;
-    let shown = out.display();
-    std::fs::write(out, html.as_bytes()).map_err(|e| CliError::Output(format!("cannot write '{shown}': {e}")))?;
-    Ok(format!("halfcar: wrote {shown} ({} bytes)", html.len()))
+    file.write(&html)
+}
+
+/// A file a command writes its result to (`report --out`), opened before the
+/// work so that a path that cannot be written (a missing directory, no
+/// permission) fails at once, not after minutes of computing. It is opened
+/// without truncating: an existing file keeps its contents until the result
+/// replaces them, and one this run created is removed again if the run
+/// fails, so a failed run leaves the path as it found it.
+struct OutFile<'a> {
+    path: &'a Path,
+    file: Option<std::fs::File>,
+    created: bool,
+}
+
+impl<'a> OutFile<'a> {
+    fn open(path: &'a Path) -> Result<Self, CliError> {
+        let cannot = |e: std::io::Error| CliError::Output(format!("cannot write '{}': {e}", path.display()));
+        let mut options = std::fs::OpenOptions::new();
+        options.write(true);
+        let (file, created) = match options.clone().create_new(true).open(path) {
+            Ok(f) => (f, true),
+            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => (options.open(path).map_err(cannot)?, false),
+            Err(e) => return Err(cannot(e)),
+        };
+        Ok(OutFile { path, file: Some(file), created })
+    }
+
+    /// Replace the file's contents by `text`, and say so.
+    fn write(mut self, text: &str) -> Result<String, CliError> {
+        let shown = self.path.display();
+        let cannot = |e: std::io::Error| CliError::Output(format!("cannot write '{shown}': {e}"));
+        let mut file = self.file.take().expect("written once");
+        // A regular file is emptied first (it may be longer than `text`); a
+        // device (`/dev/stdout`, `/dev/full`) cannot be truncated and needs not.
+        if file.metadata().map_err(cannot)?.is_file() {
+            file.set_len(0).map_err(cannot)?;
+        }
+        file.write_all(text.as_bytes()).and_then(|()| file.flush()).map_err(cannot)?;
+        self.created = false; // written: kept, whatever happens next
+        Ok(format!("halfcar: wrote {shown} ({} bytes)", text.len()))
+    }
+}
+
+impl Drop for OutFile<'_> {
+    fn drop(&mut self) {
+        if self.created {
+            drop(self.file.take());
+            let _ = std::fs::remove_file(self.path);
+        }
+    }
 }
 
 /// The run of `--baseline FILE`: a results file of `halfcar run` (or the
