@@ -73,8 +73,16 @@ impl Speeds {
         let [lo, hi, n] = parts[..] else { return Err(bad("three parts separated by ':' expected")) };
         let num = |s: &str| s.trim().parse::<f64>().ok().filter(|x| x.is_finite());
         let (Some(lo), Some(hi)) = (num(lo), num(hi)) else { return Err(bad("LO and HI must be numbers")) };
-        let Ok(n) = n.trim().parse::<usize>() else { return Err(bad("N must be a whole number")) };
-        Speeds::new(lo, hi, n)
+        // N by the rule of every whole number (`7`, `7.0`, `7e0`: config::Whole).
+        let n = match crate::config::Whole::parse(n.trim()) {
+            Some(Ok(w)) => w.at_most(1_000_000),
+            _ => return Err(bad("N must be a whole number")),
+        };
+        let Some(n) = n else {
+            let (a, b) = (SPEEDS_RANGE.start(), SPEEDS_RANGE.end());
+            return Err(bad(&format!("N must be a whole number from {a} to {b}")));
+        };
+        Speeds::new(lo, hi, n as usize)
     }
 
     /// The speeds, m/s: `lo + (hi − lo)·i/(n − 1)`, the last exactly `hi`.

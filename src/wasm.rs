@@ -119,12 +119,16 @@ impl JsonReader {
                 .map_err(|_| Error::internal("bindings", "a BigInt has no decimal form"))?
                 .into();
             self.spend(digits.len())?;
+            // Beyond u64 and i64, the number a document's digits give (a float), so that a
+            // whole-number field refuses it by its own range rule, as it does a config's.
             return digits
                 .parse::<u64>()
                 .map(Into::into)
                 .or_else(|_| digits.parse::<i64>().map(Into::into))
+                .ok()
+                .or_else(|| digits.parse::<f64>().ok().and_then(serde_json::Number::from_f64))
                 .map(Value::Number)
-                .map_err(|_| Error::invalid(at(path), digits, "is out of range"));
+                .ok_or_else(|| Error::invalid(at(path), digits, "is out of range"));
         }
         if v.is_undefined() || v.is_function() || v.is_symbol() || !v.is_object() {
             let what = if v.is_undefined() {

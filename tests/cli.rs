@@ -275,6 +275,47 @@ fn a_report_that_cannot_be_written_fails_before_the_work() {
     assert!(said.contains(&format!("({} bytes)", html.len())), "{said}");
 }
 
+/// One rule for a whole number, in a config and on the command line
+/// (config::Whole): `1e3` is 1000 in both, and a value refused is echoed as
+/// given, never saturated to 2^63 − 1 or 2^64 − 1.
+#[test]
+fn whole_numbers_by_one_rule_in_configs_and_arguments() {
+    let refused = |args: &[&str], want: &str| {
+        let (code, _, err) = halfcar(args);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(err.contains(want), "{args:?}: {err}");
+        assert!(!err.contains("9223372036854775807") && !err.contains("18446744073709551615"), "{err}");
+    };
+    let cfg = |name: &str, text: &str| write_config(name, text);
+    let range = "must be an integer from 1 to 10000000";
+    refused(&["run", "--config", &cfg("w1.json", r#"{"samples": 1e20}"#)], &format!("samples = 1e20: {range}"));
+    refused(&["run", "--config", &cfg("w2.json", r#"{"seed": 1e20}"#)], "seed = 1e20: must be an integer from 0 to");
+    // 2^64 in a document: its digits are not kept by the parser, its value is (2^64 = 1.8446744073709552e19).
+    refused(
+        &["run", "--config", &cfg("w3.json", r#"{"samples": 18446744073709551616}"#)],
+        &format!("samples = 1.8446744073709552e19: {range}"),
+    );
+    refused(&["paper", "--samples", "1e20"], &format!("samples = 1e20: {range}"));
+    refused(&["paper", "--samples", "18446744073709551616"], &format!("samples = 18446744073709551616: {range}"));
+    refused(&["paper", "--seed", "1e20"], "seed = 1e20: must be an integer from 0 to");
+    refused(&["paper", "--samples", "2.5"], "--samples = 2.5: must be a whole number");
+    refused(&["paper", "--seed", "-1"], "--seed = -1: must be a whole number ≥ 0");
+    refused(&["paper", "--samples", "ten"], "--samples = ten: must be a whole number");
+    refused(&["paper", "--threads", "1e3"], "--threads = 1000: must be a whole number from 1 to 256");
+    refused(&["paper", "--threads", "1e20"], "--threads = 1e20: must be a whole number from 1 to 256");
+    // Accepted alike: `paper --samples 1e3` is `--samples 1000`, as `"samples": 1e3` is 1000.
+    let (code, plain, err) = halfcar(&["paper", "--samples", "1000", "--seed", "2", "--threads", "1", "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let (code, floats, err) = halfcar(&["paper", "--samples", "1e3", "--seed", "2.0", "--threads", "1e0", "--json"]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(floats, plain);
+    let doc = cfg("w4.json", r#"{"samples": 1e3, "seed": 2.0}"#);
+    let (code, out, err) = halfcar(&["run", "--config", &doc, "--threads", "1"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!((v["samples"].as_u64(), v["seed"].as_u64()), (Some(1000), Some(2)));
+}
+
 /// Arguments need not be UTF-8: a path is taken as it is, other values are
 /// refused with exit 2.
 #[test]

@@ -673,7 +673,7 @@ fn road_scale(speed: f64) -> f64 {
 fn delayed_runs_are_reproducible_and_thread_independent() {
     let config = Config {
         road: Some(RoadEntry { rear_input: Some(RearInput::Delayed), speed: Some(15.0), ..RoadEntry::default() }),
-        samples: Some(600),
+        samples: Some(600.into()),
         ..Config::from_json(include_str!("fixtures/small_config.json")).unwrap()
     };
     let spec = config.to_spec().unwrap();

@@ -27,6 +27,8 @@ use std::collections::BTreeMap;
 
 pub mod text;
 pub use text::{MAX_JSON_BYTES, MAX_JSON_DEPTH};
+mod whole;
+pub use whole::{NotWhole, Whole};
 
 /// One parameter's entry.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
@@ -113,12 +115,12 @@ pub struct Config {
     /// `modal` or `exact`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub method: Option<Method>,
-    /// Number of samples.
+    /// Number of samples ([`Whole`]: a too large one is kept as given, for its message).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub samples: Option<u64>,
-    /// Seed.
+    pub samples: Option<Whole>,
+    /// Seed ([`Whole`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub seed: Option<u64>,
+    pub seed: Option<Whole>,
     /// Convergence target (`samples` is then the maximum): [`crate::convergence`].
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub target: Option<Target>,
@@ -207,14 +209,27 @@ impl Config {
             Some([lo, hi]) => Band::new(lo, hi).map_err(|e| errors.push(e)).ok(),
             None => Some(Band::iso2631()),
         };
-        let samples = self.samples.unwrap_or(10_000);
-        if samples == 0 || samples > MAX_SAMPLES {
-            errors.push(Error::invalid("samples", samples, format!("must be an integer from 1 to {MAX_SAMPLES}")));
-        }
-        let seed = self.seed.unwrap_or(1);
-        if seed > MAX_SEED {
-            errors.push(Error::invalid("seed", seed, format!("must be an integer from 0 to {MAX_SEED} (2^53 − 1)")));
-        }
+        let given = |w: &Option<Whole>, default: u64| w.clone().unwrap_or(Whole::Int(default));
+        let samples = given(&self.samples, 10_000);
+        let samples = match samples.at_most(MAX_SAMPLES).filter(|&n| n >= 1) {
+            Some(n) => n,
+            None => {
+                errors.push(Error::invalid("samples", samples, format!("must be an integer from 1 to {MAX_SAMPLES}")));
+                0
+            }
+        };
+        let seed = given(&self.seed, 1);
+        let seed = match seed.at_most(MAX_SEED) {
+            Some(n) => n,
+            None => {
+                errors.push(Error::invalid(
+                    "seed",
+                    seed,
+                    format!("must be an integer from 0 to {MAX_SEED} (2^53 − 1)"),
+                ));
+                0
+            }
+        };
         let (target, limits) = self.output_controls(&mut errors);
         let sampling = self.sampling.unwrap_or_default();
         if let (Some(t), true) = (&target, sampling != crate::sampling::Scheme::Random) {
@@ -285,8 +300,8 @@ impl Config {
             seat: Some(SeatEntry { x: Some(spec.seat.x_m) }),
             band_rad_s: Some([spec.band.lo_rad_s(), spec.band.hi_rad_s()]),
             method: Some(spec.method),
-            samples: Some(spec.samples),
-            seed: Some(spec.seed),
+            samples: Some(spec.samples.into()),
+            seed: Some(spec.seed.into()),
             // Echoed only when given, so that a run without them prints what it printed before.
             target: spec.target.clone(),
             limits: (!spec.limits.is_empty()).then(|| spec.limits.clone()),
@@ -327,8 +342,8 @@ impl Config {
             seat: Some(SeatEntry { x: seat_x }),
             band_rad_s: self.band_rad_s.or(d.band_rad_s),
             method: self.method.or(d.method),
-            samples: self.samples.or(d.samples),
-            seed: self.seed.or(d.seed),
+            samples: self.samples.clone().or(d.samples),
+            seed: self.seed.clone().or(d.seed),
             target: self.target.clone(),
             limits: self.limits.clone(),
         })
@@ -417,12 +432,15 @@ fn whole_numbers_without_nulls(v: &mut serde_json::Value, path: &str) -> Result<
 /// `x` as a JSON integer when it holds a whole number below 1e21 in magnitude
 /// (as `JSON.stringify` writes one): how both the CLI's documents and the
 /// page's JS numbers are read, so that `1e3` is the integer 1000 in both.
+/// Only when the integer holds it exactly: 2^64 and beyond stay floats (a
+/// cast would saturate them to 2^64 − 1, and a message echo that).
 pub(crate) fn whole_number(x: f64) -> Option<serde_json::Number> {
+    const TWO_64: f64 = 18_446_744_073_709_551_616.0;
     if !(x.fract() == 0.0 && x.abs() < 1e21) {
         None
-    } else if x >= 0.0 && x <= u64::MAX as f64 {
+    } else if (0.0..TWO_64).contains(&x) {
         Some((x as u64).into())
-    } else if x >= i64::MIN as f64 {
+    } else if (i64::MIN as f64..0.0).contains(&x) {
         Some((x as i64).into())
     } else {
         None
@@ -496,7 +514,10 @@ mod tests {
         let ms = f.parameters[&Param::Ms];
         assert_eq!((ms.mean, ms.cov), (Some(Param::Ms.info().table1), Some(2.0)));
         assert_eq!(f.correlation[0].rho, 1.5);
-        assert_eq!((f.seat.unwrap().x, f.seed, f.samples), (Some(9.0), Some(4), Some(10_000)));
+        assert_eq!(
+            (f.seat.unwrap().x, f.seed.clone(), f.samples.clone()),
+            (Some(9.0), Some(4.into()), Some(10_000.into()))
+        );
         let road = f.road.unwrap();
         assert_eq!((road.a_b, road.speed), (Some(Road::default().a_b), Some(Road::default().speed)));
         assert_eq!(f.parameters.len(), 12);

@@ -1385,7 +1385,7 @@ mod tests {
         let mut bad = serde_json::to_value(&run).unwrap();
         bad["samples"] = 299.into();
         let i = import_run(&bad.to_string()).unwrap();
-        assert_eq!(i.config.samples, Some(300));
+        assert_eq!(i.config.samples, Some(300.into()));
         assert_eq!(i.run.unwrap().unwrap_err().field(), "samples");
     }
 

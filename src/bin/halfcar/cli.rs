@@ -1,6 +1,6 @@
 //! The command-line interface (native only).
 
-use halfcar::config::{Config, MAX_JSON_BYTES};
+use halfcar::config::{Config, Whole, MAX_JSON_BYTES};
 use halfcar::error::clip;
 use halfcar::output::{IntervalOutput, MeanVehicle, PaperOutput, RunOutput, SensitivityOutput, SweepOutput};
 use halfcar::road::Band;
@@ -284,6 +284,27 @@ impl<'a> Options<'a> {
         }
     }
 
+    /// The value of `name` as a whole number, by the rule of a config's
+    /// numbers ([`Whole::parse`]: `1000`, `1e3` and `1000.0` alike); one too
+    /// large for an integer is kept as given, for the range check that refuses it.
+    fn whole(&mut self, name: &str) -> Result<Option<Whole>, CliError> {
+        let Some(v) = self.value(name)? else { return Ok(None) };
+        match Whole::parse(v) {
+            Some(Ok(w)) => Ok(Some(w)),
+            Some(Err(why)) => Err(CliError::Input(format!("{name} = {}: {why}", clip(v)))),
+            None => Err(CliError::Input(format!("{name} = {}: must be a whole number", clip(v)))),
+        }
+    }
+
+    /// [`Options::whole`] as a count of at most `max`, or the error "`name` = value: must be `what`".
+    fn count(&mut self, name: &str, max: u64, what: &str) -> Result<Option<usize>, CliError> {
+        let Some(w) = self.whole(name)? else { return Ok(None) };
+        match w.at_most(max).and_then(|n| usize::try_from(n).ok()) {
+            Some(n) => Ok(Some(n)),
+            None => Err(CliError::Input(format!("{name} = {}: must be {what}", clip(&w.to_string())))),
+        }
+    }
+
     fn finish(&self) -> Result<(), CliError> {
         match self.args.iter().zip(&self.used).find(|(_, u)| !**u) {
             Some((a, _)) => Err(CliError::Usage(format!("unexpected argument '{}'", clip(&a.to_string_lossy())))),
@@ -298,11 +319,12 @@ fn text_of<'a>(name: &str, v: &'a OsStr) -> Result<&'a str, CliError> {
 
 fn threads(o: &mut Options) -> Result<usize, CliError> {
     let default = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let t: usize = o.number("--threads", "a whole number from 1 to 256")?.unwrap_or(default);
-    if !(1..=256).contains(&t) {
-        return Err(CliError::Input(format!("--threads = {t}: must be a whole number from 1 to 256")));
+    let rule = "a whole number from 1 to 256";
+    match o.count("--threads", 256, rule)? {
+        None => Ok(default),
+        Some(0) => Err(CliError::Input(format!("--threads = 0: must be {rule}"))),
+        Some(t) => Ok(t),
     }
-    Ok(t)
 }
 
 /// Read a config file: at most [`MAX_JSON_BYTES`] bytes are read (a larger
@@ -386,8 +408,8 @@ fn run(o: &mut Options) -> Result<Printed<RunOutput>, CliError> {
 
 /// `halfcar paper [--samples N] [--seed S] [--method M] [--band LO HI] [--json] [--threads N]`.
 fn paper(o: &mut Options) -> Result<Printed<PaperOutput>, CliError> {
-    let samples: u64 = o.number("--samples", "a whole number")?.unwrap_or(10_000);
-    let seed: u64 = o.number("--seed", "a whole number")?.unwrap_or(1);
+    let samples = o.whole("--samples")?;
+    let seed = o.whole("--seed")?;
     let method = match o.value("--method")? {
         None => Method::Modal,
         Some(m) => {
@@ -406,8 +428,9 @@ fn paper(o: &mut Options) -> Result<Printed<PaperOutput>, CliError> {
     let json = o.flag("--json");
     let t = threads(o)?;
     o.finish()?;
-    // Validate N and seed through the same rules as a config file.
-    Config { samples: Some(samples), seed: Some(seed), ..Config::default() }.to_spec()?;
+    // N and seed by the same rules as a config file's (and its defaults, 10 000 and 1).
+    let spec = Config { samples, seed, ..Config::default() }.to_spec()?;
+    let (samples, seed) = (spec.samples, spec.seed);
     let rows = study::run(band, method, samples, seed, t)?;
     let doc = PaperOutput::new(band, method, samples, seed, rows);
     Ok(Printed::either(doc, json, |d| study::render_text(&d.rows, band, method, samples, seed)))

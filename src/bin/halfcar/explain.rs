@@ -20,10 +20,10 @@ pub(super) fn explain(o: &mut Options) -> Result<Printed<Explanation>, CliError>
 /// the motion of mode J of the mean vehicle (defaults 1, undamped, 60 frames per period, 12 periods), as JSON.
 pub(super) fn modes(o: &mut Options) -> Result<Printed<ModeMotion>, CliError> {
     let path = o.path("--config")?;
-    let mode = o.number::<usize>("--mode", "a mode 1 to 4")?.unwrap_or(1);
+    let mode = o.count("--mode", u64::MAX, "a mode 1 to 4")?.unwrap_or(1);
     let kind = MotionKind::from_name(o.value("--kind")?.unwrap_or("undamped"))?;
-    let frames = o.number::<usize>("--frames", "a whole number of frames per period")?.unwrap_or(60);
-    let periods = o.number::<usize>("--periods", "a whole number of periods")?.unwrap_or(12);
+    let frames = o.count("--frames", u64::MAX, "a whole number of frames per period")?.unwrap_or(60);
+    let periods = o.count("--periods", u64::MAX, "a whole number of periods")?.unwrap_or(12);
     o.finish()?;
     let spec = read_config(path)?.to_spec()?;
     Ok(Printed::json(ModeMotion::new(&spec.uncertainty.mean_vehicle(), mode, kind, frames, periods)?))
