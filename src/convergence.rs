@@ -680,6 +680,15 @@ mod tests {
             let e = Config::from_json(text).and_then(|c| c.to_spec()).unwrap_err();
             assert!(e.field().starts_with(field), "{text}: {e} (field {:?})", e.field());
         }
+        // An unknown output names itself: field limits.NAME, value NAME (not the threshold).
+        let e = Config::from_json(r#"{"limits":{"body_rsm":0.04}}"#).and_then(|c| c.to_spec()).unwrap_err();
+        match &e {
+            Error::Invalid { field, value, rule } => {
+                assert_eq!((field.as_str(), value.as_str()), ("limits.body_rsm", "body_rsm"));
+                assert!(rule.starts_with("is not an output of the modal method (one of: omega_1,"), "{rule}");
+            }
+            _ => panic!("{e:?}"),
+        }
         let text = r#"{"method":"exact","target":{"output":"omega_damped_1","statistic":"p95","relative_se":0.01},
                        "limits":{"ride_av":0.5,"zeta_exact_2":0.3}}"#;
         let s = Config::from_json(text).unwrap().to_spec().unwrap();

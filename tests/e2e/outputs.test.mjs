@@ -89,6 +89,23 @@ test('the form: target controls and a threshold in the results table give the CL
   await page.close();
 });
 
+test('a threshold for an unknown output: named, echoing the name, beside Run', async () => {
+  // A link's limits for an output no method has: no field on the form, so the message stands beside
+  // Run, labelled by the threshold's output and echoing that name (not "Inputs: 0.04").
+  const cfg = { samples: 200, limits: { body_rsm: 0.04 } };
+  const { page, errors } = await openPage(browser.context, `${server.url}#config=${encodeURIComponent(JSON.stringify(cfg))}`);
+  await page.waitForFunction(() => !document.querySelector('#form-error').hidden);
+  const text = await page.textContent('#form-error');
+  assert.match(text, /^Threshold body_rsm: body_rsm — is not an output of the modal method \(one of: omega_1, /);
+  assert.doesNotMatch(text, /Inputs|0\.04/);
+  assert.equal(await page.locator('#run').isDisabled(), true);
+  // window.halfcar.run refuses it with the core's parts: field limits.body_rsm, value the name.
+  const e = await page.evaluate((c) => window.halfcar.run(c).then(() => null, (err) => ({ field: err.field, value: err.value })), cfg);
+  assert.deepEqual(e, { field: 'limits.body_rsm', value: 'body_rsm' });
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
 test('a bad target or threshold is shown at its field and Run refuses', async () => {
   const { page, errors } = await openPage(browser.context, server.url);
   await page.selectOption('#target-output', 'body');

@@ -89,3 +89,13 @@ test('compact numbers: four significant digits, exponent form outside [0.01, 1e5
   assert.equal(percentText(-0.0013888), '−0.0014 %');
   assert.equal(percentText(null), '—');
 });
+
+test('a threshold error is labelled by its output, an unknown one echoing its name', () => {
+  assert.equal(fieldLabel('limits.body', params), 'Threshold body');
+  assert.equal(fieldLabel('limits.body_rsm', params), 'Threshold body_rsm');
+  assert.equal(fieldLabel('target.relative_se', params), 'Target relative SE');
+  const unknown = { kind: 'invalid', field: 'limits.body_rsm', value: 'body_rsm', rule: 'is not an output of the modal method (one of: omega_1, body)' };
+  assert.equal(errorText(unknown, { params }), 'Threshold body_rsm: body_rsm — is not an output of the modal method (one of: omega_1, body)');
+  const negative = { kind: 'invalid', field: 'limits.body', value: '-0.0001', rule: 'must be ≥ 0: the output is never negative, so every sample would exceed it' };
+  assert.match(errorText(negative, { params }), /^Threshold body: -0\.0001 — must be ≥ 0/);
+});

@@ -361,8 +361,8 @@ export function createForm(bindings, { onChange = () => {} } = {}) {
     if (rho && document.getElementById(`corr-${rho[1]}-rho`)) return text(`corr-${rho[1]}-rho`);
     if (field === 'sampling') return samplingSel.value ? `“${samplingSel.value}”` : undefined;
     if (field.startsWith('target.output')) return targetSel.value;
-    const lim = /^limits\.(\w+)$/.exec(field);
-    if (lim) return limitText.get(lim[1]);
+    // limits.NAME: the core's value, never the typed threshold: it is the threshold in the
+    // output's own unit when that is refused, but the name when the output is unknown.
     return undefined;
   }
 

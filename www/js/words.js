@@ -39,6 +39,14 @@ export function fieldLabel(field, params) {
   if (field === 'method') return 'Response method';
   if (field === 'n for all') return 'n for all';
   if (field === 'duration') return 'Duration'; // the Ride view's
+  // A threshold is per output; one for an unknown output has no field on the form, its name says which.
+  const lim = /^limits\.(.+)$/.exec(field);
+  if (lim) return `Threshold ${lim[1]}`;
+  if (field === 'limits') return 'Thresholds';
+  if (field === 'target.output') return 'Target output';
+  if (field === 'target.statistic') return 'Target statistic';
+  if (field === 'target.relative_se') return 'Target relative SE';
+  if (field === 'target') return 'Target';
   return 'Inputs';
 }
 
