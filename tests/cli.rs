@@ -239,24 +239,39 @@ fn stdout_on_dev_null_read_write_is_written_and_only_a_closed_one_refused() {
 }
 
 /// A report whose `--out` cannot be written fails before the work: with
-/// N = 10⁵ and `--sobol --study` (minutes of computing) the error comes at once, and
-/// the sweep report's likewise. A bad `--interval` K is refused before the
-/// work too, without creating the file. An existing longer file is replaced
-/// whole by the report.
+/// N = 10⁷ on one thread and `--study` (many minutes of computing), and for a
+/// 200-speed sweep report, the error comes at once. A child still working
+/// after 5 s is killed and fails the test (it would fail only after the work).
+/// A bad `--interval` K is refused before the work too, without creating the
+/// file. An existing longer file is replaced whole by the report.
 #[test]
 fn a_report_that_cannot_be_written_fails_before_the_work() {
-    let big = write_config("report_big.json", r#"{"parameters":{"ms":{"cov":0.1}},"samples":100000}"#);
+    let big = write_config("report_big.json", r#"{"parameters":{"ms":{"cov":0.1}},"samples":10000000}"#);
     let missing = "/nonexistent-halfcar-dir/r.html";
-    for extra in [vec!["--sobol", "--study"], vec!["--speeds", "10:30:200"]] {
-        let mut args = vec!["report", "--config", &big, "--out", missing, "--threads", "1"];
-        args.extend(&extra);
+    for extra in [vec!["--study", "--interval", "1"], vec!["--speeds", "10:30:200"]] {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_halfcar"))
+            .args(["report", "--config", &big, "--out", missing, "--threads", "1"])
+            .args(&extra)
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
         let t0 = std::time::Instant::now();
-        let (code, _, err) = halfcar(&args);
-        let took = t0.elapsed().as_secs_f64();
-        assert_eq!(code, 1, "{extra:?}: {err}");
+        let status = loop {
+            if let Some(status) = child.try_wait().unwrap() {
+                break status;
+            }
+            if t0.elapsed().as_secs_f64() > 5.0 {
+                let _ = child.kill();
+                let _ = child.wait();
+                panic!("{extra:?}: still working after 5 s with an --out that cannot be written");
+            }
+            std::thread::sleep(std::time::Duration::from_millis(20));
+        };
+        let mut err = String::new();
+        std::io::Read::read_to_string(&mut child.stderr.take().unwrap(), &mut err).unwrap();
+        assert_eq!(status.code(), Some(1), "{extra:?}: {err}");
         assert!(err.contains(&format!("cannot write '{missing}'")), "{err}");
-        // The work takes minutes on one thread; refusing takes milliseconds.
-        assert!(took < 10.0, "{extra:?}: failed only after {took} s of work");
     }
     let dir = temp_dir();
     let out = dir.join("report_bad_k.html");
