@@ -326,6 +326,14 @@ fn limits_and_bigints() {
     let seed = js_sys::Object::new();
     js_sys::Reflect::set(&seed, &"seed".into(), &js_sys::BigInt::from(9007199254740993u64).into()).unwrap();
     assert_eq!(js_message(seed.into()), cli_message(r#"{"seed": 9007199254740993}"#));
+    // Beyond u64: refused by the field's own range rule, as the CLI refuses the same document
+    // ("samples = 1e20: must be an integer from 1 to …"), not "is out of range".
+    let big = js_sys::Object::new();
+    let digits = js_sys::BigInt::new(&"100000000000000000000".into()).unwrap();
+    js_sys::Reflect::set(&big, &"samples".into(), &digits.into()).unwrap();
+    let cli = cli_message(r#"{"samples": 100000000000000000000}"#);
+    assert!(cli.starts_with("samples = 1e20: must be an integer from 1 to"), "{cli}");
+    assert_eq!(js_message(big.into()), cli);
 }
 
 /// `k` of the interval bounds must be a number: no "2" → 2, no null → 0.
