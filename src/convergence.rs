@@ -164,13 +164,7 @@ pub fn errors(method: Method, target: Option<&Target>, limits: &Limits) -> Vec<E
 /// equivalents): Sobol indices, interval bounds and a sweep use a fixed N and
 /// report no exceedance, so neither would be honoured.
 pub fn refuse(spec: &crate::montecarlo::RunSpec, command: &str) -> crate::error::Result<()> {
-    if let Some(t) = &spec.target {
-        return Err(Error::invalid(
-            "target",
-            format!("{} {} {}", t.output, t.statistic.name(), Num(t.relative_se)),
-            format!("{command} takes no convergence target (it uses the config's samples as N): remove it"),
-        ));
-    }
+    refuse_target(spec, command)?;
     if let Some(name) = spec.limits.keys().next() {
         return Err(Error::invalid(
             format!("limits.{name}"),
@@ -179,6 +173,23 @@ pub fn refuse(spec: &crate::montecarlo::RunSpec, command: &str) -> crate::error:
         ));
     }
     Ok(())
+}
+
+/// Refuse a target in the config of `command`, whose results are at the
+/// config's samples as N: with a target the run would stop at another N.
+/// [`refuse`] for the analyses that also have no use for limits; alone for
+/// the sections of `halfcar report` (`--study`, `--sobol`, `--interval`)
+/// that would otherwise sit at the config's N beside a run stopped earlier,
+/// while limits concern the run's own section, where they are honoured.
+pub fn refuse_target(spec: &crate::montecarlo::RunSpec, command: &str) -> crate::error::Result<()> {
+    match &spec.target {
+        Some(t) => Err(Error::invalid(
+            "target",
+            format!("{} {} {}", t.output, t.statistic.name(), Num(t.relative_se)),
+            format!("{command} takes no convergence target (it uses the config's samples as N): remove it"),
+        )),
+        None => Ok(()),
+    }
 }
 
 /// Each limit as a threshold on a histogram of the run's columns (the
@@ -668,6 +679,15 @@ mod tests {
         for (text, field) in cases {
             let e = Config::from_json(text).and_then(|c| c.to_spec()).unwrap_err();
             assert!(e.field().starts_with(field), "{text}: {e} (field {:?})", e.field());
+        }
+        // An unknown output names itself: field limits.NAME, value NAME (not the threshold).
+        let e = Config::from_json(r#"{"limits":{"body_rsm":0.04}}"#).and_then(|c| c.to_spec()).unwrap_err();
+        match &e {
+            Error::Invalid { field, value, rule } => {
+                assert_eq!((field.as_str(), value.as_str()), ("limits.body_rsm", "body_rsm"));
+                assert!(rule.starts_with("is not an output of the modal method (one of: omega_1,"), "{rule}");
+            }
+            _ => panic!("{e:?}"),
         }
         let text = r#"{"method":"exact","target":{"output":"omega_damped_1","statistic":"p95","relative_se":0.01},
                        "limits":{"ride_av":0.5,"zeta_exact_2":0.3}}"#;

@@ -229,7 +229,7 @@ mod tests {
     #[test]
     fn a_study_config_refuses_what_the_study_does_not_use() {
         let c = config_of(serde_json::json!({"samples": 400, "seed": 3, "method": "exact"})).unwrap();
-        assert_eq!((c.samples, c.seed, c.method), (Some(400), Some(3), Some(Method::Exact)));
+        assert_eq!((c.samples, c.seed, c.method), (Some(400.into()), Some(3.into()), Some(Method::Exact)));
         for (v, field) in [
             (serde_json::json!({"correlation": [{"a": "ms", "b": "Is", "rho": 0.5}]}), "correlation"),
             (serde_json::json!({"parameters": {"ms": {"cov": 0.1}}}), "parameters"),

@@ -204,6 +204,133 @@ fn output_failures_are_reported_and_never_panic() {
     }
 }
 
+/// `/dev/null` opened read-write as the standard output (`1<>/dev/null`,
+/// Python's `subprocess.DEVNULL`) is a place to write, not a closed output:
+/// exit 0 and the report written. Only a descriptor really closed at start
+/// (`>&-`, which Rust's runtime reopens read-write on `/dev/null`) is refused.
+#[test]
+fn stdout_on_dev_null_read_write_is_written_and_only_a_closed_one_refused() {
+    let dir = temp_dir();
+    std::fs::create_dir_all(&dir).unwrap();
+    let cfg = write_config("devnull_rw.json", r#"{"samples": 20}"#);
+    let html = dir.join("devnull_rw.html");
+    let _ = std::fs::remove_file(&html);
+    let null = std::fs::OpenOptions::new().read(true).write(true).open("/dev/null").unwrap();
+    let (code, err) = halfcar_with(&["report", "--config", &cfg, "--out", html.to_str().unwrap()], null.into());
+    assert_eq!(code, 0, "{err}");
+    assert!(std::fs::read_to_string(&html).unwrap().contains("</html>"), "the report is written");
+    // The same through a shell's `1<>`, and a printed document.
+    let out = Command::new("sh")
+        .args(["-c", "exec \"$0\" mean 1<>/dev/null", env!("CARGO_BIN_EXE_halfcar")])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    // Closed: still refused before any work, and no report written.
+    let _ = std::fs::remove_file(&html);
+    let out = Command::new("sh")
+        .args(["-c", "exec \"$0\" report --config \"$1\" --out \"$2\" >&-", env!("CARGO_BIN_EXE_halfcar"), &cfg])
+        .arg(&html)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(err.contains("the standard output is closed"), "{err}");
+    assert!(!html.exists(), "nothing written with a closed standard output");
+}
+
+/// A report whose `--out` cannot be written fails before the work: with
+/// N = 10⁷ on one thread and `--study` (many minutes of computing), and for a
+/// 200-speed sweep report, the error comes at once. A child still working
+/// after 5 s is killed and fails the test (it would fail only after the work).
+/// A bad `--interval` K is refused before the work too, without creating the
+/// file. An existing longer file is replaced whole by the report.
+#[test]
+fn a_report_that_cannot_be_written_fails_before_the_work() {
+    let big = write_config("report_big.json", r#"{"parameters":{"ms":{"cov":0.1}},"samples":10000000}"#);
+    let missing = "/nonexistent-halfcar-dir/r.html";
+    for extra in [vec!["--study", "--interval", "1"], vec!["--speeds", "10:30:200"]] {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_halfcar"))
+            .args(["report", "--config", &big, "--out", missing, "--threads", "1"])
+            .args(&extra)
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        let t0 = std::time::Instant::now();
+        let status = loop {
+            if let Some(status) = child.try_wait().unwrap() {
+                break status;
+            }
+            if t0.elapsed().as_secs_f64() > 5.0 {
+                let _ = child.kill();
+                let _ = child.wait();
+                panic!("{extra:?}: still working after 5 s with an --out that cannot be written");
+            }
+            std::thread::sleep(std::time::Duration::from_millis(20));
+        };
+        let mut err = String::new();
+        std::io::Read::read_to_string(&mut child.stderr.take().unwrap(), &mut err).unwrap();
+        assert_eq!(status.code(), Some(1), "{extra:?}: {err}");
+        assert!(err.contains(&format!("cannot write '{missing}'")), "{err}");
+    }
+    let dir = temp_dir();
+    let out = dir.join("report_bad_k.html");
+    let _ = std::fs::remove_file(&out);
+    let (code, _, err) = halfcar(&["report", "--config", &big, "--out", out.to_str().unwrap(), "--interval", "1e308"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("k = 1e308"), "{err}");
+    assert!(!out.exists(), "no file created for a refused input");
+    // A longer file at the path is replaced whole (opened without truncating, emptied when written).
+    std::fs::write(&out, "x".repeat(4 << 20)).unwrap();
+    let small = write_config("report_small.json", r#"{"samples": 20}"#);
+    let (code, said, err) = halfcar(&["report", "--config", &small, "--out", out.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let html = std::fs::read_to_string(&out).unwrap();
+    assert!(html.len() < 4 << 20 && html.trim_end().ends_with("</html>") && !html.contains("xxxx"));
+    assert!(said.contains(&format!("({} bytes)", html.len())), "{said}");
+}
+
+/// One rule for a whole number, in a config and on the command line
+/// (config::Whole): `1e3` is 1000 in both, and a value refused is echoed as
+/// given, never saturated to 2^63 − 1 or 2^64 − 1.
+#[test]
+fn whole_numbers_by_one_rule_in_configs_and_arguments() {
+    let refused = |args: &[&str], want: &str| {
+        let (code, _, err) = halfcar(args);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(err.contains(want), "{args:?}: {err}");
+        assert!(!err.contains("9223372036854775807") && !err.contains("18446744073709551615"), "{err}");
+    };
+    let cfg = |name: &str, text: &str| write_config(name, text);
+    let range = "must be an integer from 1 to 10000000";
+    refused(&["run", "--config", &cfg("w1.json", r#"{"samples": 1e20}"#)], &format!("samples = 1e20: {range}"));
+    refused(&["run", "--config", &cfg("w2.json", r#"{"seed": 1e20}"#)], "seed = 1e20: must be an integer from 0 to");
+    // 2^64 in a document: its digits are not kept by the parser, its value is (2^64 = 1.8446744073709552e19).
+    refused(
+        &["run", "--config", &cfg("w3.json", r#"{"samples": 18446744073709551616}"#)],
+        &format!("samples = 1.8446744073709552e19: {range}"),
+    );
+    refused(&["paper", "--samples", "1e20"], &format!("samples = 1e20: {range}"));
+    refused(&["paper", "--samples", "18446744073709551616"], &format!("samples = 18446744073709551616: {range}"));
+    refused(&["paper", "--seed", "1e20"], "seed = 1e20: must be an integer from 0 to");
+    refused(&["paper", "--samples", "2.5"], "--samples = 2.5: must be a whole number");
+    refused(&["paper", "--seed", "-1"], "--seed = -1: must be a whole number ≥ 0");
+    refused(&["paper", "--samples", "ten"], "--samples = ten: must be a whole number");
+    refused(&["paper", "--threads", "1e3"], "--threads = 1000: must be a whole number from 1 to 256");
+    refused(&["paper", "--threads", "1e20"], "--threads = 1e20: must be a whole number from 1 to 256");
+    // Accepted alike: `paper --samples 1e3` is `--samples 1000`, as `"samples": 1e3` is 1000.
+    let (code, plain, err) = halfcar(&["paper", "--samples", "1000", "--seed", "2", "--threads", "1", "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let (code, floats, err) = halfcar(&["paper", "--samples", "1e3", "--seed", "2.0", "--threads", "1e0", "--json"]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(floats, plain);
+    let doc = cfg("w4.json", r#"{"samples": 1e3, "seed": 2.0}"#);
+    let (code, out, err) = halfcar(&["run", "--config", &doc, "--threads", "1"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!((v["samples"].as_u64(), v["seed"].as_u64()), (Some(1000), Some(2)));
+}
+
 /// Arguments need not be UTF-8: a path is taken as it is, other values are
 /// refused with exit 2.
 #[test]

@@ -1,6 +1,6 @@
 //! The command-line interface (native only).
 
-use halfcar::config::{Config, MAX_JSON_BYTES};
+use halfcar::config::{Config, Whole, MAX_JSON_BYTES};
 use halfcar::error::clip;
 use halfcar::output::{IntervalOutput, MeanVehicle, PaperOutput, RunOutput, SensitivityOutput, SweepOutput};
 use halfcar::road::Band;
@@ -168,18 +168,33 @@ impl Output {
 
 /// Whether the standard output was closed when the program started. Rust's
 /// runtime reopens a closed standard descriptor on `/dev/null` (read-write)
-/// before `main`, so writes would vanish with status 0; a shell's
-/// `> /dev/null` opens it write-only. Linux tells the two apart in /proc.
+/// before `main`, so writes would vanish with status 0; once reopened it
+/// cannot be told from a `/dev/null` the caller opened read-write itself
+/// (`1<>/dev/null`, Python's `subprocess.DEVNULL`), which is a legitimate
+/// place to send the output. So the descriptor is looked at before the
+/// runtime touches it, by a function the loader runs first ([`STDOUT_AT_LOAD`]).
 #[cfg(target_os = "linux")]
 fn stdout_was_closed() -> bool {
-    let is_null = std::fs::read_link("/proc/self/fd/1").is_ok_and(|p| p == Path::new("/dev/null"));
-    let read_write = || {
-        let info = std::fs::read_to_string("/proc/self/fdinfo/1").unwrap_or_default();
-        let flags = info.lines().find_map(|l| l.strip_prefix("flags:")).map(str::trim);
-        flags.and_then(|f| u32::from_str_radix(f, 8).ok()).is_some_and(|f| f & 0o3 == 0o2)
-    };
-    is_null && read_write()
+    STDOUT_CLOSED_AT_LOAD.load(std::sync::atomic::Ordering::Relaxed)
 }
+
+#[cfg(target_os = "linux")]
+static STDOUT_CLOSED_AT_LOAD: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// Run by the dynamic loader (`.init_array`) before the C `main` that starts
+/// Rust's runtime, hence before the runtime reopens closed descriptors:
+/// duplicating descriptor 1 fails (EBADF) exactly when it is closed.
+#[cfg(target_os = "linux")]
+#[used]
+#[link_section = ".init_array"]
+static STDOUT_AT_LOAD: extern "C" fn() = {
+    extern "C" fn record() {
+        use std::os::fd::AsFd;
+        let closed = std::io::stdout().as_fd().try_clone_to_owned().is_err_and(|e| e.raw_os_error() == Some(9));
+        STDOUT_CLOSED_AT_LOAD.store(closed, std::sync::atomic::Ordering::Relaxed);
+    }
+    record
+};
 
 #[cfg(all(unix, not(target_os = "linux")))]
 fn stdout_was_closed() -> bool {
@@ -270,6 +285,27 @@ impl<'a> Options<'a> {
         }
     }
 
+    /// The value of `name` as a whole number, by the rule of a config's
+    /// numbers ([`Whole::parse`]: `1000`, `1e3` and `1000.0` alike); one too
+    /// large for an integer is kept as given, for the range check that refuses it.
+    fn whole(&mut self, name: &str) -> Result<Option<Whole>, CliError> {
+        let Some(v) = self.value(name)? else { return Ok(None) };
+        match Whole::parse(v) {
+            Some(Ok(w)) => Ok(Some(w)),
+            Some(Err(why)) => Err(CliError::Input(format!("{name} = {}: {why}", clip(v)))),
+            None => Err(CliError::Input(format!("{name} = {}: must be a whole number", clip(v)))),
+        }
+    }
+
+    /// [`Options::whole`] as a count of at most `max`, or the error "`name` = value: must be `what`".
+    fn count(&mut self, name: &str, max: u64, what: &str) -> Result<Option<usize>, CliError> {
+        let Some(w) = self.whole(name)? else { return Ok(None) };
+        match w.at_most(max).and_then(|n| usize::try_from(n).ok()) {
+            Some(n) => Ok(Some(n)),
+            None => Err(CliError::Input(format!("{name} = {}: must be {what}", clip(&w.to_string())))),
+        }
+    }
+
     fn finish(&self) -> Result<(), CliError> {
         match self.args.iter().zip(&self.used).find(|(_, u)| !**u) {
             Some((a, _)) => Err(CliError::Usage(format!("unexpected argument '{}'", clip(&a.to_string_lossy())))),
@@ -284,11 +320,12 @@ fn text_of<'a>(name: &str, v: &'a OsStr) -> Result<&'a str, CliError> {
 
 fn threads(o: &mut Options) -> Result<usize, CliError> {
     let default = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let t: usize = o.number("--threads", "a whole number from 1 to 256")?.unwrap_or(default);
-    if !(1..=256).contains(&t) {
-        return Err(CliError::Input(format!("--threads = {t}: must be a whole number from 1 to 256")));
+    let rule = "a whole number from 1 to 256";
+    match o.count("--threads", 256, rule)? {
+        None => Ok(default),
+        Some(0) => Err(CliError::Input(format!("--threads = 0: must be {rule}"))),
+        Some(t) => Ok(t),
     }
-    Ok(t)
 }
 
 /// Read a config file: at most [`MAX_JSON_BYTES`] bytes are read (a larger
@@ -372,8 +409,8 @@ fn run(o: &mut Options) -> Result<Printed<RunOutput>, CliError> {
 
 /// `halfcar paper [--samples N] [--seed S] [--method M] [--band LO HI] [--json] [--threads N]`.
 fn paper(o: &mut Options) -> Result<Printed<PaperOutput>, CliError> {
-    let samples: u64 = o.number("--samples", "a whole number")?.unwrap_or(10_000);
-    let seed: u64 = o.number("--seed", "a whole number")?.unwrap_or(1);
+    let samples = o.whole("--samples")?;
+    let seed = o.whole("--seed")?;
     let method = match o.value("--method")? {
         None => Method::Modal,
         Some(m) => {
@@ -392,8 +429,9 @@ fn paper(o: &mut Options) -> Result<Printed<PaperOutput>, CliError> {
     let json = o.flag("--json");
     let t = threads(o)?;
     o.finish()?;
-    // Validate N and seed through the same rules as a config file.
-    Config { samples: Some(samples), seed: Some(seed), ..Config::default() }.to_spec()?;
+    // N and seed by the same rules as a config file's (and its defaults, 10 000 and 1).
+    let spec = Config { samples, seed, ..Config::default() }.to_spec()?;
+    let (samples, seed) = (spec.samples, spec.seed);
     let rows = study::run(band, method, samples, seed, t)?;
     let doc = PaperOutput::new(band, method, samples, seed, rows);
     Ok(Printed::either(doc, json, |d| study::render_text(&d.rows, band, method, samples, seed)))
@@ -420,12 +458,23 @@ fn report(o: &mut Options) -> Result<String, CliError> {
                 "a sweep report (--speeds) takes none of --study, --sobol, --interval, --baseline".into(),
             ));
         }
+        let file = OutFile::open(out)?;
         let html = halfcar::report::render_sweep(&SweepOutput::run(&spec, &speeds, t)?, &date)?;
-        let shown = out.display();
-        std::fs::write(out, html.as_bytes()).map_err(|e| CliError::Output(format!("cannot write '{shown}': {e}")))?;
-        return Ok(format!("halfcar: wrote {shown} ({} bytes)", html.len()));
+        return file.write(&html);
     }
+    // The added sections are computed at the config's samples as N: a target
+    // (which may stop the run earlier) is refused with them, as `halfcar
+    // sensitivity` and `interval` refuse it; limits only add to the run's section.
+    let sections = [(with_study, "--study"), (with_sobol, "--sobol"), (interval_k.is_some(), "--interval")];
+    if let Some((_, flag)) = sections.iter().find(|(on, _)| *on) {
+        halfcar::convergence::refuse_target(&spec, &format!("halfcar report {flag}"))?;
+    }
+    // Every input checked before the work: the baseline, the box, the Sobol design, then the output file.
     let baseline = baseline_path.map(read_baseline).transpose()?;
+    let interval_box =
+        interval_k.map(|k| sensitivity::IntervalBox::from_sigma(&spec, k).map(|b| (k, b))).transpose()?;
+    let sobol_plan = with_sobol.then(|| sensitivity::SobolPlan::new(&spec, spec.samples)).transpose()?;
+    let file = OutFile::open(out)?;
     let acc = spec.run(t)?;
     let study_rows = if with_study {
         let rows = study::run(spec.band, spec.method, spec.samples, spec.seed, t)?;
@@ -433,15 +482,14 @@ fn report(o: &mut Options) -> Result<String, CliError> {
     } else {
         None
     };
-    let bounds = match interval_k {
+    let bounds = match interval_box {
         None => None,
-        Some(k) => Some((k, sensitivity::interval(&spec, &sensitivity::IntervalBox::from_sigma(&spec, k)?, t)?)),
+        Some((k, bx)) => Some((k, sensitivity::interval(&spec, &bx, t)?)),
     };
     let interval = bounds.as_ref().map(|(k, r)| halfcar::report::IntervalReport { k: *k, result: r });
-    let sobol = if with_sobol {
-        Some(halfcar::report::SobolReport::from_result(&sensitivity::SobolPlan::new(&spec, spec.samples)?.run(t)?)?)
-    } else {
-        None
+    let sobol = match sobol_plan {
+        Some(plan) => Some(halfcar::report::SobolReport::from_result(&plan.run(t)?)?),
+        None => None,
     };
     let html = halfcar::report::render(&halfcar::report::ReportInput {
         study: study_rows.as_deref(),
@@ -450,9 +498,57 @@ fn report(o: &mut Options) -> Result<String, CliError> {
         sobol: sobol.as_ref(),
         ..halfcar::report::ReportInput::new(&spec, &acc, &date)
     })?;
-    let shown = out.display();
-    std::fs::write(out, html.as_bytes()).map_err(|e| CliError::Output(format!("cannot write '{shown}': {e}")))?;
-    Ok(format!("halfcar: wrote {shown} ({} bytes)", html.len()))
+    file.write(&html)
+}
+
+/// A file a command writes its result to (`report --out`), opened before the
+/// work so that a path that cannot be written (a missing directory, no
+/// permission) fails at once, not after minutes of computing. It is opened
+/// without truncating: an existing file keeps its contents until the result
+/// replaces them, and one this run created is removed again if the run
+/// fails, so a failed run leaves the path as it found it.
+struct OutFile<'a> {
+    path: &'a Path,
+    file: Option<std::fs::File>,
+    created: bool,
+}
+
+impl<'a> OutFile<'a> {
+    fn open(path: &'a Path) -> Result<Self, CliError> {
+        let cannot = |e: std::io::Error| CliError::Output(format!("cannot write '{}': {e}", path.display()));
+        let mut options = std::fs::OpenOptions::new();
+        options.write(true);
+        let (file, created) = match options.clone().create_new(true).open(path) {
+            Ok(f) => (f, true),
+            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => (options.open(path).map_err(cannot)?, false),
+            Err(e) => return Err(cannot(e)),
+        };
+        Ok(OutFile { path, file: Some(file), created })
+    }
+
+    /// Replace the file's contents by `text`, and say so.
+    fn write(mut self, text: &str) -> Result<String, CliError> {
+        let shown = self.path.display();
+        let cannot = |e: std::io::Error| CliError::Output(format!("cannot write '{shown}': {e}"));
+        let mut file = self.file.take().expect("written once");
+        // A regular file is emptied first (it may be longer than `text`); a
+        // device (`/dev/stdout`, `/dev/full`) cannot be truncated and needs not.
+        if file.metadata().map_err(cannot)?.is_file() {
+            file.set_len(0).map_err(cannot)?;
+        }
+        file.write_all(text.as_bytes()).and_then(|()| file.flush()).map_err(cannot)?;
+        self.created = false; // written: kept, whatever happens next
+        Ok(format!("halfcar: wrote {shown} ({} bytes)", text.len()))
+    }
+}
+
+impl Drop for OutFile<'_> {
+    fn drop(&mut self) {
+        if self.created {
+            drop(self.file.take());
+            let _ = std::fs::remove_file(self.path);
+        }
+    }
 }
 
 /// The run of `--baseline FILE`: a results file of `halfcar run` (or the
