@@ -453,6 +453,34 @@ pub struct RunSpec {
     pub limits: crate::convergence::Limits,
 }
 
+/// Whether sample i of two runs takes the same random numbers (common
+/// random numbers), so that their differences are correlated rather than
+/// independent. Each run is its spec and its summary (for the redraws).
+///
+/// The rule, from how sample i is drawn ([`Uncertainty`], [`Sampler`]):
+/// - the same seed and the same scheme (random, LHS and Sobol' place their
+///   points differently);
+/// - for LHS the same N: its strata and their pairing depend on N. Random
+///   streams and the Sobol' sequence do not (point i is a function of the
+///   seed and i alone), so runs of different N share their first samples;
+/// - no redraws in either run: the paper's draw takes the k-th normal of the
+///   stream for parameter k only until a draw is redrawn at x ≤ 0, which
+///   shifts every later parameter of that sample onto other numbers.
+///
+/// Everything else (means, CoVs, families, correlation, wheelbase, road,
+/// seat, band, method) maps the same random numbers to other vehicles: the
+/// numbers stay common (the paper's draw and the copula's path both take
+/// the first twelve normals of the stream; LHS and Sobol' the design point).
+pub fn common_random_numbers(a: (&RunSpec, &RunSummary), b: (&RunSpec, &RunSummary)) -> bool {
+    let ((sa, ra), (sb, rb)) = (a, b);
+    let redrew = |r: &RunSummary| r.redraws.values().any(|&n| n > 0);
+    sa.seed == sb.seed
+        && sa.sampling == sb.sampling
+        && (sa.sampling != Scheme::Lhs || sa.samples == sb.samples)
+        && !redrew(ra)
+        && !redrew(rb)
+}
+
 /// The quantities a run outputs, each a block of consecutive columns.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Quantity {

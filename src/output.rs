@@ -7,6 +7,7 @@
 //! sits above the physics and the uncertainty layers (it calls them) and
 //! below the bindings, the CLI and the report (which only serialise it).
 
+pub use crate::changes::{changed_inputs, ChangedInput};
 use crate::config::Config;
 use crate::error::{Error, Result};
 use crate::model::{z_to_paper, PaperMatrices, SystemMatrices};
@@ -899,59 +900,6 @@ fn opt_num(x: Option<f64>) -> String {
     x.map_or_else(|| "null".to_string(), |v| crate::error::Num(v).to_string())
 }
 
-/// One input that differs between two runs: its config field path and both values.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct ChangedInput {
-    /// Field path, as the config and its errors name it (`parameters.cs2.mean`, `band_rad_s`).
-    pub field: String,
-    /// The value in the first (baseline) config.
-    pub baseline: serde_json::Value,
-    /// The value in the second (current) config.
-    pub current: serde_json::Value,
-}
-
-/// The inputs in which `b` differs from `a`, in config order (parameters in
-/// [`Param::ALL`] order, mean before CoV; road; seat; band; method; N; seed).
-/// A road given by its ISO class is compared by class (the A_b it means is
-/// not a second input); between a class and a free A_b both fields change.
-pub fn changed_inputs(a: &RunSpec, b: &RunSpec) -> Vec<ChangedInput> {
-    use serde_json::Value;
-    let mut out = Vec::new();
-    let mut push = |field: String, x: Value, y: Value| {
-        if x != y {
-            out.push(ChangedInput { field, baseline: x, current: y });
-        }
-    };
-    for p in Param::ALL {
-        let (x, y) = (a.uncertainty.spec(p), b.uncertainty.spec(p));
-        push(format!("parameters.{}.mean", p.key()), x.mean.into(), y.mean.into());
-        push(format!("parameters.{}.cov", p.key()), x.cov.into(), y.cov.into());
-        let dist = |d| serde_json::to_value(d).unwrap_or(Value::Null);
-        push(format!("parameters.{}.distribution", p.key()), dist(x.distribution), dist(y.distribution));
-    }
-    let class = |s: &RunSpec| s.road.class.map_or(Value::Null, |c| c.name().into());
-    push("road.class".into(), class(a), class(b));
-    if a.road.class.is_none() || b.road.class.is_none() {
-        push("road.a_b".into(), a.road.a_b.into(), b.road.a_b.into());
-    }
-    push("road.speed".into(), a.road.speed.into(), b.road.speed.into());
-    push("road.rear_input".into(), a.road.rear_input.name().into(), b.road.rear_input.name().into());
-    push("seat.x".into(), a.seat.x_m.into(), b.seat.x_m.into());
-    let band = |s: &RunSpec| Value::from(vec![s.band.lo_rad_s(), s.band.hi_rad_s()]);
-    push("band_rad_s".into(), band(a), band(b));
-    push("method".into(), a.method.name().into(), b.method.name().into());
-    push("samples".into(), a.samples.into(), b.samples.into());
-    push("seed".into(), a.seed.into(), b.seed.into());
-    push("target".into(), json_of(&a.target), json_of(&b.target));
-    push("limits".into(), json_of(&a.limits), json_of(&b.limits));
-    out
-}
-
-/// A config value as JSON for [`changed_inputs`] (these always serialise).
-fn json_of<T: Serialize>(v: &T) -> serde_json::Value {
-    serde_json::to_value(v).unwrap_or(serde_json::Value::Null)
-}
-
 /// One statistic of one output in two runs: the difference `current −
 /// baseline`, the same relative to |baseline| in per cent, the ratio, and
 /// where both runs give a standard error for it (mean, std) the standard
@@ -1005,6 +953,10 @@ pub const COMPARED_STATS: [&str; 6] = ["mean", "std", "cov", "p05", "p50", "p95"
 pub struct Comparison {
     /// Inputs that differ ([`changed_inputs`]).
     pub changed: Vec<ChangedInput>,
+    /// Whether sample i of both runs takes the same random numbers
+    /// ([`crate::montecarlo::common_random_numbers`]): their differences are
+    /// then correlated, and Δ/√(se_b² + se²) understates how clear they are.
+    pub common_random_numbers: bool,
     /// Output key → statistic → comparison; the r.m.s. of each mean square
     /// under its r.m.s. key (`body_rms`, …, `ride_av`).
     pub outputs: BTreeMap<String, BTreeMap<&'static str, StatComparison>>,
@@ -1043,6 +995,10 @@ impl Comparison {
         }
         Ok(Comparison {
             changed: changed_inputs(&a, &b),
+            common_random_numbers: crate::montecarlo::common_random_numbers(
+                (&a, &baseline.summary),
+                (&b, &current.summary),
+            ),
             outputs,
             only_baseline: sa.keys().filter(|k| !sb.contains_key(*k)).cloned().collect(),
             only_current: sb.keys().filter(|k| !sa.contains_key(*k)).cloned().collect(),
@@ -1077,7 +1033,7 @@ mod tests {
             changed_inputs(&spec(a), &spec(b)).into_iter().map(|c| c.field).collect()
         };
         assert_eq!(fields(r#"{"road":{"class":"C"}}"#, r#"{"road":{"class":"D"}}"#), ["road.class"]);
-        assert_eq!(fields(r#"{"road":{"class":"C"}}"#, r#"{"road":{"a_b":1e-5}}"#), ["road.class", "road.a_b"]);
+        assert_eq!(fields(r#"{"road":{"class":"C"}}"#, r#"{"road":{"a_b":1e-5}}"#), ["road.a_b", "road.class"]);
         assert_eq!(
             fields(r#"{"seat":{"x":0.3}}"#, r#"{"road":{"rear_input":"delayed"}}"#),
             ["road.rear_input", "seat.x"]
@@ -1187,6 +1143,52 @@ mod tests {
             .contains("version"));
     }
 
+    /// The common-random-numbers rule against the draws themselves: where it
+    /// holds and the input models are the same, sample i is the same vehicle
+    /// in both runs; where it fails, the vehicles differ.
+    #[test]
+    fn common_random_numbers_only_where_the_draws_are_the_same() {
+        let vehicles = |text: &str, n: u64| -> Vec<crate::params::ParamValues> {
+            let s = spec(text);
+            let sampler = s.sampler();
+            (0..n).map(|i| sampler.draw(i).unwrap().0).collect()
+        };
+        let crn = |a: &str, b: &str| {
+            let (x, y) = (run(a), run(b));
+            crate::montecarlo::common_random_numbers(
+                (&x.config.to_spec().unwrap(), &x.summary),
+                (&y.config.to_spec().unwrap(), &y.summary),
+            )
+        };
+        let m = r#""parameters":{"ms":{"cov":0.1},"ks2":{"cov":0.1}}"#;
+        for (a, b, n, same) in [
+            // The same seed and scheme; another N (random, Sobol'): the first samples shared.
+            (format!("{{{m},\"samples\":40}}"), format!("{{{m},\"samples\":40}}"), 40, true),
+            (format!("{{{m},\"samples\":40}}"), format!("{{{m},\"samples\":20}}"), 20, true),
+            (format!("{{{m},\"sampling\":\"sobol\",\"samples\":64}}"), format!("{{{m},\"sampling\":\"sobol\",\"samples\":32}}"), 32, true),
+            (format!("{{{m},\"sampling\":\"lhs\",\"samples\":64}}"), format!("{{{m},\"sampling\":\"lhs\",\"samples\":64}}"), 64, true),
+            // Another scheme, another LHS N, another seed: other numbers.
+            (format!("{{{m},\"samples\":64}}"), format!("{{{m},\"sampling\":\"sobol\",\"samples\":64}}"), 64, false),
+            (format!("{{{m},\"sampling\":\"lhs\",\"samples\":64}}"), format!("{{{m},\"sampling\":\"lhs\",\"samples\":32}}"), 32, false),
+            (format!("{{{m},\"samples\":40}}"), format!("{{{m},\"samples\":40,\"seed\":2}}"), 40, false),
+        ] {
+            assert_eq!(crn(&a, &b), same, "{a} vs {b}");
+            assert_eq!(crn(&b, &a), same, "{b} vs {a}: the rule is symmetric");
+            assert_eq!(vehicles(&a, n) == vehicles(&b, n), same, "{a} vs {b}: the vehicles");
+        }
+        // Other inputs map the same numbers to other vehicles: still common.
+        assert!(crn(r#"{"parameters":{"ms":{"cov":0.1}},"samples":40}"#, r#"{"parameters":{"ms":{"cov":0.1},"cs2":{"mean":1500}},"correlation":[{"a":"ms","b":"Is","rho":0.3}],"method":"exact","samples":40}"#));
+        // A redraw moves a sample's later parameters onto other numbers.
+        let wide = r#"{"parameters":{"ms":{"cov":0.5}},"samples":400}"#;
+        assert!(run(wide).summary.redraws["ms"] > 0, "this run redraws");
+        assert!(!crn(wide, r#"{"parameters":{"ms":{"cov":0.1}},"samples":400}"#));
+        // The report and the comparison say so only then.
+        let (a, b) = (run(r#"{"samples":40}"#), run(r#"{"sampling":"sobol","samples":40}"#));
+        assert!(!Comparison::new(&a, &b).unwrap().common_random_numbers);
+        let c = run(r#"{"parameters":{"cs2":{"mean":1500}},"samples":40}"#);
+        assert!(Comparison::new(&a, &c).unwrap().common_random_numbers);
+    }
+
     fn summary(mean: f64, std: f64, se_mean: f64, se_std: f64) -> Summary {
         Summary {
             mean,
@@ -1232,7 +1234,14 @@ mod tests {
         assert!(c.only_baseline.is_empty());
         assert_eq!(
             c.changed,
-            [ChangedInput { field: "parameters.cs2.mean".into(), baseline: 1000.0.into(), current: 1500.0.into() }]
+            [ChangedInput {
+                field: "parameters.cs2.mean".into(),
+                label: "Rear suspension damping, mean".into(),
+                baseline: 1000.0.into(),
+                current: 1500.0.into(),
+                baseline_text: "1000 N s/m".into(),
+                current_text: "1500 N s/m".into(),
+            }]
         );
         // A zero baseline has no percentage or ratio; a zero se no z.
         let z = StatComparison::new(0.0, 1.0, Some(0.0), Some(0.0));

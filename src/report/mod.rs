@@ -403,9 +403,9 @@ pub fn render(input: &ReportInput) -> Result<String> {
     h.push_str(&exceedance_table(&summary, spec));
     h.push_str(&convergence_section(input.acc, spec));
 
-    if let (Some(c), Some(b)) = (&comparison, input.baseline) {
+    if let Some(c) = &comparison {
         let with_rms: Vec<OutputInfo> = infos.iter().cloned().chain(crate::montecarlo::rms_outputs()).collect();
-        h.push_str(&comparison_tables(c, b.summary.seed == spec.seed, &with_rms));
+        h.push_str(&comparison_tables(c, &with_rms));
     }
 
     // Histograms.
@@ -667,38 +667,6 @@ fn signed(x: f64) -> String {
     }
 }
 
-/// A field path of a config in words (`parameters.cs2.mean` → `mean of c_s2`).
-fn field_words(field: &str) -> String {
-    if let Some(rest) = field.strip_prefix("parameters.") {
-        let (key, what) = rest.split_once('.').unwrap_or((rest, ""));
-        let sym = Param::ALL.iter().find(|p| p.key() == key).map_or_else(|| esc(key), |p| rich(p.info().symbol));
-        let what = match what {
-            "cov" => "CoV of",
-            "mean" => "mean of",
-            _ => "distribution of",
-        };
-        return format!("{what} {sym}");
-    }
-    esc(match field {
-        "road.a_b" => "road roughness A_b (m)",
-        "road.speed" => "speed v (m/s)",
-        "band_rad_s" => "band (rad/s)",
-        "method" => "method",
-        "samples" => "N",
-        "seed" => "seed",
-        other => other,
-    })
-}
-
-fn value_text(v: &serde_json::Value) -> String {
-    match v {
-        serde_json::Value::Number(n) => n.as_f64().map_or_else(|| n.to_string(), num),
-        serde_json::Value::String(s) => esc(s),
-        serde_json::Value::Array(a) => a.iter().map(value_text).collect::<Vec<_>>().join("–"),
-        other => esc(&other.to_string()),
-    }
-}
-
 /// The comparison's opening: what the baseline is and which inputs differ.
 fn comparison_intro(c: &Comparison, b: &RunOutput) -> String {
     let mut h = format!(
@@ -716,9 +684,9 @@ fn comparison_intro(c: &Comparison, b: &RunOutput) -> String {
             let _ = write!(
                 h,
                 "<tr><td>{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td></tr>",
-                field_words(&ch.field),
-                value_text(&ch.baseline),
-                value_text(&ch.current)
+                rich(&ch.label),
+                esc(&ch.baseline_text),
+                esc(&ch.current_text)
             );
         }
         h.push_str("</tbody></table>");
@@ -729,18 +697,18 @@ fn comparison_intro(c: &Comparison, b: &RunOutput) -> String {
 
 /// The baseline and this run side by side, for the mean and the standard
 /// deviation of every output both have.
-fn comparison_tables(c: &Comparison, same_seed: bool, infos: &[OutputInfo]) -> String {
+fn comparison_tables(c: &Comparison, infos: &[OutputInfo]) -> String {
     let mut h = String::from(
         "<section class=\"compare\"><h2>Results beside the baseline</h2><p class=\"note\">Δ = this run − baseline; \
          % of the baseline; ratio = this run / baseline; Δ/SE: the difference in standard errors \
          Δ/√(se<sub>b</sub>² + se²), as for two independent runs. |Δ/SE| &gt; 2 (the shaded rows) is unlikely to be \
          sampling noise alone; below it the difference may be chance.",
     );
-    if same_seed {
+    if c.common_random_numbers {
         h.push_str(
-            " Both runs have the same seed, so they draw the same random vehicles (common random numbers): the \
-             true standard error of Δ is smaller than √(se<sub>b</sub>² + se²), and Δ/SE understates how \
-             significant a difference is.",
+            " Both runs take the same random numbers (the same seed and sampling, no redraws): sample i of one is \
+             sample i of the other with the inputs changed (common random numbers), so the true standard error of Δ \
+             is smaller than √(se<sub>b</sub>² + se²), and Δ/SE understates how significant a difference is.",
         );
     }
     h.push_str("</p>");

@@ -7,11 +7,9 @@
 // and marks |Δ/SE| > 2.
 
 import { h, byId, replace, rich } from './dom.js';
-import { compact, signedCompact, percentText, precision, exact, int, message as messageOf } from './format.js';
+import { compact, signedCompact, percentText, precision, int, message as messageOf } from './format.js';
 import { groupedOutputs, outputHeader, applyColumns } from './results.js';
-import { fieldLabel } from './words.js';
 
-const TWO_PI = 2 * Math.PI; // rad/s -> Hz, a unit conversion for display
 /** |Δ/SE| above which a difference is marked as unlikely to be sampling noise (a presentation threshold). */
 export const SIGNIFICANT = 2;
 const PSD_POINTS = 160; // as the run view's PSDs
@@ -19,30 +17,14 @@ const PSD_SAMPLES = 500;
 
 const STAT_WORDS = { mean: 'mean', std: 'standard deviation', cov: 'CoV', p05: '5 % quantile', p50: 'median', p95: '95 % quantile' };
 
-/** A config value of field `field` as the form writes it: 1500 N s/m, 0.5–80 Hz, exact. */
-export function inputValue(field, v, params) {
-  if (v === null || v === undefined) return '—'; // not given (road.a_b where the other run names a class)
-  if (field === 'band_rad_s' && Array.isArray(v)) return `${v.map((x) => Number((x / TWO_PI).toPrecision(12))).join('–')} Hz`;
-  if (typeof v !== 'number') return String(v);
-  const m = /^parameters\.(\w+)\.mean$/.exec(field);
-  const p = m && params.find((q) => q.key === m[1]);
-  if (p) return `${exact(v)} ${p.unit}`;
-  if (field === 'road.a_b') return `${exact(v)} m`;
-  if (field === 'road.speed') return `${exact(v)} m/s`;
-  if (field === 'seat.x') return `${exact(v)} m`;
-  if (field === 'samples') return int(v);
-  return exact(v);
-}
-
 /**
- * @param o.bindings  wasm bindings (compareRuns, outputInfo, parameterInfo)
+ * @param o.bindings  wasm bindings (compareRuns, outputInfo, rmsInfo)
  * @param o.pool      the worker pool (the PSDs of a baseline read from a file)
  * @param o.runView   the Calculator's run view (shown, histograms(), psd, setBaseline)
  * @param o.notice    (level, text) => void
  * @param o.onChange  (baseline|null) => void after the baseline is pinned or dropped
  */
 export function createCompareView({ bindings, pool, runView, notice, onChange = () => {} }) {
-  const params = bindings.parameterInfo();
   const pinBtn = byId('pin-baseline');
   const dropBtn = byId('drop-baseline');
   const section = byId('compare-section');
@@ -72,7 +54,7 @@ export function createCompareView({ bindings, pool, runView, notice, onChange = 
     }
     replace(changedBox, h('p', { class: 'help' }, 'Inputs that differ from the baseline:'),
       h('ul', { class: 'changed-list', id: 'compare-changed-list' }, changed.map((c) => h('li', { 'data-field': c.field },
-        rich(fieldLabel(c.field, params)), ': ', inputValue(c.field, c.baseline, params), ' → ', h('strong', {}, inputValue(c.field, c.current, params))))));
+        rich(c.label), ': ', c.baseline_text, ' → ', h('strong', {}, c.current_text)))));
   }
 
   function renderTable(state) {
@@ -136,9 +118,9 @@ export function createCompareView({ bindings, pool, runView, notice, onChange = 
       return;
     }
     renderChanged(comparison.changed);
-    if (baseline.run.config.seed === state.cfg.seed) {
+    if (comparison.common_random_numbers) {
       crn.hidden = false;
-      crn.textContent = `Both runs use seed ${state.cfg.seed}, so they draw the same random vehicles (common random numbers): the true standard error of Δ is smaller than √(SE_b² + SE²), so Δ/SE understates how clear a difference is. A ● difference is real all the more; to compare with independent samples, give this run another seed.`;
+      crn.textContent = `Both runs take the same random numbers (seed ${state.cfg.seed}, the same sampling, no redraws): sample i of one is sample i of the other with the inputs changed (common random numbers), so the true standard error of Δ is smaller than √(SE_b² + SE²) and Δ/SE understates how clear a difference is. A ● difference is real all the more; to compare with independent samples, give this run another seed.`;
     }
     renderTable(state);
   }

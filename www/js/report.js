@@ -16,7 +16,8 @@ function piece(c) {
   if (m) return `${m[1]}${m[2] === 'mean' ? '' : `.${m[2]}`}=${typeof c.current === 'number' ? exact(c.current) : c.current}`;
   if (c.field === 'band_rad_s') return `band=${c.current.map((x) => Number((x / TWO_PI).toPrecision(6))).join('-')}Hz`;
   if (c.field === 'method') return c.current;
-  const v = typeof c.current === 'number' ? exact(c.current) : String(c.current); // a class, a rear input, or none (null)
+  // A number exactly; a class, a rear input or none (null) as written; a list (correlations) in the core's words.
+  const v = typeof c.current === 'number' ? exact(c.current) : c.current === null || typeof c.current === 'string' ? String(c.current) : c.current_text;
   return `${c.field.replace(/^road\./, '')}=${v}`;
 }
 
