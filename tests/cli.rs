@@ -293,3 +293,45 @@ fn report_with_a_baseline_and_sobol_indices() {
     assert_eq!(code, 2);
     assert!(err.contains("samples = 199: must be the config's N = 200"), "{err}");
 }
+
+/// `halfcar report --baseline`: every input that differs is listed in words
+/// (sampling, correlation and the wheelbase among them, target and limits
+/// readable), and common random numbers are claimed only where the draws
+/// are the same (not for Sobol' against random with the same seed).
+#[test]
+fn a_comparison_report_lists_every_changed_input_in_words() {
+    let base = write_config("cmp-base.json", r#"{"parameters":{"l1":{"cov":0.05}},"samples":64,"seed":3}"#);
+    let (code, results, err) = halfcar(&["run", "--config", &base, "--threads", "1"]);
+    assert_eq!(code, 0, "{err}");
+    let results_file = write_config("cmp-base-results.json", &results);
+    let report = |name: &str, config: &str| -> String {
+        let cfg = write_config(name, config);
+        let out = temp_dir().join(format!("{name}.html"));
+        let out_s = out.to_string_lossy().into_owned();
+        let (code, _, err) = halfcar(&["report", "--config", &cfg, "--out", &out_s, "--baseline", &results_file]);
+        assert_eq!(code, 0, "{err}");
+        std::fs::read_to_string(&out).unwrap()
+    };
+    let html = report(
+        "cmp-other.json",
+        r#"{"parameters":{"l1":{"cov":0.05},"ks1":{"cov":0.1},"ks2":{"cov":0.1}},
+            "correlation":[{"a":"ks1","b":"ks2","rho":0.5}],"geometry":{"wheelbase":"fixed"},
+            "sampling":"sobol","limits":{"body":0.05},"samples":64,"seed":3}"#,
+    );
+    for row in [
+        "<td>Sampling</td><td class=\"n\">random</td><td class=\"n\">sobol</td>",
+        "<td>Correlations</td><td class=\"n\">none</td><td class=\"n\">ks1–ks2 ρ = 0.5</td>",
+        "<td>Wheelbase</td><td class=\"n\">free</td><td class=\"n\">fixed</td>",
+        "<td>Limit on mean square of body bounce x<sub>s</sub> at the CG</td><td class=\"n\">no limit</td><td class=\"n\">0.05 m²</td>",
+        "<td>Front suspension stiffness, CoV</td><td class=\"n\">0</td><td class=\"n\">0.1</td>",
+    ] {
+        assert!(html.contains(row), "{row} in {}", &html[html.find("Compared with").unwrap()..][..3000]);
+    }
+    let section = &html[html.find("Compared with a baseline").unwrap()..];
+    let section = &section[..section.find("</section>").unwrap()];
+    assert!(!section.contains("none (the same inputs)") && !section.contains("[object") && !section.contains("null"));
+    assert!(!html.contains("common random numbers"), "Sobol' against random: other numbers");
+    let html = report("cmp-target.json", r#"{"parameters":{"l1":{"cov":0.05}},"target":{"output":"body","statistic":"mean","relative_se":0.5},"samples":64,"seed":3}"#);
+    assert!(html.contains("<td>Target: output</td><td class=\"n\">no target</td><td class=\"n\">body</td>"));
+    assert!(html.contains("common random numbers"), "the same seed and scheme, no redraws");
+}
