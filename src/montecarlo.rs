@@ -271,6 +271,20 @@ impl Uncertainty {
         self.copula.is_none() && self.wheelbase == Wheelbase::Free
     }
 
+    /// The most redraws parameter `p` can have in `samples` samples drawn by
+    /// `scheme`: only the paper's draw (random sampling) redraws, only a
+    /// normal parameter with a CoV > 0 (x = μ > 0 otherwise), at most
+    /// [`MAX_REDRAWS`] per sample; 0 for every other path.
+    pub fn max_redraws(&self, p: Param, scheme: Scheme, samples: u64) -> u64 {
+        let s = self.specs[p.index()];
+        let can = scheme == Scheme::Random && self.paper_draw && s.distribution == Distribution::Normal && s.cov > 0.0;
+        if can {
+            u64::from(MAX_REDRAWS).saturating_mul(samples)
+        } else {
+            0
+        }
+    }
+
     /// Whether every parameter is `normal` or `fixed`.
     pub fn all_normal(&self) -> bool {
         self.specs.iter().all(|s| matches!(s.distribution, Distribution::Normal | Distribution::Fixed))

@@ -585,10 +585,19 @@ impl RunOutput {
     /// - every output's statistics are consistent with one another: finite,
     ///   std ≥ 0, min ≤ 5 % ≤ 50 % ≤ 95 % ≤ max, the mean within [min, max],
     ///   `cov` = std/|mean| and `se_mean` = std/√N exactly as the core
-    ///   computes them, `se_std` present exactly when N ≥ 4 and std > 0.
+    ///   computes them, `se_std` present exactly when N ≥ 4 and std > 0;
+    /// - the r.m.s.: its extremes and quantiles the square roots of the mean
+    ///   square's, mean(r.m.s.)² + its population variance the mean square's mean;
+    /// - `target` and `exceedance` against the config ([`check_target`], [`check_exceedance`]);
+    /// - the counters: `quadrature_fallbacks`, `modal_coupled` ≤ N, `redraws`
+    ///   within what each parameter's draw can give ([`check_counts`]);
+    /// - `comfort`: the published bands, shares that are counts of the kept
+    ///   samples and fit the bands' overlaps, the verdict one its shares give
+    ///   ([`check_comfort`]).
     ///
     /// What cannot be checked without the samples: that the moments are
-    /// those of this config's draws (only a re-run shows that).
+    /// those of this config's draws (only a re-run shows that), and where
+    /// the bands overlap, which of the verdicts the shares allow is the one.
     pub fn from_document(doc: serde_json::Value) -> Result<RunOutput> {
         let serde_json::Value::Object(mut map) = doc else {
             return Err(Error::parse(".", "a results document is a JSON object"));
@@ -689,11 +698,26 @@ fn check_summary(spec: &RunSpec, s: &RunSummary) -> Result<()> {
         ));
     }
     check_exceedance(spec, s)?;
+    check_counts(spec, s)?;
+    check_comfort(spec, s)?;
     for (key, r) in &s.rms {
         check_stats(&format!("rms.{key}"), r, n, spec.sampling == Scheme::Random)?;
         // √ is increasing and correctly rounded: the extremes and quantiles of
         // the r.m.s. are the square roots of the mean square's, to the bit.
         let ms = &s.outputs[key];
+        // rms² is the mean square: mean(rms)² + the population variance of rms = mean(mean square).
+        let second = r.mean * r.mean + r.std * r.std * (n as f64 - 1.0) / n as f64;
+        if (second - ms.mean).abs() > 1e-9 * ms.mean.abs() {
+            return Err(Error::invalid(
+                format!("rms.{key}.mean"),
+                Num(r.mean),
+                format!(
+                    "with rms.{key}.std, must give mean(r.m.s.²) = outputs.{key}.mean = {} (got {})",
+                    Num(ms.mean),
+                    Num(second)
+                ),
+            ));
+        }
         for (stat, got, of) in [
             ("min", r.min, ms.min),
             ("max", r.max, ms.max),
@@ -709,6 +733,137 @@ fn check_summary(spec: &RunSpec, s: &RunSummary) -> Result<()> {
                 ));
             }
         }
+    }
+    Ok(())
+}
+
+/// The counters of a results document: fallbacks and coupled samples at
+/// most N, each parameter's redraws at most what its draw can give
+/// ([`crate::montecarlo::Uncertainty::max_redraws`]: 0 but for a normal
+/// parameter with a CoV > 0 under the paper's draw).
+fn check_counts(spec: &RunSpec, s: &RunSummary) -> Result<()> {
+    for (field, k) in [("quadrature_fallbacks", s.quadrature_fallbacks), ("modal_coupled", s.modal_coupled)] {
+        if k > s.samples {
+            return Err(Error::invalid(field, k, format!("counts samples: at most N = {}", s.samples)));
+        }
+    }
+    for p in Param::ALL {
+        let (r, most) = (s.redraws[p.key()], spec.uncertainty.max_redraws(p, spec.sampling, s.samples));
+        if r > most {
+            return Err(Error::invalid(
+                format!("redraws.{}", p.key()),
+                r,
+                if most == 0 {
+                    "must be 0: only a normal parameter with a CoV > 0 under random sampling (the paper's draw) is redrawn"
+                        .to_string()
+                } else {
+                    format!("must be at most {most} for N = {}", s.samples)
+                },
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// A results document's comfort against what its shares allow: the one
+/// entry `ride_av` (once a sample is kept), ISO 2631-1's six bands as
+/// published ([`crate::ride::COMFORT_SCALE`]), each share a count of the
+/// `quantile_samples` kept (k/n exactly), the shares adding up to at least 1
+/// (the bands cover every a_v) within what the overlaps allow, and the
+/// verdict one that [`crate::ride::verdict`] gives for some a_v consistent
+/// with the shares. The bands overlap, so the counts below each upper limit
+/// are known exactly only for the two mildest; for the others the verdict is
+/// checked against their range.
+fn check_comfort(spec: &RunSpec, s: &RunSummary) -> Result<()> {
+    use crate::ride::{verdict_words, COMFORT_SCALE};
+    let n = s.quantile_samples;
+    if n == 0 && s.comfort.is_empty() {
+        return Ok(());
+    }
+    let Some(c) = s.comfort.get("ride_av").filter(|_| s.comfort.len() == 1) else {
+        return Err(Error::invalid(
+            "comfort",
+            s.comfort.keys().cloned().collect::<Vec<_>>().join(", "),
+            "must be the comfort of ride_av alone",
+        ));
+    };
+    let scale_ok = c.bands.len() == COMFORT_SCALE.len()
+        && c.bands.iter().zip(COMFORT_SCALE).all(|(b, r)| {
+            b.reaction == r.words && b.lo == r.lo_m_s2 && b.hi == r.hi_m_s2.is_finite().then_some(r.hi_m_s2)
+        });
+    if !scale_ok {
+        return Err(Error::invalid(
+            "comfort.ride_av.bands",
+            "(changed)",
+            "must be ISO 2631-1's six reactions with their published limits",
+        ));
+    }
+    let mut b = [0u64; 6];
+    for (k, band) in c.bands.iter().enumerate() {
+        let count = (band.share * n as f64).round();
+        if !(band.share >= 0.0 && band.share <= 1.0) || count / n as f64 != band.share {
+            return Err(Error::invalid(
+                format!("comfort.ride_av.bands[{k}].share"),
+                crate::error::Num(band.share),
+                format!("must be a share in [0, 1] of the {n} kept samples (a count / {n})"),
+            ));
+        }
+        b[k] = count as u64;
+    }
+    // Elementary intervals between the limits; a = I3, b = I5, c = I7, d = I9 (the overlaps)
+    // with a + b + c + d = S = Σ shares·n − n; x1 = a, x2 = a + b, x3 = a + b + c.
+    let sum: u64 = b.iter().sum();
+    let inconsistent = || {
+        Err(Error::invalid(
+            "comfort.ride_av.bands",
+            c.bands.iter().map(|x| crate::error::Num(x.share).to_string()).collect::<Vec<_>>().join(", "),
+            "the shares must fit bands that overlap as published: every a_v in at least one band, \
+             in two only where two bands overlap",
+        ))
+    };
+    if sum < n {
+        return inconsistent();
+    }
+    let overlap = sum - n;
+    if overlap > b[1] + b[3] + b[5] || overlap > b[2] + b[4] {
+        return inconsistent();
+    }
+    let range = |lo: u64, hi: u64| (lo <= hi).then_some((lo, hi));
+    let (Some(x1), Some(x2), Some(x3)) = (
+        range(0, b[1].min(b[2]).min(overlap)),
+        range(overlap.saturating_sub(b[4]), b[2].min(overlap)),
+        range(overlap.saturating_sub(b[5]), overlap),
+    ) else {
+        return inconsistent();
+    };
+    let prefix = |k: usize| b[..k].iter().sum::<u64>();
+    let below_hi = [
+        (b[0], b[0]),
+        (prefix(2), prefix(2)),
+        (prefix(3) - x1.1.min(prefix(3)), prefix(3).saturating_sub(x1.0)),
+        (prefix(4) - x2.1.min(prefix(4)), prefix(4).saturating_sub(x2.0)),
+        (prefix(5) - x3.1.min(prefix(5)), prefix(5).saturating_sub(x3.0)),
+    ];
+    let reach = |v: u64| v as f64 >= 0.95 * n as f64;
+    let road = crate::ride::road_words(&spec.road);
+    let mut verdicts = Vec::new();
+    let mut earlier_below = true;
+    for (k, &(lo, hi)) in below_hi.iter().enumerate() {
+        if earlier_below && reach(hi) {
+            let first = (lo..=hi).find(|&v| reach(v)).unwrap_or(hi);
+            verdicts.extend(((100 * first) / n..=(100 * hi) / n).map(|pct| verdict_words(Some(k), pct, &road)));
+        }
+        earlier_below &= !reach(lo);
+    }
+    if earlier_below {
+        verdicts.push(verdict_words(None, ((100 * b[5]) / n).max(1), &road));
+    }
+    if !verdicts.contains(&c.verdict) {
+        return Err(Error::invalid(
+            "comfort.ride_av.verdict",
+            &c.verdict,
+            format!("must be the verdict of its shares: {}", verdicts.join(" or ")),
+        ));
     }
     Ok(())
 }
@@ -1055,6 +1210,12 @@ mod tests {
             r#"{"parameters":{"kt1":{"cov":0.1}},"method":"exact","samples":5,"seed":2}"#,
             r#"{"samples":3}"#,
             r#"{"samples":1}"#,
+            // Comfort spread over the overlapping bands, redraws, designs: all read back.
+            r#"{"parameters":{"ms":{"cov":0.3},"ks1":{"cov":0.3},"cs1":{"cov":0.3}},"road":{"class":"E","speed":30},"samples":800,"seed":5}"#,
+            r#"{"parameters":{"ms":{"cov":0.5}},"road":{"class":"D"},"samples":400}"#,
+            r#"{"parameters":{"ks2":{"cov":0.4}},"road":{"class":"F"},"samples":300}"#,
+            r#"{"road":{"class":"H"},"samples":50}"#,
+            r#"{"parameters":{"ms":{"cov":0.2}},"sampling":"lhs","road":{"class":"E"},"samples":100}"#,
         ] {
             let r = run(text);
             let json = serde_json::to_string_pretty(&r).unwrap();
@@ -1131,6 +1292,62 @@ mod tests {
                 "square root",
             ),
             (Box::new(|v| v["rms"]["body"]["std"] = 1.0.into()), "rms.body.cov", "std/|mean|"),
+            (
+                Box::new(|v| {
+                    let m = v["rms"]["body"]["mean"].as_f64().unwrap() * 1.001;
+                    v["rms"]["body"]["mean"] = m.into();
+                    v["rms"]["body"]["cov"] = (v["rms"]["body"]["std"].as_f64().unwrap() / m).into();
+                }),
+                "rms.body.mean",
+                "mean(r.m.s.²)",
+            ),
+            (Box::new(|v| v["modal_coupled"] = 1_000_000_000u64.into()), "modal_coupled", "at most N = 600"),
+            (Box::new(|v| v["quadrature_fallbacks"] = 601.into()), "quadrature_fallbacks", "at most N = 600"),
+            (Box::new(|v| v["redraws"]["ks1"] = 1.into()), "redraws.ks1", "must be 0"),
+            (Box::new(|v| v["redraws"]["ms"] = 6_000_001.into()), "redraws.ms", "at most 6000000 for N = 600"),
+            (
+                Box::new(|v| v["comfort"]["ride_av"]["bands"][0]["share"] = 7.5.into()),
+                "comfort.ride_av.bands[0].share",
+                "[0, 1]",
+            ),
+            (
+                Box::new(|v| v["comfort"]["ride_av"]["bands"][0]["share"] = (1.0 / 7.0).into()),
+                "comfort.ride_av.bands[0].share",
+                "a count / 600",
+            ),
+            (
+                Box::new(|v| v["comfort"]["ride_av"]["bands"][5]["share"] = 0.5.into()),
+                "comfort.ride_av.bands",
+                "overlap as published",
+            ),
+            (
+                Box::new(|v| v["comfort"]["ride_av"]["bands"][1]["reaction"] = "fine".into()),
+                "comfort.ride_av.bands",
+                "six reactions",
+            ),
+            (
+                Box::new(|v| {
+                    let t = v["comfort"]["ride_av"]["verdict"].as_str().unwrap().replace("“uncomfortable” or better", "“not uncomfortable”");
+                    v["comfort"]["ride_av"]["verdict"] = t.into()
+                }),
+                "comfort.ride_av.verdict",
+                "verdict of its shares",
+            ),
+            (
+                Box::new(|v| {
+                    let t = v["comfort"]["ride_av"]["verdict"].as_str().unwrap().replace("100 %", "50 %");
+                    v["comfort"]["ride_av"]["verdict"] = t.into()
+                }),
+                "comfort.ride_av.verdict",
+                "verdict of its shares",
+            ),
+            (
+                Box::new(|v| {
+                    v["comfort"].as_object_mut().unwrap().remove("ride_av");
+                }),
+                "comfort",
+                "ride_av alone",
+            ),
         ];
         for (edit, field, rule) in cases {
             let e = refused(&r, edit);

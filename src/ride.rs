@@ -116,26 +116,31 @@ impl Comfort {
                 share: c as f64 / n,
             })
             .collect();
-        let percent = |count: u64| (100 * count) / av_squared.len() as u64;
-        let last = COMFORT_SCALE.len() - 1;
-        let verdict = match (0..last).find(|&k| below_hi[k] as f64 >= 0.95 * n) {
-            Some(0) => {
-                format!("{} % of these vehicles ride “{}” {road_words}", percent(below_hi[0]), COMFORT_SCALE[0].words)
-            }
-            Some(k) => {
-                format!(
-                    "{} % of these vehicles ride “{}” or better {road_words}",
-                    percent(below_hi[k]),
-                    COMFORT_SCALE[k].words
-                )
-            }
-            None => format!(
-                "{} % of these vehicles ride “{}” {road_words}",
-                percent(in_band[last]).max(1),
-                COMFORT_SCALE[last].words
-            ),
-        };
+        let verdict = verdict(&below_hi, in_band[COMFORT_SCALE.len() - 1], av_squared.len() as u64, road_words);
         Some(Comfort { bands, verdict })
+    }
+}
+
+/// The verdict of `n` vehicles of which `below_hi[k]` have a_v below the upper
+/// limit of reaction k of [`COMFORT_SCALE`] and `in_last` lie in the last band.
+pub fn verdict(below_hi: &[u64; 6], in_last: u64, n: u64, road_words: &str) -> String {
+    let last = COMFORT_SCALE.len() - 1;
+    match (0..last).find(|&k| below_hi[k] as f64 >= 0.95 * n as f64) {
+        Some(k) => verdict_words(Some(k), (100 * below_hi[k]) / n, road_words),
+        None => verdict_words(None, ((100 * in_last) / n).max(1), road_words),
+    }
+}
+
+/// The verdict's sentence: `percent` % ride reaction `k` (None: the last
+/// band's share) "or better" where k is neither the mildest nor the last.
+pub fn verdict_words(k: Option<usize>, percent: u64, road_words: &str) -> String {
+    let last = COMFORT_SCALE.len() - 1;
+    match k {
+        Some(0) => format!("{percent} % of these vehicles ride “{}” {road_words}", COMFORT_SCALE[0].words),
+        Some(k) if k < last => {
+            format!("{percent} % of these vehicles ride “{}” or better {road_words}", COMFORT_SCALE[k].words)
+        }
+        _ => format!("{percent} % of these vehicles ride “{}” {road_words}", COMFORT_SCALE[last].words),
     }
 }
 
