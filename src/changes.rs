@@ -305,7 +305,9 @@ fn plain(v: &Value) -> String {
         Value::String(s) => s.clone(),
         Value::Array(a) if a.is_empty() => "none".into(),
         Value::Array(a) => a.iter().map(plain).collect::<Vec<_>>().join(", "),
-        Value::Object(m) => m.iter().map(|(k, x)| format!("{} {}", k.replace('_', " "), plain(x))).collect::<Vec<_>>().join(", "),
+        Value::Object(m) => {
+            m.iter().map(|(k, x)| format!("{} {}", k.replace('_', " "), plain(x))).collect::<Vec<_>>().join(", ")
+        }
     }
 }
 
@@ -350,9 +352,10 @@ mod tests {
                     ("mean", "std"),
                     ("body", "pitch"),
                 ];
-                let (_, to) = alt.iter().find(|(from, _)| from == s).unwrap_or_else(|| {
-                    panic!("{}: add another value for {s:?} to this test", path.join("."))
-                });
+                let (_, to) = alt
+                    .iter()
+                    .find(|(from, _)| from == s)
+                    .unwrap_or_else(|| panic!("{}: add another value for {s:?} to this test", path.join(".")));
                 (*to).into()
             }
             Value::Array(items) => {
@@ -406,7 +409,8 @@ mod tests {
                 let Ok(b) = spec(&changed) else { continue }; // e.g. l2's CoV under a fixed wheelbase
                 covered.insert(field.clone());
                 let list = changed_inputs(&base, &b);
-                let c = list.iter().find(|c| c.field == field).unwrap_or_else(|| panic!("{field} not listed: {list:?}"));
+                let c =
+                    list.iter().find(|c| c.field == field).unwrap_or_else(|| panic!("{field} not listed: {list:?}"));
                 assert!(is_known(&path), "{field}: add a label for it (its fallback reads {:?})", c.label);
                 assert!(
                     !c.baseline_text.is_empty() && c.baseline_text != c.current_text,
@@ -431,8 +435,12 @@ mod tests {
     }
 
     fn listed(a: &str, b: &str) -> Vec<String> {
-        let (a, b) = (Config::from_json(a).unwrap().to_spec().unwrap(), Config::from_json(b).unwrap().to_spec().unwrap());
-        changed_inputs(&a, &b).into_iter().map(|c| format!("{}: {} → {}", c.label, c.baseline_text, c.current_text)).collect()
+        let (a, b) =
+            (Config::from_json(a).unwrap().to_spec().unwrap(), Config::from_json(b).unwrap().to_spec().unwrap());
+        changed_inputs(&a, &b)
+            .into_iter()
+            .map(|c| format!("{}: {} → {}", c.label, c.baseline_text, c.current_text))
+            .collect()
     }
 
     /// The inputs the comparison used not to see, and the objects it showed
@@ -448,9 +456,15 @@ mod tests {
             ),
             ["Correlations: ms–Is ρ = -0.2 → ms–Is ρ = -0.2, ks1–ks2 ρ = 0.5"]
         );
-        assert_eq!(listed("{}", r#"{"correlation":[{"a":"ks1","b":"ks2","rho":0.5}]}"#), ["Correlations: none → ks1–ks2 ρ = 0.5"]);
         assert_eq!(
-            listed("{}", r#"{"target":{"output":"body","statistic":"mean","relative_se":0.01},"limits":{"pitch":1e-4}}"#),
+            listed("{}", r#"{"correlation":[{"a":"ks1","b":"ks2","rho":0.5}]}"#),
+            ["Correlations: none → ks1–ks2 ρ = 0.5"]
+        );
+        assert_eq!(
+            listed(
+                "{}",
+                r#"{"target":{"output":"body","statistic":"mean","relative_se":0.01},"limits":{"pitch":1e-4}}"#
+            ),
             [
                 "Target: output: no target → body",
                 "Target: statistic: no target → mean",
@@ -458,7 +472,10 @@ mod tests {
                 "Limit on mean square of body pitch angle θ: no limit → 0.0001 rad²",
             ]
         );
-        assert_eq!(listed(r#"{"limits":{"pitch":1e-4}}"#, r#"{"limits":{"pitch":2e-4}}"#), ["Limit on mean square of body pitch angle θ: 0.0001 rad² → 0.0002 rad²"]);
+        assert_eq!(
+            listed(r#"{"limits":{"pitch":1e-4}}"#, r#"{"limits":{"pitch":2e-4}}"#),
+            ["Limit on mean square of body pitch angle θ: 0.0001 rad² → 0.0002 rad²"]
+        );
         assert_eq!(listed("{}", r#"{"band_rad_s":[6.283185307179586,314.1592653589793]}"#), ["Band: 3.141592653589793–502.6548245743669 rad/s (0.5–80 Hz) → 6.283185307179586–314.1592653589793 rad/s (1–50 Hz)"]);
         assert_eq!(listed("{}", r#"{"samples":20,"seed":3}"#), ["Samples N: 10000 → 20", "Seed: 1 → 3"]);
         assert!(listed(r#"{"sampling":"random"}"#, "{}").is_empty(), "random is the default, written or not");

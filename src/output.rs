@@ -1327,7 +1327,10 @@ mod tests {
             ),
             (
                 Box::new(|v| {
-                    let t = v["comfort"]["ride_av"]["verdict"].as_str().unwrap().replace("“uncomfortable” or better", "“not uncomfortable”");
+                    let t = v["comfort"]["ride_av"]["verdict"]
+                        .as_str()
+                        .unwrap()
+                        .replace("“uncomfortable” or better", "“not uncomfortable”");
                     v["comfort"]["ride_av"]["verdict"] = t.into()
                 }),
                 "comfort.ride_av.verdict",
@@ -1382,11 +1385,26 @@ mod tests {
             // The same seed and scheme; another N (random, Sobol'): the first samples shared.
             (format!("{{{m},\"samples\":40}}"), format!("{{{m},\"samples\":40}}"), 40, true),
             (format!("{{{m},\"samples\":40}}"), format!("{{{m},\"samples\":20}}"), 20, true),
-            (format!("{{{m},\"sampling\":\"sobol\",\"samples\":64}}"), format!("{{{m},\"sampling\":\"sobol\",\"samples\":32}}"), 32, true),
-            (format!("{{{m},\"sampling\":\"lhs\",\"samples\":64}}"), format!("{{{m},\"sampling\":\"lhs\",\"samples\":64}}"), 64, true),
+            (
+                format!("{{{m},\"sampling\":\"sobol\",\"samples\":64}}"),
+                format!("{{{m},\"sampling\":\"sobol\",\"samples\":32}}"),
+                32,
+                true,
+            ),
+            (
+                format!("{{{m},\"sampling\":\"lhs\",\"samples\":64}}"),
+                format!("{{{m},\"sampling\":\"lhs\",\"samples\":64}}"),
+                64,
+                true,
+            ),
             // Another scheme, another LHS N, another seed: other numbers.
             (format!("{{{m},\"samples\":64}}"), format!("{{{m},\"sampling\":\"sobol\",\"samples\":64}}"), 64, false),
-            (format!("{{{m},\"sampling\":\"lhs\",\"samples\":64}}"), format!("{{{m},\"sampling\":\"lhs\",\"samples\":32}}"), 32, false),
+            (
+                format!("{{{m},\"sampling\":\"lhs\",\"samples\":64}}"),
+                format!("{{{m},\"sampling\":\"lhs\",\"samples\":32}}"),
+                32,
+                false,
+            ),
             (format!("{{{m},\"samples\":40}}"), format!("{{{m},\"samples\":40,\"seed\":2}}"), 40, false),
         ] {
             assert_eq!(crn(&a, &b), same, "{a} vs {b}");
@@ -1394,7 +1412,10 @@ mod tests {
             assert_eq!(vehicles(&a, n) == vehicles(&b, n), same, "{a} vs {b}: the vehicles");
         }
         // Other inputs map the same numbers to other vehicles: still common.
-        assert!(crn(r#"{"parameters":{"ms":{"cov":0.1}},"samples":40}"#, r#"{"parameters":{"ms":{"cov":0.1},"cs2":{"mean":1500}},"correlation":[{"a":"ms","b":"Is","rho":0.3}],"method":"exact","samples":40}"#));
+        assert!(crn(
+            r#"{"parameters":{"ms":{"cov":0.1}},"samples":40}"#,
+            r#"{"parameters":{"ms":{"cov":0.1},"cs2":{"mean":1500}},"correlation":[{"a":"ms","b":"Is","rho":0.3}],"method":"exact","samples":40}"#
+        ));
         // A redraw moves a sample's later parameters onto other numbers.
         let wide = r#"{"parameters":{"ms":{"cov":0.5}},"samples":400}"#;
         assert!(run(wide).summary.redraws["ms"] > 0, "this run redraws");

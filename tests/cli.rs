@@ -331,7 +331,47 @@ fn a_comparison_report_lists_every_changed_input_in_words() {
     let section = &section[..section.find("</section>").unwrap()];
     assert!(!section.contains("none (the same inputs)") && !section.contains("[object") && !section.contains("null"));
     assert!(!html.contains("common random numbers"), "Sobol' against random: other numbers");
-    let html = report("cmp-target.json", r#"{"parameters":{"l1":{"cov":0.05}},"target":{"output":"body","statistic":"mean","relative_se":0.5},"samples":64,"seed":3}"#);
+    let html = report(
+        "cmp-target.json",
+        r#"{"parameters":{"l1":{"cov":0.05}},"target":{"output":"body","statistic":"mean","relative_se":0.5},"samples":64,"seed":3}"#,
+    );
     assert!(html.contains("<td>Target: output</td><td class=\"n\">no target</td><td class=\"n\">body</td>"));
     assert!(html.contains("common random numbers"), "the same seed and scheme, no redraws");
+}
+
+/// Tampered results are refused through `--baseline` as from a file: a
+/// comfort share of 7.5 ("750 %"), a coupled count above N, a verdict the
+/// shares do not give.
+#[test]
+fn a_tampered_baseline_is_refused_with_the_reason() {
+    let base = write_config("tamper-base.json", r#"{"samples":40,"seed":2}"#);
+    let (code, results, err) = halfcar(&["run", "--config", &base, "--threads", "1"]);
+    assert_eq!(code, 0, "{err}");
+    let doc: serde_json::Value = serde_json::from_str(&results).unwrap();
+    let out = temp_dir().join("tamper.html").to_string_lossy().into_owned();
+    type Edit = fn(&mut serde_json::Value);
+    let edits: [(Edit, &str); 3] = [
+        (|v| v["comfort"]["ride_av"]["bands"][2]["share"] = 7.5.into(), "comfort.ride_av.bands[2].share"),
+        (
+            |v| v["modal_coupled"] = 1_000_000_000u64.into(),
+            "modal_coupled = 1000000000: counts samples: at most N = 40",
+        ),
+        (
+            |v| {
+                let t = v["comfort"]["ride_av"]["verdict"].as_str().unwrap().replace(" or better", "");
+                let t = t.replace("“fairly uncomfortable”", "“extremely uncomfortable”");
+                v["comfort"]["ride_av"]["verdict"] = t.into()
+            },
+            "comfort.ride_av.verdict",
+        ),
+    ];
+    for (i, (edit, want)) in edits.into_iter().enumerate() {
+        let mut v = doc.clone();
+        edit(&mut v);
+        assert_ne!(v, doc, "edit {i} applies");
+        let file = write_config(&format!("tampered-{i}.json"), &serde_json::to_string_pretty(&v).unwrap());
+        let (code, _, err) = halfcar(&["report", "--config", &base, "--out", &out, "--baseline", &file]);
+        assert_eq!(code, 2, "edit {i}");
+        assert!(err.contains(&format!("baseline.{want}")) || err.contains(want), "edit {i}: {err}");
+    }
 }

@@ -206,6 +206,53 @@ test('a results JSON and a report restore their results without a run; a compari
   await page.close();
 });
 
+test('a comparison names every input that differs in words (sampling, correlation, target, limits) and claims common random numbers only for the same draws; tampered comfort is refused', async () => {
+  const { page, errors } = await openPage(browser.context, server.url);
+  const cfgA = { parameters: { ks1: { cov: 0.1 }, ks2: { cov: 0.1 } }, target: { output: 'body', statistic: 'mean', relative_se: 0.5 }, samples: 256, seed: 3 };
+  const cfgB = { parameters: { ks1: { cov: 0.1 }, ks2: { cov: 0.1 } }, correlation: [{ a: 'ks1', b: 'ks2', rho: 0.5 }], sampling: 'sobol', limits: { body: 0.05 }, samples: 256, seed: 3 };
+  const a = cliRun(cfgA);
+  const aFile = tmpFile('a.json', JSON.stringify(a));
+  let report;
+  try {
+    report = cliReport(cfgB, 'workbench-compare-words', ['--baseline', aFile.file]);
+  } finally {
+    aFile.cleanup();
+  }
+  await page.setInputFiles('#import-file', { name: 'words-report.html', mimeType: 'text/html', buffer: Buffer.from(report) });
+  await page.waitForSelector('#compare-changed-list');
+  const items = await page.$$eval('#compare-changed-list li', (lis) => lis.map((li) => li.textContent));
+  assert.deepStrictEqual(items, [
+    'Correlations: none → ks1–ks2 ρ = 0.5',
+    'Sampling: random → sobol',
+    'Target: output: body → no target',
+    'Target: statistic: mean → no target',
+    'Target: relative standard error: 0.5 → no target',
+    'Limit on mean square of body bounce xs at the CG: no limit → 0.05 m²',
+  ]);
+  assert.equal(await page.isVisible('#compare-crn'), false, 'Sobol\' against random with the same seed: other numbers');
+  // The same draws (seed, scheme, no redraws): the note on common random numbers.
+  const stiffer = { ...cfgA, parameters: { ks1: { cov: 0.1 }, ks2: { cov: 0.1 }, cs2: { mean: 1500 } } };
+  const again = tmpFile('a.json', JSON.stringify(a));
+  try {
+    report = cliReport(stiffer, 'workbench-compare-crn', ['--baseline', again.file]);
+  } finally {
+    again.cleanup();
+  }
+  await page.setInputFiles('#import-file', { name: 'crn-report.html', mimeType: 'text/html', buffer: Buffer.from(report) });
+  await page.waitForFunction(() => /crn-report\.html/.test(document.querySelector('#results-status').textContent));
+  await page.waitForSelector('#compare-changed-list');
+  assert.equal(await page.textContent('#compare-changed-list'), 'Rear suspension damping, mean: 1000 N s/m → 1500 N s/m');
+  assert.match(await page.textContent('#compare-crn'), /same random numbers/);
+  // Results whose comfort share is 7.5 ("750 %") are not restored, and the notice says why.
+  const tampered = structuredClone(a);
+  tampered.comfort.ride_av.bands[2].share = 7.5;
+  await page.setInputFiles('#import-file', { name: 'comfort.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(tampered)) });
+  await page.waitForFunction(() => /comfort\.json/.test(document.querySelector('#notices').textContent));
+  assert.match(await page.textContent('#notices'), /Its results were not restored \(comfort\.ride_av\.bands\[2\]\.share = 7\.5: must be a share in \[0, 1\]/);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
 test('never stale: inputs locked during a run, results dimmed after an edit, the run\'s inputs put back', async () => {
   const { page, errors } = await openPage(browser.context, server.url);
   await page.fill('#samples', '400000');
