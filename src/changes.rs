@@ -121,16 +121,17 @@ fn tree(spec: &RunSpec) -> Node {
 }
 
 /// The keys of two objects in written order: `a`'s, each of `b`'s own keys
-/// placed after the key it follows in `b` (or first).
+/// placed before the key that follows it in `b` (or last), so that a key
+/// that only one side writes keeps its place among the others.
 fn merged_keys<'a>(a: &'a [(String, Node)], b: &'a [(String, Node)]) -> Vec<&'a str> {
     let mut keys: Vec<&str> = a.iter().map(|(k, _)| k.as_str()).collect();
-    let mut after: Option<&str> = None;
-    for (k, _) in b {
+    let mut next: Option<&str> = None;
+    for (k, _) in b.iter().rev() {
         if !keys.contains(&k.as_str()) {
-            let at = after.and_then(|p| keys.iter().position(|x| *x == p)).map_or(0, |i| i + 1);
+            let at = next.and_then(|n| keys.iter().position(|x| *x == n)).unwrap_or(keys.len());
             keys.insert(at, k);
         }
-        after = Some(k);
+        next = Some(k);
     }
     keys
 }
@@ -441,6 +442,18 @@ mod tests {
             .into_iter()
             .map(|c| format!("{}: {} → {}", c.label, c.baseline_text, c.current_text))
             .collect()
+    }
+
+    /// Keys written by one side only keep their config order.
+    #[test]
+    fn keys_of_one_side_keep_their_place() {
+        let o = |keys: &[&str]| keys.iter().map(|k| (k.to_string(), Node::Leaf(Value::Null))).collect::<Vec<_>>();
+        let (a, b) = (o(&["speed", "class", "rear"]), o(&["a_b", "speed", "rear"]));
+        assert_eq!(merged_keys(&a, &b), ["a_b", "speed", "class", "rear"]);
+        let (a, b) = (o(&["seed", "target"]), o(&["seed", "limits"]));
+        assert_eq!(merged_keys(&a, &b), ["seed", "target", "limits"]);
+        let (a, b) = (o(&["x"]), o(&["p", "q", "x", "r"]));
+        assert_eq!(merged_keys(&a, &b), ["p", "q", "x", "r"]);
     }
 
     /// The inputs the comparison used not to see, and the objects it showed
