@@ -789,8 +789,8 @@ fn parse_run(v: &JsValue, field: &str) -> Result<RunOutput, JsValue> {
     JsonReader::new().read(v, "", 0).and_then(RunOutput::from_document).map_err(|e| js_err(output::under(field, e)))
 }
 
-/// Two runs compared ([`output::Comparison`]): `{changed: [{field, baseline,
-/// current}], outputs: {KEY: {STAT: {baseline, current, difference, percent,
+/// Two runs compared ([`output::Comparison`]): `{changed: [{field, label,
+/// baseline, current, baseline_text, current_text}], common_random_numbers, outputs: {KEY: {STAT: {baseline, current, difference, percent,
 /// ratio, se, z}}}, only_baseline, only_current}` for `current` against
 /// `baseline`, both results as `summary()` gives them.
 #[wasm_bindgen(js_name = compareRuns)]
@@ -800,7 +800,7 @@ pub fn compare_runs(baseline: JsValue, current: JsValue) -> Result<JsValue, JsVa
 }
 
 /// The inputs in which config `b` differs from config `a`, in config order:
-/// `[{field, baseline, current}]` ([`output::changed_inputs`]).
+/// `[{field, label, baseline, current, baseline_text, current_text}]` ([`output::changed_inputs`]).
 #[wasm_bindgen(js_name = configChanges)]
 pub fn config_changes(a: JsValue, b: JsValue) -> Result<JsValue, JsValue> {
     to_js(&output::changed_inputs(&parse_spec(a)?, &parse_spec(b)?))
