@@ -1338,7 +1338,9 @@ mod tests {
         let html = render(&ReportInput { baseline: Some(&base), ..ReportInput::new(&spec, &acc, "g") }).unwrap();
         assert!(html.contains("Compared with a baseline") && html.contains("Results beside the baseline"));
         assert!(
-            html.contains("<td>mean of c<sub>s2</sub></td><td class=\"n\">1500.0</td><td class=\"n\">1000.0</td>"),
+            html.contains(
+                "<td>Rear suspension damping, mean</td><td class=\"n\">1500 N s/m</td><td class=\"n\">1000 N s/m</td>"
+            ),
             "the changed input"
         );
         assert!(html.contains("Δ/SE"));
