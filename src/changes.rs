@@ -192,16 +192,15 @@ pub(crate) fn label(path: &[String]) -> String {
 /// The label of a path of the table, if it has one.
 fn known_label(p: &[&str]) -> Option<String> {
     match p {
-        ["parameters", key, what] if param(key).is_some() => {
-            let i = param(key).map(|q| q.info()).expect("checked");
+        ["parameters", key, what] => param(key).and_then(|q| {
             let what = match *what {
                 "mean" => "mean",
                 "cov" => "CoV",
                 "distribution" => "distribution",
-                _ => "",
+                _ => return None,
             };
-            (!what.is_empty()).then(|| format!("{}, {what}", capital(i.label)))
-        }
+            Some(format!("{}, {what}", capital(q.info().label)))
+        }),
         ["correlation"] => Some("Correlations".into()),
         ["geometry", "wheelbase"] => Some("Wheelbase".into()),
         ["sampling"] => Some("Sampling".into()),
@@ -234,7 +233,7 @@ fn fallback_label(p: &[&str]) -> String {
 }
 
 /// Whether `label` came from the table of known paths (for the test that every field has one).
-#[cfg(test)]
+#[cfg(all(test, not(target_arch = "wasm32")))]
 pub(crate) fn is_known(path: &[String]) -> bool {
     known_label(&path.iter().map(String::as_str).collect::<Vec<_>>()).is_some()
 }
