@@ -7,6 +7,7 @@
 //! sits above the physics and the uncertainty layers (it calls them) and
 //! below the bindings, the CLI and the report (which only serialise it).
 
+pub use crate::changes::{changed_inputs, ChangedInput};
 use crate::config::Config;
 use crate::error::{Error, Result};
 use crate::model::{z_to_paper, PaperMatrices, SystemMatrices};
@@ -584,10 +585,19 @@ impl RunOutput {
     /// - every output's statistics are consistent with one another: finite,
     ///   std ≥ 0, min ≤ 5 % ≤ 50 % ≤ 95 % ≤ max, the mean within [min, max],
     ///   `cov` = std/|mean| and `se_mean` = std/√N exactly as the core
-    ///   computes them, `se_std` present exactly when N ≥ 4 and std > 0.
+    ///   computes them, `se_std` present exactly when N ≥ 4 and std > 0;
+    /// - the r.m.s.: its extremes and quantiles the square roots of the mean
+    ///   square's, mean(r.m.s.)² + its population variance the mean square's mean;
+    /// - `target` and `exceedance` against the config ([`check_target`], [`check_exceedance`]);
+    /// - the counters: `quadrature_fallbacks`, `modal_coupled` ≤ N, `redraws`
+    ///   within what each parameter's draw can give ([`check_counts`]);
+    /// - `comfort`: the published bands, shares that are counts of the kept
+    ///   samples and fit the bands' overlaps, the verdict one its shares give
+    ///   ([`check_comfort`]).
     ///
     /// What cannot be checked without the samples: that the moments are
-    /// those of this config's draws (only a re-run shows that).
+    /// those of this config's draws (only a re-run shows that), and where
+    /// the bands overlap, which of the verdicts the shares allow is the one.
     pub fn from_document(doc: serde_json::Value) -> Result<RunOutput> {
         let serde_json::Value::Object(mut map) = doc else {
             return Err(Error::parse(".", "a results document is a JSON object"));
@@ -688,11 +698,26 @@ fn check_summary(spec: &RunSpec, s: &RunSummary) -> Result<()> {
         ));
     }
     check_exceedance(spec, s)?;
+    check_counts(spec, s)?;
+    check_comfort(spec, s)?;
     for (key, r) in &s.rms {
         check_stats(&format!("rms.{key}"), r, n, spec.sampling == Scheme::Random)?;
         // √ is increasing and correctly rounded: the extremes and quantiles of
         // the r.m.s. are the square roots of the mean square's, to the bit.
         let ms = &s.outputs[key];
+        // rms² is the mean square: mean(rms)² + the population variance of rms = mean(mean square).
+        let second = r.mean * r.mean + r.std * r.std * (n as f64 - 1.0) / n as f64;
+        if (second - ms.mean).abs() > 1e-9 * ms.mean.abs() {
+            return Err(Error::invalid(
+                format!("rms.{key}.mean"),
+                Num(r.mean),
+                format!(
+                    "with rms.{key}.std, must give mean(r.m.s.²) = outputs.{key}.mean = {} (got {})",
+                    Num(ms.mean),
+                    Num(second)
+                ),
+            ));
+        }
         for (stat, got, of) in [
             ("min", r.min, ms.min),
             ("max", r.max, ms.max),
@@ -708,6 +733,137 @@ fn check_summary(spec: &RunSpec, s: &RunSummary) -> Result<()> {
                 ));
             }
         }
+    }
+    Ok(())
+}
+
+/// The counters of a results document: fallbacks and coupled samples at
+/// most N, each parameter's redraws at most what its draw can give
+/// ([`crate::montecarlo::Uncertainty::max_redraws`]: 0 but for a normal
+/// parameter with a CoV > 0 under the paper's draw).
+fn check_counts(spec: &RunSpec, s: &RunSummary) -> Result<()> {
+    for (field, k) in [("quadrature_fallbacks", s.quadrature_fallbacks), ("modal_coupled", s.modal_coupled)] {
+        if k > s.samples {
+            return Err(Error::invalid(field, k, format!("counts samples: at most N = {}", s.samples)));
+        }
+    }
+    for p in Param::ALL {
+        let (r, most) = (s.redraws[p.key()], spec.uncertainty.max_redraws(p, spec.sampling, s.samples));
+        if r > most {
+            return Err(Error::invalid(
+                format!("redraws.{}", p.key()),
+                r,
+                if most == 0 {
+                    "must be 0: only a normal parameter with a CoV > 0 under random sampling (the paper's draw) is redrawn"
+                        .to_string()
+                } else {
+                    format!("must be at most {most} for N = {}", s.samples)
+                },
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// A results document's comfort against what its shares allow: the one
+/// entry `ride_av` (once a sample is kept), ISO 2631-1's six bands as
+/// published ([`crate::ride::COMFORT_SCALE`]), each share a count of the
+/// `quantile_samples` kept (k/n exactly), the shares adding up to at least 1
+/// (the bands cover every a_v) within what the overlaps allow, and the
+/// verdict one that [`crate::ride::verdict`] gives for some a_v consistent
+/// with the shares. The bands overlap, so the counts below each upper limit
+/// are known exactly only for the two mildest; for the others the verdict is
+/// checked against their range.
+fn check_comfort(spec: &RunSpec, s: &RunSummary) -> Result<()> {
+    use crate::ride::{verdict_words, COMFORT_SCALE};
+    let n = s.quantile_samples;
+    if n == 0 && s.comfort.is_empty() {
+        return Ok(());
+    }
+    let Some(c) = s.comfort.get("ride_av").filter(|_| s.comfort.len() == 1) else {
+        return Err(Error::invalid(
+            "comfort",
+            s.comfort.keys().cloned().collect::<Vec<_>>().join(", "),
+            "must be the comfort of ride_av alone",
+        ));
+    };
+    let scale_ok = c.bands.len() == COMFORT_SCALE.len()
+        && c.bands.iter().zip(COMFORT_SCALE).all(|(b, r)| {
+            b.reaction == r.words && b.lo == r.lo_m_s2 && b.hi == r.hi_m_s2.is_finite().then_some(r.hi_m_s2)
+        });
+    if !scale_ok {
+        return Err(Error::invalid(
+            "comfort.ride_av.bands",
+            "(changed)",
+            "must be ISO 2631-1's six reactions with their published limits",
+        ));
+    }
+    let mut b = [0u64; 6];
+    for (k, band) in c.bands.iter().enumerate() {
+        let count = (band.share * n as f64).round();
+        if !(band.share >= 0.0 && band.share <= 1.0) || count / n as f64 != band.share {
+            return Err(Error::invalid(
+                format!("comfort.ride_av.bands[{k}].share"),
+                crate::error::Num(band.share),
+                format!("must be a share in [0, 1] of the {n} kept samples (a count / {n})"),
+            ));
+        }
+        b[k] = count as u64;
+    }
+    // Elementary intervals between the limits; a = I3, b = I5, c = I7, d = I9 (the overlaps)
+    // with a + b + c + d = S = Σ shares·n − n; x1 = a, x2 = a + b, x3 = a + b + c.
+    let sum: u64 = b.iter().sum();
+    let inconsistent = || {
+        Err(Error::invalid(
+            "comfort.ride_av.bands",
+            c.bands.iter().map(|x| crate::error::Num(x.share).to_string()).collect::<Vec<_>>().join(", "),
+            "the shares must fit bands that overlap as published: every a_v in at least one band, \
+             in two only where two bands overlap",
+        ))
+    };
+    if sum < n {
+        return inconsistent();
+    }
+    let overlap = sum - n;
+    if overlap > b[1] + b[3] + b[5] || overlap > b[2] + b[4] {
+        return inconsistent();
+    }
+    let range = |lo: u64, hi: u64| (lo <= hi).then_some((lo, hi));
+    let (Some(x1), Some(x2), Some(x3)) = (
+        range(0, b[1].min(b[2]).min(overlap)),
+        range(overlap.saturating_sub(b[4]), b[2].min(overlap)),
+        range(overlap.saturating_sub(b[5]), overlap),
+    ) else {
+        return inconsistent();
+    };
+    let prefix = |k: usize| b[..k].iter().sum::<u64>();
+    let below_hi = [
+        (b[0], b[0]),
+        (prefix(2), prefix(2)),
+        (prefix(3) - x1.1.min(prefix(3)), prefix(3).saturating_sub(x1.0)),
+        (prefix(4) - x2.1.min(prefix(4)), prefix(4).saturating_sub(x2.0)),
+        (prefix(5) - x3.1.min(prefix(5)), prefix(5).saturating_sub(x3.0)),
+    ];
+    let reach = |v: u64| v as f64 >= 0.95 * n as f64;
+    let road = crate::ride::road_words(&spec.road);
+    let mut verdicts = Vec::new();
+    let mut earlier_below = true;
+    for (k, &(lo, hi)) in below_hi.iter().enumerate() {
+        if earlier_below && reach(hi) {
+            let first = (lo..=hi).find(|&v| reach(v)).unwrap_or(hi);
+            verdicts.extend(((100 * first) / n..=(100 * hi) / n).map(|pct| verdict_words(Some(k), pct, &road)));
+        }
+        earlier_below &= !reach(lo);
+    }
+    if earlier_below {
+        verdicts.push(verdict_words(None, ((100 * b[5]) / n).max(1), &road));
+    }
+    if !verdicts.contains(&c.verdict) {
+        return Err(Error::invalid(
+            "comfort.ride_av.verdict",
+            &c.verdict,
+            format!("must be the verdict of its shares: {}", verdicts.join(" or ")),
+        ));
     }
     Ok(())
 }
@@ -899,59 +1055,6 @@ fn opt_num(x: Option<f64>) -> String {
     x.map_or_else(|| "null".to_string(), |v| crate::error::Num(v).to_string())
 }
 
-/// One input that differs between two runs: its config field path and both values.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct ChangedInput {
-    /// Field path, as the config and its errors name it (`parameters.cs2.mean`, `band_rad_s`).
-    pub field: String,
-    /// The value in the first (baseline) config.
-    pub baseline: serde_json::Value,
-    /// The value in the second (current) config.
-    pub current: serde_json::Value,
-}
-
-/// The inputs in which `b` differs from `a`, in config order (parameters in
-/// [`Param::ALL`] order, mean before CoV; road; seat; band; method; N; seed).
-/// A road given by its ISO class is compared by class (the A_b it means is
-/// not a second input); between a class and a free A_b both fields change.
-pub fn changed_inputs(a: &RunSpec, b: &RunSpec) -> Vec<ChangedInput> {
-    use serde_json::Value;
-    let mut out = Vec::new();
-    let mut push = |field: String, x: Value, y: Value| {
-        if x != y {
-            out.push(ChangedInput { field, baseline: x, current: y });
-        }
-    };
-    for p in Param::ALL {
-        let (x, y) = (a.uncertainty.spec(p), b.uncertainty.spec(p));
-        push(format!("parameters.{}.mean", p.key()), x.mean.into(), y.mean.into());
-        push(format!("parameters.{}.cov", p.key()), x.cov.into(), y.cov.into());
-        let dist = |d| serde_json::to_value(d).unwrap_or(Value::Null);
-        push(format!("parameters.{}.distribution", p.key()), dist(x.distribution), dist(y.distribution));
-    }
-    let class = |s: &RunSpec| s.road.class.map_or(Value::Null, |c| c.name().into());
-    push("road.class".into(), class(a), class(b));
-    if a.road.class.is_none() || b.road.class.is_none() {
-        push("road.a_b".into(), a.road.a_b.into(), b.road.a_b.into());
-    }
-    push("road.speed".into(), a.road.speed.into(), b.road.speed.into());
-    push("road.rear_input".into(), a.road.rear_input.name().into(), b.road.rear_input.name().into());
-    push("seat.x".into(), a.seat.x_m.into(), b.seat.x_m.into());
-    let band = |s: &RunSpec| Value::from(vec![s.band.lo_rad_s(), s.band.hi_rad_s()]);
-    push("band_rad_s".into(), band(a), band(b));
-    push("method".into(), a.method.name().into(), b.method.name().into());
-    push("samples".into(), a.samples.into(), b.samples.into());
-    push("seed".into(), a.seed.into(), b.seed.into());
-    push("target".into(), json_of(&a.target), json_of(&b.target));
-    push("limits".into(), json_of(&a.limits), json_of(&b.limits));
-    out
-}
-
-/// A config value as JSON for [`changed_inputs`] (these always serialise).
-fn json_of<T: Serialize>(v: &T) -> serde_json::Value {
-    serde_json::to_value(v).unwrap_or(serde_json::Value::Null)
-}
-
 /// One statistic of one output in two runs: the difference `current −
 /// baseline`, the same relative to |baseline| in per cent, the ratio, and
 /// where both runs give a standard error for it (mean, std) the standard
@@ -1005,6 +1108,10 @@ pub const COMPARED_STATS: [&str; 6] = ["mean", "std", "cov", "p05", "p50", "p95"
 pub struct Comparison {
     /// Inputs that differ ([`changed_inputs`]).
     pub changed: Vec<ChangedInput>,
+    /// Whether sample i of both runs takes the same random numbers
+    /// ([`crate::montecarlo::common_random_numbers`]): their differences are
+    /// then correlated, and Δ/√(se_b² + se²) understates how clear they are.
+    pub common_random_numbers: bool,
     /// Output key → statistic → comparison; the r.m.s. of each mean square
     /// under its r.m.s. key (`body_rms`, …, `ride_av`).
     pub outputs: BTreeMap<String, BTreeMap<&'static str, StatComparison>>,
@@ -1043,6 +1150,10 @@ impl Comparison {
         }
         Ok(Comparison {
             changed: changed_inputs(&a, &b),
+            common_random_numbers: crate::montecarlo::common_random_numbers(
+                (&a, &baseline.summary),
+                (&b, &current.summary),
+            ),
             outputs,
             only_baseline: sa.keys().filter(|k| !sb.contains_key(*k)).cloned().collect(),
             only_current: sb.keys().filter(|k| !sa.contains_key(*k)).cloned().collect(),
@@ -1077,7 +1188,7 @@ mod tests {
             changed_inputs(&spec(a), &spec(b)).into_iter().map(|c| c.field).collect()
         };
         assert_eq!(fields(r#"{"road":{"class":"C"}}"#, r#"{"road":{"class":"D"}}"#), ["road.class"]);
-        assert_eq!(fields(r#"{"road":{"class":"C"}}"#, r#"{"road":{"a_b":1e-5}}"#), ["road.class", "road.a_b"]);
+        assert_eq!(fields(r#"{"road":{"class":"C"}}"#, r#"{"road":{"a_b":1e-5}}"#), ["road.a_b", "road.class"]);
         assert_eq!(
             fields(r#"{"seat":{"x":0.3}}"#, r#"{"road":{"rear_input":"delayed"}}"#),
             ["road.rear_input", "seat.x"]
@@ -1099,6 +1210,12 @@ mod tests {
             r#"{"parameters":{"kt1":{"cov":0.1}},"method":"exact","samples":5,"seed":2}"#,
             r#"{"samples":3}"#,
             r#"{"samples":1}"#,
+            // Comfort spread over the overlapping bands, redraws, designs: all read back.
+            r#"{"parameters":{"ms":{"cov":0.3},"ks1":{"cov":0.3},"cs1":{"cov":0.3}},"road":{"class":"E","speed":30},"samples":800,"seed":5}"#,
+            r#"{"parameters":{"ms":{"cov":0.5}},"road":{"class":"D"},"samples":400}"#,
+            r#"{"parameters":{"ks2":{"cov":0.4}},"road":{"class":"F"},"samples":300}"#,
+            r#"{"road":{"class":"H"},"samples":50}"#,
+            r#"{"parameters":{"ms":{"cov":0.2}},"sampling":"lhs","road":{"class":"E"},"samples":100}"#,
         ] {
             let r = run(text);
             let json = serde_json::to_string_pretty(&r).unwrap();
@@ -1175,6 +1292,65 @@ mod tests {
                 "square root",
             ),
             (Box::new(|v| v["rms"]["body"]["std"] = 1.0.into()), "rms.body.cov", "std/|mean|"),
+            (
+                Box::new(|v| {
+                    let m = v["rms"]["body"]["mean"].as_f64().unwrap() * 1.001;
+                    v["rms"]["body"]["mean"] = m.into();
+                    v["rms"]["body"]["cov"] = (v["rms"]["body"]["std"].as_f64().unwrap() / m).into();
+                }),
+                "rms.body.mean",
+                "mean(r.m.s.²)",
+            ),
+            (Box::new(|v| v["modal_coupled"] = 1_000_000_000u64.into()), "modal_coupled", "at most N = 600"),
+            (Box::new(|v| v["quadrature_fallbacks"] = 601.into()), "quadrature_fallbacks", "at most N = 600"),
+            (Box::new(|v| v["redraws"]["ks1"] = 1.into()), "redraws.ks1", "must be 0"),
+            (Box::new(|v| v["redraws"]["ms"] = 6_000_001.into()), "redraws.ms", "at most 6000000 for N = 600"),
+            (
+                Box::new(|v| v["comfort"]["ride_av"]["bands"][0]["share"] = 7.5.into()),
+                "comfort.ride_av.bands[0].share",
+                "[0, 1]",
+            ),
+            (
+                Box::new(|v| v["comfort"]["ride_av"]["bands"][0]["share"] = (1.0 / 7.0).into()),
+                "comfort.ride_av.bands[0].share",
+                "a count / 600",
+            ),
+            (
+                Box::new(|v| v["comfort"]["ride_av"]["bands"][5]["share"] = 0.5.into()),
+                "comfort.ride_av.bands",
+                "overlap as published",
+            ),
+            (
+                Box::new(|v| v["comfort"]["ride_av"]["bands"][1]["reaction"] = "fine".into()),
+                "comfort.ride_av.bands",
+                "six reactions",
+            ),
+            (
+                Box::new(|v| {
+                    let t = v["comfort"]["ride_av"]["verdict"]
+                        .as_str()
+                        .unwrap()
+                        .replace("“uncomfortable” or better", "“not uncomfortable”");
+                    v["comfort"]["ride_av"]["verdict"] = t.into()
+                }),
+                "comfort.ride_av.verdict",
+                "verdict of its shares",
+            ),
+            (
+                Box::new(|v| {
+                    let t = v["comfort"]["ride_av"]["verdict"].as_str().unwrap().replace("100 %", "50 %");
+                    v["comfort"]["ride_av"]["verdict"] = t.into()
+                }),
+                "comfort.ride_av.verdict",
+                "verdict of its shares",
+            ),
+            (
+                Box::new(|v| {
+                    v["comfort"].as_object_mut().unwrap().remove("ride_av");
+                }),
+                "comfort",
+                "ride_av alone",
+            ),
         ];
         for (edit, field, rule) in cases {
             let e = refused(&r, edit);
@@ -1185,6 +1361,70 @@ mod tests {
             .unwrap_err()
             .to_string()
             .contains("version"));
+    }
+
+    /// The common-random-numbers rule against the draws themselves: where it
+    /// holds and the input models are the same, sample i is the same vehicle
+    /// in both runs; where it fails, the vehicles differ.
+    #[test]
+    fn common_random_numbers_only_where_the_draws_are_the_same() {
+        let vehicles = |text: &str, n: u64| -> Vec<crate::params::ParamValues> {
+            let s = spec(text);
+            let sampler = s.sampler();
+            (0..n).map(|i| sampler.draw(i).unwrap().0).collect()
+        };
+        let crn = |a: &str, b: &str| {
+            let (x, y) = (run(a), run(b));
+            crate::montecarlo::common_random_numbers(
+                (&x.config.to_spec().unwrap(), &x.summary),
+                (&y.config.to_spec().unwrap(), &y.summary),
+            )
+        };
+        let m = r#""parameters":{"ms":{"cov":0.1},"ks2":{"cov":0.1}}"#;
+        for (a, b, n, same) in [
+            // The same seed and scheme; another N (random, Sobol'): the first samples shared.
+            (format!("{{{m},\"samples\":40}}"), format!("{{{m},\"samples\":40}}"), 40, true),
+            (format!("{{{m},\"samples\":40}}"), format!("{{{m},\"samples\":20}}"), 20, true),
+            (
+                format!("{{{m},\"sampling\":\"sobol\",\"samples\":64}}"),
+                format!("{{{m},\"sampling\":\"sobol\",\"samples\":32}}"),
+                32,
+                true,
+            ),
+            (
+                format!("{{{m},\"sampling\":\"lhs\",\"samples\":64}}"),
+                format!("{{{m},\"sampling\":\"lhs\",\"samples\":64}}"),
+                64,
+                true,
+            ),
+            // Another scheme, another LHS N, another seed: other numbers.
+            (format!("{{{m},\"samples\":64}}"), format!("{{{m},\"sampling\":\"sobol\",\"samples\":64}}"), 64, false),
+            (
+                format!("{{{m},\"sampling\":\"lhs\",\"samples\":64}}"),
+                format!("{{{m},\"sampling\":\"lhs\",\"samples\":32}}"),
+                32,
+                false,
+            ),
+            (format!("{{{m},\"samples\":40}}"), format!("{{{m},\"samples\":40,\"seed\":2}}"), 40, false),
+        ] {
+            assert_eq!(crn(&a, &b), same, "{a} vs {b}");
+            assert_eq!(crn(&b, &a), same, "{b} vs {a}: the rule is symmetric");
+            assert_eq!(vehicles(&a, n) == vehicles(&b, n), same, "{a} vs {b}: the vehicles");
+        }
+        // Other inputs map the same numbers to other vehicles: still common.
+        assert!(crn(
+            r#"{"parameters":{"ms":{"cov":0.1}},"samples":40}"#,
+            r#"{"parameters":{"ms":{"cov":0.1},"cs2":{"mean":1500}},"correlation":[{"a":"ms","b":"Is","rho":0.3}],"method":"exact","samples":40}"#
+        ));
+        // A redraw moves a sample's later parameters onto other numbers.
+        let wide = r#"{"parameters":{"ms":{"cov":0.5}},"samples":400}"#;
+        assert!(run(wide).summary.redraws["ms"] > 0, "this run redraws");
+        assert!(!crn(wide, r#"{"parameters":{"ms":{"cov":0.1}},"samples":400}"#));
+        // The report and the comparison say so only then.
+        let (a, b) = (run(r#"{"samples":40}"#), run(r#"{"sampling":"sobol","samples":40}"#));
+        assert!(!Comparison::new(&a, &b).unwrap().common_random_numbers);
+        let c = run(r#"{"parameters":{"cs2":{"mean":1500}},"samples":40}"#);
+        assert!(Comparison::new(&a, &c).unwrap().common_random_numbers);
     }
 
     fn summary(mean: f64, std: f64, se_mean: f64, se_std: f64) -> Summary {
@@ -1232,7 +1472,14 @@ mod tests {
         assert!(c.only_baseline.is_empty());
         assert_eq!(
             c.changed,
-            [ChangedInput { field: "parameters.cs2.mean".into(), baseline: 1000.0.into(), current: 1500.0.into() }]
+            [ChangedInput {
+                field: "parameters.cs2.mean".into(),
+                label: "Rear suspension damping, mean".into(),
+                baseline: 1000.0.into(),
+                current: 1500.0.into(),
+                baseline_text: "1000 N s/m".into(),
+                current_text: "1500 N s/m".into(),
+            }]
         );
         // A zero baseline has no percentage or ratio; a zero se no z.
         let z = StatComparison::new(0.0, 1.0, Some(0.0), Some(0.0));
