@@ -217,7 +217,11 @@ impl Config {
         let samples = match samples_ok {
             Some(n) => n,
             None => {
-                errors.push(Error::invalid("samples", samples_given, format!("must be an integer from 1 to {MAX_SAMPLES}")));
+                errors.push(Error::invalid(
+                    "samples",
+                    samples_given,
+                    format!("must be an integer from 1 to {MAX_SAMPLES}"),
+                ));
                 0
             }
         };
