@@ -716,6 +716,22 @@ pub struct BatchResult {
     pub quadrature_fallbacks: u64,
     /// Samples whose modal analysis coupled a cluster of close modes.
     pub modal_coupled: u64,
+    /// A stop instead of results ([`RunSpec::run_batch`]): a sample of this
+    /// batch is outside the supported range, so the run ends after the
+    /// batches before it. Such a batch has no samples (`count` 0).
+    pub stopped: Option<Stopped>,
+}
+
+/// Why a run ended before its N: the first sample the core refused (outside
+/// the supported range, an [`Error::Numerical`]) and the core's message. The
+/// run keeps the whole batches before that sample's.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Stopped {
+    /// The sample refused (0-based, as `simulate --vehicle` counts).
+    pub sample: u64,
+    /// The core's message for it (with the sample's drawn parameters).
+    pub reason: String,
 }
 
 /// Whether batch `index` carries its values: the run keeps the first
@@ -801,11 +817,19 @@ impl RunSpec {
         let sampler = self.sampler();
         for k in 0..count {
             let i = (start + k) as u64;
-            let (p, r) = sampler.draw(i)?;
+            let drawn = sampler.draw(i).and_then(|(p, r)| {
+                let notes = evaluate(&p, self, &mut row).map_err(|e| annotate_sample(e, i, &p))?;
+                Ok((r, notes))
+            });
+            let (r, notes) = match drawn {
+                Ok(x) => x,
+                // Batch 0 has nothing before it to keep: the run fails.
+                Err(e @ Error::Numerical { .. }) if index > 0 => return Ok(self.stop_batch(index, i, &e)),
+                Err(e) => return Err(e),
+            };
             for (t, x) in redraws.iter_mut().zip(r) {
                 *t += u64::from(x);
             }
-            let notes = evaluate(&p, self, &mut row).map_err(|e| annotate_sample(e, i, &p))?;
             fallbacks += u64::from(notes.quadrature);
             coupled += u64::from(notes.modal_coupled);
             for (c, &x) in row.iter().enumerate() {
@@ -826,7 +850,24 @@ impl RunSpec {
             redraws,
             quadrature_fallbacks: fallbacks,
             modal_coupled: coupled,
+            stopped: None,
         })
+    }
+
+    /// The batch that stands for a stop at sample `i` of batch `index` (no
+    /// samples: the run keeps the whole batches before it).
+    fn stop_batch(&self, index: usize, i: u64, e: &Error) -> BatchResult {
+        BatchResult {
+            index,
+            count: 0,
+            values: Vec::new(),
+            moments: vec![Moments::default(); self.n_outputs() + N_RESPONSES],
+            exceedances: vec![0; self.limits.len()],
+            redraws: [0; N_PARAMS],
+            quadrature_fallbacks: 0,
+            modal_coupled: 0,
+            stopped: Some(Stopped { sample: i, reason: e.to_string() }),
+        }
     }
 
     /// Run every batch on `threads` native threads and accumulate in batch
@@ -877,7 +918,7 @@ impl RunSpec {
         let acc = acc.into_inner().map_err(|_| Error::internal("Monte Carlo", "a worker thread panicked"))?;
         if let Some((b, e)) = failed.into_inner().ok().flatten() {
             // Every batch before `b` was merged: a stop before it makes `b` one never needed.
-            if acc.monitor.met_after().is_none_or(|k| k > b) {
+            if !acc.ended_before(b) {
                 return Err(e);
             }
         }
@@ -928,6 +969,9 @@ pub struct Accumulator {
     independent: bool,
     /// The convergence target, the exceedance counts and the running estimates.
     monitor: crate::convergence::Monitor,
+    /// Set when the next batch in order was a stop ([`BatchResult::stopped`]):
+    /// the run ends with the batches merged before it.
+    stopped: Option<Stopped>,
 }
 
 /// Whether a summary of the kept samples must describe all of them now or
@@ -985,6 +1029,11 @@ pub struct RunSummary {
     /// 95 % interval and count (only with `limits`).
     #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
     pub exceedance: BTreeMap<String, crate::convergence::Exceedance>,
+    /// Why the run ended before the config's N (only then): the sample
+    /// outside the supported range and the core's message; `samples` are the
+    /// whole batches before it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stopped: Option<Stopped>,
 }
 
 impl Accumulator {
@@ -1010,16 +1059,25 @@ impl Accumulator {
             road_words: road_words(&spec.road),
             independent: spec.sampling == Scheme::Random,
             monitor: crate::convergence::Monitor::new(spec.method, spec.target.as_ref(), &spec.limits),
+            stopped: None,
         }
     }
 
     /// Add a batch; it is merged once all earlier batches are in.
     /// A batch of the wrong shape, a duplicate or an out-of-range index is rejected.
-    /// Once a target is met, later batches are accepted and discarded (the
-    /// workers computing ahead of the stop may deliver a few).
+    /// Once a target is met or a stop merged, later batches are accepted and
+    /// discarded (the workers computing ahead of the stop may deliver a few).
+    /// A stop is a batch of no samples naming a sample of its own batch, not
+    /// the first (batch 0 fails instead: nothing would be kept).
     pub fn add(&mut self, batch: BatchResult) -> Result<()> {
         let n_out = self.keys.len();
-        let expected = BATCH_SIZE.min(self.samples as usize - (batch.index * BATCH_SIZE).min(self.samples as usize));
+        let start = batch.index * BATCH_SIZE;
+        let full = BATCH_SIZE.min(self.samples as usize - start.min(self.samples as usize));
+        let expected = match &batch.stopped {
+            Some(s) if batch.index > 0 && (start as u64..(start + full) as u64).contains(&s.sample) => 0,
+            Some(_) => usize::MAX,
+            None => full,
+        };
         let n_values = if keeps_values(batch.index) { batch.count * n_out } else { 0 };
         if batch.index >= self.n_batches
             || batch.count != expected
@@ -1033,11 +1091,17 @@ impl Accumulator {
         if batch.index < self.next || self.pending.contains_key(&batch.index) {
             return Err(Error::invalid("batch", batch.index, "was already added"));
         }
-        if self.monitor.met_after().is_some() {
+        if self.monitor.met_after().is_some() || self.stopped.is_some() {
             return Ok(());
         }
         self.pending.insert(batch.index, batch);
         while let Some(b) = self.pending.remove(&self.next) {
+            if let Some(s) = b.stopped {
+                // `next` stays: the batches merged are those before the stop.
+                self.stopped = Some(s);
+                self.pending.clear();
+                break;
+            }
             self.merge(b);
             self.next += 1;
             if self.monitor.after_merge(self.next, self.merged_samples, &self.moments, &self.rms_moments, &self.kept) {
@@ -1072,9 +1136,21 @@ impl Accumulator {
         self.merged_samples
     }
 
-    /// True when every batch has been merged, or the target was met.
+    /// True when every batch has been merged, the target was met, or the
+    /// run stopped at a sample outside the supported range.
     pub fn is_complete(&self) -> bool {
-        self.next == self.n_batches || self.monitor.met_after().is_some()
+        self.next == self.n_batches || self.monitor.met_after().is_some() || self.stopped.is_some()
+    }
+
+    /// True when the run ended (target met, or stopped) before batch `b`:
+    /// batch `b` is then one the run never needed, and its failure none of the run's.
+    fn ended_before(&self, b: usize) -> bool {
+        self.is_complete() && self.next <= b
+    }
+
+    /// Why the run ended before its N at a sample outside the supported range (None otherwise).
+    pub fn stopped(&self) -> Option<&Stopped> {
+        self.stopped.as_ref()
     }
 
     /// The running mean and std of output `key` (an output or r.m.s. name)
@@ -1192,6 +1268,7 @@ impl Accumulator {
             quantile_samples,
             target: self.monitor.outcome(),
             exceedance: self.monitor.exceedance(self.merged_samples, self.independent),
+            stopped: self.stopped.clone(),
         }
     }
 

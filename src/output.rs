@@ -127,6 +127,13 @@ impl SweepOutput {
             if speeds.last().is_some_and(|&last| speed <= last) {
                 return Err(Error::invalid(format!("runs[{i}].speed"), crate::error::Num(speed), "speeds must ascend"));
             }
+            if let Some(st) = &r.summary.stopped {
+                // A sweep compares the same N vehicles at every speed: one speed's fewer would not.
+                return Err(Error::numerical(
+                    format!("the run at {} m/s", crate::error::Num(speed)),
+                    format!("stopped at sample {}: {}", st.sample, st.reason),
+                ));
+            }
             speeds.push(speed);
             let s = r.summary;
             out.push(SweepRun {
@@ -628,7 +635,8 @@ impl RunOutput {
 fn check_summary(spec: &RunSpec, s: &RunSummary) -> Result<()> {
     use crate::error::Num;
     check_target(spec, s)?;
-    if spec.target.is_none() && s.samples != spec.samples {
+    check_stopped(spec, s)?;
+    if spec.target.is_none() && s.stopped.is_none() && s.samples != spec.samples {
         return Err(Error::invalid(
             "samples",
             s.samples,
@@ -712,6 +720,42 @@ fn check_summary(spec: &RunSpec, s: &RunSummary) -> Result<()> {
     Ok(())
 }
 
+/// A results document's `stopped` against its run: a run stops after whole
+/// batches (at least one) below the config's N, at a sample of the next
+/// batch, and not after its target was met (the run would have ended there).
+fn check_stopped(spec: &RunSpec, s: &RunSummary) -> Result<()> {
+    let Some(st) = &s.stopped else { return Ok(()) };
+    let batch = crate::montecarlo::BATCH_SIZE as u64;
+    if s.samples < batch || !s.samples.is_multiple_of(batch) || s.samples >= spec.samples {
+        return Err(Error::invalid(
+            "samples",
+            s.samples,
+            format!(
+                "a run that stopped keeps a whole number of batches of {batch}, at least one, below the config's N = {}",
+                spec.samples
+            ),
+        ));
+    }
+    if !(s.samples..(s.samples + batch).min(spec.samples)).contains(&st.sample) {
+        return Err(Error::invalid(
+            "stopped.sample",
+            st.sample,
+            format!("must be in the batch after the {} samples kept", s.samples),
+        ));
+    }
+    if st.reason.trim().is_empty() {
+        return Err(Error::invalid("stopped.reason", "(empty)", "must say why the run stopped"));
+    }
+    if s.target.as_ref().is_some_and(|t| t.met) {
+        return Err(Error::invalid(
+            "stopped",
+            "(given)",
+            "a run whose target was met ended there, not at a later sample",
+        ));
+    }
+    Ok(())
+}
+
 /// A results document's `target` against its config's: there exactly when the
 /// config has one, the same target, its `samples` the document's, N below the
 /// maximum only where the target was met (and then after whole batches), `met`
@@ -745,7 +789,7 @@ fn check_target(spec: &RunSpec, s: &RunSummary) -> Result<()> {
     let whole = s.samples >= 1
         && s.samples <= spec.samples
         && (s.samples == spec.samples || s.samples.is_multiple_of(crate::montecarlo::BATCH_SIZE as u64));
-    if (!o.met && s.samples != spec.samples) || !whole {
+    if (!o.met && s.stopped.is_none() && s.samples != spec.samples) || !whole {
         return Err(Error::invalid(
             "samples",
             s.samples,

@@ -387,6 +387,13 @@ pub struct Batch {
     /// Samples whose modal analysis coupled a cluster of close modes.
     #[wasm_bindgen(js_name = modalCoupled)]
     pub modal_coupled: f64,
+    /// A stop instead of samples ([`BatchResult::stopped`]): the sample outside
+    /// the supported range (undefined for a batch of results).
+    #[wasm_bindgen(js_name = stoppedSample)]
+    pub stopped_sample: Option<f64>,
+    /// The core's message for that sample (undefined with no stop).
+    #[wasm_bindgen(js_name = stoppedReason)]
+    pub stopped_reason: Option<String>,
 }
 
 #[wasm_bindgen]
@@ -422,6 +429,8 @@ impl Runner {
             exceedances: Float64Array::from(b.exceedances.iter().map(|&k| k as f64).collect::<Vec<_>>().as_slice()),
             quadrature_fallbacks: b.quadrature_fallbacks as f64,
             modal_coupled: b.modal_coupled as f64,
+            stopped_sample: b.stopped.as_ref().map(|s| s.sample as f64),
+            stopped_reason: b.stopped.map(|s| s.reason),
         })
     }
 }
@@ -444,7 +453,8 @@ impl Accumulator {
         Ok(Accumulator { acc: CoreAccumulator::new(&spec), spec })
     }
 
-    /// Add one batch (as produced by [`Runner::run_batch`]: its fields in order).
+    /// Add one batch (as produced by [`Runner::run_batch`]: its fields in order;
+    /// a stop has both `stopped_sample` and `stopped_reason`, a batch of results neither).
     #[wasm_bindgen(js_name = addBatch)]
     #[allow(clippy::too_many_arguments)]
     pub fn add_batch(
@@ -457,6 +467,8 @@ impl Accumulator {
         modal_coupled: f64,
         moments: Vec<f64>,
         exceedances: Vec<f64>,
+        stopped_sample: Option<f64>,
+        stopped_reason: Option<String>,
     ) -> Result<(), JsValue> {
         let mut r = [0u64; N_PARAMS];
         if redraws.len() != N_PARAMS {
@@ -469,6 +481,13 @@ impl Accumulator {
         if !moments.len().is_multiple_of(7) {
             return Err(bad_moments());
         }
+        let stopped = match (stopped_sample, stopped_reason) {
+            (None, None) => None,
+            (Some(sample), Some(reason)) if sample >= 0.0 && sample.fract() == 0.0 => {
+                Some(montecarlo::Stopped { sample: sample as u64, reason })
+            }
+            _ => return Err(internal("batch", "a stop needs its sample (a whole number) and its reason")),
+        };
         let moments = moments
             .chunks_exact(7)
             .map(|p| Moments::from_parts([p[0], p[1], p[2], p[3], p[4], p[5], p[6]]))
@@ -484,6 +503,7 @@ impl Accumulator {
                 redraws: r,
                 quadrature_fallbacks: quadrature_fallbacks as u64,
                 modal_coupled: modal_coupled as u64,
+                stopped,
             })
             .map_err(js_err)
     }

@@ -414,6 +414,8 @@ fn batches_through_the_bindings_merge_as_the_library_does() {
             b.modal_coupled,
             moments,
             b.exceedances.to_vec(),
+            b.stopped_sample,
+            b.stopped_reason.clone(),
         )
     };
     for i in 0..runner.n_batches() {

@@ -269,8 +269,18 @@ pub fn render(input: &ReportInput) -> Result<String> {
         num(spec.band.hz()[0]),
         num(spec.band.hz()[1]),
     );
-    // A run stopped by its target is complete at fewer samples than the maximum.
-    if summary.samples != spec.samples && !summary.target.as_ref().is_some_and(|t| t.met) {
+    // A run stopped by its target is complete at fewer samples than the maximum;
+    // one stopped at a sample outside the supported range says where and why.
+    if let Some(st) = &summary.stopped {
+        let _ = write!(
+            h,
+            "<p class=\"warn\">Stopped at sample {} of {}: {}. The results are those of the {} samples before it.</p>",
+            st.sample,
+            spec.samples,
+            esc(&st.reason),
+            summary.samples
+        );
+    } else if summary.samples != spec.samples && !summary.target.as_ref().is_some_and(|t| t.met) {
         let _ = write!(h, "<p class=\"warn\">Partial run: {} of {} samples merged.</p>", summary.samples, spec.samples);
     }
 

@@ -25,7 +25,9 @@
 //                                         last k with starts[k] ≤ u (sweepUnit)
 //   in  {type:'batch', runId, index}      compute one batch of that run
 //   out {type:'batch', runId, index, count, values, redraws, quadratureFallbacks, modalCoupled,
-//        moments, exceedances}
+//        moments, exceedances, stoppedSample, stoppedReason}
+//       (stoppedSample and stoppedReason: a stop, count 0, where a sample of the batch is outside
+//       the supported range: the run ends after the batches before it; undefined otherwise)
 //       (Float64Arrays, their buffers transferred; values are empty for a batch past the
 //       run's kept samples, whose moments carry it: the main thread only merges them)
 //   out {type:'batch', runId, index, count, row}   (kind 'study', a whole row: row = studyRow's
@@ -51,7 +53,8 @@ const CALLABLE = ['psdBand', 'meanVehicle', 'fosm', 'intervalBounds'];
  * `index`: the one place that knows addBatch's field order.
  */
 export function mergeBatch(acc, index, b) {
-  acc.addBatch(index, b.count, b.values, b.redraws, b.quadratureFallbacks, b.modalCoupled, b.moments, b.exceedances);
+  acc.addBatch(index, b.count, b.values, b.redraws, b.quadratureFallbacks, b.modalCoupled, b.moments, b.exceedances,
+    b.stoppedSample, b.stoppedReason);
 }
 
 /** A Runner's batch as unit `index` of a job of several runs (the same fields). */
@@ -59,6 +62,7 @@ function asUnit(index, b) {
   return {
     index, count: b.count, values: b.values, redraws: b.redraws, moments: b.moments, exceedances: b.exceedances,
     quadratureFallbacks: b.quadratureFallbacks, modalCoupled: b.modalCoupled,
+    stoppedSample: b.stoppedSample, stoppedReason: b.stoppedReason,
     free: () => b.free(),
   };
 }
@@ -263,6 +267,7 @@ export function createBatchServer(bindings, post, hooks = {}) {
             type: 'batch', runId, index: b.index, count: b.count, values: b.values, redraws: b.redraws,
             moments: b.moments, exceedances: b.exceedances,
             quadratureFallbacks: b.quadratureFallbacks, modalCoupled: b.modalCoupled,
+            stoppedSample: b.stoppedSample, stoppedReason: b.stoppedReason,
           };
           post(out, [out.values, out.redraws, out.moments, out.exceedances].filter(Boolean).map((a) => a.buffer));
         } catch (e) {

@@ -165,8 +165,11 @@ export function seMissing(summary) {
 /** The run's warnings (the core's `warnings`) as list items, or none. */
 export function renderWarnings(list, summary) {
   const w = (summary && summary.warnings) || [];
-  replace(list, w.map((t) => h('li', {}, `Note: ${t}.`)));
-  list.hidden = w.length === 0;
+  const st = summary && summary.stopped;
+  replace(list,
+    st ? h('li', { class: 'stopped' }, `Stopped at sample ${int(st.sample)}: ${st.reason}. The results are those of the ${int(summary.samples)} samples before it.`) : null,
+    w.map((t) => h('li', {}, `Note: ${t}.`)));
+  list.hidden = w.length === 0 && !st;
 }
 
 // ---- column toggles and the scroll hint ------------------------------------------------------------

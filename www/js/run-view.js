@@ -114,9 +114,10 @@ export function createRunView({ bindings, pool, notice, boundsFor, onShown = () 
     const promise = pool.run(cfg, {
       nBatches,
       size: workers,
-      // With a convergence target the accumulator says when the run is done
-      // (the batches merged in order met it): the pool stops there.
-      ordered: Boolean(cfg.target),
+      // The accumulator says when the run is done (the batches merged in
+      // order met its target, or reached a stop: a sample outside the
+      // supported range): the pool stops there, as the CLI's run does.
+      ordered: true,
       onBatch: (b) => {
         mergeBatch(acc, b.index, b);
         if (onProgress) onProgress(acc);
@@ -311,8 +312,11 @@ export function createRunView({ bindings, pool, notice, boundsFor, onShown = () 
       if (shown !== job) return summary;
       const secs = (performance.now() - job.t0) / 1000;
       const used = summary.samples;
-      controls.finish(`Done: ${int(used)} samples in ${duration(secs)} (${int(used / Math.max(secs, 1e-3))} samples/s)${targetText(summary.target, job.cfg.samples)}.`);
-      resultsStatus.textContent = `N = ${int(used)}${summary.target ? ` (target ${summary.target.met ? 'met' : 'not met'}; at most ${int(job.cfg.samples)})` : ''}, seed ${job.cfg.seed}, ${job.cfg.method} method, band ${job.cfg.band_rad_s.map((x) => Number(x.toPrecision(6))).join('–')} rad/s.`;
+      const st = summary.stopped;
+      controls.finish(st
+        ? `Stopped at sample ${int(st.sample)} of ${int(job.cfg.samples)} (outside the supported range, see the notes): the results are those of the ${int(used)} samples before it.`
+        : `Done: ${int(used)} samples in ${duration(secs)} (${int(used / Math.max(secs, 1e-3))} samples/s)${targetText(summary.target, job.cfg.samples)}.`);
+      resultsStatus.textContent = `N = ${int(used)}${st ? ` (stopped at sample ${int(st.sample)} of ${int(job.cfg.samples)})` : ''}${summary.target ? ` (target ${summary.target.met ? 'met' : 'not met'}; at most ${int(job.cfg.samples)})` : ''}, seed ${job.cfg.seed}, ${job.cfg.method} method, band ${job.cfg.band_rad_s.map((x) => Number(x.toPrecision(6))).join('–')} rad/s.`;
       setExports(true);
       showRide(job.cfg, summary);
       if (shown === job) setBusy(false);

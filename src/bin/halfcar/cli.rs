@@ -108,7 +108,7 @@ pub fn main() -> ExitCode {
     };
     let args: Vec<OsString> = std::env::args_os().skip(1).collect();
     match dispatch(&args) {
-        Ok(text) => out.print(&text),
+        Ok(text) => out.print(&text).err().unwrap_or(ExitCode::SUCCESS),
         Err(CliError::Usage(msg)) => {
             let _ = writeln!(std::io::stderr(), "halfcar: {msg}\n\n{USAGE}");
             ExitCode::from(2)
@@ -117,6 +117,10 @@ pub fn main() -> ExitCode {
         Err(CliError::Output(e)) => fail(1, &e),
         Err(CliError::Numerical(e)) => fail(3, &e),
         Err(CliError::Internal(e)) => fail(4, &e),
+        Err(CliError::Stopped { document, message }) => match out.print(&document) {
+            Ok(()) => fail(3, &message),
+            Err(code) => code,
+        },
     }
 }
 
@@ -156,11 +160,11 @@ impl Output {
     /// Print `text` and a newline. A closed pipe (`halfcar … | head`) ends
     /// quietly with status 141, as a Unix tool stopped by SIGPIPE does; any
     /// other failure (a full disk) is an error with status 1.
-    fn print(mut self, text: &str) -> ExitCode {
+    fn print(mut self, text: &str) -> std::result::Result<(), ExitCode> {
         match writeln!(self.0, "{text}").and_then(|()| self.0.flush()) {
-            Ok(()) => ExitCode::SUCCESS,
-            Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::from(141),
-            Err(e) => fail(1, &format!("cannot write the output: {e}")),
+            Ok(()) => Ok(()),
+            Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Err(ExitCode::from(141)),
+            Err(e) => Err(fail(1, &format!("cannot write the output: {e}"))),
         }
     }
 }
@@ -192,6 +196,13 @@ enum CliError {
     Output(String),
     Numerical(String),
     Internal(String),
+    /// A run that stopped at a sample outside the supported range: its
+    /// document (the samples before it, with `stopped`) goes to the standard
+    /// output, then the message to stderr, with status 3 as a numerical failure.
+    Stopped {
+        document: String,
+        message: String,
+    },
 }
 
 impl From<Error> for CliError {
@@ -317,7 +328,7 @@ fn dispatch(args: &[OsString]) -> Result<String, CliError> {
     match cmd.to_str().unwrap_or("") {
         "--help" | "-h" | "help" => Ok(USAGE.to_string()),
         "--version" | "-V" => Ok(format!("halfcar {}", halfcar::VERSION)),
-        "run" => run(&mut o)?.print(),
+        "run" => run(&mut o),
         "paper" => paper(&mut o)?.print(),
         "report" => report(&mut o),
         "sensitivity" => sensitivity(&mut o)?.print(),
@@ -359,14 +370,38 @@ impl<T: serde::Serialize> Printed<T> {
 }
 
 /// `halfcar run --config FILE [--threads N]`.
-fn run(o: &mut Options) -> Result<Printed<RunOutput>, CliError> {
+fn run(o: &mut Options) -> Result<String, CliError> {
     let path = o.path("--config")?.ok_or_else(|| CliError::Usage("run needs --config FILE".into()))?;
     o.flag("--json"); // the document is JSON either way; accepted as the other commands take it
     let t = threads(o)?;
     o.finish()?;
     let spec = read_config(Some(path))?.to_spec()?;
     let acc = spec.run(t)?;
-    Ok(Printed::json(RunOutput::new(&spec, acc.summary(spec.seed))))
+    finish_run(&spec, &acc, Printed::json(RunOutput::new(&spec, acc.summary(spec.seed))).print()?)
+}
+
+/// `document` as the command's output, or, for a run that stopped at a
+/// sample outside the supported range, with the note saying where and why
+/// on stderr and status 3 ([`CliError::Stopped`]).
+fn finish_run(
+    spec: &halfcar::montecarlo::RunSpec,
+    acc: &halfcar::montecarlo::Accumulator,
+    document: String,
+) -> Result<String, CliError> {
+    match acc.stopped() {
+        None => Ok(document),
+        Some(st) => Err(CliError::Stopped {
+            message: format!(
+                "the run stopped at sample {} of N = {}; the results are those of the {} samples before it \
+                 (`stopped` in the document): {}",
+                st.sample,
+                spec.samples,
+                acc.merged_samples(),
+                st.reason
+            ),
+            document,
+        }),
+    }
 }
 
 /// `halfcar paper [--samples N] [--seed S] [--method M] [--band LO HI] [--json] [--threads N]`.
@@ -451,7 +486,7 @@ fn report(o: &mut Options) -> Result<String, CliError> {
     })?;
     let shown = out.display();
     std::fs::write(out, html.as_bytes()).map_err(|e| CliError::Output(format!("cannot write '{shown}': {e}")))?;
-    Ok(format!("halfcar: wrote {shown} ({} bytes)", html.len()))
+    finish_run(&spec, &acc, format!("halfcar: wrote {shown} ({} bytes)", html.len()))
 }
 
 /// The run of `--baseline FILE`: a results file of `halfcar run` (or the
