@@ -1144,6 +1144,7 @@ impl Accumulator {
 
     /// True when the run ended (target met, or stopped) before batch `b`:
     /// batch `b` is then one the run never needed, and its failure none of the run's.
+    #[cfg(not(target_arch = "wasm32"))]
     fn ended_before(&self, b: usize) -> bool {
         self.is_complete() && self.next <= b
     }
