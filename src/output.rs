@@ -131,7 +131,11 @@ impl SweepOutput {
                 // A sweep compares the same N vehicles at every speed: one speed's fewer would not.
                 return Err(Error::numerical(
                     format!("the run at {} m/s", crate::error::Num(speed)),
-                    format!("stopped at sample {}: {}", st.sample, st.reason),
+                    format!(
+                        "stopped at sample {}: {}",
+                        st.sample,
+                        st.reason.trim_end_matches(" (outside the supported range)")
+                    ),
                 ));
             }
             speeds.push(speed);

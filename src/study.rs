@@ -190,9 +190,28 @@ pub fn run(band: Band, method: Method, samples: u64, seed: u64, threads: usize) 
         .into_iter()
         .map(|v| {
             let spec = row_spec(v, band, method, samples, seed)?;
-            Ok(StudyRow { varied: v, summary: spec.run(threads)?.summary(seed) })
+            let summary = spec.run(threads)?.summary(seed);
+            complete(v, &summary)?;
+            Ok(StudyRow { varied: v, summary })
         })
         .collect()
+}
+
+/// A study row's run must be complete: the tables compare rows of the same N,
+/// so a row that stopped at a sample outside the supported range fails the
+/// study (as it did before runs kept what they computed), with its reason.
+pub fn complete(v: Varied, s: &RunSummary) -> Result<()> {
+    match &s.stopped {
+        None => Ok(()),
+        Some(st) => Err(Error::numerical(
+            format!("the study's row {}", v.name()),
+            format!(
+                "stopped at sample {}: {}",
+                st.sample,
+                st.reason.trim_end_matches(" (outside the supported range)")
+            ),
+        )),
+    }
 }
 
 #[cfg(all(test, not(target_arch = "wasm32")))]

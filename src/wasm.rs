@@ -626,7 +626,9 @@ impl Accumulator {
             summary: RunOutput,
         }
         let summary = self.acc.summary(self.spec.seed);
-        let comparison = study::compare(Varied::from_name(varied).map_err(js_err)?, &summary);
+        let v = Varied::from_name(varied).map_err(js_err)?;
+        study::complete(v, &summary).map_err(js_err)?;
+        let comparison = study::compare(v, &summary);
         to_js(&Row { comparison, summary: RunOutput::new(&self.spec, summary) })
     }
 }

@@ -140,3 +140,19 @@ fn halfcar_run_prints_the_samples_kept_and_says_why_it_stopped() {
     assert_eq!((code, out.as_str()), (3, ""), "{err}");
     assert!(err.starts_with("halfcar: error: sample 48 ("), "{err}");
 }
+
+#[test]
+fn a_study_row_or_a_sweep_speed_that_stopped_fails_with_its_reason() {
+    // Their tables compare the same N at every row or speed: a short one would not be.
+    let s = spec(STOPS_AT_3335);
+    let got = s.run(2).unwrap().summary(s.seed);
+    let e = halfcar::study::complete(halfcar::study::Varied::One(halfcar::params::Param::Ks1), &got).unwrap_err();
+    assert_eq!(e.kind(), "numerical");
+    assert!(e.to_string().starts_with("the study's row ks1: stopped at sample 3335: sample 3335 ("), "{e}");
+    let short = spec(&STOPS_AT_3335.replace("5000", "3000"));
+    halfcar::study::complete(halfcar::study::Varied::All, &short.run(2).unwrap().summary(short.seed)).unwrap();
+    let cfg = write_config("sweep_stops.json", STOPS_AT_3335);
+    let (code, out, err) = halfcar(&["sweep", "--config", &cfg, "--speeds", "10:20:2", "--json"]);
+    assert_eq!((code, out.as_str()), (3, ""), "{err}");
+    assert!(err.contains("stopped at sample 3335: sample 3335 ("), "{err}");
+}
