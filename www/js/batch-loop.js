@@ -162,6 +162,9 @@ function studyRunner(bindings, config, post, hooks) {
         let last = Date.now();
         for (let b = 0; b < n; b += 1) {
           acc.computeBatch(b);
+          // A row that stopped (a sample outside the supported range) is done:
+          // studyRow refuses it with the reason, so the rest would be wasted.
+          if (acc.isComplete) break;
           // The main-thread executor yields between batches (a worker does not:
           // it would only delay the row); a terminated executor stops here.
           if (hooks.pause && b + 1 < n && await hooks.pause()) return null;
