@@ -234,11 +234,15 @@ test('a Sobol run keeps the page drawing frames, and its progress reaches the en
   await page.fill('#samples', '20000');
   await page.click('#tab-sens');
   await page.click('#sobol-run');
+  // Cancel is pressed in the frame that sees 80 %: a separate page.click waits for the button
+  // to be actionable, and on a busy machine the last 20 % could end the run (Cancel disabled)
+  // before it clicks. If the run still ends first, the line says Done, handled below.
   await page.waitForFunction(() => {
     const bar = document.querySelector('#sobol-progress');
-    return bar.max > 0 && bar.value >= 0.8 * bar.max;
+    if (!(bar.max > 0 && bar.value >= 0.8 * bar.max)) return false;
+    document.querySelector('#sobol-cancel').click();
+    return true;
   }, null, { timeout: 60000, polling: 'raf' });
-  await page.click('#sobol-cancel');
   await page.waitForFunction(() => /^(Cancelled|Done)/.test(document.querySelector('#sobol-progress-text').textContent), null, { timeout: 10000 });
   const line = await page.textContent('#sobol-progress-text');
   if (/^Cancelled/.test(line)) {
