@@ -305,3 +305,25 @@ test('every mean square also as r.m.s. (the CLI\'s rms), and the band\'s effect 
   assert.deepEqual(errors, []);
   await page.close();
 });
+
+// A band up to 6000 rad/s (955 Hz) takes the displacement PSDs down to ~1e-29 m²/(rad/s):
+// uPlot's own log-axis ticks never ended below 1e-25 ("Invalid array length" on every
+// redraw, the PSD chart empty). The PSD axis now places its own decade ticks.
+test('the PSD chart of a band up to 6000 rad/s draws, with decade ticks, and throws nothing', async () => {
+  const cfg = { ...smallConfig({ samples: 200, seed: 3 }), band_rad_s: [3.14159, 6000] };
+  const { page, errors } = await openPage(browser.context, `${server.url}#config=${encodeURIComponent(JSON.stringify(cfg))}`);
+  await page.click('#run');
+  await page.waitForFunction(() => /^Done/.test(document.querySelector('#progress-text').textContent), null, { timeout: 60000 });
+  await page.locator('#psd-plot').scrollIntoViewIfNeeded();
+  for (const tab of ['#tab-sens', '#tab-calc']) await page.click(tab);
+  await page.locator('#psd-plot').scrollIntoViewIfNeeded();
+  await page.waitForFunction(() => {
+    const c = document.querySelector('#psd-plot canvas');
+    if (!c || c.width === 0) return false;
+    const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+    for (let i = 0; i < d.length; i += 4) if (d[i + 3] > 0 && d[i] < 60 && d[i + 1] < 60 && d[i + 2] < 60) return true; // the black mean-vehicle line
+    return false;
+  }, null, { timeout: 10000 });
+  assert.deepEqual(errors, []);
+  await page.close();
+});

@@ -532,6 +532,21 @@ export function createConvergenceView({ bindings, select, container, note }) {
 
 // ---- PSD ----------------------------------------------------------------------------
 
+/**
+ * The PSD axis's ticks: the powers of ten within [min, max] (the only ticks
+ * its filter shows). uPlot's own log splits step through a table of powers
+ * of ten found by float equality; below 1e-25 a step can miss it, the tick
+ * rounds to 0 and the loop never ends ("Invalid array length"), and a
+ * displacement PSD falls to ~1e-37 at 6000 rad/s (the body's as ω⁻¹⁰), so a
+ * band that high drew no chart and threw on every redraw.
+ */
+const decadeSplits = (u2, axisIdx, min, max) => {
+  if (!(min > 0 && max >= min)) return [];
+  const out = [];
+  for (let k = Math.ceil(Math.log10(min)); k <= Math.floor(Math.log10(max)); k += 1) out.push(Number(`1e${k}`));
+  return out;
+};
+
 /** Log–log plot of one response's PSD: mean vehicle, median, 5–95 % band. */
 export function createPsdPlot(container) {
   let u = null;
@@ -581,7 +596,7 @@ export function createPsdPlot(container) {
             ticks: { stroke: '#999', width: 1, filter: decadesOnly(100, ['1', '2', '5']) },
           }),
           axis(`PSD (${r.unit})`, {
-            size: 70, values: logTickValues, space: 30, filter: decadesOnly(7),
+            size: 70, values: logTickValues, space: 30, splits: decadeSplits, filter: decadesOnly(7),
             grid: { stroke: '#e3e3e3', width: 1, filter: decadesOnly(100) },
             ticks: { stroke: '#999', width: 1, filter: decadesOnly(100) },
           }),
