@@ -315,16 +315,19 @@ test('the skip link moves focus to the calculator without being taken for a conf
   await page.close();
 });
 
+/** `refusal(fn, ...args)`: what `window.halfcar[fn](...args)` rejects with on `page` ({message, kind, field}), or null if it resolves. */
+const refusalOf = (page) => (fn, ...args) => page.evaluate(async ([name, a]) => {
+  try {
+    await window.halfcar[name](...a);
+    return null;
+  } catch (e) {
+    return { message: e.message, kind: e.kind, field: e.field };
+  }
+}, [fn, args]);
+
 test('the page API, links and files are as strict as the CLI: unknown fields, duplicates, coercions, encodings', async () => {
   const { page, errors } = await openPage(browser.context, server.url);
-  const refusal = (fn, ...args) => page.evaluate(async ([name, a]) => {
-    try {
-      await window.halfcar[name](...a);
-      return null;
-    } catch (e) {
-      return { message: e.message, kind: e.kind, field: e.field };
-    }
-  }, [fn, args]);
+  const refusal = refusalOf(page);
   // Unknown fields and inherited properties are not ignored.
   const typo = await refusal('run', { method: 'modal', smaples: 5 });
   assert.match(typo.message, /unknown field `smaples`/);
@@ -382,14 +385,7 @@ test('the page API, links and files are as strict as the CLI: unknown fields, du
 
 test('every window.halfcar call reads its options as strictly as a config: names, types, non-objects refused by name', async () => {
   const { page, errors } = await openPage(browser.context, server.url);
-  const refusal = (fn, ...args) => page.evaluate(async ([name, a]) => {
-    try {
-      await window.halfcar[name](...a);
-      return null;
-    } catch (e) {
-      return { message: e.message, kind: e.kind, field: e.field };
-    }
-  }, [fn, args]);
+  const refusal = refusalOf(page);
   const small = smallConfig({ samples: 20 });
   const speeds = { lo: 10, hi: 20, n: 2 };
   for (const [fn, args, field, re] of [
