@@ -586,7 +586,8 @@ fn round4(x: f64, up: bool) -> f64 {
     if (up && near >= x) || (!up && near <= x) {
         return near;
     }
-    let digit = 10f64.powi(x.log10().floor() as i32 - 3);
+    // libm, as every transcendental of the crate: the message is the same native and in wasm.
+    let digit: f64 = format!("1e{}", libm::floor(libm::log10(x)) as i32 - 3).parse().unwrap_or(0.0);
     let moved = if up { near + digit } else { near - digit };
     format!("{moved:.3e}").parse().unwrap_or(moved)
 }

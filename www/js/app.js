@@ -17,7 +17,7 @@ import { createTabs } from './tabs.js';
 import { createExplainView } from './explain.js';
 import { wireImportExport } from './import-export.js';
 import { createNotices } from './notices.js';
-import { checkedWorkers, workerCount } from './workers.js';
+import { workerCount } from './workers.js';
 import { byId } from './dom.js';
 import { message as messageOf } from './format.js';
 import { createCompareView } from './compare.js';
@@ -209,8 +209,8 @@ async function boot() {
     byId('export-config').disabled = !(s || formCfg);
     meanVehicle.note(stale ? 'It follows the inputs as you type (it is instant): these are the edited inputs, not those of the Monte-Carlo results above.' : '');
   }
-  /** Workers of a run: `requested` (window.halfcar's {workers}, checked) if given, else the form's choice. */
-  const workersFor = (requested) => workerCount(checkedWorkers(requested), form.workers());
+  /** Workers of a run: `requested` (window.halfcar's {workers}, already checked by the core's callOptions) if given, else the form's choice. */
+  const workersFor = (requested) => workerCount(requested, form.workers());
   /**
    * The config of an API call: the one given (anything but undefined, for the core to read: `false` is
    * refused there, not taken for none), else the form's (if valid), else the defaults.
