@@ -6,7 +6,7 @@
 // histograms and PSDs. The numbers are the core's; this file picks words
 // and marks |Δ/SE| > 2.
 
-import { h, byId, replace, rich } from './dom.js';
+import { h, byId, replace, rich, labelCells } from './dom.js';
 import { compact, signedCompact, percentText, precision, int, message as messageOf } from './format.js';
 import { groupedOutputs, outputHeader, applyColumns } from './results.js';
 
@@ -61,7 +61,7 @@ export function createCompareView({ bindings, pool, runView, notice, onChange = 
     const s = stat();
     const outputs = [...bindings.outputInfo(state.cfg.method), ...bindings.rmsInfo()].filter((o) => comparison.outputs[o.key]);
     const rows = groupedOutputs(outputs);
-    const table = h('table', { class: 'summary', id: 'compare-table' },
+    const table = h('table', { class: 'summary stack-narrow', id: 'compare-table' },
       h('caption', { class: 'visually-hidden' }, `The ${STAT_WORDS[s]} of each output: baseline, this run and their differences`),
       h('thead', {}, h('tr', {},
         h('th', { scope: 'col' }, 'Output (unit)'),
@@ -86,6 +86,7 @@ export function createCompareView({ bindings, pool, runView, notice, onChange = 
               c.z === null || c.z === undefined ? '—' : [sig ? h('span', { class: 'sig-mark', 'aria-label': 'unlikely to be sampling noise' }, '● ') : null, (c.z >= 0 ? '+' : '−') + Math.abs(c.z).toFixed(1)]));
         }))));
     replace(wrap, table);
+    labelCells(table);
     applyColumns(table);
     const only = [...comparison.only_baseline.map((k) => `${k} (baseline only)`), ...comparison.only_current.map((k) => `${k} (this run only)`)];
     if (only.length) wrap.append(h('p', { class: 'help' }, `Not compared (outputs of one method only): ${only.join(', ')}.`));

@@ -120,3 +120,25 @@ export function framePainter(paint, intervalMs = PROGRESS_INTERVAL_MS) {
 export function setText(el, text) {
   if (el.textContent !== text) el.textContent = text;
 }
+
+/**
+ * Each data cell of `table` gets its column's header text as data-label:
+ * where the table is stacked into one card per row (a narrow screen,
+ * style.css), the label is shown above the value. The header row stays for
+ * screen readers and wide screens.
+ */
+export function labelCells(table) {
+  const head = table.tHead && table.tHead.rows[0];
+  if (!head) return;
+  const labels = [];
+  for (const c of head.cells) for (let k = 0; k < c.colSpan; k += 1) labels.push(c.textContent.trim());
+  for (const body of table.tBodies) {
+    for (const row of body.rows) {
+      let col = 0;
+      for (const c of row.cells) {
+        if (c.tagName === 'TD' && c.colSpan === 1 && labels[col]) c.dataset.label = labels[col];
+        col += c.colSpan;
+      }
+    }
+  }
+}

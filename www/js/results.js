@@ -2,7 +2,7 @@
 // mean squares and the matrices of eq. (8). Every number is the core's, only
 // formatted here.
 
-import { h, replace, symbol, rich, setText } from './dom.js';
+import { h, replace, symbol, rich, setText, labelCells } from './dom.js';
 import { sig, int, compact } from './format.js';
 
 const TWO_PI = 2 * Math.PI; // rad/s -> Hz, a unit conversion for display
@@ -85,7 +85,7 @@ export function createSummaryTable(container, outputs) {
   const cells = new Map();
   /** The exceedance cells: output key -> td of P(> threshold) [95 % interval]. */
   const exceed = new Map();
-  const table = h('table', { class: 'summary', id: 'summary-table' },
+  const table = h('table', { class: 'summary stack-narrow', id: 'summary-table' },
     h('caption', { class: 'visually-hidden' }, 'Statistics of each output over the samples (quantiles over the kept samples)'),
     h('thead', {}, h('tr', {},
       h('th', { scope: 'col' }, 'Output (unit)'),
@@ -109,6 +109,7 @@ export function createSummaryTable(container, outputs) {
       })(),
     ]));
   replace(container, table);
+  labelCells(table); // the stacked layout of a narrow screen
   applyColumns(table);
   // The form (state.js) fills the threshold fields it holds.
   document.dispatchEvent(new CustomEvent('halfcar:limit-inputs'));
