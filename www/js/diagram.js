@@ -31,6 +31,9 @@ const NUMBER = new Intl.NumberFormat('en-US', { maximumSignificantDigits: 6 });
 /** 28 000, 1.271, 0.05: for the labels (thin-space digit groups, as format.js's int). */
 const shown = (v) => NUMBER.format(v).replace(/,/g, '\u202f');
 
+/** The page's body text size, CSS px. */
+const pageTextPx = () => parseFloat(getComputedStyle(document.body).fontSize) || 16;
+
 /** What each symbol stands for in the drawing (its role; the meaning and unit come from parameterInfo). */
 const COORDINATES = [
   ['x_s', 'x_s, body bounce at the centre of gravity, positive upward'],
@@ -153,8 +156,9 @@ export function createDiagram({ params, defaults }) {
   function draw() {
     frame = 0;
     read();
-    // Projector mode draws the same layout larger: a narrower drawing shown at the holder's width.
-    const zoom = document.documentElement.classList.contains('present') ? PRESENT_ZOOM : 1;
+    // Projector mode draws the same layout larger: a narrower drawing shown at the holder's width,
+    // at least as much larger as the page's text (its labels' 12–16 px are of a 16 px page).
+    const zoom = document.documentElement.classList.contains('present') ? Math.max(PRESENT_ZOOM, pageTextPx() / 16) : 1;
     const shownW = Math.floor(holder.clientWidth) || 460;
     const W = Math.max(MIN_W, Math.min(MAX_W, Math.floor(shownW / zoom)));
     // Unchanged values, marks and size (a Run, an edit of another field): the drawing stands.

@@ -37,13 +37,17 @@ function applyLineFactor(u) {
   });
 }
 
-/** uPlot, with the line-width factor (the same statics: paths, join, rangeNum, …); ride.js makes its charts with it too. */
+/** uPlot, with the line-width factor and the page's text size (the same statics: paths, join, rangeNum, …); ride.js makes its charts with it too. */
 export function uPlot(opts, data, then) {
-  const u = new uPlotBase(opts, data, then);
+  const base = axesBase(opts);
+  const px = chartFontPx();
+  const u = new uPlotBase({ ...opts, axes: base.map((b, i) => ({ ...((opts.axes || [])[i] || {}), ...axisText(b, px) })) }, data, then);
   u.hcBaseWidths = {
     series: u.series.map((sr) => sr.width),
     axes: u.axes.map((ax) => [ax.grid && ax.grid.width, ax.ticks && ax.ticks.width]),
   };
+  u.hcBaseText = base;
+  markText(u, px);
   liveCharts.add(u);
   const destroy = u.destroy;
   u.destroy = (...args) => {
@@ -63,15 +67,114 @@ export function lineWidthFactor() {
   return lineFactor;
 }
 
-/** Draw every chart's lines and axes `factor` times their width (1: as designed). */
+/** Draw every chart's lines and axes `factor` times their width (1: as designed); the text follows the page's size too. */
 export function setLineWidthFactor(factor) {
   if (!(factor > 0) || factor === lineFactor) return;
   lineFactor = factor;
+  const px = chartFontPx();
   for (const u of liveCharts) {
     applyLineFactor(u);
-    if (u.status === 1) u.redraw(true, false); // else its first draw is still to come (see uPlot above)
+    const text = applyText(u, px);
+    if (u.status === 1) u.redraw(true, text); // else its first draw is still to come (see uPlot above)
   }
 }
+
+// ---- chart text (projector mode, phones) -------------------------------------------------
+// Canvas text does not follow the page's CSS: every chart made through
+// `uPlot` above gets its axes' fonts, and the room for them (size,
+// labelSize, gap, space), scaled to chartFontPx(); refreshChartText() sets
+// the live charts' text anew when the page's text size changed (projector
+// mode toggled: present.js calls setLineWidthFactor, which does it, and the
+// resize it dispatches calls refreshChartText; a window resize across a
+// media query does the same).
+
+/** The tick labels of the charts as designed, at the 16 px page text, CSS px. */
+const BASE_FONT_PX = 15;
+/** uPlot's defaults of what the text size scales (x axis first, then y axes). */
+const UPLOT_AXIS = { font: '12px system-ui, -apple-system, "Segoe UI", Roboto, sans-serif', size: 50, labelSize: 30, gap: 5, space: [50, 30] };
+const PX = /(\d+(?:\.\d+)?)px/;
+
+/** The charts' text size, CSS px: 0.9 of the page's body text, never below the charts' designed 15 px. */
+export function chartFontPx() {
+  const body = typeof document !== 'undefined' && document.body ? parseFloat(getComputedStyle(document.body).fontSize) : NaN;
+  return Math.max(BASE_FONT_PX, Math.round(0.9 * (body > 0 ? body : 16)));
+}
+
+/** What of each axis of `opts` the text size scales, as given (or uPlot's default). */
+function axesBase(opts) {
+  const axes = opts.axes || [];
+  const n = Math.max(axes.length, (opts.series || []).length ? 2 : 0);
+  return Array.from({ length: n }, (_, i) => {
+    const a = axes[i] || {};
+    const font = a.font || UPLOT_AXIS.font;
+    const labelFont = a.labelFont || `bold ${UPLOT_AXIS.font}`;
+    return {
+      font,
+      labelFont,
+      fontPx: Number(PX.exec(font)[1]),
+      labelPx: Number(PX.exec(labelFont)[1]),
+      size: a.size === undefined ? UPLOT_AXIS.size : a.size,
+      labelSize: a.labelSize === undefined ? UPLOT_AXIS.labelSize : a.labelSize,
+      gap: a.gap === undefined ? UPLOT_AXIS.gap : a.gap,
+      space: a.space === undefined ? UPLOT_AXIS.space[i === 0 ? 0 : 1] : a.space,
+    };
+  });
+}
+
+/** An axis's text options for text of `px` CSS px: its fonts never smaller than designed, its room scaled alike. */
+function axisText(b, px) {
+  const fontPx = Math.max(b.fontPx, px);
+  const k = fontPx / b.fontPx;
+  const scale = (v) => (typeof v === 'function' ? (...args) => v(...args) * k : v * k);
+  return {
+    font: b.font.replace(PX, `${fontPx}px`),
+    labelFont: b.labelFont.replace(PX, `${Math.max(b.labelPx, Math.round(b.labelPx * k))}px`),
+    size: scale(b.size),
+    labelSize: b.labelSize * k,
+    gap: b.gap * k,
+    space: scale(b.space),
+  };
+}
+
+/** The text size a chart was given, on its element (data-font-px: its tick labels' CSS px; the e2e tests read it). */
+function markText(u, px) {
+  u.hcTextPx = px;
+  if (u.root) u.root.dataset.fontPx = String(Math.round(u.axes[0].font[2]));
+}
+
+/** Set a live chart's axes' text for `px`; whether it changed (then its axes need laying out again). */
+function applyText(u, px) {
+  if (u.hcTextPx === px) return false;
+  const dpr = uPlotBase.pxRatio || (typeof devicePixelRatio === 'number' ? devicePixelRatio : 1);
+  u.axes.forEach((ax, i) => {
+    const b = u.hcBaseText[i];
+    if (!b || !ax.font) return;
+    const t = axisText(b, px);
+    // uPlot keeps a font as [font at device pixels, device px, CSS px] (pxRatioFont).
+    const fontOf = (f) => {
+      const css = Number(PX.exec(f)[1]);
+      return [f.replace(PX, `${Math.round(css * dpr)}px`), Math.round(css * dpr), css];
+    };
+    ax.font = fontOf(t.font);
+    ax.labelFont = fontOf(t.labelFont);
+    ax.size = typeof t.size === 'function' ? t.size : () => t.size;
+    ax.space = typeof t.space === 'function' ? t.space : () => t.space;
+    ax.labelSize = t.labelSize;
+    ax.gap = t.gap;
+  });
+  markText(u, px);
+  return true;
+}
+
+/** Give the live charts the page's text size (after it changed: projector mode, a resize across a media query). */
+export function refreshChartText() {
+  const px = chartFontPx();
+  for (const u of liveCharts) {
+    if (applyText(u, px) && u.status === 1) u.redraw(false, true);
+  }
+}
+if (typeof window !== 'undefined') window.addEventListener('resize', refreshChartText);
+
 const FONT = '15px system-ui, -apple-system, "Segoe UI", Roboto, sans-serif';
 const LABEL_FONT = 'bold 15px system-ui, -apple-system, "Segoe UI", Roboto, sans-serif';
 
@@ -682,6 +785,27 @@ export function drawModeShapes(container, mv) {
     );
     container.append(h('figure', { class: 'mode-card' }, caption, svg));
   });
+  fitModeLabels(container);
+  if (typeof ResizeObserver === 'function' && !modeLabelsWatched.has(container)) {
+    modeLabelsWatched.add(container);
+    new ResizeObserver(() => fitModeLabels(container)).observe(container);
+  }
+}
+
+const modeLabelsWatched = new WeakSet();
+
+/**
+ * The mode shapes' labels (rear, front, CG) at 0.9 of the charts' text size
+ * whatever width the drawings are shown at: their font size is in the
+ * viewBox's units (W wide), so it is set from the drawn width (style.css
+ * reads --mode-label), within what the drawing has room for.
+ */
+function fitModeLabels(container) {
+  const svg = container.querySelector('.mode-svg');
+  const w = svg ? svg.getBoundingClientRect().width : 0;
+  if (!(w > 0)) return;
+  const units = Math.min(30, Math.max(14, (0.9 * chartFontPx() * W) / w));
+  container.style.setProperty('--mode-label', `${units.toFixed(1)}px`);
 }
 
 
@@ -703,7 +827,7 @@ function drawComfortBands(u, bands) {
   ctx.beginPath();
   ctx.rect(left, top, width, height);
   ctx.clip();
-  ctx.font = `${Math.round(12 * devicePixelRatio)}px system-ui, sans-serif`;
+  ctx.font = `${Math.round(0.85 * chartFontPx() * devicePixelRatio)}px system-ui, sans-serif`;
   ctx.textBaseline = 'bottom';
   ctx.textAlign = 'left';
   bands.forEach((b, i) => {
