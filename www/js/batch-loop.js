@@ -116,7 +116,7 @@ const SWEEP_RUNNERS = 3;
  * A speed sweep's runs (kind 'sweep'): every unit is one batch of one row's
  * Runner, so the sweep flows through the workers as one run does, with no
  * pause between speeds; the main thread merges each row in its own
- * Accumulator (sweep-scheduler.js).
+ * Accumulator (job-scheduler.js).
  */
 function sweepRunner(bindings, config) {
   const runners = new Map(); // row -> Runner, the most recently used last

@@ -70,9 +70,23 @@ export function message(e) {
   return text.replace(/\s+/g, ' ').trim();
 }
 
-/** The settings of a run on one line: "N = 10 000, seed 1, modal, band 3.1416–502.65 rad/s". */
-export function settingsText(cfg) {
-  return `N = ${int(cfg.samples)}, seed ${cfg.seed}, ${cfg.method}, band ${sig(cfg.band_rad_s[0], 5)}–${sig(cfg.band_rad_s[1], 5)} rad/s`;
+/**
+ * The one settings sentence of the views that compute with the Calculator's
+ * inputs (Paper study, Sensitivity, Speed sweep, Ride): its run settings and,
+ * as the view needs, its road. Formatting only (A_b is for dom.js `rich`).
+ * "N = 10 000, seed 1, modal, band 3.1416–502.65 rad/s" and then, by `road`:
+ * - 'none' (the paper study: band, method, N and seed only): nothing more;
+ * - 'speed' (Sensitivity, Ride): "; ISO 8608 class C at 20 m/s, independent wheel inputs";
+ * - 'sweep' (every speed of a sweep): "; ISO 8608 class C, independent wheel inputs, seat at x = 0 m".
+ */
+export function settingsText(cfg, { road = 'none' } = {}) {
+  const run = `N = ${int(cfg.samples)}, seed ${cfg.seed}, ${cfg.method}, band ${sig(cfg.band_rad_s[0], 5)}–${sig(cfg.band_rad_s[1], 5)} rad/s`;
+  if (road === 'none') return run;
+  const surface = cfg.road.class ? `ISO 8608 class ${cfg.road.class}` : `A_b = ${cfg.road.a_b} m`;
+  const rear = cfg.road.rear_input === 'delayed' ? 'rear wheel on the front\'s track' : 'independent wheel inputs';
+  if (road === 'speed') return `${run}; ${surface} at ${cfg.road.speed} m/s, ${rear}`;
+  if (road === 'sweep') return `${run}; ${surface}, ${rear}, seat at x = ${cfg.seat ? cfg.seat.x : 0} m`;
+  throw new TypeError(`settingsText: road must be 'none', 'speed' or 'sweep', not ${road}`);
 }
 
 /**

@@ -25,13 +25,6 @@ const TABLE = [['seat_accel', 'seat acceleration'], ['pitch_accel', 'pitch accel
   ['rear_suspension', 'rear suspension deflection'], ['front_tyre', 'front tyre deflection'], ['rear_tyre', 'rear tyre deflection'],
   ['body', 'body bounce'], ['pitch', 'pitch'], ['front_wheel', 'front wheel'], ['rear_wheel', 'rear wheel']];
 
-/** The config's road in words: "ISO 8608 class C at 20 m/s, rear wheel on the front's track". */
-function roadWords(cfg) {
-  const road = cfg.road.class ? `ISO 8608 class ${cfg.road.class}` : `A_b = ${cfg.road.a_b} m`;
-  const rear = cfg.road.rear_input === 'delayed' ? 'rear wheel on the front\'s track' : 'independent wheel inputs';
-  return `${road} at ${cfg.road.speed} m/s, ${rear}`;
-}
-
 /**
  * What a ride depends on (or its settings line states): the config but the Calculator's run settings
  * `target` and `limits`, the duration (s; undefined: not a number) and the vehicle; null without a config.
@@ -100,7 +93,7 @@ export function createRideView({ bindings, baseConfig, putInputs = () => {} }) {
   });
 
   function writeSettings(cfg) {
-    replace(byId('ride-settings'), rich(cfg ? `${settingsText(cfg)}; ${roadWords(cfg)}` : 'the inputs are not valid yet'));
+    replace(byId('ride-settings'), rich(cfg ? settingsText(cfg, { road: 'speed' }) : 'the inputs are not valid yet'));
   }
 
   /** The Calculator's inputs changed (`cfg`, null while not valid): the settings line follows them while no ride is shown. */

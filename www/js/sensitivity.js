@@ -128,7 +128,7 @@ export function createSensitivityView({ bindings, pool, baseConfig, workers, onB
     sobolMark.check();
     intervalMark.check();
     if (!cfg) return;
-    if (!sobolMark.showing) byId('sens-settings').textContent = settingsText(cfg);
+    if (!sobolMark.showing) replace(byId('sens-settings'), rich(settingsText(cfg, { road: 'speed' })));
     if (controls.busy) return;
     let runs;
     try {
@@ -293,7 +293,7 @@ export function createSensitivityView({ bindings, pool, baseConfig, workers, onB
     replace(bars);
     sobolMark.set(null);
     const cfg = baseConfig();
-    if (cfg) byId('sens-settings').textContent = settingsText(cfg);
+    if (cfg) replace(byId('sens-settings'), rich(settingsText(cfg, { road: 'speed' })));
   }
   clearSobol('Run Sobol to fill the heat-map and the charts.');
 
@@ -315,7 +315,7 @@ export function createSensitivityView({ bindings, pool, baseConfig, workers, onB
     const perRow = evaluations / cfg.samples;
     let rows = 0;
     clearSobol('Running…');
-    byId('sens-settings').textContent = settingsText(cfg);
+    replace(byId('sens-settings'), rich(settingsText(cfg, { road: 'speed' })));
     sobolMark.set(inputsKey(cfg), cfg);
     return controls.run(evaluations, async () => {
       controls.say(`Starting ${int(evaluations)} model runs on ${workersText(size)}…`);

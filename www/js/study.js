@@ -5,7 +5,7 @@
 import { h, byId, replace, symbol } from './dom.js';
 import { sig, paperStyle, signed, int, duration, settingsText } from './format.js';
 import { createRunControls } from './run-controls.js';
-import { accumulateStudy } from './study-scheduler.js';
+import { accumulateStudy } from './job-scheduler.js';
 import { createStaleMark, inputsKey } from './stale.js';
 
 /** CSS class of a deviation: |Δ| ≤ 2 ok, ≤ 3 warn, > 3 bad; null: no Δ. */
@@ -67,7 +67,7 @@ export function studyKey(cfg) {
 
 /**
  * @param o.bindings    wasm bindings
- * @param o.pool        the worker pool (the rows run on it as one job, study-scheduler.js)
+ * @param o.pool        the worker pool (the rows run on it as one job, job-scheduler.js)
  * @param o.baseConfig  () => a valid config (band, method, N, seed) or null
  * @param o.workers     () => the worker count of a study started by its button
  * @param o.putInputs   (merge) => void: the Calculator's form gets merge(its config, null while not valid)

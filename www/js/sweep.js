@@ -1,6 +1,6 @@
 // The "Speed sweep" view: the Calculator's inputs run at N speeds from LO to
 // HI (sweepSpeeds: the CLI's speeds) as one job on the pool
-// (sweep-scheduler.js), each speed's summary plotted as it completes (the
+// (job-scheduler.js), each speed's summary plotted as it completes (the
 // mean and the 5–95 % band of the chosen outputs against speed; the ISO
 // 2631-1 comfort bands behind ride_av) and listed in a table, then the CLI's
 // sweep JSON (sweepDocument) and its report (renderSweepReport). Every
@@ -9,7 +9,7 @@
 import { h, byId, replace, rich, download } from './dom.js';
 import { int, compact, duration, settingsText, message as messageOf } from './format.js';
 import { createRunControls, USER_CANCEL } from './run-controls.js';
-import { accumulateSweep } from './sweep-scheduler.js';
+import { accumulateSweep } from './job-scheduler.js';
 import { createSweepPlots } from './plots.js';
 import { groupedOutputs, shortLabel, statsOf } from './results.js';
 import { parseNumber } from './state.js';
@@ -22,13 +22,6 @@ const RIDE_OUTPUTS = ['ride_av', 'seat_accel_wk_rms', 'pitch_accel_we_rms', 'sea
 
 /** A speed for display: at most six significant digits (10, 12.5, 33.3333). */
 const speedText = (v) => String(Number(v.toPrecision(6)));
-
-/** A config's road in words, for the settings line: "class C, delayed rear input, seat 0.5 m". */
-function roadWords(cfg) {
-  const road = cfg.road.class ? `ISO 8608 class ${cfg.road.class}` : `A_b = ${cfg.road.a_b} m`;
-  const rear = cfg.road.rear_input === 'delayed' ? 'rear wheel on the front\'s track' : 'independent wheel inputs';
-  return `${road}, ${rear}, seat at x = ${cfg.seat ? cfg.seat.x : 0} m`;
-}
 
 /**
  * What a sweep depends on: the config but its speed (each run has its own) and the speeds; null
@@ -91,7 +84,7 @@ export function createSweepView({ bindings, pool, baseConfig, workers, notice = 
 
   /** The settings line: the inputs of the sweep shown, else what Run sweeps (the Calculator's inputs). */
   function showSettingsOf(cfg) {
-    replace(byId('sweep-settings'), rich(`${settingsText(cfg)}; ${roadWords(cfg)}`));
+    replace(byId('sweep-settings'), rich(`${settingsText(cfg, { road: 'sweep' })}`));
   }
 
   // ---- the outputs to plot ---------------------------------------------------------------
@@ -272,7 +265,7 @@ export function createSweepView({ bindings, pool, baseConfig, workers, notice = 
         jsonBtn.disabled = false;
         reportBtn.disabled = false;
         controls.finish(`Done: ${speeds.length} speeds × ${int(cfg.samples)} samples in ${duration(controls.seconds())}.`);
-        replace(byId('sweep-note'), rich(`Shown: ${settingsText(cfg)}; ${roadWords(cfg)}; ${speeds.length} speeds from ${speedText(speeds[0])} to ${speedText(speeds[speeds.length - 1])} m/s. `
+        replace(byId('sweep-note'), rich(`Shown: ${settingsText(cfg, { road: 'sweep' })}; ${speeds.length} speeds from ${speedText(speeds[0])} to ${speedText(speeds[speeds.length - 1])} m/s. `
           + 'Mean (black) and the 5–95 % band of the vehicles (shaded) at each speed. '
           + 'Weighted values and a_v are integrated over the run\'s band; behind ride_av, the reaction bands of ISO 2631-1 Annex C (they overlap as published).'));
         return doc;
