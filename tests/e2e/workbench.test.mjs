@@ -778,14 +778,11 @@ test('screens: 1280×720, 1440×900, 390×844 — Run in view, the results table
       const el = document.getElementById(id);
       return [el.scrollWidth, el.clientWidth];
     }));
+    // Wide: a table with its output column fixed; a phone: one card per output (issue 29), nothing to scroll sideways.
     const sticky = await page.evaluate(() => getComputedStyle(document.querySelector('#summary-table tbody th[scope="row"]')).position);
-    assert.equal(sticky, 'sticky', `${size}: the output column is fixed`);
-    if (width >= 1280) {
-      for (const [scroll, client] of fit) assert.ok(scroll <= client, `${size}: a results table is ${scroll} px in ${client} px`);
-      assert.equal(await page.isVisible('#summary-scroll-hint'), false);
-    } else {
-      assert.equal(await page.isVisible('#summary-scroll-hint'), true, `${size}: the scroll hint`);
-    }
+    assert.equal(sticky, width >= 1280 ? 'sticky' : 'static', `${size}: the output column`);
+    for (const [scroll, client] of fit) assert.ok(scroll <= client, `${size}: a results table is ${scroll} px in ${client} px`);
+    assert.equal(await page.isVisible('#summary-scroll-hint'), false, `${size}: no scroll hint, nothing to scroll`);
     await page.screenshot({ path: artifact(`workbench-results-${size}.png`) });
     await page.evaluate(() => document.querySelector('#compare-section').scrollIntoView());
     await page.screenshot({ path: artifact(`workbench-compare-${size}.png`) });

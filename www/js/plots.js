@@ -136,10 +136,11 @@ function axisText(b, px) {
   };
 }
 
-/** The text size a chart was given, on its element (data-font-px: its tick labels' CSS px; the e2e tests read it). */
+/** The text size a chart was given, on its element (data-font-px: the smallest of its axes' fonts, CSS px, read from the instance; the e2e tests read it). */
 function markText(u, px) {
   u.hcTextPx = px;
-  if (u.root) u.root.dataset.fontPx = String(Math.round(u.axes[0].font[2]));
+  const sizes = u.axes.filter((ax) => ax.show !== false && ax.font).flatMap((ax) => [ax.font[2], ax.labelFont[2]]);
+  if (u.root && sizes.length) u.root.dataset.fontPx = String(Math.min(...sizes));
 }
 
 /** Set a live chart's axes' text for `px`; whether it changed (then its axes need laying out again). */
