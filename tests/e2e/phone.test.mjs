@@ -1,7 +1,7 @@
 // Phones (390×844) and projector mode (1024×768, ?present), issue 29: the
 // comparison and the summary readable without sideways scroll (one card per
 // output in a narrow column, a table on a wide screen), a field error that
-// wraps inside the screen, Explain without sideways scroll, and the charts'
+// wraps inside the screen, Explain and its tables without sideways scroll, and the charts'
 // and drawings' text at least 0.8 of the page's text.
 //
 //   make build && node --test tests/e2e/phone.test.mjs
@@ -120,6 +120,10 @@ test('390 px: a field error wraps inside the screen; Explain does not scroll sid
   await page.waitForSelector('#explain-steps .explain-step');
   const w = await page.evaluate(() => [document.documentElement.scrollWidth, window.innerWidth]);
   assert.ok(w[0] <= w[1], `Explain is ${w[0]} px wide in ${w[1]} px`);
+  // Its tables do not scroll sideways inside either: one card per row, each number under its column's name.
+  const inner = await page.$$eval('#view-explain .table-scroll', (els) => els.filter((e) => e.scrollWidth > e.clientWidth).map((e) => `${e.querySelector('table').dataset.table} ${e.scrollWidth}/${e.clientWidth}`));
+  assert.deepEqual(inner, [], 'Explain tables wider than their column');
+  assert.equal(await page.getAttribute('.explain-table[data-table="paper_mass"] tbody tr td:nth-of-type(1)', 'data-label'), 'xₛ₁', 'a header\'s subscript kept in its cells\' label');
   await page.screenshot({ path: artifact('phone-explain-390.png'), fullPage: false });
   assert.deepEqual(errors, []);
   await page.close();

@@ -121,6 +121,22 @@ export function setText(el, text) {
   if (el.textContent !== text) el.textContent = text;
 }
 
+/** Unicode subscripts, for a label that cannot hold a <sub> (an attribute, CSS generated content). */
+const SUBSCRIPT = Object.fromEntries([...'0123456789aehijklmnoprstuvx+−-()'].map((c, i) => [c, [...'₀₁₂₃₄₅₆₇₈₉ₐₑₕᵢⱼₖₗₘₙₒₚᵣₛₜᵤᵥₓ₊₋₋₍₎'][i]]));
+
+/** An element's text with its <sub> parts as Unicode subscripts where every character has one (x<sub>s1</sub> → xₛ₁). */
+export function plainText(el) {
+  let out = '';
+  for (const n of el.childNodes) {
+    if (n.nodeType === 3) out += n.nodeValue;
+    else if (n.nodeType === 1 && n.tagName === 'SUB') {
+      const t = n.textContent;
+      out += [...t].every((c) => SUBSCRIPT[c]) ? [...t].map((c) => SUBSCRIPT[c]).join('') : t;
+    } else if (n.nodeType === 1) out += plainText(n);
+  }
+  return out;
+}
+
 /**
  * Each data cell of `table` gets its column's header text as data-label:
  * where the table is stacked into one card per row (a narrow screen,
@@ -131,7 +147,7 @@ export function labelCells(table) {
   const head = table.tHead && table.tHead.rows[0];
   if (!head) return;
   const labels = [];
-  for (const c of head.cells) for (let k = 0; k < c.colSpan; k += 1) labels.push(c.textContent.trim());
+  for (const c of head.cells) for (let k = 0; k < c.colSpan; k += 1) labels.push(plainText(c).trim());
   for (const body of table.tBodies) {
     for (const row of body.rows) {
       let col = 0;

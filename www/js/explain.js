@@ -5,7 +5,7 @@
 // inputs change while it is shown; "how is this computed?" buttons
 // (data-explain-step or data-explain-key) anywhere on the page open a step.
 
-import { byId, h, replace, rich } from './dom.js';
+import { byId, h, replace, rich, labelCells } from './dom.js';
 import { sig, message as messageOf } from './format.js';
 
 /** A number as shown: six significant digits, the full value in the tooltip and in data-value. */
@@ -15,10 +15,13 @@ function num(v) {
 }
 
 function renderTable(t) {
-  return h('div', { class: 'table-scroll' }, h('table', { class: 'summary compact explain-table', 'data-table': t.key },
+  // stack-narrow, labelCells: one card per row in a narrow column (a phone; style.css, dom.js).
+  const table = h('table', { class: 'summary compact explain-table stack-narrow', 'data-table': t.key },
     h('caption', {}, rich(t.caption)),
     h('thead', {}, h('tr', {}, t.columns.map((c) => h('th', { scope: 'col' }, rich(c))))),
-    h('tbody', {}, t.rows.map((r) => h('tr', {}, h('th', { scope: 'row' }, rich(r.label)), r.values.map(num))))));
+    h('tbody', {}, t.rows.map((r) => h('tr', {}, h('th', { scope: 'row' }, rich(r.label)), r.values.map(num)))));
+  labelCells(table);
+  return h('div', { class: 'table-scroll' }, table);
 }
 
 function renderStep(step, i) {
