@@ -140,7 +140,8 @@ async function textSizes(page) {
       const scale = vb && vb.width ? svg.getBoundingClientRect().width / vb.width : 1;
       return { what: `${t.getAttribute('class')} "${t.textContent}"`, px: parseFloat(getComputedStyle(t).fontSize) * scale };
     });
-    return { body, charts, diagram: drawn('#model-diagram text, #model-diagram tspan'), modes: drawn('#mode-shapes .mode-svg text') };
+    const legends = [...document.querySelectorAll('.u-legend')].filter((e) => e.getBoundingClientRect().width > 0).map((e) => parseFloat(getComputedStyle(e).fontSize));
+    return { body, charts, legends, diagram: drawn('#model-diagram text, #model-diagram tspan'), modes: drawn('#mode-shapes .mode-svg text') };
   });
 }
 
@@ -148,6 +149,7 @@ function assertReadable(t, where) {
   const least = READABLE * t.body;
   assert.ok(t.charts.length > 0, `${where}: charts drawn`);
   for (const px of t.charts) assert.ok(px >= least, `${where}: a chart's axis text ${px} px < ${least} px (body ${t.body} px)`);
+  for (const px of t.legends) assert.ok(px >= least, `${where}: a chart legend's text ${px} px < ${least} px`);
   assert.ok(t.diagram.length > 10, `${where}: the diagram's labels`);
   for (const d of t.diagram) assert.ok(d.px >= least - 0.05, `${where}: diagram ${d.what} ${d.px.toFixed(1)} px < ${least} px`);
   for (const d of t.modes) assert.ok(d.px >= least - 0.05, `${where}: mode shape ${d.what} ${d.px.toFixed(1)} px < ${least} px`);
