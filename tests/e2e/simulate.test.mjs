@@ -138,7 +138,7 @@ test('the Ride view: Run fills the table and charts, the car moves at 60 frames/
   const intervals = timed.intervals.slice(start);
   const dropped = intervals.filter((f) => f > 25).length;
   const share = dropped / intervals.length;
-  console.log(`ride: 60 s at 1 kHz computed in ${timed.computeMs.toFixed(1)} ms (wasm, main thread); animation ${intervals.length} frames in 2 s, `
+  console.log(`ride: 60 s at 1 kHz computed in ${timed.computeMs.toFixed(1)} ms (wasm on a worker, with its messages); animation ${intervals.length} frames in 2 s, `
     + `${dropped} over 25 ms (${(100 * share).toFixed(1)} %); click to table ${elapsed} ms`);
   // The issue's target is 50 ms (34.3 ms measured at 2b05693, docs/performance.md). A timed
   // test on a shared machine only guards against a gross regression: on 2026-12-17, under
@@ -178,7 +178,8 @@ test('the Ride view: Run fills the table and charts, the car moves at 60 frames/
   await page.fill('#ride-duration', '20');
   await page.fill('#ride-vehicle', 'front');
   await page.click('#ride-run');
-  assert.match(await page.textContent('#ride-err'), /vehicle/);
+  // The core's refusal comes back from the worker.
+  await page.waitForFunction(() => /vehicle/.test(document.querySelector('#ride-err').textContent));
   assert.deepEqual(errors, []);
   await page.close();
 });

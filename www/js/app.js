@@ -272,7 +272,7 @@ async function boot() {
   const tabs = createTabs(['tab-calc', 'tab-study', 'tab-sens', 'tab-sweep', 'tab-ride', 'tab-explain']);
   const explainView = createExplainView({ bindings: wasm, baseConfig, tabs });
   const sweepView = createSweepView({ bindings: wasm, pool, baseConfig: fixedConfig, workers: workersFor, notice, putInputs });
-  const rideView = createRideView({ bindings: wasm, baseConfig, putInputs });
+  const rideView = createRideView({ compute: (...args) => pool.call('simulateRide', ...args), baseConfig, putInputs });
   const sensView = createSensitivityView({
     bindings: wasm,
     pool,

@@ -43,10 +43,21 @@
 //       (null for an error that is not the core's), so that the host rethrows
 //       an error as structured as the one thrown here
 //   in  {type:'call', callId, fn, args}   one whitelisted binding call (CALLABLE below)
-//   out {type:'result', callId, value} | {type:'call-error', callId, message, kind, detail}
+//   out {type:'result', callId, value}   (its typed arrays' buffers transferred)
+//       | {type:'call-error', callId, message, kind, detail}
 //   in  {type:'end'}                      free the Runner
 
-const CALLABLE = ['psdBand', 'meanVehicle', 'fosm', 'intervalBounds'];
+const CALLABLE = ['psdBand', 'meanVehicle', 'fosm', 'intervalBounds', 'simulateRide'];
+
+/** The buffers of the typed arrays in `value` down to `depth` levels (a ride's traces: moved, not copied). */
+function buffersOf(value, depth = 3, out = []) {
+  if (ArrayBuffer.isView(value)) {
+    if (!out.includes(value.buffer)) out.push(value.buffer);
+  } else if (value && typeof value === 'object' && depth > 0) {
+    for (const v of Object.values(value)) buffersOf(v, depth - 1, out);
+  }
+  return out;
+}
 
 /**
  * Merge a batch message (or a Runner's batch) into an Accumulator as batch
@@ -285,7 +296,8 @@ export function createBatchServer(bindings, post, hooks = {}) {
       case 'call':
         try {
           if (!CALLABLE.includes(msg.fn)) throw new Error(`${msg.fn}: not callable in a worker`);
-          post({ type: 'result', callId: msg.callId, value: bindings[msg.fn](...msg.args) });
+          const value = bindings[msg.fn](...msg.args);
+          post({ type: 'result', callId: msg.callId, value }, buffersOf(value));
         } catch (e) {
           post({ type: 'call-error', callId: msg.callId, message: text(e), kind: kindOf(e), detail: detail(e) });
         }

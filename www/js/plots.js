@@ -45,9 +45,15 @@ export function uPlot(opts, data, then) {
     axes: u.axes.map((ax) => [ax.grid && ax.grid.width, ax.ticks && ax.ticks.width]),
   };
   liveCharts.add(u);
+  if (screenWatch) screenWatch.observe(u.root);
   const destroy = u.destroy;
   u.destroy = (...args) => {
     liveCharts.delete(u);
+    redrawSoon.delete(u);
+    if (screenWatch) {
+      screenWatch.unobserve(u.root);
+      onScreen.delete(u.root);
+    }
     return destroy(...args);
   };
   // The first draw is still queued (uPlot commits in a microtask), so it
@@ -63,15 +69,47 @@ export function lineWidthFactor() {
   return lineFactor;
 }
 
-/** Draw every chart's lines and axes `factor` times their width (1: as designed). */
+/**
+ * Draw every chart's lines and axes `factor` times their width (1: as designed). The charts are redrawn
+ * one per task after a frame, those on screen first; the others when they come into view (issue 29:
+ * redrawing every chart of the page in the toggle's task froze it for up to a second).
+ */
 export function setLineWidthFactor(factor) {
   if (!(factor > 0) || factor === lineFactor) return;
   lineFactor = factor;
   for (const u of liveCharts) {
     applyLineFactor(u);
-    if (u.status === 1) u.redraw(true, false); // else its first draw is still to come (see uPlot above)
+    if (u.status === 1) redrawSoon.add(u); // else its first draw is still to come (see uPlot above)
   }
+  redrawNext();
 }
+
+// ---- redraws after a line-width change, one chart per task ------------------------------
+const redrawSoon = new Set();
+const onScreen = new Set(); // charts' roots in the viewport (IntersectionObserver)
+const screenWatch = typeof IntersectionObserver === 'function'
+  ? new IntersectionObserver((entries) => {
+    for (const e of entries) {
+      if (e.isIntersecting) onScreen.add(e.target);
+      else onScreen.delete(e.target);
+    }
+    redrawNext();
+  })
+  : null;
+let redrawQueued = false;
+
+function redrawNext() {
+  if (redrawQueued) return;
+  const u = [...redrawSoon].find((c) => !screenWatch || onScreen.has(c.root));
+  if (!u) return;
+  redrawQueued = true;
+  requestAnimationFrame(() => setTimeout(() => {
+    redrawQueued = false;
+    if (redrawSoon.delete(u) && liveCharts.has(u)) u.redraw(true, false);
+    redrawNext();
+  }, 0));
+}
+
 const FONT = '15px system-ui, -apple-system, "Segoe UI", Roboto, sans-serif';
 const LABEL_FONT = 'bold 15px system-ui, -apple-system, "Segoe UI", Roboto, sans-serif';
 

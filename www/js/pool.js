@@ -503,7 +503,7 @@ export function createPool({ createWorker, createFallback, module, onNotice = ()
     return true;
   }
 
-  /** Call a whitelisted binding (psdBand, meanVehicle, fosm, intervalBounds) on a worker. */
+  /** Call a whitelisted binding (psdBand, meanVehicle, fosm, intervalBounds, simulateRide) on a worker. */
   function call(fn, ...args) {
     if (slots.length === 0) resize(1);
     return new Promise((resolve, reject) => {

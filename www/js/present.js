@@ -27,12 +27,12 @@ export function withPresent(search, on) {
 export function createPresent() {
   const button = byId('present-toggle');
   let on = false;
+  let first = true;
 
   function set(value, { keepUrl = false } = {}) {
     on = Boolean(value);
     document.documentElement.classList.toggle('present', on);
     button.setAttribute('aria-pressed', String(on));
-    setLineWidthFactor(on ? LINE_FACTOR : 1);
     if (!keepUrl) {
       const search = withPresent(location.search, on);
       if (search !== location.search) {
@@ -43,12 +43,22 @@ export function createPresent() {
         }
       }
     }
-    // Charts and the diagram follow their containers' new widths.
-    window.dispatchEvent(new Event('resize'));
+    // The new type's style and layout are this task's work; the charts' new line widths (plots.js:
+    // those on screen, one per task) and the diagram's redraw (on 'resize', for its new width) come
+    // after the frame that shows it. The first call (?present) sets the widths before any chart exists.
+    if (first) {
+      setLineWidthFactor(on ? LINE_FACTOR : 1);
+      return;
+    }
+    requestAnimationFrame(() => setTimeout(() => {
+      setLineWidthFactor(on ? LINE_FACTOR : 1);
+      window.dispatchEvent(new Event('resize'));
+    }, 0));
   }
 
   button.addEventListener('click', () => set(!on));
   set(presentIn(location.search), { keepUrl: true });
+  first = false;
   return {
     set,
     get on() { return on; },

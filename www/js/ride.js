@@ -42,11 +42,55 @@ export function rideKey(cfg, duration, vehicle) {
   return inputsKey([rest, duration === undefined ? null : duration, vehicle]);
 }
 
+/** `fn` in a task of its own after the next frame. */
+const afterFrame = (fn) => requestAnimationFrame(() => setTimeout(fn, 0));
+
+/** A chart's width in `container` (px): two side by side. */
+const chartWidth = (container) => Math.max(300, Math.floor(container.clientWidth / 2) - 24 || 480);
+
+/**
+ * The samples (indices, ascending) a chart of `traces` (arrays of `n` samples, plotted together) needs
+ * at `columns` columns: in each column's range of samples, the first, the last and each trace's lowest
+ * and highest. Their line is the full traces' picture (every peak kept) at a fraction of the points;
+ * every value plotted is a sample of the core's. All of them when they fit.
+ */
+export function envelopeIndices(traces, n, columns) {
+  if (n <= 4 * columns) return Int32Array.from({ length: n }, (_, i) => i);
+  const out = new Int32Array(columns * (2 + 2 * traces.length));
+  let m = 0;
+  const pick = [];
+  for (let c = 0; c < columns; c += 1) {
+    const a = Math.floor((c * n) / columns);
+    const b = Math.floor(((c + 1) * n) / columns); // exclusive
+    pick.length = 0;
+    pick.push(a, b - 1);
+    for (const tr of traces) {
+      let lo = a;
+      let hi = a;
+      for (let i = a + 1; i < b; i += 1) {
+        const x = tr[i];
+        if (x < tr[lo]) lo = i;
+        else if (x > tr[hi]) hi = i;
+      }
+      pick.push(lo, hi);
+    }
+    pick.sort((x, y) => x - y);
+    for (let k = 0; k < pick.length; k += 1) if (k === 0 || pick[k] !== pick[k - 1]) out[m++] = pick[k];
+  }
+  return out.subarray(0, m);
+}
+
+/** The values of `trace` at `indices`. */
+function at(trace, indices) {
+  const out = new Float64Array(indices.length);
+  for (let k = 0; k < indices.length; k += 1) out[k] = trace[indices[k]];
+  return out;
+}
+
 /** A time chart of `series` ([[label, colour, values]]) against `t` (s). */
-function timeChart(container, title, unit, t, series) {
+function timeChart(container, width, title, unit, t, series) {
   const el = h('div', { class: 'plot-card', role: 'img', 'aria-label': `${title} against time` }, h('h3', {}, title));
   container.append(el);
-  const width = Math.max(300, Math.floor(container.clientWidth / 2) - 24 || 480);
   return new uPlot({
     width,
     height: 240,
@@ -59,11 +103,12 @@ function timeChart(container, title, unit, t, series) {
 }
 
 /**
- * @param o.bindings    wasm bindings (simulateRide)
+ * @param o.compute     (cfg, duration, dt, vehicle, points) => Promise of the wasm simulateRide's result
+ *                      (on a worker: the pool's call)
  * @param o.baseConfig  () => the Calculator's valid config, or null
  * @param o.putInputs   (merge) => void: the Calculator's form gets merge(its config, null while not valid)
  */
-export function createRideView({ bindings, baseConfig, putInputs = () => {} }) {
+export function createRideView({ compute, baseConfig, putInputs = () => {} }) {
   const canvas = byId('ride-canvas');
   const ctx = canvas.getContext('2d');
   const playBtn = byId('ride-play');
@@ -78,7 +123,8 @@ export function createRideView({ bindings, baseConfig, putInputs = () => {} }) {
   let playing = false;
   let lastFrame = null;
   let frames = []; // intervals between animation frames while playing, ms
-  let computeMs = null; // the last simulateRide call's wall time
+  let computeMs = null; // the last simulateRide call's wall time (on the worker, with the messages)
+  let rideSeq = 0; // the latest ride asked for
   const durationNow = () => numberOf(byId('ride-duration').value);
   const vehicleNow = () => byId('ride-vehicle').value.trim() || 'mean';
   // The ride shown is of the inputs it was simulated with (its settings line), marked when they differ.
@@ -134,23 +180,31 @@ export function createRideView({ bindings, baseConfig, putInputs = () => {} }) {
       return Promise.reject(new Error('bad duration'));
     }
     status.textContent = 'Simulating…';
-    let r;
-    try {
-      const t0 = performance.now();
-      r = bindings.simulateRide(cfg, d, dt, v, RUNNING_POINTS);
+    // The simulation runs on a worker (the pool's call), so the page keeps drawing; a newer
+    // ride supersedes this one (its result is dropped when it arrives).
+    const seq = ++rideSeq;
+    const t0 = performance.now();
+    return compute(cfg, d, dt, v, RUNNING_POINTS).then((r) => {
+      if (seq !== rideSeq) return r.doc;
       computeMs = performance.now() - t0;
-    } catch (e) {
-      const text = messageOf(e);
-      fail(text);
-      status.textContent = 'Not run.';
-      return Promise.reject(e);
-    }
+      show(r, cfg, d, v);
+      return r.doc;
+    }, (e) => {
+      if (seq === rideSeq) {
+        fail(messageOf(e));
+        status.textContent = 'Not run.';
+      }
+      throw e;
+    });
+  }
+
+  /** Show the ride `r` of `cfg`: the table and the side view at once, the charts one per frame. */
+  function show(r, cfg, d, v) {
     ride = { r, cfg };
     writeSettings(cfg);
     mark.set(rideKey(cfg, d, v), { cfg, duration: d, vehicle: v });
     clock = 0;
     showTable(r);
-    showCharts(r);
     [playBtn, stepBtn, csvBtn].forEach((b) => { b.disabled = false; });
     status.textContent = `${sig(r.doc.duration, 4)} s in ${r.steps} steps of ${sig(r.dt * 1000, 4)} ms, road seed ${r.doc.seed}, vehicle ${r.doc.vehicle}.`;
     byId('ride-caption').textContent = `Side view to scale along the road; vertical displacements ×${exaggeration()}. `
@@ -158,7 +212,7 @@ export function createRideView({ bindings, baseConfig, putInputs = () => {} }) {
       + `${playing || !reduced ? '' : ' (paused: your system asks for reduced motion; Play starts it)'}.`;
     draw();
     if (!reduced) setPlaying(true);
-    return Promise.resolve(r.doc);
+    showCharts(r);
   }
 
   function showTable(r) {
@@ -178,21 +232,41 @@ export function createRideView({ bindings, baseConfig, putInputs = () => {} }) {
       h('tbody', {}, rows)));
   }
 
+  /**
+   * The five charts, one per animation frame (each is a task of its own, none freezes the page), of the
+   * samples each pixel column shows: a trace's 65 536 samples on 600 px cost uPlot ~70 ms of stroking
+   * per series, the same picture from its envelope (plotted) ~3 ms. A newer ride stops the old one's.
+   */
   function showCharts(r) {
     charts.forEach((c) => c.destroy());
+    charts = [];
     const container = byId('ride-plots');
     replace(container);
+    const seq = rideSeq;
+    let width;
     const n = r.steps;
-    const t = new Float64Array(n);
-    for (let i = 0; i < n; i += 1) t[i] = i * r.dt;
-    charts = CHARTS.map(([title, unit, keys]) => timeChart(container, title, unit, t,
-      keys.map(([key, label, colour]) => [label, colour, r.traces[key]])));
+    const jobs = CHARTS.map(([title, unit, keys]) => () => {
+      const pick = envelopeIndices(keys.map(([key]) => r.traces[key]), n, width);
+      const t = new Float64Array(pick.length);
+      for (let k = 0; k < pick.length; k += 1) t[k] = pick[k] * r.dt;
+      return timeChart(container, width, title, unit, t, keys.map(([key, label, colour]) => [label, colour, at(r.traces[key], pick)]));
+    });
     for (const [key, label, unit] of RUNNING) {
-      const run = r.running[key];
-      const spectral = new Float64Array(run.t.length).fill(r.doc.outputs[key].spectral_rms);
-      charts.push(timeChart(container, `Running r.m.s.: ${label}`, unit, run.t,
-        [['over the ride so far', OKABE_ITO.blue, run.rms], ['spectral value', OKABE_ITO.black, spectral, [6, 4]]]));
+      jobs.push(() => {
+        const run = r.running[key];
+        const spectral = new Float64Array(run.t.length).fill(r.doc.outputs[key].spectral_rms);
+        return timeChart(container, width, `Running r.m.s.: ${label}`, unit, run.t,
+          [['over the ride so far', OKABE_ITO.blue, run.rms], ['spectral value', OKABE_ITO.black, spectral, [6, 4]]]);
+      });
     }
+    // Each in a task after the next frame: the table and the side view are painted first.
+    const next = () => {
+      if (seq !== rideSeq || !jobs.length) return;
+      if (width === undefined) width = chartWidth(container);
+      charts.push(jobs.shift()());
+      if (jobs.length) afterFrame(next);
+    };
+    afterFrame(next);
   }
 
   const exaggeration = () => Number(byId('ride-exag').value) || 10;
