@@ -1,6 +1,6 @@
 # halfcar: the project's single entry point.
 #
-#   make serve    build the calculator and serve it on http://127.0.0.1:8080/
+#   make serve    build the calculator and serve it (dist/site/) on http://127.0.0.1:8080/
 #   make test     install what is missing, then run every test suite
 #
 # Other targets: setup, lint, build, dist, bench, clean, distclean, and the single
@@ -52,15 +52,15 @@ lint: setup-lint  # formatting, clippy native and wasm32, MSRV, ESLint, Python s
 
 ## build and serve -------------------------------------------------------------
 
-build: setup-wasm # wasm-pack builds from wasm-pack.toml -> www/ is the whole site
-	$(PYTHON) scripts/build.py
+build: setup-wasm setup-npm # wasm-pack builds from wasm-pack.toml -> www/ (the unbundled site) and dist/site/ (served: bundled)
 	$(PYTHON) scripts/build_docs.py
+	$(PYTHON) scripts/build.py
 
 dist: setup-npm build  # dist/halfcar.html: the whole calculator in one file (opens from file://, offline)
 	$(PYTHON) scripts/build_dist.py
 
-serve: build
-	$(PYTHON) scripts/serve.py
+serve: build      # the bundled site: one app bundle, one worker bundle, one stylesheet, the wasm
+	$(PYTHON) scripts/serve.py --root dist/site
 
 ## tests (in order, stopping at the first failure) --------------------------------
 

@@ -6,15 +6,18 @@
 // is usable (window.halfcar.ready: the wasm compiled, every view wired, the
 // version shown), the median of --loads fresh loads.
 //
-//   node bench/lecture.mjs [--loads 3] [--samples 1000000] [--workers 2] [--root DIR] [--json]
+//   node bench/lecture.mjs [--loads 3] [--samples 1000000] [--workers 2] [--root DIR] [--only-load] [--json]
 //
+// --root dist/site measures the served site (`make serve`, the bundles of
+// scripts/build.py); the default, www/, is the unbundled sources.
+// --only-load: the loads only, no lecture flow.
 // Steps: open the page, load a vehicle preset, switch through the tabs, toggle
 // projector mode on and off, Run (the form's inputs), open Ride and simulate,
 // and a 10⁶-sample window.halfcar.run with every CoV 0.1. A step's window
 // starts before its action and ends 500 ms after its work is done (the last
 // frames it causes included). Needs `make build`.
 
-import { arg, benchSite, launchBench, finish } from './common.mjs';
+import { arg, flag, benchSite, launchBench, finish } from './common.mjs';
 import { startServer } from '../tests/e2e/helpers.mjs';
 
 const LOADS = Math.max(1, Number(arg('--loads', 3)));
@@ -102,6 +105,13 @@ try {
     loads.push({ requests: l.requests, usable_ms: Math.round(l.usableMs), longest_task_ms: Math.round(l.longest) });
     log(`load ${i + 1}: ${l.requests} requests, usable after ${Math.round(l.usableMs)} ms, longest task ${Math.round(l.longest)} ms`);
   }
+  const summary = {
+    chromium: browser.version,
+    requests: median(loads.map((l) => l.requests)),
+    usable_ms: median(loads.map((l) => l.usable_ms)),
+    loads,
+  };
+  if (flag('--only-load')) throw Object.assign(new Error('done'), { results: summary });
   await page.setViewportSize({ width: 1280, height: 720 });
   const steps = [{ step: 'open the page', longest_task_ms: median(loads.map((l) => l.longest_task_ms)), wall_ms: median(loads.map((l) => l.usable_ms)) }];
   const presets = await page.$$eval('#preset-select option', (os) => os.map((o) => o.value).filter(Boolean));
@@ -142,14 +152,12 @@ try {
     await page.evaluate(([c, w]) => window.halfcar.run(c, { workers: w }).then(() => null), [allCov(SAMPLES), WORKERS]);
   }));
   results = {
-    chromium: browser.version,
-    requests: median(loads.map((l) => l.requests)),
-    usable_ms: median(loads.map((l) => l.usable_ms)),
-    loads,
+    ...summary,
     steps,
     worst_step: steps.reduce((a, b) => (b.longest_task_ms > a.longest_task_ms ? b : a)),
   };
 } catch (e) {
-  failure = e;
+  if (e.results) results = e.results;
+  else failure = e;
 }
 await finish('lecture.mjs', { browser, server, cleanup, failure, results });

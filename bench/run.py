@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """`make bench`: every benchmark of halfcar's performance targets in one run, one table.
 
-    python3 bench/run.py [--quick] [--skip criterion,cli,node,pairs,browser,numpy,sobol,persample] [--out bench/results.md]
+    python3 bench/run.py [--quick] [--skip criterion,cli,node,pairs,browser,numpy,sobol,persample,lecture] [--out bench/results.md]
 
 Runs, one after the other on the same machine (ratios are taken within this
 one run, because the machine is noisy):
@@ -25,6 +25,10 @@ one run, because the machine is noisy):
 7. bench/persample_browser.mjs: 10^6 samples on the page (2 workers) against
    10^6 x the wasm per-sample cost / 2 measured in the same browser session,
    issue 20.
+8. bench/lecture.mjs: the lecture flow on the served site (dist/site/, `make
+   serve`): the longest main-thread task of each step (open the page, a
+   preset, the tabs, projector mode, Run, Ride, 10^6 samples; target
+   <= 100 ms), and the page's requests and first-usable time, issue 29.
 
 Prints the table (Markdown) and writes it to --out (default bench/results.md),
 with the raw JSON of every stage beside it (bench/results.json).
@@ -343,6 +347,54 @@ def persample_markdown(R):
 
 
 # ---------------------------------------------------------------------------------------
+# 8. The lecture flow's main-thread tasks and the served page's loading (issue 29)
+# ---------------------------------------------------------------------------------------
+LECTURE_MS = 100
+
+
+def lecture_bench(quick: bool):
+    """bench/lecture.mjs on dist/site/ (the served site; `make build` assembles it): 3 loads (requests,
+    first-usable time), then the lecture flow, each step's longest main-thread task. About 30 s."""
+    site = ROOT / "dist" / "site"
+    if not (site / "index.html").exists():
+        raise RuntimeError(f"{site} is missing: run `make build` (scripts/build.py assembles it)")
+    args = ["node", "bench/lecture.mjs", "--json", "--root", str(site), "--loads", "2" if quick else "3"]
+    if quick:
+        args += ["--samples", "200000"]
+    return node_json(args, timeout=600)
+
+
+def lecture_targets(R):
+    """Issue 29's targets from `lecture_bench` (none when the stage was skipped or failed)."""
+    L = R.get("lecture") or {}
+    if not L.get("steps"):
+        return []
+    out = [{"target": f"lecture flow: longest main-thread task, {s['step']}", "goal": f"≤ {LECTURE_MS} ms",
+            "value": f"{s['longest_task_ms']} ms", "met": s["longest_task_ms"] <= LECTURE_MS,
+            "how": "bench/lecture.mjs on dist/site/, PerformanceObserver 'longtask'"} for s in L["steps"]]
+    out.append({"target": "served page: requests per load", "goal": "a handful (≤ 8)", "value": str(L["requests"]),
+                "met": L["requests"] <= 8, "how": "bench/lecture.mjs, median of the loads, the workers' included"})
+    out.append({"target": "served page: first usable (window.halfcar.ready)", "goal": "–", "value": f"{L['usable_ms']} ms",
+                "met": None, "how": "bench/lecture.mjs, median of the loads, from navigation start"})
+    return out
+
+
+def lecture_markdown(R):
+    L = R.get("lecture") or {}
+    if not L:
+        return ""
+    if "error" in L:
+        return f"\nLecture-flow stage failed: {L['error']}\n"
+    lines = ["", f"Lecture flow on the served site (bench/lecture.mjs, dist/site/, 1280×720, Chromium {L.get('chromium', '?')}): "
+             f"{L['requests']} requests per load, usable after {L['usable_ms']} ms (median of {len(L['loads'])} loads: "
+             f"{', '.join(str(x['usable_ms']) for x in L['loads'])} ms).", "",
+             "| step | longest main-thread task, ms | tasks over 100 ms | wall ms |", "| --- | ---: | ---: | ---: |"]
+    for s in L["steps"]:
+        lines.append(f"| {s['step']} | {s['longest_task_ms']} | {s.get('tasks_over_100ms', '–')} | {s['wall_ms']} |")
+    return "\n".join(lines) + "\n"
+
+
+# ---------------------------------------------------------------------------------------
 # the table
 # ---------------------------------------------------------------------------------------
 def fmt(x, digits=3):
@@ -599,7 +651,7 @@ def markdown(R, rows, tg):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--quick", action="store_true", help="shorter criterion times, 2 NumPy rows, 2·10^5-sample big run")
-    ap.add_argument("--skip", default="", help="comma list of stages to skip: criterion,cli,node,pairs,browser,numpy,sobol,persample")
+    ap.add_argument("--skip", default="", help="comma list of stages to skip: criterion,cli,node,pairs,browser,numpy,sobol,persample,lecture")
     ap.add_argument("--out", default=str(ROOT / "bench" / "results.md"))
     ap.add_argument("--pkg", help="wasm-pack --target web output to benchmark instead of www/pkg")
     args = ap.parse_args(argv)
@@ -616,7 +668,8 @@ def main(argv=None):
         log("WARNING: " + R["warning"])
     stages = [("criterion", lambda: criterion(args.quick)), ("cli", lambda: cli(3 if args.quick else 5)), ("node", node_bench),
               ("pairs", lambda: pairs_bench(args.quick)), ("browser", lambda: browser_bench(args.quick)), ("numpy", lambda: numpy_bench(args.quick)),
-              ("sobol", lambda: sobol_bench(args.quick)), ("persample", lambda: persample_bench(args.quick))]
+              ("sobol", lambda: sobol_bench(args.quick)), ("persample", lambda: persample_bench(args.quick)),
+              ("lecture", lambda: lecture_bench(args.quick))]
     for name, fn in stages:
         if name in skip:
             continue
@@ -645,8 +698,8 @@ def main(argv=None):
         R["identical"] = "yes (bit for bit)" if worst == 0 else (
             f"NO: max relative difference {worst:.1e} (are www/pkg and target/release built from the same source? `make build` first)")
     rows = build_table(R)
-    tg = targets(R, rows) + sobol_targets(R) + persample_targets(R)
-    md = markdown(R, rows, tg) + sobol_markdown(R) + persample_markdown(R)
+    tg = targets(R, rows) + sobol_targets(R) + persample_targets(R) + lecture_targets(R)
+    md = markdown(R, rows, tg) + sobol_markdown(R) + persample_markdown(R) + lecture_markdown(R)
     R["wall_s"] = time.perf_counter() - t0
     md += f"\n`bench/run.py` took {R['wall_s']:.0f} s.\n"
     print(md)

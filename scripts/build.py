@@ -15,6 +15,18 @@ wasm-pack's own tool downloads are off (--mode no-install, --no-opt): the
 matching wasm-bindgen CLI must already be on PATH, which scripts/setup.sh
 (`make setup`) takes care of.
 
+Then it assembles the served site, dist/site/ (what `make serve` serves;
+git-ignored): www/ without the module sources, its page loading one app
+bundle (bundle/app.js: www/js/app.js and everything it imports, wasm-bindgen's
+glue included), which starts its workers from one worker bundle
+(bundle/worker.js), one stylesheet (bundle/style.css: the page's stylesheets
+in their order) and the wasm (pkg/halfcar_bg.wasm, preloaded). The bundles are
+ES modules made by the single file's bundler (scripts/dist-bundle.mjs,
+Rollup, `--format es`): the same sources in the same order, so the served
+page runs what dist/halfcar.html runs. www/ itself stays the unbundled site
+(the e2e tests serve it; edit-and-reload needs no build). `--site-only`
+assembles dist/site/ from the current www/ without building the wasm.
+
 With --wasm-test it instead runs the wasm test suite as configured in
 [test]: wasm-pack test --node [--release] --mode no-install [args...].
 
@@ -24,6 +36,7 @@ Standard library only (Python >= 3.11 for tomllib).
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import re
 import shlex
@@ -220,6 +233,59 @@ def report(b: dict) -> None:
     say(f"{b['name']}: {out.relative_to(ROOT)}/ ({sizes})")
 
 
+# --------------------------------------------------------------------------
+# the served site
+
+WWW = ROOT / "www"
+SITE = ROOT / "dist" / "site"
+MODULE_SCRIPT_RE = re.compile(r'<script\b[^>]*\btype="module"[^>]*\bsrc="([^"]+)"[^>]*>\s*</script>', re.I)
+STYLESHEET_RE = re.compile(r'[ \t]*<link\b[^>]*\brel="stylesheet"[^>]*\bhref="([^"]+)"[^>]*>\n?', re.I)
+WORKER_ENTRY = "js/worker.js"
+
+
+def site(dry_run: bool) -> None:
+    """dist/site/: www/ with one app bundle, one worker bundle and one stylesheet (see the top)."""
+    page = (WWW / "index.html").read_text(encoding="utf-8")
+    scripts = MODULE_SCRIPT_RE.findall(page)
+    if len(scripts) != 1:
+        fail(f"www/index.html: expected one <script type=\"module\" src=...>, found {len(scripts)}")
+    sheets = STYLESHEET_RE.findall(page)
+    if not sheets:
+        fail("www/index.html has no <link rel=\"stylesheet\">")
+    if shutil.which("node") is None:
+        fail("node is not on PATH: the served site is bundled with Node.js (20+), `make setup-npm`")
+    cmd = ["node", str(ROOT / "scripts" / "dist-bundle.mjs"), "--format", "es", "--licences", str(WWW / "vendor"),
+           str(WWW / scripts[0]), str(WWW / WORKER_ENTRY)]
+    print("+ " + shlex.join(cmd), flush=True)
+    if dry_run:
+        return
+    p = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
+    sys.stderr.write(p.stderr)
+    if p.returncode != 0:
+        fail(f"bundling failed (exit code {p.returncode})")
+    app, worker = (b["code"] for b in json.loads(p.stdout)["bundles"])
+    # The bundles sit where the sources did (one folder below the page), so the sources'
+    # URLs relative to import.meta.url (../pkg/halfcar_bg.wasm, ./worker.js) stay right.
+    css = "".join(f"/* {href} */\n{(WWW / href).read_text(encoding='utf-8')}\n" for href in sheets)
+    first = STYLESHEET_RE.search(page)
+    page = page[:first.start()] + '  <link rel="stylesheet" href="bundle/style.css">\n' + STYLESHEET_RE.sub("", page[first.start():])
+    page = MODULE_SCRIPT_RE.sub(
+        '<link rel="preload" href="pkg/halfcar_bg.wasm" as="fetch" type="application/wasm" crossorigin>\n'
+        '  <script type="module" src="bundle/app.js"></script>', page)
+    tmp = SITE.with_name(SITE.name + ".tmp")
+    shutil.rmtree(tmp, ignore_errors=True)
+    shutil.copytree(WWW, tmp, ignore=shutil.ignore_patterns("js", "*.d.ts"))
+    (tmp / "bundle").mkdir()
+    (tmp / "bundle" / "app.js").write_text(app, encoding="utf-8")
+    (tmp / "bundle" / "worker.js").write_text(worker, encoding="utf-8")
+    (tmp / "bundle" / "style.css").write_text(css, encoding="utf-8")
+    (tmp / "index.html").write_text(page, encoding="utf-8")
+    shutil.rmtree(SITE, ignore_errors=True)
+    os.replace(tmp, SITE)
+    sizes = ", ".join(f"{f} {(SITE / 'bundle' / f).stat().st_size} B" for f in ("app.js", "worker.js", "style.css"))
+    say(f"served site: {SITE.relative_to(ROOT)}/ (bundle/: {sizes})")
+
+
 def wasm_test(cfg: dict, dry_run: bool) -> None:
     test = cfg["test"]
     if not test["node"]:
@@ -241,9 +307,15 @@ def main() -> None:
                     help="build only the [[build]] entry NAME (repeatable)")
     ap.add_argument("--list", action="store_true", help="list the configured builds and exit")
     ap.add_argument("--dry-run", action="store_true", help="print the commands, run nothing")
+    ap.add_argument("--site-only", action="store_true",
+                    help="only assemble the served site dist/site/ from www/ (no wasm build)")
     ap.add_argument("--wasm-test", action="store_true",
                     help="run the wasm tests as configured in [test] instead of building")
     args = ap.parse_args()
+
+    if args.site_only:
+        site(args.dry_run)
+        return
 
     cfg = load_config(args.config)
     builds = cfg["build"]
@@ -279,6 +351,8 @@ def main() -> None:
 
     if not args.dry_run and not (ROOT / "www" / "index.html").exists():
         say("warning: www/index.html does not exist yet")
+    elif not args.only:
+        site(args.dry_run)
 
 
 if __name__ == "__main__":

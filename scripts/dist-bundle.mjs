@@ -3,7 +3,7 @@
 // ES module with everything it imports becomes one classic script, by Rollup
 // (npm @rollup/wasm-node: its parser is WebAssembly, no native binary).
 //
-//   node scripts/dist-bundle.mjs [--global FILE=NAME]... [--licences DIR] SCRIPT...
+//   node scripts/dist-bundle.mjs [--format es] [--global FILE=NAME]... [--licences DIR] SCRIPT...
 //
 // Each SCRIPT is an entry module, or several joined by '+' (a.js+b.js: one
 // script that evaluates them in this order, each module once, as a page's
@@ -18,6 +18,10 @@
 //                       the init function with the exports of the web glue
 //                       (FILE) as its properties. An import of a name FILE does
 //                       not export is an error.
+//   --format es         ES modules instead of classic scripts (the served site,
+//                       scripts/build.py): `import.meta` stays as it is, so that
+//                       `new URL('./worker.js', import.meta.url)` names the file
+//                       beside the bundle
 //   --licences DIR      a bundled module in a folder under DIR with a LICENSE
 //                       file beside it (a vendored library) puts that licence
 //                       at the top of the script
@@ -42,9 +46,13 @@ function die(msg) {
 const globals = {};
 const entries = [];
 let licences = null;
+let format = 'iife';
 for (let i = 2; i < argv.length; i += 1) {
   const a = argv[i];
-  if (a === '--global') {
+  if (a === '--format') {
+    format = argv[++i];
+    if (format !== 'es' && format !== 'iife') die(`--format is es or iife, got '${format}'`);
+  } else if (a === '--global') {
     const m = /^(.+)=([A-Za-z_$][\w$]*)$/.exec(argv[++i] || '');
     if (!m) die(`--global needs FILE=NAME, got '${argv[i]}'`);
     globals[path.resolve(m[1])] = m[2];
@@ -72,6 +80,7 @@ const rel = (p) => path.relative(cwd(), p) || p;
 const importMeta = {
   name: 'halfcar-import-meta',
   resolveImportMeta(property, { moduleId }) {
+    if (format === 'es') return null; // a module keeps its import.meta
     if (property === 'url') return 'location.href';
     this.error(`${rel(moduleId)}: import.meta${property ? `.${property}` : ''} has no classic-script equivalent (only import.meta.url does)`);
     return null;
@@ -176,7 +185,7 @@ for (const group of entries) {
     });
     cache = bundle.cache;
     ({ output } = await bundle.generate({
-      format: 'iife',
+      format,
       inlineDynamicImports: true,
       strict: true,
       generatedCode: 'es2015',
@@ -188,7 +197,7 @@ for (const group of entries) {
   }
   if (output.length !== 1) die(`${entry}: Rollup produced ${output.length} files, not one script`);
   const modules = output[0].moduleIds.filter((id) => !id.startsWith(GLOBAL_PREFIX) && !entryModules.has(id));
-  const banner = `// Bundle of ${entry} by Rollup ${VERSION} (scripts/dist-bundle.mjs, run by scripts/build_dist.py from the www/ sources; do not edit).\n`;
+  const banner = `// Bundle of ${entry} by Rollup ${VERSION} (scripts/dist-bundle.mjs, run by scripts/${format === 'es' ? 'build.py' : 'build_dist.py'} from the www/ sources; do not edit).\n`;
   bundles.push({ entry, code: banner + licenceBanner(modules) + output[0].code, modules });
 }
 stdout.write(`${JSON.stringify({ rollup: VERSION, bundles })}\n`);

@@ -1,7 +1,11 @@
 #!/usr/bin/env python3
-"""Serve the halfcar web page (www/) on 127.0.0.1 until Ctrl-C.
+"""Serve the halfcar web page on 127.0.0.1 until Ctrl-C.
 
     python3 scripts/serve.py [PORT] [--root DIR] [--quiet]
+
+The root is www/ (the unbundled sources, as the e2e tests serve them) unless
+--root says otherwise; `make serve` serves dist/site/, the bundled site that
+scripts/build.py assembles (a handful of requests per load).
 
 The port comes from the argument, else from the PORT environment variable,
 else 8080. If it is taken, the next ports are tried (up to 20). Port 0 lets
