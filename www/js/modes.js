@@ -2,12 +2,14 @@
 // kind (undamped, with its modal damping, or the exact complex mode), and
 // the half car oscillates in it. Every displacement is the core's
 // (modeMotion: the frames, the points' phases, the slow-motion factor); this
-// file picks the frame for the time shown and maps it to pixels. Under
-// prefers-reduced-motion it starts still (Play still works).
+// file picks the frame for the time shown and maps it to pixels. The
+// playing (Play/Pause, Step, the keys, reduced motion, the loop only while on
+// screen) is player.js's, shared with the ride.
 
 import { byId, h, s, replace } from './dom.js';
 import { sig, message as messageOf } from './format.js';
 import { halfCarDrawing } from './plots.js';
+import { createPlayer } from './player.js';
 
 /** Frames per period asked of the core, and the most periods of a damped motion before it restarts. */
 const FRAMES_PER_PERIOD = 60;
@@ -26,24 +28,36 @@ export function createModeAnimation(bindings) {
   const stepBtn = byId('mode-step');
   const status = byId('mode-status');
   const caption = byId('mode-caption');
-  const reduced = typeof matchMedia === 'function' && matchMedia('(prefers-reduced-motion: reduce)').matches;
   const { car, W, H, GROUND, AMP } = halfCarDrawing;
   let motion = null;
   let config = null;
   let frame = 0;
   let clock = 0; // motion time shown, s
-  let playing = false;
-  let userPaused = reduced; // reduced motion: still until Play
-  let last = null;
   let moved = null; // the <g> of the displaced car
-  let visible = true; // the loop runs only while the drawing is on screen (the other views and the ride keep the frames)
-  let looping = false;
-  if (typeof IntersectionObserver === 'function') {
-    new IntersectionObserver((entries) => {
-      visible = entries.some((e) => e.isIntersecting);
-      if (visible && playing && !looping) startLoop();
-    }).observe(svg);
-  }
+  const player = createPlayer({
+    play: playBtn,
+    step: stepBtn,
+    surface: svg,
+    advance: (seconds) => {
+      // Shown time advances at speed / slow_factor of real time; the frames cover one loop.
+      clock += (seconds * speed()) / motion.slow_factor;
+      const n = Math.floor(clock / motion.dt_s);
+      if (n >= motion.frames.length) clock = 0;
+      const next = Math.min(n, motion.frames.length - 1) % motion.frames.length;
+      if (next !== frame) {
+        frame = next;
+        draw();
+      }
+    },
+    onStep: (direction) => {
+      const n = motion.frames.length;
+      frame = (frame + direction + n) % n;
+      clock = frame * motion.dt_s;
+      draw();
+      setStatus(` Stepped to frame ${frame + 1}.`);
+    },
+    onChange: () => setStatus(),
+  });
 
   const speed = () => Number(byId('mode-speed').value) || 1;
 
@@ -52,6 +66,7 @@ export function createModeAnimation(bindings) {
     const m = motion;
     const slow = m.slow_factor === 1 ? 'shown in real time' : `shown ${m.slow_factor}× slower`;
     const rate = speed() === 1 ? '' : ` at ${speed()}× speed`;
+    const playing = player.playing;
     status.textContent = `Mode ${m.mode}, ${KIND_WORDS[m.kind]}: f = ${sig(m.frequency_hz, 4)} Hz (period ${sig(m.period_s, 3)} s), ${slow}${rate}`
       + ` (one period takes ${sig(m.shown_period_s / speed(), 3)} s)${m.zeta > 0 ? `, ζ = ${sig(m.zeta, 3)}` : ''}. ${playing ? 'Playing.' : 'Paused.'}${extra}`;
   }
@@ -106,7 +121,7 @@ export function createModeAnimation(bindings) {
       base();
       status.textContent = `Mode ${mode}: ${messageOf(e)}`;
       byId('mode-phases').replaceChildren();
-      setPlaying(false);
+      player.enable(false);
       return;
     }
     frame = 0;
@@ -117,60 +132,10 @@ export function createModeAnimation(bindings) {
       + '(a mode has no size of its own: the drawing is exaggerated to be seen). Front on the right.'
       + (motion.kind === 'undamped' ? '' : ` The motion restarts when it has decayed to ${sig(motion.final_envelope * 100, 2)} % or after ${PERIODS} periods.`);
     draw();
-    setPlaying(!userPaused);
-    setStatus();
+    player.enable(true);
+    player.autoplay();
   }
 
-  function startLoop() {
-    looping = true;
-    last = null;
-    requestAnimationFrame(tick);
-  }
-
-  function tick(now) {
-    if (!playing || !motion || !visible) {
-      looping = false;
-      return;
-    }
-    if (last !== null) {
-      // Shown time advances at speed / slow_factor of real time; the frames cover one loop.
-      clock += ((now - last) / 1000) * speed() / motion.slow_factor;
-      const n = Math.floor(clock / motion.dt_s);
-      if (n >= motion.frames.length) clock = 0;
-      const next = Math.min(n, motion.frames.length - 1) % motion.frames.length;
-      if (next !== frame) {
-        frame = next;
-        draw();
-      }
-    }
-    last = now;
-    requestAnimationFrame(tick);
-  }
-
-  function setPlaying(on) {
-    const was = playing;
-    playing = Boolean(on && motion);
-    playBtn.textContent = playing ? 'Pause' : 'Play';
-    playBtn.setAttribute('aria-pressed', String(playing));
-    playBtn.disabled = !motion;
-    stepBtn.disabled = !motion;
-    if (playing && !was && !looping) startLoop();
-  }
-
-  playBtn.addEventListener('click', () => {
-    userPaused = playing;
-    setPlaying(!playing);
-    setStatus();
-  });
-  stepBtn.addEventListener('click', () => {
-    if (!motion) return;
-    userPaused = true;
-    setPlaying(false);
-    frame = (frame + 1) % motion.frames.length;
-    clock = frame * motion.dt_s;
-    draw();
-    setStatus(` Stepped to frame ${frame + 1}.`);
-  });
   for (const id of ['mode-pick', 'mode-kind']) byId(id).addEventListener('change', load);
   byId('mode-speed').addEventListener('change', () => setStatus());
 
@@ -181,11 +146,7 @@ export function createModeAnimation(bindings) {
       load();
     },
     /** For the tests: the frame shown, whether it plays, the motion. */
-    state: () => ({ frame, playing, frames: motion ? motion.frames.length : 0, kind: motion && motion.kind }),
-    setPlaying(on) {
-      userPaused = !on;
-      setPlaying(on);
-      setStatus();
-    },
+    state: () => ({ frame, playing: player.playing, frames: motion ? motion.frames.length : 0, kind: motion && motion.kind }),
+    setPlaying: (on) => player.set(on),
   };
 }

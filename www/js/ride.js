@@ -10,6 +10,7 @@ import { OKABE_ITO, uPlot, lineWidthFactor } from './plots.js';
 import { numberOf, parseNumber } from './state.js';
 import { createStaleMark, inputsKey, withRunSettingsOf } from './stale.js';
 import { errorText } from './words.js';
+import { createPlayer } from './player.js';
 
 /** Points of each running r.m.s. curve. */
 const RUNNING_POINTS = 400;
@@ -116,13 +117,23 @@ export function createRideView({ compute, baseConfig, putInputs = () => {} }) {
   const csvBtn = byId('ride-csv');
   const status = byId('ride-status');
   const errEl = byId('ride-err');
-  const reduced = typeof matchMedia === 'function' && matchMedia('(prefers-reduced-motion: reduce)').matches;
   let ride = null; // {r: simulateRide result, cfg}
   let charts = [];
   let clock = 0; // simulated time shown, s
-  let playing = false;
-  let lastFrame = null;
-  let frames = []; // intervals between animation frames while playing, ms
+  const total = () => ride.r.steps * ride.r.dt; // the ride's length, s
+  const player = createPlayer({
+    play: playBtn,
+    step: stepBtn,
+    surface: canvas,
+    advance: (seconds) => {
+      clock = (clock + seconds * Number(byId('ride-slow').value)) % total();
+      draw();
+    },
+    onStep: (direction) => {
+      clock = (clock + 0.1 * direction + total()) % total();
+      draw();
+    },
+  });
   let computeMs = null; // the last simulateRide call's wall time (on the worker, with the messages)
   let rideSeq = 0; // the latest ride asked for
   const durationNow = () => numberOf(byId('ride-duration').value);
@@ -205,13 +216,14 @@ export function createRideView({ compute, baseConfig, putInputs = () => {} }) {
     mark.set(rideKey(cfg, d, v), { cfg, duration: d, vehicle: v });
     clock = 0;
     showTable(r);
-    [playBtn, stepBtn, csvBtn].forEach((b) => { b.disabled = false; });
+    player.enable(true);
+    csvBtn.disabled = false;
     status.textContent = `${sig(r.doc.duration, 4)} s in ${r.steps} steps of ${sig(r.dt * 1000, 4)} ms, road seed ${r.doc.seed}, vehicle ${r.doc.vehicle}.`;
     byId('ride-caption').textContent = `Side view to scale along the road; vertical displacements ×${exaggeration()}. `
       + `Wheelbase ${sig(r.l1 + r.l2, 3)} m, CG ${sig(r.l1, 3)} m behind the front axle; the road moves past at ${sig(r.speed, 4)} m/s`
-      + `${playing || !reduced ? '' : ' (paused: your system asks for reduced motion; Play starts it)'}.`;
+      + `${player.playing || !player.reduced ? '' : ' (paused: your system asks for reduced motion; Play starts it)'}.`;
     draw();
-    if (!reduced) setPlaying(true);
+    player.autoplay();
     showCharts(r);
   }
 
@@ -364,36 +376,7 @@ export function createRideView({ compute, baseConfig, putInputs = () => {} }) {
     ctx.fillText(`t = ${clock.toFixed(2)} s   seat ${sig(tr.seat_accel[n], 3)} m/s²`, 12, 22);
   }
 
-  function frame(now) {
-    if (!playing) return;
-    if (lastFrame !== null) {
-      const dtMs = now - lastFrame;
-      frames.push(dtMs);
-      if (frames.length > 2000) frames = frames.slice(-1000);
-      clock = (clock + (dtMs / 1000) * Number(byId('ride-slow').value)) % (ride.r.steps * ride.r.dt);
-    }
-    lastFrame = now;
-    draw();
-    requestAnimationFrame(frame);
-  }
-
-  function setPlaying(on) {
-    const was = playing;
-    playing = Boolean(on && ride);
-    playBtn.textContent = playing ? 'Pause' : 'Play';
-    playBtn.setAttribute('aria-pressed', String(playing));
-    lastFrame = null;
-    // One animation loop at a time: a new ride while playing keeps the running loop.
-    if (playing && !was) requestAnimationFrame(frame);
-  }
-
   byId('ride-run').addEventListener('click', () => run(baseConfig()).catch(() => { /* shown beside the inputs */ }));
-  playBtn.addEventListener('click', () => setPlaying(!playing));
-  stepBtn.addEventListener('click', () => {
-    setPlaying(false);
-    clock += 0.1;
-    draw();
-  });
   byId('ride-exag').addEventListener('change', draw);
   for (const id of ['ride-duration', 'ride-vehicle']) byId(id).addEventListener('input', () => mark.check());
   csvBtn.addEventListener('click', () => {
@@ -411,8 +394,11 @@ export function createRideView({ compute, baseConfig, putInputs = () => {} }) {
     showSettings,
     run,
     /** Intervals between the frames drawn while playing (ms), how many exceeded 1.5 frames of 60 Hz, and the last ride's compute time (ms). */
-    frameStats: () => ({ frames: frames.length, dropped: frames.filter((f) => f > 25).length, intervals: frames.slice(), computeMs }),
-    setPlaying,
-    get playing() { return playing; },
+    frameStats: () => {
+      const frames = player.intervals();
+      return { frames: frames.length, dropped: frames.filter((f) => f > 25).length, intervals: frames, computeMs };
+    },
+    setPlaying: (on) => player.set(on),
+    get playing() { return player.playing; },
   };
 }
