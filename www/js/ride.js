@@ -119,6 +119,18 @@ export function createRideView({ compute, baseConfig, putInputs = () => {} }) {
   const errEl = byId('ride-err');
   let ride = null; // {r: simulateRide result, cfg}
   let charts = [];
+  // The canvas's backing store follows its displayed size × devicePixelRatio, and its text the page's
+  // type (projector mode's 22 px included): read when it is laid out anew, not on every frame.
+  let size = null; // {w, h, dpr, fontPx} in CSS px
+  const measure = () => {
+    const w = canvas.clientWidth;
+    const fontPx = parseFloat(getComputedStyle(canvas).fontSize) || 16;
+    size = w > 0 ? { w, h: canvas.clientHeight, dpr: window.devicePixelRatio || 1, fontPx } : null;
+  };
+  if (typeof ResizeObserver === 'function') new ResizeObserver(() => { measure(); draw(); }).observe(canvas);
+  window.addEventListener('resize', () => { measure(); draw(); }); // and projector mode (present.js)
+  const legend = h('ul', { id: 'ride-legend', class: 'ride-legend', hidden: '' });
+  canvas.after(legend);
   let clock = 0; // simulated time shown, s
   const total = () => ride.r.steps * ride.r.dt; // the ride's length, s
   const player = createPlayer({
@@ -222,9 +234,27 @@ export function createRideView({ compute, baseConfig, putInputs = () => {} }) {
     byId('ride-caption').textContent = `Side view to scale along the road; vertical displacements ×${exaggeration()}. `
       + `Wheelbase ${sig(r.l1 + r.l2, 3)} m, CG ${sig(r.l1, 3)} m behind the front axle; the road moves past at ${sig(r.speed, 4)} m/s`
       + `${player.playing || !player.reduced ? '' : ' (paused: your system asks for reduced motion; Play starts it)'}.`;
+    showLegend(cfg);
     draw();
     player.autoplay();
     showCharts(r);
+  }
+
+  /** What the drawing's symbols are, for this ride's road and seat. */
+  function showLegend(cfg) {
+    const delayed = cfg.road.rear_input === 'delayed';
+    const x = cfg.seat ? cfg.seat.x : 0;
+    const seat = x === 0 ? 'above the CG' : `${Math.abs(x)} m ${x > 0 ? 'ahead of' : 'behind'} the CG`;
+    const item = (cls, text) => h('li', {}, h('span', { class: `ride-key ${cls}`, 'aria-hidden': 'true' }), ` ${text}`);
+    replace(legend,
+      item('ride-key-road', delayed ? 'road profile: the front wheel\'s track, which the rear wheel follows (rear wheel on the front\'s track)'
+        : 'road profile under the front wheel'),
+      delayed ? null : item('ride-key-rear', 'road profile under the rear wheel (dashed: its own, independent track)'),
+      item('ride-key-body', 'the body (sprung mass): its bounce and pitch, ×' + exaggeration()),
+      item('ride-key-wheel', 'the wheels (unsprung masses) on their tyres'),
+      item('ride-key-spring', 'suspension springs (zigzag) and dampers (bars)'),
+      item('ride-key-seat', `the seat, ${seat}: where the seat acceleration (top left) is taken`));
+    legend.hidden = false;
   }
 
   function showTable(r) {
@@ -285,10 +315,19 @@ export function createRideView({ compute, baseConfig, putInputs = () => {} }) {
 
   /** The side view at the current clock: the road under and around the car, the car on it. */
   function draw() {
-    const W = canvas.width;
-    const H = canvas.height;
+    if (!size) measure();
+    if (!size) return; // not laid out (its view hidden): drawn when shown
+    const { dpr, fontPx } = size;
+    const W = Math.round(size.w * dpr);
+    const H = Math.round(size.h * dpr);
+    if (canvas.width !== W || canvas.height !== H) {
+      canvas.width = W;
+      canvas.height = H;
+    }
+    canvas.dataset.fontPx = String(fontPx);
     ctx.clearRect(0, 0, W, H);
     if (!ride) return;
+    const u = dpr; // backing pixels per CSS pixel: the drawing's fixed sizes are in CSS pixels
     const { r } = ride;
     const L = r.l1 + r.l2;
     // Pixels per metre: the wheelbase over 45 % of the width, unless the car (1.6 m from
@@ -310,9 +349,9 @@ export function createRideView({ compute, baseConfig, putInputs = () => {} }) {
     const tracks = delayed ? [[r.road_front, OKABE_ITO.black, []]] : [[r.road_front, OKABE_ITO.black, []], [r.road_rear, '#888', [5, 4]]];
     for (const [track, colour, dash] of tracks) {
       ctx.beginPath();
-      ctx.setLineDash(dash);
       ctx.strokeStyle = colour;
-      ctx.lineWidth = 2 * lineWidthFactor();
+      ctx.setLineDash(dash.map((d) => d * u));
+      ctx.lineWidth = 2 * u * lineWidthFactor();
       for (let x = 0; x <= W; x += 2) {
         const y = ground - k * (track === r.road_rear ? roadAt(track, (x - xRear) / ppm) : roadAt(track, (x - xFront) / ppm));
         if (x === 0) ctx.moveTo(x, y); else ctx.lineTo(x, y);
@@ -335,19 +374,19 @@ export function createRideView({ compute, baseConfig, putInputs = () => {} }) {
     // Suspension springs (zigzag) and dampers between the body's ends and the wheels.
     for (const [x, yTop, yBottom] of [[xFront, yBodyF, yf], [xRear, yBodyR, yr]]) {
       ctx.strokeStyle = '#555';
-      ctx.lineWidth = 2 * lineWidthFactor();
+      ctx.lineWidth = 2 * u * lineWidthFactor();
       ctx.beginPath();
       const zig = 8;
       for (let i = 0; i <= zig; i += 1) {
         const y = yTop + ((yBottom - yTop) * i) / zig;
-        const dx = i === 0 || i === zig ? 0 : (i % 2 ? 8 : -8);
-        if (i === 0) ctx.moveTo(x - 14 + dx, y); else ctx.lineTo(x - 14 + dx, y);
+        const dx = i === 0 || i === zig ? 0 : (i % 2 ? 8 : -8) * u;
+        if (i === 0) ctx.moveTo(x - 14 * u + dx, y); else ctx.lineTo(x - 14 * u + dx, y);
       }
       ctx.stroke();
       ctx.fillStyle = '#999';
       const mid = (yTop + yBottom) / 2;
-      ctx.fillRect(x + 8, Math.min(yTop, mid) , 8, Math.abs(mid - yTop));
-      ctx.fillRect(x + 6, mid, 12, Math.max(2, Math.abs(yBottom - mid) - 4));
+      ctx.fillRect(x + 8 * u, Math.min(yTop, mid), 8 * u, Math.abs(mid - yTop));
+      ctx.fillRect(x + 6 * u, mid, 12 * u, Math.max(2 * u, Math.abs(yBottom - mid) - 4 * u));
     }
     // Wheels.
     for (const [x, y] of [[xFront, yf], [xRear, yr]]) {
@@ -358,7 +397,7 @@ export function createRideView({ compute, baseConfig, putInputs = () => {} }) {
     }
     // Body.
     ctx.strokeStyle = OKABE_ITO.blue;
-    ctx.lineWidth = 14 * lineWidthFactor();
+    ctx.lineWidth = Math.min(14 * u, 0.2 * ppm) * lineWidthFactor();
     ctx.beginPath();
     ctx.moveTo(xRear - 0.3 * ppm, yBodyR - (yBodyF - yBodyR) * (0.3 / L));
     ctx.lineTo(xFront + 0.3 * ppm, yBodyF + (yBodyF - yBodyR) * (0.3 / L));
@@ -369,15 +408,18 @@ export function createRideView({ compute, baseConfig, putInputs = () => {} }) {
     const ySeat = yBodyR + (yBodyF - yBodyR) * ((xSeat - xRear) / (xFront - xRear));
     ctx.fillStyle = OKABE_ITO.vermillion;
     ctx.beginPath();
-    ctx.arc(xSeat, ySeat - 12, 6, 0, 2 * Math.PI);
+    ctx.arc(xSeat, ySeat - 12 * u, 6 * u, 0, 2 * Math.PI);
     ctx.fill();
     ctx.fillStyle = '#222';
-    ctx.font = '15px system-ui, sans-serif';
-    ctx.fillText(`t = ${clock.toFixed(2)} s   seat ${sig(tr.seat_accel[n], 3)} m/s²`, 12, 22);
+    ctx.font = `${fontPx * u}px system-ui, sans-serif`;
+    ctx.fillText(`t = ${clock.toFixed(2)} s   seat ${sig(tr.seat_accel[n], 3)} m/s²`, 8 * u, 1.3 * fontPx * u);
   }
 
   byId('ride-run').addEventListener('click', () => run(baseConfig()).catch(() => { /* shown beside the inputs */ }));
-  byId('ride-exag').addEventListener('change', draw);
+  byId('ride-exag').addEventListener('change', () => {
+    if (ride) showLegend(ride.cfg);
+    draw();
+  });
   for (const id of ['ride-duration', 'ride-vehicle']) byId(id).addEventListener('input', () => mark.check());
   csvBtn.addEventListener('click', () => {
     if (!ride) return;
