@@ -45,7 +45,7 @@ function watch() {
 const median = (xs) => {
   const s = [...xs].sort((a, b) => a - b);
   const m = s.length >> 1;
-  return s.length % 2 ? s[m] : (s[m - 1] + s[m]) / 2;
+  return Math.round(s.length % 2 ? s[m] : (s[m - 1] + s[m]) / 2);
 };
 
 /** One fresh load of `url`: its requests (the page's and its workers') and the ms until usable. */

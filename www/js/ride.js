@@ -127,8 +127,19 @@ export function createRideView({ compute, baseConfig, putInputs = () => {} }) {
     const fontPx = parseFloat(getComputedStyle(canvas).fontSize) || 16;
     size = w > 0 ? { w, h: canvas.clientHeight, dpr: window.devicePixelRatio || 1, fontPx } : null;
   };
-  if (typeof ResizeObserver === 'function') new ResizeObserver(() => { measure(); draw(); }).observe(canvas);
-  window.addEventListener('resize', () => { measure(); draw(); }); // and projector mode (present.js)
+  // Redrawn in the next frame: a new backing store in the observer's callback would lay the page out
+  // again in the frame that has just been laid out (the projector toggle's).
+  let drawQueued = false;
+  const drawSoon = () => {
+    if (drawQueued) return;
+    drawQueued = true;
+    requestAnimationFrame(() => {
+      drawQueued = false;
+      draw();
+    });
+  };
+  if (typeof ResizeObserver === 'function') new ResizeObserver(() => { measure(); drawSoon(); }).observe(canvas);
+  window.addEventListener('resize', () => { measure(); drawSoon(); }); // and projector mode (present.js)
   const legend = h('ul', { id: 'ride-legend', class: 'ride-legend', hidden: '' });
   canvas.after(legend);
   let clock = 0; // simulated time shown, s
