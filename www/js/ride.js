@@ -88,16 +88,42 @@ function at(trace, indices) {
   return out;
 }
 
+/** Whether min..max are the ends of `u`'s x data (an automatic range, not a drag's). */
+const isDataEnds = (u, min, max) => {
+  const x = u.data && u.data[0];
+  return !x || !x.length || (min === x[0] && max === x[x.length - 1]);
+};
+
 /** A time chart of `series` ([[label, colour, values]]) against `t` (s). */
-function timeChart(container, width, title, unit, t, series) {
+function timeChart(container, width, title, unit, t, series, { span, refine } = {}) {
   const el = h('div', { class: 'plot-card', role: 'img', 'aria-label': `${title} against time` }, h('h3', {}, title));
   container.append(el);
+  // A chart of picked samples (`refine`): zoomed (drag) or reset (double click), it is given the
+  // samples of the range shown, in the next frame; its automatic x range is the whole ride (`span`).
+  let shown = span;
+  let queued = false;
+  const hooks = refine ? {
+    setScale: [(u, key) => {
+      if (key !== 'x' || queued || (u.scales.x.min === shown[0] && u.scales.x.max === shown[1])) return;
+      queued = true;
+      requestAnimationFrame(() => {
+        queued = false;
+        shown = [u.scales.x.min, u.scales.x.max];
+        // New data, the scales kept; redraw() rebuilds the paths (setData without a reset does not).
+        u.setData(refine(shown[0], shown[1], u.width), false);
+        u.redraw();
+      });
+    }],
+  } : {};
   return new uPlot({
     width,
     height: 240,
     legend: { show: true, live: false },
     cursor: { drag: { x: true, y: false } },
-    scales: { x: { time: false } },
+    // uPlot ranges x from the data's ends (a reset: the whole ride, whatever range the data is of) and
+    // from a drag's ends (kept).
+    scales: { x: span ? { time: false, range: (u, min, max) => (isDataEnds(u, min, max) ? span : [min, max]) } : { time: false } },
+    hooks,
     series: [{ label: 't (s)' }, ...series.map(([label, stroke, dash]) => ({ label, stroke, width: 1.5, dash, points: { show: false } }))],
     axes: [{ label: 't (s)' }, { label: unit, size: 70, values: (u, v) => v.map((x) => sig(x, 3)) }],
   }, [t, ...series.map((s) => s[2])], el);
@@ -298,11 +324,20 @@ export function createRideView({ compute, baseConfig, putInputs = () => {} }) {
     const seq = rideSeq;
     let width;
     const n = r.steps;
-    const jobs = CHARTS.map(([title, unit, keys]) => () => {
-      const pick = envelopeIndices(keys.map(([key]) => r.traces[key]), n, width);
+    /** The chart data of `keys` between t0 and t1 (s) at `columns` columns: the samples they show. */
+    const samplesOf = (keys, t0, t1, columns) => {
+      const i0 = Math.max(0, Math.floor(t0 / r.dt));
+      const i1 = Math.min(n, Math.ceil(t1 / r.dt) + 1);
+      const pick = envelopeIndices(keys.map(([key]) => r.traces[key].subarray(i0, i1)), i1 - i0, columns);
       const t = new Float64Array(pick.length);
-      for (let k = 0; k < pick.length; k += 1) t[k] = pick[k] * r.dt;
-      return timeChart(container, width, title, unit, t, keys.map(([key, label, colour]) => [label, colour, at(r.traces[key], pick)]));
+      for (let k = 0; k < pick.length; k += 1) t[k] = (pick[k] + i0) * r.dt;
+      return [t, ...keys.map(([key]) => at(r.traces[key].subarray(i0, i1), pick))];
+    };
+    const span = [0, (n - 1) * r.dt];
+    const jobs = CHARTS.map(([title, unit, keys]) => () => {
+      const [t, ...values] = samplesOf(keys, span[0], span[1], width);
+      return timeChart(container, width, title, unit, t, keys.map(([, label, colour], k) => [label, colour, values[k]]),
+        { span, refine: (t0, t1, columns) => samplesOf(keys, t0, t1, columns) });
     });
     for (const [key, label, unit] of RUNNING) {
       jobs.push(() => {
