@@ -28,6 +28,7 @@ import { createDiagram } from './diagram.js';
 import { createPresets } from './presets.js';
 import { createPresent } from './present.js';
 import { createStaleMark, inputsKey } from './stale.js';
+import { yieldToPage } from './plots.js';
 
 // window.halfcar exists from the start, so tests can wait for `ready`.
 let resolveReady;
@@ -143,6 +144,10 @@ async function boot() {
   const module = await compileWasm();
   await init({ module_or_path: module });
   byId('version').textContent = wasm.version();
+  // The views are made in a few tasks (a frame between them), not one that freezes the page at start.
+  // An edit meanwhile is validated with everything else by link.start below (onChange waits for `wired`).
+  let wired = false;
+  await yieldToPage();
 
   const pool = createPool({
     module,
@@ -155,6 +160,7 @@ async function boot() {
   // link and the views (the first is link.start's form.write below, once they all exist).
   const form = createForm(wasm, {
     onChange: ({ config, errors }) => {
+      if (!wired) return;
       diagram.update(errors);
       presetMenu.sync(config);
       dock.show(errors);
@@ -237,6 +243,7 @@ async function boot() {
   const diagram = createDiagram({ params, defaults: form.defaults });
   const presetMenu = createPresets({ bindings: wasm, form, notice });
   const meanVehicle = createMeanVehicleView(wasm);
+  await yieldToPage();
   let compare = null;
   const runView = createRunView({
     bindings: wasm,
@@ -268,6 +275,7 @@ async function boot() {
   };
   wireColumnToggles(document.querySelector('.column-toggles'), () => [document.getElementById('summary-table'), document.getElementById('compare-table')]);
   watchOverflow(byId('summary-wrap'), byId('summary-scroll-hint'));
+  await yieldToPage();
   const studyView = createStudyView({ bindings: wasm, pool, baseConfig, workers: workersFor, putInputs });
   const tabs = createTabs(['tab-calc', 'tab-study', 'tab-sens', 'tab-sweep', 'tab-ride', 'tab-explain']);
   const explainView = createExplainView({ bindings: wasm, baseConfig, tabs });
@@ -298,6 +306,8 @@ async function boot() {
     runView.run(config, { workers: workersFor() }).catch(() => { /* shown in the page */ });
   }, (errors) => dock.refuse(errors));
 
+  await yieldToPage();
+  wired = true;
   link.start();
   pool.prepare(form.workers());
 
