@@ -4,7 +4,8 @@
 // the canvas's text is the page's type in CSS pixels (a 390 px phone, and
 // projector mode's 22 px) on a backing store of its displayed size ×
 // devicePixelRatio; its button row wraps instead of pushing the page sideways
-// at 390 px; and the shared player's keys work on the drawing.
+// at 390 px; and the shared player's keys work on the drawing (and on the mode
+// animation's).
 //
 //   make build && node --test tests/e2e/ride-drawing.test.mjs
 
@@ -91,6 +92,26 @@ test('projector mode: the canvas text is the page\'s 22 px; a delayed rear wheel
   assert.equal(await page.getAttribute('#ride-play', 'aria-pressed'), 'true');
   await page.locator('#ride-canvas').scrollIntoViewIfNeeded();
   await page.screenshot({ path: artifact('ride-present.png') });
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test('the mode animation shares the player: its drawing takes the same keys', async () => {
+  const { page, errors } = await openPage(browser.context, server.url);
+  await page.waitForFunction(() => window.halfcar._test.modeState().frames > 0 && window.halfcar._test.modeState().playing);
+  await page.focus('#mode-anim-svg');
+  await page.keyboard.press('Space');
+  assert.equal(await page.getAttribute('#mode-play', 'aria-pressed'), 'false');
+  const frame = (await page.evaluate(() => window.halfcar._test.modeState())).frame;
+  const frames = (await page.evaluate(() => window.halfcar._test.modeState())).frames;
+  await page.keyboard.press('ArrowRight');
+  assert.equal((await page.evaluate(() => window.halfcar._test.modeState())).frame, (frame + 1) % frames, '→ one frame on');
+  await page.keyboard.press('ArrowLeft');
+  await page.keyboard.press('ArrowLeft');
+  assert.equal((await page.evaluate(() => window.halfcar._test.modeState())).frame, (frame - 1 + frames) % frames, '← one frame back, twice');
+  assert.match(await page.textContent('#mode-status'), /Paused\. Stepped to frame/);
+  await page.keyboard.press('K');
+  assert.equal(await page.getAttribute('#mode-play', 'aria-pressed'), 'true');
   assert.deepEqual(errors, []);
   await page.close();
 });
