@@ -49,9 +49,15 @@ export function uPlot(opts, data, then) {
   u.hcBaseText = base;
   markText(u, px);
   liveCharts.add(u);
+  if (screenWatch) screenWatch.observe(u.root);
   const destroy = u.destroy;
   u.destroy = (...args) => {
     liveCharts.delete(u);
+    redrawSoon.delete(u);
+    if (screenWatch) {
+      screenWatch.unobserve(u.root);
+      onScreen.delete(u.root);
+    }
     return destroy(...args);
   };
   // The first draw is still queued (uPlot commits in a microtask), so it
@@ -67,7 +73,12 @@ export function lineWidthFactor() {
   return lineFactor;
 }
 
-/** Draw every chart's lines and axes `factor` times their width (1: as designed); the text follows the page's size too. */
+/**
+ * Draw every chart's lines and axes `factor` times their width (1: as designed); the text follows the
+ * page's size too. The charts are redrawn one per task after a frame, those on screen first; the others
+ * when they come into view (issue 29: redrawing every chart of the page in the toggle's task froze it
+ * for up to a second).
+ */
 export function setLineWidthFactor(factor) {
   if (!(factor > 0) || factor === lineFactor) return;
   lineFactor = factor;
@@ -75,8 +86,9 @@ export function setLineWidthFactor(factor) {
   for (const u of liveCharts) {
     applyLineFactor(u);
     const text = applyText(u, px);
-    if (u.status === 1) u.redraw(true, text); // else its first draw is still to come (see uPlot above)
+    if (u.status === 1) queueRedraw(u, text); // else its first draw is still to come (see uPlot above)
   }
+  redrawNext();
 }
 
 // ---- chart text (projector mode, phones) -------------------------------------------------
@@ -171,10 +183,43 @@ function applyText(u, px) {
 export function refreshChartText() {
   const px = chartFontPx();
   for (const u of liveCharts) {
-    if (applyText(u, px) && u.status === 1) u.redraw(false, true);
+    if (applyText(u, px) && u.status === 1) queueRedraw(u, true);
   }
+  redrawNext();
 }
 if (typeof window !== 'undefined') window.addEventListener('resize', refreshChartText);
+
+// ---- redraws after a line-width change, one chart per task ------------------------------
+const redrawSoon = new Map(); // chart -> whether its axes need laying out again (new text size)
+const onScreen = new Set(); // charts' roots in the viewport (IntersectionObserver)
+const screenWatch = typeof IntersectionObserver === 'function'
+  ? new IntersectionObserver((entries) => {
+    for (const e of entries) {
+      if (e.isIntersecting) onScreen.add(e.target);
+      else onScreen.delete(e.target);
+    }
+    redrawNext();
+  })
+  : null;
+let redrawQueued = false;
+
+/** Redraw `u` soon (one chart per task, on-screen ones first); `axes`: its axes need laying out again. */
+function queueRedraw(u, axes) {
+  redrawSoon.set(u, Boolean(redrawSoon.get(u)) || axes);
+}
+
+function redrawNext() {
+  if (redrawQueued) return;
+  const u = [...redrawSoon.keys()].find((c) => !screenWatch || onScreen.has(c.root));
+  if (!u) return;
+  redrawQueued = true;
+  requestAnimationFrame(() => setTimeout(() => {
+    redrawQueued = false;
+    const axes = redrawSoon.get(u);
+    if (redrawSoon.delete(u) && liveCharts.has(u)) u.redraw(true, axes);
+    redrawNext();
+  }, 0));
+}
 
 const FONT = '15px system-ui, -apple-system, "Segoe UI", Roboto, sans-serif';
 const LABEL_FONT = 'bold 15px system-ui, -apple-system, "Segoe UI", Roboto, sans-serif';
