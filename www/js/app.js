@@ -14,6 +14,7 @@ import { createSensitivityView } from './sensitivity.js';
 import { createSweepView } from './sweep.js';
 import { createRideView } from './ride.js';
 import { createTabs } from './tabs.js';
+import { createLayout } from './layout.js';
 import { createExplainView } from './explain.js';
 import { wireImportExport } from './import-export.js';
 import { createNotices } from './notices.js';
@@ -70,6 +71,8 @@ const api = {
     explainDocument: () => app.explainView.document,
     /** The wasm modeMotion of a config's mean vehicle (the animation's frames), for a comparison with `halfcar modes`. */
     modeMotion: (config, mode, kind, frames, periods) => wasm.modeMotion(config, mode, kind, frames, periods),
+    /** Show the Calculator's group (and pane) holding the element of `selector`, as its tab would (layout.js). */
+    reveal: (selector) => app.layout.reveal(document.querySelector(selector)),
   },
 };
 window.halfcar = api;
@@ -148,7 +151,8 @@ async function boot() {
     module,
     createWorker: EMBED ? () => EMBED.createWorker() : () => new Worker(new URL('./worker.js', import.meta.url), { type: 'module' }),
     createFallback: () => createMainThreadExecutor(wasm, createBatchServer),
-    onNotice: ({ level, text }) => notice(level, text, { sticky: /main thread/.test(text) }),
+    // Computing on the main thread concerns every view; a restarted worker, the view of its run (the one shown).
+    onNotice: ({ level, text }) => notice(level, text, /main thread/.test(text) ? { sticky: true, view: '*' } : {}),
   });
 
   // Every validation of the inputs updates Run and the errors beside it, the stale banner, the
@@ -194,7 +198,8 @@ async function boot() {
   let settingsShown = null; // the config (as JSON) the views' settings last showed
   const params = form.params;
   const calcMark = createStaleMark({ root: byId('results'), banner: byId('stale-banner'), current: () => inputsKey(form.current.config) });
-  const dock = createDock({ params, isCalc: () => !byId('view-calc').hidden });
+  const dock = createDock({ params, isCalc: () => !byId('view-calc').hidden, reveal: (el) => layout && layout.reveal(el) });
+  let layout = null;
 
   /**
    * The results describe the inputs shown, or say they do not: after an edit
@@ -207,7 +212,7 @@ async function boot() {
     // Before any run (the empty tables, cfg null) nothing is stale.
     const stale = calcMark.set(s && s.cfg ? inputsKey(s.cfg) : null);
     byId('export-config').disabled = !(s || formCfg);
-    meanVehicle.note(stale ? 'It follows the inputs as you type (it is instant): these are the edited inputs, not those of the Monte-Carlo results above.' : '');
+    meanVehicle.note(stale ? 'It follows the inputs as you type (it is instant): these are the edited inputs, not those of the Calculator\'s Monte-Carlo results.' : '');
   }
   /** Workers of a run: `requested` (window.halfcar's {workers}, already checked by the core's callOptions) if given, else the form's choice. */
   const workersFor = (requested) => workerCount(requested, form.workers());
@@ -269,7 +274,8 @@ async function boot() {
   wireColumnToggles(document.querySelector('.column-toggles'), () => [document.getElementById('summary-table'), document.getElementById('compare-table')]);
   watchOverflow(byId('summary-wrap'), byId('summary-scroll-hint'));
   const studyView = createStudyView({ bindings: wasm, pool, baseConfig, workers: workersFor, putInputs });
-  const tabs = createTabs(['tab-calc', 'tab-study', 'tab-sens', 'tab-sweep', 'tab-ride', 'tab-explain']);
+  const tabs = createTabs(['tab-calc', 'tab-modes', 'tab-study', 'tab-sens', 'tab-sweep', 'tab-ride', 'tab-explain']);
+  layout = createLayout({ views: tabs, bindings: wasm });
   const explainView = createExplainView({ bindings: wasm, baseConfig, tabs });
   const sweepView = createSweepView({ bindings: wasm, pool, baseConfig: fixedConfig, workers: workersFor, notice, putInputs });
   const rideView = createRideView({ bindings: wasm, baseConfig, putInputs });
@@ -296,6 +302,7 @@ async function boot() {
   });
   wireFormEvents(form, (config) => {
     runView.run(config, { workers: workersFor() }).catch(() => { /* shown in the page */ });
+    layout.showResults(); // on one column (a phone) the results pane, on any screen the results' head in view
   }, (errors) => dock.refuse(errors));
 
   link.start();
@@ -316,6 +323,7 @@ async function boot() {
     rideView,
     meanVehicle,
     explainView,
+    layout,
     simulate: (config, { duration, dt, vehicle } = {}) => rideView.run(wasm.normalizeConfig(configOr(config)), { duration, dt, vehicle }),
     cancel: () => {
       sensView.cancel('cancelled');
@@ -330,7 +338,7 @@ boot()
     resolveReady({ version: wasm.version() });
   })
   .catch((e) => {
-    notice('error', `halfcar could not start: ${messageOf(e)}`, { sticky: true });
+    notice('error', `halfcar could not start: ${messageOf(e)}`, { sticky: true, view: '*' });
     byId('progress-text').textContent = 'Not available.';
     byId('run').disabled = true;
     rejectReady(e);

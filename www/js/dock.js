@@ -9,9 +9,10 @@ import { fieldLabel } from './words.js';
 /**
  * @param o.params     parameterInfo()
  * @param o.isCalc     () => whether the Calculator view is shown
+ * @param o.reveal     (el) => show the group of inputs holding `el` (layout.js)
  * @returns {{show(errors): void, refuse(errors): void}}
  */
-export function createDock({ params, isCalc }) {
+export function createDock({ params, isCalc, reveal = () => {} }) {
   const box = byId('error-summary');
   const run = byId('run');
   const formEl = byId('config-form');
@@ -34,6 +35,7 @@ export function createDock({ params, isCalc }) {
     const el = e.input ? document.getElementById(e.input) : null;
     const target = el || (e.field === 'method' ? document.querySelector('input[name="method"]:checked') : null) || byId('form-error');
     if (target.tabIndex < 0 && !/^(INPUT|SELECT|BUTTON|TEXTAREA)$/.test(target.tagName)) target.tabIndex = -1;
+    reveal(target); // its group of inputs (and, on a phone, the inputs pane) first
     target.scrollIntoView({ block: 'center' });
     target.focus({ preventScroll: true });
   }

@@ -1,23 +1,51 @@
 // Notices: short messages above the views (a link loaded, a worker
-// restarted, a failure), the newest at the bottom, at most MAX_NOTICES.
+// restarted, a failure). One at a time: a new notice replaces the one shown.
+// Each belongs to a view (given, or the view shown when it is raised) and is
+// shown only there: leaving the view removes an info notice and hides a
+// warning or an error until the view is back. An info notice also goes by
+// itself after INFO_MS. A notice of every view (`view: '*'`) stays anywhere.
 
 import { h } from './dom.js';
 
-const MAX_NOTICES = 6;
+/** How long an info notice ("Link copied", "Preset loaded") stays, ms. */
+export const INFO_MS = 15000;
+
+/** The id of the view shown (the header's tab panels), or ''. */
+function viewShown() {
+  const v = document.querySelector('main > .view[role="tabpanel"]:not([hidden])');
+  return v ? v.id : '';
+}
 
 /**
- * @param container  the element the notices go in (#notices)
- * @returns {(level: 'info'|'warn'|'error', text: string, o?: {sticky?: boolean}) => HTMLElement}
- *          shows a notice; a sticky one has no dismiss button
+ * @param container  the element the notice goes in (#notices)
+ * @returns {(level: 'info'|'warn'|'error', text: string, o?: {sticky?: boolean, view?: string}) => HTMLElement}
+ *          shows a notice; a sticky one has no dismiss button and does not go by itself
  */
 export function createNotices(container) {
-  return function notice(level, text, { sticky = false } = {}) {
-    const p = h('p', { class: `notice notice-${level}`, role: level === 'error' ? 'alert' : 'status' }, h('span', {}, text));
+  let timer = null;
+
+  function clear() {
+    clearTimeout(timer);
+    container.replaceChildren();
+  }
+
+  // The view changed (tabs.js): the notice follows the rule above.
+  document.addEventListener('tabchange', (ev) => {
+    if (!ev.target.closest || !ev.target.closest('.site-header')) return;
+    const p = container.firstElementChild;
+    if (!p || p.dataset.view === '*') return;
+    if (p.dataset.view !== ev.detail.panel && p.dataset.level === 'info') clear();
+    else p.hidden = p.dataset.view !== ev.detail.panel;
+  });
+
+  return function notice(level, text, { sticky = false, view = viewShown() } = {}) {
+    const p = h('p', { class: `notice notice-${level}`, role: level === 'error' ? 'alert' : 'status', 'data-view': view || '*', 'data-level': level }, h('span', {}, text));
     if (!sticky) {
-      p.append(h('button', { type: 'button', class: 'dismiss', 'aria-label': 'dismiss this notice', onclick: () => p.remove() }, '×'));
+      p.append(h('button', { type: 'button', class: 'dismiss', 'aria-label': 'dismiss this notice', onclick: clear }, '×'));
     }
+    clear();
     container.append(p);
-    while (container.children.length > MAX_NOTICES) container.firstElementChild.remove();
+    if (level === 'info' && !sticky) timer = setTimeout(() => { if (p.isConnected) clear(); }, INFO_MS);
     return p;
   };
 }

@@ -1,22 +1,32 @@
-// The view tabs (Calculator, Paper study, Sensitivity): ARIA tabs whose
-// panels are the elements their aria-controls name; a click, the arrow
-// keys, Home or End select one (roving tabindex).
+// ARIA tabs: the page's views (Calculator, Modes, Paper study, …) and the
+// Calculator's groups of inputs and of results. Each tab's panel is the
+// element its aria-controls names; a click, the arrow keys, Home or End
+// select one (roving tabindex). A selection fires `tabchange` on the tab
+// list ({detail: {tab, panel}}, bubbling), so that other parts of the page
+// (the notices, the diagram's place) follow the view shown.
 
 import { byId } from './dom.js';
 
 /**
  * @param ids  the tab buttons' ids, in order
- * @returns {{select(id: string, o?: {focus?: boolean}): void}}
+ * @returns {{select(id: string, o?: {focus?: boolean}): void, readonly selected: string}}
  */
 export function createTabs(ids) {
   const tabs = ids.map(byId);
+  let current = tabs.find((t) => t.getAttribute('aria-selected') === 'true') || tabs[0];
 
   function select(tab) {
+    const changed = tab !== current;
+    current = tab;
     for (const t of tabs) {
       const on = t === tab;
       t.setAttribute('aria-selected', String(on));
       t.tabIndex = on ? 0 : -1;
       byId(t.getAttribute('aria-controls')).hidden = !on;
+    }
+    if (changed) {
+      const panel = byId(tab.getAttribute('aria-controls'));
+      tab.dispatchEvent(new CustomEvent('tabchange', { bubbles: true, detail: { tab: tab.id, panel: panel.id } }));
     }
   }
 
@@ -39,5 +49,7 @@ export function createTabs(ids) {
       select(tab);
       if (focus) tab.focus();
     },
+    /** The selected tab's id. */
+    get selected() { return current.id; },
   };
 }
