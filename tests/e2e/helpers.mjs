@@ -86,12 +86,46 @@ export async function launchBrowser(options = {}) {
   };
 }
 
+/** The page's actions on a selector that first show the Calculator's group holding it (revealFirst). */
+const REVEALING = ['fill', 'click', 'dblclick', 'check', 'uncheck', 'setChecked', 'selectOption', 'press', 'type', 'focus', 'hover', 'setInputFiles', 'inputValue'];
+
+/**
+ * The Calculator shows one group of inputs and one of results at a time (issue 29: Vehicle, Road…,
+ * Statistics, PSDs…), as a user would pick its tab before typing in a field: after this, `page.fill('#samples')`
+ * and the other actions of REVEALING first select the group (and, on a phone, the pane) that holds the
+ * element (window.halfcar._test.reveal, the layout's own path). Another view is not switched to: a test
+ * still clicks the view's tab. tests/e2e/layout.test.mjs uses the tabs themselves.
+ */
+export function revealFirst(page) {
+  for (const name of REVEALING) {
+    const act = page[name].bind(page);
+    page[name] = async (selector, ...rest) => {
+      if (typeof selector === 'string') {
+        await page.evaluate((sel) => {
+          try {
+            const t = window.halfcar && window.halfcar._test;
+            if (t && t.reveal) t.reveal(sel);
+          } catch (_) { /* not a CSS selector (text=…), or before the app: nothing to show */ }
+        }, selector).catch(() => {});
+      }
+      return act(selector, ...rest);
+    };
+  }
+  return page;
+}
+
+/** Show the Calculator's results group `tab` ('rt-stats', 'rt-dist', 'rt-psd', …) by its tab, as a user does. */
+export async function showResults(page, tab) {
+  await page.evaluate((id) => document.getElementById(id).click(), tab);
+}
+
 /**
  * A new page that records console errors and page errors in `errors`.
- * Waits for window.halfcar.ready.
+ * Waits for window.halfcar.ready. `reveal: false`: the page's actions as they are (see revealFirst).
  */
-export async function openPage(context, url, { init } = {}) {
+export async function openPage(context, url, { init, reveal = true } = {}) {
   const page = await context.newPage();
+  if (reveal) revealFirst(page);
   const errors = [];
   page.on('console', (msg) => { if (msg.type() === 'error') errors.push(`console: ${msg.text()}`); });
   page.on('pageerror', (e) => errors.push(`pageerror: ${e.message}`));

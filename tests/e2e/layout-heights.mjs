@@ -39,7 +39,8 @@ try {
     for (const id of tabs) {
       await page.click(`#${id}`);
       await page.waitForTimeout(300);
-      const subs = id === 'tab-calc' ? await page.$$eval('#results-tabs [role=tab]', (ts) => ts.map((t) => t.id)) : [];
+      // The Calculator's results groups (beside the vehicle inputs, the tallest group of inputs) and the Modes view's parts.
+      const subs = await page.$$eval(id === 'tab-calc' ? '#results-tabs [role=tab]' : `#${id.replace('tab-', 'view-')} .subtabs [role=tab]`, (ts) => ts.map((t) => t.id));
       const measure = () => page.evaluate(() => ({ h: document.documentElement.scrollHeight, w: document.documentElement.scrollWidth, vw: innerWidth }));
       if (!subs.length) out.views[id] = await measure();
       for (const sub of subs) {

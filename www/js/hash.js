@@ -5,10 +5,12 @@
 
 import { configFromHash, hashOf, recoverLink, HASH_PREFIX } from './state.js';
 
+const CALC = { view: 'view-calc' };
+
 /**
  * @param o.bindings  the wasm bindings (configFromHash validates through the core)
  * @param o.form      the form controller (createForm)
- * @param o.notice    (level, text) => void
+ * @param o.notice    (level, text, o) => void (notices.js; these concern the Calculator's inputs, whichever view is shown)
  * @returns {{show(config): void, start(): void}}
  */
 export function createHashLink({ bindings, form, notice }) {
@@ -26,14 +28,14 @@ export function createHashLink({ bindings, form, notice }) {
         const { errors } = form.putInvalid(back.invalid);
         notice('warn', errors.length
           ? 'Inputs loaded from the link, with errors: see the messages at their fields.'
-          : `Inputs loaded from the link, but its error is at no field: ${r.error}.`);
+          : `Inputs loaded from the link, but its error is at no field: ${r.error}.`, CALC);
         return true;
       }
-      notice('error', `The link was not loaded: ${r.error}. The inputs keep their values.`);
+      notice('error', `The link was not loaded: ${r.error}. The inputs keep their values.`, CALC);
       return false;
     }
     form.write(r.config);
-    notice('info', 'Inputs loaded from the link. Press Run to reproduce the run.');
+    notice('info', 'Inputs loaded from the link. Press Run to reproduce the run.', CALC);
     return true;
   }
 

@@ -18,7 +18,8 @@ export const RESULT_TABS = ['rt-stats', 'rt-dist', 'rt-comfort', 'rt-psd', 'rt-c
  * them (a new one of the core) joins the group of its core group's title.
  */
 const HIST_GROUPS = [
-  ['modes', 'natural frequencies and damping', null],
+  ['frequency', 'natural frequencies', null],
+  ['damping', 'modal damping ratios', null],
   ['motion', 'body and wheel motion', ['body', 'pitch', 'front_wheel', 'rear_wheel']],
   ['suspension', 'suspension deflections and tyres', ['front_suspension', 'rear_suspension', 'front_tyre', 'rear_tyre', 'front_tyre_load', 'rear_tyre_load']],
   ['accel', 'accelerations and comfort', ['body_accel', 'pitch_accel', 'seat_accel', 'seat_accel_wk', 'pitch_accel_we', 'ride_av_sq']],
@@ -90,6 +91,11 @@ export function createLayout({ views, bindings }) {
    * element (a hidden view stays hidden). Returns whether `el` is in the Calculator.
    */
   function reveal(el) {
+    if (el && el.closest && el.closest('#view-modes') && !byId('view-modes').hidden) {
+      const part = el.closest('.subview');
+      if (part) modes.select(part.getAttribute('aria-labelledby'));
+      return true;
+    }
     if (!el || !el.closest || !el.closest('#view-calc') || byId('view-calc').hidden) return false;
     const group = el.closest('.subview');
     if (group) {
@@ -129,10 +135,11 @@ export function createLayout({ views, bindings }) {
   diagram.addEventListener('click', toRow, true);
   diagram.addEventListener('keydown', toRow, true);
 
+  const modes = createTabs(['mt-motion', 'mt-tables']);
   wireSummaryRows();
   wireHistogramGroups(bindings);
   setPane(layout.dataset.pane || 'inputs');
-  return { showResults, showInputs, reveal, inputs, results };
+  return { showResults, showInputs, reveal, inputs, results, modes };
 }
 
 /** "Responses as: mean square | r.m.s. | both": the summary's and the comparison's rows of the responses. */
@@ -152,7 +159,7 @@ function wireHistogramGroups(bindings) {
   for (const method of ['modal', 'exact']) {
     for (const o of bindings.outputInfo(method)) {
       if (groupOf.has(o.key)) continue;
-      const g = o.group === 'frequency' || o.group === 'damping' ? HIST_GROUPS[0] : HIST_GROUPS.find(([, , keys]) => keys && keys.includes(o.key));
+      const g = HIST_GROUPS.find(([id, , keys]) => (keys ? keys.includes(o.key) : id === o.group));
       groupOf.set(o.key, g ? [g[0], g[1]] : [`core-${o.group}`, o.group_title || String(o.group).replace(/_/g, ' ')]);
     }
   }

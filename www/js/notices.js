@@ -30,12 +30,15 @@ export function createNotices(container) {
   }
 
   // The view changed (tabs.js): the notice follows the rule above.
+  let shown = viewShown();
   document.addEventListener('tabchange', (ev) => {
     if (!ev.target.closest || !ev.target.closest('.site-header')) return;
+    const left = shown;
+    shown = ev.detail.panel;
     const p = container.firstElementChild;
     if (!p || p.dataset.view === '*') return;
-    if (p.dataset.view !== ev.detail.panel && p.dataset.level === 'info') clear();
-    else p.hidden = p.dataset.view !== ev.detail.panel;
+    if (p.dataset.view === left && p.dataset.level === 'info') clear();
+    else p.hidden = p.dataset.view !== shown;
   });
 
   return function notice(level, text, { sticky = false, view = viewShown() } = {}) {
@@ -43,6 +46,7 @@ export function createNotices(container) {
     if (!sticky) {
       p.append(h('button', { type: 'button', class: 'dismiss', 'aria-label': 'dismiss this notice', onclick: clear }, '×'));
     }
+    p.hidden = p.dataset.view !== '*' && p.dataset.view !== viewShown();
     clear();
     container.append(p);
     if (level === 'info' && !sticky) timer = setTimeout(() => { if (p.isConnected) clear(); }, INFO_MS);
