@@ -19,7 +19,7 @@ useServerAndBrowser((s, b) => {
 test('the page loads with no console errors', async () => {
   const { page, errors } = await openPage(browser.context, server.url);
   assert.equal(await page.locator('#param-rows tr[data-key]').count(), 12);
-  await page.waitForSelector('#mode-shapes svg');
+  await page.waitForSelector('#mode-shapes svg', { state: 'attached' }); // in the Modes tab, not shown
   assert.equal(await page.locator('#mode-shapes svg').count(), 4);
   assert.equal(await page.locator('#run').isDisabled(), false);
   // The page default: Table 1 means, CoV 0.1 for all, N = 10 000, seed 1, modal, 0.5–80 Hz.

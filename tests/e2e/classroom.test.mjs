@@ -9,7 +9,7 @@ import assert from 'node:assert/strict';
 import { readFile } from 'node:fs/promises';
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
-import { useServerAndBrowser, openPage, cliRun, artifact, ROOT } from './helpers.mjs';
+import { useServerAndBrowser, openPage, cliRun, artifact, ROOT, showResults } from './helpers.mjs';
 
 let server;
 let browser;
@@ -283,6 +283,7 @@ test('projector mode: ?present and the toggle, larger type, high contrast, the e
   // Charts made with the wider lines draw their data: coloured strokes on the canvas
   // (they were once left empty, a redraw at construction unsetting their x scale).
   for (const sel of ['#histograms .plot-card canvas', '#psd-plot canvas']) {
+    await showResults(page, sel.startsWith('#hist') ? 'rt-dist' : 'rt-psd'); // each in its group of results
     await page.locator(sel).first().scrollIntoViewIfNeeded();
     await page.waitForFunction((q) => {
       const c = document.querySelector(q);

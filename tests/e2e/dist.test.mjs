@@ -87,7 +87,7 @@ test('dist/halfcar.html from file://, offline: the CLI numbers with 1 and 2 clas
   const { page, errors, workers } = await openDist();
   assert.equal(await page.textContent('#version'), execFileSync(ensureCli(), ['--version'], { encoding: 'utf8' }).trim().split(/\s+/).pop());
   assert.equal(await page.locator('#param-rows tr[data-key]').count(), 12);
-  await page.waitForSelector('#mode-shapes svg');
+  await page.waitForSelector('#mode-shapes svg', { state: 'attached' }); // in the Modes tab, not shown
   // The licence of the data compiled into the wasm (the Sobol' direction numbers) travels with it.
   assert.match(await page.textContent('#halfcar-wasm-licences'), /Copyright \(c\) 2008, Frances Y\. Kuo and Stephen Joe/);
   // The time-domain ride works offline too.
@@ -478,7 +478,7 @@ test('the single file has the Explain tab and the mode animation', async () => {
   await page.waitForSelector('#explain-step-mean-squares');
   assert.equal(await page.locator('#explain-steps .explain-step').count(), 6);
   assert.ok(Number(await page.getAttribute('#explain-step-modes table[data-table="modes"] tbody td', 'data-value')) > 0);
-  await page.click('#tab-calc');
+  await page.click('#tab-modes');
   await page.locator('#mode-anim').scrollIntoViewIfNeeded();
   await page.waitForFunction(() => window.halfcar._test.modeState().frames > 0 && window.halfcar._test.modeState().playing);
   const a = await page.evaluate(() => window.halfcar._test.modeState().frame);

@@ -89,6 +89,8 @@ test('a result cell\'s "how is this computed?" link opens its step of the Explai
   for (const [key, step] of [['omega_2', 'explain-step-modes'], ['zeta_3', 'explain-step-damping'], ['omega_damped_1', 'explain-step-damping'],
     ['seat_accel', 'explain-step-mean-squares'], ['front_tyre_rms', 'explain-step-mean-squares']]) {
     await page.click('#tab-calc');
+    // The r.m.s. rows are shown with "Responses as: both" (the table shows the mean squares first).
+    if (key.endsWith('_rms')) await page.check('input[name="summary-rows"][value="both"]');
     const link = page.locator(`#summary-table tr[data-key="${key}"] .explain-link`);
     assert.equal(await link.getAttribute('aria-label'), `How is ${key} computed? (Explain tab)`);
     // The header's text is still the output's (the "?" is CSS).
@@ -107,8 +109,9 @@ test('a result cell\'s "how is this computed?" link opens its step of the Explai
   assert.notEqual(second.key, first);
   assert.equal(second.tab, 0);
   assert.equal(await page.locator('#summary-table .explain-link[tabindex="0"]').count(), 1);
-  // From the mean-vehicle tables too, and by keyboard.
-  await page.click('#tab-calc');
+  // From the mean-vehicle tables (the Modes tab's second part) too, and by keyboard.
+  await page.click('#tab-modes');
+  await page.click('#mt-tables');
   await page.focus('#mean-tables .explain-link[data-explain-step="explain-step-mean-squares"]');
   await page.keyboard.press('Enter');
   assert.equal(await page.evaluate(() => document.activeElement.id), 'explain-step-mean-squares');
@@ -148,6 +151,7 @@ async function frameAfter(page, ms) {
 
 test('the mode animation runs, pauses, steps one frame, and shows the exact mode\'s phases', async () => {
   const { page, errors } = await openPage(browser.context, server.url);
+  await page.click('#tab-modes'); // the animation is the Modes tab's (issue 29)
   await page.locator('#mode-anim').scrollIntoViewIfNeeded();
   await page.waitForFunction(() => window.halfcar._test.modeState().frames > 0 && window.halfcar._test.modeState().playing);
   const a = await frameAfter(page, 0);
@@ -187,6 +191,7 @@ test('under prefers-reduced-motion the mode animation starts still; Play starts 
   await page.goto(server.url);
   await page.waitForFunction(() => window.halfcar && window.halfcar.ready);
   await page.evaluate(() => window.halfcar.ready);
+  await page.click('#tab-modes'); // the animation is the Modes tab's (issue 29)
   await page.locator('#mode-anim').scrollIntoViewIfNeeded();
   await page.waitForFunction(() => window.halfcar._test.modeState().frames > 0);
   assert.equal(await page.evaluate(() => window.halfcar._test.modeState().playing), false);

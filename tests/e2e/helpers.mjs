@@ -87,30 +87,38 @@ export async function launchBrowser(options = {}) {
 }
 
 /** The page's actions on a selector that first show the Calculator's group holding it (revealFirst). */
-const REVEALING = ['fill', 'click', 'dblclick', 'check', 'uncheck', 'setChecked', 'selectOption', 'press', 'type', 'focus', 'hover', 'setInputFiles', 'inputValue'];
+const REVEALING = ['fill', 'click', 'dblclick', 'check', 'uncheck', 'setChecked', 'selectOption', 'press', 'type', 'focus', 'hover', 'setInputFiles',
+  'inputValue', 'isVisible', 'isHidden'];
 
 /**
  * The Calculator shows one group of inputs and one of results at a time (issue 29: Vehicle, Road…,
  * Statistics, PSDs…), as a user would pick its tab before typing in a field: after this, `page.fill('#samples')`
  * and the other actions of REVEALING first select the group (and, on a phone, the pane) that holds the
- * element (window.halfcar._test.reveal, the layout's own path). Another view is not switched to: a test
- * still clicks the view's tab. tests/e2e/layout.test.mjs uses the tabs themselves.
+ * element (window.halfcar._test.reveal, the layout's own path); waitForSelector (visible, its default) waits
+ * for the element to exist, shows its group, then waits for it to be visible. Another view is not switched
+ * to: a test still clicks the view's tab. tests/e2e/layout.test.mjs uses the tabs themselves.
  */
 export function revealFirst(page) {
+  const reveal = (selector) => page.evaluate((sel) => {
+    try {
+      const t = window.halfcar && window.halfcar._test;
+      if (t && t.reveal) t.reveal(sel);
+    } catch (_) { /* not a CSS selector (text=…), or before the app: nothing to show */ }
+  }, selector).catch(() => {});
   for (const name of REVEALING) {
     const act = page[name].bind(page);
     page[name] = async (selector, ...rest) => {
-      if (typeof selector === 'string') {
-        await page.evaluate((sel) => {
-          try {
-            const t = window.halfcar && window.halfcar._test;
-            if (t && t.reveal) t.reveal(sel);
-          } catch (_) { /* not a CSS selector (text=…), or before the app: nothing to show */ }
-        }, selector).catch(() => {});
-      }
+      if (typeof selector === 'string') await reveal(selector);
       return act(selector, ...rest);
     };
   }
+  const wait = page.waitForSelector.bind(page);
+  page.waitForSelector = async (selector, options = {}) => {
+    if (typeof selector !== 'string' || (options.state && options.state !== 'visible')) return wait(selector, options);
+    await wait(selector, { ...options, state: 'attached' });
+    await reveal(selector);
+    return wait(selector, options);
+  };
   return page;
 }
 

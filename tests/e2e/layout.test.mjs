@@ -81,6 +81,14 @@ for (const size of SIZES) {
       assert.equal(await page.isVisible('#p-ms-mean'), true, 'one tap brings the inputs back');
       const form = await box(page, '#config-form');
       assert.ok(form.top >= 0 && form.top < vh, `the inputs' top (${form.top}) in view`);
+      // Every group of inputs within 4 screens and the phone's width.
+      for (const group of await page.$$eval('#inputs-tabs [role=tab]', (ts) => ts.map((t) => t.id))) {
+        await page.click(`#${group}`);
+        const m = await measure(page);
+        await page.screenshot({ path: artifact(`layout-${size.name}-inputs-${group.replace('it-', '')}.png`), fullPage: true });
+        assert.ok(m.h <= limit && m.w <= m.vw, `inputs ${group} at ${size.name}: ${m.w}×${m.h} px`);
+      }
+      await page.click('#it-vehicle');
       await tap(page, '#pane-results');
       assert.equal(await page.isVisible('#summary-table'), true);
     }

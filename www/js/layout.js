@@ -105,6 +105,14 @@ export function createLayout({ views, bindings }) {
     }
     if (form.contains(el)) setPane('inputs');
     else if (outputs.contains(el)) setPane('results');
+    // A row of the responses the "Responses as" choice hides (a threshold of an r.m.s. output): both shown.
+    const rows = el.closest('[data-rows]');
+    const body = el.closest('tbody[data-group]');
+    if (rows && body && rows.dataset.rows !== 'both' && ['rms', 'mean_square'].includes(body.dataset.group)) {
+      const both = document.querySelector('input[name="summary-rows"][value="both"]');
+      both.checked = true;
+      both.dispatchEvent(new Event('change', { bubbles: true }));
+    }
     return true;
   }
 

@@ -30,13 +30,16 @@ export function createTabs(ids) {
     }
   }
 
-  tabs.forEach((t, i) => {
+  tabs.forEach((t) => {
     t.addEventListener('click', () => select(t));
     t.addEventListener('keydown', (ev) => {
-      const to = { ArrowRight: (i + 1) % tabs.length, ArrowLeft: (i + tabs.length - 1) % tabs.length, Home: 0, End: tabs.length - 1 }[ev.key];
+      // Among the tabs shown (projector mode hides the groups it empties).
+      const shown = tabs.filter((x) => x === t || x.getClientRects().length > 0);
+      const k = shown.indexOf(t);
+      const to = { ArrowRight: (k + 1) % shown.length, ArrowLeft: (k + shown.length - 1) % shown.length, Home: 0, End: shown.length - 1 }[ev.key];
       if (to === undefined) return;
       ev.preventDefault(); // Home and End would scroll the page
-      const next = tabs[to];
+      const next = shown[to];
       select(next);
       next.focus();
     });
