@@ -130,15 +130,26 @@ test('every control is reachable with the keyboard, with a visible focus', async
   await page.focus('body');
   const seen = new Set();
   let outline = null;
-  for (let i = 0; i < 90; i += 1) {
-    await page.keyboard.press('Tab');
-    const info = await page.evaluate(() => {
-      const el = document.activeElement;
-      const cs = getComputedStyle(el);
-      return { id: el.id || el.name || el.tagName, outline: cs.outlineStyle !== 'none' && cs.outlineWidth !== '0px' };
-    });
-    seen.add(info.id);
-    if (info.id === 'run') outline = info.outline;
+  const walk = async (n) => {
+    for (let i = 0; i < n; i += 1) {
+      await page.keyboard.press('Tab');
+      const info = await page.evaluate(() => {
+        const el = document.activeElement;
+        const cs = getComputedStyle(el);
+        return { id: el.id || el.name || el.tagName, outline: cs.outlineStyle !== 'none' && cs.outlineWidth !== '0px' };
+      });
+      seen.add(info.id);
+      if (info.id === 'run') outline = info.outline;
+    }
+  };
+  await walk(90);
+  // The inputs come in groups (ARIA tabs, issue 29): the arrow keys on the groups' tab bar pick one, Tab goes into it.
+  const groups = ['it-vehicle', 'it-road', 'it-sim', 'it-io'];
+  for (let g = 1; g < groups.length; g += 1) {
+    await page.evaluate(() => document.getElementById('it-vehicle').focus());
+    for (let k = 0; k < g; k += 1) await page.keyboard.press('ArrowRight');
+    assert.equal(await page.evaluate(() => document.activeElement.id), groups[g]);
+    await walk(30);
   }
   for (const id of ['tab-calc', 'p-ms-mean', 'p-ms-cov', 'p-l2-cov', 'n-all', 'n-all-apply', 'reset-params', 'road-a_b', 'road-speed',
     'band-lo', 'band-hi', 'method', 'samples', 'seed', 'new-seed', 'workers', 'run', 'export-config', 'copy-link', 'import-file']) {
@@ -147,6 +158,9 @@ test('every control is reachable with the keyboard, with a visible focus', async
   assert.equal(outline, true, 'the focused Run button shows an outline');
   // The tabs switch with the arrow keys, Home and End.
   await page.focus('#tab-calc');
+  await page.keyboard.press('ArrowRight');
+  assert.equal(await page.getAttribute('#tab-modes', 'aria-selected'), 'true');
+  assert.equal(await page.isVisible('#mode-play'), true);
   await page.keyboard.press('ArrowRight');
   assert.equal(await page.getAttribute('#tab-study', 'aria-selected'), 'true');
   assert.equal(await page.isVisible('#study-run'), true);

@@ -13,7 +13,7 @@ import { execFileSync } from 'node:child_process';
 import { mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { useServerAndBrowser, openPage, launchBrowser, cliRun, cliPaper, ensureCli, artifact, matchesDisplay } from './helpers.mjs';
+import { useServerAndBrowser, openPage, launchBrowser, cliRun, cliPaper, ensureCli, artifact, matchesDisplay, showResults } from './helpers.mjs';
 
 let server;
 let browser;
@@ -787,10 +787,13 @@ test('screens: 1280×720, 1440×900, 390×844 — Run in view, the results table
       assert.equal(await page.isVisible('#summary-scroll-hint'), true, `${size}: the scroll hint`);
     }
     await page.screenshot({ path: artifact(`workbench-results-${size}.png`) });
+    await showResults(page, 'rt-compare'); // each in its group of results (issue 29)
     await page.evaluate(() => document.querySelector('#compare-section').scrollIntoView());
     await page.screenshot({ path: artifact(`workbench-compare-${size}.png`) });
+    await showResults(page, 'rt-dist');
     await page.evaluate(() => document.querySelector('#hist-section').scrollIntoView());
     await page.screenshot({ path: artifact(`workbench-histograms-${size}.png`) });
+    await showResults(page, 'rt-stats');
     await page.evaluate(() => { window.scrollTo(0, 0); document.querySelector('.inputs').scrollTop = 0; });
     await page.screenshot({ path: artifact(`workbench-inputs-${size}.png`) });
     await page.click('#tab-study');
