@@ -13,7 +13,7 @@ import { existsSync, mkdtempSync, readFileSync, readdirSync, rmSync, writeFileSy
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { pathToFileURL } from 'node:url';
-import { ROOT, launchBrowser, cliRun, cliPaper, ensureCli, artifact, smallConfig } from './helpers.mjs';
+import { ROOT, launchBrowser, cliRun, cliPaper, ensureCli, artifact, smallConfig, revealFirst } from './helpers.mjs';
 
 const DIST = join(ROOT, 'dist', 'halfcar.html');
 const DIST_URL = pathToFileURL(DIST).href;
@@ -53,7 +53,7 @@ after(async () => {
  * init script run before the page's own).
  */
 async function openDist({ init } = {}) {
-  const page = await browser.context.newPage();
+  const page = revealFirst(await browser.context.newPage());
   const errors = [];
   const workers = [];
   page.on('console', (msg) => { if (msg.type() === 'error') errors.push(`console: ${msg.text()}`); });
