@@ -34,13 +34,13 @@ try {
     await page.waitForTimeout(800);
     const y1 = await page.evaluate(() => scrollY);
     const resultsTop = await page.evaluate(() => Math.round(document.querySelector('#results').getBoundingClientRect().top));
-    const tabs = await page.$$eval('nav.tabs [role=tab]', (ts) => ts.map((t) => t.id));
+    const tabs = await page.$$eval('nav.tabs [role=tab]', (ts) => ts.filter((t) => t.getClientRects().length > 0).map((t) => t.id)); // the tabs shown (projector mode hides some)
     const out = { size: size.name, calcBeforeRun: before, runScroll: [y0, y1], resultsTop, views: {} };
     for (const id of tabs) {
       await page.click(`#${id}`);
       await page.waitForTimeout(300);
       // The Calculator's results groups (beside the vehicle inputs, the tallest group of inputs) and the Modes view's parts.
-      const subs = await page.$$eval(id === 'tab-calc' ? '#results-tabs [role=tab]' : `#${id.replace('tab-', 'view-')} .subtabs [role=tab]`, (ts) => ts.map((t) => t.id));
+      const subs = await page.$$eval(id === 'tab-calc' ? '#results-tabs [role=tab]' : `#${id.replace('tab-', 'view-')} .subtabs [role=tab]`, (ts) => ts.filter((t) => t.getClientRects().length > 0).map((t) => t.id)); // the tabs shown (projector mode hides some)
       const measure = () => page.evaluate(() => ({ h: document.documentElement.scrollHeight, w: document.documentElement.scrollWidth, vw: innerWidth }));
       if (!subs.length) out.views[id] = await measure();
       for (const sub of subs) {

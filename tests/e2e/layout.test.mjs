@@ -96,14 +96,14 @@ for (const size of SIZES) {
     assert.equal(await page.evaluate(() => scrollY), y0, 'Run did not scroll the page');
 
     // Every view and every group, one at a time.
-    const tabs = await page.$$eval('nav.tabs [role=tab]', (ts) => ts.map((t) => t.id));
+    const tabs = await page.$$eval('nav.tabs [role=tab]', (ts) => ts.filter((t) => t.getClientRects().length > 0).map((t) => t.id)); // the tabs shown (projector mode hides some)
     assert.ok(tabs.includes('tab-modes'), 'a Modes tab');
     const heights = {};
     for (const tab of tabs) {
       await page.click(`#${tab}`);
       await page.waitForTimeout(250);
       const view = tab.replace('tab-', '');
-      const groups = await page.$$eval(tab === 'tab-calc' ? '#results-tabs [role=tab]' : `#view-${view} .subtabs [role=tab]`, (ts) => ts.map((t) => t.id));
+      const groups = await page.$$eval(tab === 'tab-calc' ? '#results-tabs [role=tab]' : `#view-${view} .subtabs [role=tab]`, (ts) => ts.filter((t) => t.getClientRects().length > 0).map((t) => t.id)); // the tabs shown (projector mode hides some)
       for (const group of groups.length ? groups : [null]) {
         if (group) {
           await page.click(`#${group}`);
@@ -150,7 +150,7 @@ test('the groups are ARIA tabs: arrow keys move between them, the inputs link to
   const { page, errors } = await openPage(browser.context, server.url, { reveal: false });
   await page.setViewportSize({ width: 1280, height: 720 });
   for (const list of ['#inputs-tabs', '#results-tabs']) {
-    const ids = await page.$$eval(`${list} [role=tab]`, (ts) => ts.map((t) => t.id));
+    const ids = await page.$$eval(`${list} [role=tab]`, (ts) => ts.filter((t) => t.getClientRects().length > 0).map((t) => t.id)); // the tabs shown (projector mode hides some)
     await page.focus(`#${ids[0]}`);
     await page.keyboard.press('ArrowRight');
     assert.equal(await page.evaluate(() => document.activeElement.id), ids[1]);
