@@ -720,6 +720,22 @@ pub fn response_info() -> Result<JsValue, JsValue> {
     to_js(&Response::ALL.map(|r| r.info()))
 }
 
+/// Every reason the config cannot run the Sobol analysis, at once, in the
+/// form's words: `[{field, input, setting, needs, why, text}]`, empty when it
+/// can ([`crate::sensitivity::sobol_blockers`]).
+#[wasm_bindgen(js_name = sobolBlockers)]
+pub fn sobol_blockers(config: JsValue) -> Result<JsValue, JsValue> {
+    to_js(&crate::sensitivity::sobol_blockers(&parse_spec(config)?))
+}
+
+/// The nearest config the Sobol analysis can run: `{config, changes, text}`,
+/// `changes` as [`config_changes`] gives them, `text` one sentence of them
+/// ([`crate::sensitivity::sobol_supported`]).
+#[wasm_bindgen(js_name = sobolSupported)]
+pub fn sobol_supported(config: JsValue) -> Result<JsValue, JsValue> {
+    to_js(&crate::sensitivity::sobol_supported(&parse_spec(config)?).map_err(js_err)?)
+}
+
 /// Computes Sobol batches of one run (used inside a worker). The base
 /// sample size N is the config's `samples`; N·14 model evaluations. Each
 /// batch leaves the worker reduced to its estimator moments.

@@ -502,3 +502,28 @@ fn a_tampered_baseline_is_refused_with_the_reason() {
         assert!(err.contains(&format!("baseline.{want}")) || err.contains(want), "edit {i}: {err}");
     }
 }
+
+/// `halfcar sensitivity` names every reason it refuses a config in one error
+/// (issue 29: correlation, fixed wheelbase and LHS took three tries), and the
+/// config without them runs.
+#[test]
+fn sensitivity_lists_every_reason_at_once() {
+    let cfg = write_config(
+        "sens-three.json",
+        r#"{"parameters":{"ms":{"cov":0.1},"Is":{"cov":0.1},"l1":{"cov":0.02}},"correlation":[{"a":"ms","b":"Is","rho":0.3}],
+            "geometry":{"wheelbase":"fixed"},"sampling":"lhs","samples":20}"#,
+    );
+    let (code, out, err) = halfcar(&["sensitivity", "--config", &cfg, "--threads", "1"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(out.is_empty());
+    assert_eq!(err.lines().filter(|l| !l.trim().is_empty()).count(), 1, "one error: {err}");
+    for piece in ["correlation = ms–Is", "and 2 more", "geometry.wheelbase = fixed", "sampling = lhs"] {
+        assert!(err.contains(piece), "{piece}: {err}");
+    }
+    let fixed = write_config(
+        "sens-three-fixed.json",
+        r#"{"parameters":{"ms":{"cov":0.1},"Is":{"cov":0.1},"l1":{"cov":0.02}},"samples":20}"#,
+    );
+    let (code, _, err) = halfcar(&["sensitivity", "--config", &fixed, "--threads", "1", "--json"]);
+    assert_eq!(code, 0, "{err}");
+}

@@ -3,12 +3,14 @@
 //! vertex method — the modern answer and the paper's closing suggestion,
 //! on the same model.
 
+mod blockers; // every reason a config cannot run Sobol, and the nearest one it can
 mod fosm; // first-order second-moment estimates
 mod interval; // interval bounds by the vertex method
 mod sobol; // Sobol indices on a Saltelli design, with delta-method intervals
 #[cfg(not(target_arch = "wasm32"))]
 mod threads; // the native thread loop of the Sobol and interval runs
 
+pub use blockers::{sobol_blockers, sobol_check, sobol_supported, Blocker, SobolSupported};
 pub use fosm::{fosm, FosmOutput};
 #[cfg(not(target_arch = "wasm32"))]
 pub use interval::interval;

@@ -294,3 +294,43 @@ test('a screenshot of the Sensitivity view', async () => {
   assert.deepEqual(errors, []);
   await page.close();
 });
+
+test('Sobol lists every blocker at once in the form\'s words, and one button runs it with what it supports', async () => {
+  // The engineer's config (issue 29): correlation, fixed wheelbase and LHS sampling took three tries.
+  const base = smallConfig({ samples: 60, seed: 3 });
+  base.parameters.l2 = { cov: 0 };
+  const cfg = { ...base, correlation: [{ a: 'ms', b: 'Is', rho: 0.3 }], geometry: { wheelbase: 'fixed' }, sampling: 'lhs' };
+  const { page, errors } = await openPage(browser.context, `${server.url}#config=${encodeURIComponent(JSON.stringify(cfg))}`);
+  await page.click('#tab-sens');
+  await page.waitForSelector('#sobol-blockers li');
+  const items = await page.$$eval('#sobol-blockers li', (lis) => lis.map((li) => [li.dataset.field, li.textContent]));
+  assert.deepStrictEqual(items.map((x) => x[0]), ['correlation', 'geometry.wheelbase', 'sampling']);
+  assert.match(items[0][1], /^Correlations is set to ms–Is ρ = 0\.3: Sobol needs uncorrelated parameters/);
+  assert.match(items[1][1], /^Fixed wheelbase is set to on: Sobol needs it off/);
+  assert.match(items[2][1], /^Sampling is set to Latin hypercube: Sobol needs random sampling/);
+  const cost = await page.textContent('#sobol-cost');
+  assert.equal(cost, 'Sobol cannot run with these inputs, for 3 reasons:');
+  const view = await page.textContent('#view-sens');
+  assert.doesNotMatch(view, /N in the Calculator|Lower N|sampling: lhs|`/, 'no N sentence when N is not the reason, no config-file words');
+  // Run Sobol points at the list; the button runs on the supported config and says what it changed.
+  await page.click('#sobol-run');
+  assert.match(await page.textContent('#sobol-progress-text'), /^Not run: 3 reasons above/);
+  await page.click('#sobol-supported');
+  await page.waitForFunction(() => /^Done/.test(document.querySelector('#sobol-progress-text').textContent), null, { timeout: 60000 });
+  const changed = await page.textContent('#sobol-changed');
+  assert.equal(changed, 'Ran with what Sobol supports: Correlations ms–Is ρ = 0.3 → none; Wheelbase fixed → free; Sampling lhs → random.');
+  // The indices are those of the config without the three, as `halfcar sensitivity` computes them (written here by hand).
+  const want = cli('sensitivity', base);
+  const cells = await page.$$eval('#sobol-heatmap-table tr[data-key="body"] td.heat', (tds) => tds.map((td) => td.textContent));
+  const keys = ['ms', 'Is', 'mu1', 'mu2', 'cs1', 'cs2', 'ks1', 'ks2', 'kt1', 'kt2', 'l1', 'l2'];
+  const idx = (v) => { const t = v.toFixed(2); return t === '-0.00' ? '0.00' : t.replace('-', '−'); };
+  assert.deepStrictEqual(cells, keys.map((k) => idx(want.outputs.body.total[k])));
+  // N alone: its own sentence, the one place it is shown.
+  await page.click('#tab-calc');
+  await page.fill('#samples', '200000');
+  await page.click('#tab-sens');
+  await page.waitForFunction(() => document.querySelector('#sobol-blockers li[data-field="samples"]'));
+  assert.match(await page.textContent('#sobol-blockers'), /Change N in the Calculator view \(at most 100\u202f000 for Sobol\)/);
+  assert.deepStrictEqual(errors, []);
+  await page.close();
+});

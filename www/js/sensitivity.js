@@ -83,6 +83,13 @@ export function createSensitivityView({ bindings, pool, baseConfig, workers, onB
     onCancel: (reason) => cancel(reason),
   });
   const cost = byId('sobol-cost');
+  // The blockers' list and its button, after the cost line (built here: the view's markup stays as it was).
+  const blockList = h('ul', { id: 'sobol-blockers', class: 'sobol-blockers' });
+  const supportedBtn = h('button', { type: 'button', id: 'sobol-supported' }, 'Run with what Sobol supports');
+  const blockBox = h('div', { id: 'sobol-blocked', hidden: true }, blockList, supportedBtn);
+  const changed = h('p', { id: 'sobol-changed', class: 'help', role: 'status', hidden: true });
+  cost.after(blockBox, changed);
+  let blockers = [];
   const heat = byId('sobol-heatmap');
   const bars = byId('sobol-bars');
   const kInput = byId('interval-k');
@@ -130,19 +137,46 @@ export function createSensitivityView({ bindings, pool, baseConfig, workers, onB
     if (!cfg) return;
     if (!sobolMark.showing) byId('sens-settings').textContent = settingsText(cfg);
     if (controls.busy) return;
+    // Every reason at once, in the form's words (the core's sobolBlockers), and one button that lifts them.
+    blockers = bindings.sobolBlockers(cfg);
+    if (blockers.length) {
+      cost.classList.add('field-error');
+      cost.textContent = blockers.length === 1
+        ? 'Sobol cannot run with these inputs:'
+        : `Sobol cannot run with these inputs, for ${blockers.length} reasons:`;
+      replace(blockList, blockers.map((b) => h('li', { 'data-field': b.field }, b.text)));
+      // Only where N is the reason: where to change it.
+      if (blockers.some((b) => b.field === 'samples')) {
+        blockList.append(h('li', { class: 'help' }, `Change N in the Calculator view (at most ${int(maxBase)} for Sobol).`));
+      }
+      blockBox.hidden = false;
+      return;
+    }
+    blockBox.hidden = true;
     let runs;
     try {
       const r = new bindings.SobolRunner(cfg);
       runs = r.evaluations;
       r.free();
     } catch (e) {
-      cost.textContent = `Sobol with the calculator's N = ${int(cfg.samples)}: ${messageOf(e)}. Lower N in the Calculator view (at most ${int(maxBase)} for Sobol).`;
+      cost.textContent = `Sobol with these inputs: ${messageOf(e)}.`;
       cost.classList.add('field-error');
       return;
     }
     cost.classList.remove('field-error');
     cost.textContent = `Base sample size N = ${int(cfg.samples)} (the Calculator's N): N·14 = ${int(runs)} model runs (two sample matrices and one per parameter; N is at most ${int(maxBase)} here). ` +
       'Saltelli (2010) first-order and Jansen (1999) total estimators with asymptotic 95 % intervals (delta method); deterministic from the seed, the same for any number of workers.';
+  }
+
+  /** Sobol on the nearest config it supports (the core's sobolSupported), saying what it changed. */
+  function runSupported() {
+    const base = baseConfig();
+    if (!base || controls.busy) return Promise.resolve(null);
+    const sup = bindings.sobolSupported(base);
+    const run = runSobol(sup.config);
+    changed.textContent = sup.text;
+    changed.hidden = !sup.text;
+    return run;
   }
 
   // ---- rendering --------------------------------------------------------------
@@ -352,7 +386,20 @@ export function createSensitivityView({ bindings, pool, baseConfig, workers, onB
     }).finally(() => showSettings(baseConfig())); // the cost line of the inputs now (they may have changed meanwhile)
   }
 
-  controls.onRun(baseConfig, 'Fix the inputs in the Calculator view first (they set the parameters, road, band, method, N and seed).', runSobol);
+  controls.onRun(baseConfig, 'Fix the inputs in the Calculator view first (they set the parameters, road, band, method, N and seed).', (cfg) => {
+    if (blockers.length) {
+      controls.say(`Not run: ${blockers.length === 1 ? 'one reason' : `${blockers.length} reasons`} above. “Run with what Sobol supports” runs it without them.`);
+      supportedBtn.focus();
+      return Promise.resolve(null);
+    }
+    changed.hidden = true;
+    return runSobol(cfg);
+  });
+  supportedBtn.addEventListener('click', () => {
+    runSupported().catch((e) => {
+      if (!(e && e.cancelled)) controls.say(`The run failed: ${messageOf(e)}`);
+    });
+  });
   /** Cancel a Sobol run (its batches; the indices follow from them at once). */
   function cancel(reason = USER_CANCEL) {
     if (!controls.busy) return;
@@ -462,6 +509,7 @@ export function createSensitivityView({ bindings, pool, baseConfig, workers, onB
 
   return {
     runSobol,
+    runSupported,
     cancel,
     interval,
     showSettings,

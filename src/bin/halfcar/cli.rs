@@ -618,7 +618,8 @@ fn sensitivity(o: &mut Options) -> Result<Printed<SensitivityOutput>, CliError> 
     let t = threads(o)?;
     o.finish()?;
     let spec = read_config(Some(path))?.to_spec()?;
-    halfcar::convergence::refuse(&spec, "halfcar sensitivity")?;
+    // Every reason at once (correlation, wheelbase, N, sampling, target, limits), not one per try.
+    sensitivity::sobol_check(&spec, "halfcar sensitivity")?;
     let sobol = sensitivity::SobolPlan::new(&spec, spec.samples)?.run(t)?;
     let fosm = sensitivity::fosm(&spec)?;
     Ok(Printed::either(SensitivityOutput::new(&spec, sobol, fosm), json, render_sensitivity))
