@@ -10,7 +10,7 @@
 //! the FOSM estimates and, when they were computed, the Sobol indices.
 
 use crate::config::Config;
-use crate::error::{Error, Result};
+use crate::error::{Error, Num, Result};
 use crate::montecarlo::{outputs, Accumulator, OutputInfo, RunSpec};
 use crate::output::{psd_band, Comparison, MeanVehicle, PsdBand, RunOutput};
 use crate::params::Param;
@@ -289,28 +289,11 @@ pub fn render(input: &ReportInput) -> Result<String> {
     }
 
     // Inputs.
-    h.push_str(
-        "<section><h2>Inputs</h2><table><thead><tr><th>parameter</th><th>meaning</th><th>mean</th><th>CoV σ/μ</th>\
-         <th>unit</th><th>distribution</th></tr></thead><tbody>",
-    );
-    for p in Param::ALL {
-        let i = p.info();
-        let s = spec.uncertainty.spec(p);
-        let _ = write!(
-            h,
-            "<tr><td>{}</td><td>{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td><td>{}</td>\
-             <td>{}</td></tr>",
-            rich(i.symbol),
-            esc(i.label),
-            num(s.mean),
-            num(s.cov),
-            esc(i.unit),
-            distribution_words(s.distribution)
-        );
-    }
+    h.push_str("<section><h2>Inputs</h2>");
+    h.push_str(&parameters_table(spec));
     let _ = write!(
         h,
-        "</tbody></table><p>{} Band of integration {}–{} rad/s. Method: {}. N = {}, \
+        "<p>{} Band of integration {}–{} rad/s. Method: {}. N = {}, \
          seed {}. Redraws from truncation at zero: {}. Samples whose band integrals used the quadrature \
          fallback: {}. Samples whose modal analysis kept a cluster of close modes coupled (see the notes): \
          {}.</p>",
@@ -927,6 +910,34 @@ fn named_output(method: crate::spectral::Method, key: &str) -> String {
         .map_or_else(|| esc(key), |o| output_name(&o))
 }
 
+/// The parameters' table of every report's inputs (run, study, sensitivity,
+/// sweep): each mean and CoV as the config holds it (the shortest digits of
+/// the typed number, [`Num`]: 3443.05 stays 3443.05, where the results' 5
+/// significant digits would print 3443.0), its unit and its distribution.
+pub(crate) fn parameters_table(spec: &RunSpec) -> String {
+    let mut h = String::from(
+        "<table class=\"inputs\"><thead><tr><th>parameter</th><th>meaning</th><th>mean</th><th>CoV σ/μ</th>\
+         <th>unit</th><th>distribution</th></tr></thead><tbody>",
+    );
+    for p in Param::ALL {
+        let i = p.info();
+        let s = spec.uncertainty.spec(p);
+        let _ = write!(
+            h,
+            "<tr><td>{}</td><td>{}</td><td class=\"n\">{}</td><td class=\"n\">{}</td><td>{}</td>\
+             <td>{}</td></tr>",
+            rich(i.symbol),
+            esc(i.label),
+            Num(s.mean),
+            Num(s.cov),
+            esc(i.unit),
+            distribution_words(s.distribution)
+        );
+    }
+    h.push_str("</tbody></table>");
+    h
+}
+
 /// A parameter's family as the inputs table names it (HTML): every family
 /// keeps the mean μ and σ = n·μ (README, `parameters.P.distribution`).
 fn distribution_words(d: crate::inputs::Distribution) -> &'static str {
@@ -943,7 +954,7 @@ fn distribution_words(d: crate::inputs::Distribution) -> &'static str {
 /// The inputs section's part on the input models: the sampling scheme, the
 /// wheelbase, the correlations of the underlying normals, and the run's
 /// warnings ([`RunSpec::warnings`]).
-fn model_inputs(spec: &RunSpec) -> String {
+pub(crate) fn model_inputs(spec: &RunSpec) -> String {
     use crate::inputs::Wheelbase;
     use crate::sampling::Scheme;
     let u = &spec.uncertainty;
@@ -962,7 +973,7 @@ fn model_inputs(spec: &RunSpec) -> String {
     let pairs: Vec<String> = u
         .correlation()
         .iter()
-        .map(|c| format!("{}–{} ρ = {}", rich(c.a.info().symbol), rich(c.b.info().symbol), num(c.rho)))
+        .map(|c| format!("{}–{} ρ = {}", rich(c.a.info().symbol), rich(c.b.info().symbol), Num(c.rho)))
         .collect();
     let mut h = format!(
         "<p>Sampling: {sampling}. Wheelbase: {wheelbase}. Correlations of the parameters' underlying normals \
@@ -1307,6 +1318,43 @@ mod tests {
         (spec, acc)
     }
 
+    /// The bus's body mass as typed, a CoV of many digits and a family (issue 29: the inputs were
+    /// printed at 5 significant digits, 3443.05 as 3443.0).
+    pub(crate) const TYPED: &str = r#"{"parameters":{"ms":{"mean":3443.05,"cov":0.1,"distribution":"lognormal"},
+        "ks1":{"mean":123456.7,"cov":0.0123456},"l1":{"cov":0.05,"distribution":"uniform"}},"samples":300,"seed":3}"#;
+
+    /// The inputs section of a report: the text between its heading and the section's end.
+    pub(crate) fn inputs_of(html: &str) -> &str {
+        let inputs = html.split("<h2>Inputs</h2>").nth(1).expect("an inputs section");
+        &inputs[..inputs.find("</section>").unwrap()]
+    }
+
+    /// Means as typed, CoVs and distributions in the inputs of a run report, with the Sobol and
+    /// study sections too (the sensitivity and study reports share the section).
+    #[test]
+    fn the_inputs_list_the_means_as_typed_covs_and_distributions() {
+        let spec = Config::from_json(TYPED).unwrap().to_spec().unwrap();
+        let acc = spec.run(1).unwrap();
+        let plan = crate::sensitivity::SobolPlan::new(&spec, 20).unwrap();
+        let sobol = SobolReport::from_result(&plan.run(1).unwrap()).unwrap();
+        let mut input = ReportInput::new(&spec, &acc, "g");
+        let plain = render(&input).unwrap();
+        input.sobol = Some(&sobol);
+        let with_sobol = render(&input).unwrap();
+        assert!(with_sobol.contains("Sobol"));
+        for html in [&plain, &with_sobol] {
+            let inputs = inputs_of(html);
+            for cell in
+                ["<td class=\"n\">3443.05</td>", "<td class=\"n\">123456.7</td>", "<td class=\"n\">0.0123456</td>"]
+            {
+                assert!(inputs.contains(cell), "{cell} in {inputs}");
+            }
+            assert!(!inputs.contains("3443.1<") && !inputs.contains("1.2346e5"), "not rounded to 5 digits");
+            assert!(inputs.contains("lognormal (σ<sub>ln</sub>²") && inputs.contains("uniform on μ ± √3·σ"));
+            assert!(inputs.contains("<td class=\"n\">0.05</td>"), "l1's CoV");
+        }
+    }
+
     #[test]
     fn report_round_trips_its_config_and_has_no_external_references() {
         let (spec, acc) = small();
@@ -1470,8 +1518,8 @@ mod tests {
         assert!(inputs.contains("Sampling: scrambled Sobol′ points."));
         assert!(inputs.contains("Wheelbase: fixed: l<sub>2</sub> = L − l<sub>1</sub> with L = 2.9870 m"));
         assert!(inputs.contains(
-            "(Gaussian copula; pairs not listed uncorrelated): k<sub>s1</sub>–k<sub>s2</sub> ρ = 0.50000, \
-             c<sub>s1</sub>–c<sub>s2</sub> ρ = -0.30000."
+            "(Gaussian copula; pairs not listed uncorrelated): k<sub>s1</sub>–k<sub>s2</sub> ρ = 0.5, \
+             c<sub>s1</sub>–c<sub>s2</sub> ρ = -0.3."
         ));
         // 300 is not a power of two, and a design has no standard errors: two notes.
         assert_eq!(inputs.matches("<p class=\"warn\">Note: ").count(), 2, "{inputs}");

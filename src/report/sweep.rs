@@ -55,19 +55,16 @@ pub fn render_sweep(doc: &SweepOutput, generated: &str) -> Result<String> {
         num(spec.band.hz()[0]),
         num(spec.band.hz()[1]),
     );
-    let varied: Vec<String> = crate::params::Param::ALL
-        .iter()
-        .filter(|p| spec.uncertainty.spec(**p).cov > 0.0)
-        .map(|p| format!("{} (CoV {})", p.key(), num(spec.uncertainty.spec(*p).cov)))
-        .collect();
+    // The inputs as every report lists them: means as typed, CoVs, distributions, the input models.
     let _ = write!(
         h,
-        "<section><h2>Inputs</h2><p>{} The speed varies; everything else is the same at every speed. Random \
-         parameters: {}.</p><p>Weighted accelerations (ISO 2631-1: W<sub>k</sub> vertical at the seat, \
+        "<section><h2>Inputs</h2>{}<p>{} The speed varies; everything else is the same at every speed.</p>{}\
+         <p>Weighted accelerations (ISO 2631-1: W<sub>k</sub> vertical at the seat, \
          W<sub>e</sub> pitch) and a<sub>v</sub> = √(a<sub>wz</sub>² + (0.40 m/rad · a<sub>wθ</sub>)²) are \
          integrated over the run's band.</p></section>",
+        super::parameters_table(&spec),
         road_sentence(&spec).replace(&format!("v = {} m/s; ", num(first)), ""),
-        if varied.is_empty() { "none (one vehicle)".to_string() } else { esc(&varied.join(", ")) }
+        super::model_inputs(&spec),
     );
     h.push_str("<section><h2>Against speed</h2><div class=\"grid\">");
     for r in CHARTED {
@@ -205,4 +202,28 @@ fn sweep_chart(doc: &SweepOutput, key: &str, name: &str, unit: &str, comfort: bo
         r = ml + pw,
     );
     s
+}
+
+#[cfg(all(test, not(target_arch = "wasm32")))]
+mod tests {
+    use super::super::tests::{inputs_of, TYPED};
+    use super::*;
+    use crate::config::Config;
+
+    /// The sweep report's inputs as every report's: the means as typed, the CoVs and the
+    /// distributions (issue 29: it listed only the CoVs), and the input models.
+    #[test]
+    fn the_sweep_report_lists_means_covs_and_distributions() {
+        let spec = Config::from_json(&TYPED.replace("300", "40")).unwrap().to_spec().unwrap();
+        let doc = SweepOutput::run(&spec, &crate::sweep::Speeds::new(10.0, 20.0, 2).unwrap(), 1).unwrap();
+        let html = render_sweep(&doc, "g").unwrap();
+        let inputs = inputs_of(&html);
+        for cell in ["<td class=\"n\">3443.05</td>", "<td class=\"n\">123456.7</td>", "<td class=\"n\">0.0123456</td>"]
+        {
+            assert!(inputs.contains(cell), "{cell} in {inputs}");
+        }
+        assert!(inputs.contains("lognormal (σ<sub>ln</sub>²") && inputs.contains("uniform on μ ± √3·σ"));
+        assert!(inputs.contains("normal, truncated &gt; 0"), "the others' family");
+        assert!(inputs.contains("Sampling: random") && inputs.contains("Wheelbase: free"));
+    }
 }

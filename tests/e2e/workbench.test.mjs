@@ -698,7 +698,10 @@ test('printed, the Calculator carries the inputs of its results', async () => {
   const text = await page.textContent('#print-inputs');
   assert.match(text, /rear suspension damping1500/);
   assert.match(text, /Samples N900/);
-  assert.match(text, /Band0\.5–80 Hz/);
+  assert.match(text, /Band0\.5–80 Hz \(3\.141592653589793–502\.6548245743669 rad\/s/, 'the band as the config holds it');
+  // Every mean as typed (issue 29: Table 1's I_s = 3443.05 read 3443.1 in the printout).
+  const isRow = await page.$$eval('#print-inputs tbody tr', (trs) => trs.map((tr) => [...tr.cells].map((c) => c.textContent)).find((r) => r[1] === 'body pitch inertia'));
+  assert.deepEqual(isRow.slice(2, 4), ['3443.05', '0']);
   await page.pdf({ path: artifact('workbench-calculator-print.pdf'), format: 'A4', printBackground: true });
   const pdfText = execFileSync('pdftotext', ['-layout', artifact('workbench-calculator-print.pdf'), '-'], { encoding: 'utf8' });
   assert.match(pdfText, /Inputs of the results shown/);

@@ -1,5 +1,6 @@
 // The inputs of the run shown, for the printed Calculator (hidden on
-// screen): a printout of the results carries what they were computed from.
+// screen): a printout of the results carries what they were computed from,
+// every input as the config holds it (exact: no rounding of what was typed).
 
 import { h, replace, symbol, rich } from './dom.js';
 import { exact, int } from './format.js';
@@ -34,7 +35,7 @@ export function renderPrintInputs(container, cfg, params, { title = 'Inputs of t
         [cfg.road.class ? ['Road class', `ISO 8608 class ${cfg.road.class}`] : ['Roughness A_b', `${exact(cfg.road.a_b)} m`], ['Speed v', `${exact(cfg.road.speed)} m/s`],
           ['Rear wheel input', cfg.road.rear_input === 'delayed' ? 'delayed: on the front wheel\'s track' : 'independent (the paper)'],
           ['Seat position x', `${exact(cfg.seat ? cfg.seat.x : 0)} m from the CG`],
-          ['Band', `${hz(lo)}–${hz(hi)} Hz (${Number(lo.toPrecision(6))}–${Number(hi.toPrecision(6))} rad/s)`],
+          ['Band', `${hz(lo)}–${hz(hi)} Hz (${exact(lo)}–${exact(hi)} rad/s, as the config holds it)`],
           ['Method', cfg.method], ['Samples N', int(cfg.samples)], ['Seed', String(cfg.seed)],
           ['Sampling', SAMPLING[cfg.sampling || 'random']],
           ['Wheelbase', cfg.geometry && cfg.geometry.wheelbase === 'fixed' ? 'fixed: l2 = L − l1 (the CG moves)' : 'free (the paper)'],
