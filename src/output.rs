@@ -59,6 +59,10 @@ pub struct SweepOutput {
     pub speeds: Vec<f64>,
     /// One run per speed, in the order of `speeds`.
     pub runs: Vec<SweepRun>,
+    /// The comfort verdicts across the speeds in one sentence ([`crate::sweep::comfort_reading`]);
+    /// absent from a document written before it (issue 29), empty without verdicts.
+    #[serde(default, skip_serializing_if = "String::is_empty")]
+    pub comfort_reading: String,
 }
 
 /// One speed of a [`SweepOutput`]: the statistics of [`RunSummary`] that vary with speed.
@@ -150,7 +154,10 @@ impl SweepOutput {
                 modal_coupled: s.modal_coupled,
             });
         }
-        Ok(SweepOutput { version: crate::VERSION.to_string(), config, speeds, runs: out })
+        let verdicts: Vec<Option<&str>> =
+            out.iter().map(|r| r.comfort.get("ride_av").map(|c| c.verdict.as_str())).collect();
+        let comfort_reading = crate::sweep::comfort_reading(&speeds, &verdicts);
+        Ok(SweepOutput { version: crate::VERSION.to_string(), config, speeds, runs: out, comfort_reading })
     }
 
     /// Run `spec` at each of `speeds` on `threads` native threads.

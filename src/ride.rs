@@ -144,6 +144,12 @@ pub fn verdict_words(k: Option<usize>, percent: u64, road_words: &str) -> String
     }
 }
 
+/// The reaction of [`COMFORT_SCALE`] a verdict of [`verdict_words`] names
+/// (its quoted words), if any.
+pub fn verdict_reaction(verdict: &str) -> Option<usize> {
+    COMFORT_SCALE.iter().position(|r| verdict.contains(&format!("“{}”", r.words)))
+}
+
 /// Words for a road in a verdict: "on a class C road at 20 m/s", or with a
 /// free A_b "on a road of A_b = 1.4e-5 m (class C) at 50 m/s"; "with the rear
 /// wheel on the front's track" when the rear input is delayed.

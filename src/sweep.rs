@@ -101,9 +101,94 @@ pub fn at_speed(spec: &RunSpec, speed_m_s: f64) -> Result<RunSpec> {
     Ok(RunSpec { road, ..spec.clone() })
 }
 
+/// One sentence reading the comfort verdicts of a sweep across its speeds
+/// (ascending): the reaction each verdict names (what 95 % of the vehicles
+/// ride, or better), speeds of the same reaction side by side taken together.
+/// `verdicts[i]` is the verdict at `speeds[i]`, None where a run has none;
+/// empty when no speed has one.
+///
+/// "The comfort verdict goes from “not uncomfortable” at 10–15 m/s to “a
+/// little uncomfortable” from 20 m/s up."
+pub fn comfort_reading(speeds: &[f64], verdicts: &[Option<&str>]) -> String {
+    let words = |k: usize| crate::ride::COMFORT_SCALE[k].words;
+    // (reaction, first speed, last speed, count) of each run of equal reactions.
+    let mut groups: Vec<(usize, f64, f64, usize)> = Vec::new();
+    for (&v, verdict) in speeds.iter().zip(verdicts) {
+        let Some(k) = verdict.and_then(crate::ride::verdict_reaction) else { continue };
+        match groups.last_mut() {
+            Some(g) if g.0 == k => {
+                g.2 = v;
+                g.3 += 1;
+            }
+            _ => groups.push((k, v, v, 1)),
+        }
+    }
+    let lead = "The comfort verdict";
+    let at = |g: &(usize, f64, f64, usize), last: bool| match g.3 {
+        1 => format!("at {} m/s", Num(g.1)),
+        _ if last => format!("from {} m/s up", Num(g.1)),
+        _ => format!("at {}–{} m/s", Num(g.1), Num(g.2)),
+    };
+    match groups.as_slice() {
+        [] => String::new(),
+        [g] => format!(
+            "{lead} is “{}” at every speed{}.",
+            words(g.0),
+            if g.3 > 1 { format!(" from {} to {} m/s", Num(g.1), Num(g.2)) } else { format!(" ({} m/s)", Num(g.1)) }
+        ),
+        [first, middle @ .., last] => {
+            let mut s = format!("{lead} goes from “{}” {}", words(first.0), at(first, false));
+            for g in middle {
+                let _ = std::fmt::Write::write_fmt(&mut s, format_args!(", to “{}” {}", words(g.0), at(g, false)));
+            }
+            let _ = std::fmt::Write::write_fmt(
+                &mut s,
+                format_args!(
+                    "{} to “{}” {}.",
+                    if middle.is_empty() { "" } else { " and" },
+                    words(last.0),
+                    at(last, true)
+                ),
+            );
+            s
+        }
+    }
+}
+
 #[cfg(all(test, not(target_arch = "wasm32")))]
 mod tests {
     use super::*;
+
+    /// The reading of the verdicts across speeds: runs of one reaction taken together, the last
+    /// "from … up"; one reaction "at every speed"; none, nothing.
+    #[test]
+    fn comfort_reading_names_each_reaction_with_its_speeds() {
+        let v = |k: usize| {
+            format!("95 % of these vehicles ride “{}” or better on a road", crate::ride::COMFORT_SCALE[k].words)
+        };
+        let (a, b, c) = (v(0), v(1), v(2));
+        let speeds = [10.0, 15.0, 20.0, 25.0, 30.0];
+        assert_eq!(
+            comfort_reading(&speeds, &[Some(&a), Some(&a), Some(&b), Some(&b), Some(&b)]),
+            "The comfort verdict goes from “not uncomfortable” at 10–15 m/s to “a little uncomfortable” from 20 m/s up."
+        );
+        assert_eq!(
+            comfort_reading(&speeds, &[Some(&a), Some(&b), Some(&b), Some(&c), Some(&c)]),
+            "The comfort verdict goes from “not uncomfortable” at 10 m/s, to “a little uncomfortable” at 15–20 m/s \
+             and to “fairly uncomfortable” from 25 m/s up."
+        );
+        assert_eq!(
+            comfort_reading(&speeds[..2], &[Some(&a), Some(&b)]),
+            "The comfort verdict goes from “not uncomfortable” at 10 m/s to “a little uncomfortable” at 15 m/s."
+        );
+        assert_eq!(
+            comfort_reading(&speeds[..3], &[Some(&c), Some(&c), Some(&c)]),
+            "The comfort verdict is “fairly uncomfortable” at every speed from 10 to 20 m/s."
+        );
+        // “uncomfortable” alone is its own reaction, not the tail of “a little uncomfortable”.
+        assert_eq!(crate::ride::verdict_reaction(&v(3)), Some(3));
+        assert_eq!(comfort_reading(&speeds[..2], &[None, None]), "");
+    }
 
     #[test]
     fn speeds() {

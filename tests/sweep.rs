@@ -153,3 +153,28 @@ fn sweep_report() {
     let (code, _, err) = halfcar(&["report", "--config", &cfg, "--speeds", "10:40:4", "--out", &out, "--study"]);
     assert_eq!(code, 2, "{err}");
 }
+
+/// The comfort verdicts across speeds in one sentence (issue 29), in the text
+/// output and the JSON document alike: here the verdict's band changes from
+/// 20 to 30 m/s on a class C road, as the per-speed lines above it say.
+#[test]
+fn the_sweep_reads_its_comfort_verdicts_in_one_sentence() {
+    let cfg = write_config(
+        "sweep-reading.json",
+        r#"{"samples":100,"road":{"class":"C"},"parameters":{"cs1":{"cov":0.1},"ks1":{"cov":0.1}}}"#,
+    );
+    let (code, text, err) = halfcar(&["sweep", "--config", &cfg, "--speeds", "10:30:3", "--threads", "1"]);
+    assert_eq!(code, 0, "{err}");
+    let lines: Vec<&str> = text.lines().collect();
+    // The per-speed verdicts: the same reaction at 10 and 20 m/s, another at 30 m/s.
+    let quoted = |l: &str| l.split('“').nth(1).and_then(|x| x.split('”').next()).map(str::to_string);
+    let at = |v: &str| lines.iter().find(|l| l.trim_start().starts_with(v)).and_then(|l| quoted(l)).unwrap();
+    let (r10, r20, r30) = (at("10.0000 m/s"), at("20.0000 m/s"), at("30.0000 m/s"));
+    assert_eq!(r10, r20);
+    assert_ne!(r20, r30);
+    let reading = format!("The comfort verdict goes from “{r10}” at 10–20 m/s to “{r30}” at 30 m/s.");
+    assert_eq!(lines.iter().rev().find(|l| !l.is_empty()).copied(), Some(reading.as_str()));
+    let (_, json, _) = halfcar(&["sweep", "--config", &cfg, "--speeds", "10:30:3", "--threads", "1", "--json"]);
+    let doc: serde_json::Value = serde_json::from_str(&json).unwrap();
+    assert_eq!(doc["comfort_reading"], reading.as_str());
+}

@@ -106,7 +106,11 @@ pub fn render_sweep(doc: &SweepOutput, generated: &str) -> Result<String> {
         }
         let _ = write!(h, "<td>{}</td></tr>", comfort.map_or(String::new(), |c| esc(&c.verdict)));
     }
-    h.push_str("</tbody></table></section>");
+    h.push_str("</tbody></table>");
+    if !doc.comfort_reading.is_empty() {
+        let _ = write!(h, "<p class=\"reading\">{}</p>", esc(&doc.comfort_reading));
+    }
+    h.push_str("</section>");
     let json = serde_json::to_string(doc)
         .map_err(|e| Error::internal("sweep report", format!("cannot serialise the embedded data: {e}")))?;
     let _ = writeln!(
@@ -225,5 +229,8 @@ mod tests {
         assert!(inputs.contains("lognormal (σ<sub>ln</sub>²") && inputs.contains("uniform on μ ± √3·σ"));
         assert!(inputs.contains("normal, truncated &gt; 0"), "the others' family");
         assert!(inputs.contains("Sampling: random") && inputs.contains("Wheelbase: free"));
+        // The comfort verdicts read in one sentence under their table.
+        assert!(doc.comfort_reading.starts_with("The comfort verdict "), "{}", doc.comfort_reading);
+        assert!(html.contains(&format!("<p class=\"reading\">{}</p>", esc(&doc.comfort_reading))));
     }
 }

@@ -151,6 +151,10 @@ test('window.halfcar.sweep gives `halfcar sweep --json` bit for bit; the view\'s
     assert.ok(matchesDisplay(mean, viewWant.runs[i].rms.ride_av_sq.mean, 4), `ride_av at ${speed}: ${mean}`);
     assert.equal(verdict, viewWant.runs[i].comfort.ride_av.verdict);
   });
+  // The verdicts across speeds in one sentence, the CLI's (issue 29).
+  assert.match(viewWant.comfort_reading, /^The comfort verdict (is|goes from) “/);
+  assert.equal(await page.textContent('#sweep-reading'), viewWant.comfort_reading);
+  assert.equal(await page.isVisible('#sweep-reading'), true);
   // Another output, chosen after the run, is drawn from the same summaries.
   await page.check('#sweep-outputs input[value="body_accel_rms"]');
   assert.equal(await page.locator('#sweep-plots figure[data-key="body_accel_rms"] canvas').count(), 1);

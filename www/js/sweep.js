@@ -61,6 +61,14 @@ export function createSweepView({ bindings, pool, baseConfig, workers, notice = 
   const jsonBtn = byId('sweep-json');
   const reportBtn = byId('sweep-report');
   const errEl = byId('sweep-speeds-err');
+  // The core's one-sentence reading of the comfort verdicts across speeds (the document's comfort_reading),
+  // above the table whose verdict column it sums up.
+  const reading = h('p', { id: 'sweep-reading', class: 'sweep-reading', hidden: true });
+  byId('sweep-table').before(reading);
+  const showReading = (doc) => {
+    reading.textContent = doc && doc.comfort_reading ? doc.comfort_reading : '';
+    reading.hidden = !reading.textContent;
+  };
   const inputs = ['sweep-lo', 'sweep-hi', 'sweep-n'].map(byId);
   const chosen = new Set(DEFAULT_SWEEP_OUTPUTS);
   let outputs = []; // the outputs of the method shown in the checkboxes (with the r.m.s. rows)
@@ -243,6 +251,7 @@ export function createSweepView({ bindings, pool, baseConfig, workers, notice = 
     buildChoices(cfg.method);
     shown = { cfg, speeds, summaries: [] };
     lastDocument = null;
+    showReading(null);
     jsonBtn.disabled = true;
     reportBtn.disabled = true;
     showSettingsOf(cfg);
@@ -268,6 +277,7 @@ export function createSweepView({ bindings, pool, baseConfig, workers, notice = 
         });
         const doc = bindings.sweepDocument(summaries);
         lastDocument = doc;
+        showReading(doc);
         draw();
         jsonBtn.disabled = false;
         reportBtn.disabled = false;

@@ -676,6 +676,9 @@ fn render_sweep(d: &SweepOutput) -> String {
             s.push_str(&format!("  {:>9.4} m/s: {}\n", r.speed, c.verdict));
         }
     }
+    if !d.comfort_reading.is_empty() {
+        s.push_str(&format!("{}\n", d.comfort_reading));
+    }
     s
 }
 
