@@ -809,3 +809,21 @@ test('screens: 1280×720, 1440×900, 390×844 — Run in view, the results table
   assert.deepEqual(errors, []);
   await page.close();
 });
+
+test('the vehicle legend names where the means come from: Table 1, the preset loaded, or as typed', async () => {
+  const { page, errors } = await openPage(browser.context, server.url);
+  const legend = () => page.$eval('#preset-row', (el) => el.closest('fieldset').querySelector('legend').textContent);
+  assert.equal(await legend(), 'Vehicle parameters (means: Table 1 of the paper)');
+  await page.selectOption('#preset-select', 'bus');
+  await page.waitForFunction(() => document.querySelector('#preset-select').value === 'bus');
+  // Issue 29: it said "Table 1 of the paper" with the bus loaded.
+  assert.equal(await legend(), 'Vehicle parameters (means: the preset “City bus (two axles)”)');
+  // N is not a mean: still the bus's means.
+  await page.fill('#samples', '600');
+  assert.equal(await legend(), 'Vehicle parameters (means: the preset “City bus (two axles)”)');
+  await page.fill('#p-ms-mean', '12345');
+  await page.waitForFunction(() => /as typed/.test(document.querySelector('#preset-row').closest('fieldset').querySelector('legend').textContent));
+  assert.equal(await legend(), 'Vehicle parameters (means: as typed)');
+  assert.deepEqual(errors, []);
+  await page.close();
+});

@@ -34,12 +34,27 @@ export function createPresets({ bindings, form, notice, confirm = (t) => window.
     replace(summary, p ? rich(p.summary) : '');
   }
 
+  // The fieldset's legend names where the means come from: Table 1, the preset whose means they are, or
+  // "as typed" once they are neither (it said "Table 1 of the paper" with the bus loaded).
+  const legend = select.closest('fieldset') ? select.closest('fieldset').querySelector('legend') : null;
+  const meansOf = (cfg) => (cfg && cfg.parameters ? JSON.stringify(Object.keys(cfg.parameters).sort().map((k) => [k, cfg.parameters[k].mean])) : '');
+  const table1 = meansOf(form.defaults);
+  function nameMeans(config) {
+    if (!legend) return;
+    const m = meansOf(config);
+    const p = m && m !== table1 ? list.find((q) => q.key === loadedKey && meansOf(q.config) === m) || list.find((q) => meansOf(q.config) === m) : null;
+    const source = m && m === table1 ? 'Table 1 of the paper' : p ? `the preset “${p.title}”` : 'as typed';
+    legend.textContent = `Vehicle parameters (means: ${source})`;
+    legend.dataset.means = m === table1 ? 'table1' : p ? p.key : 'typed';
+  }
+
   /** The form's inputs changed (every validation): show the preset they are, if any. */
   function sync(config) {
     const p = config ? byText.get(text(config)) : null;
     shownKey = p ? p.key : '';
     select.value = shownKey;
     say(p);
+    nameMeans(config);
     // Undo is offered while the form still holds the preset loaded: an edit after it keeps the edit.
     if (previous && shownKey !== loadedKey) {
       previous = null;
