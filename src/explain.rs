@@ -31,6 +31,60 @@ pub const STEP_IDS: [&str; 6] = [
     "explain-step-mean-squares",
 ];
 
+/// One term of the [`glossary`]: the words that the page's "?" toggletips
+/// (`data-term` marks), the reports' "Terms" section and the Explain view
+/// define it with, written once here.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub struct Term {
+    /// The page's mark (`data-term="mean-square"`).
+    pub key: &'static str,
+    /// The term as the page writes it.
+    pub term: &'static str,
+    /// A plain definition (plain Unicode; symbols in the `x_y` notation of `rich`).
+    pub definition: &'static str,
+}
+
+/// The terms the page, the reports and Explain define: mean square, r.m.s.,
+/// CoV, PSD and the frequency band.
+pub const GLOSSARY: [Term; 5] = [
+    Term {
+        key: "mean-square",
+        term: "mean square",
+        definition: "the average of the square of a response over time, E[y²]: for a ride on a random road, \
+            the area under the response's PSD across the band. Its unit is the response's squared (m², rad², N²).",
+    },
+    Term {
+        key: "rms",
+        term: "r.m.s.",
+        definition: "root mean square: the square root of the mean square, √E[y²], in the response's own unit \
+            (m, rad, m/s²) — the typical size of the vibration.",
+    },
+    Term {
+        key: "cov",
+        term: "CoV",
+        definition: "coefficient of variation n = σ/mean: the standard deviation as a share of the mean. \
+            n = 0.1 means the vehicles' values spread by about 10 % of the mean.",
+    },
+    Term {
+        key: "psd",
+        term: "PSD",
+        definition: "power spectral density S(ω): how a random signal's mean square is spread over frequency. \
+            Its integral over a band is the mean square in that band; the road's PSD falls as 1/ω².",
+    },
+    Term {
+        key: "band",
+        term: "frequency band",
+        definition: "the frequencies over which the mean squares are integrated (0.5–80 Hz unless set). \
+            The road's PSD grows without limit at low frequency, so the body, pitch and wheel mean squares \
+            depend on the band's lower edge: state the band with a result.",
+    },
+];
+
+/// The [`GLOSSARY`] (the bindings' `glossary()`).
+pub fn glossary() -> &'static [Term] {
+    &GLOSSARY
+}
+
 /// The document (module doc).
 #[derive(Debug, Clone, Serialize)]
 pub struct Explanation {
@@ -88,8 +142,11 @@ pub struct Table {
 /// One row of a [`Table`].
 #[derive(Debug, Clone, Serialize)]
 pub struct Row {
-    /// Row label.
+    /// Row label (words: an output's row names it by its label, not its key).
     pub label: String,
+    /// The run output the row is of (`front_wheel`), where it is one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub key: Option<&'static str>,
     /// Values; `None` where the value is infinite (ε of coincident frequencies).
     pub values: Vec<Option<f64>>,
 }
@@ -120,7 +177,7 @@ fn sig(x: f64, n: usize) -> String {
 }
 
 fn row(label: impl Into<String>, values: impl IntoIterator<Item = f64>) -> Row {
-    Row { label: label.into(), values: values.into_iter().map(|v| v.is_finite().then_some(v)).collect() }
+    Row { label: label.into(), key: None, values: values.into_iter().map(|v| v.is_finite().then_some(v)).collect() }
 }
 
 /// A 4×4 matrix with its columns named `names` and its rows `rows`.
@@ -552,17 +609,19 @@ impl Explanation {
             id: STEP_IDS[5],
             title: "Mean squares, eq. (18)".into(),
             equations: vec![
-                "E[y²] = 2 ∫_a^b |T_y(ω)|² S(ω) dω   (eq. 18; T_y the output's transfer, from z(ω) of eq. 17)".into(),
+                "mean square  E[y²] = 2 ∫_a^b |T_y(ω)|² S(ω) dω   (eq. 18; T_y the output's transfer, from z(ω) of eq. 17)".into(),
                 "independent inputs: |T_y1|² + |T_y2|²;   rear on the front's track: |T_y1 + T_y2·e^{−iωτ}|²".into(),
-                "r.m.s. = √E[y²]".into(),
+                "r.m.s. (root mean square) = √E[y²]".into(),
             ],
             meaning: format!(
-                "The modal method (eqs. 14, 17) and the exact one differ most for {} ({}: the modal value is {} % {} the exact one) and least for {} ({} %). The difference is the cross terms between modes that eq. (14)'s decoupling drops; they weigh more where modes are close (here modes {} and {}, ω{}/ω{} = {}) and where damping is large (ζ up to {}).",
+                "The mean square of an output is {} Its r.m.s. is {} \
+                 The modal method (eqs. 14, 17) and the exact one differ most for {} (the modal value is {} % {} the exact one) and least for {} ({} %). The difference is the cross terms between modes that eq. (14)'s decoupling drops; they weigh more where modes are close (here modes {} and {}, ω{}/ω{} = {}) and where damping is large (ζ up to {}).",
+                GLOSSARY[0].definition,
+                GLOSSARY[1].definition.trim_start_matches("root mean square: "),
                 worst.0.info().label,
-                worst.0.info().key,
                 sig(100.0 * worst.3.abs(), 2),
                 if worst.3 < 0.0 { "below" } else { "above" },
-                least.0.info().key,
+                least.0.info().label,
                 sig(100.0 * least.3.abs(), 2),
                 closest + 1,
                 closest + 2,
@@ -575,14 +634,15 @@ impl Explanation {
             tables: vec![Table {
                 key: "mean_squares",
                 caption: format!("Mean squares over {}–{} rad/s, both methods", sig(lo, 5), sig(hi, 5)),
-                columns: ["output (key, unit)", "modal", "exact", "(modal − exact)/exact", "r.m.s. exact"]
+                columns: ["output (unit)", "modal", "exact", "(modal − exact)/exact", "r.m.s. exact"]
                     .map(String::from)
                     .to_vec(),
                 rows: diffs
                     .iter()
                     .map(|(r, m, e, d)| {
                         let i = r.info();
-                        row(format!("{} ({}, {})", i.label, i.key, i.unit), [*m, *e, *d, e.sqrt()])
+                        // Words, not the code name: the key rides along for links and tests.
+                        Row { key: Some(i.key), ..row(format!("mean square of {} ({})", i.label, i.unit), [*m, *e, *d, e.sqrt()]) }
                     })
                     .collect(),
             }],

@@ -1165,6 +1165,14 @@ pub fn explain(config: JsValue) -> Result<JsValue, JsValue> {
     to_js(&crate::explain::Explanation::new(&parse_spec(config)?).map_err(js_err)?)
 }
 
+/// The plain definitions of mean square, r.m.s., CoV, PSD and the band:
+/// `[{key, term, definition}]` ([`crate::explain::GLOSSARY`]), for the page's
+/// `data-term` toggletips.
+#[wasm_bindgen]
+pub fn glossary() -> Result<JsValue, JsValue> {
+    to_js(&crate::explain::glossary())
+}
+
 /// The id of the explain step that computes run output `key` (the calculator's "how is this computed?" links).
 #[wasm_bindgen(js_name = explainStepOf)]
 pub fn explain_step_of(key: &str) -> String {

@@ -95,7 +95,10 @@ fn shared_numbers_are_the_mean_vehicles() {
         same(value(ms, i, 1), mv.mean_square_exact[key], key);
         let rel = (mv.mean_square_modal[key] - mv.mean_square_exact[key]) / mv.mean_square_exact[key];
         assert!((value(ms, i, 2) - rel).abs() <= 1e-15 * rel.abs().max(1e-300), "{key}");
-        assert!(ms.rows[i].label.contains(key));
+        assert_eq!(ms.rows[i].key, Some(key));
+        // Words, not the code name (issue 29: "front<sub>wheel</sub>" on the page).
+        assert!(ms.rows[i].label.starts_with(&format!("mean square of {}", r.info().label)), "{}", ms.rows[i].label);
+        assert!(!ms.rows[i].label.contains(key) || !key.contains('_'), "{}", ms.rows[i].label);
     }
 }
 

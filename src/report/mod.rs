@@ -465,6 +465,7 @@ pub fn render(input: &ReportInput) -> Result<String> {
     }
 
     h.push_str(&joined(NOTES));
+    h.push_str(&terms_section());
     let data = Embedded {
         format: "halfcar-report-1",
         generated: input.generated,
@@ -1293,6 +1294,16 @@ pub fn histogram_svg_with(
 /// Sections scroll sideways where their tables are wider than the window (a
 /// phone); printed, they are laid out in full.
 const STYLE: &str = include_str!("report.css");
+
+/// The terms every report uses, defined in the words of the page's "?" buttons ([`crate::explain::GLOSSARY`]).
+pub(crate) fn terms_section() -> String {
+    let mut h = String::from("<section><h2>Terms</h2><dl class=\"terms\">");
+    for t in crate::explain::glossary() {
+        let _ = write!(h, "<dt id=\"term-{}\">{}</dt><dd>{}</dd>", t.key, esc(t.term), rich(t.definition));
+    }
+    h.push_str("</dl></section>");
+    h
+}
 
 /// The notes that close every report (`notes.html`, put on one line by [`joined`]).
 const NOTES: &str = include_str!("notes.html");

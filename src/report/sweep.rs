@@ -111,6 +111,7 @@ pub fn render_sweep(doc: &SweepOutput, generated: &str) -> Result<String> {
         let _ = write!(h, "<p class=\"reading\">{}</p>", esc(&doc.comfort_reading));
     }
     h.push_str("</section>");
+    h.push_str(&super::terms_section());
     let json = serde_json::to_string(doc)
         .map_err(|e| Error::internal("sweep report", format!("cannot serialise the embedded data: {e}")))?;
     let _ = writeln!(
@@ -232,5 +233,9 @@ mod tests {
         // The comfort verdicts read in one sentence under their table.
         assert!(doc.comfort_reading.starts_with("The comfort verdict "), "{}", doc.comfort_reading);
         assert!(html.contains(&format!("<p class=\"reading\">{}</p>", esc(&doc.comfort_reading))));
+        // The terms it uses, in the page's words.
+        assert!(
+            html.contains("<h2>Terms</h2>") && html.contains("<dt id=\"term-rms\">r.m.s.</dt><dd>root mean square")
+        );
     }
 }

@@ -197,3 +197,41 @@ test('under prefers-reduced-motion the mode animation starts still; Play starts 
   assert.deepStrictEqual(errors, []);
   await page.close();
 });
+
+test('the terms are defined where they first appear ("?" toggletips with the core\'s glossary), and Explain names outputs in words', async () => {
+  const { page, errors } = await openPage(browser.context, server.url);
+  const glossary = await page.evaluate(async () => {
+    const m = await import('./pkg/halfcar.js');
+    return m.glossary();
+  }).catch(() => null);
+  // One "?" per term: mean square, r.m.s., CoV, PSD and the band.
+  const keys = await page.$$eval('button.term-link', (bs) => bs.map((b) => b.dataset.termKey));
+  assert.deepEqual([...keys].sort(), ['band', 'cov', 'mean-square', 'psd', 'rms']);
+  // The CoV's: closed, then open with its definition, then closed by Escape.
+  const cov = page.locator('button.term-link[data-term-key="cov"]');
+  assert.equal(await cov.getAttribute('aria-expanded'), 'false');
+  await cov.click();
+  assert.equal(await cov.getAttribute('aria-expanded'), 'true');
+  const tip = page.locator(`#${await cov.getAttribute('aria-controls')}`);
+  assert.equal(await tip.isVisible(), true);
+  assert.match(await tip.textContent(), /^CoV: coefficient of variation n = σ\/mean: the standard deviation as a share of the mean/);
+  if (glossary) assert.ok((await tip.textContent()).endsWith(glossary.find((t) => t.key === 'cov').definition));
+  await cov.press('Escape');
+  assert.equal(await tip.isVisible(), false);
+  // The band's and the mean square's sit in the band's legend; opening one does not touch the band's fields.
+  const before = await page.inputValue('#band-lo');
+  await page.click('button.term-link[data-term-key="mean-square"]');
+  assert.match(await page.textContent('fieldset legend[data-term] + *, fieldset legend[data-term]'), /mean square: the average of the square of a response over time/);
+  assert.equal(await page.inputValue('#band-lo'), before);
+  // Explain: the mean squares' rows in words (no code names as subscripts), "mean square" said in words.
+  await page.evaluate((c) => window.halfcar.run(c, { workers: 1 }), CONFIG);
+  await page.click('#tab-explain');
+  await page.waitForSelector('#explain-step-mean-squares');
+  const row = await page.$eval('#explain-step-mean-squares tr[data-key="front_wheel"] th', (th) => th.innerHTML);
+  assert.equal(row, 'mean square of front wheel x<sub>u1</sub> (m²)');
+  const html = await page.$eval('#explain-step-mean-squares', (el) => el.innerHTML);
+  assert.doesNotMatch(html, /front<sub>wheel<\/sub>|ride<sub>av/);
+  assert.match(await page.textContent('#explain-step-mean-squares .meaning'), /^The mean square of an output is the average of the square of a response over time/);
+  assert.deepEqual(errors, []);
+  await page.close();
+});

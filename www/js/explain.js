@@ -7,6 +7,7 @@
 
 import { byId, h, replace, rich } from './dom.js';
 import { sig, message as messageOf } from './format.js';
+import { attachGlossary } from './glossary.js';
 
 /** A number as shown: six significant digits, the full value in the tooltip and in data-value. */
 function num(v) {
@@ -18,7 +19,7 @@ function renderTable(t) {
   return h('div', { class: 'table-scroll' }, h('table', { class: 'summary compact explain-table', 'data-table': t.key },
     h('caption', {}, rich(t.caption)),
     h('thead', {}, h('tr', {}, t.columns.map((c) => h('th', { scope: 'col' }, rich(c))))),
-    h('tbody', {}, t.rows.map((r) => h('tr', {}, h('th', { scope: 'row' }, rich(r.label)), r.values.map(num))))));
+    h('tbody', {}, t.rows.map((r) => h('tr', { 'data-key': r.key }, h('th', { scope: 'row' }, rich(r.label)), r.values.map(num))))));
 }
 
 function renderStep(step, i) {
@@ -41,6 +42,8 @@ function renderStep(step, i) {
  */
 export function createExplainView({ bindings, baseConfig, tabs }) {
   const view = byId('view-explain');
+  // The "?" definitions of the page's terms (data-term marks in index.html), the core's words.
+  const glossary = attachGlossary(bindings);
   let shownFor = null; // JSON of the config shown
   let doc = null;
 
@@ -132,6 +135,7 @@ export function createExplainView({ bindings, baseConfig, tabs }) {
       if (!view.hidden) render();
     },
     open,
+    glossary,
     /** The document shown (for the tests), or null. */
     get document() { return doc; },
   };
