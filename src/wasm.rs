@@ -761,7 +761,8 @@ impl SobolRunner {
     #[wasm_bindgen(constructor)]
     pub fn new(config: JsValue) -> Result<SobolRunner, JsValue> {
         let spec = parse_spec(config)?;
-        crate::convergence::refuse(&spec, "the Sobol analysis").map_err(js_err)?;
+        // Every reason at once (sobolBlockers lists them in the form's words).
+        crate::sensitivity::sobol_check(&spec, "the Sobol analysis").map_err(js_err)?;
         Ok(SobolRunner { plan: crate::sensitivity::SobolPlan::new(&spec, spec.samples).map_err(js_err)? })
     }
 
@@ -799,7 +800,8 @@ impl SobolCollector {
     #[wasm_bindgen(constructor)]
     pub fn new(config: JsValue) -> Result<SobolCollector, JsValue> {
         let spec = parse_spec(config)?;
-        crate::convergence::refuse(&spec, "the Sobol analysis").map_err(js_err)?;
+        // Every reason at once (sobolBlockers lists them in the form's words).
+        crate::sensitivity::sobol_check(&spec, "the Sobol analysis").map_err(js_err)?;
         let plan = crate::sensitivity::SobolPlan::new(&spec, spec.samples).map_err(js_err)?;
         Ok(SobolCollector { acc: crate::sensitivity::SobolAccumulator::new(&plan) })
     }

@@ -453,3 +453,25 @@ fn batches_through_the_bindings_merge_as_the_library_does() {
     let want = serde_json::to_value(RunOutput::new(&s, lib.summary(s.seed))).unwrap();
     assert_same(&got, &want, "");
 }
+
+/// Sobol's blockers through the bindings: every reason at once, in the form's
+/// words, and the supported config with its changes (issue 29); the glossary.
+#[wasm_bindgen_test]
+fn sobol_blockers_and_the_supported_config_through_the_bindings() {
+    let cfg = r#"{"parameters":{"ms":{"cov":0.1},"Is":{"cov":0.1},"l1":{"cov":0.02}},"correlation":[{"a":"ms","b":"Is","rho":0.3}],
+        "geometry":{"wheelbase":"fixed"},"sampling":"lhs","samples":50}"#;
+    let json = |v: wasm_bindgen::JsValue| -> serde_json::Value {
+        serde_json::from_str(&String::from(js_sys::JSON::stringify(&v).unwrap())).unwrap()
+    };
+    let b = json(halfcar::wasm::sobol_blockers(js_sys::JSON::parse(cfg).unwrap()).unwrap());
+    let fields: Vec<&str> = b.as_array().unwrap().iter().map(|x| x["field"].as_str().unwrap()).collect();
+    assert_eq!(fields, ["correlation", "geometry.wheelbase", "sampling"]);
+    assert_eq!(b[2]["setting"], "Latin hypercube");
+    let s = json(halfcar::wasm::sobol_supported(js_sys::JSON::parse(cfg).unwrap()).unwrap());
+    assert!(s["config"]["sampling"].is_null() || s["config"]["sampling"] == "random", "{}", s["config"]);
+    assert_eq!(s["changes"].as_array().unwrap().len(), 3);
+    let again = halfcar::wasm::sobol_blockers(js_sys::JSON::parse(&s["config"].to_string()).unwrap()).unwrap();
+    assert_eq!(json(again), serde_json::json!([]));
+    let g = json(halfcar::wasm::glossary().unwrap());
+    assert_eq!(g.as_array().unwrap().len(), 5);
+}
