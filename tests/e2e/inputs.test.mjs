@@ -109,7 +109,7 @@ test('a config with every new key: the page gives the CLI\'s JSON bit for bit on
   const [rep] = await Promise.all([page.waitForEvent('download'), page.click('#export-report')]);
   const html = await readFile(await rep.path(), 'utf8');
   assert.match(html, /<p>Sampling: scrambled Sobol′ points\. Wheelbase: fixed: l<sub>2<\/sub> = L − l<sub>1<\/sub> with L = 2\.9870 m/);
-  assert.match(html, /k<sub>s1<\/sub>–k<sub>s2<\/sub> ρ = 0\.50000, c<sub>s1<\/sub>–c<sub>s2<\/sub> ρ = -0\.30000/);
+  assert.match(html, /k<sub>s1<\/sub>–k<sub>s2<\/sub> ρ = 0\.5, c<sub>s1<\/sub>–c<sub>s2<\/sub> ρ = -0\.3\./, "ρ as typed (issue 29)");
   assert.match(html, /<td>lognormal \(σ<sub>ln<\/sub>²/);
   assert.match(html, /Not computed: FOSM estimates do not take correlated inputs/);
   await shot(page, 'inputs-results-1280.png', '#run-warnings');
