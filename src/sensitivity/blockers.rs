@@ -110,8 +110,8 @@ fn blockers_of(spec: &RunSpec, command: &str) -> Vec<Blocker> {
                 e,
                 "Fixed wheelbase",
                 "on".into(),
-                "it off (a free wheelbase)",
-                "with l2 = L − l1, l2 is not an independent input",
+                "it off",
+                "with a fixed wheelbase, l2 = L − l1 is not an independent input",
             ));
         }
     }
@@ -282,7 +282,7 @@ mod tests {
         let fields: Vec<&str> = b.iter().map(|x| x.field.as_str()).collect();
         assert_eq!(fields, ["correlation", "geometry.wheelbase", "sampling"]);
         assert_eq!(b[0].text, "Correlations is set to ms–Is ρ = 0.3: Sobol needs uncorrelated parameters (its variance shares assume independent inputs).");
-        assert_eq!(b[1].input, "Fixed wheelbase");
+        assert_eq!(b[1].text, "Fixed wheelbase is set to on: Sobol needs it off (with a fixed wheelbase, l2 = L − l1 is not an independent input).");
         assert_eq!(b[2].setting, "Latin hypercube");
         assert_eq!(b[2].needs, "random sampling");
         assert!(b.iter().all(|x| !x.text.contains('`') && !x.text.contains("lhs")), "no config-file words");
