@@ -720,6 +720,22 @@ pub fn response_info() -> Result<JsValue, JsValue> {
     to_js(&Response::ALL.map(|r| r.info()))
 }
 
+/// Every reason the config cannot run the Sobol analysis, at once, in the
+/// form's words: `[{field, input, setting, needs, why, text}]`, empty when it
+/// can ([`crate::sensitivity::sobol_blockers`]).
+#[wasm_bindgen(js_name = sobolBlockers)]
+pub fn sobol_blockers(config: JsValue) -> Result<JsValue, JsValue> {
+    to_js(&crate::sensitivity::sobol_blockers(&parse_spec(config)?))
+}
+
+/// The nearest config the Sobol analysis can run: `{config, changes, text}`,
+/// `changes` as [`config_changes`] gives them, `text` one sentence of them
+/// ([`crate::sensitivity::sobol_supported`]).
+#[wasm_bindgen(js_name = sobolSupported)]
+pub fn sobol_supported(config: JsValue) -> Result<JsValue, JsValue> {
+    to_js(&crate::sensitivity::sobol_supported(&parse_spec(config)?).map_err(js_err)?)
+}
+
 /// Computes Sobol batches of one run (used inside a worker). The base
 /// sample size N is the config's `samples`; N·14 model evaluations. Each
 /// batch leaves the worker reduced to its estimator moments.
@@ -745,7 +761,8 @@ impl SobolRunner {
     #[wasm_bindgen(constructor)]
     pub fn new(config: JsValue) -> Result<SobolRunner, JsValue> {
         let spec = parse_spec(config)?;
-        crate::convergence::refuse(&spec, "the Sobol analysis").map_err(js_err)?;
+        // Every reason at once (sobolBlockers lists them in the form's words).
+        crate::sensitivity::sobol_check(&spec, "the Sobol analysis").map_err(js_err)?;
         Ok(SobolRunner { plan: crate::sensitivity::SobolPlan::new(&spec, spec.samples).map_err(js_err)? })
     }
 
@@ -783,7 +800,8 @@ impl SobolCollector {
     #[wasm_bindgen(constructor)]
     pub fn new(config: JsValue) -> Result<SobolCollector, JsValue> {
         let spec = parse_spec(config)?;
-        crate::convergence::refuse(&spec, "the Sobol analysis").map_err(js_err)?;
+        // Every reason at once (sobolBlockers lists them in the form's words).
+        crate::sensitivity::sobol_check(&spec, "the Sobol analysis").map_err(js_err)?;
         let plan = crate::sensitivity::SobolPlan::new(&spec, spec.samples).map_err(js_err)?;
         Ok(SobolCollector { acc: crate::sensitivity::SobolAccumulator::new(&plan) })
     }
@@ -1147,6 +1165,14 @@ pub fn mode_motion(
 #[wasm_bindgen]
 pub fn explain(config: JsValue) -> Result<JsValue, JsValue> {
     to_js(&crate::explain::Explanation::new(&parse_spec(config)?).map_err(js_err)?)
+}
+
+/// The plain definitions of mean square, r.m.s., CoV, PSD and the band:
+/// `[{key, term, definition}]` ([`crate::explain::GLOSSARY`]), for the page's
+/// `data-term` toggletips.
+#[wasm_bindgen]
+pub fn glossary() -> Result<JsValue, JsValue> {
+    to_js(&crate::explain::glossary())
 }
 
 /// The id of the explain step that computes run output `key` (the calculator's "how is this computed?" links).

@@ -698,7 +698,10 @@ test('printed, the Calculator carries the inputs of its results', async () => {
   const text = await page.textContent('#print-inputs');
   assert.match(text, /rear suspension damping1500/);
   assert.match(text, /Samples N900/);
-  assert.match(text, /Band0\.5–80 Hz/);
+  assert.match(text, /Band0\.5–80 Hz \(3\.141592653589793–502\.6548245743669 rad\/s/, 'the band as the config holds it');
+  // Every mean as typed (issue 29: Table 1's I_s = 3443.05 read 3443.1 in the printout).
+  const isRow = await page.$$eval('#print-inputs tbody tr', (trs) => trs.map((tr) => [...tr.cells].map((c) => c.textContent)).find((r) => r[1] === 'body pitch inertia'));
+  assert.deepEqual(isRow.slice(2, 4), ['3443.05', '0']);
   await page.pdf({ path: artifact('workbench-calculator-print.pdf'), format: 'A4', printBackground: true });
   const pdfText = execFileSync('pdftotext', ['-layout', artifact('workbench-calculator-print.pdf'), '-'], { encoding: 'utf8' });
   assert.match(pdfText, /Inputs of the results shown/);
@@ -803,6 +806,24 @@ test('screens: 1280×720, 1440×900, 390×844 — Run in view, the results table
     const { scroll, client } = await page.evaluate(() => ({ scroll: document.documentElement.scrollWidth, client: document.documentElement.clientWidth }));
     assert.ok(scroll <= client, `${size}: the page is ${scroll} px wide in ${client} px`);
   }
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test('the vehicle legend names where the means come from: Table 1, the preset loaded, or as typed', async () => {
+  const { page, errors } = await openPage(browser.context, server.url);
+  const legend = () => page.$eval('#preset-row', (el) => el.closest('fieldset').querySelector('legend').textContent);
+  assert.equal(await legend(), 'Vehicle parameters (means: Table 1 of the paper)');
+  await page.selectOption('#preset-select', 'bus');
+  await page.waitForFunction(() => document.querySelector('#preset-select').value === 'bus');
+  // Issue 29: it said "Table 1 of the paper" with the bus loaded.
+  assert.equal(await legend(), 'Vehicle parameters (means: the preset “City bus (two axles)”)');
+  // N is not a mean: still the bus's means.
+  await page.fill('#samples', '600');
+  assert.equal(await legend(), 'Vehicle parameters (means: the preset “City bus (two axles)”)');
+  await page.fill('#p-ms-mean', '12345');
+  await page.waitForFunction(() => /as typed/.test(document.querySelector('#preset-row').closest('fieldset').querySelector('legend').textContent));
+  assert.equal(await legend(), 'Vehicle parameters (means: as typed)');
   assert.deepEqual(errors, []);
   await page.close();
 });
