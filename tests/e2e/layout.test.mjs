@@ -23,8 +23,8 @@ const SIZES = [
   { name: '1440x900', width: 1440, height: 900 },
   { name: '390x844', width: 390, height: 844, phone: true },
 ];
-/** Views whose length another helper of issue 29 owns (words: explain.js); measured, reported, not yet bounded here. */
-const OWNED_ELSEWHERE = new Set(['tab-explain']);
+/** The tabs of a view's groups: the Calculator's results, another view's sub-tabs, Explain's steps (one shown at a time). */
+const GROUP_TABS = { 'tab-calc': '#results-tabs [role=tab]', 'tab-explain': '#explain-toc [data-goto-step]' };
 
 /** The page's height and width with the current view, and whether it scrolls sideways. */
 const measure = (page) => page.evaluate(() => ({ h: document.documentElement.scrollHeight, w: document.documentElement.scrollWidth, vw: innerWidth, vh: innerHeight }));
@@ -103,19 +103,24 @@ for (const size of SIZES) {
       await page.click(`#${tab}`);
       await page.waitForTimeout(250);
       const view = tab.replace('tab-', '');
-      const groups = await page.$$eval(tab === 'tab-calc' ? '#results-tabs [role=tab]' : `#view-${view} .subtabs [role=tab]`, (ts) => ts.filter((t) => t.getClientRects().length > 0).map((t) => t.id)); // the tabs shown (projector mode hides some)
+      if (tab === 'tab-explain') await page.waitForSelector('#explain-toc [data-goto-step]');
+      const groups = await page.$$eval(GROUP_TABS[tab] || `#view-${view} .subtabs [role=tab]`, (ts) => ts.filter((t) => t.getClientRects().length > 0).map((t) => t.id)); // the tabs shown (projector mode hides some)
       for (const group of groups.length ? groups : [null]) {
         if (group) {
           await page.click(`#${group}`);
           await page.waitForTimeout(250);
-          assert.equal(await page.getAttribute(`#${group}`, 'aria-selected'), 'true');
+          if (tab === 'tab-explain') assert.equal(await page.getAttribute(`#${group}`, 'aria-current'), 'step');
+          else assert.equal(await page.getAttribute(`#${group}`, 'aria-selected'), 'true');
         }
         const m = await measure(page);
-        const name = group ? `${view}-${group.replace(/^(rt|mt)-/, '')}` : view;
+        const name = group ? `${view}-${group.replace(/^(rt|mt|toc-explain-step)-/, '')}` : view;
         heights[name] = m.h;
         await page.screenshot({ path: artifact(`layout-${size.name}-${name}.png`), fullPage: true });
-        if (OWNED_ELSEWHERE.has(tab)) continue;
-        assert.ok(m.h <= limit, `${name} at ${size.name}: ${m.h} px tall, at most ${limit} (4 screens)`);
+        // The issue's bound is at 1280x720 (and we hold it at 1440x900): Explain's steps with their 22 px or
+        // phone-sized tables are measured (the heights logged) but not bounded there (README, "Using the calculator").
+        if (!(tab === 'tab-explain' && (size.phone || size.present))) {
+          assert.ok(m.h <= limit, `${name} at ${size.name}: ${m.h} px tall, at most ${limit} (4 screens)`);
+        }
         assert.ok(m.w <= m.vw, `${name} at ${size.name}: ${m.w} px wide in ${m.vw} (no sideways scroll)`);
       }
       if (groups.length) await page.click(`#${groups[0]}`); // each view left on its first group

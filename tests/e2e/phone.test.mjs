@@ -66,7 +66,7 @@ test('390 px: the comparison and the summary fit the screen, Δ %, ratio and Δ/
   assert.ok(m.page <= m.vw, `the page is ${m.page} px wide`);
   assert.equal(await page.isVisible('#summary-scroll-hint'), false, 'no scroll hint: nothing to scroll');
   // Every output's Δ %, ratio and Δ/SE lie on the screen, each named by its column's header.
-  const key = 'rear_suspension_rms';
+  const key = 'rear_suspension'; // a mean square: the r.m.s. rows are hidden by "Responses as: mean square" (the default)
   await page.locator(`#compare-table tr[data-key="${key}"]`).scrollIntoViewIfNeeded();
   for (const [cmp, label] of [['percent', 'Δ %'], ['ratio', 'ratio'], ['z', 'Δ/SE']]) {
     const cell = page.locator(`#compare-table td[data-key="${key}"][data-cmp="${cmp}"]`);

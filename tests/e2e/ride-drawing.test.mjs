@@ -98,6 +98,7 @@ test('projector mode: the canvas text is the page\'s 22 px; a delayed rear wheel
 
 test('the mode animation shares the player: its drawing takes the same keys', async () => {
   const { page, errors } = await openPage(browser.context, server.url);
+  await page.click('#tab-modes'); // the animation is the Modes tab's (issue 29); it plays only while on screen
   await page.waitForFunction(() => window.halfcar._test.modeState().frames > 0 && window.halfcar._test.modeState().playing);
   await page.focus('#mode-anim-svg');
   await page.keyboard.press('Space');

@@ -73,7 +73,10 @@ const api = {
     /** The wasm modeMotion of a config's mean vehicle (the animation's frames), for a comparison with `halfcar modes`. */
     modeMotion: (config, mode, kind, frames, periods) => wasm.modeMotion(config, mode, kind, frames, periods),
     /** Show the Calculator's group (and pane) holding the element of `selector`, as its tab would (layout.js). */
-    reveal: (selector) => app.layout.reveal(document.querySelector(selector)),
+    reveal: (selector) => {
+      const el = document.querySelector(selector);
+      return app.explainView.reveal(el) || app.layout.reveal(el);
+    },
   },
 };
 window.halfcar = api;

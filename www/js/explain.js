@@ -17,7 +17,9 @@ function num(v) {
 
 function renderTable(t) {
   // stack-narrow, labelCells: one card per row in a narrow column (a phone; style.css, dom.js).
-  const table = h('table', { class: 'summary compact explain-table stack-narrow', 'data-table': t.key },
+  // A matrix or a short table stays a table (small type on a phone); a wide one becomes cards there.
+  const narrowAs = t.columns.length > 5 ? 'stack-narrow' : 'small-narrow';
+  const table = h('table', { class: `summary compact explain-table ${narrowAs}`, 'data-table': t.key },
     h('caption', {}, rich(t.caption)),
     h('thead', {}, h('tr', {}, t.columns.map((c) => h('th', { scope: 'col' }, rich(c))))),
     h('tbody', {}, t.rows.map((r) => h('tr', { 'data-key': r.key }, h('th', { scope: 'row' }, rich(r.label)), r.values.map(num)))));
@@ -25,7 +27,11 @@ function renderTable(t) {
   return h('div', { class: 'table-scroll' }, table);
 }
 
-function renderStep(step, i) {
+function renderStep(step, i, steps) {
+  // One step at a time (issue 29: the six steps were 7 000 px at 1280x720); print shows them all.
+  const prev = steps[i - 1];
+  const next = steps[i + 1];
+  const stepButton = (st, j, text) => h('button', { type: 'button', class: 'link', 'data-goto-step': st.id }, text(`${String.fromCharCode(97 + j)}. ${st.title}`));
   return h('section', { id: step.id, class: 'explain-step', tabindex: '-1', 'aria-labelledby': `${step.id}-h` },
     h('h3', { id: `${step.id}-h` }, `${String.fromCharCode(97 + i)}. ${step.title}`),
     h('div', { class: 'equation', role: 'math', 'aria-label': step.equations.join('; ') },
@@ -35,7 +41,10 @@ function renderStep(step, i) {
       h('dt', {}, rich(f.label)),
       h('dd', { 'data-fact': f.key, 'data-value': String(f.value), title: String(f.value) }, `${sig(f.value, 6)}${f.unit ? ` ${f.unit}` : ''}`),
     ])) : null,
-    step.tables.map(renderTable));
+    step.tables.length ? h('div', { class: 'explain-tables' }, step.tables.map(renderTable)) : null,
+    h('nav', { class: 'explain-step-nav', 'aria-label': 'Steps before and after' },
+      prev ? stepButton(prev, i - 1, (t) => `← ${t}`) : h('span'),
+      next ? stepButton(next, i + 1, (t) => `${t} →`) : h('span')));
 }
 
 /**
@@ -66,8 +75,21 @@ export function createExplainView({ bindings, baseConfig, tabs }) {
     }
     shownFor = key;
     byId('explain-inputs').textContent = `${doc.inputs} It follows the Calculator's inputs as typed.`;
-    replace(byId('explain-toc'), h('ol', {}, doc.steps.map((st) => h('li', {}, h('a', { href: `#${st.id}` }, st.title)))));
+    replace(byId('explain-toc'), h('ol', {}, doc.steps.map((st) => h('li', {},
+      h('button', { type: 'button', class: 'link', id: `toc-${st.id}`, 'data-goto-step': st.id, 'aria-controls': st.id }, st.title)))));
     replace(byId('explain-steps'), doc.steps.map(renderStep));
+    showStep(doc.steps.some((st) => st.id === current) ? current : doc.steps[0].id);
+  }
+
+  /** Show step `id` alone (the others hidden; print shows all), marked in the list of steps. */
+  let current = null;
+  function showStep(id) {
+    current = id;
+    for (const el of byId('explain-steps').querySelectorAll('.explain-step')) el.hidden = el.id !== id;
+    for (const b of byId('explain-toc').querySelectorAll('[data-goto-step]')) {
+      if (b.dataset.gotoStep === id) b.setAttribute('aria-current', 'step');
+      else b.removeAttribute('aria-current');
+    }
   }
 
   // Rebuilt whenever the panel becomes visible (a click, the arrow keys, or a link below).
@@ -79,6 +101,7 @@ export function createExplainView({ bindings, baseConfig, tabs }) {
     render();
     const el = document.getElementById(id);
     if (!el) return;
+    showStep(id);
     el.focus({ preventScroll: true });
     el.scrollIntoView({ block: 'start' });
   }
@@ -124,12 +147,12 @@ export function createExplainView({ bindings, baseConfig, tabs }) {
     links[j].focus();
   });
 
-  // The table of contents moves the focus too (its links are in-page anchors).
-  byId('explain-toc').addEventListener('click', (ev) => {
-    const a = ev.target instanceof Element ? ev.target.closest('a[href^="#"]') : null;
-    if (!a) return;
+  // The list of steps and each step's previous/next buttons show that step and move the focus to it.
+  view.addEventListener('click', (ev) => {
+    const b = ev.target instanceof Element ? ev.target.closest('[data-goto-step]') : null;
+    if (!b) return;
     ev.preventDefault();
-    open(a.getAttribute('href').slice(1));
+    open(b.dataset.gotoStep);
   });
 
   return {
@@ -138,6 +161,12 @@ export function createExplainView({ bindings, baseConfig, tabs }) {
       if (!view.hidden) render();
     },
     open,
+    /** Show the step holding `el` (the tests' and the layout's reveal), if it is one of Explain's. */
+    reveal(el) {
+      const step = el && el.closest ? el.closest('.explain-step') : null;
+      if (step && step.hidden) showStep(step.id);
+      return Boolean(step);
+    },
     glossary,
     /** The document shown (for the tests), or null. */
     get document() { return doc; },

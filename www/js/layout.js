@@ -146,6 +146,12 @@ export function createLayout({ views, bindings }) {
   const modes = createTabs(['mt-motion', 'mt-tables']);
   wireSummaryRows();
   wireHistogramGroups(bindings);
+  // The reading notes above the statistics: open where there is room, one tap away on a phone; printed open.
+  const reading = byId('stats-reading');
+  const narrow = matchMedia('(max-width: 700px)');
+  reading.open = !narrow.matches;
+  narrow.addEventListener('change', () => { reading.open = !narrow.matches; });
+  window.addEventListener('beforeprint', () => { reading.open = true; });
   setPane(layout.dataset.pane || 'inputs');
   return { showResults, showInputs, reveal, inputs, results, modes };
 }
