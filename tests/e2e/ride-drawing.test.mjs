@@ -83,11 +83,15 @@ test('projector mode: the canvas text is the page\'s 22 px; a delayed rear wheel
   assert.equal(await page.getAttribute('#ride-play', 'aria-pressed'), 'true');
   await page.keyboard.press('Space');
   assert.equal(await page.getAttribute('#ride-play', 'aria-pressed'), 'false');
-  const still = await page.evaluate(() => document.getElementById('ride-canvas').toDataURL());
+  // Paused: a step on, then one more and one back, come to the same picture (both drawn by a step; the
+  // picture before the first step may be the ride's first frame, drawn before the page had settled).
+  const picture = () => page.evaluate(() => document.getElementById('ride-canvas').toDataURL());
   await page.keyboard.press('ArrowRight');
-  assert.notEqual(await page.evaluate(() => document.getElementById('ride-canvas').toDataURL()), still, '→ steps on');
+  const still = await picture();
+  await page.keyboard.press('ArrowRight');
+  assert.notEqual(await picture(), still, '→ steps on');
   await page.keyboard.press('ArrowLeft');
-  assert.equal(await page.evaluate(() => document.getElementById('ride-canvas').toDataURL()), still, '← steps back');
+  assert.equal(await picture(), still, '← steps back');
   await page.keyboard.press('k');
   assert.equal(await page.getAttribute('#ride-play', 'aria-pressed'), 'true');
   await page.locator('#ride-canvas').scrollIntoViewIfNeeded();
