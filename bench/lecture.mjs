@@ -11,8 +11,8 @@
 // --root dist/site measures the served site (`make serve`, the bundles of
 // scripts/build.py); the default, www/, is the unbundled sources.
 // --only-load: the loads only, no lecture flow.
-// Steps: open the page, load a vehicle preset, switch through the tabs, toggle
-// projector mode on and off, Run (the form's inputs), open Ride and simulate,
+// Steps: open the page, load a vehicle preset, switch through the views' tabs, toggle
+// projector mode on and off, Run (the form's inputs), switch through the result groups, open Ride and simulate,
 // and a 10⁶-sample window.halfcar.run with every CoV 0.1. A step's window
 // starts before its action and ends 500 ms after its work is done (the last
 // frames it causes included). Needs `make build`.
@@ -121,7 +121,7 @@ try {
       await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
     }));
   }
-  const tabs = await page.$$eval('[role="tab"]', (ts) => ts.map((t) => t.id));
+  const tabs = await page.$$eval('.site-header [role="tab"]', (ts) => ts.map((t) => t.id)); // the views' tabs
   steps.push(await step(page, 'switch through the tabs', async () => {
     for (const id of [...tabs.slice(1), tabs[0]]) {
       await page.click(`#${id}`);
@@ -135,6 +135,13 @@ try {
     await page.click('#run');
     await page.waitForFunction(() => !document.querySelector('#run').disabled && document.querySelector('#summary-table td[data-stat="mean"]'), null, { timeout: 120000 });
     await page.waitForFunction(() => !(window.halfcar._test.poolInfo().inflight > 0), null, { timeout: 120000 });
+  }));
+  const groups = await page.$$eval('#results-tabs [role="tab"]', (ts) => ts.filter((t) => t.getClientRects().length > 0).map((t) => t.id));
+  steps.push(await step(page, 'switch through the result groups', async () => {
+    for (const id of [...groups.slice(1), groups[0]]) {
+      await page.click(`#${id}`);
+      await frames2();
+    }
   }));
   steps.push(await step(page, 'projector on (after Run)', async () => { await page.click('#present-toggle'); await frames2(); }));
   steps.push(await step(page, 'projector off (after Run)', async () => { await page.click('#present-toggle'); await frames2(); }));
