@@ -8,7 +8,7 @@
 //! mean-square responses.
 //!
 //! Modules follow the paper:
-//! [`params`] (Table 1), [`model`] (eqs. 1–8), [`modal`] (eqs. 12–14),
+//! [`params`] (Table 1), [`model`] (eqs. 1–8), [`modal`] (eqs. 13–14),
 //! [`road`] (eq. 9, ISO 8608 classes, band), [`ride`] (the seat), [`spectral`] (eqs. 16–21), [`montecarlo`]
 //! (section 3, with [`stream`], the per-sample random streams), [`stats`],
 //! [`study`] (section 4, Tables 2–3), [`config`] (the JSON input shared by

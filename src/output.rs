@@ -16,7 +16,7 @@ use crate::params::Param;
 use crate::road::Band;
 use crate::sampling::Scheme;
 use crate::sensitivity::{FosmOutput, IntervalResult, OutputIndices, SobolResult};
-use crate::spectral::{response_psd, Method, Options, Response, ResponseAnalysis};
+use crate::spectral::{response_psd, Method, Options, Response, ResponseAnalysis, N_RESPONSES};
 use crate::stats::Summary;
 use crate::study::StudyRow;
 use serde::{Deserialize, Serialize};
@@ -713,7 +713,7 @@ fn check_summary(spec: &RunSpec, s: &RunSummary) -> Result<()> {
         return Err(Error::invalid(
             "rms",
             s.rms.keys().cloned().collect::<Vec<_>>().join(", "),
-            "must name the twelve mean-square outputs",
+            format!("must name the {N_RESPONSES} mean-square outputs"),
         ));
     }
     check_exceedance(spec, s)?;
@@ -1337,7 +1337,7 @@ mod tests {
                     v["rms"].as_object_mut().unwrap().remove("pitch");
                 }),
                 "rms",
-                "twelve mean-square",
+                "16 mean-square",
             ),
             (
                 Box::new(|v| {

@@ -104,7 +104,7 @@ fn partition_transfer(
     z
 }
 
-/// The twelve outputs' PSDs per unit A_b·v at ω from z (Response::ALL order):
+/// The outputs' PSDs (all N_RESPONSES of them) per unit A_b·v at ω from z (Response::ALL order):
 /// y = c·z + d_i for a unit road under wheel i, displacement PSD |y|²/ω²,
 /// acceleration PSD ω²|z_dof|².
 fn psd(p: &ParamValues, z: &[DVector<Complex>; 2], w: f64) -> [f64; N_RESPONSES] {
@@ -171,7 +171,7 @@ const DECOUPLED: [(usize, usize); 4] = [(0, 0), (1, 1), (2, 2), (3, 3)];
 // ---------------------------------------------------------------------------
 
 /// l1 perturbed by 0, ±1e-14 and ±1e-9 relative: every modal output (ω, ζ,
-/// the twelve mean squares) is the same to 1e-6, although eq. (14)'s
+/// every mean square) is the same to 1e-6, although eq. (14)'s
 /// diagonal ratios of the computed shapes swing by tens of per cent.
 #[test]
 fn the_symmetric_vehicle_is_continuous_across_its_coincidence() {
