@@ -28,8 +28,8 @@
 //! and of [`rms_outputs`] (`body_rms`, …, `ride_av`: the r.m.s. √(mean square)
 //! of a mean square, in its own unit).
 
+use crate::catalogue::{outputs, rms_of, rms_outputs};
 use crate::error::{Error, Num};
-use crate::montecarlo::{outputs, rms_of, rms_outputs};
 use crate::spectral::Method;
 use crate::stats::{self, Moments, Z95};
 use serde::{Deserialize, Serialize};
@@ -97,7 +97,7 @@ impl Series {
         if let Some(c) = outputs(method).iter().position(|o| o.key == name) {
             return Some(Series::Column(c));
         }
-        let start = crate::montecarlo::Quantity::MeanSquare.columns().start;
+        let start = crate::catalogue::Quantity::MeanSquare.columns().start;
         rms_outputs().iter().position(|o| o.key == name).map(|r| Series::Rms { column: start + r, response: r })
     }
 
@@ -157,39 +157,6 @@ pub fn errors(method: Method, target: Option<&Target>, limits: &Limits) -> Vec<E
         }
     }
     errors
-}
-
-/// Refuse a target or limits in the config of `command` (`halfcar
-/// sensitivity`, `halfcar interval`, `halfcar sweep` and their page
-/// equivalents): Sobol indices, interval bounds and a sweep use a fixed N and
-/// report no exceedance, so neither would be honoured.
-pub fn refuse(spec: &crate::montecarlo::RunSpec, command: &str) -> crate::error::Result<()> {
-    refuse_target(spec, command)?;
-    if let Some(name) = spec.limits.keys().next() {
-        return Err(Error::invalid(
-            format!("limits.{name}"),
-            Num(spec.limits[name]),
-            format!("{command} computes no exceedance probabilities: remove `limits`"),
-        ));
-    }
-    Ok(())
-}
-
-/// Refuse a target in the config of `command`, whose results are at the
-/// config's samples as N: with a target the run would stop at another N.
-/// [`refuse`] for the analyses that also have no use for limits; alone for
-/// the sections of `halfcar report` (`--study`, `--sobol`, `--interval`)
-/// that would otherwise sit at the config's N beside a run stopped earlier,
-/// while limits concern the run's own section, where they are honoured.
-pub fn refuse_target(spec: &crate::montecarlo::RunSpec, command: &str) -> crate::error::Result<()> {
-    match &spec.target {
-        Some(t) => Err(Error::invalid(
-            "target",
-            format!("{} {} {}", t.output, t.statistic.name(), Num(t.relative_se)),
-            format!("{command} takes no convergence target (it uses the config's samples as N): remove it"),
-        )),
-        None => Ok(()),
-    }
 }
 
 /// Each limit as a threshold on a histogram of the run's columns (the
@@ -460,7 +427,7 @@ impl Monitor {
 mod tests {
     use super::*;
     use crate::config::Config;
-    use crate::montecarlo::{RunSpec, BATCH_SIZE};
+    use crate::montecarlo::{refuse, RunSpec, BATCH_SIZE};
 
     fn spec(extra: &str) -> RunSpec {
         let text = format!(

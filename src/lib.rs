@@ -14,6 +14,7 @@
 //! [`study`] (section 4, Tables 2–3), [`config`] (the JSON input shared by
 //! the CLI and the page), [`output`] (the JSON documents it prints).
 
+pub mod catalogue; // the output columns: keys, names, units
 pub mod changes; // the inputs in which two runs differ
 pub mod config;
 pub mod convergence;

@@ -41,7 +41,6 @@
 
 use crate::error::{Error, Num, Result};
 use crate::model::SystemMatrices;
-use crate::montecarlo::RunSpec;
 use crate::numerics::{cis, solve4, Complex};
 use crate::params::{Param, ParamValues};
 use crate::ride::Seat;
@@ -548,7 +547,7 @@ impl Stepper {
 pub enum VehicleChoice {
     /// The mean vehicle (the parameters' means).
     Mean,
-    /// Sample i of the run ([`RunSpec::sample`]: the vehicle the run evaluates as sample i).
+    /// Sample i of the run ([`crate::montecarlo::RunSpec::sample`]: the vehicle the run evaluates as sample i).
     Sample(u64),
 }
 
@@ -590,15 +589,6 @@ fn round4(x: f64, up: bool) -> f64 {
     let digit: f64 = format!("1e{}", libm::floor(libm::log10(x)) as i32 - 3).parse().unwrap_or(0.0);
     let moved = if up { near + digit } else { near - digit };
     format!("{moved:.3e}").parse().unwrap_or(moved)
-}
-
-/// The simulation of a run's config: its road, band, seat and seed, one vehicle.
-pub fn of_run(spec: &RunSpec, vehicle: VehicleChoice, duration_s: f64, dt_s: f64) -> Result<SimSpec> {
-    let p = match vehicle {
-        VehicleChoice::Mean => spec.uncertainty.mean_vehicle(),
-        VehicleChoice::Sample(i) => spec.sample(i)?,
-    };
-    Ok(SimSpec { vehicle: p, road: spec.road, band: spec.band, seat: spec.seat, seed: spec.seed, duration_s, dt_s })
 }
 
 /// One output's time-domain and spectral r.m.s.

@@ -854,7 +854,7 @@ pub fn interval_bounds(config: JsValue, k: JsValue) -> Result<JsValue, JsValue> 
     use crate::sensitivity::{interval_sequential, IntervalBox};
     let k = number_arg("k", &k)?;
     let spec = parse_spec(config)?;
-    crate::convergence::refuse(&spec, "the interval bounds").map_err(js_err)?;
+    crate::montecarlo::refuse(&spec, "the interval bounds").map_err(js_err)?;
     let bx = IntervalBox::from_sigma(&spec, k).map_err(js_err)?;
     to_js(&interval_sequential(&spec, &bx).map_err(js_err)?)
 }
@@ -1064,7 +1064,8 @@ pub fn simulate_ride(
     vehicle: &str,
     points: usize,
 ) -> Result<JsValue, JsValue> {
-    use crate::simulate::{default_dt_s, of_run, SimulationOutput, Trace, VehicleChoice};
+    use crate::montecarlo::of_run;
+    use crate::simulate::{default_dt_s, SimulationOutput, Trace, VehicleChoice};
     let spec = parse_spec(config)?;
     let duration_s = number_arg("duration", &duration_s)?;
     // No step given (the Ride view gives none): the CLI's default for the band.

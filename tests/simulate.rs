@@ -150,7 +150,8 @@ fn native_matches_the_simulate_fixture() {
 fn the_simulated_vehicle_is_the_runs_sample_under_every_scheme() {
     use halfcar::config::Config;
     use halfcar::montecarlo::evaluate;
-    use halfcar::simulate::{of_run, VehicleChoice};
+    use halfcar::montecarlo::of_run;
+    use halfcar::simulate::VehicleChoice;
     for sampling in ["random", "lhs", "sobol"] {
         let json = format!(
             r#"{{"parameters":{{"ms":{{"cov":0.2}},"ks1":{{"cov":0.2,"distribution":"lognormal"}},"ks2":{{"cov":0.2}},

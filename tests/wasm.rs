@@ -46,7 +46,8 @@ fn wasm_matches_the_native_ride_fixture_bit_for_bit() {
 /// the fixture there), through the page's binding too.
 #[wasm_bindgen_test]
 fn wasm_matches_the_native_simulate_fixture_bit_for_bit() {
-    use halfcar::simulate::{of_run, SimulationOutput, VehicleChoice};
+    use halfcar::montecarlo::of_run;
+    use halfcar::simulate::{SimulationOutput, VehicleChoice};
     let s = Config::from_json(include_str!("fixtures/ride_config.json")).unwrap().to_spec().unwrap();
     let choice = VehicleChoice::Sample(3);
     let sim_spec = of_run(&s, choice, 8.0, 1e-3).unwrap();

@@ -1,7 +1,7 @@
 //! Every reason a config cannot run the Sobol analysis, at once and in the
 //! page form's words, and the nearest config it can run.
 //!
-//! [`super::accepts`] and [`crate::convergence::refuse`] stop at the first
+//! [`super::accepts`] and [`crate::montecarlo::refuse`] stop at the first
 //! refusal, in config-file words (`sampling = lhs`): an engineer with a
 //! correlated, fixed-wheelbase LHS config needed three tries. Here each
 //! refusal is one [`Blocker`] naming the form's input, what it is set to and
@@ -79,7 +79,7 @@ pub fn sobol_blockers(spec: &RunSpec) -> Vec<Blocker> {
 }
 
 /// [`sobol_blockers`], with `command` naming the analysis in the errors of a target and thresholds
-/// (`halfcar sensitivity`), as [`crate::convergence::refuse`] names it.
+/// (`halfcar sensitivity`), as [`crate::montecarlo::refuse`] names it.
 fn blockers_of(spec: &RunSpec, command: &str) -> Vec<Blocker> {
     let u = &spec.uncertainty;
     let mut out = Vec::new();
@@ -141,7 +141,7 @@ fn blockers_of(spec: &RunSpec, command: &str) -> Vec<Blocker> {
         }
     }
     if let Some(t) = &spec.target {
-        if let Err(e) = crate::convergence::refuse_target(spec, command) {
+        if let Err(e) = crate::montecarlo::refuse_target(spec, command) {
             out.push(Blocker::new(
                 e,
                 "Convergence target",

@@ -487,7 +487,7 @@ fn report(o: &mut Options) -> Result<String, CliError> {
     o.finish()?;
     let spec = read_config(Some(path))?.to_spec()?;
     if let Some(speeds) = speeds {
-        halfcar::convergence::refuse(&spec, "halfcar report --speeds")?;
+        halfcar::montecarlo::refuse(&spec, "halfcar report --speeds")?;
         if with_study || with_sobol || interval_k.is_some() || baseline_path.is_some() {
             return Err(CliError::Usage(
                 "a sweep report (--speeds) takes none of --study, --sobol, --interval, --baseline".into(),
@@ -502,7 +502,7 @@ fn report(o: &mut Options) -> Result<String, CliError> {
     // sensitivity` and `interval` refuse it; limits only add to the run's section.
     let sections = [(with_study, "--study"), (with_sobol, "--sobol"), (interval_k.is_some(), "--interval")];
     if let Some((_, flag)) = sections.iter().find(|(on, _)| *on) {
-        halfcar::convergence::refuse_target(&spec, &format!("halfcar report {flag}"))?;
+        halfcar::montecarlo::refuse_target(&spec, &format!("halfcar report {flag}"))?;
     }
     // Every input checked before the work: the baseline, the box, the Sobol design, then the output file.
     let baseline = baseline_path.map(read_baseline).transpose()?;
@@ -633,7 +633,7 @@ fn interval(o: &mut Options) -> Result<Printed<IntervalOutput>, CliError> {
     let t = threads(o)?;
     o.finish()?;
     let spec = read_config(Some(path))?.to_spec()?;
-    halfcar::convergence::refuse(&spec, "halfcar interval")?;
+    halfcar::montecarlo::refuse(&spec, "halfcar interval")?;
     let bx = sensitivity::IntervalBox::from_sigma(&spec, k)?;
     let r = sensitivity::interval(&spec, &bx, t)?;
     Ok(Printed::either(IntervalOutput::new(&spec, k, r), json, render_interval))
@@ -648,7 +648,7 @@ fn sweep(o: &mut Options) -> Result<Printed<SweepOutput>, CliError> {
     let t = threads(o)?;
     o.finish()?;
     let spec = read_config(Some(path))?.to_spec()?;
-    halfcar::convergence::refuse(&spec, "halfcar sweep")?;
+    halfcar::montecarlo::refuse(&spec, "halfcar sweep")?;
     Ok(Printed::either(SweepOutput::run(&spec, &speeds, t)?, json, render_sweep))
 }
 
@@ -684,7 +684,8 @@ fn render_sweep(d: &SweepOutput) -> String {
 
 /// `halfcar simulate --config FILE [--duration S] [--dt S] [--vehicle mean|INDEX] [--json | --csv]`.
 fn simulate(o: &mut Options) -> Result<String, CliError> {
-    use halfcar::simulate::{of_run, SimulationOutput, Trace, VehicleChoice};
+    use halfcar::montecarlo::of_run;
+    use halfcar::simulate::{SimulationOutput, Trace, VehicleChoice};
     let path = o.path("--config")?.ok_or_else(|| CliError::Usage("simulate needs --config FILE".into()))?;
     let duration: f64 = o.number("--duration", "a number of seconds")?.unwrap_or(60.0);
     let dt: Option<f64> = o.number("--dt", "a number of seconds")?;
