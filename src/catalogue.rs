@@ -101,7 +101,7 @@ pub struct OutputInfo {
     /// `frequency`, `damping`, `mean_square`, `damped_mode`, or `rms`.
     pub group: &'static str,
     /// For an r.m.s.: the mean-square output it is the root of (its key in
-    /// [`RunSummary::rms`]).
+    /// [`crate::montecarlo::RunSummary::rms`]).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub of: Option<String>,
 }
@@ -126,7 +126,7 @@ pub fn rms_of(mean_square: f64) -> f64 {
 }
 
 /// The r.m.s. √(mean square) of each mean-square output, as
-/// [`RunSummary::rms`] gives them (under the mean square's key, `of`):
+/// [`crate::montecarlo::RunSummary::rms`] gives them (under the mean square's key, `of`):
 /// keys `body_rms`, …, group `rms`, in m, rad, N, m/s², rad/s².
 pub fn rms_outputs() -> Vec<OutputInfo> {
     Response::ALL
