@@ -11,7 +11,7 @@ pub enum Quantity {
     Omega,
     /// ζ₁…ζ₄: modal damping ratios (eq. 14).
     Zeta,
-    /// The twelve mean squares (eqs. 16–21), in [`Response::ALL`] order.
+    /// The mean squares (eqs. 16–21 and the ride outputs, N_RESPONSES of them), in [`Response::ALL`] order.
     MeanSquare,
     /// Damped natural frequencies Im λ of the coupled system (exact method only), rad/s.
     OmegaDamped,
@@ -107,7 +107,7 @@ pub struct OutputInfo {
 }
 
 /// Output columns of a run with `method`, in column order: ω₁…ω₄ (rad/s),
-/// ζ₁…ζ₄ (eq. 14), the twelve mean squares, and for the exact method the
+/// ζ₁…ζ₄ (eq. 14), the mean squares (all N_RESPONSES), and for the exact method the
 /// damped natural frequencies and true damping ratios (the column table).
 pub fn outputs(method: Method) -> Vec<OutputInfo> {
     COLUMNS
