@@ -683,7 +683,7 @@ mod tests {
         // An unknown output names itself: field limits.NAME, value NAME (not the threshold).
         let e = Config::from_json(r#"{"limits":{"body_rsm":0.04}}"#).and_then(|c| c.to_spec()).unwrap_err();
         match &e {
-            Error::Invalid { field, value, rule } => {
+            Error::Invalid { field, value, rule, .. } => {
                 assert_eq!((field.as_str(), value.as_str()), ("limits.body_rsm", "body_rsm"));
                 assert!(rule.starts_with("is not an output of the modal method (one of: omega_1,"), "{rule}");
             }

@@ -10,7 +10,7 @@
 //! of threads or web workers, and between native and wasm builds (all
 //! transcendental functions come from the `libm` crate).
 
-use crate::error::{Error, Num, Result};
+use crate::error::{Error, Num, Result, Rule};
 use crate::inputs::marginal::four_digits as sig4;
 use crate::inputs::{Copula, Correlation, Marginal, Wheelbase};
 use crate::numerics::max_num;
@@ -138,18 +138,39 @@ impl Uncertainty {
             let field = format!("parameters.{}.mean", info.key);
             let mut mean_ok = false;
             if !(s.mean.is_finite() && s.mean > 0.0) {
-                errors.push(Error::invalid(field, Num(s.mean), "must be finite and > 0"));
+                errors.push(Error::invalid(field, Num(s.mean), "must be finite and > 0").with(Rule::Positive));
             } else if s.mean < info.min || s.mean > info.max {
-                errors.push(Error::invalid(
-                    field,
-                    Num(s.mean),
-                    format!("must lie within [{:e}, {:e}] {} (supported range)", info.min, info.max, info.unit),
-                ));
+                errors.push(
+                    Error::invalid(
+                        field,
+                        Num(s.mean),
+                        format!("must lie within [{:e}, {:e}] {} (supported range)", info.min, info.max, info.unit),
+                    )
+                    .with(Rule::Range {
+                        lo: info.min,
+                        hi: info.max,
+                        lo_open: false,
+                        hi_open: false,
+                        unit: info.unit.into(),
+                        supported: true,
+                    }),
+                );
             } else {
                 mean_ok = true;
             }
             if !(s.cov.is_finite() && (0.0..1.0).contains(&s.cov)) {
-                errors.push(Error::invalid(format!("parameters.{}.cov", info.key), Num(s.cov), "must be in [0, 1)"));
+                errors.push(
+                    Error::invalid(format!("parameters.{}.cov", info.key), Num(s.cov), "must be in [0, 1)").with(
+                        Rule::Range {
+                            lo: 0.0,
+                            hi: 1.0,
+                            lo_open: false,
+                            hi_open: true,
+                            unit: String::new(),
+                            supported: false,
+                        },
+                    ),
+                );
             } else if mean_ok {
                 if let Err(e) = Marginal::new(p, s.distribution, s.mean, s.cov) {
                     errors.push(e);

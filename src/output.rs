@@ -580,8 +580,8 @@ impl IntervalOutput {
 pub(crate) fn under(prefix: &str, e: Error) -> Error {
     let path = |f: &str| if f.is_empty() || f == "." { prefix.to_string() } else { format!("{prefix}.{f}") };
     match e {
-        Error::Invalid { field, value, rule } => Error::Invalid { field: path(&field), value, rule },
-        Error::Parse { field, message } => Error::Parse { field: path(&field), message },
+        Error::Invalid { field, value, rule, check } => Error::Invalid { field: path(&field), value, rule, check },
+        Error::Parse { field, message, check } => Error::Parse { field: path(&field), message, check },
         other => other,
     }
 }

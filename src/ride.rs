@@ -1,7 +1,7 @@
 //! Ride comfort: where the occupant sits on the body, and ISO 2631-1's
 //! comfort scale for the point vibration total value a_v.
 
-use crate::error::{Error, Num};
+use crate::error::{Error, Num, Rule};
 use crate::params::{Param, ParamValues};
 use crate::road::{RearInput, Road, RoadClass};
 use serde::{Deserialize, Serialize};
@@ -29,7 +29,8 @@ impl Seat {
                 "seat.x",
                 Num(self.x_m),
                 format!("must lie within the mean vehicle's wheelbase, [−l2, l1] = [{}, {}] m", Num(-l2), Num(l1)),
-            )]
+            )
+            .with(Rule::Wheelbase { lo: -l2, hi: l1 })]
         } else {
             Vec::new()
         }

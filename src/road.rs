@@ -1,7 +1,7 @@
 //! The random road of the paper (eq. 9), its ISO 8608 classes, how the rear
 //! wheel's input relates to the front's, and the frequency band of integration.
 
-use crate::error::{Error, Num, Result};
+use crate::error::{Error, Num, Result, Rule};
 use serde::{Deserialize, Serialize};
 
 /// Slowest accepted speed, m/s.
@@ -172,9 +172,13 @@ impl Road {
             [("road.a_b", self.a_b, 1e-12, 1.0, "m"), ("road.speed", self.speed, MIN_SPEED_M_S, MAX_SPEED_M_S, "m/s")]
         {
             if !(v.is_finite() && v > 0.0) {
-                errors.push(Error::invalid(name, Num(v), "must be finite and > 0"));
+                errors.push(Error::invalid(name, Num(v), "must be finite and > 0").with(Rule::Positive));
             } else if v < lo || v > hi {
-                errors.push(Error::invalid(name, Num(v), format!("must lie within [{lo:e}, {hi:e}] {unit}")));
+                errors.push(
+                    Error::invalid(name, Num(v), format!("must lie within [{lo:e}, {hi:e}] {unit}")).with(
+                        Rule::Range { lo, hi, lo_open: false, hi_open: false, unit: unit.into(), supported: false },
+                    ),
+                );
             }
         }
         errors
@@ -214,24 +218,35 @@ impl Band {
     pub fn new(lo_rad_s: f64, hi_rad_s: f64) -> Result<Self> {
         let shown = format!("[{}, {}]", Num(lo_rad_s), Num(hi_rad_s));
         if !(lo_rad_s.is_finite() && hi_rad_s.is_finite()) {
-            return Err(Error::invalid("band_rad_s", shown, "both edges must be finite numbers"));
+            return Err(Error::invalid("band_rad_s", shown, "both edges must be finite numbers").with(Rule::Finite));
         }
         if lo_rad_s <= 0.0 {
             return Err(Error::invalid(
                 "band_rad_s",
                 shown,
                 "the lower edge must be > 0 (displacement mean squares diverge at ω → 0)",
-            ));
+            )
+            .with(Rule::Positive));
         }
         if lo_rad_s >= hi_rad_s {
-            return Err(Error::invalid("band_rad_s", shown, "the lower edge must be below the upper edge"));
+            return Err(
+                Error::invalid("band_rad_s", shown, "the lower edge must be below the upper edge").with(Rule::Ordered)
+            );
         }
         if lo_rad_s < BAND_MIN_RAD_S || hi_rad_s > BAND_MAX_RAD_S {
             return Err(Error::invalid(
                 "band_rad_s",
                 shown,
                 format!("edges must lie within [{BAND_MIN_RAD_S:e}, {BAND_MAX_RAD_S:e}] rad/s"),
-            ));
+            )
+            .with(Rule::Range {
+                lo: BAND_MIN_RAD_S,
+                hi: BAND_MAX_RAD_S,
+                lo_open: false,
+                hi_open: false,
+                unit: "rad/s".into(),
+                supported: false,
+            }));
         }
         Ok(Band { lo_rad_s, hi_rad_s })
     }

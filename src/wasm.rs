@@ -7,7 +7,7 @@
 //! No maths here.
 
 use crate::config::{self, Config};
-use crate::error::ErrorInfo;
+use crate::error::{ErrorInfo, Rule};
 use crate::montecarlo::{self, Accumulator as CoreAccumulator, BatchResult, RunSpec};
 use crate::output::{self, MeanVehicle, RunOutput};
 use crate::params::{Param, N_PARAMS};
@@ -32,6 +32,8 @@ fn js_err(e: Error) -> JsValue {
         ("value", opt(&info.value)),
         ("rule", JsValue::from_str(&info.rule)),
         ("context", opt(&info.context)),
+        // A rule is plain data (numbers, texts, lists): its conversion cannot fail.
+        ("check", info.check.as_ref().map_or(JsValue::NULL, |c| to_js(c).unwrap_or(JsValue::NULL))),
     ] {
         // Setting a property on a fresh Error object cannot fail.
         let _ = Reflect::set(&err, &JsValue::from_str(key), &value);
@@ -1135,7 +1137,10 @@ fn whole_arg(name: &str, v: &JsValue, lo: usize, hi: usize) -> Result<usize, JsV
     if x.fract() == 0.0 && x >= lo as f64 && x <= hi as f64 {
         Ok(x as usize)
     } else {
-        Err(js_err(Error::invalid(name, crate::error::Num(x), format!("must be a whole number from {lo} to {hi}"))))
+        Err(js_err(
+            Error::invalid(name, crate::error::Num(x), format!("must be a whole number from {lo} to {hi}"))
+                .with(Rule::Integer { lo: lo as u64, hi: Some(hi as u64) }),
+        ))
     }
 }
 

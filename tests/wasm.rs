@@ -222,6 +222,33 @@ fn a_thrown_error_keeps_its_parts() {
     assert_eq!(prop(&err, "field").as_string().as_deref(), Some("road"));
 }
 
+/// The rule as data of the error `config` throws (`check`), as JSON text.
+fn check_of(config: &str) -> String {
+    let err = halfcar::wasm::Runner::new(js_sys::JSON::parse(config).unwrap()).err().expect("must fail");
+    js_sys::JSON::stringify(&prop(&err, "check")).unwrap().as_string().unwrap()
+}
+
+#[wasm_bindgen_test]
+fn a_thrown_error_carries_its_rule_as_data() {
+    assert_eq!(
+        check_of(r#"{"parameters":{"ms":{"cov":1.5}}}"#),
+        r#"{"code":"range","lo":0,"hi":1,"lo_open":false,"hi_open":true,"unit":"","supported":false}"#
+    );
+    assert_eq!(check_of(r#"{"samples":0}"#), r#"{"code":"integer","lo":1,"hi":10000000}"#);
+    assert_eq!(check_of(r#"{"band_rad_s":[5,1]}"#), r#"{"code":"ordered"}"#);
+    assert_eq!(
+        check_of(r#"{"road":{"class":"Z"}}"#),
+        r#"{"code":"one_of","allowed":["A","B","C","D","E","F","G","H"]}"#
+    );
+    assert_eq!(check_of(r#"{"samples":-5}"#), r#"{"code":"integer","lo":0,"hi":null}"#);
+    // A rule stated in words only: no data.
+    assert_eq!(check_of(r#"{"limits":{"body_rsm":0.04}}"#), "null");
+    // validateConfig's list carries it too.
+    let out = halfcar::wasm::validate_config(js_sys::JSON::parse(r#"{"road":{"speed":-1}}"#).unwrap()).unwrap();
+    let first = js_sys::Array::from(&prop(&out, "errors")).get(0);
+    assert_eq!(js_sys::JSON::stringify(&prop(&first, "check")).unwrap().as_string().unwrap(), r#"{"code":"positive"}"#);
+}
+
 #[wasm_bindgen_test]
 fn validate_config_returns_every_field_error_at_once() {
     let cfg = js_sys::JSON::parse(

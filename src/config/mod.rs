@@ -14,7 +14,7 @@
 //! that a typo is never ignored.
 
 use crate::convergence::{Limits, Target};
-use crate::error::{Error, Num, Result};
+use crate::error::{Error, Num, Result, Rule};
 use crate::inputs::{Correlation, Wheelbase};
 use crate::montecarlo::{Distribution, ParamSpec, RunSpec, Uncertainty, MAX_SAMPLES, MAX_SEED};
 use crate::params::Param;
@@ -217,11 +217,10 @@ impl Config {
         let samples = match samples_ok {
             Some(n) => n,
             None => {
-                errors.push(Error::invalid(
-                    "samples",
-                    samples_given,
-                    format!("must be an integer from 1 to {MAX_SAMPLES}"),
-                ));
+                errors.push(
+                    Error::invalid("samples", samples_given, format!("must be an integer from 1 to {MAX_SAMPLES}"))
+                        .with(Rule::Integer { lo: 1, hi: Some(MAX_SAMPLES) }),
+                );
                 0
             }
         };
@@ -229,11 +228,10 @@ impl Config {
         let seed = match seed.at_most(MAX_SEED) {
             Some(n) => n,
             None => {
-                errors.push(Error::invalid(
-                    "seed",
-                    seed,
-                    format!("must be an integer from 0 to {MAX_SEED} (2^53 − 1)"),
-                ));
+                errors.push(
+                    Error::invalid("seed", seed, format!("must be an integer from 0 to {MAX_SEED} (2^53 − 1)"))
+                        .with(Rule::Integer { lo: 0, hi: Some(MAX_SEED) }),
+                );
                 0
             }
         };

@@ -6,7 +6,7 @@
 //! normal scores Φ⁻¹(F_k(x_k)), and the rank correlations follow from it
 //! (Spearman ρ_S = (6/π) asin(ρ/2)).
 
-use crate::error::{Error, Num, Result};
+use crate::error::{Error, Num, Result, Rule};
 use crate::params::{Param, N_PARAMS};
 use serde::{Deserialize, Serialize};
 
@@ -58,7 +58,16 @@ impl Copula {
                     format!("this pair is already given at correlation[{j}] (each pair once, in either order)"),
                 ));
             } else if !(c.rho.is_finite() && c.rho.abs() < 1.0) {
-                errors.push(Error::invalid(format!("correlation[{i}].rho"), Num(c.rho), "must be in (−1, 1)"));
+                errors.push(Error::invalid(format!("correlation[{i}].rho"), Num(c.rho), "must be in (−1, 1)").with(
+                    Rule::Range {
+                        lo: -1.0,
+                        hi: 1.0,
+                        lo_open: true,
+                        hi_open: true,
+                        unit: String::new(),
+                        supported: false,
+                    },
+                ));
             }
         }
         if errors.is_empty() {

@@ -211,9 +211,13 @@ pub fn sobol_check(spec: &RunSpec, command: &str) -> Result<()> {
         return Err(first);
     }
     match first {
-        Error::Invalid { field, value, rule } => {
-            Err(Error::Invalid { field, value, rule: format!("{rule}; and {} more: {}", rest.len(), rest.join("; ")) })
-        }
+        // The rule now states more than the first error's: words only.
+        Error::Invalid { field, value, rule, .. } => Err(Error::Invalid {
+            field,
+            value,
+            rule: format!("{rule}; and {} more: {}", rest.len(), rest.join("; ")),
+            check: None,
+        }),
         other => Err(other),
     }
 }

@@ -39,7 +39,7 @@
 //       kind 'compute': the core rejected the work (deterministic, e.g. a sample
 //       outside the supported range); kind 'crash': the instance is unusable
 //       (wasm trap, out of memory), the host should replace the worker.
-//       detail: the core error's own parts {kind, field, value, rule, context}
+//       detail: the core error's own parts {kind, field, value, rule, context, check}
 //       (null for an error that is not the core's), so that the host rethrows
 //       an error as structured as the one thrown here
 //   in  {type:'call', callId, fn, args}   one whitelisted binding call (CALLABLE below)
@@ -222,8 +222,8 @@ export function createBatchServer(bindings, post, hooks = {}) {
   /** The structured parts of a core error (the bindings throw Errors carrying them), or null. */
   function detail(e) {
     if (!e || typeof e.kind !== 'string') return null;
-    const { kind, field, value, rule, context } = e;
-    return { kind, field, value, rule, context };
+    const { kind, field, value, rule, context, check } = e;
+    return { kind, field, value, rule, context, check };
   }
   function dropRunner() {
     if (runner) {

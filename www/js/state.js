@@ -458,7 +458,7 @@ export function createForm(bindings, { onChange = () => {} } = {}) {
       for (const e of v.errors) errors.push(shown(e));
       normalized = v.config;
     } catch (err) {
-      errors.push(shown({ kind: err && err.kind, field: (err && err.field) || '.', value: err && err.value, rule: err && err.rule, message: messageOf(err) }));
+      errors.push(shown({ kind: err && err.kind, field: (err && err.field) || '.', value: err && err.value, rule: err && err.rule, check: err && err.check, message: messageOf(err) }));
     }
     last = { config: errors.length ? null : normalized, errors };
     show(errors);

@@ -1,8 +1,8 @@
 // Errors in the user's words: the field's label as the form shows it, the
 // value as it was typed (in Hz where the form asks for Hz), and the core's
 // rule in plain words. The core's own message stays the CLI's; the page
-// composes its text from the error's parts ({kind, field, value, rule}),
-// never by reading the message back.
+// composes its text from the error's parts ({kind, field, value, rule,
+// check}: the rule as data), never by reading the message or the rule back.
 
 import { int } from './format.js';
 
@@ -50,12 +50,17 @@ export function fieldLabel(field, params) {
   return 'Inputs';
 }
 
-/** A number of a core rule ("1e2", "1.0e-12") as the page writes numbers: 100, 1e-12. */
+/** A number of a core rule as the page writes numbers: 100, 1 000 000, 1e-12. */
 function plain(text) {
   const x = Number(text);
   if (!Number.isFinite(x)) return text;
   if (Number.isInteger(x) && Math.abs(x) >= 1000 && Math.abs(x) < 1e15) return int(x);
   return String(x);
+}
+
+/** `x` as `write` puts it, with a minus sign (−) rather than a hyphen before a negative number. */
+function signed(x, write = plain) {
+  return x < 0 ? `−${write(-x)}` : write(x);
 }
 
 /** A rad/s figure of a rule in Hz, for the band (two significant digits: 1.6e-7, 0.5, 1.6e6). */
@@ -68,35 +73,64 @@ function hz(rad) {
   return String(x);
 }
 
-/** The core's rule for `field`, in plain words (the rules the core states; any other as it is). */
-export function ruleWords(field, rule) {
+/** The names of a choice as a sentence: "a", "a or b", "one of a, b, c". */
+function choices(names) {
+  if (names.length <= 2) return names.join(' or ');
+  return `one of ${names.join(', ')}`;
+}
+
+/**
+ * The core's rule for `field`, in plain words, built from the rule as data (`check`, the core's
+ * {code, …}: range, integer, positive, finite, ordered, wheelbase, one_of, type, duplicate_key,
+ * unknown_field); a rule without data, or of a code this page does not word, as the core states it.
+ * The rule's text is never read for its numbers.
+ */
+export function ruleWords(field, rule, check) {
   const r = String(rule || '');
-  if (r === 'must be in [0, 1)') return 'must be at least 0 and below 1 (0.1 is 10 %)';
-  if (r === 'must be finite and > 0') return 'must be a number above 0';
-  let m = /^must lie within \[(\S+), (\S+)\] (.+?)( \(supported range\))?$/.exec(r);
-  if (m) return `must be between ${plain(m[1])} and ${plain(m[2])} ${m[3]}${m[4] ? ' (the range halfcar supports)' : ''}`;
-  m = /^must be an integer from (\d+) to (\d+)/.exec(r);
-  if (m) return `must be a whole number from ${int(Number(m[1]))} to ${int(Number(m[2]))}`;
-  m = /^must lie within the mean vehicle's wheelbase, \[−l2, l1\] = \[(\S+), (\S+)\] m$/.exec(r);
-  if (m) return `must lie on the mean vehicle's wheelbase, from ${m[1].replace('-', '−')} m (the rear axle, −l2) to ${m[2]} m (the front axle, l1)`;
-  m = /^unknown variant `([^`]*)`, expected (.+)$/.exec(r);
-  if (m) return `must be ${m[2].replace(/`/g, '')}`;
-  // The parser's complaint about a whole-number field (samples, seed): a negative or a fractional number.
-  if (/^invalid value: integer `-\d+`, expected u64$/.test(r)) return field === 'samples' ? 'must be a whole number ≥ 1' : 'must be a whole number ≥ 0';
-  m = /^invalid type: floating point `([^`]*)`, expected u64$/.exec(r);
-  if (m) return Number.isInteger(Number(m[1])) ? 'is out of range' : 'must be a whole number';
-  if (field.startsWith('band_rad_s')) {
-    if (/^the lower edge must be > 0/.test(r)) return 'the lower edge must be above 0 Hz (the displacement mean squares grow without limit towards 0)';
-    if (r === 'both edges must be finite numbers') return 'both edges must be numbers';
-    m = /^edges must lie within \[(\S+), (\S+)\] rad\/s$/.exec(r);
-    if (m) return `the edges must lie between ${hz(m[1])} and ${hz(m[2])} Hz`;
+  const c = check || {};
+  const band = field.startsWith('band_rad_s');
+  switch (c.code) {
+    case 'range': {
+      if (band) return `the edges must lie between ${hz(c.lo)} and ${hz(c.hi)} Hz`;
+      if (field.endsWith('.cov') && c.lo === 0 && c.hi === 1 && !c.lo_open && c.hi_open) return 'must be at least 0 and below 1 (0.1 is 10 %)';
+      const unit = c.unit ? ` ${c.unit}` : '';
+      const supported = c.supported ? ' (the range halfcar supports)' : '';
+      const lo = signed(c.lo);
+      const hi = signed(c.hi);
+      if (!c.lo_open && !c.hi_open) return `must be between ${lo} and ${hi}${unit}${supported}`;
+      return `must be ${c.lo_open ? 'above' : 'at least'} ${lo} and ${c.hi_open ? 'below' : 'at most'} ${hi}${unit}${supported}`;
+    }
+    case 'integer':
+      // No upper limit but the type's: the parser's refusal of a negative number; samples start at 1.
+      if (c.hi === null || c.hi === undefined) return `must be a whole number ≥ ${field === 'samples' ? 1 : int(c.lo)}`;
+      return `must be a whole number from ${int(c.lo)} to ${int(c.hi)}`;
+    case 'positive':
+      return band ? 'the lower edge must be above 0 Hz (the displacement mean squares grow without limit towards 0)' : 'must be a number above 0';
+    case 'finite':
+      return band ? 'both edges must be numbers' : 'must be a number';
+    case 'ordered':
+      return 'the lower edge must be below the upper edge';
+    case 'wheelbase':
+      return `must lie on the mean vehicle's wheelbase, from ${signed(c.lo, String)} m (the rear axle, −l2) to ${c.hi} m (the front axle, l1)`;
+    case 'one_of':
+      return `must be ${choices(c.allowed)}`;
+    case 'unknown_field':
+      return `is not a field here (${choices(c.allowed)})`;
+    case 'duplicate_key':
+      return 'may be given only once';
+    case 'type':
+      // A number with a fraction (or beyond the integers) where a whole number goes.
+      if (c.expected === 'u64' && c.found === 'floating point') return Number.isInteger(Number(c.value)) ? 'is out of range' : 'must be a whole number';
+      if (c.expected === 'u64') return 'must be a whole number';
+      return r;
+    default:
+      return r;
   }
-  return r;
 }
 
 /**
  * The text of an error at its field.
- * @param e       {kind, field, value, rule, message} (a core error's parts), or a form error
+ * @param e       {kind, field, value, rule, check, message} (a core error's parts), or a form error
  *                {field, local: 'empty' | 'number' | 'whole' | 'comma', text}
  * @param o.params  parameterInfo()
  * @param o.typed   (field) => what the form shows for it ("100 Hz to 80 Hz", "1.5", "12abc"), or undefined
@@ -113,13 +147,13 @@ export function errorText(e, { params, typed = () => undefined }) {
   if (e.kind === 'invalid') {
     const value = typed(e.field);
     const v = value === undefined ? e.value : value;
-    return `${label}${v === undefined || v === null || v === '' ? '' : `: ${v}`} — ${ruleWords(e.field || '', e.rule)}`;
+    return `${label}${v === undefined || v === null || v === '' ? '' : `: ${v}`} — ${ruleWords(e.field || '', e.rule, e.check)}`;
   }
   if (e.kind === 'parse' && /^(road\.class|road\.rear_input|samples|seed)$/.test(e.field || '')) {
     // A value that is not one of the choices (from a link), or not a whole number ≥ 0: the value as
     // typed, what the field takes.
     const value = typed(e.field);
-    return `${label}${value ? `: ${value}` : ''} — ${ruleWords(e.field, e.rule)}`;
+    return `${label}${value ? `: ${value}` : ''} — ${ruleWords(e.field, e.rule, e.check)}`;
   }
   // A parse error of the form's own document, a numerical or an internal failure: the core's words.
   return e.message || String(e.rule || '');
