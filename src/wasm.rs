@@ -2,8 +2,9 @@
 //! workers. Config objects come in through serde (the same shape as the
 //! CLI's `--config`), numbers go out as typed arrays or plain objects, and
 //! every error becomes a JS `Error` that keeps its structure: besides the
-//! message it carries `kind`, `field`, `value`, `rule` and `context`
-//! ([`ErrorInfo`]), so the page never parses a message.
+//! message it carries `kind`, `field`, `value`, `rule`, `context` and
+//! `check`, the rule as data ([`ErrorInfo`], [`Rule`]), so the page never
+//! parses a message or a rule.
 //! No maths here.
 
 use crate::config::{self, Config};
