@@ -108,7 +108,7 @@ test('the rule\'s words come from its data, never from its text', () => {
   const odd = 'a rule worded some other way';
   assert.equal(ruleWords('road.speed', odd, rangeRule(1e-3, 1e3, 'm/s')), 'must be between 0.001 and 1\u202f000 m/s');
   assert.equal(ruleWords('road.a_b', odd, rangeRule(1e-12, 1, 'm')), 'must be between 1e-12 and 1 m');
-  assert.equal(ruleWords('correlation[0].rho', odd, rangeRule(-1, 1, '', { loOpen: true, hiOpen: true })), 'must be above −1 and below 1');
+  assert.equal(ruleWords('correlation[0].rho', odd, rangeRule(-1, 1, '', { loOpen: true, hiOpen: true })), 'must be in (−1, 1)');
   assert.equal(ruleWords('parameters.ms.mean', odd, { code: 'positive' }), 'must be a number above 0');
   assert.equal(ruleWords('band_rad_s', odd, { code: 'positive' }), 'the lower edge must be above 0 Hz (the displacement mean squares grow without limit towards 0)');
   assert.equal(ruleWords('band_rad_s', odd, { code: 'finite' }), 'both edges must be numbers');

@@ -98,7 +98,8 @@ export function ruleWords(field, rule, check) {
       const lo = signed(c.lo);
       const hi = signed(c.hi);
       if (!c.lo_open && !c.hi_open) return `must be between ${lo} and ${hi}${unit}${supported}`;
-      return `must be ${c.lo_open ? 'above' : 'at least'} ${lo} and ${c.hi_open ? 'below' : 'at most'} ${hi}${unit}${supported}`;
+      // An open end as the core writes it: "must be in (−1, 1)".
+      return `must be in ${c.lo_open ? '(' : '['}${lo}, ${hi}${c.hi_open ? ')' : ']'}${unit}${supported}`;
     }
     case 'integer':
       // No upper limit but the type's: the parser's refusal of a negative number; samples start at 1.
