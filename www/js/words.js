@@ -92,7 +92,8 @@ export function ruleWords(field, rule, check) {
   switch (c.code) {
     case 'range': {
       if (band) return `the edges must lie between ${hz(c.lo)} and ${hz(c.hi)} Hz`;
-      if (field.endsWith('.cov') && c.lo === 0 && c.hi === 1 && !c.lo_open && c.hi_open) return 'must be at least 0 and below 1 (0.1 is 10 %)';
+      // A CoV's range (a parameter's, or "n for all" of the form).
+      if (c.lo === 0 && c.hi === 1 && !c.lo_open && c.hi_open && !c.unit) return 'must be at least 0 and below 1 (0.1 is 10 %)';
       const unit = c.unit ? ` ${c.unit}` : '';
       const supported = c.supported ? ' (the range halfcar supports)' : '';
       const lo = signed(c.lo);
