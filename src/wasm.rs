@@ -2,12 +2,13 @@
 //! workers. Config objects come in through serde (the same shape as the
 //! CLI's `--config`), numbers go out as typed arrays or plain objects, and
 //! every error becomes a JS `Error` that keeps its structure: besides the
-//! message it carries `kind`, `field`, `value`, `rule` and `context`
-//! ([`ErrorInfo`]), so the page never parses a message.
+//! message it carries `kind`, `field`, `value`, `rule`, `context` and
+//! `check`, the rule as data ([`ErrorInfo`], [`Rule`]), so the page never
+//! parses a message or a rule.
 //! No maths here.
 
 use crate::config::{self, Config};
-use crate::error::ErrorInfo;
+use crate::error::{ErrorInfo, Rule};
 use crate::montecarlo::{self, Accumulator as CoreAccumulator, BatchResult, RunSpec};
 use crate::output::{self, MeanVehicle, RunOutput};
 use crate::params::{Param, N_PARAMS};
@@ -32,6 +33,8 @@ fn js_err(e: Error) -> JsValue {
         ("value", opt(&info.value)),
         ("rule", JsValue::from_str(&info.rule)),
         ("context", opt(&info.context)),
+        // A rule is plain data (numbers, texts, lists): its conversion cannot fail.
+        ("check", info.check.as_ref().map_or(JsValue::NULL, |c| to_js(c).unwrap_or(JsValue::NULL))),
     ] {
         // Setting a property on a fresh Error object cannot fail.
         let _ = Reflect::set(&err, &JsValue::from_str(key), &value);
@@ -1136,7 +1139,10 @@ fn whole_arg(name: &str, v: &JsValue, lo: usize, hi: usize) -> Result<usize, JsV
     if x.fract() == 0.0 && x >= lo as f64 && x <= hi as f64 {
         Ok(x as usize)
     } else {
-        Err(js_err(Error::invalid(name, crate::error::Num(x), format!("must be a whole number from {lo} to {hi}"))))
+        Err(js_err(
+            Error::invalid(name, crate::error::Num(x), format!("must be a whole number from {lo} to {hi}"))
+                .with(Rule::Integer { lo: lo as u64, hi: Some(hi as u64) }),
+        ))
     }
 }
 
